@@ -1,0 +1,48 @@
+cmake_minimum_required(VERSION 3.22)
+project(agrl VERSION 0.1.0 LANGUAGES CXX)
+
+# agrl: automata-guided reinforcement learning from demonstrations.
+# One library per top-level folder (ARCHITECTURE.md); `agrl` is the CLI.
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(AGRL_WERROR "Treat compiler warnings as errors" OFF)
+option(AGRL_BUILD_TESTS "Build the tests" ON)
+option(AGRL_BUILD_BENCH "Build the benchmarks" ON)
+option(AGRL_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+set(AGRL_SANITIZE "" CACHE STRING "Sanitizers, e.g. address,undefined")
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(AgrlWarnings)
+include(AgrlSanitize)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+# Keep a copy of compile_commands.json at the top for clangd and clang-tidy.
+if(NOT CMAKE_SOURCE_DIR STREQUAL CMAKE_BINARY_DIR)
+  file(CREATE_LINK ${CMAKE_BINARY_DIR}/compile_commands.json
+       ${CMAKE_SOURCE_DIR}/compile_commands.json SYMBOLIC COPY_ON_ERROR)
+endif()
+
+add_subdirectory(fsa)
+add_subdirectory(app)
+
+if(AGRL_BUILD_TESTS)
+  enable_testing()
+  include(AgrlTesting)
+  add_subdirectory(tests)
+endif()
+if(AGRL_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,17 @@
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 QUIET CONFIG)
+
+add_library(agrl_app_lib
+  fsa_commands.cc
+  io.cc
+)
+target_include_directories(agrl_app_lib PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(agrl_app_lib PUBLIC agrl::fsa PRIVATE yaml-cpp)
+if(TARGET CLI11::CLI11)
+  target_link_libraries(agrl_app_lib PUBLIC CLI11::CLI11)
+endif()
+agrl_target_warnings(agrl_app_lib)
+
+add_executable(agrl main.cc)
+target_link_libraries(agrl PRIVATE agrl_app_lib)
+agrl_target_warnings(agrl)

@@ -1,0 +1,14 @@
+#pragma once
+// The agrl subcommands. Each Register* adds its subcommands to the app; a
+// subcommand's callback throws InputError for bad input.
+
+namespace CLI {
+class App;
+}
+
+namespace agrl::app {
+
+/// `agrl fsa` and `agrl robustness`.
+void RegisterFsaCommands(CLI::App* app);
+
+}  // namespace agrl::app

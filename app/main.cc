@@ -1,0 +1,28 @@
+// agrl: automata-guided reinforcement learning from demonstrations.
+// The command line; see README.md.
+
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "app/commands.h"
+#include "app/io.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"agrl: automata-guided reinforcement learning from demonstrations"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "agrl 0.1.0");
+  agrl::app::RegisterFsaCommands(&app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    int code = app.exit(e);
+    return code == 0 ? 0 : 2;  // bad command line is bad input
+  } catch (const agrl::app::InputError& e) {
+    std::cerr << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "agrl: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages agrl needs, only those that are missing.
+# Usage: scripts/deps.sh [bench] [fuzz]
+#   (no argument)  build + test dependencies
+#   bench          also MONA, the reference the automaton benchmark runs beside us
+#   fuzz           also clang and its libFuzzer runtime
+# Idempotent; prints nothing and takes well under a second when all is there.
+set -euo pipefail
+
+packages=(
+  g++ cmake make pkg-config ccache
+  libeigen3-dev        # fsa, learn: vectors, networks
+  libcli11-dev         # app: the command line
+  libyaml-cpp-dev      # app: task and predicate files
+  libgtest-dev libgmock-dev  # tests
+  libbenchmark-dev     # bench
+)
+for extra in "$@"; do
+  case "$extra" in
+    bench) packages+=(mona) ;;
+    fuzz) packages+=(clang libclang-rt-14-dev) ;;
+    *) echo "deps.sh: unknown group '$extra' (expected: bench, fuzz)" >&2; exit 2 ;;
+  esac
+done
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+[ ${#missing[@]} -eq 0 ] && exit 0
+
+if [ "$(id -u)" -ne 0 ]; then
+  SUDO=sudo
+  command -v sudo >/dev/null || { echo "deps.sh: missing packages (${missing[*]}) and not root; install them or rerun as root" >&2; exit 1; }
+else
+  SUDO=
+fi
+echo "deps.sh: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+# A fresh machine has no package lists; refresh them once before installing.
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null

@@ -1,0 +1,38 @@
+add_library(agrl_test_support STATIC support/brute_force.cc support/run.cc)
+target_include_directories(agrl_test_support PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(agrl_test_support PUBLIC agrl::fsa)
+agrl_target_warnings(agrl_test_support)
+
+agrl_add_test(fsa_test
+  SOURCES
+    fsa/formula_test.cc
+    fsa/parse_test.cc
+    fsa/robustness_test.cc
+    fsa/automaton_test.cc
+    fsa/guard_test.cc
+  LIBS agrl_test_support)
+
+agrl_add_test(app_test
+  SOURCES app/cli_test.cc
+  LIBS agrl_test_support)
+add_dependencies(app_test agrl)
+
+# The parser fuzz target: with AGRL_FUZZ (clang) a real libFuzzer binary; in
+# every build a deterministic driver that feeds it a bounded number of
+# mutated inputs, run by ctest.
+add_executable(parse_fuzz_driver fsa/parse_fuzz.cc fsa/fuzz_driver.cc)
+target_link_libraries(parse_fuzz_driver PRIVATE agrl::fsa)
+agrl_target_warnings(parse_fuzz_driver)
+add_test(NAME fsa.parse_fuzz_driver
+         COMMAND parse_fuzz_driver --runs 20000 --seed 1 ${CMAKE_CURRENT_SOURCE_DIR}/fsa/fuzz_corpus)
+if(AGRL_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "AGRL_FUZZ needs clang (CXX=clang++)")
+  endif()
+  add_executable(parse_fuzz fsa/parse_fuzz.cc)
+  target_compile_options(parse_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_options(parse_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(parse_fuzz PRIVATE agrl::fsa)
+  add_test(NAME fsa.parse_fuzz
+           COMMAND parse_fuzz -runs=200000 -seed=1 -max_len=256 ${CMAKE_CURRENT_SOURCE_DIR}/fsa/fuzz_corpus)
+endif()

@@ -1,0 +1,154 @@
+// End-to-end tests of `agrl fsa` and `agrl robustness`: outputs, exit codes,
+// and the located messages for bad input.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "tests/support/run.h"
+
+namespace agrl::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override { dir_ = TempDir(); }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string Write(const std::string& name, const std::string& content) {
+    std::string p = dir_ + "/" + name;
+    std::ofstream(p) << content;
+    return p;
+  }
+  RunResult Agrl(std::vector<std::string> args) {
+    args.insert(args.begin(), AgrlBinary());
+    return agrl::testing::Run(args);
+  }
+  std::string dir_;
+};
+
+const char* kPredicates =
+    "predicates:\n"
+    "  red: \"dist_red < 0.05\"\n"
+    "  green: \"dist_green < 0.05\"\n"
+    "  blue: dist_blue < 0.05\n";
+
+TEST_F(Cli, FsaTableAndJson) {
+  RunResult r = Agrl({"fsa", "F (red & F (green & F blue))"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("states   4: q0 (initial) q1 q2 qf (final)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("q0    q1    red & !green"), std::string::npos) << r.out;
+  r = Agrl({"fsa", "F a & F b", "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("\"reward_guards\": {\"q0\": \"a | b\", \"q1\": \"b\", \"q2\": \"a\", "
+                       "\"qf\": \"false\"}"),
+            std::string::npos)
+      << r.out;
+}
+
+TEST_F(Cli, FsaWritesDotAtomically) {
+  std::string dot = dir_ + "/a.dot";
+  RunResult r = Agrl({"fsa", "!a U b", "--dot", dot});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ifstream in(dot);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("digraph automaton"), std::string::npos);
+  int files = 0;
+  for (const auto& e : fs::directory_iterator(dir_)) files += e.is_regular_file();
+  EXPECT_EQ(files, 1);  // no temporary left behind
+  r = Agrl({"fsa", "F a", "--dot", dir_ + "/missing/a.dot"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("cannot write " + dir_ + "/missing/a.dot: directory"), std::string::npos)
+      << r.err;
+}
+
+TEST_F(Cli, FormulaErrorsExitTwoWithCarets) {
+  RunResult r = Agrl({"fsa", "F a &"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err,
+            "formula:1:6: error: expected a formula after '&', found end of input\n"
+            "F a &\n"
+            "     ^\n");
+  EXPECT_TRUE(r.out.empty());
+  r = Agrl({"fsa", "G red"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("outside the co-safe fragment"), std::string::npos);
+  r = Agrl({"fsa", "F purple", "--predicates", Write("p.yaml", kPredicates)});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("unknown predicate 'purple' (defined: red green blue)"), std::string::npos)
+      << r.err;
+  r = Agrl({"fsa"});
+  EXPECT_EQ(r.exit_code, 2);
+  r = Agrl({"fsa", "F a", "--no-such-flag"});
+  EXPECT_EQ(r.exit_code, 2);
+  r = Agrl({"fsa", "--help"});
+  EXPECT_EQ(r.exit_code, 0);
+}
+
+TEST_F(Cli, RobustnessJson) {
+  std::string preds = Write("p.yaml", kPredicates);
+  std::string csv = Write("t.csv",
+                          "dist_red,dist_green,dist_blue\n"
+                          "0.5,0.5,0.5\n"
+                          "0.01,0.4,0.4\n"
+                          "0.3,0.02,0.3\n"
+                          "0.3,0.3,0.04\n");
+  RunResult r = Agrl({"robustness", "F (red & F (green & F blue))", "--trace", csv,
+                      "--predicates", preds, "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out,
+            "{\"robustness\": 0.010000000000000002, \"satisfied\": true, \"accepted\": true, "
+            "\"steps_to_accept\": 3}\n");
+  r = Agrl({"robustness", "F (blue & F red)", "--trace", csv, "--predicates", preds, "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("\"satisfied\": false, \"accepted\": false, \"steps_to_accept\": null"),
+            std::string::npos)
+      << r.out;
+  r = Agrl({"robustness", "X X X X X true", "--trace", csv, "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("\"robustness\": \"-inf\""), std::string::npos) << r.out;
+}
+
+TEST_F(Cli, RobustnessInputErrors) {
+  std::string preds = Write("p.yaml", kPredicates);
+  std::string bad_fields = Write("f.csv", "dist_red,dist_green,dist_blue\n1,2,3\n1,2\n");
+  RunResult r = Agrl({"robustness", "F red", "--trace", bad_fields, "--predicates", preds});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, bad_fields + ":3: error: expected 3 fields (one per header name), found 2\n");
+  std::string bad_num = Write("n.csv", "dist_red,dist_green,dist_blue\n1,2,3\n1,abc,3\n");
+  r = Agrl({"robustness", "F red", "--trace", bad_num, "--predicates", preds});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, bad_num + ":3: error: field 2 ('dist_green') is 'abc', expected a number\n");
+  std::string other = Write("o.csv", "x,y\n1,2\n");
+  r = Agrl({"robustness", "F red", "--trace", other, "--predicates", preds});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find(preds + ":2:9: error: unknown feature 'dist_red' (available: x y)"),
+            std::string::npos)
+      << r.err;
+  r = Agrl({"robustness", "F z > 1", "--trace", other});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("formula:1:3: error: unknown feature 'z' (available: x y)"),
+            std::string::npos)
+      << r.err;
+  std::string bad_pred = Write("bp.yaml", "predicates:\n  red: \"dist_red <\"\n");
+  r = Agrl({"robustness", "F red", "--trace", other, "--predicates", bad_pred});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, bad_pred + ":2:19: error: expected an expression after '<', found end of input\n"
+                              "dist_red <\n"
+                              "          ^\n");
+  std::string bad_yaml = Write("by.yaml", "predicates: {red: [\n");
+  r = Agrl({"robustness", "F red", "--trace", other, "--predicates", bad_yaml});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find(bad_yaml + ":"), std::string::npos) << r.err;
+  r = Agrl({"robustness", "F red", "--trace", dir_ + "/none.csv", "--predicates", preds});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("cannot read " + dir_ + "/none.csv"), std::string::npos);
+  r = Agrl({"robustness", "F red", "--trace", Write("e.csv", ""), "--predicates", preds});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("the file is empty"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace agrl::testing

@@ -1,0 +1,25 @@
+#pragma once
+// Runs the agrl binary (or any command) for CLI tests and captures its output.
+
+#include <string>
+#include <vector>
+
+namespace agrl::testing {
+
+struct RunResult {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+
+/// Runs `args` (argv[0] is the program) without a shell; no stdin.
+RunResult Run(const std::vector<std::string>& args);
+
+/// The agrl binary under test ($AGRL_BINARY, set by ctest).
+std::string AgrlBinary();
+/// The source tree ($AGRL_SOURCE_DIR).
+std::string SourceDir();
+/// A fresh temporary directory for one test.
+std::string TempDir();
+
+}  // namespace agrl::testing
