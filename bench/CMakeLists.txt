@@ -1,0 +1,6 @@
+find_package(benchmark REQUIRED)
+
+add_executable(fsa_bench fsa_bench.cc ${PROJECT_SOURCE_DIR}/tests/support/brute_force.cc)
+target_include_directories(fsa_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(fsa_bench PRIVATE agrl::fsa benchmark::benchmark)
+agrl_target_warnings(fsa_bench)

@@ -50,6 +50,61 @@ struct Key3Hash {
   }
 };
 
+// An open-addressing hash map from Key3 to int: the unique and memo tables
+// of the diagrams, which see millions of inserts for large automata.
+class Key3Map {
+ public:
+  Key3Map() { Rehash(64); }
+  // Returns the value for k, inserting `value` first when k is absent.
+  std::pair<int, bool> Emplace(const Key3& k, int value) {
+    if ((size_ + 1) * 2 > slots_.size()) Rehash(slots_.size() * 2);
+    size_t i = Key3Hash()(k) & (slots_.size() - 1);
+    while (true) {
+      Slot& s = slots_[i];
+      if (s.gen != gen_) {
+        s = Slot{k, value, gen_};
+        ++size_;
+        return {value, true};
+      }
+      if (s.key == k) return {s.value, false};
+      i = (i + 1) & (slots_.size() - 1);
+    }
+  }
+  const int* Find(const Key3& k) const {
+    size_t i = Key3Hash()(k) & (slots_.size() - 1);
+    while (true) {
+      const Slot& s = slots_[i];
+      if (s.gen != gen_) return nullptr;
+      if (s.key == k) return &s.value;
+      i = (i + 1) & (slots_.size() - 1);
+    }
+  }
+  // O(1): slots of older generations count as empty.
+  void Clear() {
+    ++gen_;
+    size_ = 0;
+  }
+
+ private:
+  struct Slot {
+    Key3 key{0, 0, 0};
+    int value = 0;
+    uint32_t gen = 0;
+  };
+  void Rehash(size_t capacity) {
+    std::vector<Slot> old = std::move(slots_);
+    uint32_t old_gen = gen_;
+    slots_.assign(capacity, Slot{});
+    gen_ = 1;
+    size_ = 0;
+    for (const Slot& s : old)
+      if (s.gen == old_gen) Emplace(s.key, s.value);
+  }
+  std::vector<Slot> slots_;
+  size_t size_ = 0;
+  uint32_t gen_ = 1;
+};
+
 // Residual obligations, ACI-normalised as DNFs: a residual is an antichain
 // of clauses, a clause a set of obligations that must all hold on the rest
 // of the word. The empty DNF is false (bot); the DNF with the empty clause
@@ -309,21 +364,20 @@ class Progression {
   int Map(MapFn fn, Formula f, int u) {
     if (IsTerm(u)) return Term(MapTerminal(fn, f, ResOf(u)));
     Key3 k{static_cast<int>(fn), static_cast<int>(f.id()), u};
-    if (auto it = map_memo_.find(k); it != map_memo_.end()) return it->second;
+    if (const int* hit = map_memo_.Find(k)) return *hit;
     Node n = nodes_[u];
     int lo = Map(fn, f, n.lo);
     int hi = Map(fn, f, n.hi);
     int out = Make(n.var, lo, hi);
-    map_memo_.emplace(k, out);
+    map_memo_.Emplace(k, out);
     return out;
   }
 
   int Make(int var, int lo, int hi) {
     if (lo == hi) return lo;
-    Key3 k{var, lo, hi};
-    auto [it, fresh] = unique_.emplace(k, static_cast<int>(nodes_.size()));
+    auto [id, fresh] = unique_.Emplace(Key3{var, lo, hi}, static_cast<int>(nodes_.size()));
     if (fresh) nodes_.push_back(Node{var, lo, hi});
-    return it->second;
+    return id;
   }
 
   int VarOf(int c) const { return IsTerm(c) ? (1 << 30) : nodes_[c].var; }
@@ -344,21 +398,21 @@ class Progression {
       return Term(is_and ? R_.And(ResOf(u), ResOf(v)) : R_.Or(ResOf(u), ResOf(v)));
     if (u > v) std::swap(u, v);
     Key3 k{u, v, is_and ? 1 : 0};
-    if (auto it = apply_memo_.find(k); it != apply_memo_.end()) return it->second;
+    if (const int* hit = apply_memo_.Find(k)) return *hit;
     int var = std::min(VarOf(u), VarOf(v));
     int u0 = VarOf(u) == var ? nodes_[u].lo : u, u1 = VarOf(u) == var ? nodes_[u].hi : u;
     int v0 = VarOf(v) == var ? nodes_[v].lo : v, v1 = VarOf(v) == var ? nodes_[v].hi : v;
     int lo = Apply(is_and, u0, v0);
     int hi = Apply(is_and, u1, v1);
     int out = Make(var, lo, hi);
-    apply_memo_.emplace(k, out);
+    apply_memo_.Emplace(k, out);
     return out;
   }
 
   Residuals R_;
   std::unordered_map<uint32_t, int> atom_index_;
   std::vector<Node> nodes_;
-  std::unordered_map<Key3, int, Key3Hash> unique_, apply_memo_, map_memo_;
+  Key3Map unique_, apply_memo_, map_memo_;
   std::unordered_map<uint32_t, int> make_n_;
   std::unordered_map<int, int> prog_res_, obl_bdd_;
 };
@@ -372,16 +426,15 @@ class Rbdd {
   };
   int Make(int var, int lo, int hi) {
     if (lo == hi) return lo;
-    Key3 k{var, lo, hi};
-    auto [it, fresh] = unique_.emplace(k, static_cast<int>(nodes_.size()));
+    auto [id, fresh] = unique_.Emplace(Key3{var, lo, hi}, static_cast<int>(nodes_.size()));
     if (fresh) nodes_.push_back(Node{var, lo, hi});
-    return it->second;
+    return id;
   }
   const Node& node(int c) const { return nodes_[c]; }
   size_t size() const { return nodes_.size(); }
   void Clear() {
     nodes_.clear();
-    unique_.clear();
+    unique_.Clear();
   }
 
   // The disjoint cubes of the paths from `root`, with their terminals.
@@ -403,7 +456,7 @@ class Rbdd {
 
  private:
   std::vector<Node> nodes_;
-  std::unordered_map<Key3, int, Key3Hash> unique_;
+  Key3Map unique_;
 };
 
 }  // namespace
@@ -530,28 +583,50 @@ Automaton Automaton::Build(Formula phi) {
   for (int b = 0; b < num_blocks; ++b)
     if (!reaches_acc[b]) trap_block = b;  // at most one in a minimal DFA
 
-  // Successors of a block in order of the smallest letter that reaches them.
-  auto successors = [&](int b) {
-    std::map<int, uint64_t> min_letter;
-    for (const auto& [cube, t] : paths[b]) {
-      auto [it, fresh] = min_letter.emplace(t, cube.value);
-      if (!fresh) it->second = std::min(it->second, cube.value);
-    }
-    std::vector<std::pair<uint64_t, int>> order;
-    for (auto [t, l] : min_letter) order.push_back({l, t});
-    std::sort(order.begin(), order.end());
-    std::vector<int> out;
-    for (auto [l, t] : order) out.push_back(t);
-    return out;
+  // Paths grouped by target; targets in order of the smallest letter that
+  // reaches them (the fixed edge order of the BFS numbering).
+  struct Group {
+    uint64_t min_letter;
+    int target;
+    size_t begin, end;  // range in paths[b] after sorting by target
   };
+  std::vector<std::vector<Group>> groups(num_blocks);
+  std::vector<std::pair<int, int>> group_of(num_blocks, {-1, -1});  // (stamp, group)
+  for (int b = 0; b < num_blocks; ++b) {
+    auto& ps = paths[b];
+    // By letter value: a target's first path carries its smallest letter.
+    std::sort(ps.begin(), ps.end(), [](const auto& x, const auto& y) {
+      return x.first.value != y.first.value ? x.first.value < y.first.value
+                                            : x.second < y.second;
+    });
+    std::vector<Group>& gs = groups[b];
+    std::vector<size_t> count;
+    for (const auto& [cube, t] : ps) {
+      if (group_of[t].first != b) {
+        group_of[t] = {b, static_cast<int>(gs.size())};
+        gs.push_back(Group{cube.value, t, 0, 0});
+        count.push_back(0);
+      }
+      ++count[group_of[t].second];
+    }
+    // Lay the paths out group after group (stable within a group).
+    size_t at = 0;
+    for (size_t g = 0; g < gs.size(); ++g) {
+      gs[g].begin = gs[g].end = at;
+      at += count[g];
+    }
+    std::vector<std::pair<Cube, int>> laid(ps.size());
+    for (const auto& p : ps) laid[gs[group_of[p.second].second].end++] = p;
+    ps = std::move(laid);
+  }
   int init_block = block[0];
   std::vector<int> bfs;
   std::vector<uint8_t> visited(num_blocks, 0);
   bfs.push_back(init_block);
   visited[init_block] = 1;
   for (size_t k = 0; k < bfs.size(); ++k)
-    for (int t : successors(bfs[k]))
-      if (!visited[t]) visited[t] = 1, bfs.push_back(t);
+    for (const Group& g : groups[bfs[k]])
+      if (!visited[g.target]) visited[g.target] = 1, bfs.push_back(g.target);
   std::vector<int> id_of(num_blocks, -1);
   int next_id = 0;
   for (int b : bfs)
@@ -575,25 +650,41 @@ Automaton Automaton::Build(Formula phi) {
   }
 
   // 4. Guards and reward guards.
+  size_t num_edges = 0;
+  for (int b = 0; b < num_blocks; ++b) num_edges += groups[b].size();
+  a.edges_.reserve(num_edges);
+  std::vector<Cube> cubes;
+  Rbdd boolean;
+  std::vector<std::pair<int, int>> reduce_memo;  // (stamp, value) per round node
+  int reduce_stamp = 0;
   for (int q = 0; q < next_id; ++q) {
     int b = block_of[q];
-    std::map<int, std::vector<Cube>> by_target;
-    for (const auto& [cube, t] : paths[b]) by_target[t].push_back(cube);
-    for (int t : successors(b)) {
-      MinimizeResult m = MinimizeCubes(by_target[t]);
+    for (const Group& g : groups[b]) {
+      AutomatonEdge& e = a.edges_.emplace_back();
+      e.from = q;
+      e.to = id_of[g.target];
+      if (g.end - g.begin == 1) {  // one path: a single product, minimal as it is
+        e.guard.assign(1, paths[b][g.begin].first);
+        continue;
+      }
+      cubes.clear();
+      for (size_t i = g.begin; i < g.end; ++i) cubes.push_back(paths[b][i].first);
+      MinimizeResult m = MinimizeCubes(cubes);
       a.guards_minimal_ = a.guards_minimal_ && m.exact;
-      a.edges_.push_back(AutomatonEdge{q, id_of[t], std::move(m.sop)});
+      e.guard = std::move(m.sop);
     }
     // D_q: the letters that leave q for a non-trap state, as a reduced
     // Boolean diagram so that its paths are few.
-    Rbdd boolean;
-    std::unordered_map<int, int> memo;
+    boolean.Clear();
+    if (reduce_memo.size() < round.size()) reduce_memo.resize(round.size(), {0, 0});
+    ++reduce_stamp;
     std::function<int(int)> reduce = [&](int c) -> int {
       if (c < 0) return (~c == b || ~c == trap_block) ? ~0 : ~1;
-      if (auto it = memo.find(c); it != memo.end()) return it->second;
+      auto& [stamp, value] = reduce_memo[c];
+      if (stamp == reduce_stamp) return value;
       const auto& nd = round.node(c);
       int out = boolean.Make(nd.var, reduce(nd.lo), reduce(nd.hi));
-      memo.emplace(c, out);
+      reduce_memo[c] = {reduce_stamp, out};
       return out;
     };
     int droot = reduce(root[rep[b]]);

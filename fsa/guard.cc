@@ -74,31 +74,43 @@ void SortSop(Sop* sop) {
 
 namespace {
 
-// Is cube c contained in the union of `cubes`? Recursive Shannon splitting.
-bool Covers(const std::vector<Cube>& cubes, Cube c) {
-  // Restrict every cube to c: drop those disjoint from c, and the literals c fixes.
-  std::vector<Cube> rest;
-  rest.reserve(cubes.size());
-  for (const Cube& d : cubes) {
+// Is cube c contained in the union of cubes[0..n)? Recursive Shannon
+// splitting; the restricted lists live on `arena`, which only grows.
+bool CoversIn(std::vector<Cube>* arena, size_t begin, size_t n, Cube c) {
+  size_t base = arena->size();
+  for (size_t k = 0; k < n; ++k) {
+    const Cube d = (*arena)[begin + k];
     uint64_t common = d.care & c.care;
     if ((d.value & common) != (c.value & common)) continue;  // disjoint
     Cube r{d.care & ~c.care, d.value & ~c.care};
-    if (r.care == 0) return true;  // d contains c
-    rest.push_back(r);
+    if (r.care == 0) {  // d contains c
+      arena->resize(base);
+      return true;
+    }
+    arena->push_back(r);
   }
-  if (rest.empty()) return false;
+  size_t m = arena->size() - base;
+  if (m == 0) return false;
   // Split on the most frequent variable.
   uint64_t any = 0;
-  for (const Cube& d : rest) any |= d.care;
+  for (size_t k = 0; k < m; ++k) any |= (*arena)[base + k].care;
   int best = -1, best_count = -1;
-  for (uint64_t m = any; m != 0; m &= m - 1) {
-    int v = __builtin_ctzll(m);
+  for (uint64_t bits = any; bits != 0; bits &= bits - 1) {
+    int v = __builtin_ctzll(bits);
     int count = 0;
-    for (const Cube& d : rest) count += d.care >> v & 1;
+    for (size_t k = 0; k < m; ++k) count += (*arena)[base + k].care >> v & 1;
     if (count > best_count) best = v, best_count = count;
   }
   uint64_t bit = uint64_t{1} << best;
-  return Covers(rest, Cube{bit, 0}) && Covers(rest, Cube{bit, bit});
+  bool covered = CoversIn(arena, base, m, Cube{bit, 0}) && CoversIn(arena, base, m, Cube{bit, bit});
+  arena->resize(base);
+  return covered;
+}
+
+bool Covers(const std::vector<Cube>& cubes, Cube c) {
+  thread_local std::vector<Cube> arena;
+  arena.assign(cubes.begin(), cubes.end());
+  return CoversIn(&arena, 0, cubes.size(), c);
 }
 
 // Exact minimum cover over <= kExactSupport variables, by truth table.
@@ -120,6 +132,10 @@ uint32_t Pow3(int k) {
 
 MinimizeResult MinimizeCubes(const std::vector<Cube>& input) {
   MinimizeResult result;
+  if (input.size() <= 1) {  // a single product (or false) is its own minimum
+    result.sop = input;
+    return result;
+  }
   // Drop duplicates and cubes contained in another.
   std::vector<Cube> cubes;
   for (const Cube& c : input) {
@@ -136,7 +152,14 @@ MinimizeResult MinimizeCubes(const std::vector<Cube>& input) {
   }
   // Expand every cube to a prime by dropping literals (atom order) while
   // the union still covers it, then drop cubes the others cover.
+  // (Dropping all negative literals at once first is a shortcut that
+  // succeeds for positive unate functions, the common case for D_q.)
   for (Cube& c : cubes) {
+    uint64_t negative = c.care & ~c.value;
+    if (negative != 0 && negative != c.care) {
+      Cube wider{c.care & ~negative, c.value};
+      if (Covers(cubes, wider)) c = wider;
+    }
     for (uint64_t m = c.care; m != 0; m &= m - 1) {
       uint64_t bit = m & (~m + 1);
       Cube wider{c.care & ~bit, c.value & ~bit};
@@ -157,8 +180,9 @@ MinimizeResult MinimizeCubes(const std::vector<Cube>& input) {
                  primes.end());
     primes.push_back(c);
   }
+  std::vector<Cube> others;
   for (size_t k = primes.size(); k-- > 0;) {
-    std::vector<Cube> others;
+    others.clear();
     for (size_t j = 0; j < primes.size(); ++j)
       if (j != k) others.push_back(primes[j]);
     if (!others.empty() && Covers(others, primes[k])) primes.erase(primes.begin() + k);
@@ -167,6 +191,20 @@ MinimizeResult MinimizeCubes(const std::vector<Cube>& input) {
   if (primes.size() <= 1) {
     result.sop = primes;
     return result;
+  }
+  // A sum of single literals over distinct atoms is minimal: each literal
+  // alone covers the letter where only it holds.
+  {
+    uint64_t seen = 0;
+    bool literals = true;
+    for (const Cube& c : primes) {
+      literals = literals && c.num_literals() == 1 && (seen & c.care) == 0;
+      seen |= c.care;
+    }
+    if (literals) {
+      result.sop = primes;
+      return result;
+    }
   }
 
   uint64_t support = 0;

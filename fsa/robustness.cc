@@ -110,7 +110,8 @@ struct BoolSem {
   }
 };
 
-// Vectorised feature expressions over a whole trace.
+// Vectorised feature expressions over a range of a trace. No allocation
+// once the pool and the argument stack have grown to size.
 class ExprEval {
  public:
   struct Ref {
@@ -120,10 +121,13 @@ class ExprEval {
     double at(size_t i) const { return is_const ? c : p[i]; }
   };
 
-  void Reset(const Trace* trace, size_t n) {
+  // Evaluations read rows [offset, offset + len) of `trace`.
+  void Reset(const Trace* trace, size_t offset, size_t len) {
     trace_ = trace;
-    n_ = n;
-    pool_.Reset(n);
+    offset_ = offset;
+    n_ = len;
+    pool_.Reset(len);
+    stack_.clear();
   }
   double* Scratch() { return pool_.Take(); }
 
@@ -134,26 +138,34 @@ class ExprEval {
       case ExprKind::kFeature: {
         auto it = columns.find(e.name());
         AGRL_CHECK(it != columns.end(), "feature not bound (caller must CheckFeatures first)");
-        return {trace_->values().col(it->second).data(), 0, false};
+        return {trace_->values().col(it->second).data() + offset_, 0, false};
       }
       default:
         break;
     }
-    std::vector<Ref> args;
-    args.reserve(e.args().size());
+    size_t base = stack_.size();
     bool all_const = true;
     for (Expr a : e.args()) {
-      args.push_back(Eval(a, columns));
-      all_const = all_const && args.back().is_const;
+      Ref r = Eval(a, columns);
+      stack_.push_back(r);
+      all_const = all_const && r.is_const;
     }
-    if (all_const) return {nullptr, Apply(e.kind(), args, 0), true};
-    double* out = Scratch();
-    for (size_t i = 0; i < n_; ++i) out[i] = Apply(e.kind(), args, i);
-    return {out, 0, false};
+    const Ref* args = stack_.data() + base;
+    size_t k = stack_.size() - base;
+    Ref out;
+    if (all_const) {
+      out = {nullptr, Apply(e.kind(), args, k, 0), true};
+    } else {
+      double* buf = Scratch();
+      for (size_t i = 0; i < n_; ++i) buf[i] = Apply(e.kind(), args, k, i);
+      out = {buf, 0, false};
+    }
+    stack_.resize(base);
+    return out;
   }
 
-  static double Apply(ExprKind k, const std::vector<Ref>& a, size_t i) {
-    switch (k) {
+  static double Apply(ExprKind kind, const Ref* a, size_t k, size_t i) {
+    switch (kind) {
       case ExprKind::kNeg: return -a[0].at(i);
       case ExprKind::kAdd: return a[0].at(i) + a[1].at(i);
       case ExprKind::kSub: return a[0].at(i) - a[1].at(i);
@@ -165,17 +177,183 @@ class ExprEval {
       case ExprKind::kMax: return std::fmax(a[0].at(i), a[1].at(i));
       case ExprKind::kNorm: {
         double s = 0;
-        for (const Ref& r : a) s += r.at(i) * r.at(i);
+        for (size_t j = 0; j < k; ++j) s += a[j].at(i) * a[j].at(i);
         return std::sqrt(s);
       }
       default: return 0;
     }
   }
 
+  // rho of a comparison over the range, into `out`.
+  void Compare(const FNode& n, const std::unordered_map<std::string, int>& columns, double* out) {
+    Ref l = Eval(n.lhs, columns);
+    Ref r = Eval(n.rhs, columns);
+    bool less = n.op == CompareOp::kLt || n.op == CompareOp::kLe;
+    const size_t len = n_;
+    // e1 < e2: rho = e2 - e1; e1 > e2: rho = e1 - e2.
+    if (l.is_const && !r.is_const) {
+      if (less) for (size_t i = 0; i < len; ++i) out[i] = r.p[i] - l.c;
+      else for (size_t i = 0; i < len; ++i) out[i] = l.c - r.p[i];
+    } else if (!l.is_const && r.is_const) {
+      if (less) for (size_t i = 0; i < len; ++i) out[i] = r.c - l.p[i];
+      else for (size_t i = 0; i < len; ++i) out[i] = l.p[i] - r.c;
+    } else {
+      for (size_t i = 0; i < len; ++i) out[i] = less ? r.at(i) - l.at(i) : l.at(i) - r.at(i);
+    }
+  }
+
  private:
   const Trace* trace_ = nullptr;
-  size_t n_ = 0;
+  size_t offset_ = 0, n_ = 0;
   Pool<double> pool_;
+  std::vector<Ref> stack_;
+};
+
+// The streaming evaluator for formulas whose U/T left operands are state
+// formulas: windows all end at n, so one backward pass per operator, done
+// chunk by chunk (cache-sized) with each operator's running state carried
+// from the later chunk to the earlier one.
+template <class S>
+class Stream {
+ public:
+  using V = typename S::V;
+  static constexpr size_t kChunk = 8192;
+
+  Stream(const Flat* flat, S sem) : flat_(flat), sem_(sem) {
+    size_t k = flat->nodes.size();
+    bufs_.assign(k, std::vector<V>(kChunk));
+    rho_.assign(k, std::vector<double>());
+    for (size_t i = 0; i < k; ++i)
+      if (flat->nodes[i].kind == Kind::kCompare) rho_[i].resize(kChunk);
+    carry_.assign(k, Carry{});
+    next_first_.assign(k, V{});
+  }
+
+  // Evaluates over the whole trace; returns the value at step 0 and, when
+  // `signal` is not null, writes the value at every step into it.
+  V Run(const Trace& trace, const std::unordered_map<std::string, int>& columns, ExprEval* expr,
+        V* signal) {
+    const size_t n = static_cast<size_t>(trace.num_steps());
+    for (Carry& c : carry_) c = Carry{S::kMaxId, S::kMaxId};
+    size_t hi = n;
+    while (hi > 0) {
+      size_t lo = hi > kChunk ? hi - kChunk : 0;
+      size_t len = hi - lo;
+      expr->Reset(&trace, lo, len);
+      for (size_t k = 0; k < flat_->nodes.size(); ++k) Node(k, len, hi == n, columns, expr);
+      for (size_t k = 0; k < flat_->nodes.size(); ++k) next_first_[k] = bufs_[k][0];
+      if (signal != nullptr) {
+        const V* root = bufs_[flat_->root].data();
+        for (size_t i = 0; i < len; ++i) signal[lo + i] = root[i];
+      }
+      hi = lo;
+    }
+    return bufs_[flat_->root][0];
+  }
+
+ private:
+  struct Carry {
+    V a, b;  // F: a = running max. U: a = t. T: a = u, b = max of q so far.
+  };
+
+  void Node(size_t k, size_t len, bool last_chunk, const std::unordered_map<std::string, int>& cols,
+            ExprEval* expr) {
+    const FNode& n = flat_->nodes[k];
+    V* out = bufs_[k].data();
+    auto kid = [&](size_t i) { return bufs_[n.kids[i]].data(); };
+    switch (n.kind) {
+      case Kind::kTrue:
+        for (size_t i = 0; i < len; ++i) out[i] = sem_.top;
+        break;
+      case Kind::kFalse:
+        for (size_t i = 0; i < len; ++i) out[i] = sem_.bot;
+        break;
+      case Kind::kCompare: {
+        double* rho = rho_[k].data();
+        expr->Compare(n, cols, rho);
+        for (size_t i = 0; i < len; ++i) out[i] = S::Leaf(rho[i], n.op);
+        break;
+      }
+      case Kind::kNot: {
+        const V* a = kid(0);
+        for (size_t i = 0; i < len; ++i) out[i] = S::Not(a[i]);
+        break;
+      }
+      case Kind::kAnd:
+      case Kind::kOr: {
+        const V* a = kid(0);
+        const V* b = kid(1);
+        if (n.kind == Kind::kAnd) {
+          for (size_t i = 0; i < len; ++i) out[i] = S::Min(a[i], b[i]);
+          for (size_t c = 2; c < n.kids.size(); ++c) {
+            const V* d = kid(c);
+            for (size_t i = 0; i < len; ++i) out[i] = S::Min(out[i], d[i]);
+          }
+        } else {
+          for (size_t i = 0; i < len; ++i) out[i] = S::Max(a[i], b[i]);
+          for (size_t c = 2; c < n.kids.size(); ++c) {
+            const V* d = kid(c);
+            for (size_t i = 0; i < len; ++i) out[i] = S::Max(out[i], d[i]);
+          }
+        }
+        break;
+      }
+      case Kind::kImplies: {
+        const V* a = kid(0);
+        const V* b = kid(1);
+        for (size_t i = 0; i < len; ++i) out[i] = S::Max(S::Not(a[i]), b[i]);
+        break;
+      }
+      case Kind::kNext: {
+        const V* a = kid(0);
+        for (size_t i = 0; i + 1 < len; ++i) out[i] = a[i + 1];
+        out[len - 1] = last_chunk ? sem_.bot : next_first_[n.kids[0]];
+        break;
+      }
+      case Kind::kEventually: {
+        const V* a = kid(0);
+        V acc = carry_[k].a;
+        for (size_t i = len; i-- > 0;) out[i] = acc = S::Max(a[i], acc);
+        carry_[k].a = acc;
+        break;
+      }
+      case Kind::kUntil: {
+        // t: the until value with the empty min at +inf (see UntilPass).
+        const V* p = kid(0);
+        const V* q = kid(1);
+        V t = carry_[k].a;
+        for (size_t i = len; i-- > 0;) {
+          V c = S::Min(p[i], t);
+          out[i] = S::Max(S::Min(q[i], sem_.top), c);
+          t = S::Max(q[i], c);
+        }
+        carry_[k].a = t;
+        break;
+      }
+      case Kind::kThen: {
+        const V* p = kid(0);
+        const V* q = kid(1);
+        V u = carry_[k].a, qmax = carry_[k].b;
+        for (size_t i = len; i-- > 0;) {
+          u = S::Max(S::Min(p[i], qmax), u);
+          out[i] = S::Max(S::Min(q[i], sem_.bot), u);
+          qmax = S::Max(qmax, q[i]);
+        }
+        carry_[k].a = u;
+        carry_[k].b = qmax;
+        break;
+      }
+      case Kind::kPredicate:
+        AGRL_CHECK(false, "predicates are replaced by their definitions");
+    }
+  }
+
+  const Flat* flat_;
+  S sem_;
+  std::vector<std::vector<V>> bufs_;
+  std::vector<std::vector<double>> rho_;
+  std::vector<Carry> carry_;
+  std::vector<V> next_first_;
 };
 
 // The window evaluator for one semantics: At(node, j) is rho(node, i, j)
@@ -396,12 +574,24 @@ struct RobustnessEvaluator::Impl {
   std::vector<const double*> compare_rho;
   Engine<RealSem> real;
   Engine<BoolSem> boolean;
+  // When every U/T left operand is a state formula: the O(|phi| n) streaming path.
+  std::unique_ptr<Stream<RealSem>> stream_real;
+  std::unique_ptr<Stream<BoolSem>> stream_bool;
+  std::vector<double> signal;
 
   Impl(Formula phi, const std::vector<std::string>& names, RobustnessOptions o)
       : real(&flat, RealSem{o.rho_max, -o.rho_max}), boolean(&flat, BoolSem{}) {
     AGRL_CHECK(!phi.is_null(), "null formula");
     AGRL_CHECK(o.rho_max > 0, "rho_max must be positive");
     flat.root = flat.Add(phi);
+    bool simple = true;
+    for (const FNode& n : flat.nodes)
+      if ((n.kind == Kind::kUntil || n.kind == Kind::kThen) && !flat.nodes[n.kids[0]].state)
+        simple = false;
+    if (simple) {
+      stream_real = std::make_unique<Stream<RealSem>>(&flat, RealSem{o.rho_max, -o.rho_max});
+      stream_bool = std::make_unique<Stream<BoolSem>>(&flat, BoolSem{});
+    }
     for (size_t i = 0; i < names.size(); ++i) columns.emplace(names[i], static_cast<int>(i));
     num_features = names.size();
     for (const FNode& n : flat.nodes) {
@@ -414,29 +604,23 @@ struct RobustnessEvaluator::Impl {
     }
   }
 
-  // Binds a trace: computes the robustness of every comparison over it.
-  void Bind(const Trace& trace) {
+  void Check(const Trace& trace) const {
     AGRL_CHECK(trace.num_steps() >= 1, "a trace has at least one state");
     AGRL_CHECK(static_cast<size_t>(trace.num_features()) == num_features,
                "trace columns differ from the evaluator's feature names");
+  }
+
+  // Binds a trace: computes the robustness of every comparison over it.
+  void Bind(const Trace& trace) {
+    Check(trace);
     size_t len = static_cast<size_t>(trace.num_steps());
-    expr.Reset(&trace, len);
+    expr.Reset(&trace, 0, len);
     compare_rho.assign(flat.nodes.size(), nullptr);
     for (size_t k = 0; k < flat.nodes.size(); ++k) {
       const FNode& n = flat.nodes[k];
       if (n.kind != Kind::kCompare) continue;
-      ExprEval::Ref l = expr.Eval(n.lhs, columns);
-      ExprEval::Ref r = expr.Eval(n.rhs, columns);
-      bool less = n.op == CompareOp::kLt || n.op == CompareOp::kLe;
       double* out = expr.Scratch();
-      // e1 < e2: rho = e2 - e1; e1 > e2: rho = e1 - e2.
-      if (l.is_const && !r.is_const) {
-        for (size_t i = 0; i < len; ++i) out[i] = less ? r.p[i] - l.c : l.c - r.p[i];
-      } else if (!l.is_const && r.is_const) {
-        for (size_t i = 0; i < len; ++i) out[i] = less ? r.c - l.p[i] : l.p[i] - r.c;
-      } else {
-        for (size_t i = 0; i < len; ++i) out[i] = less ? r.at(i) - l.at(i) : l.at(i) - r.at(i);
-      }
+      expr.Compare(n, columns, out);
       compare_rho[k] = out;
     }
     real.Reset(len, &compare_rho);
@@ -451,15 +635,31 @@ RobustnessEvaluator::~RobustnessEvaluator() = default;
 RobustnessEvaluator::RobustnessEvaluator(RobustnessEvaluator&&) noexcept = default;
 RobustnessEvaluator& RobustnessEvaluator::operator=(RobustnessEvaluator&&) noexcept = default;
 
-double RobustnessEvaluator::Robustness(const Trace& trace) { return Signal(trace)[0]; }
+double RobustnessEvaluator::Robustness(const Trace& trace) {
+  if (impl_->stream_real) {
+    impl_->Check(trace);
+    return impl_->stream_real->Run(trace, impl_->columns, &impl_->expr, nullptr);
+  }
+  return Signal(trace)[0];
+}
 
 std::span<const double> RobustnessEvaluator::Signal(const Trace& trace) {
+  if (impl_->stream_real) {
+    impl_->Check(trace);
+    impl_->signal.resize(static_cast<size_t>(trace.num_steps()));
+    impl_->stream_real->Run(trace, impl_->columns, &impl_->expr, impl_->signal.data());
+    return impl_->signal;
+  }
   impl_->Bind(trace);
   int n = trace.num_steps() - 1;
   return {impl_->real.At(impl_->flat.root, n), static_cast<size_t>(n) + 1};
 }
 
 bool RobustnessEvaluator::Satisfied(const Trace& trace) {
+  if (impl_->stream_bool) {
+    impl_->Check(trace);
+    return impl_->stream_bool->Run(trace, impl_->columns, &impl_->expr, nullptr) != 0;
+  }
   impl_->Bind(trace);
   return impl_->boolean.At(impl_->flat.root, trace.num_steps() - 1)[0] != 0;
 }

@@ -137,12 +137,13 @@ TEST(Automaton, ManyAtomsStillWork) {
   Automaton a = Build("F (" + chain + ")");
   EXPECT_EQ(a.num_states(), 21);
   EXPECT_TRUE(a.guards_minimal());  // all guards are single products
-  std::string wide = "a0";
-  for (int i = 1; i < 14; ++i) wide += " | a" + std::to_string(i);
+  std::string wide = "a0 & b0";  // 14 atoms in D_q0's support: not checked exactly
+  for (int i = 1; i < 7; ++i) wide += " | a" + std::to_string(i) + " & b" + std::to_string(i);
   Automaton w = Build("F (" + wide + ")");
   EXPECT_EQ(w.num_states(), 2);
-  EXPECT_FALSE(w.guards_minimal());  // D_q0 has 14 atoms in its support: not checked exactly
-  EXPECT_EQ(w.states()[0].reward_guard.size(), 14u);
+  EXPECT_FALSE(w.guards_minimal());
+  EXPECT_EQ(w.GuardText(w.states()[0].reward_guard),
+            "a0 & b0 | a1 & b1 | a2 & b2 | a3 & b3 | a4 & b4 | a5 & b5 | a6 & b6");
 }
 
 // Properties on random formulas: complete, guards partition 2^AP and agree
