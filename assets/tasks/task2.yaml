@@ -1,0 +1,6 @@
+# Task 2 of the paper: visit red, green and blue, in any order.
+formula: F red & F green & F blue
+predicates:
+  red: "dist_red < 0.05"
+  green: "dist_green < 0.05"
+  blue: "dist_blue < 0.05"

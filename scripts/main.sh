@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# The main job: install, build, then run agrl on the paper's task 1 and
+# write what it produced to ${OUT:-out}/. (Later issues replace the run with
+# training and videos; for now it is the task's automaton.)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/build.sh
+out=${OUT:-out}
+mkdir -p "$out"
+task=assets/tasks/task1.yaml
+formula=$(sed -n 's/^formula: *//p' "$task")
+agrl=build/app/agrl
+echo
+echo "== agrl fsa '$formula' --predicates $task"
+"$agrl" fsa "$formula" --predicates "$task" --dot "$out/task1_automaton.dot"
+"$agrl" fsa "$formula" --predicates "$task" --json > "$out/task1_automaton.json.tmp"
+mv "$out/task1_automaton.json.tmp" "$out/task1_automaton.json"
+cat > "$out/task1_trace.csv.tmp" <<'CSV'
+dist_red,dist_green,dist_blue
+0.40,0.50,0.60
+0.03,0.45,0.50
+0.20,0.04,0.30
+0.35,0.20,0.02
+CSV
+mv "$out/task1_trace.csv.tmp" "$out/task1_trace.csv"
+echo
+echo "== agrl robustness on a hand-made trace that visits red, green, blue"
+"$agrl" robustness "$formula" --predicates "$task" --trace "$out/task1_trace.csv"
+echo
+echo "wrote $out/task1_automaton.dot, $out/task1_automaton.json, $out/task1_trace.csv"
