@@ -36,6 +36,7 @@ if(NOT CMAKE_SOURCE_DIR STREQUAL CMAKE_BINARY_DIR)
 endif()
 
 add_subdirectory(fsa)
+add_subdirectory(sim)
 add_subdirectory(app)
 
 if(AGRL_BUILD_TESTS)

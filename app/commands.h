@@ -11,4 +11,7 @@ namespace agrl::app {
 /// `agrl fsa` and `agrl robustness`.
 void RegisterFsaCommands(CLI::App* app);
 
+/// `agrl demos generate|info|import` and `agrl rollout`.
+void RegisterSimCommands(CLI::App* app);
+
 }  // namespace agrl::app

@@ -4,3 +4,8 @@ add_executable(fsa_bench fsa_bench.cc ${PROJECT_SOURCE_DIR}/tests/support/brute_
 target_include_directories(fsa_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(fsa_bench PRIVATE agrl::fsa benchmark::benchmark)
 agrl_target_warnings(fsa_bench)
+
+add_executable(sim_bench sim_bench.cc)
+target_include_directories(sim_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(sim_bench PRIVATE agrl_app_lib benchmark::benchmark)
+agrl_target_warnings(sim_bench)

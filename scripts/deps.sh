@@ -14,6 +14,10 @@ packages=(
   libyaml-cpp-dev      # app: task and predicate files
   libgtest-dev libgmock-dev  # tests
   libbenchmark-dev     # bench
+  libbullet-dev        # sim: physics (the float64 build)
+  liburdfdom-dev       # sim: URDF
+  libassimp-dev        # sim: meshes (STL, OBJ, DAE, glTF)
+  libhdf5-dev          # sim: demonstration files
 )
 for extra in "$@"; do
   case "$extra" in

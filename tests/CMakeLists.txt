@@ -36,3 +36,12 @@ if(AGRL_FUZZ)
   add_test(NAME fsa.parse_fuzz
            COMMAND parse_fuzz -runs=200000 -seed=1 -max_len=256 ${CMAKE_CURRENT_SOURCE_DIR}/fsa/fuzz_corpus)
 endif()
+
+agrl_add_test(sim_test
+  SOURCES sim/model_test.cc sim/world_test.cc sim/demo_file_test.cc
+  LIBS agrl_test_support agrl::sim PkgConfig::HDF5)
+
+agrl_add_test(demos_test
+  SOURCES app/demos_test.cc
+  LIBS agrl_test_support agrl_app_lib)
+add_dependencies(demos_test agrl)

@@ -1,4 +1,7 @@
 # Task 1 of the paper: visit red, then green, then blue.
+env: arm
+horizon: 100
+epsilon: 0.05    # region radius (m): the predicates below and the shaped-reward baseline
 formula: F (red & F (green & F blue))
 predicates:
   red: "dist_red < 0.05"

@@ -1,4 +1,7 @@
 # Task 2 of the paper: visit red, green and blue, in any order.
+env: arm
+horizon: 100
+epsilon: 0.05    # region radius (m): the predicates below and the shaped-reward baseline
 formula: F red & F green & F blue
 predicates:
   red: "dist_red < 0.05"

@@ -1,0 +1,75 @@
+// Benchmarks of sim: env steps per second (arm, point), reset cost, the
+// demonstrator's time per demonstration, and scaling over threads.
+//   build/bench/sim_bench
+
+#include <benchmark/benchmark.h>
+
+#include <random>
+
+#include "app/task.h"
+#include "app/worlds.h"
+#include "sim/demonstrator.h"
+#include "sim/world.h"
+
+namespace {
+
+using namespace agrl;
+
+std::unique_ptr<sim::World> Arm(int iterations) {
+  sim::ArmWorldConfig c;
+  c.urdf = app::AssetPath(c.urdf);
+  c.solver_iterations = iterations;
+  return sim::MakeArmWorld(c);
+}
+
+void Steps(benchmark::State& state, sim::World& w) {
+  std::mt19937_64 rng(1 + state.thread_index());
+  std::uniform_real_distribution<double> u(-w.action_limit(), w.action_limit());
+  std::vector<double> a(w.action_size());
+  uint64_t episode = 0;
+  w.Reset(episode);
+  for (auto _ : state) {
+    for (double& x : a) x = u(rng);
+    if (w.Step(a.data()).done()) w.Reset(++episode);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
+void BM_ArmStep(benchmark::State& state) {
+  auto w = Arm(static_cast<int>(state.range(0)));
+  Steps(state, *w);
+}
+BENCHMARK(BM_ArmStep)->ArgName("solver_iterations")->Arg(10)->Arg(4)->Arg(2);
+BENCHMARK(BM_ArmStep)->ArgName("solver_iterations")->Arg(10)->Threads(2)->UseRealTime();
+
+void BM_PointStep(benchmark::State& state) {
+  auto w = sim::MakePointWorld();
+  Steps(state, *w);
+}
+BENCHMARK(BM_PointStep);
+BENCHMARK(BM_PointStep)->Threads(2)->UseRealTime();
+
+void BM_Reset(benchmark::State& state, bool arm) {
+  auto w = arm ? Arm(10) : sim::MakePointWorld();
+  uint64_t s = 0;
+  for (auto _ : state) w->Reset(s++);
+}
+BENCHMARK_CAPTURE(BM_Reset, arm, true)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Reset, point, false)->Unit(benchmark::kMicrosecond);
+
+void BM_Demonstration(benchmark::State& state, const char* env) {
+  auto w = app::MakeWorld(env, 100000);
+  app::Task task = app::LoadTask(app::AssetPath("assets/tasks/task1.yaml"), w->feature_names());
+  fsa::Automaton a = fsa::Automaton::Build(task.formula());
+  app::AutomatonChooser chooser(a, w->feature_names());
+  uint64_t s = 0;
+  double steps = 0;
+  for (auto _ : state) steps += sim::Demonstrate(*w, s++, chooser).length();
+  state.counters["steps"] = benchmark::Counter(steps / static_cast<double>(state.iterations()));
+}
+BENCHMARK_CAPTURE(BM_Demonstration, arm, "arm")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Demonstration, point, "point")->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

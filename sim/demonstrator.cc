@@ -1,0 +1,150 @@
+#include "sim/demonstrator.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+
+namespace agrl::sim {
+namespace {
+
+// Minimum-jerk interpolation: s(tau) and its derivative for tau in [0, 1].
+double MinJerk(double tau) { return tau * tau * tau * (10 - 15 * tau + 6 * tau * tau); }
+double MinJerkRate(double tau) { return 30 * tau * tau * (1 - tau) * (1 - tau); }
+
+struct Segment {
+  Eigen::Vector3d from, to;
+  double duration;
+};
+
+}  // namespace
+
+Trajectory Demonstrate(World& world, uint64_t seed, RegionChooser& chooser,
+                       const DemonstratorConfig& c) {
+  std::mt19937_64 rng(seed ^ 0x5deece66dULL);
+  world.Reset(seed);
+  const int no = world.observation_size(), na = world.action_size();
+  const int nf = static_cast<int>(world.feature_names().size());
+  std::vector<double> obs(no), feat(nf), act(na);
+  std::vector<std::vector<double>> O, A, S, F;
+  auto record_state = [&] {
+    world.Observe(obs.data());
+    world.Features(feat.data());
+    O.push_back(obs);
+    F.push_back(feat);
+    S.push_back(world.SaveState());
+  };
+  record_state();
+  chooser.Reset(feat.data());
+
+  std::uniform_real_distribution<double> u01(0, 1);
+  const double speed = 1.0 + c.speed_variation * (2 * u01(rng) - 1);
+  const double dt = world.control_period();
+  // Per-visit time so that three visits take about mean_duration (the last
+  // ends on arrival, before its descent and dwell are over: 2.4, measured).
+  const double visit_time = c.mean_duration / 2.4 * speed;
+  const RobotModel* model = world.model();
+  Eigen::MatrixXd J(3, na), Jh(3, na), JJ(6, na);
+  std::vector<Eigen::Isometry3d> poses;
+  Eigen::Vector3d noise = Eigen::Vector3d::Zero();
+  std::normal_distribution<double> gauss(0, 1);
+
+  int current = -1;
+  std::vector<Segment> plan;
+  double t_plan = 0, plan_length = 0;
+  bool finished = false;
+  for (int step = 0; step < c.max_steps; ++step) {
+    int target = chooser.Choose(rng);
+    if (target < 0) {
+      finished = true;
+      break;
+    }
+    if (target != current) {
+      // Up and over to the new disk, then down into it, minimum jerk.
+      current = target;
+      Eigen::Vector3d p = world.gripper();
+      Eigen::Vector3d goal = world.disk(target) + Eigen::Vector3d(0, 0, c.hover);
+      double lift = std::max({p.z(), goal.z(), c.travel_height * (0.8 + 0.4 * u01(rng))});
+      Eigen::Vector3d above = goal;
+      above.z() = lift;
+      double travel = visit_time - c.dwell;
+      plan = {{p, above, 0.7 * travel}, {above, goal, 0.3 * travel}, {goal, goal, c.dwell}};
+      t_plan = 0;
+      plan_length = 0;
+      for (const Segment& s : plan) plan_length += s.duration;
+    }
+    // Reference position and velocity at t_plan.
+    Eigen::Vector3d ref = plan.back().to, ref_v = Eigen::Vector3d::Zero();
+    double t = t_plan;
+    for (const Segment& s : plan) {
+      if (t <= s.duration) {
+        double tau = s.duration > 0 ? t / s.duration : 1.0;
+        ref = s.from + (s.to - s.from) * MinJerk(tau);
+        ref_v = (s.to - s.from) * MinJerkRate(tau) / std::max(s.duration, 1e-9);
+        break;
+      }
+      t -= s.duration;
+    }
+    t_plan = std::min(t_plan + dt, plan_length);
+    // Smooth noise: an Ornstein-Uhlenbeck velocity perturbation.
+    for (int k = 0; k < 3; ++k) noise[k] += -noise[k] * dt * 2.0 + c.noise * std::sqrt(dt) * 2.0 * gauss(rng);
+    Eigen::Vector3d v = ref_v + c.gain * (ref - world.gripper()) + noise;
+
+    if (model == nullptr) {
+      for (int k = 0; k < na; ++k) act[k] = v[k];
+    } else {
+      // Damped least squares on [tip; a point 13 cm above it]: move the tip
+      // by v and keep the hand above it (the gripper pointing down).
+      std::vector<double> st = world.SaveState();
+      int tip = world.tip_link();
+      int hand = model->links[tip].parent_joint >= 0 ? model->joints[model->links[tip].parent_joint].parent : tip;
+      ForwardKinematics(*model, st.data(), Eigen::Isometry3d::Identity(), &poses);
+      Eigen::Vector3d ptip = poses[tip].translation(), phand = poses[hand].translation();
+      PointJacobian(*model, poses, tip, ptip, J);
+      PointJacobian(*model, poses, hand, phand, Jh);
+      Eigen::Vector3d up_err = (ptip + Eigen::Vector3d(0, 0, 0.13)) - phand;
+      Eigen::VectorXd e(6);
+      e << v, v + c.gain * up_err;
+      JJ << J, Jh;
+      Eigen::MatrixXd G = JJ * JJ.transpose() + c.damping * c.damping * Eigen::MatrixXd::Identity(6, 6);
+      Eigen::VectorXd qd = JJ.transpose() * G.ldlt().solve(e);
+      // Null space: drift towards the home posture, away from the limits.
+      Eigen::VectorXd home = ArmHome();
+      Eigen::VectorXd q = Eigen::Map<const Eigen::VectorXd>(st.data(), na);
+      Eigen::MatrixXd N = Eigen::MatrixXd::Identity(na, na) - JJ.transpose() * G.ldlt().solve(JJ);
+      qd += N * (0.5 * (home - q));
+      for (int k = 0; k < na; ++k) act[k] = qd[k];
+    }
+    double lim = world.action_limit();
+    for (int k = 0; k < na; ++k) act[k] = std::clamp(act[k], -lim, lim);
+    A.push_back(act);
+    StepResult r = world.Step(act.data());
+    record_state();
+    chooser.Observe(feat.data());
+    if (r.terminated) break;
+  }
+  Trajectory tr;
+  tr.finished = finished;
+  auto to_matrix = [](const std::vector<std::vector<double>>& rows, int cols) {
+    Eigen::MatrixXd m(static_cast<int>(rows.size()), cols);
+    for (size_t i = 0; i < rows.size(); ++i)
+      for (int j = 0; j < cols; ++j) m(static_cast<int>(i), j) = rows[i][j];
+    return m;
+  };
+  tr.observations = to_matrix(O, no);
+  tr.actions = to_matrix(A, na);
+  tr.states = to_matrix(S, static_cast<int>(S[0].size()));
+  tr.features = to_matrix(F, nf);
+  return tr;
+}
+
+void ReplayStates(World& world, const Eigen::MatrixXd& states,
+                  const std::function<void(int step, const World& w)>& visit) {
+  std::vector<double> s(static_cast<size_t>(states.cols()));
+  for (int t = 0; t < states.rows(); ++t) {
+    for (int k = 0; k < states.cols(); ++k) s[k] = states(t, k);
+    world.RestoreState(s);
+    visit(t, world);
+  }
+}
+
+}  // namespace agrl::sim

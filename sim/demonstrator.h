@@ -1,0 +1,64 @@
+#pragma once
+// A scripted demonstrator standing in for the paper's human demonstrations:
+// a Cartesian controller that visits disks one after another with
+// minimum-jerk profiles, speed variation and noise; on the arm it maps
+// Cartesian velocities to joint velocities by damped least squares on the
+// Jacobian of the gripper (and of a point above it, to keep it pointing down).
+// Which disk comes next is the task's business: a RegionChooser decides.
+
+#include <Eigen/Core>
+#include <functional>
+#include <random>
+#include <vector>
+
+#include "sim/world.h"
+
+namespace agrl::sim {
+
+/// Decides, from the features of the current state, which disk to visit
+/// next (0 red, 1 green, 2 blue), or -1 when the task is done. Called once
+/// per control step after the state is reached; may keep its own state.
+class RegionChooser {
+ public:
+  virtual ~RegionChooser() = default;
+  /// A new episode whose first state has these features.
+  virtual void Reset(const double* features) = 0;
+  /// The state just reached.
+  virtual void Observe(const double* features) = 0;
+  /// The disk to head for now, or -1 when the task is done.
+  virtual int Choose(std::mt19937_64& rng) = 0;
+};
+
+struct DemonstratorConfig {
+  double mean_duration = 12.0;  ///< s: the paper's demonstrations are about 12 s long
+  double speed_variation = 0.25;  ///< durations scaled by U[1 - v, 1 + v]
+  double hover = 0.022;         ///< m above a disk's centre when visiting it
+  double travel_height = 0.12;  ///< m: lift between disks
+  double dwell = 0.5;           ///< s at each disk
+  double gain = 4.0;            ///< 1/s: position feedback
+  double noise = 0.01;          ///< m/s: smooth velocity noise (OU process)
+  double damping = 0.05;        ///< DLS lambda
+  int max_steps = 600;          ///< give up after this many control steps
+};
+
+/// One recorded demonstration: states s_0..s_N and actions a_0..a_{N-1}.
+struct Trajectory {
+  Eigen::MatrixXd observations;  ///< (N + 1) x observation_size
+  Eigen::MatrixXd actions;       ///< N x action_size
+  Eigen::MatrixXd states;        ///< (N + 1) x state size (World::SaveState)
+  Eigen::MatrixXd features;      ///< (N + 1) x features
+  bool finished = false;         ///< the chooser said done before max_steps
+  int length() const { return static_cast<int>(actions.rows()); }
+};
+
+/// Runs the demonstrator from world.Reset(seed). The world's horizon does
+/// not stop it (only max_steps and the chooser do); a table termination does.
+Trajectory Demonstrate(World& world, uint64_t seed, RegionChooser& chooser,
+                       const DemonstratorConfig& config = {});
+
+/// Replays recorded joint angles (or point positions) kinematically: sets
+/// each recorded state and calls `visit` with the world in it.
+void ReplayStates(World& world, const Eigen::MatrixXd& states,
+                  const std::function<void(int step, const World& w)>& visit);
+
+}  // namespace agrl::sim

@@ -1,0 +1,169 @@
+// The demonstrator on both tasks, and the demos / rollout commands.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "app/task.h"
+#include "app/worlds.h"
+#include "sim/demo_file.h"
+#include "tests/support/run.h"
+
+namespace agrl::app {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::RunResult;
+
+std::string Src(const std::string& p) { return testing::SourceDir() + "/" + p; }
+
+// >= 98 % of scripted demonstrations satisfy the task (checked with fsa) on
+// 50 seeds, for both tasks, on the arm and on the point world.
+TEST(Demonstrator, SucceedsOnFiftySeeds) {
+  for (const char* env : {"arm", "point"}) {
+    std::unique_ptr<sim::World> world = MakeWorld(env, 100000);
+    for (const char* task_file : {"assets/tasks/task1.yaml", "assets/tasks/task2.yaml"}) {
+      Task task = LoadTask(Src(task_file), world->feature_names());
+      fsa::Automaton a = fsa::Automaton::Build(task.formula());
+      AutomatonChooser chooser(a, world->feature_names());
+      int ok = 0;
+      double seconds = 0;
+      std::vector<int> first_disk(3, 0);
+      for (int seed = 0; seed < 50; ++seed) {
+        sim::Trajectory tr = sim::Demonstrate(*world, 100 + seed, chooser);
+        bool sat = tr.finished && Satisfies(task.formula(), world->feature_names(), tr.features);
+        ok += sat;
+        seconds += tr.length() * world->control_period();
+        // Which disk was reached first: the order of task 2 must vary.
+        for (int t = 0; t < tr.features.rows(); ++t) {
+          int hit = -1;
+          for (int d = 0; d < 3; ++d)
+            if (tr.features(t, world->name() == "arm" ? 7 + d : d) < 0.05) hit = d;
+          if (hit >= 0) {
+            ++first_disk[hit];
+            break;
+          }
+        }
+      }
+      EXPECT_GE(ok, 49) << env << " " << task_file;
+      EXPECT_NEAR(seconds / 50, 12.0, 1.5) << env << " " << task_file;  // about 12 s, as in the paper
+      if (std::string(task_file).find("task1") != std::string::npos) {
+        EXPECT_EQ(first_disk[0], 50) << env;  // always red first
+      } else {
+        for (int d = 0; d < 3; ++d) EXPECT_GE(first_disk[d], 5) << env << " disk " << d;
+      }
+    }
+  }
+}
+
+class DemoCli : public ::testing::Test {
+ protected:
+  void SetUp() override { dir_ = testing::TempDir(); }
+  void TearDown() override { fs::remove_all(dir_); }
+  RunResult Agrl(std::vector<std::string> args) {
+    args.insert(args.begin(), testing::AgrlBinary());
+    return testing::Run(args);
+  }
+  std::string Write(const std::string& name, const std::string& content) {
+    std::string p = dir_ + "/" + name;
+    std::ofstream(p) << content;
+    return p;
+  }
+  static std::string Slurp(const std::string& p) {
+    std::ifstream in(p);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  }
+  std::string dir_;
+};
+
+TEST_F(DemoCli, GenerateInfoAndRoundTrip) {
+  std::string out = dir_ + "/d.h5";
+  RunResult r = Agrl({"demos", "generate", "--task", Src("assets/tasks/task2.yaml"), "--n", "3",
+                      "--out", out, "--seed", "5"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("wrote 3 demonstrations of F red & F green & F blue (arm"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("dropped 0 of 3"), std::string::npos) << r.out;
+  r = Agrl({"demos", "info", out, "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out.rfind("{\"demos\": 3, \"satisfied\": 3, \"lengths\": [", 0), 0u) << r.out;
+  EXPECT_NE(r.out.find("\"formula\": \"F red & F green & F blue\"}"), std::string::npos) << r.out;
+  sim::DemoFile f = sim::ReadDemoFile(out);
+  ASSERT_EQ(f.demos.size(), 3u);
+  const sim::DemoRecord& d = f.demos[0];
+  EXPECT_EQ(d.q[0], 0);
+  EXPECT_EQ(d.q[d.length()], 7);  // qf of task 2's eight states
+  EXPECT_EQ(d.observations.cols(), 16);
+  r = Agrl({"demos", "info", Write("bad.h5", "not hdf5")});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, dir_ + "/bad.h5: error: not an HDF5 file\n");
+  r = Agrl({"demos", "generate", "--task", Src("assets/tasks/task1.yaml"), "--out", dir_ + "/no/d.h5"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("does not exist"), std::string::npos);
+}
+
+TEST_F(DemoCli, ImportCsv) {
+  std::string task = Src("assets/tasks/task1.yaml");
+  std::string header = "demo,x,y,z,red_x,red_y,red_z,green_x,green_y,green_z,blue_x,blue_y,blue_z,a0,a1,a2\n";
+  std::string disks = "0.6,0,0,0.7,0.2,0,0.8,-0.1,0";
+  std::string csv = Write("d.csv", header +
+      "0,0.6,0,0.3," + disks + ",0,0,-0.5\n" +
+      "0,0.6,0,0.02," + disks + ",0.5,0.5,0\n" +
+      "0,0.7,0.2,0.02," + disks + ",0.5,-0.5,0\n" +
+      "0,0.8,-0.1,0.02," + disks + ",0,0,0\n" +
+      "1,0.5,0.3,0.3," + disks + ",0,0,0\n" +
+      "1,0.5,0.3,0.31," + disks + ",0,0,0\n");
+  std::string out = dir_ + "/i.h5";
+  RunResult r = Agrl({"demos", "import", csv, "--task", task, "--env", "point", "--out", out});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out, "imported 2 demonstrations (1 satisfy F (red & F (green & F blue))) to " + out + "\n");
+  sim::DemoFile f = sim::ReadDemoFile(out);
+  ASSERT_EQ(f.demos.size(), 2u);
+  EXPECT_EQ(f.demos[0].length(), 3);
+  EXPECT_DOUBLE_EQ(f.demos[0].actions(0, 2), -0.5);
+  std::string bad = Write("b.csv", header + "0,0.6,0,0.3," + disks + ",0,0\n");
+  r = Agrl({"demos", "import", bad, "--task", task, "--env", "point", "--out", dir_ + "/b.h5"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, bad + ":2: error: expected 16 fields (one per header name), found 15\n");
+  EXPECT_FALSE(fs::exists(dir_ + "/b.h5"));
+  std::string wrong = Write("w.csv", "demo,x,y\n0,1,2\n");
+  r = Agrl({"demos", "import", wrong, "--task", task, "--env", "point", "--out", dir_ + "/w.h5"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find(wrong + ":1: error: header is 'demo,x,y', expected 'demo,x,y,z,red_x"), std::string::npos) << r.err;
+}
+
+TEST_F(DemoCli, RolloutIsDeterministic) {
+  std::string task = Src("assets/tasks/task1.yaml");
+  for (const char* env : {"arm", "point"}) {
+    std::string a = dir_ + "/a.csv", b = dir_ + "/b.csv", c = dir_ + "/c.csv";
+    ASSERT_EQ(Agrl({"rollout", "--task", task, "--env", env, "--policy", "random", "--seed", "4", "--csv", a}).exit_code, 0);
+    ASSERT_EQ(Agrl({"rollout", "--task", task, "--env", env, "--policy", "random", "--seed", "4", "--csv", b}).exit_code, 0);
+    ASSERT_EQ(Agrl({"rollout", "--task", task, "--env", env, "--policy", "random", "--seed", "5", "--csv", c}).exit_code, 0);
+    EXPECT_EQ(Slurp(a), Slurp(b)) << env;
+    EXPECT_NE(Slurp(a), Slurp(c)) << env;
+    EXPECT_EQ(Slurp(a).rfind("step,", 0), 0u);
+    EXPECT_NE(Slurp(a).find(",q\n"), std::string::npos);
+  }
+  RunResult r = Agrl({"rollout", "--task", task, "--policy", "clever", "--csv", dir_ + "/x.csv"});
+  EXPECT_EQ(r.exit_code, 2);
+}
+
+TEST_F(DemoCli, TaskFileErrorsAreLocated) {
+  std::string t = Write("t.yaml", "env: arm\nformula: F (red & F purple)\npredicates:\n  red: \"dist_red < 0.05\"\n");
+  RunResult r = Agrl({"rollout", "--task", t, "--csv", dir_ + "/x.csv"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, t + ":2:21: error: unknown predicate 'purple' (defined: red)\nF (red & F purple)\n"
+                       "           ^~~~~~\n");
+  std::string e = Write("e.yaml", "env: moon\nformula: F red\npredicates:\n  red: \"dist_red < 0.05\"\n");
+  r = Agrl({"rollout", "--task", e, "--csv", dir_ + "/x.csv"});
+  EXPECT_EQ(r.err, e + ":1:6: error: env is 'moon', expected arm or point\n");
+  std::string f = Write("f.yaml", "formula: F red\npredicates:\n  red: \"dist_rd < 0.05\"\n");
+  r = Agrl({"rollout", "--task", f, "--csv", dir_ + "/x.csv"});
+  EXPECT_NE(r.err.find(f + ":3:9: error: unknown feature 'dist_rd'"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace agrl::app
