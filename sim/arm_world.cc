@@ -112,6 +112,16 @@ class ArmWorld final : public World {
         motors_[i]->setVelocityTarget(v, 1.0);
       }
       world_->stepSimulation(dt_, 0, dt_);
+      // The motors' iterative solve can overshoot a limit by a milliradian:
+      // hold every joint inside its limits (a hard stop).
+      for (int i = 0; i < 7; ++i) {
+        const Joint& j = model_.joints[model_.dof_joint[i]];
+        double q = mb_->getJointPos(link_of_dof_[i]);
+        if (q < j.lower || q > j.upper) {
+          mb_->setJointPos(link_of_dof_[i], std::clamp(q, j.lower, j.upper));
+          mb_->setJointVel(link_of_dof_[i], 0.0);
+        }
+      }
     }
     ReadBulletState();
     ++step_;
