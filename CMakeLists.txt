@@ -37,6 +37,8 @@ endif()
 
 add_subdirectory(fsa)
 add_subdirectory(sim)
+add_subdirectory(render)
+add_subdirectory(media)
 add_subdirectory(app)
 
 if(AGRL_BUILD_TESTS)

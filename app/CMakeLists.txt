@@ -4,11 +4,12 @@ find_package(CLI11 QUIET CONFIG)
 add_library(agrl_app_lib
   fsa_commands.cc
   io.cc
+  media_commands.cc
   sim_commands.cc
   task.cc
 )
 target_include_directories(agrl_app_lib PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(agrl_app_lib PUBLIC agrl::fsa agrl::sim PRIVATE yaml-cpp)
+target_link_libraries(agrl_app_lib PUBLIC agrl::fsa agrl::sim agrl::media PRIVATE yaml-cpp)
 target_compile_definitions(agrl_app_lib PRIVATE AGRL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(TARGET CLI11::CLI11)
   target_link_libraries(agrl_app_lib PUBLIC CLI11::CLI11)

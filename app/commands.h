@@ -14,4 +14,7 @@ void RegisterFsaCommands(CLI::App* app);
 /// `agrl demos generate|info|import` and `agrl rollout`.
 void RegisterSimCommands(CLI::App* app);
 
+/// `agrl replay`, `agrl render`, `agrl filmstrip`.
+void RegisterMediaCommands(CLI::App* app);
+
 }  // namespace agrl::app

@@ -5,6 +5,7 @@
 
 #include "app/commands.h"
 #include "app/io.h"
+#include "app/media_support.h"
 #include "fsa/automaton.h"
 #include "fsa/export.h"
 #include "fsa/parse.h"
@@ -68,11 +69,13 @@ std::string Table(const fsa::Automaton& a) {
   return out;
 }
 
-void RunFsa(FormulaInput& in, bool json, const std::string& dot_path) {
+void RunFsa(FormulaInput& in, bool json, const std::string& dot_path, const std::string& png_path) {
   if (!dot_path.empty()) CheckWritable(dot_path);
+  if (!png_path.empty()) CheckWritable(png_path);
   ParseFormula(&in, /*free_atoms=*/true);
   fsa::Automaton a = fsa::Automaton::Build(in.parsed.formula);
   if (!dot_path.empty()) WriteFileAtomic(dot_path, fsa::ToDot(a));
+  if (!png_path.empty()) WriteAutomatonPng(a, png_path);
   std::cout << (json ? fsa::ToJson(a) : Table(a));
 }
 
@@ -140,7 +143,9 @@ void RegisterFsaCommands(CLI::App* app) {
                       "YAML file with predicates: {name: \"comparison\", ...}");
   fsa_cmd->add_flag("--json", *json, "print JSON instead of a table");
   fsa_cmd->add_option("--dot", *dot, "also write the automaton as Graphviz DOT to this file");
-  fsa_cmd->callback([in, json, dot] { RunFsa(*in, *json, *dot); });
+  auto png = std::make_shared<std::string>();
+  fsa_cmd->add_option("--png", *png, "also draw the automaton into this PNG");
+  fsa_cmd->callback([in, json, dot, png] { RunFsa(*in, *json, *dot, *png); });
 
   auto rin = std::make_shared<FormulaInput>();
   auto trace = std::make_shared<std::string>();

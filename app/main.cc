@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "agrl 0.1.0");
   agrl::app::RegisterFsaCommands(&app);
   agrl::app::RegisterSimCommands(&app);
+  agrl::app::RegisterMediaCommands(&app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

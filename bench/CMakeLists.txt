@@ -9,3 +9,8 @@ add_executable(sim_bench sim_bench.cc)
 target_include_directories(sim_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(sim_bench PRIVATE agrl_app_lib benchmark::benchmark)
 agrl_target_warnings(sim_bench)
+
+add_executable(media_bench media_bench.cc)
+target_include_directories(media_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(media_bench PRIVATE agrl_app_lib benchmark::benchmark)
+agrl_target_warnings(media_bench)

@@ -11,6 +11,6 @@ function(agrl_add_test name)
   agrl_target_warnings(${name})
   gtest_discover_tests(${name}
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-    PROPERTIES ENVIRONMENT "AGRL_SOURCE_DIR=${PROJECT_SOURCE_DIR};AGRL_BINARY=$<TARGET_FILE:agrl>"
+    PROPERTIES ENVIRONMENT "AGRL_SOURCE_DIR=${PROJECT_SOURCE_DIR};AGRL_BINARY=$<TARGET_FILE:agrl>;GALLIUM_DRIVER=llvmpipe"
     DISCOVERY_TIMEOUT 60)
 endfunction()

@@ -18,6 +18,11 @@ packages=(
   liburdfdom-dev       # sim: URDF
   libassimp-dev        # sim: meshes (STL, OBJ, DAE, glTF)
   libhdf5-dev          # sim: demonstration files
+  libosmesa6-dev       # render: offscreen OpenGL (Mesa llvmpipe)
+  libopencv-dev libopencv-contrib-dev  # media: video (FFmpeg), overlays, freetype text
+  libgraphviz-dev      # media: automaton layout (libgvc)
+  fonts-dejavu-core    # media: DejaVu Sans
+  ffmpeg               # tests: ffprobe checks the videos
 )
 for extra in "$@"; do
   case "$extra" in

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The main job: install, build, then run agrl on the paper's task 1 and
-# write what it produced to ${OUT:-out}/. (Later issues replace the run with
-# training and videos; for now it is the task's automaton.)
+# write what it produced to ${OUT:-out}/: the task's automaton, its robustness
+# on a trace, 50 scripted demonstrations on the arm. (Later issues replace the
+# run with training, videos and figures.)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/build.sh
@@ -27,4 +28,10 @@ echo
 echo "== agrl robustness on a hand-made trace that visits red, green, blue"
 "$agrl" robustness "$formula" --predicates "$task" --trace "$out/task1_trace.csv"
 echo
-echo "wrote $out/task1_automaton.dot, $out/task1_automaton.json, $out/task1_trace.csv"
+echo "== agrl demos generate: 50 scripted demonstrations of task 1 on the arm"
+"$agrl" demos generate --task "$task" --n 50 --out "$out/task1_demos.h5" --seed 1
+"$agrl" demos info "$out/task1_demos.h5"
+"$agrl" rollout --task "$task" --policy random --seed 1 --csv "$out/task1_random_rollout.csv"
+echo
+echo "wrote $out/task1_automaton.dot, $out/task1_automaton.json, $out/task1_trace.csv,"
+echo "      $out/task1_demos.h5, $out/task1_random_rollout.csv"

@@ -45,3 +45,8 @@ agrl_add_test(demos_test
   SOURCES app/demos_test.cc
   LIBS agrl_test_support agrl_app_lib)
 add_dependencies(demos_test agrl)
+
+agrl_add_test(render_test
+  SOURCES render/render_test.cc support/image_compare.cc
+  LIBS agrl_test_support agrl_app_lib)
+add_dependencies(render_test agrl)

@@ -1,0 +1,219 @@
+// agrl render | replay | filmstrip, and fsa --png: the recorder on sim
+// worlds and demonstration files.
+
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "app/commands.h"
+#include "app/io.h"
+#include "app/media_support.h"
+#include "app/task.h"
+#include "app/worlds.h"
+#include "fsa/robustness.h"
+#include "media/media.h"
+#include "sim/demo_file.h"
+
+namespace agrl::app {
+
+std::vector<media::StepInfo> AnnotateEpisode(const fsa::Automaton& a, fsa::Formula phi,
+                                             const std::vector<std::string>& names,
+                                             const Eigen::MatrixXd& features) {
+  fsa::AtomEvaluator atoms(a.atoms(), names);
+  fsa::RobustnessEvaluator rob(phi, names);
+  std::vector<double> prefix = rob.PrefixRobustness(fsa::Trace(names, features));
+  std::vector<media::StepInfo> out;
+  std::vector<double> row(static_cast<size_t>(features.cols())), rho(a.atoms().size() + 1);
+  int q = a.initial();
+  for (int t = 0; t < features.rows(); ++t) {
+    for (int k = 0; k < features.cols(); ++k) row[k] = features(t, k);
+    uint64_t letter = 0;
+    atoms.Evaluate(row.data(), rho.data(), &letter);
+    media::StepInfo s;
+    s.step = t;
+    s.reward = t > 0 ? a.Reward(q, rho.data(), 1.0) : 0.0;  // r_{t-1} = rho(s_t, D_{q_{t-1}})
+    int next = a.Step(q, letter);
+    s.from = t > 0 ? q : -1;
+    s.to = t > 0 ? next : -1;
+    q = next;
+    s.q = q;
+    s.robustness = prefix[t];
+    s.atom_rho.assign(rho.begin(), rho.begin() + static_cast<long>(a.atoms().size()));
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+media::RecorderOptions RecorderFlags::Options() const {
+  media::RecorderOptions o;
+  try {
+    media::ParseSize(size, &o.width, &o.height);
+    media::NamedCamera(camera);
+  } catch (const media::MediaError& e) {
+    throw InputError(std::string("error: ") + e.what());
+  }
+  o.camera = camera;
+  o.fps = fps;
+  return o;
+}
+
+void RecorderFlags::Add(CLI::App* cmd) {
+  cmd->add_option("--size", size, "frame size WxH (the world view is the left 4:3)");
+  cmd->add_option("--camera", camera, "iso, front, side or top");
+  cmd->add_option("--fps", fps, "frames per second")->check(CLI::Range(1, 240));
+}
+
+namespace {
+
+struct DemoSource {
+  sim::DemoFile file;
+  std::unique_ptr<sim::World> world;
+  fsa::PredicateTable preds;
+  fsa::Formula phi;
+  std::unique_ptr<fsa::Automaton> automaton;
+};
+
+std::unique_ptr<DemoSource> OpenDemos(const std::string& path) {
+  auto d = std::make_unique<DemoSource>();
+  try {
+    d->file = sim::ReadDemoFile(path);
+  } catch (const sim::DemoFileError& e) {
+    throw InputError(e.what());
+  }
+  std::vector<std::string> parts;
+  const std::string& pj = d->file.predicates;
+  for (size_t i = 0; i < pj.size(); ++i) {
+    if (pj[i] != '"') continue;
+    size_t j = pj.find('"', i + 1);
+    parts.push_back(pj.substr(i + 1, j - i - 1));
+    i = j;
+  }
+  for (size_t i = 0; i + 1 < parts.size(); i += 2)
+    d->preds.Define(parts[i], fsa::Source{path + " (predicates)", parts[i + 1]});
+  d->phi = ParseWithPredicates(d->file.formula, d->preds, path + " (formula)").formula;
+  d->automaton = std::make_unique<fsa::Automaton>(fsa::Automaton::Build(d->phi));
+  d->world = MakeWorld(d->file.env, 100000);
+  return d;
+}
+
+int CheckDemoIndex(const DemoSource& d, int n, const std::string& path) {
+  int count = static_cast<int>(d.file.demos.size());
+  if (n < 0 || n >= count)
+    throw InputError("error: --demo " + std::to_string(n) + " is out of range: " + path + " has " +
+                     std::to_string(count) + " demonstrations (0.." + std::to_string(count - 1) + ")");
+  return n;
+}
+
+void RunReplay(const std::string& path, int demo, bool all, const std::string& out,
+               const RecorderFlags& flags) {
+  media::RecorderOptions opts = flags.Options();
+  auto d = OpenDemos(path);
+  if (!all) CheckDemoIndex(*d, demo, path);
+  media::Recorder rec(*d->world, *d->automaton, opts);
+  try {
+    rec.Begin(out);
+  } catch (const media::MediaError& e) {
+    throw InputError(std::string("error: ") + e.what());
+  }
+  media::InstallInterruptHandler();
+  int first = all ? 0 : demo, last = all ? static_cast<int>(d->file.demos.size()) - 1 : demo;
+  for (int k = first; k <= last && !media::Interrupted(); ++k) {
+    const sim::DemoRecord& r = d->file.demos[k];
+    std::vector<media::StepInfo> info = AnnotateEpisode(*d->automaton, d->phi, d->file.feature_names, r.features);
+    sim::ReplayStates(*d->world, r.states, [&](int t, const sim::World& w) {
+      if (media::Interrupted()) return;
+      info[t].caption = "demo " + std::to_string(k) + " of " + std::to_string(d->file.demos.size()) +
+                        "   (" + path + ")";
+      rec.Frame(w, info[t]);
+    });
+  }
+  int frames = rec.Finish();
+  std::cout << "wrote " << out << " (" << frames << " frames, " << opts.width << "x" << opts.height
+            << ", " << opts.fps << " fps" << (media::Interrupted() ? ", interrupted" : "") << ")\n";
+  if (media::Interrupted()) throw InputError("interrupted: the video holds the frames written so far");
+}
+
+void RunFilmstrip(const std::string& path, int demo, const std::string& out, const RecorderFlags& flags) {
+  CheckWritable(out);
+  auto d = OpenDemos(path);
+  CheckDemoIndex(*d, demo, path);
+  media::Recorder rec(*d->world, *d->automaton, flags.Options());
+  const sim::DemoRecord& r = d->file.demos[demo];
+  std::vector<media::StepInfo> info = AnnotateEpisode(*d->automaton, d->phi, d->file.feature_names, r.features);
+  sim::ReplayStates(*d->world, r.states, [&](int t, const sim::World& w) {
+    bool change = t == 0 || info[t].q != info[t - 1].q;
+    if (change) rec.AddFilmstripFrame(w, info[t]);
+  });
+  rec.WriteFilmstrip(out);
+  std::cout << "wrote " << out << "\n";
+}
+
+void RunRenderFrame(const std::string& task_path, const std::string& env_flag, uint64_t seed,
+                    const std::string& out, const RecorderFlags& flags) {
+  media::RecorderOptions opts = flags.Options();
+  CheckWritable(out);
+  Task probe = LoadTask(task_path, sim::MakePointWorld()->feature_names());
+  std::unique_ptr<sim::World> world = MakeWorld(env_flag.empty() ? probe.env : env_flag, probe.horizon);
+  Task task = LoadTask(task_path, world->feature_names());
+  fsa::Automaton a = fsa::Automaton::Build(task.formula());
+  world->Reset(seed);
+  std::vector<double> f(world->feature_names().size());
+  world->Features(f.data());
+  Eigen::MatrixXd feats = Eigen::Map<Eigen::MatrixXd>(f.data(), 1, static_cast<long>(f.size()));
+  media::StepInfo info = AnnotateEpisode(a, task.formula(), world->feature_names(), feats)[0];
+  info.caption = task_path + "   seed " + std::to_string(seed);
+  media::Recorder rec(*world, a, opts);
+  media::WritePng(out, rec.Compose(*world, info));
+  std::cout << "wrote " << out << "\n";
+}
+
+}  // namespace
+
+void WriteAutomatonPng(const fsa::Automaton& a, const std::string& path) {
+  CheckWritable(path);
+  try {
+    media::WritePng(path, media::AutomatonImage(a, 640, 360, a.initial()));
+  } catch (const media::MediaError& e) {
+    throw InputError(std::string("error: ") + e.what());
+  }
+}
+
+void RegisterMediaCommands(CLI::App* app) {
+  struct ReplayArgs {
+    std::string file, out;
+    int demo = 0;
+    bool all = false;
+    RecorderFlags flags;
+  };
+  auto r = std::make_shared<ReplayArgs>();
+  CLI::App* replay = app->add_subcommand("replay", "Annotated video of recorded demonstrations");
+  replay->add_option("demos", r->file, "demo file (.h5)")->required();
+  auto* demo_opt = replay->add_option("--demo", r->demo, "which demonstration (0-based)");
+  replay->add_flag("--all", r->all, "every demonstration, one after another")->excludes(demo_opt);
+  replay->add_option("--out", r->out, "output .mp4")->required();
+  r->flags.Add(replay);
+  replay->callback([r] { RunReplay(r->file, r->demo, r->all, r->out, r->flags); });
+
+  auto f = std::make_shared<ReplayArgs>();
+  CLI::App* strip = app->add_subcommand("filmstrip", "The frames where the automaton changes state, with it (PNG)");
+  strip->add_option("demos", f->file, "demo file (.h5)")->required();
+  strip->add_option("--demo", f->demo, "which demonstration (0-based)");
+  strip->add_option("--out", f->out, "output .png")->required();
+  f->flags.Add(strip);
+  strip->callback([f] { RunFilmstrip(f->file, f->demo, f->out, f->flags); });
+
+  struct RenderArgs {
+    std::string task, env, out;
+    uint64_t seed = 0;
+    RecorderFlags flags;
+  };
+  auto g = std::make_shared<RenderArgs>();
+  CLI::App* render = app->add_subcommand("render", "One annotated frame of a reset scene (PNG)");
+  render->add_option("--task", g->task, "task file")->required();
+  render->add_option("--env", g->env, "arm or point")->check(CLI::IsMember({"arm", "point"}));
+  render->add_option("--seed", g->seed, "reset seed");
+  render->add_option("--out", g->out, "output .png")->required();
+  g->flags.Add(render);
+  render->callback([g] { RunRenderFrame(g->task, g->env, g->seed, g->out, g->flags); });
+}
+
+}  // namespace agrl::app

@@ -1,0 +1,67 @@
+// Frames per second of the recording pipeline at 640x480 and 1280x720:
+// render only (shadows, 4x MSAA), render + overlay, render + overlay +
+// H.264 encode. For one core: LP_NUM_THREADS=1 build/bench/media_bench
+// (llvmpipe otherwise rasterises on every core).
+
+#include <benchmark/benchmark.h>
+#include <unistd.h>
+
+#include "app/media_support.h"
+#include "app/task.h"
+#include "app/worlds.h"
+#include "media/media.h"
+
+namespace {
+
+using namespace agrl;
+
+struct Fixture {
+  std::unique_ptr<sim::World> world = app::MakeWorld("arm", 100);
+  app::Task task = app::LoadTask(app::AssetPath("assets/tasks/task1.yaml"), world->feature_names());
+  fsa::Automaton automaton = fsa::Automaton::Build(task.formula());
+};
+
+void Run(benchmark::State& state, int mode) {
+  Fixture f;
+  const int h = static_cast<int>(state.range(0)), view_w = h * 4 / 3;
+  media::RecorderOptions o;
+  o.height = h;
+  o.width = mode == 0 ? view_w : view_w + view_w / 2;  // the panel takes a third more
+  o.shadow_map = static_cast<int>(state.range(1));
+  media::Recorder rec(*f.world, f.automaton, o);
+  std::string path = "/tmp/agrl_media_bench_" + std::to_string(getpid()) + ".mp4";
+  if (mode == 2) rec.Begin(path);
+  media::StepInfo info;
+  info.atom_rho = {-0.3, -0.2, -0.1};
+  std::vector<double> a = {0.3, -0.2, 0.4, 0.2, -0.3, 0.5, 0.6};
+  f.world->Reset(1);
+  int t = 0;
+  for (auto _ : state) {
+    if (f.world->Step(a.data()).done()) f.world->Reset(++t);
+    info.step = f.world->step_count();
+    if (mode == 0) {
+      benchmark::DoNotOptimize(rec.View(*f.world));
+    } else if (mode == 1) {
+      benchmark::DoNotOptimize(rec.Compose(*f.world, info));
+    } else {
+      rec.Frame(*f.world, info);
+    }
+  }
+  if (mode == 2) {
+    rec.Finish();
+    std::remove(path.c_str());
+  }
+  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
+void BM_RenderOnly(benchmark::State& s) { Run(s, 0); }
+void BM_RenderOverlay(benchmark::State& s) { Run(s, 1); }
+void BM_RenderOverlayEncode(benchmark::State& s) { Run(s, 2); }
+// Args: height (480 -> 640x480 view, 720 -> 960x720 ... see below), shadow map size.
+BENCHMARK(BM_RenderOnly)->Args({480, 2048})->Args({480, 1024})->Args({480, 0})->Args({720, 1024})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RenderOverlay)->Args({480, 1024})->Args({720, 1024})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RenderOverlayEncode)->Args({480, 1024})->Args({720, 1024})->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();

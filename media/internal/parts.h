@@ -1,0 +1,76 @@
+#pragma once
+// media internals: the world as a render scene, the automaton panel, text.
+
+#include <graphviz/gvc.h>
+
+#include <opencv2/core.hpp>
+#include <opencv2/freetype.hpp>
+#include <string>
+#include <vector>
+
+#include "fsa/automaton.h"
+#include "render/renderer.h"
+#include "sim/world.h"
+
+namespace agrl::media::internal {
+
+/// Uploads the world's meshes once; fills a render::Scene per frame.
+class WorldScene {
+ public:
+  WorldScene(render::Renderer* renderer, const sim::World& world);
+  void Fill(const sim::SceneState& state, render::Scene* scene) const;
+
+ private:
+  struct Part {
+    int mesh;
+    int link;  // -1: fixed in the world
+    Eigen::Isometry3d local;
+    render::Material material;
+  };
+  std::vector<Part> robot_, fixed_;
+  int disk_mesh_ = -1, point_mesh_ = -1;
+};
+
+/// DejaVu Sans through OpenCV's freetype module.
+class Text {
+ public:
+  Text();
+  /// Draws `text` (UTF-8) with its top-left at `org`; returns its width.
+  int Put(cv::Mat& img, const std::string& text, cv::Point org, int height, cv::Scalar bgr) const;
+  cv::Size Measure(const std::string& text, int height) const;
+
+ private:
+  cv::Ptr<cv::freetype::FreeType2> ft_;
+};
+
+/// The automaton laid out by graphviz once; drawn per frame with a state
+/// filled and an edge highlighted.
+class AutomatonPanel {
+ public:
+  explicit AutomatonPanel(const fsa::Automaton& a);
+  void Draw(cv::Mat& img, cv::Rect area, int q, int from, int to, const Text& text) const;
+
+ private:
+  struct Node {
+    std::string name;
+    double x, y, w, h;  // points, y up
+    bool accepting, trap;
+  };
+  struct Edge {
+    int from, to;
+    std::vector<cv::Point2d> curve;  // points, y up
+    bool arrow;
+    cv::Point2d tip;
+    std::string label;
+    cv::Point2d label_pos;
+  };
+  std::vector<Node> nodes_;
+  std::vector<Edge> edges_;
+  std::vector<std::string> state_names_;  // by automaton state id
+  double width_ = 1, height_ = 1;  // bounding box, points
+};
+
+/// "F (red & F green)" with the paper's symbols: "◇ (red ∧ ◇ green)".
+std::string PrettyFormula(const std::string& ascii);
+
+}  // namespace agrl::media::internal

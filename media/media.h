@@ -1,0 +1,101 @@
+#pragma once
+// What a user of agrl watches: the robot world rendered offscreen, the
+// task's automaton beside it with the current state highlighted, text and
+// charts; written as H.264 MP4 (or one PNG frame, or a filmstrip).
+// Frames are render::Image (RGB, top-down); no OpenCV type in this header.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "fsa/automaton.h"
+#include "render/renderer.h"
+#include "sim/world.h"
+
+namespace agrl::media {
+
+/// Bad user input for media (a camera name, a size, an output path).
+class MediaError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Camera presets: "iso" (default), "front", "side", "top".
+render::Camera NamedCamera(const std::string& name);
+const std::vector<std::string>& CameraNames();
+
+/// Parses "WxH" (even, positive, at most 4096); MediaError otherwise.
+void ParseSize(const std::string& text, int* width, int* height);
+
+/// What the overlay shows for one step.
+struct StepInfo {
+  int step = 0;
+  int q = 0;                  ///< automaton state after reading this state
+  int from = -1, to = -1;     ///< the edge just taken (from == to for a self-loop; -1 none)
+  double reward = 0;          ///< r = rho(s, D_q_prev): the FSA reward
+  double robustness = 0;      ///< rho(phi, 0, t): robustness so far
+  std::vector<double> atom_rho;  ///< each atom's robustness at this state
+  std::string caption;        ///< e.g. "demo 3 of 50"
+};
+
+struct RecorderOptions {
+  int width = 960, height = 480;  ///< the whole frame; the world view takes the left 4:3
+  int fps = 20;
+  std::string camera = "iso";
+  int samples = 4;
+  int shadow_map = 2048;
+};
+
+/// sim state -> render::Scene -> frame -> overlay -> video: one path for
+/// demonstration playback, training evaluations and policy evaluation.
+class Recorder {
+ public:
+  /// MediaError for a bad camera or size; render::RenderError without a context.
+  Recorder(const sim::World& world, const fsa::Automaton& automaton, const RecorderOptions& options);
+  ~Recorder();
+
+  /// Starts a video; fails before any rendering when `path` cannot be written.
+  void Begin(const std::string& path);
+  /// Renders the world as it is now with the overlay and appends the frame.
+  void Frame(const sim::World& world, const StepInfo& info);
+  /// Finishes the file (moov atom first) and moves it to its final name.
+  /// Returns the number of frames.
+  int Finish();
+  /// Drops a video in progress (the temporary file is removed).
+  void Abort();
+
+  /// The annotated frame without writing video.
+  render::Image Compose(const sim::World& world, const StepInfo& info);
+  /// The world view alone (view size).
+  render::Image View(const sim::World& world);
+  /// The automaton picture alone, `q` filled (-1: none).
+  render::Image AutomatonPicture(int width, int height, int q, int from, int to);
+
+  /// Frames at which the automaton changes state, side by side with the
+  /// automaton (the paper's Figure 4), written as PNG.
+  void AddFilmstripFrame(const sim::World& world, const StepInfo& info);
+  void WriteFilmstrip(const std::string& path);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// The automaton alone, laid out by graphviz, `q` filled (-1: none).
+render::Image AutomatonImage(const fsa::Automaton& a, int width, int height, int q = -1);
+
+/// Writes a PNG (atomically); MediaError when it cannot.
+void WritePng(const std::string& path, const render::Image& image);
+/// Reads a PNG (tests); empty image when it cannot.
+render::Image ReadPng(const std::string& path);
+
+/// Moves the moov atom of an MP4 before its mdat so browsers can stream it;
+/// rewrites the chunk offsets. No-op when it is already first.
+void FastStart(const std::string& path);
+
+/// SIGINT and SIGTERM set a flag instead of killing the process, so that
+/// loops can finish their files; Interrupted() reads it.
+void InstallInterruptHandler();
+bool Interrupted();
+
+}  // namespace agrl::media
