@@ -23,6 +23,11 @@ render::Material Mat(float r, float g, float b, float spec = 0.2f, float shin = 
 
 WorldScene::WorldScene(render::Renderer* renderer, const sim::World& world) {
   if (const sim::RobotModel* model = world.model()) {
+    // Links that only fixed joints connect to the root never move.
+    fixed_links_.assign(model->links.size(), 0);
+    fixed_links_[model->root] = 1;
+    for (const sim::Joint& j : model->joints)
+      if (j.type == sim::JointType::kFixed && fixed_links_[j.parent]) fixed_links_[j.child] = 1;
     for (size_t l = 0; l < model->links.size(); ++l) {
       for (const sim::Visual& v : model->links[l].visuals) {
         int mesh = renderer->AddMesh(ToRender(v.shape.mesh));
@@ -57,6 +62,7 @@ void WorldScene::Fill(const sim::SceneState& s, render::Scene* scene) const {
     in.mesh = p.mesh;
     in.pose = (s.link_poses[p.link] * p.local).cast<float>();
     in.material = p.material;
+    in.is_static = fixed_links_[p.link];  // bolted to the world: cached with the table
     scene->instances.push_back(in);
   }
   if (point_mesh_ >= 0) {
@@ -74,6 +80,7 @@ void WorldScene::Fill(const sim::SceneState& s, render::Scene* scene) const {
     Eigen::Vector4f c = sim::DiskColor(d);
     in.material = Mat(c.x(), c.y(), c.z(), 0.1f, 16);
     in.casts_shadow = false;
+    in.is_static = true;
     scene->instances.push_back(in);
   }
   for (size_t i = 0; i < fixed_.size(); ++i) {
@@ -83,6 +90,7 @@ void WorldScene::Fill(const sim::SceneState& s, render::Scene* scene) const {
     in.pose = p.local.cast<float>();
     in.material = p.material;
     in.casts_shadow = i + 1 < fixed_.size();  // the floor only receives
+    in.is_static = true;
     scene->instances.push_back(in);
   }
 }

@@ -8,9 +8,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <chrono>
-#include <cstdio>
-static double NowMs(){return std::chrono::duration<double,std::milli>(std::chrono::steady_clock::now().time_since_epoch()).count();}
 
 namespace agrl::render {
 namespace {
@@ -31,6 +28,7 @@ uniform mat4 u_model;
 uniform mat3 u_normal;
 uniform mat4 u_view_proj;
 uniform mat4 u_light_vp;
+invariant gl_Position;  // static surfaces are drawn twice: the same depth both times
 out vec3 v_pos;
 out vec3 v_normal;
 out vec4 v_light;
@@ -46,6 +44,9 @@ void main() {
 // Blinn-Phong with a hemisphere ambient and a 3x3 PCF shadow, in linear
 // light; the exact sRGB curve on output.
 const char* kMainFs = R"(#version 330 core
+#extension GL_ARB_shader_image_load_store : require
+// Depth-test before shading even though the receiver pass may discard.
+layout(early_fragment_tests) in;
 in vec3 v_pos;
 in vec3 v_normal;
 in vec4 v_light;
@@ -57,8 +58,11 @@ uniform vec3 u_light_dir;
 uniform vec3 u_light_color;
 uniform vec3 u_sky;
 uniform vec3 u_ground;
-uniform int u_shadows;
-uniform sampler2DShadow u_shadow_map;
+uniform int u_use_static;   // sample the static casters' shadow map
+uniform int u_use_dynamic;  // sample the moving casters' shadow map
+uniform int u_receiver;     // a static surface redrawn: only where a moving shadow falls
+uniform sampler2DShadow u_shadow_static;
+uniform sampler2DShadow u_shadow_dynamic;
 uniform float u_texel;
 out vec4 frag;
 // The sRGB transfer curve by three square roots (Taylor's fit, within
@@ -68,25 +72,28 @@ vec3 to_srgb(vec3 c) {
   vec3 s1 = sqrt(c), s2 = sqrt(s1), s3 = sqrt(s2);
   return clamp(0.585122381 * s1 + 0.783140355 * s2 - 0.368262736 * s3, 0.0, 1.0);
 }
+// Four bilinear-filtered comparisons: a 3x3 texel PCF footprint.
+float shadow(sampler2DShadow map, vec3 p, float bias) {
+  if (p.x < 0.0 || p.x > 1.0 || p.y < 0.0 || p.y > 1.0) return 1.0;
+  float sum = texture(map, vec3(p.xy + vec2(-0.5, -0.5) * u_texel, p.z - bias));
+  sum += texture(map, vec3(p.xy + vec2(0.5, -0.5) * u_texel, p.z - bias));
+  sum += texture(map, vec3(p.xy + vec2(-0.5, 0.5) * u_texel, p.z - bias));
+  sum += texture(map, vec3(p.xy + vec2(0.5, 0.5) * u_texel, p.z - bias));
+  return sum * 0.25;
+}
 void main() {
   vec3 n = normalize(v_normal);
   if (!gl_FrontFacing) n = -n;
   vec3 l = normalize(-u_light_dir);
+  float ndl = max(dot(n, l), 0.0);
+  vec3 p = v_light.xyz * 0.5 + 0.5;  // orthographic: w = 1
+  float bias = 0.0015 + 0.003 * (1.0 - ndl);
+  float lit = 1.0;
+  if (u_use_dynamic != 0) lit = shadow(u_shadow_dynamic, p, bias);
+  if (u_receiver != 0 && lit > 0.999) discard;
+  if (u_use_static != 0) lit = min(lit, shadow(u_shadow_static, p, bias));
   vec3 v = normalize(u_eye - v_pos);
   vec3 h = normalize(l + v);
-  float ndl = max(dot(n, l), 0.0);
-  float lit = 1.0;
-  if (u_shadows != 0) {
-    vec3 p = v_light.xyz * 0.5 + 0.5;  // orthographic: w = 1
-    float bias = 0.0015 + 0.003 * (1.0 - ndl);
-    // Four bilinear-filtered comparisons: a 3x3 texel PCF footprint.
-    float sum = 0.0;
-    sum += texture(u_shadow_map, vec3(p.xy + vec2(-0.5, -0.5) * u_texel, p.z - bias));
-    sum += texture(u_shadow_map, vec3(p.xy + vec2(0.5, -0.5) * u_texel, p.z - bias));
-    sum += texture(u_shadow_map, vec3(p.xy + vec2(-0.5, 0.5) * u_texel, p.z - bias));
-    sum += texture(u_shadow_map, vec3(p.xy + vec2(0.5, 0.5) * u_texel, p.z - bias));
-    lit = (p.x < 0.0 || p.x > 1.0 || p.y < 0.0 || p.y > 1.0) ? 1.0 : sum * 0.25;
-  }
   vec3 ambient = mix(u_ground, u_sky, 0.5 + 0.5 * n.z);
   // Schlick's rational form of pow(cos, shininess): no exp/log per pixel.
   float nh = max(dot(n, h), 0.0);
@@ -161,6 +168,33 @@ GLuint Link(const char* vs, const char* fs) {
 struct GpuMesh {
   GLuint vao = 0, vbo = 0, ibo = 0;
   GLsizei count = 0;
+  Eigen::Vector3f lo = Eigen::Vector3f::Zero(), hi = Eigen::Vector3f::Zero();  // bounds
+};
+
+GLuint MakeShadowTexture(int size) {
+  GLuint t = 0;
+  glGenTextures(1, &t);
+  glBindTexture(GL_TEXTURE_2D, t);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT24, size, size, 0, GL_DEPTH_COMPONENT,
+               GL_UNSIGNED_INT, nullptr);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
+  return t;
+}
+
+// FNV-1a over raw bytes: the key of the static layer.
+struct Hasher {
+  uint64_t h = 1469598103934665603ULL;
+  void Add(const void* p, size_t n) {
+    const auto* b = static_cast<const uint8_t*>(p);
+    for (size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 1099511628211ULL;
+  }
+  template <class T>
+  void Add(const T& v) { Add(&v, sizeof v); }
 };
 
 }  // namespace
@@ -180,7 +214,11 @@ struct Renderer::Impl {
   std::vector<uint8_t> osmesa_buffer;
   GLuint msaa_fbo = 0, msaa_color = 0, msaa_depth = 0;
   GLuint resolve_fbo = 0, resolve_color = 0;
-  GLuint shadow_fbo = 0, shadow_tex = 0;
+  GLuint shadow_fbo = 0, shadow_tex = 0;  // shadow_tex: the moving casters
+  GLuint static_shadow_tex = 0;           // the static casters
+  GLuint static_fbo = 0, static_color = 0, static_depth = 0;  // the cached static layer
+  uint64_t static_key = 0;
+  bool static_valid = false;
   GLuint main_prog = 0, shadow_prog = 0;
   std::vector<GpuMesh> meshes;
   std::vector<uint8_t> rgba;
@@ -235,17 +273,23 @@ Renderer::Renderer(const RendererOptions& o) : impl_(std::make_unique<Impl>()) {
   if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
     throw RenderError("render: the resolve framebuffer is incomplete");
 
+  // The static layer: the same formats as the main target.
+  glGenFramebuffers(1, &m.static_fbo);
+  glBindFramebuffer(GL_FRAMEBUFFER, m.static_fbo);
+  glGenRenderbuffers(1, &m.static_color);
+  glBindRenderbuffer(GL_RENDERBUFFER, m.static_color);
+  glRenderbufferStorageMultisample(GL_RENDERBUFFER, o.samples, GL_RGBA8, o.width, o.height);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, m.static_color);
+  glGenRenderbuffers(1, &m.static_depth);
+  glBindRenderbuffer(GL_RENDERBUFFER, m.static_depth);
+  glRenderbufferStorageMultisample(GL_RENDERBUFFER, o.samples, GL_DEPTH_COMPONENT24, o.width, o.height);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, m.static_depth);
+  if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+    throw RenderError("render: the static-layer framebuffer is incomplete");
+
   if (o.shadow_map > 0) {
-    glGenTextures(1, &m.shadow_tex);
-    glBindTexture(GL_TEXTURE_2D, m.shadow_tex);
-    glTexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT24, o.shadow_map, o.shadow_map, 0,
-                 GL_DEPTH_COMPONENT, GL_UNSIGNED_INT, nullptr);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
+    m.shadow_tex = MakeShadowTexture(o.shadow_map);
+    m.static_shadow_tex = MakeShadowTexture(o.shadow_map);
     glGenFramebuffers(1, &m.shadow_fbo);
     glBindFramebuffer(GL_FRAMEBUFFER, m.shadow_fbo);
     glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, m.shadow_tex, 0);
@@ -277,6 +321,10 @@ Renderer::~Renderer() {
   glDeleteRenderbuffers(1, &m.resolve_color);
   if (m.shadow_fbo) glDeleteFramebuffers(1, &m.shadow_fbo);
   if (m.shadow_tex) glDeleteTextures(1, &m.shadow_tex);
+  if (m.static_shadow_tex) glDeleteTextures(1, &m.static_shadow_tex);
+  glDeleteFramebuffers(1, &m.static_fbo);
+  glDeleteRenderbuffers(1, &m.static_color);
+  glDeleteRenderbuffers(1, &m.static_depth);
   OSMesaDestroyContext(m.ctx);
 }
 
@@ -311,6 +359,10 @@ int Renderer::AddMesh(const Mesh& mesh) {
   glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(mesh.indices.size() * sizeof(uint32_t)),
                mesh.indices.data(), GL_STATIC_DRAW);
   g.count = static_cast<GLsizei>(mesh.indices.size());
+  if (!mesh.positions.empty()) {
+    g.lo = g.hi = mesh.positions[0];
+    for (const auto& p : mesh.positions) g.lo = g.lo.cwiseMin(p), g.hi = g.hi.cwiseMax(p);
+  }
   glBindVertexArray(0);
   m.meshes.push_back(g);
   return static_cast<int>(m.meshes.size()) - 1;
@@ -322,102 +374,200 @@ Image Renderer::Render(const Scene& scene, const Camera& camera) {
   return img;
 }
 
+namespace {
+
+Eigen::Matrix4f ModelOf(const Instance& in) {
+  Eigen::Matrix4f t = in.pose.matrix();
+  t.block<3, 3>(0, 0) = t.block<3, 3>(0, 0) * in.scale.asDiagonal();
+  return t;
+}
+
+}  // namespace
+
 void Renderer::Render(const Scene& scene, const Camera& camera, Image* out) {
   Impl& m = *impl_;
   m.MakeCurrent();
   const int w = m.o.width, h = m.o.height;
-  auto model_of = [](const Instance& in) {
-    Eigen::Matrix4f t = in.pose.matrix();
-    t.block<3, 3>(0, 0) = t.block<3, 3>(0, 0) * in.scale.asDiagonal();
-    return t;
-  };
   for (const Instance& in : scene.instances)
     if (in.mesh < 0 || in.mesh >= static_cast<int>(m.meshes.size()))
       throw RenderError("render: instance refers to mesh " + std::to_string(in.mesh) +
                         ", which was not added");
+  const bool shadows = m.o.shadow_map > 0;
 
   // Light: orthographic from far along -direction, covering the shadow box.
   const Light& L = scene.light;
   Eigen::Vector3f dir = L.direction.normalized();
   Eigen::Vector3f up = std::fabs(dir.z()) > 0.9f ? Eigen::Vector3f::UnitY() : Eigen::Vector3f::UnitZ();
-  Eigen::Matrix4f light_view = LookAt(L.shadow_center - dir * 4.0f, L.shadow_center, up);
-  Eigen::Matrix4f light_vp = Ortho(L.shadow_radius, 0.1f, 8.0f) * light_view;
-
-  double t0 = NowMs();
-  glEnable(GL_DEPTH_TEST);
-  glDepthFunc(GL_LESS);
-  glEnable(GL_CULL_FACE);
-  glCullFace(GL_BACK);
-  if (m.o.shadow_map > 0) {
-    glBindFramebuffer(GL_FRAMEBUFFER, m.shadow_fbo);
-    glViewport(0, 0, m.o.shadow_map, m.o.shadow_map);
-    glClear(GL_DEPTH_BUFFER_BIT);
-    glDisable(GL_CULL_FACE);  // thin and open meshes cast shadows too
-    glUseProgram(m.shadow_prog);
-    GLint u_mvp = m.U(m.shadow_prog, "u_light_mvp");
-    for (const Instance& in : scene.instances) {
-      if (!in.casts_shadow) continue;
-      Eigen::Matrix4f mvp = light_vp * model_of(in);
-      glUniformMatrix4fv(u_mvp, 1, GL_FALSE, mvp.data());
-      glBindVertexArray(m.meshes[in.mesh].vao);
-      glDrawElements(GL_TRIANGLES, m.meshes[in.mesh].count, GL_UNSIGNED_INT, nullptr);
-    }
-    glEnable(GL_CULL_FACE);
-  }
-
-  glFinish(); double t1 = NowMs();
-  glBindFramebuffer(GL_FRAMEBUFFER, m.msaa_fbo);
-  glViewport(0, 0, w, h);
-  Eigen::Vector3f bg = scene.background;
-  auto srgb = [](float c) {
-    c = std::clamp(c, 0.0f, 1.0f);
-    return c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
-  };
-  glClearColor(srgb(bg.x()), srgb(bg.y()), srgb(bg.z()), 1);
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  glUseProgram(m.main_prog);
+  Eigen::Matrix4f light_vp =
+      Ortho(L.shadow_radius, 0.1f, 8.0f) * LookAt(L.shadow_center - dir * 4.0f, L.shadow_center, up);
   Eigen::Matrix4f view = LookAt(camera.eye, camera.target, camera.up);
   Eigen::Matrix4f proj = Perspective(camera.fov_y_degrees, static_cast<float>(w) / h, camera.near_plane,
                                      camera.far_plane);
   Eigen::Matrix4f vp = proj * view;
-  GLuint p = m.main_prog;
-  glUniformMatrix4fv(m.U(p, "u_view_proj"), 1, GL_FALSE, vp.data());
-  // Shadow lookups map clip space [-1, 1] to the texture.
-  glUniformMatrix4fv(m.U(p, "u_light_vp"), 1, GL_FALSE, light_vp.data());
-  glUniform3fv(m.U(p, "u_eye"), 1, camera.eye.data());
-  glUniform3fv(m.U(p, "u_light_dir"), 1, dir.data());
-  glUniform3fv(m.U(p, "u_light_color"), 1, L.color.data());
-  glUniform3fv(m.U(p, "u_sky"), 1, L.sky.data());
-  glUniform3fv(m.U(p, "u_ground"), 1, L.ground.data());
-  glUniform1i(m.U(p, "u_shadows"), m.o.shadow_map > 0 ? 1 : 0);
-  glUniform1f(m.U(p, "u_texel"), m.o.shadow_map > 0 ? 1.0f / m.o.shadow_map : 0.0f);
-  glActiveTexture(GL_TEXTURE0);
-  glBindTexture(GL_TEXTURE_2D, m.shadow_tex);
-  glUniform1i(m.U(p, "u_shadow_map"), 0);
-  GLint u_model = m.U(p, "u_model"), u_normal = m.U(p, "u_normal"), u_albedo = m.U(p, "u_albedo"),
-        u_spec = m.U(p, "u_specular"), u_shin = m.U(p, "u_shininess");
-  for (const Instance& in : scene.instances) {
-    Eigen::Matrix4f model = model_of(in);
-    Eigen::Matrix3f normal = model.block<3, 3>(0, 0).inverse().transpose();
-    glUniformMatrix4fv(u_model, 1, GL_FALSE, model.data());
-    glUniformMatrix3fv(u_normal, 1, GL_FALSE, normal.data());
-    glUniform3fv(u_albedo, 1, in.material.albedo.data());
-    glUniform1f(u_spec, in.material.specular);
-    glUniform1f(u_shin, in.material.shininess);
+
+  auto shadow_pass = [&](GLuint tex, bool static_casters) {
+    glBindFramebuffer(GL_FRAMEBUFFER, m.shadow_fbo);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, tex, 0);
+    glViewport(0, 0, m.o.shadow_map, m.o.shadow_map);
+    glDisable(GL_SCISSOR_TEST);
+    glClear(GL_DEPTH_BUFFER_BIT);
+    glUseProgram(m.shadow_prog);
+    GLint u_mvp = m.U(m.shadow_prog, "u_light_mvp");
+    for (const Instance& in : scene.instances) {
+      if (!in.casts_shadow || in.is_static != static_casters) continue;
+      Eigen::Matrix4f mvp = light_vp * ModelOf(in);
+      glUniformMatrix4fv(u_mvp, 1, GL_FALSE, mvp.data());
+      glBindVertexArray(m.meshes[in.mesh].vao);
+      glDrawElements(GL_TRIANGLES, m.meshes[in.mesh].count, GL_UNSIGNED_INT, nullptr);
+    }
+  };
+  // Draws the static or the moving instances with the main shader.
+  auto draw = [&](bool statics, bool use_static, bool use_dynamic, bool receiver) {
+    GLuint p = m.main_prog;
+    glUseProgram(p);
+    glUniformMatrix4fv(m.U(p, "u_view_proj"), 1, GL_FALSE, vp.data());
+    glUniformMatrix4fv(m.U(p, "u_light_vp"), 1, GL_FALSE, light_vp.data());
+    glUniform3fv(m.U(p, "u_eye"), 1, camera.eye.data());
+    glUniform3fv(m.U(p, "u_light_dir"), 1, dir.data());
+    glUniform3fv(m.U(p, "u_light_color"), 1, L.color.data());
+    glUniform3fv(m.U(p, "u_sky"), 1, L.sky.data());
+    glUniform3fv(m.U(p, "u_ground"), 1, L.ground.data());
+    glUniform1i(m.U(p, "u_use_static"), shadows && use_static);
+    glUniform1i(m.U(p, "u_use_dynamic"), shadows && use_dynamic);
+    glUniform1i(m.U(p, "u_receiver"), receiver);
+    glUniform1f(m.U(p, "u_texel"), shadows ? 1.0f / m.o.shadow_map : 0.0f);
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D, m.static_shadow_tex);
+    glUniform1i(m.U(p, "u_shadow_static"), 0);
+    glActiveTexture(GL_TEXTURE1);
+    glBindTexture(GL_TEXTURE_2D, m.shadow_tex);
+    glUniform1i(m.U(p, "u_shadow_dynamic"), 1);
+    GLint u_model = m.U(p, "u_model"), u_normal = m.U(p, "u_normal"), u_albedo = m.U(p, "u_albedo"),
+          u_spec = m.U(p, "u_specular"), u_shin = m.U(p, "u_shininess");
     // Meshes from files may wind either way: draw both faces.
     glDisable(GL_CULL_FACE);
-    glBindVertexArray(m.meshes[in.mesh].vao);
-    glDrawElements(GL_TRIANGLES, m.meshes[in.mesh].count, GL_UNSIGNED_INT, nullptr);
+    for (const Instance& in : scene.instances) {
+      if (in.is_static != statics) continue;
+      Eigen::Matrix4f model = ModelOf(in);
+      Eigen::Matrix3f normal = model.block<3, 3>(0, 0).inverse().transpose();
+      glUniformMatrix4fv(u_model, 1, GL_FALSE, model.data());
+      glUniformMatrix3fv(u_normal, 1, GL_FALSE, normal.data());
+      glUniform3fv(u_albedo, 1, in.material.albedo.data());
+      glUniform1f(u_spec, in.material.specular);
+      glUniform1f(u_shin, in.material.shininess);
+      glBindVertexArray(m.meshes[in.mesh].vao);
+      glDrawElements(GL_TRIANGLES, m.meshes[in.mesh].count, GL_UNSIGNED_INT, nullptr);
+    }
+  };
+  auto srgb = [](float c) {
+    c = std::clamp(c, 0.0f, 1.0f);
+    return c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
+  };
+
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LEQUAL);
+  glDepthMask(GL_TRUE);
+
+  // 1. The static layer, when the static instances, the camera or the light changed.
+  Hasher key;
+  key.Add(camera);
+  key.Add(L);
+  key.Add(scene.background);
+  size_t num_static = 0;
+  for (const Instance& in : scene.instances) {
+    if (!in.is_static) continue;
+    ++num_static;
+    key.Add(in.mesh);
+    key.Add(in.pose.matrix());
+    key.Add(in.scale);
+    key.Add(in.material);
+    key.Add(in.casts_shadow);
   }
-  glFinish(); double t2 = NowMs();
+  if (!m.static_valid || key.h != m.static_key) {
+    if (shadows) shadow_pass(m.static_shadow_tex, true);
+    glBindFramebuffer(GL_FRAMEBUFFER, m.static_fbo);
+    glViewport(0, 0, w, h);
+    glDisable(GL_SCISSOR_TEST);
+    glClearColor(srgb(scene.background.x()), srgb(scene.background.y()), srgb(scene.background.z()), 1);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    draw(true, true, false, false);
+    m.static_key = key.h;
+    m.static_valid = true;
+  }
+
+  // 2. The moving casters' shadow map.
+  if (shadows) shadow_pass(m.shadow_tex, false);
+
+  // 3. The frame: the static layer, then the moving instances.
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, m.static_fbo);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, m.msaa_fbo);
+  glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT, GL_NEAREST);
+  glBindFramebuffer(GL_FRAMEBUFFER, m.msaa_fbo);
+  glViewport(0, 0, w, h);
+  draw(false, true, true, false);
+
+  // 4. Static surfaces again where the moving casters' shadows can fall:
+  //    the screen box of their bounds swept along the light to the lowest
+  //    static surface; fragments outside a moving shadow are discarded.
+  if (shadows && num_static > 0) {
+    Eigen::Vector3f lo = Eigen::Vector3f::Constant(1e9f), hi = -lo;
+    float floor_z = 1e9f;
+    bool any = false;
+    for (const Instance& in : scene.instances) {
+      const GpuMesh& g = m.meshes[in.mesh];
+      Eigen::Matrix4f model = ModelOf(in);
+      for (int c = 0; c < 8; ++c) {
+        Eigen::Vector3f corner((c & 1) ? g.hi.x() : g.lo.x(), (c & 2) ? g.hi.y() : g.lo.y(),
+                               (c & 4) ? g.hi.z() : g.lo.z());
+        Eigen::Vector3f wc = (model * corner.homogeneous()).head<3>();
+        if (in.is_static) {
+          floor_z = std::min(floor_z, wc.z());
+        } else if (in.casts_shadow) {
+          lo = lo.cwiseMin(wc);
+          hi = hi.cwiseMax(wc);
+          any = true;
+        }
+      }
+    }
+    if (any && dir.z() < -1e-3f) {
+      float x0 = 1e9f, y0 = 1e9f, x1 = -1e9f, y1 = -1e9f;
+      bool behind = false;
+      for (int c = 0; c < 16; ++c) {
+        Eigen::Vector3f p((c & 1) ? hi.x() : lo.x(), (c & 2) ? hi.y() : lo.y(), (c & 4) ? hi.z() : lo.z());
+        if (c & 8) p += dir * ((floor_z - p.z()) / dir.z());  // swept to the lowest surface
+        Eigen::Vector4f clip = vp * p.homogeneous();
+        if (clip.w() <= 1e-4f) {
+          behind = true;
+          break;
+        }
+        float sx = (clip.x() / clip.w() * 0.5f + 0.5f) * w, sy = (clip.y() / clip.w() * 0.5f + 0.5f) * h;
+        x0 = std::min(x0, sx), y0 = std::min(y0, sy), x1 = std::max(x1, sx), y1 = std::max(y1, sy);
+      }
+      int ix0 = 0, iy0 = 0, ix1 = w, iy1 = h;
+      if (!behind) {
+        ix0 = std::clamp(static_cast<int>(std::floor(x0)) - 2, 0, w);
+        iy0 = std::clamp(static_cast<int>(std::floor(y0)) - 2, 0, h);
+        ix1 = std::clamp(static_cast<int>(std::ceil(x1)) + 2, 0, w);
+        iy1 = std::clamp(static_cast<int>(std::ceil(y1)) + 2, 0, h);
+      }
+      if (ix1 > ix0 && iy1 > iy0) {
+        glEnable(GL_SCISSOR_TEST);
+        glScissor(ix0, iy0, ix1 - ix0, iy1 - iy0);
+        glDepthMask(GL_FALSE);
+        draw(true, true, true, true);
+        glDepthMask(GL_TRUE);
+        glDisable(GL_SCISSOR_TEST);
+      }
+    }
+  }
+
+  // 5. Resolve the samples, read back, flip to top-down.
   glBindFramebuffer(GL_READ_FRAMEBUFFER, m.msaa_fbo);
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, m.resolve_fbo);
   glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
   glBindFramebuffer(GL_READ_FRAMEBUFFER, m.resolve_fbo);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
   glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, m.rgba.data());
-  double t3 = NowMs(); static int cnt=0; if (++cnt % 10 == 0) std::fprintf(stderr, "shadow %.1f main %.1f resolve+read %.1f\n", t1-t0, t2-t1, t3-t2);
-  // GL rows are bottom-up; images are top-down.
   out->width = w;
   out->height = h;
   out->rgb.resize(static_cast<size_t>(w) * h * 3);

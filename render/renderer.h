@@ -46,11 +46,16 @@ struct Instance {
   Eigen::Vector3f scale = Eigen::Vector3f::Ones();
   Material material;
   bool casts_shadow = true;
+  /// Static instances (the table, the floor, the disks) are drawn into a
+  /// cached layer that is reused while they, the camera and the light stay
+  /// the same; each frame then shades only the moving instances and the
+  /// part of the static ones their shadows can reach.
+  bool is_static = false;
 };
 
 struct Camera {
-  Eigen::Vector3f eye{1.9f, -1.1f, 1.1f};
-  Eigen::Vector3f target{0.6f, 0.15f, 0.05f};
+  Eigen::Vector3f eye{2.05f, -1.25f, 1.3f};
+  Eigen::Vector3f target{0.55f, 0.12f, 0.18f};
   Eigen::Vector3f up{0, 0, 1};
   float fov_y_degrees = 40;
   float near_plane = 0.05f, far_plane = 20;

@@ -28,6 +28,7 @@ class WorldScene {
     render::Material material;
   };
   std::vector<Part> robot_, fixed_;
+  std::vector<uint8_t> fixed_links_;  // per link: never moves
   int disk_mesh_ = -1, point_mesh_ = -1;
 };
 
