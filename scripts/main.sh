@@ -33,5 +33,11 @@ echo "== agrl demos generate: 50 scripted demonstrations of task 1 on the arm"
 "$agrl" demos info "$out/task1_demos.h5"
 "$agrl" rollout --task "$task" --policy random --seed 1 --csv "$out/task1_random_rollout.csv"
 echo
+echo "== agrl replay / filmstrip: annotated video of demonstration 0"
+"$agrl" replay "$out/task1_demos.h5" --demo 0 --out "$out/task1_demo0.mp4"
+"$agrl" filmstrip "$out/task1_demos.h5" --demo 0 --out "$out/task1_demo0_filmstrip.png"
+"$agrl" fsa "$formula" --predicates "$task" --png "$out/task1_automaton.png" > /dev/null
+echo
 echo "wrote $out/task1_automaton.dot, $out/task1_automaton.json, $out/task1_trace.csv,"
-echo "      $out/task1_demos.h5, $out/task1_random_rollout.csv"
+echo "      $out/task1_demos.h5, $out/task1_random_rollout.csv,"
+echo "      $out/task1_demo0.mp4, $out/task1_demo0_filmstrip.png, $out/task1_automaton.png"
