@@ -39,6 +39,7 @@ add_subdirectory(fsa)
 add_subdirectory(sim)
 add_subdirectory(render)
 add_subdirectory(media)
+add_subdirectory(learn)
 add_subdirectory(app)
 
 if(AGRL_BUILD_TESTS)

@@ -17,4 +17,7 @@ void RegisterSimCommands(CLI::App* app);
 /// `agrl replay`, `agrl render`, `agrl filmstrip`.
 void RegisterMediaCommands(CLI::App* app);
 
+/// `agrl train`, `agrl eval`.
+void RegisterLearnCommands(CLI::App* app);
+
 }  // namespace agrl::app

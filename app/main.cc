@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   agrl::app::RegisterFsaCommands(&app);
   agrl::app::RegisterSimCommands(&app);
   agrl::app::RegisterMediaCommands(&app);
+  agrl::app::RegisterLearnCommands(&app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -55,6 +55,22 @@ Task LoadTask(const std::string& path, const std::vector<std::string>& features)
     throw InputError(Where(path, root["horizon"].Mark()) + ": error: horizon must be a positive integer");
   t.horizon = static_cast<int>(h);
   t.epsilon = number("epsilon", 0.05);
+  if (YAML::Node sh = root["shaped"]) {
+    try {
+      if (sh["regions"]) t.shaped_regions = sh["regions"].as<std::vector<std::string>>();
+      if (sh["ordered"]) t.shaped_ordered = sh["ordered"].as<bool>();
+    } catch (const YAML::Exception&) {
+      throw InputError(Where(path, sh.Mark()) +
+                       ": error: 'shaped' must be {regions: [red, green, blue], ordered: true|false}");
+    }
+    for (const auto& r : t.shaped_regions) {
+      bool known = false;
+      for (const auto& f : features) known = known || f == "dist_" + r;
+      if (!known)
+        throw InputError(Where(path, sh.Mark()) + ": error: shaped region '" + r +
+                         "' has no feature dist_" + r);
+    }
+  }
   if (!root["formula"] || !root["formula"].IsScalar())
     throw InputError(path + ": error: expected a 'formula' key with the task's formula");
   YAML::Node f = root["formula"];

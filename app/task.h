@@ -21,6 +21,10 @@ struct Task {
   int horizon = 100;
   double epsilon = 0.05;
   std::string formula_text;
+  /// The shaped-reward baseline: its regions and whether their order matters
+  /// (r_phi1) or not (r_phi2). From `shaped: {regions: [...], ordered: B}`.
+  std::vector<std::string> shaped_regions = {"red", "green", "blue"};
+  bool shaped_ordered = true;
   std::unique_ptr<fsa::PredicateTable> predicates = std::make_unique<fsa::PredicateTable>();
   fsa::ParseResult parsed;
   fsa::Formula formula() const { return parsed.formula; }

@@ -50,3 +50,7 @@ agrl_add_test(render_test
   SOURCES render/render_test.cc support/image_compare.cc
   LIBS agrl_test_support agrl_app_lib)
 add_dependencies(render_test agrl)
+
+agrl_add_test(learn_test
+  SOURCES learn_test.cc
+  LIBS agrl_test_support agrl::learn)

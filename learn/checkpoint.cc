@@ -1,0 +1,165 @@
+#include "learn/checkpoint.h"
+
+#include <hdf5.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+namespace agrl::learn {
+namespace {
+
+constexpr long long kFormat = 1;
+
+struct H {
+  hid_t id;
+  herr_t (*close)(hid_t);
+  ~H() {
+    if (id >= 0) close(id);
+  }
+};
+
+void Str(hid_t obj, const char* name, const std::string& v) {
+  H type{H5Tcopy(H5T_C_S1), H5Tclose};
+  H5Tset_size(type.id, H5T_VARIABLE);
+  H5Tset_cset(type.id, H5T_CSET_UTF8);
+  H space{H5Screate(H5S_SCALAR), H5Sclose};
+  H a{H5Acreate2(obj, name, type.id, space.id, H5P_DEFAULT, H5P_DEFAULT), H5Aclose};
+  const char* s = v.c_str();
+  H5Awrite(a.id, type.id, &s);
+}
+void Num(hid_t obj, const char* name, double v) {
+  H space{H5Screate(H5S_SCALAR), H5Sclose};
+  H a{H5Acreate2(obj, name, H5T_IEEE_F64LE, space.id, H5P_DEFAULT, H5P_DEFAULT), H5Aclose};
+  H5Awrite(a.id, H5T_NATIVE_DOUBLE, &v);
+}
+void Vec(hid_t f, const char* name, const Eigen::VectorXf& v) {
+  hsize_t n = static_cast<hsize_t>(v.size());
+  H space{H5Screate_simple(1, &n, nullptr), H5Sclose};
+  H d{H5Dcreate2(f, name, H5T_IEEE_F32LE, space.id, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose};
+  H5Dwrite(d.id, H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+}
+
+[[noreturn]] void Fail(const std::string& path, const std::string& what) {
+  throw CheckpointError(path + ": error: " + what);
+}
+
+std::string ReadStr(const std::string& path, hid_t obj, const char* name) {
+  if (H5Aexists(obj, name) <= 0) Fail(path, std::string("missing attribute '") + name + "'");
+  H a{H5Aopen(obj, name, H5P_DEFAULT), H5Aclose};
+  H type{H5Aget_type(a.id), H5Tclose};
+  H mem{H5Tcopy(H5T_C_S1), H5Tclose};
+  H5Tset_size(mem.id, H5T_VARIABLE);
+  H5Tset_cset(mem.id, H5Tget_cset(type.id));
+  char* s = nullptr;
+  if (H5Aread(a.id, mem.id, &s) < 0) Fail(path, std::string("attribute '") + name + "' is not a string");
+  std::string out = s ? s : "";
+  H5free_memory(s);
+  return out;
+}
+double ReadNum(const std::string& path, hid_t obj, const char* name) {
+  if (H5Aexists(obj, name) <= 0) Fail(path, std::string("missing attribute '") + name + "'");
+  H a{H5Aopen(obj, name, H5P_DEFAULT), H5Aclose};
+  double v = 0;
+  if (H5Aread(a.id, H5T_NATIVE_DOUBLE, &v) < 0) Fail(path, std::string("attribute '") + name + "' is not a number");
+  return v;
+}
+void ReadVec(const std::string& path, hid_t f, const char* name, Eigen::VectorXf* v) {
+  if (H5Lexists(f, name, H5P_DEFAULT) <= 0) Fail(path, std::string("missing dataset '") + name + "'");
+  H d{H5Dopen2(f, name, H5P_DEFAULT), H5Dclose};
+  H space{H5Dget_space(d.id), H5Sclose};
+  hsize_t n = 0;
+  if (H5Sget_simple_extent_ndims(space.id) != 1) Fail(path, std::string("'") + name + "' is not 1-D");
+  H5Sget_simple_extent_dims(space.id, &n, nullptr);
+  if (static_cast<long>(n) != v->size())
+    Fail(path, std::string("'") + name + "' has " + std::to_string(n) + " values, expected " +
+                   std::to_string(v->size()) + " (a different network size?)");
+  H5Dread(d.id, H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, v->data());
+  if (!v->allFinite()) Fail(path, std::string("'") + name + "' has NaN or infinite values");
+}
+
+hid_t Open(const std::string& path) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) Fail(path, "no such checkpoint");
+  if (H5Fis_hdf5(path.c_str()) <= 0) Fail(path, "not an HDF5 file");
+  hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (f < 0) Fail(path, "cannot open");
+  return f;
+}
+
+CheckpointMeta Meta(const std::string& path, hid_t f) {
+  if (static_cast<long long>(ReadNum(path, f, "agrl_checkpoint_format")) != kFormat)
+    Fail(path, "unknown checkpoint format version");
+  CheckpointMeta m;
+  m.formula = ReadStr(path, f, "formula");
+  m.env = ReadStr(path, f, "env");
+  m.reward = ReadStr(path, f, "reward");
+  m.obs_size = static_cast<int>(ReadNum(path, f, "obs_size"));
+  m.action_size = static_cast<int>(ReadNum(path, f, "action_size"));
+  m.env_steps = static_cast<long long>(ReadNum(path, f, "env_steps"));
+  m.episodes = static_cast<long long>(ReadNum(path, f, "episodes"));
+  m.action_limit = ReadNum(path, f, "action_limit");
+  return m;
+}
+
+}  // namespace
+
+void SaveCheckpoint(const std::string& path, const Agent& a, const CheckpointMeta& m) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  std::string tmp = path + ".tmp." + std::to_string(getpid());
+  {
+    H f{H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose};
+    if (f.id < 0) throw CheckpointError("cannot write " + path);
+    Num(f.id, "agrl_checkpoint_format", kFormat);
+    Str(f.id, "formula", m.formula);
+    Str(f.id, "env", m.env);
+    Str(f.id, "reward", m.reward);
+    Num(f.id, "obs_size", m.obs_size);
+    Num(f.id, "action_size", m.action_size);
+    Num(f.id, "env_steps", static_cast<double>(m.env_steps));
+    Num(f.id, "episodes", static_cast<double>(m.episodes));
+    Num(f.id, "updates", static_cast<double>(a.updates()));
+    Num(f.id, "action_limit", m.action_limit);
+    Num(f.id, "adam_t_actor", static_cast<double>(a.actor_opt.t));
+    Num(f.id, "adam_t_critic", static_cast<double>(a.critic_opt.t));
+    Vec(f.id, "actor", a.actor.params());
+    Vec(f.id, "critic", a.critic.params());
+    Vec(f.id, "actor_target", a.actor_target.params());
+    Vec(f.id, "critic_target", a.critic_target.params());
+    Vec(f.id, "adam_actor_m", a.actor_opt.m);
+    Vec(f.id, "adam_actor_v", a.actor_opt.v);
+    Vec(f.id, "adam_critic_m", a.critic_opt.m);
+    Vec(f.id, "adam_critic_v", a.critic_opt.v);
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    throw CheckpointError("cannot write " + path);
+  }
+}
+
+CheckpointMeta ReadCheckpointMeta(const std::string& path) {
+  hid_t fid = Open(path);
+  H f{fid, H5Fclose};
+  return Meta(path, f.id);
+}
+
+void LoadCheckpoint(const std::string& path, Agent* a, CheckpointMeta* meta) {
+  hid_t fid = Open(path);
+  H f{fid, H5Fclose};
+  *meta = Meta(path, f.id);
+  ReadVec(path, f.id, "actor", &a->actor.params());
+  ReadVec(path, f.id, "critic", &a->critic.params());
+  ReadVec(path, f.id, "actor_target", &a->actor_target.params());
+  ReadVec(path, f.id, "critic_target", &a->critic_target.params());
+  ReadVec(path, f.id, "adam_actor_m", &a->actor_opt.m);
+  ReadVec(path, f.id, "adam_actor_v", &a->actor_opt.v);
+  ReadVec(path, f.id, "adam_critic_m", &a->critic_opt.m);
+  ReadVec(path, f.id, "adam_critic_v", &a->critic_opt.v);
+  a->actor_opt.t = static_cast<long long>(ReadNum(path, f.id, "adam_t_actor"));
+  a->critic_opt.t = static_cast<long long>(ReadNum(path, f.id, "adam_t_critic"));
+  a->updates_ = static_cast<long long>(ReadNum(path, f.id, "updates"));
+}
+
+}  // namespace agrl::learn

@@ -1,0 +1,121 @@
+#include "learn/ddpg.h"
+
+#include <algorithm>
+#include <cmath>
+#if defined(__SSE__)
+#include <xmmintrin.h>
+#endif
+
+namespace agrl::learn {
+namespace {
+std::vector<int> Sizes(int in, const std::vector<int>& hidden, int out) {
+  std::vector<int> s = {in};
+  s.insert(s.end(), hidden.begin(), hidden.end());
+  s.push_back(out);
+  return s;
+}
+std::mt19937_64& Seeded(std::mt19937_64& rng) { return rng; }
+}  // namespace
+
+Agent::Agent(int o, int a, const AgentConfig& c, uint64_t seed)
+    : actor([&] {
+        std::mt19937_64 rng(seed * 2 + 1);
+        return Mlp(Sizes(o, c.hidden, a), Output::kTanh, Seeded(rng), 0.1f);
+      }()),
+      critic([&] {
+        std::mt19937_64 rng(seed * 2 + 2);
+        return Mlp(Sizes(o + a, c.hidden, 1), Output::kLinear, Seeded(rng), 0.1f);
+      }()),
+      actor_target(actor), critic_target(critic),
+      actor_opt(actor.num_params(), c.actor_lr), critic_opt(critic.num_params(), c.critic_lr),
+      config(c), obs_size_(o), action_size_(a) {
+  g_actor_.setZero(actor.num_params());
+  g_critic_.setZero(critic.num_params());
+  g_dummy_.setZero(critic.num_params());
+}
+
+void Agent::Act(const float* obs, float* action) const { actor.Predict(obs, action); }
+
+float Agent::lambda() const {
+  double f = std::min(1.0, static_cast<double>(updates_) / std::max<long long>(1, config.bc_decay_updates));
+  return static_cast<float>(config.bc_lambda_start + f * (config.bc_lambda_end - config.bc_lambda_start));
+}
+
+// Subnormal floats (Adam's second moments of tiny gradients) are 100 times
+// slower on x86: flush them to zero (the same on every run).
+void FlushDenormals() {
+#if defined(__SSE__)
+  _mm_setcsr(_mm_getcsr() | 0x8040);  // FTZ | DAZ
+#endif
+}
+
+Losses Agent::Update(Batch& b, int num_demo, Eigen::VectorXf* td) {
+  FlushDenormals();
+  const int n = static_cast<int>(b.obs.cols());
+  Losses L;
+  // Critic: y = r + gamma * (1 - terminal) * Q'(s', pi'(s')).
+  const Eigen::MatrixXf& a_next = actor_target.Forward(b.next_obs);
+  sa_next_.resize(obs_size_ + action_size_, n);
+  sa_next_.topRows(obs_size_) = b.next_obs;
+  sa_next_.bottomRows(action_size_) = a_next;
+  Eigen::VectorXf y = critic_target.Forward(sa_next_).row(0).transpose();
+  y = b.rewards + config.gamma * b.not_terminal.cwiseProduct(y);
+  sa_.resize(obs_size_ + action_size_, n);
+  sa_.topRows(obs_size_) = b.obs;
+  sa_.bottomRows(action_size_) = b.actions;
+  Eigen::VectorXf q = critic.Forward(sa_).row(0).transpose();
+  *td = q - y;
+  L.critic = b.weights.cwiseProduct(td->cwiseProduct(*td)).sum() / n;
+  dq_.resize(1, n);
+  dq_.row(0) = (2.0f / n) * b.weights.cwiseProduct(*td).transpose();
+  g_critic_.setZero();
+  critic.Backward(dq_, &g_critic_);
+  critic_opt.Step(&critic.params(), g_critic_);
+
+  if (updates_ < config.critic_warmup) {
+    SoftUpdate(critic.params(), config.tau, &critic_target.params());
+    ++updates_;
+    return L;
+  }
+  // Actor: -mean Q(s, pi(s)) / scale + lambda * BC on the demonstration columns.
+  const Eigen::MatrixXf& a_pi = actor.Forward(b.obs);
+  sa_.bottomRows(action_size_) = a_pi;
+  Eigen::VectorXf q_pi = critic.Forward(sa_).row(0).transpose();
+  float scale = config.normalize_q ? std::max(1e-3f, q_pi.cwiseAbs().mean()) : 1.0f;
+  L.actor = -q_pi.mean() / scale;
+  dq_.setConstant(-1.0f / (n * scale));
+  g_dummy_.setZero();
+  critic.Backward(dq_, &g_dummy_, &dx_);
+  da_ = dx_.bottomRows(action_size_);
+  if (num_demo > 0) {
+    float lam = lambda();
+    Eigen::MatrixXf diff = a_pi.rightCols(num_demo) - b.actions.rightCols(num_demo);
+    L.bc = diff.squaredNorm() / num_demo;
+    da_.rightCols(num_demo) += (2.0f * lam / num_demo) * diff;
+  }
+  g_actor_.setZero();
+  actor.Backward(da_, &g_actor_);
+  actor_opt.Step(&actor.params(), g_actor_);
+
+  SoftUpdate(actor.params(), config.tau, &actor_target.params());
+  SoftUpdate(critic.params(), config.tau, &critic_target.params());
+  ++updates_;
+  return L;
+}
+
+float Agent::CloneStep(const Batch& d) {
+  FlushDenormals();
+  const int n = static_cast<int>(d.obs.cols());
+  const Eigen::MatrixXf& a = actor.Forward(d.obs);
+  Eigen::MatrixXf diff = a - d.actions;
+  g_actor_.setZero();
+  actor.Backward((2.0f / n) * diff, &g_actor_);
+  actor_opt.Step(&actor.params(), g_actor_);
+  return diff.squaredNorm() / n;
+}
+
+bool Agent::finite() const {
+  return actor.params().allFinite() && critic.params().allFinite();
+}
+
+}  // namespace agrl::learn

@@ -1,0 +1,66 @@
+#pragma once
+// DDPG (Lillicrap et al.) with a behaviour-cloning term (the paper, after
+// Nair et al.): L_actor = -mean Q(s, pi(s)) + lambda * mean ||pi(s) - a||^2
+// over the demonstration part of each batch, lambda decayed linearly.
+// Actions inside the networks are normalised to [-1, 1].
+
+#include <Eigen/Core>
+#include <random>
+#include <vector>
+
+#include "learn/mlp.h"
+#include "learn/replay.h"
+
+namespace agrl::learn {
+
+struct AgentConfig {
+  std::vector<int> hidden = {100, 100, 100};  ///< the paper: 3 x 100 ReLU
+  float actor_lr = 3e-4f, critic_lr = 3e-4f;
+  float gamma = 0.99f;
+  float tau = 0.005f;  ///< soft target update
+  float bc_lambda_start = 0.8f, bc_lambda_end = 0.1f;
+  long long bc_decay_updates = 30000;
+  /// Updates that train only the critic first, so that the actor does not
+  /// follow a random Q away from its behaviour-cloned start.
+  long long critic_warmup = 1000;
+  /// Scale the actor's Q term by 1 / mean |Q| (as TD3+BC does): the balance
+  /// with the cloning term then does not depend on the reward's scale.
+  bool normalize_q = false;
+};
+
+struct Losses {
+  float critic = 0, actor = 0, bc = 0;
+};
+
+class Agent {
+ public:
+  Agent(int obs_size, int action_size, const AgentConfig& config, uint64_t seed);
+
+  /// pi(s) in [-1, 1]^action_size; no allocation.
+  void Act(const float* obs, float* action) const;
+  /// One update on `batch` whose last `num_demo` columns come from
+  /// demonstrations; writes the TD errors (one per column).
+  Losses Update(Batch& batch, int num_demo, Eigen::VectorXf* td);
+  /// One behaviour-cloning step (Adam on mean ||pi(s) - a||^2).
+  float CloneStep(const Batch& demos);
+  float lambda() const;
+  /// Targets = the current networks (after behaviour cloning).
+  void SyncTargets() {
+    actor_target.params() = actor.params();
+    critic_target.params() = critic.params();
+  }
+  long long updates() const { return updates_; }
+  bool finite() const;
+
+  Mlp actor, critic, actor_target, critic_target;
+  Adam actor_opt, critic_opt;
+  AgentConfig config;
+  long long updates_ = 0;
+
+ private:
+  int obs_size_, action_size_;
+  Eigen::MatrixXf sa_, sa_next_, dq_, dx_, da_;
+  Eigen::VectorXf g_actor_, g_critic_, g_dummy_;
+};
+
+}  // namespace agrl::learn

@@ -1,0 +1,193 @@
+#include <algorithm>
+#include <cmath>
+
+#include "fsa/internal/check.h"
+#include "learn/env.h"
+
+namespace agrl::learn {
+namespace {
+
+// The automaton run over an env's states.
+class Tracker {
+ public:
+  Tracker(const Env& env, const fsa::Automaton& a)
+      : a_(a), atoms_(a.atoms(), env.feature_names()), features_(env.feature_names().size()),
+        rho_(a.atoms().size() + 1) {}
+
+  // Reads the env's current state: updates rho and returns its letter.
+  uint64_t Read(const Env& env) {
+    env.Features(features_.data());
+    uint64_t letter = 0;
+    atoms_.Evaluate(features_.data(), rho_.data(), &letter);
+    return letter;
+  }
+  const std::vector<double>& rho() const { return rho_; }
+  const std::vector<double>& features() const { return features_; }
+  const fsa::Automaton& automaton() const { return a_; }
+
+ private:
+  const fsa::Automaton& a_;
+  fsa::AtomEvaluator atoms_;
+  std::vector<double> features_, rho_;
+};
+
+class ProductMdp final : public Mdp {
+ public:
+  ProductMdp(Env& env, const fsa::Automaton& a, const ProductOptions& o)
+      : env_(env), a_(a), o_(o), tracker_(env, a) {
+    for (const auto& s : a.states())
+      if (!s.accepting && !s.trap) start_states_.push_back(s.id);
+  }
+  int observation_size() const override { return env_.observation_size() + a_.num_states(); }
+  int action_size() const override { return env_.action_size(); }
+  double action_limit() const override { return env_.action_limit(); }
+  const Env& env() const override { return env_; }
+  int q() const override { return q_; }
+  void HoldQ(int q) override { hold_ = q; }
+
+  void Reset(uint64_t seed, bool curriculum) override {
+    env_.Reset(seed);
+    std::mt19937_64 rng(seed ^ 0xa5a5a5a5ULL);
+    int before = a_.initial();
+    if (curriculum && !start_states_.empty()) before = start_states_[rng() % start_states_.size()];
+    q_ = hold_ >= 0 ? hold_ : a_.Step(before, tracker_.Read(env_));
+    steps_ = 0;
+  }
+
+  Transition Step(const double* action) override {
+    EnvStep s = env_.Step(action);
+    uint64_t letter = tracker_.Read(env_);
+    Transition t;
+    t.reward = a_.Reward(q_, tracker_.rho().data(), o_.rho_max);
+    int next = hold_ >= 0 ? hold_ : a_.Step(q_, letter);
+    if (hold_ < 0) q_ = next;
+    t.success = hold_ < 0 && q_ == a_.final_state();
+    bool failure = hold_ < 0 && q_ == a_.trap_state();
+    if (t.success) t.reward += o_.success_bonus;
+    if (failure) t.reward -= o_.failure_penalty;
+    ++steps_;
+    if ((failure || s.terminated) && !t.success && o_.penalize_early_end)
+      t.reward += EarlyEndPenalty(env_.horizon() - steps_, -o_.rho_max, o_.gamma);
+    t.terminal = t.success || failure || s.terminated;
+    t.done = t.terminal || s.truncated;
+    return t;
+  }
+
+  void Observe(double* obs) const override {
+    env_.Observe(obs);
+    double* onehot = obs + env_.observation_size();
+    std::fill(onehot, onehot + a_.num_states(), 0.0);
+    onehot[q_] = 1.0;
+  }
+
+ private:
+  Env& env_;
+  const fsa::Automaton& a_;
+  ProductOptions o_;
+  Tracker tracker_;
+  std::vector<int> start_states_;
+  int q_ = 0, hold_ = -1, steps_ = 0;
+};
+
+class ShapedMdp final : public Mdp {
+ public:
+  ShapedMdp(Env& env, const fsa::Automaton& a, const std::vector<std::string>& regions, bool ordered,
+            double epsilon, double gamma)
+      : env_(env), a_(a), tracker_(env, a), ordered_(ordered), epsilon_(epsilon), gamma_(gamma) {
+    for (const auto& r : regions) {
+      int idx = -1;
+      for (size_t i = 0; i < env.feature_names().size(); ++i)
+        if (env.feature_names()[i] == "dist_" + r) idx = static_cast<int>(i);
+      AGRL_CHECK(idx >= 0, "shaped reward: the env has no dist_<region> feature");
+      dist_index_.push_back(idx);
+    }
+    AGRL_CHECK(regions.size() <= 8, "at most 8 regions");
+    dist_.resize(regions.size());
+  }
+  int observation_size() const override { return env_.observation_size(); }
+  int action_size() const override { return env_.action_size(); }
+  double action_limit() const override { return env_.action_limit(); }
+  const Env& env() const override { return env_; }
+  int q() const override { return q_; }
+  void HoldQ(int) override {}
+
+  void Reset(uint64_t seed, bool) override {
+    env_.Reset(seed);
+    q_ = a_.Step(a_.initial(), tracker_.Read(env_));
+    b_ = 0;
+    steps_ = 0;
+    UpdateBits();
+  }
+
+  Transition Step(const double* action) override {
+    EnvStep s = env_.Step(action);
+    q_ = a_.Step(q_, tracker_.Read(env_));
+    for (size_t i = 0; i < dist_.size(); ++i) dist_[i] = tracker_.features()[dist_index_[i]];
+    Transition t;
+    t.reward = ShapedReward(b_, dist_, ordered_, epsilon_);
+    UpdateBits();
+    t.success = q_ == a_.final_state();
+    ++steps_;
+    if (s.terminated && !t.success) t.reward += EarlyEndPenalty(env_.horizon() - steps_, -2.0, gamma_);
+    t.terminal = t.success || s.terminated;
+    t.done = t.terminal || s.truncated;
+    return t;
+  }
+
+  void Observe(double* obs) const override { env_.Observe(obs); }
+
+ private:
+  void UpdateBits() {
+    for (size_t i = 0; i < dist_index_.size(); ++i)
+      if (tracker_.features()[dist_index_[i]] < epsilon_) {
+        // Ordered: a region counts once the ones before it are done (b = 100, 110, ...).
+        if (!ordered_ || b_ == (1u << i) - 1) b_ |= 1u << i;
+      }
+  }
+
+  Env& env_;
+  const fsa::Automaton& a_;
+  Tracker tracker_;
+  bool ordered_;
+  double epsilon_, gamma_;
+  int steps_ = 0;
+  std::vector<int> dist_index_;
+  std::vector<double> dist_;
+  unsigned b_ = 0;
+  int q_ = 0;
+};
+
+}  // namespace
+
+double EarlyEndPenalty(int remaining, double worst, double gamma) {
+  if (remaining <= 0) return 0;
+  return worst * (1 - std::pow(gamma, remaining)) / (1 - gamma);
+}
+
+double ShapedReward(unsigned b, const std::vector<double>& dist, bool ordered, double eps) {
+  const unsigned n = static_cast<unsigned>(dist.size()), all = (1u << n) - 1;
+  if (b == all) return -2;  // "otherwise": nothing left to reward
+  if (ordered) {
+    // r_phi1: the next region in order, if b is a prefix (000, 100, 110).
+    for (unsigned i = 0; i < n; ++i)
+      if (b == (1u << i) - 1) return eps - dist[i];
+    return -2;
+  }
+  // r_phi2: the best of the regions not yet reached.
+  double best = -1e300;
+  for (unsigned i = 0; i < n; ++i)
+    if (!(b >> i & 1)) best = std::max(best, eps - dist[i]);
+  return best;
+}
+
+std::unique_ptr<Mdp> MakeProductMdp(Env& env, const fsa::Automaton& a, const ProductOptions& o) {
+  return std::make_unique<ProductMdp>(env, a, o);
+}
+
+std::unique_ptr<Mdp> MakeShapedMdp(Env& env, const fsa::Automaton& a,
+                                   const std::vector<std::string>& regions, bool ordered, double eps,
+                                   double gamma) {
+  return std::make_unique<ShapedMdp>(env, a, regions, ordered, eps, gamma);
+}
+
+}  // namespace agrl::learn

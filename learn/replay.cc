@@ -1,0 +1,102 @@
+#include "learn/replay.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "fsa/internal/check.h"
+
+namespace agrl::learn {
+
+SumTree::SumTree(int capacity) : capacity_(capacity), leaves_(1) {
+  while (leaves_ < capacity) leaves_ *= 2;
+  tree_.assign(2 * leaves_, 0.0);
+}
+
+void SumTree::Set(int i, double p) {
+  int k = leaves_ + i;
+  tree_[k] = p;
+  for (k /= 2; k >= 1; k /= 2) tree_[k] = tree_[2 * k] + tree_[2 * k + 1];
+}
+
+int SumTree::Find(double mass) const {
+  int k = 1;
+  while (k < leaves_) {
+    if (mass < tree_[2 * k] || tree_[2 * k + 1] <= 0) {
+      k = 2 * k;
+    } else {
+      mass -= tree_[2 * k];
+      k = 2 * k + 1;
+    }
+  }
+  return std::min(k - leaves_, capacity_ - 1);
+}
+
+void Batch::Resize(int o, int a, int n) {
+  obs.resize(o, n);
+  next_obs.resize(o, n);
+  actions.resize(a, n);
+  rewards.resize(n);
+  not_terminal.resize(n);
+  weights.resize(n);
+  indices.resize(n);
+}
+
+ReplayBuffer::ReplayBuffer(int capacity, int o, int a, bool prioritized, double alpha)
+    : obs(o, capacity), next_obs(o, capacity), actions(a, capacity), rewards(capacity),
+      not_terminal(capacity), capacity_(capacity), prioritized_(prioritized), alpha_(alpha),
+      tree_(prioritized ? capacity : 1) {}
+
+void ReplayBuffer::Add(const float* o, const float* a, float r, const float* o2, bool terminal) {
+  int i = head_;
+  obs.col(i) = Eigen::Map<const Eigen::VectorXf>(o, obs.rows());
+  next_obs.col(i) = Eigen::Map<const Eigen::VectorXf>(o2, obs.rows());
+  actions.col(i) = Eigen::Map<const Eigen::VectorXf>(a, actions.rows());
+  rewards[i] = r;
+  not_terminal[i] = terminal ? 0.0f : 1.0f;
+  if (prioritized_) tree_.Set(i, std::pow(max_priority_, alpha_));  // new samples: the top priority
+  head_ = (head_ + 1) % capacity_;
+  size_ = std::min(size_ + 1, capacity_);
+}
+
+void ReplayBuffer::Sample(std::mt19937_64& rng, int n, int offset, double beta, Batch* b) const {
+  AGRL_CHECK(size_ > 0, "sampling an empty buffer");
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  double max_w = 0;
+  for (int k = 0; k < n; ++k) {
+    int i;
+    double w = 1.0;
+    if (prioritized_) {
+      // Stratified: one draw per equal slice of the total priority.
+      double total = tree_.Total();
+      double mass = (k + u(rng)) * total / n;
+      i = tree_.Find(std::min(mass, total * (1 - 1e-12)));
+      double p = tree_.Get(i) / total;
+      w = std::pow(size_ * p, -beta);
+      max_w = std::max(max_w, w);
+    } else {
+      i = static_cast<int>(rng() % static_cast<uint64_t>(size_));
+    }
+    int c = offset + k;
+    b->obs.col(c) = obs.col(i);
+    b->next_obs.col(c) = next_obs.col(i);
+    b->actions.col(c) = actions.col(i);
+    b->rewards[c] = rewards[i];
+    b->not_terminal[c] = not_terminal[i];
+    b->weights[c] = static_cast<float>(w);
+    b->indices[c] = i;
+  }
+  if (prioritized_ && max_w > 0)
+    for (int k = 0; k < n; ++k) b->weights[offset + k] /= static_cast<float>(max_w);
+}
+
+void ReplayBuffer::UpdatePriorities(const std::vector<int>& slots, const Eigen::VectorXf& td, int offset,
+                                    int n) {
+  if (!prioritized_) return;
+  for (int k = 0; k < n; ++k) {
+    double p = std::fabs(td[offset + k]) + 1e-3;
+    max_priority_ = std::max(max_priority_, p);
+    tree_.Set(slots[offset + k], std::pow(p, alpha_));
+  }
+}
+
+}  // namespace agrl::learn

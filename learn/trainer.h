@@ -1,0 +1,98 @@
+#pragma once
+// The training loop of the paper (Algorithm 1 with DDPG + PER + a
+// demonstration buffer): behaviour cloning first, then cycles of
+// exploration episodes and updates, evaluations every N env steps appended
+// to progress.csv.
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "fsa/automaton.h"
+#include "learn/ddpg.h"
+#include "learn/env.h"
+#include "learn/replay.h"
+
+namespace agrl::learn {
+
+struct TrainConfig {
+  std::string preset = "fast";
+  long long total_steps = 200000;     ///< env steps
+  int episodes_per_cycle = 5;         ///< exploration episodes before each round of updates
+  int updates_per_cycle = 10;         ///< the paper: 5 episodes, then 10 updates
+  double updates_per_step = 0;        ///< when > 0: this many updates per env step collected instead
+  int batch_interaction = 32, batch_demo = 32;
+  double exploration_noise = 0.2;     ///< Gaussian, in units of the action limit
+  bool curriculum = true;             ///< random initial automaton state (the paper)
+  long long eval_every = 25000;       ///< env steps; the paper: 25,000
+  int eval_episodes = 10;
+  int bc_updates = 2000;              ///< behaviour-cloning steps before RL (0: none)
+  int replay_capacity = 1000000;
+  bool prioritized = true;
+  double per_alpha = 0.6, per_beta_start = 0.4;
+  long long warmup_steps = 1000;      ///< random actions before the first update
+  uint64_t seed = 0;
+  AgentConfig agent;
+};
+
+/// The paper's preset (5 episodes, 10 updates, lr 3e-4, gamma 0.99, 32 + 32)
+/// and the default "fast" one.
+TrainConfig Preset(const std::string& name);
+
+/// One demonstration transition in the MDP's observation space.
+struct DemoTransition {
+  std::vector<float> obs, action, next_obs;  ///< action normalised to [-1, 1]
+  float reward = 0;
+  bool terminal = false;
+};
+
+struct EvalResult {
+  int episodes = 0;
+  double success_rate = 0;
+  double steps_to_finish_mean = 0;  ///< over successful episodes (horizon when none)
+  double robustness_mean = 0, robustness_std = 0;
+};
+
+/// Runs `episodes` deterministic episodes from q0 (or with q held) and
+/// scores them: success (qf reached), steps, robustness of the trajectory.
+EvalResult Evaluate(Mdp& mdp, const Agent& agent, fsa::Formula phi, int episodes, uint64_t seed,
+                    int hold_q = -1,
+                    const std::function<void(int episode, int step, const Mdp&)>& on_step = {});
+
+struct ProgressRow {
+  long long env_steps = 0, updates = 0, episodes = 0;
+  double seconds = 0;
+  EvalResult eval;
+  Losses losses;
+};
+
+class Trainer {
+ public:
+  Trainer(Mdp& mdp, fsa::Formula phi, const TrainConfig& config, std::vector<DemoTransition> demos);
+  /// Runs to total_steps (or until `stop()` says so); calls `on_eval`
+  /// after every evaluation. Returns the last evaluation.
+  EvalResult Run(const std::function<void(const ProgressRow&)>& on_eval,
+                 const std::function<bool()>& stop = {});
+  Agent& agent() { return agent_; }
+  long long env_steps() const { return env_steps_; }
+
+ private:
+  void Explore(int episodes);
+  void UpdateRound(long long steps_collected);
+
+  Mdp& mdp_;
+  fsa::Formula phi_;
+  TrainConfig c_;
+  Agent agent_;
+  ReplayBuffer replay_, demos_;
+  std::mt19937_64 rng_;
+  Batch batch_, demo_batch_;
+  Eigen::VectorXf td_;
+  long long env_steps_ = 0, episodes_ = 0;
+  Losses last_;
+  std::vector<float> obs_, next_obs_, act_;
+  std::vector<double> act_env_;
+};
+
+}  // namespace agrl::learn

@@ -1,0 +1,241 @@
+// learn: gradients against finite differences, the sum tree and PER
+// sampling, the FSA-augmented MDP's rewards, the shaped reward, checkpoints.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <map>
+
+#include "fsa/parse.h"
+#include "learn/checkpoint.h"
+#include "learn/ddpg.h"
+#include "learn/env.h"
+#include "learn/mlp.h"
+#include "learn/replay.h"
+#include "tests/support/run.h"
+
+namespace agrl::learn {
+namespace {
+
+// d(sum w . f(x))/dparams and /dx against central differences (in double
+// precision the networks are float, so a 1e-2 relative tolerance).
+TEST(Mlp, GradientsMatchFiniteDifferences) {
+  for (Output out : {Output::kLinear, Output::kTanh}) {
+    std::mt19937_64 rng(3);
+    Mlp net({5, 7, 6, 3}, out, rng);
+    Eigen::MatrixXf x = Eigen::MatrixXf::Random(5, 4);
+    Eigen::MatrixXf w = Eigen::MatrixXf::Random(3, 4);
+    auto loss = [&](Mlp& n, const Eigen::MatrixXf& in) {
+      return static_cast<double>((n.Forward(in).array() * w.array()).sum());
+    };
+    loss(net, x);
+    Eigen::VectorXf grad = Eigen::VectorXf::Zero(net.num_params());
+    Eigen::MatrixXf dx;
+    net.Backward(w, &grad, &dx);
+    const float h = 1e-2f;
+    int checked = 0;
+    for (int k = 0; k < net.num_params(); k += 3) {
+      float saved = net.params()[k];
+      net.params()[k] = saved + h;
+      double lp = loss(net, x);
+      net.params()[k] = saved - h;
+      double lm = loss(net, x);
+      net.params()[k] = saved;
+      double fd = (lp - lm) / (2 * h);
+      EXPECT_NEAR(grad[k], fd, 1e-2 * std::max(1.0, std::fabs(fd))) << "param " << k;
+      ++checked;
+    }
+    for (int i = 0; i < 5; ++i)
+      for (int j = 0; j < 4; ++j) {
+        Eigen::MatrixXf xp = x, xm = x;
+        xp(i, j) += h;
+        xm(i, j) -= h;
+        double fd = (loss(net, xp) - loss(net, xm)) / (2 * h);
+        EXPECT_NEAR(dx(i, j), fd, 1e-2 * std::max(1.0, std::fabs(fd)));
+      }
+    EXPECT_GT(checked, 20);
+  }
+}
+
+TEST(Mlp, PredictEqualsBatchedForward) {
+  std::mt19937_64 rng(1);
+  Mlp net({4, 10, 2}, Output::kTanh, rng);
+  Eigen::MatrixXf x = Eigen::MatrixXf::Random(4, 3);
+  Eigen::MatrixXf y = net.Forward(x);
+  for (int j = 0; j < 3; ++j) {
+    float out[2];
+    net.Predict(x.col(j).data(), out);
+    EXPECT_NEAR(out[0], y(0, j), 1e-6);
+    EXPECT_NEAR(out[1], y(1, j), 1e-6);
+  }
+}
+
+TEST(Replay, SumTreeTotalsAndFind) {
+  SumTree t(5);
+  double p[5] = {1, 0, 3, 0.5, 2.5};
+  for (int i = 0; i < 5; ++i) t.Set(i, p[i]);
+  EXPECT_DOUBLE_EQ(t.Total(), 7.0);
+  EXPECT_EQ(t.Find(0.5), 0);
+  EXPECT_EQ(t.Find(1.0), 2);  // leaf 1 has no mass
+  EXPECT_EQ(t.Find(3.99), 2);
+  EXPECT_EQ(t.Find(4.2), 3);
+  EXPECT_EQ(t.Find(6.9), 4);
+  t.Set(2, 0);
+  EXPECT_DOUBLE_EQ(t.Total(), 4.0);
+  EXPECT_EQ(t.Find(1.2), 3);
+}
+
+// Prioritized sampling draws slot i with probability p_i^alpha / sum: a
+// chi-square test over 200,000 draws (seeded), and importance weights
+// (N P(i))^-beta normalised by their maximum.
+TEST(Replay, PrioritizedSamplingIsProportional) {
+  ReplayBuffer rb(8, 1, 1, true, 1.0);
+  float o = 0, a = 0;
+  for (int i = 0; i < 8; ++i) rb.Add(&o, &a, 0, &o, false);
+  Batch b;
+  b.Resize(1, 1, 8);
+  Eigen::VectorXf td(8);
+  for (int i = 0; i < 8; ++i) {
+    b.indices[i] = i;
+    td[i] = static_cast<float>(i + 1) - 1e-3f;  // priorities 1..8
+  }
+  rb.UpdatePriorities(b.indices, td, 0, 8);
+  std::mt19937_64 rng(42);
+  std::vector<int> counts(8, 0);
+  const int draws = 200000;
+  Batch s;
+  s.Resize(1, 1, 8);
+  for (int k = 0; k < draws / 8; ++k) {
+    rb.Sample(rng, 8, 0, 0.5, &s);
+    for (int j = 0; j < 8; ++j) ++counts[s.indices[j]];
+  }
+  double chi2 = 0;
+  for (int i = 0; i < 8; ++i) {
+    double expected = draws * (i + 1) / 36.0;
+    chi2 += (counts[i] - expected) * (counts[i] - expected) / expected;
+  }
+  EXPECT_LT(chi2, 24.3);  // p = 0.001 for 7 degrees of freedom
+  rb.Sample(rng, 8, 0, 0.5, &s);
+  for (int j = 0; j < 8; ++j) {
+    double p = (s.indices[j] + 1) / 36.0, pmin = 1 / 36.0;
+    EXPECT_NEAR(s.weights[j], std::pow(8 * p, -0.5) / std::pow(8 * pmin, -0.5), 1e-5);
+  }
+}
+
+// A one-dimensional Env: the point moves along x; feature dist_red = |x - 1|.
+class LineEnv : public Env {
+ public:
+  int observation_size() const override { return 1; }
+  int action_size() const override { return 1; }
+  double action_limit() const override { return 1; }
+  const std::vector<std::string>& feature_names() const override { return names_; }
+  int horizon() const override { return 10; }
+  void Reset(uint64_t) override { x_ = 0, t_ = 0; }
+  EnvStep Step(const double* a) override {
+    x_ += a[0];
+    return {false, ++t_ >= 10};
+  }
+  void Observe(double* o) const override { o[0] = x_; }
+  void Features(double* f) const override {
+    f[0] = std::fabs(x_ - 1);
+    f[1] = std::fabs(x_ - 2);
+  }
+  double x_ = 0;
+  int t_ = 0;
+  std::vector<std::string> names_ = {"dist_red", "dist_green"};
+};
+
+TEST(ProductMdp, RewardsAndQOnHandMadeTrajectory) {
+  fsa::PredicateTable preds;
+  preds.Define("red", fsa::Source{"t", "dist_red < 0.1"});
+  preds.Define("green", fsa::Source{"t", "dist_green < 0.1"});
+  fsa::ParseOptions o;
+  o.predicates = &preds;
+  fsa::Automaton a = fsa::Automaton::Build(fsa::Parse("F (red & F green)", o).formula);
+  LineEnv env;
+  auto mdp = MakeProductMdp(env, a);
+  mdp->Reset(0, false);
+  EXPECT_EQ(mdp->q(), 0);
+  std::vector<double> obs(mdp->observation_size());
+  mdp->Observe(obs.data());
+  EXPECT_EQ(obs.size(), 1u + a.num_states());
+  EXPECT_EQ(obs[1], 1.0);  // one-hot q0
+  double step = 0.5;
+  Transition t = mdp->Step(&step);  // x = 0.5: reward rho(s1, D_q0 = red) = 0.1 - 0.5
+  EXPECT_NEAR(t.reward, -0.4, 1e-12);
+  EXPECT_EQ(mdp->q(), 0);
+  t = mdp->Step(&step);  // x = 1: in red; reward 0.1 - 0 = 0.1; q -> q1
+  EXPECT_NEAR(t.reward, 0.1, 1e-12);
+  EXPECT_EQ(a.states()[mdp->q()].name, "q1");
+  t = mdp->Step(&step);  // x = 1.5: D_q1 = green: 0.1 - 0.5
+  EXPECT_NEAR(t.reward, -0.4, 1e-12);
+  t = mdp->Step(&step);  // x = 2: green: success
+  EXPECT_NEAR(t.reward, 0.1, 1e-12);
+  EXPECT_TRUE(t.success);
+  EXPECT_TRUE(t.done);
+  EXPECT_TRUE(t.terminal);
+  // The curriculum starts in random non-final states.
+  std::map<int, int> starts;
+  for (int s = 0; s < 100; ++s) {
+    mdp->Reset(s, true);
+    ++starts[mdp->q()];
+  }
+  EXPECT_EQ(starts.size(), 2u);
+}
+
+TEST(ShapedReward, ThePapersCases) {
+  std::vector<double> d = {0.2, 0.03, 0.5};  // red, green, blue distances
+  const double e = 0.05;
+  // r_phi1: the next region in order, -2 out of order.
+  EXPECT_DOUBLE_EQ(ShapedReward(0b000, d, true, e), e - 0.2);
+  EXPECT_DOUBLE_EQ(ShapedReward(0b001, d, true, e), e - 0.03);   // b = 100: green next
+  EXPECT_DOUBLE_EQ(ShapedReward(0b011, d, true, e), e - 0.5);    // b = 110: blue next
+  EXPECT_DOUBLE_EQ(ShapedReward(0b010, d, true, e), -2);         // green before red
+  EXPECT_DOUBLE_EQ(ShapedReward(0b111, d, true, e), -2);
+  // r_phi2: the best region not yet reached.
+  EXPECT_DOUBLE_EQ(ShapedReward(0b000, d, false, e), e - 0.03);
+  EXPECT_DOUBLE_EQ(ShapedReward(0b010, d, false, e), e - 0.2);   // b = 010: red or blue
+  EXPECT_DOUBLE_EQ(ShapedReward(0b011, d, false, e), e - 0.5);   // b = 110: blue
+  EXPECT_DOUBLE_EQ(ShapedReward(0b101, d, false, e), e - 0.03);  // b = 101: green
+}
+
+TEST(Checkpoint, RoundTripAndErrors) {
+  std::string dir = testing::TempDir();
+  AgentConfig c;
+  Agent a(6, 2, c, 5), b(6, 2, c, 9);
+  Batch batch;
+  batch.Resize(6, 2, 8);
+  batch.obs.setRandom();
+  batch.next_obs.setRandom();
+  batch.actions.setRandom();
+  batch.rewards.setRandom();
+  batch.not_terminal.setOnes();
+  batch.weights.setOnes();
+  Eigen::VectorXf td;
+  for (int i = 0; i < 5; ++i) a.Update(batch, 4, &td);
+  CheckpointMeta m;
+  m.formula = "F red";
+  m.env = "point";
+  m.reward = "fsa";
+  m.obs_size = 6;
+  m.action_size = 2;
+  SaveCheckpoint(dir + "/c.h5", a, m);
+  CheckpointMeta got;
+  LoadCheckpoint(dir + "/c.h5", &b, &got);
+  EXPECT_EQ(got.formula, "F red");
+  EXPECT_EQ(b.actor.params(), a.actor.params());
+  EXPECT_EQ(b.critic_opt.v, a.critic_opt.v);
+  EXPECT_EQ(b.updates(), 5);
+  // Continuing from the checkpoint gives the same next update, bit for bit.
+  Losses la = a.Update(batch, 4, &td), lb = b.Update(batch, 4, &td);
+  EXPECT_EQ(la.critic, lb.critic);
+  EXPECT_EQ(a.actor.params(), b.actor.params());
+  Agent small(5, 2, c, 1);
+  EXPECT_THROW(LoadCheckpoint(dir + "/c.h5", &small, &got), CheckpointError);
+  EXPECT_THROW(LoadCheckpoint(dir + "/none.h5", &b, &got), CheckpointError);
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace agrl::learn
