@@ -67,7 +67,7 @@ namespace {
 struct DemoSource {
   sim::DemoFile file;
   std::unique_ptr<sim::World> world;
-  fsa::PredicateTable preds;
+  std::unique_ptr<FileTask> task;
   fsa::Formula phi;
   std::unique_ptr<fsa::Automaton> automaton;
 };
@@ -79,17 +79,8 @@ std::unique_ptr<DemoSource> OpenDemos(const std::string& path) {
   } catch (const sim::DemoFileError& e) {
     throw InputError(e.what());
   }
-  std::vector<std::string> parts;
-  const std::string& pj = d->file.predicates;
-  for (size_t i = 0; i < pj.size(); ++i) {
-    if (pj[i] != '"') continue;
-    size_t j = pj.find('"', i + 1);
-    parts.push_back(pj.substr(i + 1, j - i - 1));
-    i = j;
-  }
-  for (size_t i = 0; i + 1 < parts.size(); i += 2)
-    d->preds.Define(parts[i], fsa::Source{path + " (predicates)", parts[i + 1]});
-  d->phi = ParseWithPredicates(d->file.formula, d->preds, path + " (formula)").formula;
+  d->task = TaskOfDemoFile(d->file, path);
+  d->phi = d->task->formula;
   d->automaton = std::make_unique<fsa::Automaton>(fsa::Automaton::Build(d->phi));
   d->world = MakeWorld(d->file.env, 100000);
   return d;

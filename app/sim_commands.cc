@@ -127,6 +127,25 @@ void AnnotateDemo(const fsa::Automaton& a, const std::vector<std::string>& featu
   }
 }
 
+std::unique_ptr<FileTask> TaskOfDemoFile(const sim::DemoFile& f, const std::string& path) {
+  auto t = std::make_unique<FileTask>();
+  // The attribute is the JSON object PredicatesJson writes: "name": "definition" pairs.
+  std::vector<std::string> parts;
+  for (size_t i = 0; i < f.predicates.size(); ++i) {
+    if (f.predicates[i] != '"') continue;
+    size_t j = f.predicates.find('"', i + 1);
+    if (j == std::string::npos) break;
+    parts.push_back(f.predicates.substr(i + 1, j - i - 1));
+    i = j;
+  }
+  for (size_t i = 0; i + 1 < parts.size(); i += 2) {
+    auto errors = t->predicates.Define(parts[i], fsa::Source{path + " (predicates)", parts[i + 1]});
+    if (!errors.empty()) throw InputError(fsa::FormatDiagnostics(fsa::Source{}, errors));
+  }
+  t->formula = ParseWithPredicates(f.formula, t->predicates, path + " (formula)").formula;
+  return t;
+}
+
 bool Satisfies(fsa::Formula phi, const std::vector<std::string>& names, const Eigen::MatrixXd& features) {
   fsa::RobustnessEvaluator e(phi, names);
   return e.Satisfied(fsa::Trace(names, features));
@@ -200,31 +219,9 @@ sim::DemoFile ReadDemos(const std::string& path) {
   }
 }
 
-// The formula of a demo file with its stored predicates.
-struct FileTask {
-  fsa::PredicateTable preds;
-  fsa::Formula formula;
-};
-std::unique_ptr<FileTask> TaskOfFile(const sim::DemoFile& f, const std::string& path) {
-  auto t = std::make_unique<FileTask>();
-  std::vector<std::string> parts;
-  for (size_t i = 0; i < f.predicates.size(); ++i) {
-    if (f.predicates[i] != '"') continue;
-    size_t j = f.predicates.find('"', i + 1);
-    parts.push_back(f.predicates.substr(i + 1, j - i - 1));
-    i = j;
-  }
-  for (size_t i = 0; i + 1 < parts.size(); i += 2) {
-    auto errors = t->preds.Define(parts[i], fsa::Source{path + " (predicates)", parts[i + 1]});
-    if (!errors.empty()) throw InputError(fsa::FormatDiagnostics(fsa::Source{}, errors));
-  }
-  t->formula = ParseWithPredicates(f.formula, t->preds, path + " (formula)").formula;
-  return t;
-}
-
 void RunInfo(const std::string& path, bool json) {
   sim::DemoFile f = ReadDemos(path);
-  auto task = TaskOfFile(f, path);
+  auto task = TaskOfDemoFile(f, path);
   int satisfied = 0;
   std::vector<int> lengths;
   for (const auto& d : f.demos) {

@@ -41,6 +41,14 @@ class AutomatonChooser : public sim::RegionChooser {
   int q_ = 0, target_ = -1;
 };
 
+/// The formula of a demonstration file, parsed with the file's own
+/// predicates (InputError with carets when they do not parse).
+struct FileTask {
+  fsa::PredicateTable predicates;
+  fsa::Formula formula;
+};
+std::unique_ptr<FileTask> TaskOfDemoFile(const sim::DemoFile& file, const std::string& path);
+
 /// q (the automaton run) and r_t = rho(s_{t+1}, D_{q_t}) (rho_max 1) of a demo.
 void AnnotateDemo(const fsa::Automaton& a, const std::vector<std::string>& features,
                   sim::DemoRecord* demo);

@@ -186,6 +186,22 @@ GLuint MakeShadowTexture(int size) {
   return t;
 }
 
+// A framebuffer with multisampled RGBA8 colour and 24-bit depth.
+void MakeMsaaTarget(const RendererOptions& o, GLuint* fbo, GLuint* color, GLuint* depth, const char* what) {
+  glGenFramebuffers(1, fbo);
+  glBindFramebuffer(GL_FRAMEBUFFER, *fbo);
+  glGenRenderbuffers(1, color);
+  glBindRenderbuffer(GL_RENDERBUFFER, *color);
+  glRenderbufferStorageMultisample(GL_RENDERBUFFER, o.samples, GL_RGBA8, o.width, o.height);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, *color);
+  glGenRenderbuffers(1, depth);
+  glBindRenderbuffer(GL_RENDERBUFFER, *depth);
+  glRenderbufferStorageMultisample(GL_RENDERBUFFER, o.samples, GL_DEPTH_COMPONENT24, o.width, o.height);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, *depth);
+  if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+    throw RenderError(std::string("render: the ") + what + " framebuffer is incomplete");
+}
+
 // FNV-1a over raw bytes: the key of the static layer.
 struct Hasher {
   uint64_t h = 1469598103934665603ULL;
@@ -252,18 +268,7 @@ Renderer::Renderer(const RendererOptions& o) : impl_(std::make_unique<Impl>()) {
                   ", " + reinterpret_cast<const char*>(glGetString(GL_RENDERER));
 
   // Multisampled colour + depth, and the single-sample target it resolves to.
-  glGenFramebuffers(1, &m.msaa_fbo);
-  glBindFramebuffer(GL_FRAMEBUFFER, m.msaa_fbo);
-  glGenRenderbuffers(1, &m.msaa_color);
-  glBindRenderbuffer(GL_RENDERBUFFER, m.msaa_color);
-  glRenderbufferStorageMultisample(GL_RENDERBUFFER, o.samples, GL_RGBA8, o.width, o.height);
-  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, m.msaa_color);
-  glGenRenderbuffers(1, &m.msaa_depth);
-  glBindRenderbuffer(GL_RENDERBUFFER, m.msaa_depth);
-  glRenderbufferStorageMultisample(GL_RENDERBUFFER, o.samples, GL_DEPTH_COMPONENT24, o.width, o.height);
-  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, m.msaa_depth);
-  if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
-    throw RenderError("render: the multisampled framebuffer is incomplete");
+  MakeMsaaTarget(o, &m.msaa_fbo, &m.msaa_color, &m.msaa_depth, "multisampled");
   glGenFramebuffers(1, &m.resolve_fbo);
   glBindFramebuffer(GL_FRAMEBUFFER, m.resolve_fbo);
   glGenRenderbuffers(1, &m.resolve_color);
@@ -274,18 +279,7 @@ Renderer::Renderer(const RendererOptions& o) : impl_(std::make_unique<Impl>()) {
     throw RenderError("render: the resolve framebuffer is incomplete");
 
   // The static layer: the same formats as the main target.
-  glGenFramebuffers(1, &m.static_fbo);
-  glBindFramebuffer(GL_FRAMEBUFFER, m.static_fbo);
-  glGenRenderbuffers(1, &m.static_color);
-  glBindRenderbuffer(GL_RENDERBUFFER, m.static_color);
-  glRenderbufferStorageMultisample(GL_RENDERBUFFER, o.samples, GL_RGBA8, o.width, o.height);
-  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, m.static_color);
-  glGenRenderbuffers(1, &m.static_depth);
-  glBindRenderbuffer(GL_RENDERBUFFER, m.static_depth);
-  glRenderbufferStorageMultisample(GL_RENDERBUFFER, o.samples, GL_DEPTH_COMPONENT24, o.width, o.height);
-  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, m.static_depth);
-  if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
-    throw RenderError("render: the static-layer framebuffer is incomplete");
+  MakeMsaaTarget(o, &m.static_fbo, &m.static_color, &m.static_depth, "static-layer");
 
   if (o.shadow_map > 0) {
     m.shadow_tex = MakeShadowTexture(o.shadow_map);
