@@ -211,6 +211,9 @@ void RunTrain(const TrainArgs& a) {
     num("critic_lr", &c.agent.critic_lr);
     num("critic_warmup", &c.agent.critic_warmup);
     num("normalize_q", &c.agent.normalize_q);
+    num("action_l2", &c.agent.action_l2);
+    num("tau", &c.agent.tau);
+    num("gamma", &c.agent.gamma);
     num("exploration_noise", &c.exploration_noise);
     num("curriculum", &c.curriculum);
     num("prioritized", &c.prioritized);

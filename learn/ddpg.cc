@@ -87,6 +87,7 @@ Losses Agent::Update(Batch& b, int num_demo, Eigen::VectorXf* td) {
   g_dummy_.setZero();
   critic.Backward(dq_, &g_dummy_, &dx_);
   da_ = dx_.bottomRows(action_size_);
+  if (config.action_l2 > 0) da_ += (2.0f * config.action_l2 / n) * a_pi;
   if (num_demo > 0) {
     float lam = lambda();
     Eigen::MatrixXf diff = a_pi.rightCols(num_demo) - b.actions.rightCols(num_demo);

@@ -26,6 +26,9 @@ struct AgentConfig {
   /// Scale the actor's Q term by 1 / mean |Q| (as TD3+BC does): the balance
   /// with the cloning term then does not depend on the reward's scale.
   bool normalize_q = false;
+  /// L2 penalty on the (normalised) actions in the actor loss, as in the
+  /// DDPG of HER: keeps tanh out of saturation.
+  float action_l2 = 0.0f;
 };
 
 struct Losses {
