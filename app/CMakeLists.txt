@@ -18,5 +18,8 @@ endif()
 agrl_target_warnings(agrl_app_lib)
 
 add_executable(agrl main.cc)
+if(AGRL_SANITIZE)
+  target_sources(agrl PRIVATE ${PROJECT_SOURCE_DIR}/tests/support/lsan_suppressions.cc)
+endif()
 target_link_libraries(agrl PRIVATE agrl_app_lib)
 agrl_target_warnings(agrl)

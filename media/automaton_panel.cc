@@ -57,12 +57,12 @@ AutomatonPanel::AutomatonPanel(const fsa::Automaton& a) {
   std::lock_guard<std::mutex> lock(mu);
   fsa::DotOptions o;
   std::string dot = fsa::ToDot(a, o);
-  GVC_t* gvc = gvContext();
+  // One graphviz context for the whole process, never freed: graphviz caches
+  // font data across contexts, and freeing one leaves that cache dangling
+  // (a use-after-free in textspan_size that ASan reports with a second context).
+  static GVC_t* gvc = gvContext();
   Agraph_t* g = agmemread(dot.c_str());
-  if (g == nullptr) {
-    gvFreeContext(gvc);
-    throw std::runtime_error("media: graphviz cannot read the automaton");
-  }
+  if (g == nullptr) throw std::runtime_error("media: graphviz cannot read the automaton");
   gvLayout(gvc, g, "dot");
   for (const auto& st : a.states()) state_names_.push_back(st.name);
   boxf bb = GD_bb(g);
@@ -118,7 +118,6 @@ AutomatonPanel::AutomatonPanel(const fsa::Automaton& a) {
   }
   gvFreeLayout(gvc, g);
   agclose(g);
-  gvFreeContext(gvc);
 }
 
 void AutomatonPanel::Draw(cv::Mat& img, cv::Rect area, int q, int from, int to, const Text& text) const {
