@@ -212,6 +212,9 @@ void RunTrain(const TrainArgs& a) {
     num("critic_warmup", &c.agent.critic_warmup);
     num("normalize_q", &c.agent.normalize_q);
     num("action_l2", &c.agent.action_l2);
+    num("bc_lambda_start", &c.agent.bc_lambda_start);
+    num("bc_lambda_end", &c.agent.bc_lambda_end);
+    num("bc_decay_updates", &c.agent.bc_decay_updates);
     num("tau", &c.agent.tau);
     num("gamma", &c.agent.gamma);
     num("exploration_noise", &c.exploration_noise);

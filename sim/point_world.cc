@@ -50,7 +50,7 @@ class PointWorld final : public World {
     }
     ++step_;
     StepResult r;
-    r.terminated = p_.z() < config_.table_margin;
+    r.terminated = config_.terminate_at_table && p_.z() < config_.table_margin;
     r.truncated = step_ >= config_.horizon;
     return r;
   }

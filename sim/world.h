@@ -108,6 +108,9 @@ struct PointWorldConfig {
   double control_hz = 20;
   int horizon = 100;
   double max_speed = 0.5;  ///< m/s per axis: the action clip
+  /// The point rests on the table (z >= 0) instead of ending the episode
+  /// there, unless this is set: the arm world's rule, off for quick experiments.
+  bool terminate_at_table = false;
   double table_margin = 0.01;
   double disk_radius = 0.05;
   double min_disk_separation = 0.14;

@@ -144,7 +144,9 @@ TEST(World, DisksApartOnTheTableAndStartAboveIt) {
 }
 
 TEST(World, TableTerminatesAndHorizonTruncates) {
-  std::unique_ptr<World> p = MakePointWorld();
+  PointWorldConfig c;
+  c.terminate_at_table = true;
+  std::unique_ptr<World> p = MakePointWorld(c);
   p->Reset(1);
   double down[3] = {0, 0, -0.5};
   StepResult r;
@@ -159,6 +161,11 @@ TEST(World, TableTerminatesAndHorizonTruncates) {
   r = p->Step(still);
   EXPECT_TRUE(r.truncated);
   EXPECT_FALSE(r.terminated);
+  // By default the point rests on the table instead.
+  std::unique_ptr<World> q = MakePointWorld();
+  q->Reset(1);
+  for (int t = 0; t < 30; ++t) ASSERT_FALSE(q->Step(down).terminated);
+  EXPECT_DOUBLE_EQ(q->gripper().z(), 0.0);
 }
 
 TEST(World, SaveRestoreRepeatsTheFuture) {
