@@ -13,6 +13,7 @@
 #include "learn/env.h"
 #include "learn/mlp.h"
 #include "learn/replay.h"
+#include "learn/trainer.h"
 #include "tests/support/run.h"
 
 namespace agrl::learn {
@@ -235,6 +236,55 @@ TEST(Checkpoint, RoundTripAndErrors) {
   EXPECT_THROW(LoadCheckpoint(dir + "/c.h5", &small, &got), CheckpointError);
   EXPECT_THROW(LoadCheckpoint(dir + "/none.h5", &b, &got), CheckpointError);
   std::filesystem::remove_all(dir);
+}
+
+// A seeded learning smoke test: DDPG + PER on the product MDP learns a 1-D
+// reach (F red from x in [-2, 2], red at x = 1, 0.2 per step) to >= 90 %
+// success from q0 within 4,000 env steps (~2 s). Deterministic: the same
+// every run.
+class Reach1D : public Env {
+ public:
+  int observation_size() const override { return 1; }
+  int action_size() const override { return 1; }
+  double action_limit() const override { return 0.2; }
+  const std::vector<std::string>& feature_names() const override { return names_; }
+  int horizon() const override { return 50; }
+  void Reset(uint64_t seed) override {
+    std::mt19937_64 r(seed);
+    x_ = std::uniform_real_distribution<double>(-2, 2)(r);
+    t_ = 0;
+  }
+  EnvStep Step(const double* a) override {
+    x_ += std::clamp(a[0], -0.2, 0.2);
+    return {false, ++t_ >= 50};
+  }
+  void Observe(double* o) const override { o[0] = x_; }
+  void Features(double* f) const override { f[0] = std::fabs(x_ - 1); }
+  double x_ = 0;
+  int t_ = 0;
+  std::vector<std::string> names_ = {"dist_red"};
+};
+
+TEST(Trainer, LearnsA1DReach) {
+  fsa::PredicateTable preds;
+  preds.Define("red", fsa::Source{"t", "dist_red < 0.1"});
+  fsa::ParseOptions o;
+  o.predicates = &preds;
+  fsa::Formula phi = fsa::Parse("F red", o).formula;
+  fsa::Automaton a = fsa::Automaton::Build(phi);
+  Reach1D env;
+  auto mdp = MakeProductMdp(env, a);
+  TrainConfig c = Preset("fast");
+  c.total_steps = 4000;
+  c.eval_every = 2000;
+  c.warmup_steps = 500;
+  Trainer trainer(*mdp, phi, c, {});
+  std::vector<double> success;
+  EvalResult last = trainer.Run([&](const ProgressRow& r) { success.push_back(r.eval.success_rate); });
+  EXPECT_EQ(success.front(), 0.0);  // the untrained policy does not reach red
+  EXPECT_GE(last.success_rate, 0.9);
+  EXPECT_LT(last.steps_to_finish_mean, 15);  // about 1.5 m at 0.2 per step: 7.5 steps on average
+  EXPECT_GT(last.robustness_mean, 0.0);
 }
 
 }  // namespace
