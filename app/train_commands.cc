@@ -55,6 +55,7 @@ struct Setup {
   std::unique_ptr<WorldEnv> env;
   std::unique_ptr<fsa::Automaton> automaton;
   std::unique_ptr<learn::Mdp> mdp;
+  learn::ProductOptions product;
   std::string env_name, reward;
 };
 
@@ -72,7 +73,7 @@ std::unique_ptr<Setup> MakeSetup(const std::string& task_path, const std::string
     s->mdp = learn::MakeShapedMdp(*s->env, *s->automaton, s->task.shaped_regions, s->task.shaped_ordered,
                                   s->task.epsilon);
   } else {
-    s->mdp = learn::MakeProductMdp(*s->env, *s->automaton);
+    s->mdp = learn::MakeProductMdp(*s->env, *s->automaton, s->product);
   }
   return s;
 }

@@ -68,6 +68,8 @@ class ProductMdp final : public Mdp {
     ++steps_;
     if ((failure || s.terminated) && !t.success && o_.penalize_early_end)
       t.reward += EarlyEndPenalty(env_.horizon() - steps_, -o_.rho_max, o_.gamma);
+    if (t.success && o_.reward_early_success)
+      t.reward += EarlyEndPenalty(env_.horizon() - steps_, o_.rho_max, o_.gamma);
     t.terminal = t.success || failure || s.terminated;
     t.done = t.terminal || s.truncated;
     return t;
