@@ -77,6 +77,8 @@ struct ProductOptions {
   /// Off by default: measured, the large terminal value destabilised the
   /// critic on the point world (0 % success at 30k steps either way).
   bool reward_early_success = false;
+  /// Added when q moves to another non-trap state (0: the paper's reward).
+  double progress_bonus = 0.0;
   double gamma = 0.99;
 };
 

@@ -60,6 +60,7 @@ class ProductMdp final : public Mdp {
     Transition t;
     t.reward = a_.Reward(q_, tracker_.rho().data(), o_.rho_max);
     int next = hold_ >= 0 ? hold_ : a_.Step(q_, letter);
+    if (next != q_ && next != a_.trap_state()) t.reward += o_.progress_bonus;
     if (hold_ < 0) q_ = next;
     t.success = hold_ < 0 && q_ == a_.final_state();
     bool failure = hold_ < 0 && q_ == a_.trap_state();
