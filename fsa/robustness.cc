@@ -386,6 +386,32 @@ class Engine {
   }
 
  private:
+  // !, &, |, -> pointwise over [0, len) of the children's windows ending at `end`.
+  void Connective(const FNode& n, int end, size_t len, V* out) {
+    const V* a = At(n.kids[0], end);
+    switch (n.kind) {
+      case Kind::kNot:
+        for (size_t i = 0; i < len; ++i) out[i] = S::Not(a[i]);
+        return;
+      case Kind::kImplies: {
+        const V* b = At(n.kids[1], end);
+        for (size_t i = 0; i < len; ++i) out[i] = S::Max(S::Not(a[i]), b[i]);
+        return;
+      }
+      default: {
+        for (size_t i = 0; i < len; ++i) out[i] = a[i];
+        for (size_t k = 1; k < n.kids.size(); ++k) {
+          const V* b = At(n.kids[k], end);
+          if (n.kind == Kind::kAnd) {
+            for (size_t i = 0; i < len; ++i) out[i] = S::Min(out[i], b[i]);
+          } else {
+            for (size_t i = 0; i < len; ++i) out[i] = S::Max(out[i], b[i]);
+          }
+        }
+      }
+    }
+  }
+
   // A state formula over the whole trace (its value ignores the window end).
   V* State(int node) {
     const FNode& n = flat_->nodes[node];
@@ -403,31 +429,12 @@ class Engine {
         for (size_t i = 0; i < len; ++i) out[i] = S::Leaf(rho[i], n.op);
         break;
       }
-      case Kind::kNot: {
-        const V* a = At(n.kids[0], 0);
-        for (size_t i = 0; i < len; ++i) out[i] = S::Not(a[i]);
-        break;
-      }
+      case Kind::kNot:
       case Kind::kAnd:
-      case Kind::kOr: {
-        const V* a = At(n.kids[0], 0);
-        for (size_t i = 0; i < len; ++i) out[i] = a[i];
-        for (size_t k = 1; k < n.kids.size(); ++k) {
-          const V* b = At(n.kids[k], 0);
-          if (n.kind == Kind::kAnd) {
-            for (size_t i = 0; i < len; ++i) out[i] = S::Min(out[i], b[i]);
-          } else {
-            for (size_t i = 0; i < len; ++i) out[i] = S::Max(out[i], b[i]);
-          }
-        }
+      case Kind::kOr:
+      case Kind::kImplies:
+        Connective(n, 0, len, out);
         break;
-      }
-      case Kind::kImplies: {
-        const V* a = At(n.kids[0], 0);
-        const V* b = At(n.kids[1], 0);
-        for (size_t i = 0; i < len; ++i) out[i] = S::Max(S::Not(a[i]), b[i]);
-        break;
-      }
       default:
         AGRL_CHECK(false, "not a state formula node");
     }
@@ -440,31 +447,12 @@ class Engine {
     V* out = pool_.Take();
     const int j = end;
     switch (n.kind) {
-      case Kind::kNot: {
-        const V* a = At(n.kids[0], j);
-        for (int i = 0; i <= j; ++i) out[i] = S::Not(a[i]);
-        break;
-      }
+      case Kind::kNot:
       case Kind::kAnd:
-      case Kind::kOr: {
-        const V* a = At(n.kids[0], j);
-        for (int i = 0; i <= j; ++i) out[i] = a[i];
-        for (size_t k = 1; k < n.kids.size(); ++k) {
-          const V* b = At(n.kids[k], j);
-          if (n.kind == Kind::kAnd) {
-            for (int i = 0; i <= j; ++i) out[i] = S::Min(out[i], b[i]);
-          } else {
-            for (int i = 0; i <= j; ++i) out[i] = S::Max(out[i], b[i]);
-          }
-        }
+      case Kind::kOr:
+      case Kind::kImplies:
+        Connective(n, j, static_cast<size_t>(j) + 1, out);
         break;
-      }
-      case Kind::kImplies: {
-        const V* a = At(n.kids[0], j);
-        const V* b = At(n.kids[1], j);
-        for (int i = 0; i <= j; ++i) out[i] = S::Max(S::Not(a[i]), b[i]);
-        break;
-      }
       case Kind::kNext: {
         const V* a = At(n.kids[0], j);
         for (int i = 0; i < j; ++i) out[i] = a[i + 1];
