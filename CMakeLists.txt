@@ -21,6 +21,7 @@ set(AGRL_SANITIZE "" CACHE STRING "Sanitizers, e.g. address,undefined")
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(AgrlWarnings)
 include(AgrlSanitize)
+include(AgrlLibrary)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -28,6 +29,9 @@ if(CCACHE_PROGRAM)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(PkgConfig REQUIRED)
+# HDF5 for sim (demo files) and learn (checkpoints).
+pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET GLOBAL hdf5)
 
 # Keep a copy of compile_commands.json at the top for clangd and clang-tidy.
 if(NOT CMAKE_SOURCE_DIR STREQUAL CMAKE_BINARY_DIR)
