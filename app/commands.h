@@ -20,4 +20,7 @@ void RegisterMediaCommands(CLI::App* app);
 /// `agrl train`, `agrl eval`.
 void RegisterLearnCommands(CLI::App* app);
 
+/// `agrl experiment`, `agrl plot`.
+void RegisterExperimentCommands(CLI::App* app);
+
 }  // namespace agrl::app

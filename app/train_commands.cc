@@ -10,12 +10,14 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <set>
 #include <sstream>
 #include <yaml-cpp/yaml.h>
 
 #include "app/commands.h"
 #include "app/io.h"
 #include "app/media_support.h"
+#include "app/runs.h"
 #include "app/task.h"
 #include "app/worlds.h"
 #include "fsa/export.h"
@@ -88,6 +90,8 @@ std::vector<learn::DemoTransition> DemoTransitions(const Setup& s, const sim::De
   for (const auto& r : s.task.shaped_regions)
     for (size_t i = 0; i < f.feature_names.size(); ++i)
       if (f.feature_names[i] == "dist_" + r) dist_index.push_back(static_cast<int>(i));
+  fsa::AtomEvaluator atoms(s.automaton->atoms(), f.feature_names);
+  std::vector<double> rho(s.automaton->atoms().size() + 1), row(f.feature_names.size());
   for (const sim::DemoRecord& d : f.demos) {
     unsigned b = 0;
     auto bits = [&](int t) {
@@ -108,8 +112,12 @@ std::vector<learn::DemoTransition> DemoTransitions(const Setup& s, const sim::De
       for (int j = 0; j < d.actions.cols(); ++j)
         tr.action.push_back(static_cast<float>(std::clamp(d.actions(t, j) / limit, -1.0, 1.0)));
       if (product) {
-        tr.reward = static_cast<float>(d.rewards[t]);
-        tr.terminal = d.q[t + 1] == s.automaton->final_state();
+        for (size_t k = 0; k < row.size(); ++k) row[k] = d.features(t + 1, static_cast<int>(k));
+        uint64_t letter = 0;
+        atoms.Evaluate(row.data(), rho.data(), &letter);
+        tr.reward = static_cast<float>(
+            learn::ProductReward(*s.automaton, s.product, d.q[t], d.q[t + 1], rho.data(), false));
+        tr.terminal = d.q[t + 1] == s.automaton->final_state() || d.q[t + 1] == s.automaton->trap_state();
       } else {
         std::vector<double> dist;
         for (int i : dist_index) dist.push_back(d.features(t + 1, i));
@@ -117,8 +125,9 @@ std::vector<learn::DemoTransition> DemoTransitions(const Setup& s, const sim::De
         bits(t + 1);
         tr.terminal = d.q[t + 1] == s.automaton->final_state();
       }
+      const bool end = tr.terminal;
       out.push_back(std::move(tr));
-      if (tr.terminal) break;
+      if (end) break;
     }
   }
   return out;
@@ -126,8 +135,8 @@ std::vector<learn::DemoTransition> DemoTransitions(const Setup& s, const sim::De
 
 struct TrainArgs {
   std::string task, env, preset = "fast", demos, reward = "fsa", out, config;
-  bool no_demos = false;
-  long long steps = -1, video_every = 0;
+  bool no_demos = false, resume = false;
+  long long steps = -1, video_every = 0, stop_after = 0;
   uint64_t seed = 0;
   int n_demos = 50;
 };
@@ -144,16 +153,52 @@ std::string Csv(const std::vector<learn::ProgressRow>& rows) {
   return o.str();
 }
 
+// progress.csv back into rows (for --resume): the rows up to `env_steps`.
+std::vector<learn::ProgressRow> ReadRows(const std::string& path, long long env_steps) {
+  std::ifstream in(path);
+  if (!in) throw InputError("error: cannot read " + path + " to resume");
+  std::vector<learn::ProgressRow> rows;
+  std::string line;
+  std::getline(in, line);
+  int n = 1;
+  while (std::getline(in, line)) {
+    ++n;
+    std::vector<double> v;
+    std::stringstream ss(line);
+    std::string f;
+    try {
+      while (std::getline(ss, f, ',')) v.push_back(std::stod(f));
+    } catch (const std::exception&) {
+      throw InputError(path + ":" + std::to_string(n) + ": error: expected numbers");
+    }
+    if (v.size() != 11) throw InputError(path + ":" + std::to_string(n) + ": error: expected 11 fields");
+    learn::ProgressRow r;
+    r.env_steps = static_cast<long long>(v[0]);
+    if (r.env_steps > env_steps) break;
+    r.updates = static_cast<long long>(v[1]);
+    r.episodes = static_cast<long long>(v[2]);
+    r.seconds = v[3];
+    r.eval.success_rate = v[4];
+    r.eval.steps_to_finish_mean = v[5];
+    r.eval.robustness_mean = v[6];
+    r.eval.robustness_std = v[7];
+    r.losses = {static_cast<float>(v[8]), static_cast<float>(v[9]), static_cast<float>(v[10])};
+    rows.push_back(r);
+  }
+  return rows;
+}
+
 // Records one evaluation episode as an annotated video.
+// Records one evaluation episode as an annotated video (when `path` is not
+// empty) and a filmstrip of its automaton changes (when `filmstrip` is not).
 void RecordEpisode(Setup& s, const learn::Agent& agent, uint64_t seed, const std::string& path,
-                   const std::string& caption, int hold_q = -1) {
+                   const std::string& caption, int hold_q = -1, const std::string& filmstrip = "") {
   media::RecorderOptions o;
   media::Recorder rec(*s.world, *s.automaton, o);
-  rec.Begin(path);
-  std::vector<std::vector<double>> rows;
+  if (!path.empty()) rec.Begin(path);
   std::vector<double> f(s.world->feature_names().size());
   // Two passes: the features first (for the robustness so far), then frames.
-  std::vector<std::vector<double>> states;
+  std::vector<std::vector<double>> rows, states;
   learn::Evaluate(*s.mdp, agent, s.task.formula(), 1, seed, hold_q, [&](int, int, const learn::Mdp&) {
     s.world->Features(f.data());
     rows.push_back(f);
@@ -166,18 +211,16 @@ void RecordEpisode(Setup& s, const learn::Agent& agent, uint64_t seed, const std
   for (size_t t = 0; t < states.size(); ++t) {
     s.world->RestoreState(states[t]);
     info[t].caption = caption;
-    rec.Frame(*s.world, info[t]);
+    if (!path.empty()) rec.Frame(*s.world, info[t]);
+    if (!filmstrip.empty() && (t == 0 || info[t].q != info[t - 1].q || t + 1 == states.size()))
+      rec.AddFilmstripFrame(*s.world, info[t]);
   }
-  rec.Finish();
+  if (!path.empty()) rec.Finish();
+  if (!filmstrip.empty()) rec.WriteFilmstrip(filmstrip);
 }
 
 void RunTrain(const TrainArgs& a) {
   fs::path out(a.out);
-  std::error_code ec;
-  fs::create_directories(out / "checkpoints", ec);
-  fs::create_directories(out / "videos", ec);
-  if (ec || access(out.c_str(), W_OK) != 0)
-    throw InputError("error: cannot create the run directory " + a.out + ": " + ec.message());
   auto s = MakeSetup(a.task, a.env, a.reward);
   learn::TrainConfig c = learn::Preset(a.preset);
   c.seed = a.seed;
@@ -195,8 +238,21 @@ void RunTrain(const TrainArgs& a) {
       throw InputError(a.config + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
                        ": error: " + e.msg);
     }
+    if (!y.IsMap() && !y.IsNull())
+      throw InputError(a.config + ":1:1: error: expected a mapping of option: value");
+    std::set<std::string> known = {"task", "env", "reward", "preset", "seed", "hidden", "demos", "demo_transitions",
+                                   "formula"};  // config.yaml's own lines (not options)
     auto num = [&](const char* k, auto* v) {
-      if (y[k]) *v = y[k].as<std::decay_t<decltype(*v)>>();
+      known.insert(k);
+      if (!y[k]) return;
+      try {
+        *v = y[k].as<std::decay_t<decltype(*v)>>();
+      } catch (const YAML::Exception&) {
+        throw InputError(a.config + ":" + std::to_string(y[k].Mark().line + 1) + ":" +
+                         std::to_string(y[k].Mark().column + 1) + ": error: " + k + ": expected " +
+                         (std::is_same_v<std::decay_t<decltype(*v)>, bool> ? "true or false" : "a number") +
+                         ", got '" + y[k].as<std::string>("?") + "'");
+      }
     };
     num("total_steps", &c.total_steps);
     num("episodes_per_cycle", &c.episodes_per_cycle);
@@ -217,13 +273,45 @@ void RunTrain(const TrainArgs& a) {
     num("bc_lambda_end", &c.agent.bc_lambda_end);
     num("bc_decay_updates", &c.agent.bc_decay_updates);
     num("progress_bonus", &s->product.progress_bonus);
+    num("absorbing", &s->product.absorbing);
+    num("success_bonus", &s->product.success_bonus);
+    num("failure_penalty", &s->product.failure_penalty);
+    num("rho_max", &s->product.rho_max);
     num("tau", &c.agent.tau);
+    num("twin_critics", &c.agent.twin_critics);
+    num("target_noise", &c.agent.target_noise);
+    num("target_noise_clip", &c.agent.target_noise_clip);
+    num("policy_delay", &c.agent.policy_delay);
     num("gamma", &c.agent.gamma);
     num("exploration_noise", &c.exploration_noise);
     num("curriculum", &c.curriculum);
     num("prioritized", &c.prioritized);
+    num("n_step", &c.n_step);
+    num("warmup_steps", &c.warmup_steps);
+    num("per_alpha", &c.per_alpha);
+    num("per_beta_start", &c.per_beta_start);
+    for (const auto& kv : y) {
+      const std::string key = kv.first.as<std::string>();
+      if (!known.count(key)) {
+        std::string list;
+        for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+        throw InputError(a.config + ":" + std::to_string(kv.first.Mark().line + 1) + ":" +
+                         std::to_string(kv.first.Mark().column + 1) + ": error: unknown option '" + key +
+                         "' (expected one of: " + list + ")");
+      }
+    }
+    if (c.n_step < 1 || c.episodes_per_cycle < 1 || c.eval_every < 1 || c.eval_episodes < 1 ||
+        c.batch_interaction < 1 || c.batch_demo < 0 || c.agent.policy_delay < 1)
+      throw InputError(a.config + ": error: n_step, episodes_per_cycle, eval_every, eval_episodes, batch_interaction "
+                       "and policy_delay must be at least 1, batch_demo at least 0");
   }
+  s->product.gamma = c.agent.gamma;
   if (a.reward != "shaped") s->mdp = learn::MakeProductMdp(*s->env, *s->automaton, s->product);
+  std::error_code ec;
+  fs::create_directories(out / "checkpoints", ec);
+  fs::create_directories(out / "videos", ec);
+  if (ec || access(out.c_str(), W_OK) != 0)
+    throw InputError("error: cannot create the run directory " + a.out + ": " + ec.message());
   // Demonstrations: the given file, or generated by the scripted demonstrator.
   std::vector<learn::DemoTransition> demos;
   if (!a.no_demos) {
@@ -234,11 +322,12 @@ void RunTrain(const TrainArgs& a) {
         std::unique_ptr<sim::World> dw = MakeWorld(s->env_name, 100000);
         AutomatonChooser chooser(*s->automaton, dw->feature_names());
         // The paper's demonstrations last about 12 s, but an episode is
-        // horizon / 20 Hz = 5 s: demonstrations for training are paced to
-        // finish within 70 % of the horizon, or cloning them cannot succeed.
+        // horizon / 20 Hz = 5 s, and a timed demonstration is not a function
+        // of the state (it starts every leg at rest): demonstrations for
+        // training use the state-feedback style, at a speed that finishes
+        // well inside the horizon.
         sim::DemonstratorConfig dc;
-        dc.mean_duration = 0.7 * s->task.horizon * s->world->control_period();
-        dc.dwell = 0.15;
+        dc.feedback = true;
         sim::DemoFile f;
         f.env = s->env_name;
         f.formula = s->task.formula().ToString();
@@ -267,18 +356,43 @@ void RunTrain(const TrainArgs& a) {
   }
   // The resolved configuration and the automaton, beside the results.
   std::ostringstream cfg;
+  const learn::AgentConfig& ag = c.agent;
+  auto flag = [](bool b) { return b ? "true" : "false"; };
   cfg << "task: " << a.task << "\nenv: " << s->env_name << "\nreward: " << a.reward << "\npreset: " << c.preset
-      << "\nseed: " << c.seed << "\ntotal_steps: " << c.total_steps << "\nepisodes_per_cycle: "
-      << c.episodes_per_cycle << "\nupdates_per_cycle: " << c.updates_per_cycle << "\nupdates_per_step: " << c.updates_per_step << "\nbatch_interaction: "
-      << c.batch_interaction << "\nbatch_demo: " << (demos.empty() ? 0 : c.batch_demo)
-      << "\nexploration_noise: " << c.exploration_noise << "\ncurriculum: " << (c.curriculum ? "true" : "false")
-      << "\neval_every: " << c.eval_every << "\neval_episodes: " << c.eval_episodes << "\nbc_updates: "
-      << c.bc_updates << "\nprioritized_replay: " << (c.prioritized ? "true" : "false") << "\nper_alpha: "
-      << c.per_alpha << "\nper_beta_start: " << c.per_beta_start << "\nactor_lr: " << c.agent.actor_lr
-      << "\ncritic_lr: " << c.agent.critic_lr << "\ngamma: " << c.agent.gamma << "\ntau: " << c.agent.tau
-      << "\nbc_lambda: [" << c.agent.bc_lambda_start << ", " << c.agent.bc_lambda_end << ", "
-      << c.agent.bc_decay_updates << "]\nhidden: [100, 100, 100]\ndemo_transitions: " << demos.size()
-      << "\nformula: \"" << s->task.formula().ToString() << "\"\n";
+      << "\nseed: " << c.seed << "\ntotal_steps: " << c.total_steps << "\nepisodes_per_cycle: " << c.episodes_per_cycle
+      << "\nupdates_per_cycle: " << c.updates_per_cycle << "\nupdates_per_step: " << c.updates_per_step
+      << "\nbatch_interaction: " << c.batch_interaction << "\nbatch_demo: " << (demos.empty() ? 0 : c.batch_demo)
+      << "\nexploration_noise: " << c.exploration_noise << "\ncurriculum: " << flag(c.curriculum)
+      << "\neval_every: " << c.eval_every << "\neval_episodes: " << c.eval_episodes << "\nbc_updates: " << c.bc_updates
+      << "\nprioritized: " << flag(c.prioritized) << "\nper_alpha: " << c.per_alpha
+      << "\nper_beta_start: " << c.per_beta_start << "\nn_step: " << c.n_step << "\nwarmup_steps: " << c.warmup_steps
+      << "\nactor_lr: " << ag.actor_lr << "\ncritic_lr: " << ag.critic_lr << "\ngamma: " << ag.gamma
+      << "\ntau: " << ag.tau << "\nbc_lambda_start: " << ag.bc_lambda_start << "\nbc_lambda_end: " << ag.bc_lambda_end
+      << "\nbc_decay_updates: " << ag.bc_decay_updates << "\ncritic_warmup: " << ag.critic_warmup
+      << "\nnormalize_q: " << flag(ag.normalize_q) << "\naction_l2: " << ag.action_l2
+      << "\ntwin_critics: " << flag(ag.twin_critics) << "\ntarget_noise: " << ag.target_noise
+      << "\ntarget_noise_clip: " << ag.target_noise_clip << "\npolicy_delay: " << ag.policy_delay
+      << "\nrho_max: " << s->product.rho_max << "\nsuccess_bonus: " << s->product.success_bonus
+      << "\nfailure_penalty: " << s->product.failure_penalty << "\nabsorbing: " << flag(s->product.absorbing)
+      << "\nprogress_bonus: " << s->product.progress_bonus << "\nhidden: [100, 100, 100]"
+      << "\ndemos: " << (a.no_demos ? "none" : a.demos.empty() ? "generated" : a.demos)
+      << "\ndemo_transitions: " << demos.size() << "\nformula: \"" << s->task.formula().ToString() << "\"\n";
+  if (a.resume) {
+    std::string saved;
+    try {
+      saved = ReadFile((out / "config.yaml").string());
+    } catch (const InputError&) {
+      throw InputError("error: --resume: " + a.out + " has no config.yaml (nothing to resume)");
+    }
+    if (saved != cfg.str()) {
+      std::istringstream x(saved), y(cfg.str());
+      std::string lx, ly;
+      while (std::getline(x, lx) && std::getline(y, ly) && lx == ly) {
+      }
+      throw InputError("error: --resume: the run in " + a.out + " was started with '" + lx + "', now '" + ly +
+                       "': pass the same options (or start a new --out)");
+    }
+  }
   WriteFileAtomic((out / "config.yaml").string(), cfg.str());
   WriteFileAtomic((out / "automaton.dot").string(), fsa::ToDot(*s->automaton));
   WriteFileAtomic((out / "automaton.json").string(), fsa::ToJson(*s->automaton));
@@ -286,6 +400,25 @@ void RunTrain(const TrainArgs& a) {
 
   learn::Trainer trainer(*s->mdp, s->task.formula(), c, std::move(demos));
   std::vector<learn::ProgressRow> rows;
+  const std::string last_path = (out / "checkpoints" / "last.h5").string();
+  if (a.resume) {
+    learn::CheckpointMeta m;
+    learn::TrainerSnapshot snap;
+    snap.obs.resize(s->mdp->observation_size(), 0);
+    snap.next_obs.resize(s->mdp->observation_size(), 0);
+    snap.actions.resize(s->mdp->action_size(), 0);
+    try {
+      learn::LoadCheckpoint(last_path, &trainer.agent(), &m);
+      learn::LoadTrainerSnapshot(last_path, &snap);
+    } catch (const learn::CheckpointError& e) {
+      throw InputError(std::string(e.what()) + " (--resume needs the run's checkpoints/last.h5)");
+    }
+    if (m.formula != s->task.formula().ToString() || m.obs_size != s->mdp->observation_size())
+      throw InputError(last_path + ": error: the checkpoint is of another task (" + m.formula + ")");
+    trainer.Restore(snap);
+    rows = ReadRows((out / "progress.csv").string(), snap.env_steps);
+    std::fprintf(stderr, "resuming %s at %lld env steps\n", a.out.c_str(), snap.env_steps);
+  }
   bool tty = isatty(2);
   auto t0 = std::chrono::steady_clock::now();
   media::InstallInterruptHandler();
@@ -296,16 +429,22 @@ void RunTrain(const TrainArgs& a) {
   meta.obs_size = s->mdp->observation_size();
   meta.action_size = s->mdp->action_size();
   meta.action_limit = s->mdp->action_limit();
-  long long next_video = a.video_every;
-  auto save = [&](const std::string& name) {
+  long long next_video = a.video_every > 0 ? (trainer.env_steps() / a.video_every + 1) * a.video_every : 0;
+  if (a.video_every > 0 && !a.resume) next_video = a.video_every;
+  auto save = [&](const std::string& name, bool with_trainer) {
     meta.env_steps = trainer.env_steps();
-    learn::SaveCheckpoint((out / "checkpoints" / name).string(), trainer.agent(), meta);
+    meta.episodes = trainer.episodes();
+    learn::TrainerSnapshot snap;
+    if (with_trainer) snap = trainer.Snapshot();
+    learn::SaveCheckpoint((out / "checkpoints" / name).string(), trainer.agent(), meta,
+                          with_trainer ? &snap : nullptr);
   };
+  auto stop = [&] { return media::Interrupted() || (a.stop_after > 0 && trainer.env_steps() >= a.stop_after); };
   learn::EvalResult last = trainer.Run(
       [&](const learn::ProgressRow& r) {
         rows.push_back(r);
         WriteFileAtomic((out / "progress.csv").string(), Csv(rows));
-        save("last.h5");
+        save("last.h5", true);
         double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         double rate = r.env_steps / std::max(secs, 1e-9);
         double eta = (c.total_steps - r.env_steps) / std::max(rate, 1e-9);
@@ -328,15 +467,20 @@ void RunTrain(const TrainArgs& a) {
           next_video += a.video_every;
         }
       },
-      [] { return media::Interrupted(); });
+      stop);
   if (tty) std::fprintf(stderr, "\n");
-  save("final.h5");
+  save("last.h5", true);
+  if (trainer.env_steps() < c.total_steps) {
+    throw InputError(std::string(media::Interrupted() ? "interrupted" : "stopped") + " at " +
+                     std::to_string(trainer.env_steps()) + " env steps: checkpoints/last.h5 holds the run; continue it "
+                     "with the same command and --resume");
+  }
+  save("final.h5", false);
   RecordEpisode(*s, trainer.agent(), 900000, (out / "videos" / "final.mp4").string(),
                 "final policy, " + std::to_string(trainer.env_steps()) + " env steps");
   std::cout << "run " << a.out << ": " << trainer.env_steps() << " env steps, success "
             << last.success_rate << ", steps to finish " << last.steps_to_finish_mean << ", robustness "
             << last.robustness_mean << " +- " << last.robustness_std << "\n";
-  if (media::Interrupted()) throw InputError("interrupted: checkpoints/final.h5 holds the policy so far");
 }
 
 struct EvalArgs {
@@ -347,36 +491,7 @@ struct EvalArgs {
 };
 
 void RunEval(const EvalArgs& a) {
-  fs::path run(a.run);
-  std::string cfg_path = (run / "config.yaml").string();
-  YAML::Node cfg;
-  try {
-    cfg = YAML::LoadFile(cfg_path);
-  } catch (const YAML::Exception&) {
-    throw InputError("error: " + a.run + " is not a run directory (no readable config.yaml)");
-  }
-  auto s = MakeSetup(cfg["task"].as<std::string>(), cfg["env"].as<std::string>(), cfg["reward"].as<std::string>());
-  learn::AgentConfig ac;
-  learn::Agent agent(s->mdp->observation_size(), s->mdp->action_size(), ac, 0);
-  learn::CheckpointMeta meta;
-  try {
-    learn::LoadCheckpoint((run / "checkpoints" / "final.h5").string(), &agent, &meta);
-  } catch (const learn::CheckpointError& e) {
-    throw InputError(e.what());
-  }
-  if (meta.formula != s->task.formula().ToString() || meta.obs_size != s->mdp->observation_size())
-    throw InputError("error: the checkpoint was trained on " + meta.formula + ", not this task");
-  int hold = -1;
-  if (!a.hold_q.empty()) {
-    for (const auto& st : s->automaton->states())
-      if (st.name == a.hold_q) hold = st.id;
-    if (hold < 0) throw InputError("error: --hold-q " + a.hold_q + ": no such automaton state");
-  }
-  learn::EvalResult r = learn::Evaluate(*s->mdp, agent, s->task.formula(), a.episodes, 700000 + a.seed, hold);
-  if (!a.video.empty()) {
-    CheckWritable(a.video);
-    RecordEpisode(*s, agent, 700000 + a.seed, a.video, "evaluation of " + a.run, hold);
-  }
+  learn::EvalResult r = EvaluateRunDir(a.run, a.episodes, a.seed, a.hold_q, a.video);
   if (a.json) {
     std::cout << "{\"episodes\": " << r.episodes << ", \"success_rate\": " << fsa::JsonNumber(r.success_rate)
               << ", \"steps_to_finish_mean\": " << fsa::JsonNumber(r.steps_to_finish_mean)
@@ -389,6 +504,42 @@ void RunEval(const EvalArgs& a) {
 }
 
 }  // namespace
+
+learn::EvalResult EvaluateRunDir(const std::string& run_dir, int episodes, uint64_t seed, const std::string& hold_q,
+                                 const std::string& video, const std::string& filmstrip) {
+  fs::path run(run_dir);
+  std::string cfg_path = (run / "config.yaml").string();
+  YAML::Node cfg;
+  try {
+    cfg = YAML::LoadFile(cfg_path);
+  } catch (const YAML::Exception&) {
+    throw InputError("error: " + run_dir + " is not a run directory (no readable config.yaml)");
+  }
+  auto s = MakeSetup(cfg["task"].as<std::string>(), cfg["env"].as<std::string>(), cfg["reward"].as<std::string>());
+  learn::AgentConfig ac;
+  learn::Agent agent(s->mdp->observation_size(), s->mdp->action_size(), ac, 0);
+  learn::CheckpointMeta meta;
+  try {
+    learn::LoadCheckpoint((run / "checkpoints" / "final.h5").string(), &agent, &meta, true);
+  } catch (const learn::CheckpointError& e) {
+    throw InputError(e.what());
+  }
+  if (meta.formula != s->task.formula().ToString() || meta.obs_size != s->mdp->observation_size())
+    throw InputError("error: the checkpoint was trained on " + meta.formula + ", not this task");
+  int hold = -1;
+  if (!hold_q.empty()) {
+    for (const auto& st : s->automaton->states())
+      if (st.name == hold_q) hold = st.id;
+    if (hold < 0) throw InputError("error: --hold-q " + hold_q + ": no such automaton state");
+  }
+  learn::EvalResult r = learn::Evaluate(*s->mdp, agent, s->task.formula(), episodes, 700000 + seed, hold);
+  if (!video.empty() || !filmstrip.empty()) {
+    if (!video.empty()) CheckWritable(video);
+    if (!filmstrip.empty()) CheckWritable(filmstrip);
+    RecordEpisode(*s, agent, 700000 + seed, video, "evaluation of " + run_dir, hold, filmstrip);
+  }
+  return r;
+}
 
 void RegisterLearnCommands(CLI::App* app) {
   auto t = std::make_shared<TrainArgs>();
@@ -404,6 +555,9 @@ void RegisterLearnCommands(CLI::App* app) {
   train->add_option("--seed", t->seed, "seed");
   train->add_option("--video-every", t->video_every, "an evaluation video every N env steps (0: the final one only)");
   train->add_option("--out", t->out, "run directory")->required();
+  train->add_flag("--resume", t->resume, "continue the run in --out from checkpoints/last.h5, bit for bit");
+  train->add_option("--stop-after", t->stop_after, "stop as if interrupted after N env steps (then --resume)")
+      ->check(CLI::PositiveNumber);
   train->callback([t] { RunTrain(*t); });
 
   auto e = std::make_shared<EvalArgs>();

@@ -6,11 +6,12 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <sstream>
 
 namespace agrl::learn {
 namespace {
 
-constexpr long long kFormat = 1;
+constexpr long long kFormat = 2;
 
 struct H {
   hid_t id;
@@ -34,11 +35,46 @@ void Num(hid_t obj, const char* name, double v) {
   H a{H5Acreate2(obj, name, H5T_IEEE_F64LE, space.id, H5P_DEFAULT, H5P_DEFAULT), H5Aclose};
   H5Awrite(a.id, H5T_NATIVE_DOUBLE, &v);
 }
+// Datasets without modification times: the same state gives the same bytes.
+hid_t Untimed() {
+  static hid_t dcpl = [] {
+    hid_t p = H5Pcreate(H5P_DATASET_CREATE);
+    H5Pset_obj_track_times(p, false);
+    return p;
+  }();
+  return dcpl;
+}
+
 void Vec(hid_t f, const char* name, const Eigen::VectorXf& v) {
   hsize_t n = static_cast<hsize_t>(v.size());
   H space{H5Screate_simple(1, &n, nullptr), H5Sclose};
-  H d{H5Dcreate2(f, name, H5T_IEEE_F32LE, space.id, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose};
+  H d{H5Dcreate2(f, name, H5T_IEEE_F32LE, space.id, H5P_DEFAULT, Untimed(), H5P_DEFAULT), H5Dclose};
   H5Dwrite(d.id, H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+}
+
+void Mat(hid_t f, const char* name, const Eigen::MatrixXf& m) {
+  hsize_t dims[2] = {static_cast<hsize_t>(m.cols()), static_cast<hsize_t>(m.rows())};  // row-major: one row per column
+  H space{H5Screate_simple(2, dims, nullptr), H5Sclose};
+  H d{H5Dcreate2(f, name, H5T_IEEE_F32LE, space.id, H5P_DEFAULT, Untimed(), H5P_DEFAULT), H5Dclose};
+  H5Dwrite(d.id, H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, m.data());
+}
+void VecD(hid_t f, const char* name, const std::vector<double>& v) {
+  hsize_t n = v.size();
+  H space{H5Screate_simple(1, &n, nullptr), H5Sclose};
+  H d{H5Dcreate2(f, name, H5T_IEEE_F64LE, space.id, H5P_DEFAULT, Untimed(), H5P_DEFAULT), H5Dclose};
+  if (n > 0) H5Dwrite(d.id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+}
+template <typename T>
+std::string RngText(const T& rng) {
+  std::ostringstream o;
+  o << rng;
+  return o.str();
+}
+template <typename T>
+bool ParseRng(const std::string& s, T* rng) {
+  std::istringstream i(s);
+  i >> *rng;
+  return !i.fail();
 }
 
 [[noreturn]] void Fail(const std::string& path, const std::string& what) {
@@ -79,6 +115,29 @@ void ReadVec(const std::string& path, hid_t f, const char* name, Eigen::VectorXf
   if (!v->allFinite()) Fail(path, std::string("'") + name + "' has NaN or infinite values");
 }
 
+void ReadMat(const std::string& path, hid_t f, const char* name, int rows, int cols, Eigen::MatrixXf* m) {
+  if (H5Lexists(f, name, H5P_DEFAULT) <= 0) Fail(path, std::string("missing dataset '") + name + "'");
+  H d{H5Dopen2(f, name, H5P_DEFAULT), H5Dclose};
+  H space{H5Dget_space(d.id), H5Sclose};
+  hsize_t dims[2] = {0, 0};
+  if (H5Sget_simple_extent_ndims(space.id) != 2) Fail(path, std::string("'") + name + "' is not 2-D");
+  H5Sget_simple_extent_dims(space.id, dims, nullptr);
+  if (dims[0] != static_cast<hsize_t>(cols) || dims[1] != static_cast<hsize_t>(rows))
+    Fail(path, std::string("'") + name + "' has the wrong shape");
+  m->resize(rows, cols);
+  if (m->size() > 0) H5Dread(d.id, H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, m->data());
+}
+void ReadVecD(const std::string& path, hid_t f, const char* name, std::vector<double>* v) {
+  if (H5Lexists(f, name, H5P_DEFAULT) <= 0) Fail(path, std::string("missing dataset '") + name + "'");
+  H d{H5Dopen2(f, name, H5P_DEFAULT), H5Dclose};
+  H space{H5Dget_space(d.id), H5Sclose};
+  hsize_t got = 0;
+  H5Sget_simple_extent_dims(space.id, &got, nullptr);
+  const size_t n = got;
+  v->resize(n);
+  if (n > 0) H5Dread(d.id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v->data());
+}
+
 hid_t Open(const std::string& path) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   std::error_code ec;
@@ -106,7 +165,7 @@ CheckpointMeta Meta(const std::string& path, hid_t f) {
 
 }  // namespace
 
-void SaveCheckpoint(const std::string& path, const Agent& a, const CheckpointMeta& m) {
+void SaveCheckpoint(const std::string& path, const Agent& a, const CheckpointMeta& m, const TrainerSnapshot* t) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   std::string tmp = path + ".tmp." + std::to_string(getpid());
   {
@@ -132,6 +191,35 @@ void SaveCheckpoint(const std::string& path, const Agent& a, const CheckpointMet
     Vec(f.id, "adam_actor_v", a.actor_opt.v);
     Vec(f.id, "adam_critic_m", a.critic_opt.m);
     Vec(f.id, "adam_critic_v", a.critic_opt.v);
+    Num(f.id, "adam_t_critic2", static_cast<double>(a.critic2_opt.t));
+    Vec(f.id, "critic2", a.critic2.params());
+    Vec(f.id, "critic2_target", a.critic2_target.params());
+    Vec(f.id, "adam_critic2_m", a.critic2_opt.m);
+    Vec(f.id, "adam_critic2_v", a.critic2_opt.v);
+    Str(f.id, "agent_noise_rng", RngText(a.noise_rng));
+    if (t != nullptr) {
+      H gcpl{H5Pcreate(H5P_GROUP_CREATE), H5Pclose};
+      H5Pset_obj_track_times(gcpl.id, false);
+      H g{H5Gcreate2(f.id, "trainer", H5P_DEFAULT, gcpl.id, H5P_DEFAULT), H5Gclose};
+      Str(g.id, "rng", t->rng);
+      Num(g.id, "env_steps", static_cast<double>(t->env_steps));
+      Num(g.id, "episodes", static_cast<double>(t->episodes));
+      Num(g.id, "next_eval", static_cast<double>(t->next_eval));
+      Num(g.id, "last_eval", static_cast<double>(t->last_eval));
+      Num(g.id, "started", t->started ? 1 : 0);
+      Num(g.id, "loss_critic", t->last.critic);
+      Num(g.id, "loss_actor", t->last.actor);
+      Num(g.id, "loss_bc", t->last.bc);
+      Num(g.id, "replay_size", t->replay_size);
+      Num(g.id, "replay_head", t->replay_head);
+      Num(g.id, "max_priority", t->max_priority);
+      Mat(g.id, "obs", t->obs);
+      Mat(g.id, "next_obs", t->next_obs);
+      Mat(g.id, "actions", t->actions);
+      Vec(g.id, "rewards", t->rewards);
+      Vec(g.id, "discount", t->discount);
+      VecD(g.id, "priorities", t->priorities);
+    }
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
     std::remove(tmp.c_str());
@@ -145,21 +233,63 @@ CheckpointMeta ReadCheckpointMeta(const std::string& path) {
   return Meta(path, f.id);
 }
 
-void LoadCheckpoint(const std::string& path, Agent* a, CheckpointMeta* meta) {
+void LoadCheckpoint(const std::string& path, Agent* a, CheckpointMeta* meta, bool policy_only) {
   hid_t fid = Open(path);
   H f{fid, H5Fclose};
   *meta = Meta(path, f.id);
   ReadVec(path, f.id, "actor", &a->actor.params());
-  ReadVec(path, f.id, "critic", &a->critic.params());
   ReadVec(path, f.id, "actor_target", &a->actor_target.params());
+  if (policy_only) return;
+  ReadVec(path, f.id, "critic", &a->critic.params());
   ReadVec(path, f.id, "critic_target", &a->critic_target.params());
   ReadVec(path, f.id, "adam_actor_m", &a->actor_opt.m);
   ReadVec(path, f.id, "adam_actor_v", &a->actor_opt.v);
   ReadVec(path, f.id, "adam_critic_m", &a->critic_opt.m);
   ReadVec(path, f.id, "adam_critic_v", &a->critic_opt.v);
+  ReadVec(path, f.id, "critic2", &a->critic2.params());
+  ReadVec(path, f.id, "critic2_target", &a->critic2_target.params());
+  ReadVec(path, f.id, "adam_critic2_m", &a->critic2_opt.m);
+  ReadVec(path, f.id, "adam_critic2_v", &a->critic2_opt.v);
   a->actor_opt.t = static_cast<long long>(ReadNum(path, f.id, "adam_t_actor"));
   a->critic_opt.t = static_cast<long long>(ReadNum(path, f.id, "adam_t_critic"));
+  a->critic2_opt.t = static_cast<long long>(ReadNum(path, f.id, "adam_t_critic2"));
   a->updates_ = static_cast<long long>(ReadNum(path, f.id, "updates"));
+  if (!ParseRng(ReadStr(path, f.id, "agent_noise_rng"), &a->noise_rng)) Fail(path, "bad 'agent_noise_rng'");
+}
+
+void LoadTrainerSnapshot(const std::string& path, TrainerSnapshot* t) {
+  hid_t fid = Open(path);
+  H f{fid, H5Fclose};
+  Meta(path, f.id);
+  if (H5Lexists(f.id, "trainer", H5P_DEFAULT) <= 0)
+    Fail(path, "no trainer state (a policy-only checkpoint cannot be resumed)");
+  H g{H5Gopen2(f.id, "trainer", H5P_DEFAULT), H5Gclose};
+  t->rng = ReadStr(path, g.id, "rng");
+  std::mt19937_64 probe;
+  if (!ParseRng(t->rng, &probe)) Fail(path, "bad trainer 'rng'");
+  t->env_steps = static_cast<long long>(ReadNum(path, g.id, "env_steps"));
+  t->episodes = static_cast<long long>(ReadNum(path, g.id, "episodes"));
+  t->next_eval = static_cast<long long>(ReadNum(path, g.id, "next_eval"));
+  t->last_eval = static_cast<long long>(ReadNum(path, g.id, "last_eval"));
+  t->started = ReadNum(path, g.id, "started") != 0;
+  t->last.critic = static_cast<float>(ReadNum(path, g.id, "loss_critic"));
+  t->last.actor = static_cast<float>(ReadNum(path, g.id, "loss_actor"));
+  t->last.bc = static_cast<float>(ReadNum(path, g.id, "loss_bc"));
+  t->replay_size = static_cast<int>(ReadNum(path, g.id, "replay_size"));
+  t->replay_head = static_cast<int>(ReadNum(path, g.id, "replay_head"));
+  t->max_priority = ReadNum(path, g.id, "max_priority");
+  if (t->replay_size < 0) Fail(path, "negative replay size");
+  const int n = t->replay_size;
+  ReadMat(path, g.id, "obs", static_cast<int>(t->obs.rows()), n, &t->obs);
+  ReadMat(path, g.id, "next_obs", static_cast<int>(t->next_obs.rows()), n, &t->next_obs);
+  ReadMat(path, g.id, "actions", static_cast<int>(t->actions.rows()), n, &t->actions);
+  t->rewards.resize(n);
+  t->discount.resize(n);
+  ReadVec(path, g.id, "rewards", &t->rewards);
+  ReadVec(path, g.id, "discount", &t->discount);
+  ReadVecD(path, g.id, "priorities", &t->priorities);
+  if (!t->priorities.empty() && t->priorities.size() != static_cast<size_t>(n))
+    Fail(path, "'priorities' does not match the replay size");
 }
 
 }  // namespace agrl::learn

@@ -23,10 +23,29 @@ struct CheckpointMeta {
   double action_limit = 1;
 };
 
-void SaveCheckpoint(const std::string& path, const Agent& agent, const CheckpointMeta& meta);
+/// What a training run needs besides the agent to continue bit for bit.
+struct TrainerSnapshot {
+  std::string rng;  ///< the trainer's generator (std::mt19937_64 text form)
+  long long env_steps = 0, episodes = 0, next_eval = 0, last_eval = -1;
+  bool started = false;  ///< behaviour cloning and the first evaluation are done
+  Losses last;
+  int replay_size = 0, replay_head = 0;
+  double max_priority = 1;
+  Eigen::MatrixXf obs, next_obs, actions;  ///< the filled replay slots (columns)
+  Eigen::VectorXf rewards, discount;
+  std::vector<double> priorities;  ///< leaf priorities (empty: uniform replay)
+};
+
+/// Writes the agent (networks, targets, Adam state, its noise generator) and,
+/// when `trainer` is given, the trainer's state and replay buffer.
+void SaveCheckpoint(const std::string& path, const Agent& agent, const CheckpointMeta& meta,
+                    const TrainerSnapshot* trainer = nullptr);
 /// Reads the meta data only.
 CheckpointMeta ReadCheckpointMeta(const std::string& path);
-/// Restores `agent` (its sizes must match the file).
-void LoadCheckpoint(const std::string& path, Agent* agent, CheckpointMeta* meta);
+/// Restores `agent` (its sizes must match the file). `policy_only`: the
+/// actor alone (for evaluation; the critics' shapes then do not matter).
+void LoadCheckpoint(const std::string& path, Agent* agent, CheckpointMeta* meta, bool policy_only = false);
+/// Restores the trainer's state; CheckpointError when the file has none.
+void LoadTrainerSnapshot(const std::string& path, TrainerSnapshot* trainer);
 
 }  // namespace agrl::learn

@@ -28,9 +28,16 @@ Agent::Agent(int o, int a, const AgentConfig& c, uint64_t seed)
       }()),
       actor_target(actor), critic_target(critic),
       actor_opt(actor.num_params(), c.actor_lr), critic_opt(critic.num_params(), c.critic_lr),
+      critic2([&] {
+        std::mt19937_64 rng(seed * 2 + 3);
+        return c.twin_critics ? Mlp(Sizes(o + a, c.hidden, 1), Output::kLinear, rng, 0.1f)
+                              : Mlp({1, 1}, Output::kLinear, rng, 0.1f);
+      }()),
+      critic2_target(critic2), critic2_opt(critic2.num_params(), c.critic_lr), noise_rng(seed * 2 + 4),
       config(c), obs_size_(o), action_size_(a) {
   g_actor_.setZero(actor.num_params());
   g_critic_.setZero(critic.num_params());
+  g_critic2_.setZero(critic2.num_params());
   g_dummy_.setZero(critic.num_params());
 }
 
@@ -53,26 +60,45 @@ Losses Agent::Update(Batch& b, int num_demo, Eigen::VectorXf* td) {
   FlushDenormals();
   const int n = static_cast<int>(b.obs.cols());
   Losses L;
-  // Critic: y = r + gamma * (1 - terminal) * Q'(s', pi'(s')).
-  const Eigen::MatrixXf& a_next = actor_target.Forward(b.next_obs);
+  // Critic: y = R + discount * Q'(s', pi'(s')), clipped to q_max (R, discount:
+  // the n-step return and gamma^n, or 0 at a terminal);
+  // TD3: the smaller of two target critics at a smoothed target action.
+  a_next_ = actor_target.Forward(b.next_obs);
+  Eigen::MatrixXf& a_next = a_next_;
+  if (config.twin_critics && config.target_noise > 0) {
+    std::normal_distribution<float> gauss(0.0f, config.target_noise);
+    smoothing_.resize(a_next.rows(), a_next.cols());
+    for (int k = 0; k < smoothing_.size(); ++k)
+      smoothing_.data()[k] = std::clamp(gauss(noise_rng), -config.target_noise_clip, config.target_noise_clip);
+    a_next = (a_next + smoothing_).cwiseMax(-1.0f).cwiseMin(1.0f);
+  }
   sa_next_.resize(obs_size_ + action_size_, n);
   sa_next_.topRows(obs_size_) = b.next_obs;
   sa_next_.bottomRows(action_size_) = a_next;
-  Eigen::VectorXf y = critic_target.Forward(sa_next_).row(0).transpose();
-  y = b.rewards + config.gamma * b.not_terminal.cwiseProduct(y);
+  y_ = critic_target.Forward(sa_next_).row(0).transpose();
+  if (config.twin_critics) y_ = y_.cwiseMin(critic2_target.Forward(sa_next_).row(0).transpose());
+  y_ = (b.rewards + b.discount.cwiseProduct(y_)).cwiseMin(config.q_max);
   sa_.resize(obs_size_ + action_size_, n);
   sa_.topRows(obs_size_) = b.obs;
   sa_.bottomRows(action_size_) = b.actions;
-  Eigen::VectorXf q = critic.Forward(sa_).row(0).transpose();
-  *td = q - y;
+  q_ = critic.Forward(sa_).row(0).transpose();
+  *td = q_ - y_;
   L.critic = b.weights.cwiseProduct(td->cwiseProduct(*td)).sum() / n;
   dq_.resize(1, n);
   dq_.row(0) = (2.0f / n) * b.weights.cwiseProduct(*td).transpose();
   g_critic_.setZero();
   critic.Backward(dq_, &g_critic_);
   critic_opt.Step(&critic.params(), g_critic_);
+  if (config.twin_critics) {
+    q2_ = critic2.Forward(sa_).row(0).transpose() - y_;
+    dq_.row(0) = (2.0f / n) * b.weights.cwiseProduct(q2_).transpose();
+    g_critic2_.setZero();
+    critic2.Backward(dq_, &g_critic2_);
+    critic2_opt.Step(&critic2.params(), g_critic2_);
+    SoftUpdate(critic2.params(), config.tau, &critic2_target.params());
+  }
 
-  if (updates_ < config.critic_warmup) {
+  if (updates_ < config.critic_warmup || (updates_ % std::max(1, config.policy_delay)) != 0) {
     SoftUpdate(critic.params(), config.tau, &critic_target.params());
     ++updates_;
     return L;
@@ -116,7 +142,7 @@ float Agent::CloneStep(const Batch& d) {
 }
 
 bool Agent::finite() const {
-  return actor.params().allFinite() && critic.params().allFinite();
+  return actor.params().allFinite() && critic.params().allFinite() && critic2.params().allFinite();
 }
 
 }  // namespace agrl::learn

@@ -5,6 +5,7 @@
 // Actions inside the networks are normalised to [-1, 1].
 
 #include <Eigen/Core>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -29,6 +30,15 @@ struct AgentConfig {
   /// L2 penalty on the (normalised) actions in the actor loss, as in the
   /// DDPG of HER: keeps tanh out of saturation.
   float action_l2 = 0.0f;
+  /// Critic targets are clipped to this (Trainer: the MDP's value_max()).
+  float q_max = std::numeric_limits<float>::infinity();
+  /// TD3 (Fujimoto et al. 2018) on top of DDPG: two critics and the smaller
+  /// of their targets (against DDPG's overestimation), target policy
+  /// smoothing (Gaussian noise, clipped, on the target action) and an actor
+  /// update every `policy_delay` critic updates. Off: the paper's DDPG.
+  bool twin_critics = false;
+  float target_noise = 0.2f, target_noise_clip = 0.5f;  ///< normalised action units
+  int policy_delay = 1;
 };
 
 struct Losses {
@@ -51,19 +61,23 @@ class Agent {
   void SyncTargets() {
     actor_target.params() = actor.params();
     critic_target.params() = critic.params();
+    critic2_target.params() = critic2.params();
   }
   long long updates() const { return updates_; }
   bool finite() const;
 
   Mlp actor, critic, actor_target, critic_target;
   Adam actor_opt, critic_opt;
+  Mlp critic2, critic2_target;  ///< TD3's second critic (unused, and size 1, without twin_critics)
+  Adam critic2_opt;
+  std::mt19937_64 noise_rng;    ///< target policy smoothing
   AgentConfig config;
   long long updates_ = 0;
 
  private:
   int obs_size_, action_size_;
-  Eigen::MatrixXf sa_, sa_next_, dq_, dx_, da_;
-  Eigen::VectorXf g_actor_, g_critic_, g_dummy_;
+  Eigen::MatrixXf sa_, sa_next_, dq_, dx_, da_, smoothing_, a_next_;
+  Eigen::VectorXf g_actor_, g_critic_, g_critic2_, g_dummy_, y_, q_, q2_;
 };
 
 }  // namespace agrl::learn

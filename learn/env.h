@@ -60,30 +60,43 @@ class Mdp {
   virtual const Env& env() const = 0;
   /// Hold q fixed (evaluation of the per-state skills); -1 releases it.
   virtual void HoldQ(int q) = 0;
+  /// An upper bound on the discounted return from any state: the critic's
+  /// targets are clipped to it (they can only exceed it by extrapolation).
+  virtual double value_max() const = 0;
 };
 
 struct ProductOptions {
   double rho_max = 1.0;           ///< robustness of `true` in the reward
-  double success_bonus = 0.0;     ///< added on reaching qf
-  double failure_penalty = 0.0;   ///< added on reaching the trap
-  /// Ending an episode early must not beat finishing it: on the trap or the
-  /// world's termination, the worst reward for the rest of the horizon is
-  /// added, discounted by gamma.
-  bool penalize_early_end = true;
-  /// Symmetrically, reaching qf early is worth the best reward for the rest
-  /// of the horizon: the task holds for every remaining step. Without it,
-  /// hovering just outside the first region (reward about 0 per step) beats
-  /// completing the task (negative rewards while heading for the next one).
-  /// Off by default: measured, the large terminal value destabilised the
-  /// critic on the point world (0 % success at 30k steps either way).
-  bool reward_early_success = false;
+  /// Added on reaching qf. With the paper's reward alone the values of the
+  /// later automaton states are negative (robustness is negative on the way
+  /// to each next region, and nothing follows qf), so discounting rewards
+  /// putting them off: hovering just outside a region (reward about 0 per
+  /// step) beats entering it. Measured on the point world, task 1 (final
+  /// policies, 50 trials, seeds 1-3, 30k steps): bonus 5: 70-90 %, the
+  /// failures stalled at a region's boundary; 20: 94-100 %; 40: 60 %.
+  double success_bonus = 20.0;
+  double failure_penalty = 5.0;   ///< subtracted on reaching the trap or the world's termination
+  /// Credit the terminal step with the discounted tail of an absorbing qf
+  /// (D = true: rho_max per step, gamma * rho_max / (1 - gamma) in all) or
+  /// trap (-rho_max per step). Off: measured, the tail (99 at gamma 0.99)
+  /// drowns the per-step rewards in the critic's error, and F red then took
+  /// 25k steps instead of 15k to learn on the point world.
+  bool absorbing = false;
   /// Added when q moves to another non-trap state (0: the paper's reward).
   double progress_bonus = 0.0;
   double gamma = 0.99;
 };
 
-/// sum_{k < remaining} gamma^k * worst: the value of the steps an early end skips.
-double EarlyEndPenalty(int remaining, double worst, double gamma);
+/// sum_{k >= 1} gamma^k * value: the tail of an absorbing state whose every
+/// step is worth `value`.
+double AbsorbingTail(double value, double gamma);
+
+/// The product's reward for q -> next on a state whose atom robustness is
+/// `atom_rho` (AtomEvaluator layout): rho(s', D_q), plus the bonuses and
+/// absorbing tails of `options`. `world_terminated`: the world ended the
+/// episode. The MDP and the demonstration buffer both use it.
+double ProductReward(const fsa::Automaton& automaton, const ProductOptions& options, int q, int next,
+                     const double* atom_rho, bool world_terminated);
 
 /// (s, q): observation = env observation ++ one-hot(q); r_t = rho(s_{t+1}, D_{q_t}).
 std::unique_ptr<Mdp> MakeProductMdp(Env& env, const fsa::Automaton& automaton,
@@ -93,9 +106,11 @@ std::unique_ptr<Mdp> MakeProductMdp(Env& env, const fsa::Automaton& automaton,
 /// progress bits b over the regions, epsilon - |p| of the next region(s),
 /// -2 otherwise. `ordered`: r_phi1 (regions in order), else r_phi2 (any
 /// order). Region i is reached when feature dist_<region i> < epsilon.
+/// The world's termination (the gripper at the table) costs
+/// `termination_penalty`, as a failure does in the product.
 std::unique_ptr<Mdp> MakeShapedMdp(Env& env, const fsa::Automaton& automaton,
                                    const std::vector<std::string>& regions, bool ordered,
-                                   double epsilon, double gamma = 0.99);
+                                   double epsilon, double gamma = 0.99, double termination_penalty = 5.0);
 
 /// The shaped reward of one step: b before the step, distances after it.
 double ShapedReward(unsigned b, const std::vector<double>& dist, bool ordered, double epsilon);

@@ -44,6 +44,12 @@ class ProductMdp final : public Mdp {
   const Env& env() const override { return env_; }
   int q() const override { return q_; }
   void HoldQ(int q) override { hold_ = q; }
+  // Every step is worth at most rho_max (a D_q robustness, or the absorbing
+  // tail of qf, which is rho_max per step), plus the bonuses, each earned once.
+  double value_max() const override {
+    return o_.rho_max / (1 - o_.gamma) + std::max(0.0, o_.success_bonus) +
+           std::max(0.0, o_.progress_bonus) * a_.num_states();
+  }
 
   void Reset(uint64_t seed, bool curriculum) override {
     env_.Reset(seed);
@@ -51,26 +57,21 @@ class ProductMdp final : public Mdp {
     int before = a_.initial();
     if (curriculum && !start_states_.empty()) before = start_states_[rng() % start_states_.size()];
     q_ = hold_ >= 0 ? hold_ : a_.Step(before, tracker_.Read(env_));
-    steps_ = 0;
   }
 
   Transition Step(const double* action) override {
     EnvStep s = env_.Step(action);
     uint64_t letter = tracker_.Read(env_);
     Transition t;
-    t.reward = a_.Reward(q_, tracker_.rho().data(), o_.rho_max);
     int next = hold_ >= 0 ? hold_ : a_.Step(q_, letter);
-    if (next != q_ && next != a_.trap_state()) t.reward += o_.progress_bonus;
-    if (hold_ < 0) q_ = next;
+    if (hold_ >= 0) {
+      t.reward = a_.Reward(q_, tracker_.rho().data(), o_.rho_max);  // a skill: no terminal values
+    } else {
+      t.reward = ProductReward(a_, o_, q_, next, tracker_.rho().data(), s.terminated);
+      q_ = next;
+    }
     t.success = hold_ < 0 && q_ == a_.final_state();
     bool failure = hold_ < 0 && q_ == a_.trap_state();
-    if (t.success) t.reward += o_.success_bonus;
-    if (failure) t.reward -= o_.failure_penalty;
-    ++steps_;
-    if ((failure || s.terminated) && !t.success && o_.penalize_early_end)
-      t.reward += EarlyEndPenalty(env_.horizon() - steps_, -o_.rho_max, o_.gamma);
-    if (t.success && o_.reward_early_success)
-      t.reward += EarlyEndPenalty(env_.horizon() - steps_, o_.rho_max, o_.gamma);
     t.terminal = t.success || failure || s.terminated;
     t.done = t.terminal || s.truncated;
     return t;
@@ -89,14 +90,15 @@ class ProductMdp final : public Mdp {
   ProductOptions o_;
   Tracker tracker_;
   std::vector<int> start_states_;
-  int q_ = 0, hold_ = -1, steps_ = 0;
+  int q_ = 0, hold_ = -1;
 };
 
 class ShapedMdp final : public Mdp {
  public:
   ShapedMdp(Env& env, const fsa::Automaton& a, const std::vector<std::string>& regions, bool ordered,
-            double epsilon, double gamma)
-      : env_(env), a_(a), tracker_(env, a), ordered_(ordered), epsilon_(epsilon), gamma_(gamma) {
+            double epsilon, double gamma, double termination_penalty)
+      : env_(env), a_(a), tracker_(env, a), ordered_(ordered), epsilon_(epsilon), gamma_(gamma),
+        termination_penalty_(termination_penalty) {
     for (const auto& r : regions) {
       int idx = -1;
       for (size_t i = 0; i < env.feature_names().size(); ++i)
@@ -113,12 +115,13 @@ class ShapedMdp final : public Mdp {
   const Env& env() const override { return env_; }
   int q() const override { return q_; }
   void HoldQ(int) override {}
+  // The shaped reward is at most epsilon per step (epsilon - |p| or -2).
+  double value_max() const override { return std::max(epsilon_, 0.0) / (1 - gamma_); }
 
   void Reset(uint64_t seed, bool) override {
     env_.Reset(seed);
     q_ = a_.Step(a_.initial(), tracker_.Read(env_));
     b_ = 0;
-    steps_ = 0;
     UpdateBits();
   }
 
@@ -130,8 +133,9 @@ class ShapedMdp final : public Mdp {
     t.reward = ShapedReward(b_, dist_, ordered_, epsilon_);
     UpdateBits();
     t.success = q_ == a_.final_state();
-    ++steps_;
-    if (s.terminated && !t.success) t.reward += EarlyEndPenalty(env_.horizon() - steps_, -2.0, gamma_);
+    // Ending the episode by hitting the table must not beat continuing: the
+    // same penalty as the product MDP's failure.
+    if (s.terminated && !t.success) t.reward -= termination_penalty_;
     t.terminal = t.success || s.terminated;
     t.done = t.terminal || s.truncated;
     return t;
@@ -152,8 +156,7 @@ class ShapedMdp final : public Mdp {
   const fsa::Automaton& a_;
   Tracker tracker_;
   bool ordered_;
-  double epsilon_, gamma_;
-  int steps_ = 0;
+  double epsilon_, gamma_, termination_penalty_;
   std::vector<int> dist_index_;
   std::vector<double> dist_;
   unsigned b_ = 0;
@@ -162,9 +165,16 @@ class ShapedMdp final : public Mdp {
 
 }  // namespace
 
-double EarlyEndPenalty(int remaining, double worst, double gamma) {
-  if (remaining <= 0) return 0;
-  return worst * (1 - std::pow(gamma, remaining)) / (1 - gamma);
+double AbsorbingTail(double value, double gamma) { return value * gamma / (1 - gamma); }
+
+double ProductReward(const fsa::Automaton& a, const ProductOptions& o, int q, int next, const double* atom_rho,
+                     bool world_terminated) {
+  double r = a.Reward(q, atom_rho, o.rho_max);
+  const bool success = next == a.final_state(), failure = next == a.trap_state() || (world_terminated && !success);
+  if (next != q && next != a.trap_state()) r += o.progress_bonus;
+  if (success) r += o.success_bonus + (o.absorbing ? AbsorbingTail(o.rho_max, o.gamma) : 0.0);
+  if (failure) r += -o.failure_penalty + (o.absorbing ? AbsorbingTail(-o.rho_max, o.gamma) : 0.0);
+  return r;
 }
 
 double ShapedReward(unsigned b, const std::vector<double>& dist, bool ordered, double eps) {
@@ -189,8 +199,8 @@ std::unique_ptr<Mdp> MakeProductMdp(Env& env, const fsa::Automaton& a, const Pro
 
 std::unique_ptr<Mdp> MakeShapedMdp(Env& env, const fsa::Automaton& a,
                                    const std::vector<std::string>& regions, bool ordered, double eps,
-                                   double gamma) {
-  return std::make_unique<ShapedMdp>(env, a, regions, ordered, eps, gamma);
+                                   double gamma, double termination_penalty) {
+  return std::make_unique<ShapedMdp>(env, a, regions, ordered, eps, gamma, termination_penalty);
 }
 
 }  // namespace agrl::learn

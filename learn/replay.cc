@@ -36,23 +36,23 @@ void Batch::Resize(int o, int a, int n) {
   next_obs.resize(o, n);
   actions.resize(a, n);
   rewards.resize(n);
-  not_terminal.resize(n);
+  discount.resize(n);
   weights.resize(n);
   indices.resize(n);
 }
 
 ReplayBuffer::ReplayBuffer(int capacity, int o, int a, bool prioritized, double alpha)
     : obs(o, capacity), next_obs(o, capacity), actions(a, capacity), rewards(capacity),
-      not_terminal(capacity), capacity_(capacity), prioritized_(prioritized), alpha_(alpha),
+      discount(capacity), capacity_(capacity), prioritized_(prioritized), alpha_(alpha),
       tree_(prioritized ? capacity : 1) {}
 
-void ReplayBuffer::Add(const float* o, const float* a, float r, const float* o2, bool terminal) {
+void ReplayBuffer::Add(const float* o, const float* a, float r, const float* o2, float d) {
   int i = head_;
   obs.col(i) = Eigen::Map<const Eigen::VectorXf>(o, obs.rows());
   next_obs.col(i) = Eigen::Map<const Eigen::VectorXf>(o2, obs.rows());
   actions.col(i) = Eigen::Map<const Eigen::VectorXf>(a, actions.rows());
   rewards[i] = r;
-  not_terminal[i] = terminal ? 0.0f : 1.0f;
+  discount[i] = d;
   if (prioritized_) tree_.Set(i, std::pow(max_priority_, alpha_));  // new samples: the top priority
   head_ = (head_ + 1) % capacity_;
   size_ = std::min(size_ + 1, capacity_);
@@ -81,12 +81,21 @@ void ReplayBuffer::Sample(std::mt19937_64& rng, int n, int offset, double beta, 
     b->next_obs.col(c) = next_obs.col(i);
     b->actions.col(c) = actions.col(i);
     b->rewards[c] = rewards[i];
-    b->not_terminal[c] = not_terminal[i];
+    b->discount[c] = discount[i];
     b->weights[c] = static_cast<float>(w);
     b->indices[c] = i;
   }
   if (prioritized_ && max_w > 0)
     for (int k = 0; k < n; ++k) b->weights[offset + k] /= static_cast<float>(max_w);
+}
+
+void ReplayBuffer::Restore(int size, int head, const std::vector<double>& leaf, double max_priority) {
+  AGRL_CHECK(size >= 0 && size <= capacity_ && head >= 0 && head < capacity_, "replay restore: bad fill level");
+  size_ = size;
+  head_ = head;
+  max_priority_ = max_priority;
+  if (prioritized_)
+    for (int i = 0; i < size; ++i) tree_.Set(i, leaf[static_cast<size_t>(i)]);
 }
 
 void ReplayBuffer::UpdatePriorities(const std::vector<int>& slots, const Eigen::VectorXf& td, int offset,

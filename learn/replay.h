@@ -27,7 +27,9 @@ class SumTree {
 
 struct Batch {
   Eigen::MatrixXf obs, next_obs, actions;  ///< columns are samples
-  Eigen::VectorXf rewards, not_terminal, weights;
+  /// rewards: the (n-step) return R; discount: the factor on Q(s', pi(s')) in
+  /// the target, gamma^n, or 0 at a terminal state.
+  Eigen::VectorXf rewards, discount, weights;
   std::vector<int> indices;  ///< buffer slots (for priority updates); -1 for demonstrations
   void Resize(int obs_size, int action_size, int n);
 };
@@ -35,7 +37,7 @@ struct Batch {
 class ReplayBuffer {
  public:
   ReplayBuffer(int capacity, int obs_size, int action_size, bool prioritized, double alpha = 0.6);
-  void Add(const float* obs, const float* action, float reward, const float* next_obs, bool terminal);
+  void Add(const float* obs, const float* action, float reward, const float* next_obs, float discount);
   int size() const { return size_; }
   int capacity() const { return capacity_; }
   /// Writes n samples into columns [offset, offset + n) of `batch`.
@@ -46,8 +48,12 @@ class ReplayBuffer {
   double priority(int i) const { return tree_.Get(i); }
   // The stored data, for checkpoints.
   Eigen::MatrixXf obs, next_obs, actions;
-  Eigen::VectorXf rewards, not_terminal;
+  Eigen::VectorXf rewards, discount;
   int head() const { return head_; }
+  double max_priority() const { return max_priority_; }
+  /// Checkpoints: puts back the fill level, write head and priorities
+  /// (the data columns are restored directly).
+  void Restore(int size, int head, const std::vector<double>& leaf_priorities, double max_priority);
 
  private:
   int capacity_, size_ = 0, head_ = 0;

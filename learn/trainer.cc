@@ -2,11 +2,18 @@
 
 #include <chrono>
 #include <cmath>
+#include <sstream>
 
 #include "fsa/internal/check.h"
 #include "fsa/robustness.h"
 
 namespace agrl::learn {
+namespace {
+AgentConfig WithBound(AgentConfig a, const Mdp& mdp) {
+  a.q_max = std::min(a.q_max, static_cast<float>(mdp.value_max()));
+  return a;
+}
+}  // namespace
 
 TrainConfig Preset(const std::string& name) {
   TrainConfig c;
@@ -19,13 +26,23 @@ TrainConfig Preset(const std::string& name) {
     c.bc_updates = 2000;
   } else {
     // fast: an update per env step collected (the paper: 10 per 5 episodes,
-    // i.e. 0.02), after every 5 episodes.
+    // i.e. 0.02), after every 5 episodes, with TD3's twin critics, target
+    // smoothing and delayed actor updates, Q-normalised actor loss (TD3+BC),
+    // uniform replay, faster targets and critic, more exploration. Each was
+    // measured on the point world, task 1 (see learn/README.md).
     c.episodes_per_cycle = 5;
     c.updates_per_cycle = 0;
     c.updates_per_step = 1.0;
     c.eval_every = 10000;
     c.total_steps = 150000;
     c.bc_updates = 3000;
+    c.prioritized = false;
+    c.exploration_noise = 0.4;
+    c.agent.twin_critics = true;
+    c.agent.policy_delay = 2;
+    c.agent.normalize_q = true;
+    c.agent.tau = 0.02f;
+    c.agent.critic_lr = 1e-3f;
   }
   return c;
 }
@@ -39,7 +56,7 @@ EvalResult Evaluate(Mdp& mdp, const Agent& agent, fsa::Formula phi, int episodes
   std::vector<double> act(mdp.action_size()), f(nf);
   EvalResult r;
   r.episodes = episodes;
-  double sum = 0, sum2 = 0, steps_sum = 0;
+  double sum = 0, sum2 = 0, steps_sum = 0, all_sum = 0;
   int successes = 0;
   std::vector<double> obs_d(mdp.observation_size());
   for (int e = 0; e < episodes; ++e) {
@@ -72,28 +89,61 @@ EvalResult Evaluate(Mdp& mdp, const Agent& agent, fsa::Formula phi, int episodes
     sum += rho;
     sum2 += rho * rho;
     if (success) ++successes, steps_sum += steps;
+    all_sum += success ? steps : env.horizon();
   }
   r.success_rate = static_cast<double>(successes) / std::max(1, episodes);
   r.steps_to_finish_mean = successes > 0 ? steps_sum / successes : mdp.env().horizon();
+  r.steps_all_mean = all_sum / std::max(1, episodes);
   r.robustness_mean = sum / std::max(1, episodes);
   r.robustness_std = std::sqrt(std::max(0.0, sum2 / std::max(1, episodes) - r.robustness_mean * r.robustness_mean));
   return r;
 }
 
 Trainer::Trainer(Mdp& mdp, fsa::Formula phi, const TrainConfig& c, std::vector<DemoTransition> demos)
-    : mdp_(mdp), phi_(phi), c_(c), agent_(mdp.observation_size(), mdp.action_size(), c.agent, c.seed),
+    : mdp_(mdp), phi_(phi), c_(c), agent_(mdp.observation_size(), mdp.action_size(), WithBound(c.agent, mdp), c.seed),
       replay_(c.replay_capacity, mdp.observation_size(), mdp.action_size(), c.prioritized, c.per_alpha),
       demos_(std::max<int>(1, static_cast<int>(demos.size())), mdp.observation_size(), mdp.action_size(), false),
       rng_(c.seed * 7919 + 17) {
-  for (const DemoTransition& d : demos)
-    demos_.Add(d.obs.data(), d.action.data(), d.reward, d.next_obs.data(), d.terminal);
+  // Demonstrations as episodes: one ends at a terminal transition or where
+  // the next transition does not start from this one's next state.
+  Episode e;
+  e.obs.resize(mdp.observation_size(), static_cast<int>(demos.size()) + 1);
+  e.actions.resize(mdp.action_size(), static_cast<int>(demos.size()));
+  for (size_t i = 0; i < demos.size(); ++i) {
+    const DemoTransition& d = demos[i];
+    e.obs.col(e.length) = Eigen::Map<const Eigen::VectorXf>(d.obs.data(), e.obs.rows());
+    e.actions.col(e.length) = Eigen::Map<const Eigen::VectorXf>(d.action.data(), e.actions.rows());
+    e.rewards.push_back(d.reward);
+    ++e.length;
+    if (d.terminal || i + 1 == demos.size() || demos[i + 1].obs != d.next_obs) {
+      e.obs.col(e.length) = Eigen::Map<const Eigen::VectorXf>(d.next_obs.data(), e.obs.rows());
+      e.terminal = d.terminal;
+      AddEpisode(e, &demos_);
+      e.length = 0;
+      e.rewards.clear();
+    }
+  }
   if (demos.empty()) c_.batch_demo = 0;
   batch_.Resize(mdp.observation_size(), mdp.action_size(), c_.batch_interaction + c_.batch_demo);
   demo_batch_.Resize(mdp.observation_size(), mdp.action_size(), 64);
   obs_.resize(mdp.observation_size());
-  next_obs_.resize(mdp.observation_size());
   act_.resize(mdp.action_size());
   act_env_.resize(mdp.action_size());
+  episode_.obs.resize(mdp.observation_size(), mdp.env().horizon() + 1);
+  episode_.actions.resize(mdp.action_size(), mdp.env().horizon());
+  episode_.rewards.resize(mdp.env().horizon());
+}
+
+void Trainer::AddEpisode(const Episode& e, ReplayBuffer* buffer) const {
+  const int n = std::max(1, c_.n_step);
+  const float gamma = c_.agent.gamma;
+  for (int t = 0; t < e.length; ++t) {
+    const int m = std::min(n, e.length - t);
+    float ret = 0, g = 1;
+    for (int k = 0; k < m; ++k, g *= gamma) ret += g * e.rewards[t + k];
+    const bool terminal = t + m == e.length && e.terminal;
+    buffer->Add(e.obs.col(t).data(), e.actions.col(t).data(), ret, e.obs.col(t + m).data(), terminal ? 0.0f : g);
+  }
 }
 
 void Trainer::Explore(int episodes) {
@@ -104,6 +154,10 @@ void Trainer::Explore(int episodes) {
     mdp_.Reset(c_.seed * 1000003 + static_cast<uint64_t>(episodes_++), c_.curriculum);
     mdp_.Observe(o.data());
     for (size_t k = 0; k < obs_.size(); ++k) obs_[k] = static_cast<float>(o[k]);
+    Episode& ep = episode_;
+    ep.length = 0;
+    ep.terminal = false;
+    ep.obs.col(0) = Eigen::Map<const Eigen::VectorXf>(obs_.data(), ep.obs.rows());
     for (int t = 0; t < mdp_.env().horizon(); ++t) {
       if (env_steps_ < c_.warmup_steps && demos_.size() <= 1) {
         for (float& a : act_) a = uniform(rng_);
@@ -115,11 +169,15 @@ void Trainer::Explore(int episodes) {
       Transition tr = mdp_.Step(act_env_.data());
       ++env_steps_;
       mdp_.Observe(o.data());
-      for (size_t k = 0; k < next_obs_.size(); ++k) next_obs_[k] = static_cast<float>(o[k]);
-      replay_.Add(obs_.data(), act_.data(), static_cast<float>(tr.reward), next_obs_.data(), tr.terminal);
-      obs_.swap(next_obs_);
+      for (size_t k = 0; k < obs_.size(); ++k) obs_[k] = static_cast<float>(o[k]);
+      ep.actions.col(t) = Eigen::Map<const Eigen::VectorXf>(act_.data(), ep.actions.rows());
+      ep.obs.col(t + 1) = Eigen::Map<const Eigen::VectorXf>(obs_.data(), ep.obs.rows());
+      ep.rewards[t] = static_cast<float>(tr.reward);
+      ep.length = t + 1;
+      ep.terminal = tr.terminal;
       if (tr.done) break;
     }
+    AddEpisode(ep, &replay_);
   }
 }
 
@@ -141,18 +199,55 @@ void Trainer::UpdateRound(long long steps_collected) {
   }
 }
 
+TrainerSnapshot Trainer::Snapshot(bool with_replay) const {
+  TrainerSnapshot s;
+  std::ostringstream rng;
+  rng << rng_;
+  s.rng = rng.str();
+  s.env_steps = env_steps_;
+  s.episodes = episodes_;
+  s.next_eval = next_eval_;
+  s.last_eval = last_eval_;
+  s.started = started_;
+  s.last = last_;
+  s.replay_head = replay_.head();
+  s.max_priority = replay_.max_priority();
+  const int n = with_replay ? replay_.size() : 0;
+  s.replay_size = n;
+  s.obs = replay_.obs.leftCols(n);
+  s.next_obs = replay_.next_obs.leftCols(n);
+  s.actions = replay_.actions.leftCols(n);
+  s.rewards = replay_.rewards.head(n);
+  s.discount = replay_.discount.head(n);
+  if (replay_.prioritized())
+    for (int i = 0; i < n; ++i) s.priorities.push_back(replay_.priority(i));
+  return s;
+}
+
+void Trainer::Restore(const TrainerSnapshot& s) {
+  std::istringstream rng(s.rng);
+  rng >> rng_;
+  env_steps_ = s.env_steps;
+  episodes_ = s.episodes;
+  next_eval_ = s.next_eval;
+  last_eval_ = s.last_eval;
+  started_ = s.started;
+  last_ = s.last;
+  const int n = s.replay_size;
+  AGRL_CHECK(n <= replay_.capacity() && s.obs.rows() == replay_.obs.rows() && s.actions.rows() == replay_.actions.rows(),
+             "the snapshot's replay does not fit this trainer");
+  replay_.obs.leftCols(n) = s.obs;
+  replay_.next_obs.leftCols(n) = s.next_obs;
+  replay_.actions.leftCols(n) = s.actions;
+  replay_.rewards.head(n) = s.rewards;
+  replay_.discount.head(n) = s.discount;
+  replay_.Restore(n, n == replay_.capacity() ? s.replay_head : n % replay_.capacity(), s.priorities, s.max_priority);
+}
+
 EvalResult Trainer::Run(const std::function<void(const ProgressRow&)>& on_eval,
                         const std::function<bool()>& stop) {
   auto t0 = std::chrono::steady_clock::now();
   auto seconds = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
-  // Behaviour cloning on the demonstrations first.
-  if (demos_.size() > 1 && c_.bc_updates > 0) {
-    for (int u = 0; u < c_.bc_updates; ++u) {
-      demos_.Sample(rng_, 64, 0, 0.0, &demo_batch_);
-      agent_.CloneStep(demo_batch_);
-    }
-    agent_.SyncTargets();
-  }
   auto evaluate = [&] {
     ProgressRow row;
     row.env_steps = env_steps_;
@@ -161,24 +256,37 @@ EvalResult Trainer::Run(const std::function<void(const ProgressRow&)>& on_eval,
     row.eval = Evaluate(mdp_, agent_, phi_, c_.eval_episodes, 900000 + c_.seed * 1000);
     row.seconds = seconds();
     row.losses = last_;
+    last_eval_ = env_steps_;
     if (on_eval) on_eval(row);
     return row.eval;
   };
-  EvalResult last = evaluate();
-  long long next_eval = c_.eval_every;
+  EvalResult last;
+  if (!started_) {
+    // Behaviour cloning on the demonstrations first.
+    if (demos_.size() > 1 && c_.bc_updates > 0) {
+      for (int u = 0; u < c_.bc_updates; ++u) {
+        demos_.Sample(rng_, 64, 0, 0.0, &demo_batch_);
+        agent_.CloneStep(demo_batch_);
+      }
+      agent_.SyncTargets();
+    }
+    started_ = true;
+    next_eval_ = c_.eval_every;
+    last = evaluate();
+  }
   while (env_steps_ < c_.total_steps && !(stop && stop())) {
     long long before = env_steps_;
     Explore(c_.episodes_per_cycle);
     UpdateRound(env_steps_ - before);
-    if (!agent_.finite())
-      throw std::runtime_error("training diverged: a network parameter is NaN or infinite after update " +
-                               std::to_string(agent_.updates()));
-    if (env_steps_ >= next_eval) {
+    if (!agent_.finite() || !std::isfinite(last_.critic) || !std::isfinite(last_.actor))
+      throw std::runtime_error("training diverged: a loss or network parameter is NaN or infinite after update " +
+                               std::to_string(agent_.updates()) + "; the last checkpoint holds the last good state");
+    if (env_steps_ >= next_eval_) {
+      next_eval_ += c_.eval_every;  // before on_eval, which may checkpoint
       last = evaluate();
-      next_eval += c_.eval_every;
     }
   }
-  if (next_eval - c_.eval_every != env_steps_) last = evaluate();
+  if (env_steps_ >= c_.total_steps && last_eval_ != env_steps_) last = evaluate();
   return last;
 }
 

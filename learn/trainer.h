@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "fsa/automaton.h"
+#include "learn/checkpoint.h"
 #include "learn/ddpg.h"
 #include "learn/env.h"
 #include "learn/replay.h"
@@ -32,6 +33,9 @@ struct TrainConfig {
   bool prioritized = true;
   double per_alpha = 0.6, per_beta_start = 0.4;
   long long warmup_steps = 1000;      ///< random actions before the first update
+  /// n-step returns (1: the paper's one-step TD): R = sum_{k<n} gamma^k r,
+  /// bootstrapped with gamma^n, for interaction and demonstration data.
+  int n_step = 1;
   uint64_t seed = 0;
   AgentConfig agent;
 };
@@ -51,6 +55,7 @@ struct EvalResult {
   int episodes = 0;
   double success_rate = 0;
   double steps_to_finish_mean = 0;  ///< over successful episodes (horizon when none)
+  double steps_all_mean = 0;        ///< over all episodes, a failure counting as the horizon (the paper's Table 1)
   double robustness_mean = 0, robustness_std = 0;
 };
 
@@ -75,10 +80,26 @@ class Trainer {
   EvalResult Run(const std::function<void(const ProgressRow&)>& on_eval,
                  const std::function<bool()>& stop = {});
   Agent& agent() { return agent_; }
+  const Agent& agent() const { return agent_; }
   long long env_steps() const { return env_steps_; }
+  long long episodes() const { return episodes_; }
+  /// Everything the run needs to continue (with the replay buffer unless
+  /// `with_replay` is false; then it cannot continue bit for bit).
+  TrainerSnapshot Snapshot(bool with_replay = true) const;
+  /// Continues from a snapshot of a trainer built with the same MDP, config
+  /// and demonstrations: the next Run() goes on as if it had not stopped.
+  void Restore(const TrainerSnapshot& s);
 
  private:
   void Explore(int episodes);
+  // One episode's transitions, kept until it ends for the n-step returns.
+  struct Episode {
+    Eigen::MatrixXf obs, actions;  ///< columns: s_0..s_len and a_0..a_{len-1}
+    std::vector<float> rewards;
+    int length = 0;
+    bool terminal = false;
+  };
+  void AddEpisode(const Episode& e, ReplayBuffer* buffer) const;
   void UpdateRound(long long steps_collected);
 
   Mdp& mdp_;
@@ -89,10 +110,12 @@ class Trainer {
   std::mt19937_64 rng_;
   Batch batch_, demo_batch_;
   Eigen::VectorXf td_;
-  long long env_steps_ = 0, episodes_ = 0;
+  long long env_steps_ = 0, episodes_ = 0, next_eval_ = 0, last_eval_ = -1;
+  bool started_ = false;
   Losses last_;
-  std::vector<float> obs_, next_obs_, act_;
+  std::vector<float> obs_, act_;
   std::vector<double> act_env_;
+  Episode episode_;
 };
 
 }  // namespace agrl::learn

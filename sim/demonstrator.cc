@@ -58,7 +58,9 @@ Trajectory Demonstrate(World& world, uint64_t seed, RegionChooser& chooser,
       finished = true;
       break;
     }
-    if (target != current) {
+    if (c.feedback) {
+      current = target;
+    } else if (target != current) {
       // Up and over to the new disk, then down into it, minimum jerk.
       current = target;
       Eigen::Vector3d p = world.gripper();
@@ -72,8 +74,9 @@ Trajectory Demonstrate(World& world, uint64_t seed, RegionChooser& chooser,
       plan_length = 0;
       for (const Segment& s : plan) plan_length += s.duration;
     }
-    // Reference position and velocity at t_plan.
-    Eigen::Vector3d ref = plan.back().to, ref_v = Eigen::Vector3d::Zero();
+    // Reference position and velocity at t_plan (timed plans only).
+    Eigen::Vector3d ref = world.gripper(), ref_v = Eigen::Vector3d::Zero();
+    if (!plan.empty()) ref = plan.back().to;
     double t = t_plan;
     for (const Segment& s : plan) {
       if (t <= s.duration) {
@@ -87,7 +90,20 @@ Trajectory Demonstrate(World& world, uint64_t seed, RegionChooser& chooser,
     t_plan = std::min(t_plan + dt, plan_length);
     // Smooth noise: an Ornstein-Uhlenbeck velocity perturbation.
     for (int k = 0; k < 3; ++k) noise[k] += -noise[k] * dt * 2.0 + c.noise * std::sqrt(dt) * 2.0 * gauss(rng);
-    Eigen::Vector3d v = ref_v + c.gain * (ref - world.gripper()) + noise;
+    Eigen::Vector3d v;
+    if (c.feedback) {
+      // Aim at the hover point, lifted by up to travel_height while far from
+      // it horizontally; saturate the speed.
+      Eigen::Vector3d p = world.gripper(), goal = world.disk(current) + Eigen::Vector3d(0, 0, c.hover);
+      double horizontal = (goal - p).head<2>().norm();
+      Eigen::Vector3d aim = goal + Eigen::Vector3d(0, 0, std::min(c.travel_height, 0.5 * horizontal));
+      v = c.feedback_gain * (aim - p);
+      double cruise = c.cruise_speed * speed;
+      if (v.norm() > cruise) v *= cruise / v.norm();
+      v += noise;
+    } else {
+      v = ref_v + c.gain * (ref - world.gripper()) + noise;
+    }
 
     if (model == nullptr) {
       for (int k = 0; k < na; ++k) act[k] = v[k];

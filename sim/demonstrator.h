@@ -39,6 +39,17 @@ struct DemonstratorConfig {
   double noise = 0.01;          ///< m/s: smooth velocity noise (OU process)
   double damping = 0.05;        ///< DLS lambda
   int max_steps = 600;          ///< give up after this many control steps
+  /// Time-free state feedback instead of timed minimum-jerk plans: the
+  /// Cartesian velocity is a function of the current state and target only
+  /// (head for the disk at `cruise_speed` times the demo's speed factor,
+  /// slowing within cruise / feedback_gain of it, lifted while far from it
+  /// horizontally; no dwell). A policy can clone these (a minimum-jerk demo
+  /// starts each leg at rest, so its first action from rest is ~0: a fixed
+  /// point for behaviour cloning). The paper's human demonstrations were
+  /// timed; training uses this style and says so.
+  bool feedback = false;
+  double cruise_speed = 0.5;    ///< m/s (feedback)
+  double feedback_gain = 8.0;   ///< 1/s (feedback)
 };
 
 /// One recorded demonstration: states s_0..s_N and actions a_0..a_{N-1}.

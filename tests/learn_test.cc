@@ -93,7 +93,7 @@ TEST(Replay, SumTreeTotalsAndFind) {
 TEST(Replay, PrioritizedSamplingIsProportional) {
   ReplayBuffer rb(8, 1, 1, true, 1.0);
   float o = 0, a = 0;
-  for (int i = 0; i < 8; ++i) rb.Add(&o, &a, 0, &o, false);
+  for (int i = 0; i < 8; ++i) rb.Add(&o, &a, 0, &o, 0.99f);
   Batch b;
   b.Resize(1, 1, 8);
   Eigen::VectorXf td(8);
@@ -211,7 +211,7 @@ TEST(Checkpoint, RoundTripAndErrors) {
   batch.next_obs.setRandom();
   batch.actions.setRandom();
   batch.rewards.setRandom();
-  batch.not_terminal.setOnes();
+  batch.discount.setConstant(0.99f);
   batch.weights.setOnes();
   Eigen::VectorXf td;
   for (int i = 0; i < 5; ++i) a.Update(batch, 4, &td);
