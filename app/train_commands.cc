@@ -375,7 +375,7 @@ void RunTrain(const TrainArgs& a) {
       << "\nrho_max: " << s->product.rho_max << "\nsuccess_bonus: " << s->product.success_bonus
       << "\nfailure_penalty: " << s->product.failure_penalty << "\nabsorbing: " << flag(s->product.absorbing)
       << "\nprogress_bonus: " << s->product.progress_bonus << "\nhidden: [100, 100, 100]"
-      << "\ndemos: " << (a.no_demos ? "none" : a.demos.empty() ? "generated" : a.demos)
+      << "\ndemos: " << (a.no_demos ? "none" : a.demos.empty() ? "generated " + std::to_string(a.n_demos) : a.demos)
       << "\ndemo_transitions: " << demos.size() << "\nformula: \"" << s->task.formula().ToString() << "\"\n";
   if (a.resume) {
     std::string saved;
@@ -551,6 +551,8 @@ void RegisterLearnCommands(CLI::App* app) {
   auto* demos = train->add_option("--demos", t->demos, "demonstrations (.h5); default: generate 50");
   train->add_flag("--no-demos", t->no_demos, "train without demonstrations")->excludes(demos);
   train->add_option("--reward", t->reward, "fsa (ours) or shaped (the baseline)")->check(CLI::IsMember({"fsa", "shaped"}));
+  train->add_option("--num-demos", t->n_demos, "demonstrations to generate when --demos is not given")
+      ->check(CLI::PositiveNumber);
   train->add_option("--steps", t->steps, "env steps (default: the preset's; point world: 30,000)");
   train->add_option("--seed", t->seed, "seed");
   train->add_option("--video-every", t->video_every, "an evaluation video every N env steps (0: the final one only)");

@@ -75,7 +75,11 @@ struct ProductOptions {
   /// policies, 50 trials, seeds 1-3, 30k steps): bonus 5: 70-90 %, the
   /// failures stalled at a region's boundary; 20: 94-100 %; 40: 60 %.
   double success_bonus = 20.0;
-  double failure_penalty = 5.0;   ///< subtracted on reaching the trap or the world's termination
+  /// Subtracted on reaching the trap or the world's termination (the arm's
+  /// gripper at the table). Measured on the arm, task 1: at 5, ending the
+  /// episode on the table beat the negative rewards of finishing (0 % at
+  /// 40k steps, every failure a table hit).
+  double failure_penalty = 20.0;
   /// Credit the terminal step with the discounted tail of an absorbing qf
   /// (D = true: rho_max per step, gamma * rho_max / (1 - gamma) in all) or
   /// trap (-rho_max per step). Off: measured, the tail (99 at gamma 0.99)
@@ -110,7 +114,7 @@ std::unique_ptr<Mdp> MakeProductMdp(Env& env, const fsa::Automaton& automaton,
 /// `termination_penalty`, as a failure does in the product.
 std::unique_ptr<Mdp> MakeShapedMdp(Env& env, const fsa::Automaton& automaton,
                                    const std::vector<std::string>& regions, bool ordered,
-                                   double epsilon, double gamma = 0.99, double termination_penalty = 5.0);
+                                   double epsilon, double gamma = 0.99, double termination_penalty = 20.0);
 
 /// The shaped reward of one step: b before the step, distances after it.
 double ShapedReward(unsigned b, const std::vector<double>& dist, bool ordered, double epsilon);

@@ -134,16 +134,28 @@ Trainer::Trainer(Mdp& mdp, fsa::Formula phi, const TrainConfig& c, std::vector<D
   episode_.rewards.resize(mdp.env().horizon());
 }
 
-void Trainer::AddEpisode(const Episode& e, ReplayBuffer* buffer) const {
-  const int n = std::max(1, c_.n_step);
-  const float gamma = c_.agent.gamma;
-  for (int t = 0; t < e.length; ++t) {
-    const int m = std::min(n, e.length - t);
+void NStepReturns(const float* rewards, int length, bool terminal, int n, float gamma, float* returns,
+                  float* discounts, int* spans) {
+  n = std::max(1, n);
+  for (int t = 0; t < length; ++t) {
+    const int m = std::min(n, length - t);
     float ret = 0, g = 1;
-    for (int k = 0; k < m; ++k, g *= gamma) ret += g * e.rewards[t + k];
-    const bool terminal = t + m == e.length && e.terminal;
-    buffer->Add(e.obs.col(t).data(), e.actions.col(t).data(), ret, e.obs.col(t + m).data(), terminal ? 0.0f : g);
+    for (int k = 0; k < m; ++k, g *= gamma) ret += g * rewards[t + k];
+    returns[t] = ret;
+    discounts[t] = t + m == length && terminal ? 0.0f : g;
+    spans[t] = m;
   }
+}
+
+void Trainer::AddEpisode(const Episode& e, ReplayBuffer* buffer) {
+  returns_.resize(e.rewards.size());
+  discounts_.resize(e.rewards.size());
+  spans_.resize(e.rewards.size());
+  NStepReturns(e.rewards.data(), e.length, e.terminal, c_.n_step, c_.agent.gamma, returns_.data(), discounts_.data(),
+               spans_.data());
+  for (int t = 0; t < e.length; ++t)
+    buffer->Add(e.obs.col(t).data(), e.actions.col(t).data(), returns_[t], e.obs.col(t + spans_[t]).data(),
+                discounts_[t]);
 }
 
 void Trainer::Explore(int episodes) {
@@ -170,6 +182,10 @@ void Trainer::Explore(int episodes) {
       ++env_steps_;
       mdp_.Observe(o.data());
       for (size_t k = 0; k < obs_.size(); ++k) obs_[k] = static_cast<float>(o[k]);
+      if (!std::isfinite(tr.reward) || !Eigen::Map<const Eigen::VectorXf>(obs_.data(), ep.obs.rows()).allFinite())
+        throw std::runtime_error("the environment returned a NaN or infinite " +
+                                 std::string(std::isfinite(tr.reward) ? "observation" : "reward") + " at env step " +
+                                 std::to_string(env_steps_) + "; the last checkpoint holds the last good state");
       ep.actions.col(t) = Eigen::Map<const Eigen::VectorXf>(act_.data(), ep.actions.rows());
       ep.obs.col(t + 1) = Eigen::Map<const Eigen::VectorXf>(obs_.data(), ep.obs.rows());
       ep.rewards[t] = static_cast<float>(tr.reward);

@@ -44,6 +44,13 @@ struct TrainConfig {
 /// and the default "fast" one.
 TrainConfig Preset(const std::string& name);
 
+/// The n-step targets of one episode of `length` rewards: for each t,
+/// returns[t] = sum_{k<m} gamma^k r_{t+k} with m = min(n, length - t),
+/// spans[t] = m (the bootstrap state is s_{t+m}) and discounts[t] = gamma^m,
+/// or 0 when the episode ended in a terminal state inside the window.
+void NStepReturns(const float* rewards, int length, bool terminal, int n, float gamma, float* returns,
+                  float* discounts, int* spans);
+
 /// One demonstration transition in the MDP's observation space.
 struct DemoTransition {
   std::vector<float> obs, action, next_obs;  ///< action normalised to [-1, 1]
@@ -99,7 +106,9 @@ class Trainer {
     int length = 0;
     bool terminal = false;
   };
-  void AddEpisode(const Episode& e, ReplayBuffer* buffer) const;
+  void AddEpisode(const Episode& e, ReplayBuffer* buffer);
+  std::vector<float> returns_, discounts_;  // AddEpisode's scratch (no allocation once sized)
+  std::vector<int> spans_;
   void UpdateRound(long long steps_collected);
 
   Mdp& mdp_;

@@ -54,3 +54,8 @@ add_dependencies(render_test agrl)
 agrl_add_test(learn_test
   SOURCES learn_test.cc
   LIBS agrl_test_support agrl::learn)
+
+agrl_add_test(train_test
+  SOURCES app/train_test.cc
+  LIBS agrl_test_support agrl_app_lib)
+add_dependencies(train_test agrl)

@@ -155,7 +155,9 @@ TEST(ProductMdp, RewardsAndQOnHandMadeTrajectory) {
   o.predicates = &preds;
   fsa::Automaton a = fsa::Automaton::Build(fsa::Parse("F (red & F green)", o).formula);
   LineEnv env;
-  auto mdp = MakeProductMdp(env, a);
+  ProductOptions paper;  // the paper's reward: no terminal values
+  paper.success_bonus = paper.failure_penalty = 0;
+  auto mdp = MakeProductMdp(env, a, paper);
   mdp->Reset(0, false);
   EXPECT_EQ(mdp->q(), 0);
   std::vector<double> obs(mdp->observation_size());
@@ -183,6 +185,63 @@ TEST(ProductMdp, RewardsAndQOnHandMadeTrajectory) {
     ++starts[mdp->q()];
   }
   EXPECT_EQ(starts.size(), 2u);
+}
+
+// The default options add the success bonus on reaching qf and the failure
+// penalty on the trap; `absorbing` credits the discounted tail instead.
+TEST(ProductMdp, TerminalValues) {
+  fsa::PredicateTable preds;
+  preds.Define("red", fsa::Source{"t", "dist_red < 0.1"});
+  preds.Define("green", fsa::Source{"t", "dist_green < 0.1"});
+  fsa::ParseOptions o;
+  o.predicates = &preds;
+  fsa::Automaton a = fsa::Automaton::Build(fsa::Parse("!green U red", o).formula);
+  LineEnv env;
+  ProductOptions d;
+  auto mdp = MakeProductMdp(env, a, d);
+  mdp->Reset(0, false);
+  double one = 1.0, two = 2.0;
+  Transition t = mdp->Step(&one);  // x = 1: red, success
+  EXPECT_TRUE(t.success);
+  EXPECT_NEAR(t.reward, 0.1 + d.success_bonus, 1e-12);
+  mdp->Reset(0, false);
+  t = mdp->Step(&two);  // x = 2: green before red: the trap
+  EXPECT_TRUE(t.terminal);
+  EXPECT_FALSE(t.success);
+  EXPECT_NEAR(t.reward, 0.1 - 1.0 - d.failure_penalty, 1e-12);  // D_q0 = red: 0.1 - |2 - 1|
+  ProductOptions ab;
+  ab.success_bonus = ab.failure_penalty = 0;
+  ab.absorbing = true;
+  mdp = MakeProductMdp(env, a, ab);
+  mdp->Reset(0, false);
+  t = mdp->Step(&one);
+  EXPECT_NEAR(t.reward, 0.1 + AbsorbingTail(1.0, 0.99), 1e-9);
+  EXPECT_NEAR(AbsorbingTail(1.0, 0.99), 99.0, 1e-9);
+  // The bound the critic's targets are clipped to holds for every step.
+  EXPECT_GE(mdp->value_max(), 100.0 - 1e-9);
+}
+
+TEST(Trainer, NStepReturns) {
+  const float r[4] = {1, 2, 3, 4}, g = 0.5f;
+  float ret[4], disc[4];
+  int span[4];
+  NStepReturns(r, 4, true, 2, g, ret, disc, span);
+  EXPECT_FLOAT_EQ(ret[0], 1 + 0.5f * 2);
+  EXPECT_FLOAT_EQ(disc[0], 0.25f);
+  EXPECT_EQ(span[0], 2);
+  EXPECT_FLOAT_EQ(ret[2], 3 + 0.5f * 4);
+  EXPECT_FLOAT_EQ(disc[2], 0.0f);  // the window reaches the terminal state
+  EXPECT_FLOAT_EQ(ret[3], 4);
+  EXPECT_EQ(span[3], 1);
+  EXPECT_FLOAT_EQ(disc[3], 0.0f);
+  NStepReturns(r, 4, false, 2, g, ret, disc, span);  // truncated: bootstrap at the end
+  EXPECT_FLOAT_EQ(disc[3], 0.5f);
+  EXPECT_FLOAT_EQ(disc[2], 0.25f);
+  NStepReturns(r, 4, false, 1, g, ret, disc, span);  // one step: the paper's TD target
+  for (int t = 0; t < 4; ++t) {
+    EXPECT_FLOAT_EQ(ret[t], r[t]);
+    EXPECT_FLOAT_EQ(disc[t], g);
+  }
 }
 
 TEST(ShapedReward, ThePapersCases) {
@@ -285,6 +344,92 @@ TEST(Trainer, LearnsA1DReach) {
   EXPECT_GE(last.success_rate, 0.9);
   EXPECT_LT(last.steps_to_finish_mean, 15);  // about 1.5 m at 0.2 per step: 7.5 steps on average
   EXPECT_GT(last.robustness_mean, 0.0);
+}
+
+// A run stopped at a cycle boundary and continued from its snapshot (through
+// an HDF5 checkpoint) ends bit for bit where the uninterrupted run does:
+// networks, Adam, generators, replay (prioritized and not), counters.
+TEST(Trainer, ResumeIsBitExact) {
+  fsa::PredicateTable preds;
+  preds.Define("red", fsa::Source{"t", "dist_red < 0.1"});
+  fsa::ParseOptions o;
+  o.predicates = &preds;
+  fsa::Formula phi = fsa::Parse("F red", o).formula;
+  fsa::Automaton a = fsa::Automaton::Build(phi);
+  std::string dir = testing::TempDir();
+  for (bool prioritized : {false, true}) {
+    TrainConfig c = Preset("fast");
+    c.total_steps = 3000;
+    c.eval_every = 1000;
+    c.warmup_steps = 300;
+    c.prioritized = prioritized;
+    c.n_step = 3;
+    Reach1D e1, e2, e3;
+    auto m1 = MakeProductMdp(e1, a), m2 = MakeProductMdp(e2, a), m3 = MakeProductMdp(e3, a);
+    Trainer straight(*m1, phi, c, {});
+    std::vector<double> rho1, rho2;
+    straight.Run([&](const ProgressRow& r) { rho1.push_back(r.eval.robustness_mean); });
+    Trainer first(*m2, phi, c, {});
+    first.Run([&](const ProgressRow& r) { rho2.push_back(r.eval.robustness_mean); },
+              [&] { return first.env_steps() >= 1400; });
+    ASSERT_LT(first.env_steps(), c.total_steps);
+    CheckpointMeta meta;
+    meta.formula = "F red";
+    meta.obs_size = m2->observation_size();
+    meta.action_size = 1;
+    TrainerSnapshot snap = first.Snapshot();
+    SaveCheckpoint(dir + "/resume.h5", first.agent(), meta, &snap);
+    Trainer second(*m3, phi, c, {});
+    TrainerSnapshot loaded;
+    loaded.obs.resize(m3->observation_size(), 0);
+    loaded.next_obs.resize(m3->observation_size(), 0);
+    loaded.actions.resize(1, 0);
+    CheckpointMeta got;
+    LoadCheckpoint(dir + "/resume.h5", &second.agent(), &got);
+    LoadTrainerSnapshot(dir + "/resume.h5", &loaded);
+    second.Restore(loaded);
+    second.Run([&](const ProgressRow& r) { rho2.push_back(r.eval.robustness_mean); });
+    EXPECT_EQ(second.env_steps(), straight.env_steps());
+    EXPECT_EQ(second.agent().updates(), straight.agent().updates());
+    EXPECT_TRUE(second.agent().actor.params() == straight.agent().actor.params()) << "prioritized " << prioritized;
+    EXPECT_TRUE(second.agent().critic2.params() == straight.agent().critic2.params());
+    EXPECT_EQ(rho1, rho2);
+  }
+  // A policy-only checkpoint cannot be resumed; a missing file is an error.
+  Agent ag(2, 1, AgentConfig{}, 0);
+  CheckpointMeta m;
+  SaveCheckpoint(dir + "/policy.h5", ag, m);
+  TrainerSnapshot s;
+  EXPECT_THROW(LoadTrainerSnapshot(dir + "/policy.h5", &s), CheckpointError);
+  EXPECT_THROW(LoadTrainerSnapshot(dir + "/none.h5", &s), CheckpointError);
+}
+
+// A NaN observation (a broken env) stops training with a message instead
+// of training on garbage.
+class NanEnv : public Reach1D {
+ public:
+  void Observe(double* o) const override { o[0] = t_ > 20 ? std::nan("") : x_; }
+};
+
+TEST(Trainer, StopsOnNaN) {
+  fsa::PredicateTable preds;
+  preds.Define("red", fsa::Source{"t", "dist_red < 0.1"});
+  fsa::ParseOptions o;
+  o.predicates = &preds;
+  fsa::Formula phi = fsa::Parse("F red", o).formula;
+  fsa::Automaton a = fsa::Automaton::Build(phi);
+  NanEnv env;
+  auto mdp = MakeProductMdp(env, a);
+  TrainConfig c = Preset("fast");
+  c.total_steps = 3000;
+  c.warmup_steps = 100;
+  Trainer t(*mdp, phi, c, {});
+  try {
+    t.Run({});
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("NaN"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

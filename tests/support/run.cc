@@ -40,7 +40,7 @@ RunResult Run(const std::vector<std::string>& args) {
     std::vector<char*> argv;
     for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
     argv.push_back(nullptr);
-    execv(argv[0], argv.data());
+    execvp(argv[0], argv.data());  // a bare name is looked up in PATH
     _exit(127);
   }
   int status = 0;

@@ -1,0 +1,197 @@
+// agrl train / eval / experiment / plot end to end on the point world: the
+// learning claim of the learn issue, bit-exact --resume through the CLI,
+// and every output of an experiment (and that --resume redoes nothing).
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "media/media.h"
+#include "tests/support/run.h"
+
+namespace agrl::app {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::RunResult;
+
+std::string Src(const std::string& p) { return testing::SourceDir() + "/" + p; }
+
+RunResult Agrl(std::vector<std::string> args) {
+  args.insert(args.begin(), testing::AgrlBinary());
+  return testing::Run(args);
+}
+
+double JsonField(const std::string& json, const std::string& key) {
+  size_t at = json.find("\"" + key + "\": ");
+  if (at == std::string::npos) return -1e9;
+  return std::stod(json.substr(at + key.size() + 4));
+}
+
+std::string Slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string FirstLine(const fs::path& p) {
+  std::ifstream in(p);
+  std::string line;
+  std::getline(in, line);
+  return line;
+}
+
+int VideoFrames(const fs::path& p) {
+  RunResult r = testing::Run({"ffprobe", "-v", "error", "-count_frames", "-select_streams", "v:0", "-show_entries",
+                              "stream=nb_read_frames", "-of", "csv=p=0", p.string()});
+  if (r.exit_code != 0) return -1;
+  return std::stoi(r.out);
+}
+
+// The issue's claim: on the point world, task 1 with (generated)
+// demonstrations reaches >= 90 % success from q0 with the default budget
+// (30,000 env steps, about half a minute). Seeded: the same every run.
+TEST(Train, PointWorldTask1WithDemonstrations) {
+  std::string dir = testing::TempDir() + "/run";
+  RunResult r = Agrl({"train", "--task", Src("assets/tasks/task1.yaml"), "--env", "point", "--seed", "1", "--out", dir});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* f : {"config.yaml", "automaton.dot", "automaton.json", "automaton.png", "progress.csv",
+                        "demos.h5", "checkpoints/final.h5", "checkpoints/last.h5", "videos/final.mp4"})
+    EXPECT_TRUE(fs::exists(fs::path(dir) / f)) << f;
+  EXPECT_EQ(FirstLine(fs::path(dir) / "progress.csv"),
+            "env_steps,updates,episodes,seconds,success_rate,steps_to_finish,robustness_mean,robustness_std,"
+            "critic_loss,actor_loss,bc_loss");
+  RunResult e = Agrl({"eval", dir, "--episodes", "50", "--json"});
+  ASSERT_EQ(e.exit_code, 0) << e.err;
+  EXPECT_EQ(JsonField(e.out, "episodes"), 50);
+  EXPECT_GE(JsonField(e.out, "success_rate"), 0.9) << e.out;
+  EXPECT_LT(JsonField(e.out, "steps_to_finish_mean"), 50) << e.out;
+  EXPECT_GT(JsonField(e.out, "robustness_mean"), -0.05) << e.out;
+  // Holding q fixed runs a per-state skill (it never reaches qf).
+  RunResult held = Agrl({"eval", dir, "--episodes", "3", "--hold-q", "q1", "--json"});
+  ASSERT_EQ(held.exit_code, 0) << held.err;
+  EXPECT_EQ(JsonField(held.out, "success_rate"), 0);
+  RunResult bad = Agrl({"eval", dir, "--hold-q", "q9"});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("q9"), std::string::npos) << bad.err;
+}
+
+// Stopping a run (as SIGINT does) and continuing it with --resume gives the
+// uninterrupted run's final checkpoint, byte for byte.
+TEST(Train, ResumeContinuesBitForBit) {
+  std::string tmp = testing::TempDir();
+  std::vector<std::string> common = {"train", "--task", Src("assets/tasks/task2.yaml"), "--env", "point",
+                                     "--seed", "3", "--steps", "3000"};
+  auto with = [&](std::vector<std::string> extra, const std::string& out) {
+    std::vector<std::string> a = common;
+    a.insert(a.end(), extra.begin(), extra.end());
+    a.push_back("--out");
+    a.push_back(out);
+    return Agrl(a);
+  };
+  ASSERT_EQ(with({}, tmp + "/straight").exit_code, 0);
+  RunResult stopped = with({"--stop-after", "1200"}, tmp + "/resumed");
+  EXPECT_EQ(stopped.exit_code, 2);
+  EXPECT_NE(stopped.err.find("--resume"), std::string::npos) << stopped.err;
+  EXPECT_FALSE(fs::exists(tmp + "/resumed/checkpoints/final.h5"));
+  RunResult resumed = with({"--resume"}, tmp + "/resumed");
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_EQ(Slurp(tmp + "/straight/checkpoints/final.h5"), Slurp(tmp + "/resumed/checkpoints/final.h5"));
+  // Other options than the run's: a clear error, nothing overwritten.
+  std::vector<std::string> other = {"train", "--task", Src("assets/tasks/task2.yaml"), "--env", "point", "--seed",
+                                    "4", "--steps", "3000", "--out", tmp + "/resumed", "--resume"};
+  RunResult mismatch = Agrl(other);
+  EXPECT_EQ(mismatch.exit_code, 2);
+  EXPECT_NE(mismatch.err.find("seed: 3"), std::string::npos) << mismatch.err;
+  RunResult nothing = with({"--resume"}, tmp + "/empty");
+  EXPECT_EQ(nothing.exit_code, 2);
+  EXPECT_NE(nothing.err.find("nothing to resume"), std::string::npos) << nothing.err;
+  // A bad --config names the file, line and column.
+  std::ofstream(tmp + "/bad.yaml") << "n_step: 3\nexploration_nosie: 0.1\n";
+  RunResult bad = with({"--config", tmp + "/bad.yaml"}, tmp + "/bad");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("bad.yaml:2:1: error: unknown option 'exploration_nosie'"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(tmp + "/bad"));
+}
+
+// agrl experiment with a tiny budget: every output exists and is well
+// formed, and --resume trains, evaluates and records nothing again.
+TEST(Experiment, EndToEndOnThePointWorld) {
+  fs::path out = testing::TempDir() + "/exp";
+  std::vector<std::string> args = {"experiment", "--env", "point", "--steps", "1500", "--seeds", "1",
+                                   "--tasks", "1,2", "--jobs", "2", "--episodes", "4", "--out", out.string()};
+  RunResult r = Agrl(args);
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  const std::vector<std::string> runs = {"task1-ours-seed0", "task1-shaped-demo-seed0", "task2-ours-seed0",
+                                         "task2-shaped-demo-seed0"};
+  for (const auto& run : runs) {
+    EXPECT_TRUE(fs::exists(out / "runs" / run / "checkpoints/final.h5")) << run;
+    EXPECT_TRUE(fs::exists(out / "runs" / run / "final_eval.yaml")) << run;
+  }
+  for (const char* f : {"learning_curves", "success_rate"}) {
+    for (const char* ext : {".png", ".svg", ".csv", ".gp"})
+      EXPECT_TRUE(fs::exists(out / "figures" / (std::string(f) + ext))) << f << ext;
+    render::Image png = media::ReadPng((out / "figures" / (std::string(f) + ".png")).string());
+    EXPECT_GT(png.width, 300);
+    EXPECT_GT(png.height, 200);
+  }
+  EXPECT_EQ(FirstLine(out / "figures/learning_curves.csv"),
+            "panel,method,env_steps,robustness_mean,robustness_std,success_rate");
+  EXPECT_EQ(FirstLine(out / "figures/success_rate.csv"),
+            "method,task1_success_rate,task1_success_std,task2_success_rate,task2_success_std");
+  EXPECT_EQ(FirstLine(out / "table_steps.csv"),
+            "method,task1_steps,task1_steps_paper,task1_success_rate,task2_steps,task2_steps_paper,"
+            "task2_success_rate");
+  std::string table = Slurp(out / "table_steps.md");
+  EXPECT_NE(table.find("| Ours | "), std::string::npos) << table;
+  EXPECT_NE(table.find("36.5"), std::string::npos) << table;  // the paper's column
+  std::string report = Slurp(out / "report.md");
+  for (const char* s : {"figures/learning_curves.png", "figures/success_rate.png", "videos/task1-ours.mp4",
+                        "task1_filmstrip.png", "```yaml"})
+    EXPECT_NE(report.find(s), std::string::npos) << s;
+  for (const char* v : {"task1-ours", "task1-shaped-demo", "task2-ours", "task2-shaped-demo"}) {
+    int frames = VideoFrames(out / "videos" / (std::string(v) + ".mp4"));
+    EXPECT_GE(frames, 2) << v;
+    EXPECT_LE(frames, 101) << v;  // at most the horizon + 1 states
+  }
+  EXPECT_GT(media::ReadPng((out / "videos/task1_filmstrip.png").string()).width, 0);
+
+  // --resume: nothing is trained, evaluated or recorded again.
+  auto stamp = [&](const fs::path& p) { return fs::last_write_time(p); };
+  auto before_ckpt = stamp(out / "runs" / runs[0] / "checkpoints/final.h5");
+  auto before_eval = stamp(out / "runs" / runs[0] / "final_eval.yaml");
+  auto before_video = stamp(out / "videos/task1-ours.mp4");
+  args.push_back("--resume");
+  RunResult again = Agrl(args);
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  size_t skipped = 0;
+  for (size_t at = again.out.find("skipped"); at != std::string::npos; at = again.out.find("skipped", at + 1))
+    ++skipped;
+  EXPECT_EQ(skipped, runs.size()) << again.out;
+  EXPECT_EQ(again.out.find("training ("), std::string::npos) << again.out;
+  EXPECT_EQ(stamp(out / "runs" / runs[0] / "checkpoints/final.h5"), before_ckpt);
+  EXPECT_EQ(stamp(out / "runs" / runs[0] / "final_eval.yaml"), before_eval);
+  EXPECT_EQ(stamp(out / "videos/task1-ours.mp4"), before_video);
+  // Without --resume an existing experiment is not overwritten.
+  args.pop_back();
+  RunResult refused = Agrl(args);
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_NE(refused.err.find("--resume"), std::string::npos) << refused.err;
+
+  // agrl plot: the learning-curve figure of any runs.
+  RunResult plot = Agrl({"plot", (out / "runs" / runs[0]).string(), (out / "runs" / runs[1]).string(), "--out",
+                         (out / "mine.png").string()});
+  ASSERT_EQ(plot.exit_code, 0) << plot.err;
+  EXPECT_GT(media::ReadPng((out / "mine.png").string()).width, 300);
+  EXPECT_TRUE(fs::exists(out / "mine.csv"));
+  EXPECT_TRUE(fs::exists(out / "mine.gp"));
+  RunResult not_a_run = Agrl({"plot", out.string(), "--out", (out / "x.png").string()});
+  EXPECT_EQ(not_a_run.exit_code, 2);
+  EXPECT_NE(not_a_run.err.find("not a run directory"), std::string::npos) << not_a_run.err;
+}
+
+}  // namespace
+}  // namespace agrl::app
