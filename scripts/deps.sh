@@ -2,7 +2,7 @@
 # Installs the Debian 12 packages agrl needs, only those that are missing.
 # Usage: scripts/deps.sh [bench] [fuzz]
 #   (no argument)  build + test dependencies
-#   bench          also MONA, the reference the automaton benchmark runs beside us
+#   bench          also MONA and PyTorch (with OpenBLAS), the references the benchmarks run beside us
 #   fuzz           also clang and its libFuzzer runtime
 # Idempotent; prints nothing and takes well under a second when all is there.
 set -euo pipefail
@@ -23,10 +23,11 @@ packages=(
   libgraphviz-dev      # media: automaton layout (libgvc)
   fonts-dejavu-core    # media: DejaVu Sans
   ffmpeg               # tests: ffprobe checks the videos
+  gnuplot-nox          # app: agrl experiment / plot figures (pngcairo, svg)
 )
 for extra in "$@"; do
   case "$extra" in
-    bench) packages+=(mona) ;;
+    bench) packages+=(mona python3-torch libopenblas0-pthread) ;;  # MONA and PyTorch beside us
     fuzz) packages+=(clang libclang-rt-14-dev) ;;
     *) echo "deps.sh: unknown group '$extra' (expected: bench, fuzz)" >&2; exit 2 ;;
   esac
