@@ -238,7 +238,7 @@ struct Preset {
 
 Preset ExperimentPreset(const std::string& name) {
   if (name == "paper") return {"arm", "paper", "ours,ours-no-demo,shaped-demo,shaped-no-demo", 1, 1000000};
-  return {"arm", "fast", "ours,shaped-demo", 2, 100000};
+  return {"arm", "fast", "ours,shaped-demo", 2, 0};  // 0: agrl train's budget for the env
 }
 
 std::string TaskPath(const std::string& t) {
@@ -404,7 +404,7 @@ void RunExperiment(ExperimentArgs a) {
   media::InstallInterruptHandler();
   std::cout << "agrl experiment --preset " << a.preset << ": " << runs.size() << " runs on the " << p.env
             << " world (" << tasks.size() << " tasks x " << methods.size() << " methods x " << p.seeds
-            << " seeds, " << p.steps << " env steps each, " << a.jobs << " at a time)\n";
+            << " seeds, " << (p.steps > 0 ? std::to_string(p.steps) : std::string("the default")) << " env steps each, " << a.jobs << " at a time)\n";
   RunAll(runs, p, a);
 
   // Final policies: `episodes` seeded trials each from random configurations.
@@ -512,7 +512,8 @@ void RunExperiment(ExperimentArgs a) {
   std::ostringstream rep;
   rep << "# agrl experiment: the paper's comparison\n\n"
       << "Preset `" << a.preset << "` on the " << p.env << " world: tasks " << a.tasks << ", methods " << p.methods
-      << ", " << p.seeds << " seed(s) per method, " << p.steps << " env steps per run (train preset `"
+      << ", " << p.seeds << " seed(s) per method, "
+      << (p.steps > 0 ? std::to_string(p.steps) : std::string("agrl train's default number of")) << " env steps per run (train preset `"
       << p.train_preset << "`). Wall time of this invocation: " << static_cast<int>(wall) << " s.\n\n"
       << "## Learning curves (the paper's Figure 5)\n\n![learning curves](figures/learning_curves.png)\n\n"
       << "Robustness of the task formula over " << "evaluation trajectories from q0, mean and standard deviation "

@@ -138,7 +138,7 @@ struct TrainArgs {
   bool no_demos = false, resume = false;
   long long steps = -1, video_every = 0, stop_after = 0;
   uint64_t seed = 0;
-  int n_demos = 50;
+  int n_demos = 0;  ///< 0: the env's default (50, the paper's; 200 on the arm)
 };
 
 std::string Csv(const std::vector<learn::ProgressRow>& rows) {
@@ -224,12 +224,29 @@ void RunTrain(const TrainArgs& a) {
   auto s = MakeSetup(a.task, a.env, a.reward);
   learn::TrainConfig c = learn::Preset(a.preset);
   c.seed = a.seed;
-  if (a.steps > 0) {
-    c.total_steps = a.steps;
-  } else if (s->env_name == "point") {
-    c.total_steps = 30000;  // seconds on the point world
+  int n_demos = a.n_demos;
+  if (c.preset == "fast" && s->env_name == "point") {
+    c.total_steps = 30000;  // half a minute on the point world
     c.eval_every = 5000;
+  } else if (c.preset == "fast" && s->env_name == "arm") {
+    // Measured on the arm, task 1 (seed 0; success of 10 evaluation
+    // episodes): with the point world's settings RL undid behaviour cloning
+    // (60 % -> 0-10 % by 40k steps: exploration at 0.4 rad/s per joint hits
+    // the table, and the actor followed an untrained critic). A 10k-update
+    // critic warm-up, less noise, the cloning weight held at 0.8, 5-step
+    // returns and 200 demonstrations (cloning alone: 20 % with 50, 60 %
+    // with 200) reach 100 % from 120k steps on.
+    c.total_steps = 150000;
+    c.exploration_noise = 0.1;
+    c.agent.critic_warmup = 10000;
+    c.agent.bc_lambda_end = 0.8f;
+    c.bc_updates = 10000;
+    c.n_step = 5;
+    if (n_demos <= 0) n_demos = 200;
   }
+  if (n_demos <= 0) n_demos = 50;
+  double demo_speed = 0.5;  // m/s: the generated demonstrations' cruise speed
+  if (a.steps > 0) c.total_steps = a.steps;
   if (!a.config.empty()) {
     YAML::Node y;
     try {
@@ -290,6 +307,7 @@ void RunTrain(const TrainArgs& a) {
     num("warmup_steps", &c.warmup_steps);
     num("per_alpha", &c.per_alpha);
     num("per_beta_start", &c.per_beta_start);
+    num("demo_speed", &demo_speed);
     for (const auto& kv : y) {
       const std::string key = kv.first.as<std::string>();
       if (!known.count(key)) {
@@ -328,13 +346,14 @@ void RunTrain(const TrainArgs& a) {
         // well inside the horizon.
         sim::DemonstratorConfig dc;
         dc.feedback = true;
+        dc.cruise_speed = demo_speed;
         sim::DemoFile f;
         f.env = s->env_name;
         f.formula = s->task.formula().ToString();
         f.predicates = PredicatesJson(*s->task.predicates);
         f.obs_keys = ObsKeys(*dw);
         f.feature_names = dw->feature_names();
-        for (int i = 0; static_cast<int>(f.demos.size()) < a.n_demos && i < 3 * a.n_demos; ++i) {
+        for (int i = 0; static_cast<int>(f.demos.size()) < n_demos && i < 3 * n_demos; ++i) {
           sim::Trajectory tr = sim::Demonstrate(*dw, 500000 + a.seed * 1000 + i, chooser, dc);
           if (!tr.finished || !Satisfies(s->task.formula(), dw->feature_names(), tr.features)) continue;
           sim::DemoRecord d{tr.observations, tr.actions, tr.states, tr.features, {}, {}};
@@ -375,8 +394,8 @@ void RunTrain(const TrainArgs& a) {
       << "\nrho_max: " << s->product.rho_max << "\nsuccess_bonus: " << s->product.success_bonus
       << "\nfailure_penalty: " << s->product.failure_penalty << "\nabsorbing: " << flag(s->product.absorbing)
       << "\nprogress_bonus: " << s->product.progress_bonus << "\nhidden: [100, 100, 100]"
-      << "\ndemos: " << (a.no_demos ? "none" : a.demos.empty() ? "generated " + std::to_string(a.n_demos) : a.demos)
-      << "\ndemo_transitions: " << demos.size() << "\nformula: \"" << s->task.formula().ToString() << "\"\n";
+      << "\ndemos: " << (a.no_demos ? "none" : a.demos.empty() ? "generated " + std::to_string(n_demos) : a.demos)
+      << "\ndemo_speed: " << demo_speed << "\ndemo_transitions: " << demos.size() << "\nformula: \"" << s->task.formula().ToString() << "\"\n";
   if (a.resume) {
     std::string saved;
     try {
@@ -551,7 +570,7 @@ void RegisterLearnCommands(CLI::App* app) {
   auto* demos = train->add_option("--demos", t->demos, "demonstrations (.h5); default: generate 50");
   train->add_flag("--no-demos", t->no_demos, "train without demonstrations")->excludes(demos);
   train->add_option("--reward", t->reward, "fsa (ours) or shaped (the baseline)")->check(CLI::IsMember({"fsa", "shaped"}));
-  train->add_option("--num-demos", t->n_demos, "demonstrations to generate when --demos is not given")
+  train->add_option("--num-demos", t->n_demos, "demonstrations to generate when --demos is not given (default 50, the paper's; 200 on the arm)")
       ->check(CLI::PositiveNumber);
   train->add_option("--steps", t->steps, "env steps (default: the preset's; point world: 30,000)");
   train->add_option("--seed", t->seed, "seed");
