@@ -1,6 +1,7 @@
 // agrl demos generate|info|import and agrl rollout: the sim worlds, the
 // scripted demonstrator and demonstration files, checked with fsa.
 
+#include <algorithm>
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <fstream>
@@ -55,8 +56,8 @@ std::vector<sim::ObsKey> ObsKeys(const sim::World& w) {
   return keys;
 }
 
-AutomatonChooser::AutomatonChooser(const fsa::Automaton& a, const std::vector<std::string>& features)
-    : automaton_(a), atoms_(a.atoms(), features), rho_(a.atoms().size() + 1) {
+AutomatonChooser::AutomatonChooser(const fsa::Automaton& a, const std::vector<std::string>& features, bool fixed_order)
+    : automaton_(a), atoms_(a.atoms(), features), rho_(a.atoms().size() + 1), fixed_order_(fixed_order) {
   // Which disk each atom is about: the disk whose name its features mention.
   for (fsa::Formula atom : a.atoms()) {
     std::vector<std::string> used;
@@ -104,7 +105,8 @@ int AutomatonChooser::Choose(std::mt19937_64& rng) {
     if (positives == 1 && disk >= 0) candidates.push_back(disk);
   }
   if (candidates.empty()) return -1;  // nothing this demonstrator knows how to do
-  target_ = candidates[rng() % candidates.size()];
+  target_ = fixed_order_ ? *std::min_element(candidates.begin(), candidates.end())
+                         : candidates[rng() % candidates.size()];
   return target_;
 }
 

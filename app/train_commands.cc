@@ -338,7 +338,7 @@ void RunTrain(const TrainArgs& a) {
       path = (out / "demos.h5").string();
       if (!fs::exists(path)) {
         std::unique_ptr<sim::World> dw = MakeWorld(s->env_name, 100000);
-        AutomatonChooser chooser(*s->automaton, dw->feature_names());
+        AutomatonChooser chooser(*s->automaton, dw->feature_names(), /*fixed_order=*/true);
         // The paper's demonstrations last about 12 s, but an episode is
         // horizon / 20 Hz = 5 s, and a timed demonstration is not a function
         // of the state (it starts every leg at rest): demonstrations for

@@ -27,7 +27,13 @@ std::vector<sim::ObsKey> ObsKeys(const sim::World& world);
 /// order for task 2); done at qf.
 class AutomatonChooser : public sim::RegionChooser {
  public:
-  AutomatonChooser(const fsa::Automaton& a, const std::vector<std::string>& features);
+  /// `fixed_order`: of the disks D_q allows, the first (red, green, blue),
+  /// so that the choice is a function of q (demonstrations a policy can
+  /// clone); otherwise one at random, kept until q changes (varied
+  /// demonstrations). Measured on the point world, task 2: choosing the
+  /// nearest disk instead makes cloning stall where two disks are about
+  /// equally near (the cloned actions average to zero there): 0-10 %.
+  AutomatonChooser(const fsa::Automaton& a, const std::vector<std::string>& features, bool fixed_order = false);
   void Reset(const double* features) override;
   void Observe(const double* features) override;
   int Choose(std::mt19937_64& rng) override;
@@ -39,6 +45,7 @@ class AutomatonChooser : public sim::RegionChooser {
   std::vector<double> rho_;
   std::vector<int> atom_disk_;
   int q_ = 0, target_ = -1;
+  bool fixed_order_ = false;
 };
 
 /// The formula of a demonstration file, parsed with the file's own
