@@ -81,17 +81,25 @@ std::unique_ptr<Setup> MakeSetup(const std::string& task_path, const std::string
 }
 
 // Demonstrations as transitions of the MDP: (s ++ onehot(q), a/limit, r, s' ++ onehot(q')).
+// Demonstrations as transitions of the MDP. Ours: the Q-appended
+// demonstrations (learn). The baseline: (s, a/limit, r_phi, s') with the
+// progress bits b tracked along the demonstration.
 std::vector<learn::DemoTransition> DemoTransitions(const Setup& s, const sim::DemoFile& f) {
   std::vector<learn::DemoTransition> out;
-  const int no = s.world->observation_size(), nq = s.automaton->num_states();
-  const bool product = s.reward != "shaped";
   const double limit = s.world->action_limit();
+  if (s.reward != "shaped") {
+    for (const sim::DemoRecord& d : f.demos) {
+      std::vector<learn::DemoTransition> one = learn::QAppendedDemo(*s.automaton, s.product, f.feature_names,
+                                                                    d.observations, d.actions, d.features, limit);
+      out.insert(out.end(), std::make_move_iterator(one.begin()), std::make_move_iterator(one.end()));
+    }
+    return out;
+  }
   std::vector<int> dist_index;
   for (const auto& r : s.task.shaped_regions)
     for (size_t i = 0; i < f.feature_names.size(); ++i)
       if (f.feature_names[i] == "dist_" + r) dist_index.push_back(static_cast<int>(i));
-  fsa::AtomEvaluator atoms(s.automaton->atoms(), f.feature_names);
-  std::vector<double> rho(s.automaton->atoms().size() + 1), row(f.feature_names.size());
+  std::vector<double> dist(dist_index.size());
   for (const sim::DemoRecord& d : f.demos) {
     unsigned b = 0;
     auto bits = [&](int t) {
@@ -100,34 +108,23 @@ std::vector<learn::DemoTransition> DemoTransitions(const Setup& s, const sim::De
           b |= 1u << i;
     };
     bits(0);
+    auto obs = [&](int k) {
+      std::vector<float> v(static_cast<size_t>(d.observations.cols()));
+      for (size_t j = 0; j < v.size(); ++j) v[j] = static_cast<float>(d.observations(k, static_cast<int>(j)));
+      return v;
+    };
     for (int t = 0; t < d.length(); ++t) {
       learn::DemoTransition tr;
-      auto obs = [&](int k, std::vector<float>* v) {
-        v->assign(static_cast<size_t>(no + (product ? nq : 0)), 0.0f);
-        for (int j = 0; j < no; ++j) (*v)[j] = static_cast<float>(d.observations(k, j));
-        if (product) (*v)[no + d.q[k]] = 1.0f;
-      };
-      obs(t, &tr.obs);
-      obs(t + 1, &tr.next_obs);
+      tr.obs = obs(t);
+      tr.next_obs = obs(t + 1);
       for (int j = 0; j < d.actions.cols(); ++j)
         tr.action.push_back(static_cast<float>(std::clamp(d.actions(t, j) / limit, -1.0, 1.0)));
-      if (product) {
-        for (size_t k = 0; k < row.size(); ++k) row[k] = d.features(t + 1, static_cast<int>(k));
-        uint64_t letter = 0;
-        atoms.Evaluate(row.data(), rho.data(), &letter);
-        tr.reward = static_cast<float>(
-            learn::ProductReward(*s.automaton, s.product, d.q[t], d.q[t + 1], rho.data(), false));
-        tr.terminal = d.q[t + 1] == s.automaton->final_state() || d.q[t + 1] == s.automaton->trap_state();
-      } else {
-        std::vector<double> dist;
-        for (int i : dist_index) dist.push_back(d.features(t + 1, i));
-        tr.reward = static_cast<float>(learn::ShapedReward(b, dist, s.task.shaped_ordered, s.task.epsilon));
-        bits(t + 1);
-        tr.terminal = d.q[t + 1] == s.automaton->final_state();
-      }
-      const bool end = tr.terminal;
+      for (size_t i = 0; i < dist_index.size(); ++i) dist[i] = d.features(t + 1, dist_index[i]);
+      tr.reward = static_cast<float>(learn::ShapedReward(b, dist, s.task.shaped_ordered, s.task.epsilon));
+      bits(t + 1);
+      tr.terminal = d.q[static_cast<size_t>(t + 1)] == s.automaton->final_state();
       out.push_back(std::move(tr));
-      if (end) break;
+      if (out.back().terminal) break;
     }
   }
   return out;
@@ -448,6 +445,7 @@ void RunTrain(const TrainArgs& a) {
   meta.obs_size = s->mdp->observation_size();
   meta.action_size = s->mdp->action_size();
   meta.action_limit = s->mdp->action_limit();
+  meta.config = cfg.str();
   long long next_video = a.video_every > 0 ? (trainer.env_steps() / a.video_every + 1) * a.video_every : 0;
   if (a.video_every > 0 && !a.resume) next_video = a.video_every;
   auto save = [&](const std::string& name, bool with_trainer) {
@@ -458,6 +456,7 @@ void RunTrain(const TrainArgs& a) {
     learn::SaveCheckpoint((out / "checkpoints" / name).string(), trainer.agent(), meta,
                           with_trainer ? &snap : nullptr);
   };
+  const long long start_steps = trainer.env_steps();
   auto stop = [&] { return media::Interrupted() || (a.stop_after > 0 && trainer.env_steps() >= a.stop_after); };
   learn::EvalResult last = trainer.Run(
       [&](const learn::ProgressRow& r) {
@@ -465,14 +464,17 @@ void RunTrain(const TrainArgs& a) {
         WriteFileAtomic((out / "progress.csv").string(), Csv(rows));
         save("last.h5", true);
         double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        double rate = r.env_steps / std::max(secs, 1e-9);
-        double eta = (c.total_steps - r.env_steps) / std::max(rate, 1e-9);
+        double rate = static_cast<double>(r.env_steps - start_steps) / std::max(secs, 1e-9);
+        char eta[32] = "--:--";
+        if (rate > 0) {
+          long long left = static_cast<long long>(std::max<double>(0, static_cast<double>(c.total_steps - r.env_steps) / rate));
+          std::snprintf(eta, sizeof eta, "%lld:%02lld", left / 60, left % 60);
+        }
         char line[256];
-        int filled = static_cast<int>(30.0 * r.env_steps / std::max<long long>(1, c.total_steps));
-        std::snprintf(line, sizeof line, "[%-30s] %lld/%lld steps  %.0f steps/s  ETA %d:%02d  success %.2f  rho %.3f",
+        int filled = static_cast<int>(30.0 * static_cast<double>(r.env_steps) / static_cast<double>(std::max<long long>(1, c.total_steps)));
+        std::snprintf(line, sizeof line, "[%-30s] %lld/%lld steps  %.0f steps/s  ETA %s  success %.2f  rho %.3f",
                       std::string(static_cast<size_t>(std::clamp(filled, 0, 30)), '#').c_str(), r.env_steps,
-                      c.total_steps, rate, static_cast<int>(eta) / 60, static_cast<int>(eta) % 60,
-                      r.eval.success_rate, r.eval.robustness_mean);
+                      c.total_steps, rate, eta, r.eval.success_rate, r.eval.robustness_mean);
         if (tty) {
           std::fprintf(stderr, "\r%s", line);
         } else {
@@ -555,7 +557,8 @@ learn::EvalResult EvaluateRunDir(const std::string& run_dir, int episodes, uint6
   if (!video.empty() || !filmstrip.empty()) {
     if (!video.empty()) CheckWritable(video);
     if (!filmstrip.empty()) CheckWritable(filmstrip);
-    RecordEpisode(*s, agent, 700000 + seed, video, "evaluation of " + run_dir, hold, filmstrip);
+    RecordEpisode(*s, agent, 700000 + seed, video, "evaluation of " + fs::path(run_dir).filename().string(), hold,
+                  filmstrip);
   }
   return r;
 }

@@ -155,6 +155,7 @@ CheckpointMeta Meta(const std::string& path, hid_t f) {
   m.formula = ReadStr(path, f, "formula");
   m.env = ReadStr(path, f, "env");
   m.reward = ReadStr(path, f, "reward");
+  m.config = ReadStr(path, f, "config");
   m.obs_size = static_cast<int>(ReadNum(path, f, "obs_size"));
   m.action_size = static_cast<int>(ReadNum(path, f, "action_size"));
   m.env_steps = static_cast<long long>(ReadNum(path, f, "env_steps"));
@@ -175,6 +176,7 @@ void SaveCheckpoint(const std::string& path, const Agent& a, const CheckpointMet
     Str(f.id, "formula", m.formula);
     Str(f.id, "env", m.env);
     Str(f.id, "reward", m.reward);
+    Str(f.id, "config", m.config);
     Num(f.id, "obs_size", m.obs_size);
     Num(f.id, "action_size", m.action_size);
     Num(f.id, "env_steps", static_cast<double>(m.env_steps));

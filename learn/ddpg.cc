@@ -116,9 +116,10 @@ Losses Agent::Update(Batch& b, int num_demo, Eigen::VectorXf* td) {
   if (config.action_l2 > 0) da_ += (2.0f * config.action_l2 / n) * a_pi;
   if (num_demo > 0) {
     float lam = lambda();
-    Eigen::MatrixXf diff = a_pi.rightCols(num_demo) - b.actions.rightCols(num_demo);
-    L.bc = diff.squaredNorm() / num_demo;
-    da_.rightCols(num_demo) += (2.0f * lam / num_demo) * diff;
+    diff_.resize(action_size_, num_demo);
+    diff_.noalias() = a_pi.rightCols(num_demo) - b.actions.rightCols(num_demo);
+    L.bc = diff_.squaredNorm() / static_cast<float>(num_demo);
+    da_.rightCols(num_demo) += (2.0f * lam / static_cast<float>(num_demo)) * diff_;
   }
   g_actor_.setZero();
   actor.Backward(da_, &g_actor_);
@@ -134,11 +135,14 @@ float Agent::CloneStep(const Batch& d) {
   FlushDenormals();
   const int n = static_cast<int>(d.obs.cols());
   const Eigen::MatrixXf& a = actor.Forward(d.obs);
-  Eigen::MatrixXf diff = a - d.actions;
+  diff_.resize(a.rows(), n);
+  diff_.noalias() = a - d.actions;
+  const float loss = diff_.squaredNorm() / static_cast<float>(n);
+  diff_ *= 2.0f / static_cast<float>(n);
   g_actor_.setZero();
-  actor.Backward((2.0f / n) * diff, &g_actor_);
+  actor.Backward(diff_, &g_actor_);
   actor_opt.Step(&actor.params(), g_actor_);
-  return diff.squaredNorm() / n;
+  return loss;
 }
 
 bool Agent::finite() const {

@@ -1,5 +1,6 @@
 #include "learn/trainer.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -129,6 +130,7 @@ Trainer::Trainer(Mdp& mdp, fsa::Formula phi, const TrainConfig& c, std::vector<D
   obs_.resize(mdp.observation_size());
   act_.resize(mdp.action_size());
   act_env_.resize(mdp.action_size());
+  obs_d_.resize(mdp.observation_size());
   episode_.obs.resize(mdp.observation_size(), mdp.env().horizon() + 1);
   episode_.actions.resize(mdp.action_size(), mdp.env().horizon());
   episode_.rewards.resize(mdp.env().horizon());
@@ -161,7 +163,7 @@ void Trainer::AddEpisode(const Episode& e, ReplayBuffer* buffer) {
 void Trainer::Explore(int episodes) {
   std::normal_distribution<float> noise(0.0f, static_cast<float>(c_.exploration_noise));
   std::uniform_real_distribution<float> uniform(-1.0f, 1.0f);
-  std::vector<double> o(mdp_.observation_size());
+  std::vector<double>& o = obs_d_;
   for (int e = 0; e < episodes; ++e) {
     mdp_.Reset(c_.seed * 1000003 + static_cast<uint64_t>(episodes_++), c_.curriculum);
     mdp_.Observe(o.data());
@@ -213,6 +215,48 @@ void Trainer::UpdateRound(long long steps_collected) {
     last_ = agent_.Update(batch_, c_.batch_demo, &td_);
     replay_.UpdatePriorities(batch_.indices, td_, 0, c_.batch_interaction);
   }
+}
+
+std::vector<DemoTransition> QAppendedDemo(const fsa::Automaton& a, const ProductOptions& o,
+                                          const std::vector<std::string>& names, const Eigen::MatrixXd& obs,
+                                          const Eigen::MatrixXd& actions, const Eigen::MatrixXd& features,
+                                          double limit) {
+  AGRL_CHECK(obs.rows() == actions.rows() + 1 && features.rows() == obs.rows(),
+             "a demonstration has one more state than actions");
+  fsa::AtomEvaluator atoms(a.atoms(), names);
+  std::vector<double> rho(a.atoms().size() + 1), row(static_cast<size_t>(features.cols()));
+  const int no = static_cast<int>(obs.cols()), nq = a.num_states();
+  std::vector<int> q(static_cast<size_t>(obs.rows()));
+  std::vector<std::vector<double>> rhos(static_cast<size_t>(obs.rows()));
+  int prev = a.initial();
+  for (int t = 0; t < obs.rows(); ++t) {
+    for (size_t k = 0; k < row.size(); ++k) row[k] = features(t, static_cast<int>(k));
+    uint64_t letter = 0;
+    atoms.Evaluate(row.data(), rho.data(), &letter);
+    rhos[static_cast<size_t>(t)] = rho;
+    prev = q[static_cast<size_t>(t)] = a.Step(prev, letter);
+  }
+  auto state = [&](int t) {
+    std::vector<float> v(static_cast<size_t>(no + nq), 0.0f);
+    for (int j = 0; j < no; ++j) v[static_cast<size_t>(j)] = static_cast<float>(obs(t, j));
+    v[static_cast<size_t>(no + q[static_cast<size_t>(t)])] = 1.0f;
+    return v;
+  };
+  std::vector<DemoTransition> out;
+  for (int t = 0; t < actions.rows(); ++t) {
+    const int qt = q[static_cast<size_t>(t)], qn = q[static_cast<size_t>(t + 1)];
+    if (qt == a.final_state() || qt == a.trap_state()) break;  // the episode was over
+    DemoTransition tr;
+    tr.obs = state(t);
+    tr.next_obs = state(t + 1);
+    for (int j = 0; j < actions.cols(); ++j)
+      tr.action.push_back(static_cast<float>(std::clamp(actions(t, j) / limit, -1.0, 1.0)));
+    tr.reward = static_cast<float>(ProductReward(a, o, qt, qn, rhos[static_cast<size_t>(t + 1)].data(), false));
+    tr.terminal = qn == a.final_state() || qn == a.trap_state();
+    out.push_back(std::move(tr));
+    if (out.back().terminal) break;
+  }
+  return out;
 }
 
 TrainerSnapshot Trainer::Snapshot(bool with_replay) const {

@@ -58,6 +58,16 @@ struct DemoTransition {
   bool terminal = false;
 };
 
+/// The paper's Q-appended demonstration (Algorithm 1, step 2): runs the
+/// automaton over the demonstration's features (rows s_0..s_N; q_{-1} = q0)
+/// and returns its transitions in the product's terms: (s_t ++ onehot(q_t),
+/// a_t / action_limit clipped to [-1, 1], the product's reward, s_{t+1} ++
+/// onehot(q_{t+1}), terminal at qf or the trap), up to the first terminal.
+std::vector<DemoTransition> QAppendedDemo(const fsa::Automaton& automaton, const ProductOptions& options,
+                                          const std::vector<std::string>& feature_names,
+                                          const Eigen::MatrixXd& observations, const Eigen::MatrixXd& actions,
+                                          const Eigen::MatrixXd& features, double action_limit);
+
 struct EvalResult {
   int episodes = 0;
   double success_rate = 0;
@@ -123,7 +133,7 @@ class Trainer {
   bool started_ = false;
   Losses last_;
   std::vector<float> obs_, act_;
-  std::vector<double> act_env_;
+  std::vector<double> act_env_, obs_d_;
   Episode episode_;
 };
 

@@ -221,6 +221,51 @@ TEST(ProductMdp, TerminalValues) {
   EXPECT_GE(mdp->value_max(), 100.0 - 1e-9);
 }
 
+// Q-appended demonstrations: q_t from the automaton run over the features,
+// one-hot q in both observations, normalised actions, the product's reward,
+// terminal at qf, nothing after it.
+TEST(ProductMdp, QAppendedDemonstration) {
+  fsa::PredicateTable preds;
+  preds.Define("red", fsa::Source{"t", "dist_red < 0.1"});
+  preds.Define("green", fsa::Source{"t", "dist_green < 0.1"});
+  fsa::ParseOptions o;
+  o.predicates = &preds;
+  fsa::Automaton a = fsa::Automaton::Build(fsa::Parse("F (red & F green)", o).formula);
+  // x = 0, 0.5, 1 (red), 1.5, 2 (green), 2.5 (after the task).
+  const std::vector<double> xs = {0, 0.5, 1, 1.5, 2, 2.5};
+  Eigen::MatrixXd obs(6, 1), act(5, 1), feat(6, 2);
+  for (int t = 0; t < 6; ++t) {
+    obs(t, 0) = xs[t];
+    feat(t, 0) = std::fabs(xs[t] - 1);
+    feat(t, 1) = std::fabs(xs[t] - 2);
+  }
+  act.setConstant(0.5);
+  act(0, 0) = 3.0;  // beyond the limit: clipped
+  ProductOptions opt;
+  std::vector<DemoTransition> d = QAppendedDemo(a, opt, {"dist_red", "dist_green"}, obs, act, feat, 1.0);
+  ASSERT_EQ(d.size(), 4u);  // s_0 -> s_4 = qf; the step after qf is not a transition
+  const int nq = a.num_states();
+  auto q_of = [&](const std::vector<float>& v) {
+    for (int k = 0; k < nq; ++k)
+      if (v[1 + k] == 1.0f) return a.states()[k].name;
+    return std::string("?");
+  };
+  EXPECT_EQ(q_of(d[0].obs), "q0");
+  EXPECT_EQ(q_of(d[1].next_obs), "q1");  // s_2 is in red
+  EXPECT_EQ(q_of(d[2].obs), "q1");
+  EXPECT_EQ(q_of(d[3].next_obs), "qf");
+  EXPECT_FLOAT_EQ(d[0].action[0], 1.0f);
+  EXPECT_FLOAT_EQ(d[1].action[0], 0.5f);
+  EXPECT_FLOAT_EQ(d[0].obs[0], 0.0f);
+  EXPECT_FLOAT_EQ(d[0].next_obs[0], 0.5f);
+  EXPECT_NEAR(d[0].reward, 0.1 - 0.5, 1e-6);  // rho(s_1, D_q0 = red)
+  EXPECT_NEAR(d[1].reward, 0.1, 1e-6);        // s_2 in red
+  EXPECT_NEAR(d[2].reward, 0.1 - 0.5, 1e-6);  // rho(s_3, D_q1 = green)
+  EXPECT_NEAR(d[3].reward, 0.1 + opt.success_bonus, 1e-6);
+  EXPECT_FALSE(d[2].terminal);
+  EXPECT_TRUE(d[3].terminal);
+}
+
 TEST(Trainer, NStepReturns) {
   const float r[4] = {1, 2, 3, 4}, g = 0.5f;
   float ret[4], disc[4];
