@@ -13,6 +13,7 @@
 #include <cstring>
 #include <memory>
 #include <string>
+#include <unistd.h>
 
 #include "learn/ddpg.h"
 
@@ -86,7 +87,9 @@ double UpdatesPerSecond(bool td3, int n, int updates) {
 
 // Runs the PyTorch reference; -1 when python3 or torch is missing.
 double TorchUpdatesPerSecond(int n, int updates, std::string* version) {
-  std::string cmd = "OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python3 " AGRL_BENCH_DIR "/torch_ddpg.py --obs " +
+  // Debian's python3 (python3-torch installs there), not a python3 earlier in PATH.
+  const char* python = access("/usr/bin/python3", X_OK) == 0 ? "/usr/bin/python3" : "python3";
+  std::string cmd = std::string("OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 ") + python + " " AGRL_BENCH_DIR "/torch_ddpg.py --obs " +
                     std::to_string(kObs) + " --act " + std::to_string(kAct) + " --batch " + std::to_string(n) +
                     " --updates " + std::to_string(updates) + " 2>/dev/null";
   std::unique_ptr<FILE, int (*)(FILE*)> p(popen(cmd.c_str(), "r"), pclose);

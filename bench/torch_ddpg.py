@@ -68,7 +68,7 @@ def main():
         update()
     dt = time.perf_counter() - t0
     print(f"updates_per_second {a.updates / dt:.1f}")
-    print(f"torch {torch.__version__} blas {torch.__config__.show().count('openblas') > 0 and 'openblas' or 'other'}")
+    print(f"torch {torch.__version__}")
 
 
 if __name__ == "__main__":
