@@ -565,17 +565,17 @@ learn::EvalResult EvaluateRunDir(const std::string& run_dir, int episodes, uint6
 
 void RegisterLearnCommands(CLI::App* app) {
   auto t = std::make_shared<TrainArgs>();
-  CLI::App* train = app->add_subcommand("train", "Train a policy: BC, then DDPG with PER and demonstrations");
+  CLI::App* train = app->add_subcommand("train", "Train a policy: behaviour cloning, then DDPG (paper) or TD3 (fast) with a demonstration buffer");
   train->add_option("--task", t->task, "task file")->required();
   train->add_option("--env", t->env, "arm or point (default: the task's)")->check(CLI::IsMember({"arm", "point"}));
   train->add_option("--preset", t->preset, "paper or fast")->check(CLI::IsMember({"paper", "fast"}));
   train->add_option("--config", t->config, "YAML overrides of the preset (total_steps, updates_per_cycle, ...)");
-  auto* demos = train->add_option("--demos", t->demos, "demonstrations (.h5); default: generate 50");
+  auto* demos = train->add_option("--demos", t->demos, "demonstrations (.h5); default: generate them (see --num-demos)");
   train->add_flag("--no-demos", t->no_demos, "train without demonstrations")->excludes(demos);
   train->add_option("--reward", t->reward, "fsa (ours) or shaped (the baseline)")->check(CLI::IsMember({"fsa", "shaped"}));
   train->add_option("--num-demos", t->n_demos, "demonstrations to generate when --demos is not given (default 50, the paper's; 200 on the arm)")
       ->check(CLI::PositiveNumber);
-  train->add_option("--steps", t->steps, "env steps (default: the preset's; point world: 30,000)");
+  train->add_option("--steps", t->steps, "env steps (default: paper 1,000,000; fast: 30,000 on the point world, 150,000 on the arm)");
   train->add_option("--seed", t->seed, "seed");
   train->add_option("--video-every", t->video_every, "an evaluation video every N env steps (0: the final one only)");
   train->add_option("--out", t->out, "run directory")->required();
