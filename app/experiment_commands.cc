@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <set>
 #include <sstream>
@@ -68,38 +69,14 @@ struct Curve {
 };
 
 Curve ReadProgress(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError("error: cannot read " + path);
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> header = SplitList(line);
-  auto col = [&](const char* name) {
-    for (size_t i = 0; i < header.size(); ++i)
-      if (header[i] == name) return static_cast<int>(i);
-    throw InputError(path + ":1: error: no column '" + name + "' in the header");
-  };
-  const int c_steps = col("env_steps"), c_mean = col("robustness_mean"), c_std = col("robustness_std"),
-            c_succ = col("success_rate");
   Curve c;
-  int row = 1;
-  double last_steps = -1;
-  while (std::getline(in, line)) {
-    ++row;
-    std::vector<std::string> f = SplitList(line);
-    if (f.size() != header.size())
-      throw InputError(path + ":" + std::to_string(row) + ": error: expected " + std::to_string(header.size()) +
-                       " fields, got " + std::to_string(f.size()));
-    try {
-      double steps = std::stod(f[c_steps]);
-      if (steps == last_steps) continue;  // the closing evaluation repeats the last one
-      last_steps = steps;
-      c.steps.push_back(steps);
-      c.rho_mean.push_back(std::stod(f[c_mean]));
-      c.rho_std.push_back(std::stod(f[c_std]));
-      c.success.push_back(std::stod(f[c_succ]));
-    } catch (const std::exception&) {
-      throw InputError(path + ":" + std::to_string(row) + ": error: expected numbers");
-    }
+  for (const learn::ProgressRow& r : ReadProgressCsv(path, std::numeric_limits<long long>::max())) {
+    const double steps = static_cast<double>(r.env_steps);
+    if (!c.steps.empty() && c.steps.back() == steps) continue;  // a closing evaluation repeating the last one
+    c.steps.push_back(steps);
+    c.rho_mean.push_back(r.eval.robustness_mean);
+    c.rho_std.push_back(r.eval.robustness_std);
+    c.success.push_back(r.eval.success_rate);
   }
   return c;
 }

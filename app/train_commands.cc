@@ -140,49 +140,13 @@ struct TrainArgs {
 
 std::string Csv(const std::vector<learn::ProgressRow>& rows) {
   std::ostringstream o;
-  o << "env_steps,updates,episodes,seconds,success_rate,steps_to_finish,robustness_mean,"
-       "robustness_std,critic_loss,actor_loss,bc_loss\n";
+  o << kProgressHeader << "\n";
   for (const auto& r : rows)
     o << r.env_steps << "," << r.updates << "," << r.episodes << "," << r.seconds << ","
       << r.eval.success_rate << "," << r.eval.steps_to_finish_mean << "," << r.eval.robustness_mean
       << "," << r.eval.robustness_std << "," << r.losses.critic << "," << r.losses.actor << ","
       << r.losses.bc << "\n";
   return o.str();
-}
-
-// progress.csv back into rows (for --resume): the rows up to `env_steps`.
-std::vector<learn::ProgressRow> ReadRows(const std::string& path, long long env_steps) {
-  std::ifstream in(path);
-  if (!in) throw InputError("error: cannot read " + path + " to resume");
-  std::vector<learn::ProgressRow> rows;
-  std::string line;
-  std::getline(in, line);
-  int n = 1;
-  while (std::getline(in, line)) {
-    ++n;
-    std::vector<double> v;
-    std::stringstream ss(line);
-    std::string f;
-    try {
-      while (std::getline(ss, f, ',')) v.push_back(std::stod(f));
-    } catch (const std::exception&) {
-      throw InputError(path + ":" + std::to_string(n) + ": error: expected numbers");
-    }
-    if (v.size() != 11) throw InputError(path + ":" + std::to_string(n) + ": error: expected 11 fields");
-    learn::ProgressRow r;
-    r.env_steps = static_cast<long long>(v[0]);
-    if (r.env_steps > env_steps) break;
-    r.updates = static_cast<long long>(v[1]);
-    r.episodes = static_cast<long long>(v[2]);
-    r.seconds = v[3];
-    r.eval.success_rate = v[4];
-    r.eval.steps_to_finish_mean = v[5];
-    r.eval.robustness_mean = v[6];
-    r.eval.robustness_std = v[7];
-    r.losses = {static_cast<float>(v[8]), static_cast<float>(v[9]), static_cast<float>(v[10])};
-    rows.push_back(r);
-  }
-  return rows;
 }
 
 // Records one evaluation episode as an annotated video.
@@ -297,7 +261,6 @@ void RunTrain(const TrainArgs& a) {
     num("target_noise_clip", &c.agent.target_noise_clip);
     num("policy_delay", &c.agent.policy_delay);
     num("gamma", &c.agent.gamma);
-    num("exploration_noise", &c.exploration_noise);
     num("curriculum", &c.curriculum);
     num("prioritized", &c.prioritized);
     num("n_step", &c.n_step);
@@ -432,7 +395,7 @@ void RunTrain(const TrainArgs& a) {
     if (m.formula != s->task.formula().ToString() || m.obs_size != s->mdp->observation_size())
       throw InputError(last_path + ": error: the checkpoint is of another task (" + m.formula + ")");
     trainer.Restore(snap);
-    rows = ReadRows((out / "progress.csv").string(), snap.env_steps);
+    rows = ReadProgressCsv((out / "progress.csv").string(), snap.env_steps);
     std::fprintf(stderr, "resuming %s at %lld env steps\n", a.out.c_str(), snap.env_steps);
   }
   bool tty = isatty(2);
@@ -525,6 +488,42 @@ void RunEval(const EvalArgs& a) {
 }
 
 }  // namespace
+
+std::vector<learn::ProgressRow> ReadProgressCsv(const std::string& path, long long env_steps) {
+  std::ifstream in(path);
+  if (!in) throw InputError("error: cannot read " + path);
+  std::vector<learn::ProgressRow> rows;
+  std::string line;
+  std::getline(in, line);
+  if (line != kProgressHeader)
+    throw InputError(path + ":1: error: expected the header " + std::string(kProgressHeader));
+  int n = 1;
+  while (std::getline(in, line)) {
+    ++n;
+    std::vector<double> v;
+    std::stringstream ss(line);
+    std::string f;
+    try {
+      while (std::getline(ss, f, ',')) v.push_back(std::stod(f));
+    } catch (const std::exception&) {
+      throw InputError(path + ":" + std::to_string(n) + ": error: expected numbers");
+    }
+    if (v.size() != 11) throw InputError(path + ":" + std::to_string(n) + ": error: expected 11 fields");
+    learn::ProgressRow r;
+    r.env_steps = static_cast<long long>(v[0]);
+    if (r.env_steps > env_steps) break;
+    r.updates = static_cast<long long>(v[1]);
+    r.episodes = static_cast<long long>(v[2]);
+    r.seconds = v[3];
+    r.eval.success_rate = v[4];
+    r.eval.steps_to_finish_mean = v[5];
+    r.eval.robustness_mean = v[6];
+    r.eval.robustness_std = v[7];
+    r.losses = {static_cast<float>(v[8]), static_cast<float>(v[9]), static_cast<float>(v[10])};
+    rows.push_back(r);
+  }
+  return rows;
+}
 
 learn::EvalResult EvaluateRunDir(const std::string& run_dir, int episodes, uint64_t seed, const std::string& hold_q,
                                  const std::string& video, const std::string& filmstrip) {

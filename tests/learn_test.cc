@@ -124,6 +124,22 @@ TEST(Replay, PrioritizedSamplingIsProportional) {
   }
 }
 
+// A formula over the test envs' features: red is dist_red < 0.1, green
+// dist_green < 0.1.
+fsa::Formula Task(const std::string& text) {
+  static fsa::PredicateTable* preds = [] {
+    auto* t = new fsa::PredicateTable;
+    t->Define("red", fsa::Source{"t", "dist_red < 0.1"});
+    t->Define("green", fsa::Source{"t", "dist_green < 0.1"});
+    return t;
+  }();
+  fsa::ParseOptions o;
+  o.predicates = preds;
+  fsa::Formula phi = fsa::Parse(text, o).formula;
+  EXPECT_FALSE(phi.is_null()) << text;
+  return phi;
+}
+
 // A one-dimensional Env: the point moves along x; feature dist_red = |x - 1|.
 class LineEnv : public Env {
  public:
@@ -148,12 +164,7 @@ class LineEnv : public Env {
 };
 
 TEST(ProductMdp, RewardsAndQOnHandMadeTrajectory) {
-  fsa::PredicateTable preds;
-  preds.Define("red", fsa::Source{"t", "dist_red < 0.1"});
-  preds.Define("green", fsa::Source{"t", "dist_green < 0.1"});
-  fsa::ParseOptions o;
-  o.predicates = &preds;
-  fsa::Automaton a = fsa::Automaton::Build(fsa::Parse("F (red & F green)", o).formula);
+  fsa::Automaton a = fsa::Automaton::Build(Task("F (red & F green)"));
   LineEnv env;
   ProductOptions paper;  // the paper's reward: no terminal values
   paper.success_bonus = paper.failure_penalty = 0;
@@ -190,12 +201,7 @@ TEST(ProductMdp, RewardsAndQOnHandMadeTrajectory) {
 // The default options add the success bonus on reaching qf and the failure
 // penalty on the trap; `absorbing` credits the discounted tail instead.
 TEST(ProductMdp, TerminalValues) {
-  fsa::PredicateTable preds;
-  preds.Define("red", fsa::Source{"t", "dist_red < 0.1"});
-  preds.Define("green", fsa::Source{"t", "dist_green < 0.1"});
-  fsa::ParseOptions o;
-  o.predicates = &preds;
-  fsa::Automaton a = fsa::Automaton::Build(fsa::Parse("!green U red", o).formula);
+  fsa::Automaton a = fsa::Automaton::Build(Task("!green U red"));
   LineEnv env;
   ProductOptions d;
   auto mdp = MakeProductMdp(env, a, d);
@@ -225,12 +231,7 @@ TEST(ProductMdp, TerminalValues) {
 // one-hot q in both observations, normalised actions, the product's reward,
 // terminal at qf, nothing after it.
 TEST(ProductMdp, QAppendedDemonstration) {
-  fsa::PredicateTable preds;
-  preds.Define("red", fsa::Source{"t", "dist_red < 0.1"});
-  preds.Define("green", fsa::Source{"t", "dist_green < 0.1"});
-  fsa::ParseOptions o;
-  o.predicates = &preds;
-  fsa::Automaton a = fsa::Automaton::Build(fsa::Parse("F (red & F green)", o).formula);
+  fsa::Automaton a = fsa::Automaton::Build(Task("F (red & F green)"));
   // x = 0, 0.5, 1 (red), 1.5, 2 (green), 2.5 (after the task).
   const std::vector<double> xs = {0, 0.5, 1, 1.5, 2, 2.5};
   Eigen::MatrixXd obs(6, 1), act(5, 1), feat(6, 2);
@@ -370,11 +371,7 @@ class Reach1D : public Env {
 };
 
 TEST(Trainer, LearnsA1DReach) {
-  fsa::PredicateTable preds;
-  preds.Define("red", fsa::Source{"t", "dist_red < 0.1"});
-  fsa::ParseOptions o;
-  o.predicates = &preds;
-  fsa::Formula phi = fsa::Parse("F red", o).formula;
+  fsa::Formula phi = Task("F red");
   fsa::Automaton a = fsa::Automaton::Build(phi);
   Reach1D env;
   auto mdp = MakeProductMdp(env, a);
@@ -395,11 +392,7 @@ TEST(Trainer, LearnsA1DReach) {
 // an HDF5 checkpoint) ends bit for bit where the uninterrupted run does:
 // networks, Adam, generators, replay (prioritized and not), counters.
 TEST(Trainer, ResumeIsBitExact) {
-  fsa::PredicateTable preds;
-  preds.Define("red", fsa::Source{"t", "dist_red < 0.1"});
-  fsa::ParseOptions o;
-  o.predicates = &preds;
-  fsa::Formula phi = fsa::Parse("F red", o).formula;
+  fsa::Formula phi = Task("F red");
   fsa::Automaton a = fsa::Automaton::Build(phi);
   std::string dir = testing::TempDir();
   for (bool prioritized : {false, true}) {
@@ -457,11 +450,7 @@ class NanEnv : public Reach1D {
 };
 
 TEST(Trainer, StopsOnNaN) {
-  fsa::PredicateTable preds;
-  preds.Define("red", fsa::Source{"t", "dist_red < 0.1"});
-  fsa::ParseOptions o;
-  o.predicates = &preds;
-  fsa::Formula phi = fsa::Parse("F red", o).formula;
+  fsa::Formula phi = Task("F red");
   fsa::Automaton a = fsa::Automaton::Build(phi);
   NanEnv env;
   auto mdp = MakeProductMdp(env, a);
