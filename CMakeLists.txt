@@ -21,6 +21,7 @@ set(AGRL_SANITIZE "" CACHE STRING "Sanitizers, e.g. address,undefined")
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(AgrlWarnings)
 include(AgrlSanitize)
+include(AgrlArch)
 include(AgrlLibrary)
 
 find_program(CCACHE_PROGRAM ccache)

@@ -38,7 +38,6 @@ Agent::Agent(int o, int a, const AgentConfig& c, uint64_t seed)
   g_actor_.setZero(actor.num_params());
   g_critic_.setZero(critic.num_params());
   g_critic2_.setZero(critic2.num_params());
-  g_dummy_.setZero(critic.num_params());
 }
 
 void Agent::Act(const float* obs, float* action) const { actor.Predict(obs, action); }
@@ -106,12 +105,11 @@ Losses Agent::Update(Batch& b, int num_demo, Eigen::VectorXf* td) {
   // Actor: -mean Q(s, pi(s)) / scale + lambda * BC on the demonstration columns.
   const Eigen::MatrixXf& a_pi = actor.Forward(b.obs);
   sa_.bottomRows(action_size_) = a_pi;
-  Eigen::VectorXf q_pi = critic.Forward(sa_).row(0).transpose();
-  float scale = config.normalize_q ? std::max(1e-3f, q_pi.cwiseAbs().mean()) : 1.0f;
-  L.actor = -q_pi.mean() / scale;
+  q_pi_ = critic.Forward(sa_).row(0).transpose();
+  float scale = config.normalize_q ? std::max(1e-3f, q_pi_.cwiseAbs().mean()) : 1.0f;
+  L.actor = -q_pi_.mean() / scale;
   dq_.setConstant(-1.0f / (n * scale));
-  g_dummy_.setZero();
-  critic.Backward(dq_, &g_dummy_, &dx_);
+  critic.Backward(dq_, nullptr, &dx_);
   da_ = dx_.bottomRows(action_size_);
   if (config.action_l2 > 0) da_ += (2.0f * config.action_l2 / n) * a_pi;
   if (num_demo > 0) {

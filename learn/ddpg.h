@@ -77,7 +77,7 @@ class Agent {
  private:
   int obs_size_, action_size_;
   Eigen::MatrixXf sa_, sa_next_, dq_, dx_, da_, smoothing_, a_next_, diff_;
-  Eigen::VectorXf g_actor_, g_critic_, g_critic2_, g_dummy_, y_, q_, q2_;
+  Eigen::VectorXf g_actor_, g_critic_, g_critic2_, y_, q_, q2_, q_pi_;
 };
 
 }  // namespace agrl::learn

@@ -52,17 +52,19 @@ const Eigen::MatrixXf& Mlp::Forward(const Eigen::Ref<const Eigen::MatrixXf>& x) 
 void Mlp::Backward(const Eigen::Ref<const Eigen::MatrixXf>& dy, Eigen::VectorXf* grad,
                    Eigen::MatrixXf* dx) {
   const int L = static_cast<int>(sizes_.size()) - 1;
-  AGRL_CHECK(grad->size() == params_.size(), "gradient size");
+  AGRL_CHECK(grad == nullptr || grad->size() == params_.size(), "gradient size");
   Eigen::MatrixXf& d = delta_[L];
   d = dy;
   if (output_ == Output::kTanh) d.array() *= 1.0f - acts_[L].array().square();
   for (int l = L - 1; l >= 0; --l) {
     Eigen::Map<const Eigen::MatrixXf> W(params_.data() + w_offset_[l], sizes_[l + 1], sizes_[l]);
-    Eigen::Map<Eigen::MatrixXf> gW(grad->data() + w_offset_[l], sizes_[l + 1], sizes_[l]);
-    Eigen::Map<Eigen::VectorXf> gb(grad->data() + b_offset_[l], sizes_[l + 1]);
     const Eigen::MatrixXf& dl = delta_[l + 1];
-    gW.noalias() += dl * acts_[l].transpose();
-    gb += dl.rowwise().sum();
+    if (grad != nullptr) {
+      Eigen::Map<Eigen::MatrixXf> gW(grad->data() + w_offset_[l], sizes_[l + 1], sizes_[l]);
+      Eigen::Map<Eigen::VectorXf> gb(grad->data() + b_offset_[l], sizes_[l + 1]);
+      gW.noalias() += dl * acts_[l].transpose();
+      gb += dl.rowwise().sum();
+    }
     if (l > 0 || dx != nullptr) {
       Eigen::MatrixXf& prev = delta_[l];
       prev.resize(sizes_[l], dl.cols());

@@ -27,7 +27,8 @@ class Mlp {
   /// y = f(x); keeps the activations for Backward.
   const Eigen::MatrixXf& Forward(const Eigen::Ref<const Eigen::MatrixXf>& x);
   /// Given dL/dy of the last Forward: adds dL/dparams to `grad` (size
-  /// num_params) and, when `dx` is not null, writes dL/dx.
+  /// num_params; null: parameter gradients are not needed) and, when `dx`
+  /// is not null, writes dL/dx.
   void Backward(const Eigen::Ref<const Eigen::MatrixXf>& dy, Eigen::VectorXf* grad,
                 Eigen::MatrixXf* dx = nullptr);
   /// One input (in) to one output (out), no workspace change.

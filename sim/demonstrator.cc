@@ -119,7 +119,8 @@ Trajectory Demonstrate(World& world, uint64_t seed, RegionChooser& chooser,
       PointJacobian(*model, poses, hand, phand, Jh);
       Eigen::Vector3d up_err = (ptip + Eigen::Vector3d(0, 0, 0.13)) - phand;
       Eigen::VectorXd e(6);
-      e << v, v + c.gain * up_err;
+      e.head<3>() = v;
+      e.tail<3>() = v + c.gain * up_err;
       JJ << J, Jh;
       Eigen::MatrixXd G = JJ * JJ.transpose() + c.damping * c.damping * Eigen::MatrixXd::Identity(6, 6);
       Eigen::VectorXd qd = JJ.transpose() * G.ldlt().solve(e);

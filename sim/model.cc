@@ -373,9 +373,9 @@ void PointJacobian(const RobotModel& model, const std::vector<Eigen::Isometry3d>
       const Eigen::Isometry3d& child = poses[j.child];
       Eigen::Vector3d axis = child.linear() * j.axis;
       if (j.type == JointType::kPrismatic) {
-        jac.col(j.dof) = axis;
+        jac.col(j.dof).head<3>() = axis;
       } else {
-        jac.col(j.dof) = axis.cross(point - child.translation());
+        jac.col(j.dof).head<3>() = axis.cross(point - child.translation());
       }
     }
     l = j.parent;

@@ -14,10 +14,14 @@
 #include "learn/mlp.h"
 #include "learn/replay.h"
 #include "learn/trainer.h"
+#include "tests/support/learn_fixtures.h"
 #include "tests/support/run.h"
 
 namespace agrl::learn {
 namespace {
+
+using test::Reach1D;
+using test::Task;
 
 // d(sum w . f(x))/dparams and /dx against central differences (in double
 // precision the networks are float, so a 1e-2 relative tolerance).
@@ -122,22 +126,6 @@ TEST(Replay, PrioritizedSamplingIsProportional) {
     double p = (s.indices[j] + 1) / 36.0, pmin = 1 / 36.0;
     EXPECT_NEAR(s.weights[j], std::pow(8 * p, -0.5) / std::pow(8 * pmin, -0.5), 1e-5);
   }
-}
-
-// A formula over the test envs' features: red is dist_red < 0.1, green
-// dist_green < 0.1.
-fsa::Formula Task(const std::string& text) {
-  static fsa::PredicateTable* preds = [] {
-    auto* t = new fsa::PredicateTable;
-    t->Define("red", fsa::Source{"t", "dist_red < 0.1"});
-    t->Define("green", fsa::Source{"t", "dist_green < 0.1"});
-    return t;
-  }();
-  fsa::ParseOptions o;
-  o.predicates = preds;
-  fsa::Formula phi = fsa::Parse(text, o).formula;
-  EXPECT_FALSE(phi.is_null()) << text;
-  return phi;
 }
 
 // A one-dimensional Env: the point moves along x; feature dist_red = |x - 1|.
@@ -347,29 +335,6 @@ TEST(Checkpoint, RoundTripAndErrors) {
 // reach (F red from x in [-2, 2], red at x = 1, 0.2 per step) to >= 90 %
 // success from q0 within 4,000 env steps (~2 s). Deterministic: the same
 // every run.
-class Reach1D : public Env {
- public:
-  int observation_size() const override { return 1; }
-  int action_size() const override { return 1; }
-  double action_limit() const override { return 0.2; }
-  const std::vector<std::string>& feature_names() const override { return names_; }
-  int horizon() const override { return 50; }
-  void Reset(uint64_t seed) override {
-    std::mt19937_64 r(seed);
-    x_ = std::uniform_real_distribution<double>(-2, 2)(r);
-    t_ = 0;
-  }
-  EnvStep Step(const double* a) override {
-    x_ += std::clamp(a[0], -0.2, 0.2);
-    return {false, ++t_ >= 50};
-  }
-  void Observe(double* o) const override { o[0] = x_; }
-  void Features(double* f) const override { f[0] = std::fabs(x_ - 1); }
-  double x_ = 0;
-  int t_ = 0;
-  std::vector<std::string> names_ = {"dist_red"};
-};
-
 TEST(Trainer, LearnsA1DReach) {
   fsa::Formula phi = Task("F red");
   fsa::Automaton a = fsa::Automaton::Build(phi);

@@ -1,0 +1,37 @@
+#pragma once
+// Fixtures of the learn tests: small Envs and a formula parser over their
+// features.
+
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "fsa/formula.h"
+#include "learn/env.h"
+
+namespace agrl::learn::test {
+
+/// Parses `text` over the test envs' features: red is dist_red < 0.1,
+/// green dist_green < 0.1 (a parse error fails the calling test).
+fsa::Formula Task(const std::string& text);
+
+/// A one-dimensional reach: x starts in [-2, 2] (from the reset seed) and
+/// moves by the action, at most 0.2 per step; dist_red = |x - 1|; horizon 50.
+class Reach1D : public Env {
+ public:
+  int observation_size() const override { return 1; }
+  int action_size() const override { return 1; }
+  double action_limit() const override { return 0.2; }
+  const std::vector<std::string>& feature_names() const override { return names_; }
+  int horizon() const override { return 50; }
+  void Reset(uint64_t seed) override;
+  EnvStep Step(const double* a) override;
+  void Observe(double* o) const override { o[0] = x_; }
+  void Features(double* f) const override { f[0] = std::fabs(x_ - 1); }
+  double x_ = 0;
+  int t_ = 0;
+  std::vector<std::string> names_ = {"dist_red"};
+};
+
+}  // namespace agrl::learn::test
