@@ -202,7 +202,7 @@ struct RunSpec {
 
 struct ExperimentArgs {
   std::string preset = "quick", tasks = "1,2", methods, env, out;
-  int seeds = 0, jobs = 2, episodes = 10;
+  int seeds = 0, jobs = 2, episodes = 50;  // final trials per run: 10-trial rates are +-15 %
   long long steps = 0;
   bool resume = false;
 };
@@ -225,14 +225,23 @@ std::string TaskPath(const std::string& t) {
 
 bool Finished(const RunSpec& r) { return fs::exists(r.dir / "done"); }
 
-// Starts `agrl train` for `r` with its output in train.log; returns the pid.
+// A run that was started and stopped (interrupted, or killed after a
+// checkpoint): `agrl train --resume` continues it.
+bool Resumable(const RunSpec& r) {
+  return fs::exists(r.dir / "config.yaml") && fs::exists(r.dir / "checkpoints" / "last.h5");
+}
+
+// Starts `agrl train` for `r` with its output in train.log (appended to when
+// resuming); returns the pid.
 pid_t StartRun(const RunSpec& r, const Preset& p) {
+  const bool resume = Resumable(r);
   fs::create_directories(r.dir);
   const PaperRow& m = Method(r.method);
   std::vector<std::string> args = {"agrl",     "train",   "--task", r.task_path, "--env",
                                    p.env,      "--preset", p.train_preset, "--reward", m.reward,
                                    "--seed",   std::to_string(r.seed), "--out", r.dir.string()};
   if (!m.demos) args.push_back("--no-demos");
+  if (resume) args.push_back("--resume");
   if (p.steps > 0) {
     args.push_back("--steps");
     args.push_back(std::to_string(p.steps));
@@ -242,7 +251,7 @@ pid_t StartRun(const RunSpec& r, const Preset& p) {
   pid_t pid = fork();
   if (pid < 0) throw std::runtime_error("fork failed");
   if (pid == 0) {
-    FILE* f = std::freopen(log.c_str(), "w", stdout);
+    FILE* f = std::freopen(log.c_str(), resume ? "a" : "w", stdout);
     if (f == nullptr || dup2(fileno(stdout), 2) < 0) _exit(127);
     std::vector<char*> argv;
     for (auto& s : args) argv.push_back(s.data());
@@ -269,7 +278,8 @@ void RunAll(const std::vector<RunSpec>& runs, const Preset& p, const ExperimentA
   while (next < todo.size() || !running.empty()) {
     while (next < todo.size() && static_cast<int>(running.size()) < a.jobs && !media::Interrupted()) {
       const RunSpec* r = todo[next++];
-      std::cout << "  " << r->name << ": training (log: " << (r->dir / "train.log").string() << ")\n";
+      std::cout << "  " << r->name << (Resumable(*r) ? ": resuming" : ": training") << " (log: "
+                << (r->dir / "train.log").string() << ")\n";
       pid_t pid = StartRun(*r, p);
       running[pid] = r;
       started[pid] = std::chrono::steady_clock::now();
@@ -565,7 +575,7 @@ void RegisterExperimentCommands(CLI::App* app) {
   e->add_option("--jobs", a->jobs, "runs in parallel")->check(CLI::PositiveNumber);
   e->add_option("--env", a->env, "arm or point (default: the preset's)")->check(CLI::IsMember({"arm", "point"}));
   e->add_option("--steps", a->steps, "env steps per run (default: the preset's)")->check(CLI::PositiveNumber);
-  e->add_option("--episodes", a->episodes, "evaluation trials per final policy")->check(CLI::PositiveNumber);
+  e->add_option("--episodes", a->episodes, "evaluation trials per final policy (default 50)")->check(CLI::PositiveNumber);
   e->add_option("--out", a->out, "experiment directory")->required();
   e->add_flag("--resume", a->resume, "continue: skip finished runs and evaluations");
   e->callback([a] { RunExperiment(*a); });

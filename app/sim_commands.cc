@@ -6,6 +6,7 @@
 #include <cmath>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <random>
 #include <sstream>
@@ -56,8 +57,9 @@ std::vector<sim::ObsKey> ObsKeys(const sim::World& w) {
   return keys;
 }
 
-AutomatonChooser::AutomatonChooser(const fsa::Automaton& a, const std::vector<std::string>& features, bool fixed_order)
-    : automaton_(a), atoms_(a.atoms(), features), rho_(a.atoms().size() + 1), fixed_order_(fixed_order) {
+AutomatonChooser::AutomatonChooser(const fsa::Automaton& a, const std::vector<std::string>& features, DiskOrder order)
+    : automaton_(a), atoms_(a.atoms(), features), rho_(a.atoms().size() + 1), features_(features.size()),
+      hypothetical_(features.size()), order_(order) {
   // Which disk each atom is about: the disk whose name its features mention.
   for (fsa::Formula atom : a.atoms()) {
     std::vector<std::string> used;
@@ -77,6 +79,14 @@ AutomatonChooser::AutomatonChooser(const fsa::Automaton& a, const std::vector<st
         if (u.find(sim::DiskNames()[d]) != std::string::npos) disk = d;
     atom_disk_.push_back(disk);
   }
+  auto index = [&](const std::string& name) {
+    auto it = std::find(features.begin(), features.end(), name);
+    return it == features.end() ? -1 : static_cast<int>(it - features.begin());
+  };
+  for (int d = 0; d < sim::kNumDisks; ++d) {
+    dist_index_[d] = index("dist_" + sim::DiskNames()[d]);
+    rel_index_[d] = index(sim::DiskNames()[d] + "_x");
+  }
 }
 
 void AutomatonChooser::Reset(const double* features) {
@@ -86,6 +96,7 @@ void AutomatonChooser::Reset(const double* features) {
 }
 
 void AutomatonChooser::Observe(const double* features) {
+  std::copy(features, features + features_.size(), features_.begin());
   uint64_t letter = 0;
   atoms_.Evaluate(features, rho_.data(), &letter);
   int q = automaton_.Step(q_, letter);
@@ -93,20 +104,67 @@ void AutomatonChooser::Observe(const double* features) {
   q_ = q;
 }
 
-int AutomatonChooser::Choose(std::mt19937_64& rng) {
-  if (q_ == automaton_.final_state() || q_ == automaton_.trap_state()) return -1;
-  if (target_ >= 0) return target_;
+std::vector<int> AutomatonChooser::Candidates(int q) const {
   // Products of D_q with one positive literal about a disk: go there.
   std::vector<int> candidates;
-  for (const fsa::Cube& c : automaton_.states()[q_].reward_guard) {
+  for (const fsa::Cube& c : automaton_.states()[q].reward_guard) {
     int disk = -1, positives = 0;
     for (size_t i = 0; i < atom_disk_.size(); ++i)
       if ((c.care >> i & 1) && (c.value >> i & 1)) ++positives, disk = atom_disk_[i];
-    if (positives == 1 && disk >= 0) candidates.push_back(disk);
+    if (positives == 1 && disk >= 0 && std::find(candidates.begin(), candidates.end(), disk) == candidates.end())
+      candidates.push_back(disk);
   }
+  std::sort(candidates.begin(), candidates.end());
+  return candidates;
+}
+
+double AutomatonChooser::Tour(int q, const Eigen::Vector3d& at, int depth, int* first) {
+  *first = -1;
+  if (q == automaton_.final_state()) return 0.0;
+  double best = std::numeric_limits<double>::infinity();
+  if (depth > 2 * sim::kNumDisks || q == automaton_.trap_state()) return best;
+  for (int c : Candidates(q)) {
+    if (dist_index_[c] < 0 || rel_index_[c] < 0) continue;  // the features do not say where the disk is
+    // The features with the gripper at disk c: its distances and offsets to
+    // every disk; the other features as they are now.
+    Eigen::Vector3d pc(&features_[static_cast<size_t>(rel_index_[c])]);
+    hypothetical_ = features_;
+    for (int d = 0; d < sim::kNumDisks; ++d) {
+      if (dist_index_[d] < 0 || rel_index_[d] < 0) continue;
+      Eigen::Vector3d rel = Eigen::Vector3d(&features_[static_cast<size_t>(rel_index_[d])]) - pc;
+      hypothetical_[static_cast<size_t>(dist_index_[d])] = rel.norm();
+      for (int k = 0; k < 3; ++k) hypothetical_[static_cast<size_t>(rel_index_[d] + k)] = rel[k];
+    }
+    uint64_t letter = 0;
+    atoms_.Evaluate(hypothetical_.data(), rho_.data(), &letter);
+    int next = automaton_.Step(q, letter);
+    if (next == q) continue;  // visiting c makes no progress
+    int ignored;
+    double cost = (pc - at).norm() + Tour(next, pc, depth + 1, &ignored);
+    if (cost < best) best = cost, *first = c;
+  }
+  return best;
+}
+
+int AutomatonChooser::Choose(std::mt19937_64& rng) {
+  if (q_ == automaton_.final_state() || q_ == automaton_.trap_state()) return -1;
+  if (target_ >= 0) return target_;
+  std::vector<int> candidates = Candidates(q_);
   if (candidates.empty()) return -1;  // nothing this demonstrator knows how to do
-  target_ = fixed_order_ ? *std::min_element(candidates.begin(), candidates.end())
-                         : candidates[rng() % candidates.size()];
+  switch (order_) {
+    case DiskOrder::kRandom:
+      target_ = candidates[rng() % candidates.size()];
+      break;
+    case DiskOrder::kFixed:
+      target_ = candidates.front();
+      break;
+    case DiskOrder::kShortest: {
+      int first = -1;
+      Tour(q_, Eigen::Vector3d::Zero(), 0, &first);
+      target_ = first >= 0 ? first : candidates.front();
+      break;
+    }
+  }
   return target_;
 }
 

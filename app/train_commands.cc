@@ -207,6 +207,7 @@ void RunTrain(const TrainArgs& a) {
   }
   if (n_demos <= 0) n_demos = 50;
   double demo_speed = 0.5;  // m/s: the generated demonstrations' cruise speed
+  std::string demo_order = "fixed";  // which allowed disk a generated demonstration visits first
   if (a.steps > 0) c.total_steps = a.steps;
   if (!a.config.empty()) {
     YAML::Node y;
@@ -268,6 +269,14 @@ void RunTrain(const TrainArgs& a) {
     num("per_alpha", &c.per_alpha);
     num("per_beta_start", &c.per_beta_start);
     num("demo_speed", &demo_speed);
+    known.insert("demo_order");
+    if (y["demo_order"]) {
+      demo_order = y["demo_order"].as<std::string>("?");
+      if (demo_order != "fixed" && demo_order != "shortest" && demo_order != "random")
+        throw InputError(a.config + ":" + std::to_string(y["demo_order"].Mark().line + 1) + ":" +
+                         std::to_string(y["demo_order"].Mark().column + 1) +
+                         ": error: demo_order: expected fixed, shortest or random, got '" + demo_order + "'");
+    }
     for (const auto& kv : y) {
       const std::string key = kv.first.as<std::string>();
       if (!known.count(key)) {
@@ -298,7 +307,10 @@ void RunTrain(const TrainArgs& a) {
       path = (out / "demos.h5").string();
       if (!fs::exists(path)) {
         std::unique_ptr<sim::World> dw = MakeWorld(s->env_name, 100000);
-        AutomatonChooser chooser(*s->automaton, dw->feature_names(), /*fixed_order=*/true);
+        AutomatonChooser chooser(*s->automaton, dw->feature_names(),
+                                 demo_order == "shortest" ? DiskOrder::kShortest
+                                 : demo_order == "random" ? DiskOrder::kRandom
+                                                          : DiskOrder::kFixed);
         // The paper's demonstrations last about 12 s, but an episode is
         // horizon / 20 Hz = 5 s, and a timed demonstration is not a function
         // of the state (it starts every leg at rest): demonstrations for
@@ -355,7 +367,7 @@ void RunTrain(const TrainArgs& a) {
       << "\nfailure_penalty: " << s->product.failure_penalty << "\nabsorbing: " << flag(s->product.absorbing)
       << "\nprogress_bonus: " << s->product.progress_bonus << "\nhidden: [100, 100, 100]"
       << "\ndemos: " << (a.no_demos ? "none" : a.demos.empty() ? "generated " + std::to_string(n_demos) : a.demos)
-      << "\ndemo_speed: " << demo_speed << "\ndemo_transitions: " << demos.size() << "\nformula: \"" << s->task.formula().ToString() << "\"\n";
+      << "\ndemo_speed: " << demo_speed << "\ndemo_order: " << demo_order << "\ndemo_transitions: " << demos.size() << "\nformula: \"" << s->task.formula().ToString() << "\"\n";
   if (a.resume) {
     std::string saved;
     try {

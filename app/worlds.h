@@ -2,6 +2,7 @@
 // The composition root's view of the worlds: making them, finding assets,
 // and the automaton-driven region chooser the demonstrator follows.
 
+#include <Eigen/Core>
 #include <memory>
 #include <random>
 #include <string>
@@ -22,30 +23,46 @@ std::string AssetPath(const std::string& relative);
 /// The observation groups of a world (robomimic obs keys).
 std::vector<sim::ObsKey> ObsKeys(const sim::World& world);
 
+/// How the demonstrator picks among several disks D_q allows (task 2).
+enum class DiskOrder {
+  /// One at random, kept until q changes: varied demonstrations.
+  kRandom,
+  /// The first in the order red, green, blue: the choice is a function of q.
+  kFixed,
+  /// The first disk of the shortest tour through the automaton (straight
+  /// lines from the gripper, disk to disk, to qf): a function of q and the
+  /// disks' positions, so a policy can clone it, and the quickest route.
+  kShortest,
+};
+
 /// Follows the task's automaton: in state q, head for a disk named by a
-/// product of D_q with one positive literal (random among several: any
-/// order for task 2); done at qf.
+/// product of D_q with one positive literal; done at qf. Measured on the
+/// point world, task 2: choosing the nearest allowed disk makes cloning stall
+/// where two disks are about equally near (the cloned actions average to
+/// zero there): 0-10 %.
 class AutomatonChooser : public sim::RegionChooser {
  public:
-  /// `fixed_order`: of the disks D_q allows, the first (red, green, blue),
-  /// so that the choice is a function of q (demonstrations a policy can
-  /// clone); otherwise one at random, kept until q changes (varied
-  /// demonstrations). Measured on the point world, task 2: choosing the
-  /// nearest disk instead makes cloning stall where two disks are about
-  /// equally near (the cloned actions average to zero there): 0-10 %.
-  AutomatonChooser(const fsa::Automaton& a, const std::vector<std::string>& features, bool fixed_order = false);
+  AutomatonChooser(const fsa::Automaton& a, const std::vector<std::string>& features,
+                   DiskOrder order = DiskOrder::kRandom);
   void Reset(const double* features) override;
   void Observe(const double* features) override;
   int Choose(std::mt19937_64& rng) override;
   int q() const { return q_; }
 
  private:
+  std::vector<int> Candidates(int q) const;
+  /// The length of the shortest tour from `at` (relative to the gripper)
+  /// that takes the automaton from q to qf by visiting disks; its first disk
+  /// in *first (-1 when there is none: +infinity).
+  double Tour(int q, const Eigen::Vector3d& at, int depth, int* first);
+
   const fsa::Automaton& automaton_;
   fsa::AtomEvaluator atoms_;
-  std::vector<double> rho_;
+  std::vector<double> rho_, features_, hypothetical_;
   std::vector<int> atom_disk_;
+  int dist_index_[sim::kNumDisks], rel_index_[sim::kNumDisks];  // dist_<disk>, <disk>_x (-1: absent)
   int q_ = 0, target_ = -1;
-  bool fixed_order_ = false;
+  DiskOrder order_ = DiskOrder::kRandom;
 };
 
 /// The formula of a demonstration file, parsed with the file's own

@@ -2,8 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include "app/task.h"
@@ -56,6 +58,50 @@ TEST(Demonstrator, SucceedsOnFiftySeeds) {
       }
     }
   }
+}
+
+// DiskOrder::kShortest visits task 2's disks in the order of the shortest
+// tour (straight lines from the gripper's start through the disk centres),
+// found here by trying all six orders; the order varies with the layout.
+TEST(Demonstrator, ShortestOrderTakesTheShortestTour) {
+  std::unique_ptr<sim::World> world = MakeWorld("point", 100000);
+  const std::vector<std::string>& names = world->feature_names();
+  auto index = [&](const std::string& n) {
+    return static_cast<int>(std::find(names.begin(), names.end(), n) - names.begin());
+  };
+  Task task = LoadTask(Src("assets/tasks/task2.yaml"), names);
+  fsa::Automaton a = fsa::Automaton::Build(task.formula());
+  AutomatonChooser chooser(a, names, DiskOrder::kShortest);
+  sim::DemonstratorConfig dc;
+  dc.feedback = true;
+  int shortest = 0, satisfied = 0;
+  std::set<std::vector<int>> orders;
+  for (int seed = 0; seed < 30; ++seed) {
+    sim::Trajectory tr = sim::Demonstrate(*world, 500 + seed, chooser, dc);
+    satisfied += tr.finished && Satisfies(task.formula(), names, tr.features);
+    std::vector<int> visited;
+    for (int t = 0; t < tr.features.rows(); ++t)
+      for (int d = 0; d < 3; ++d)
+        if (tr.features(t, index("dist_" + sim::DiskNames()[d])) < 0.05 &&
+            std::find(visited.begin(), visited.end(), d) == visited.end())
+          visited.push_back(d);
+    // Disk centres relative to the gripper's start.
+    std::vector<Eigen::Vector3d> disk(3);
+    for (int d = 0; d < 3; ++d)
+      for (int k = 0; k < 3; ++k) disk[d][k] = tr.features(0, index(sim::DiskNames()[d] + "_x") + k);
+    std::vector<int> order = {0, 1, 2}, best;
+    double best_length = 1e9;
+    do {
+      double length = disk[order[0]].norm() + (disk[order[1]] - disk[order[0]]).norm() +
+                      (disk[order[2]] - disk[order[1]]).norm();
+      if (length < best_length) best_length = length, best = order;
+    } while (std::next_permutation(order.begin(), order.end()));
+    shortest += visited == best;
+    orders.insert(visited);
+  }
+  EXPECT_GE(satisfied, 29);
+  EXPECT_GE(shortest, 28);  // passing through a disk on the way may visit it early
+  EXPECT_GE(orders.size(), 3u);
 }
 
 class DemoCli : public ::testing::Test {

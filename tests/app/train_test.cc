@@ -175,6 +175,14 @@ TEST(Experiment, EndToEndOnThePointWorld) {
   EXPECT_EQ(stamp(out / "runs" / runs[0] / "checkpoints/final.h5"), before_ckpt);
   EXPECT_EQ(stamp(out / "runs" / runs[0] / "final_eval.yaml"), before_eval);
   EXPECT_EQ(stamp(out / "videos/task1-ours.mp4"), before_video);
+  // A run stopped after its last checkpoint (no `done`) is resumed, not
+  // trained again from scratch.
+  fs::remove(out / "runs" / runs[1] / "done");
+  RunResult resumed = Agrl(args);
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_NE(resumed.out.find(runs[1] + ": resuming"), std::string::npos) << resumed.out;
+  EXPECT_NE(Slurp(out / "runs" / runs[1] / "train.log").find("resuming"), std::string::npos);
+  EXPECT_TRUE(fs::exists(out / "runs" / runs[1] / "done"));
   // Without --resume an existing experiment is not overwritten.
   args.pop_back();
   RunResult refused = Agrl(args);
