@@ -215,7 +215,8 @@ struct Preset {
 
 Preset ExperimentPreset(const std::string& name) {
   if (name == "paper") return {"arm", "paper", "ours,ours-no-demo,shaped-demo,shaped-no-demo", 1, 1000000};
-  return {"arm", "fast", "ours,shaped-demo", 2, 0};  // 0: agrl train's budget for the env
+  // 0: agrl train's budget for the env (150k steps on the arm: 16 runs in ~11 min on 2 cores).
+  return {"arm", "fast", "ours,ours-no-demo,shaped-demo,shaped-no-demo", 2, 0};
 }
 
 std::string TaskPath(const std::string& t) {
@@ -567,7 +568,7 @@ void RunPlot(const std::vector<std::string>& run_dirs, const std::string& out) {
 void RegisterExperimentCommands(CLI::App* app) {
   auto a = std::make_shared<ExperimentArgs>();
   CLI::App* e = app->add_subcommand("experiment", "The paper's comparison: runs, figures, table, videos, report");
-  e->add_option("--preset", a->preset, "quick (ours vs shaped, 2 seeds) or paper (4 methods, the paper's loop)")
+  e->add_option("--preset", a->preset, "quick (the fast preset, 4 methods, 2 seeds) or paper (the paper's loop, 1M steps, 1 seed)")
       ->check(CLI::IsMember({"quick", "paper"}));
   e->add_option("--tasks", a->tasks, "comma-separated task numbers (1: in order, 2: any order)");
   e->add_option("--methods", a->methods, "comma-separated: ours,ours-no-demo,shaped-demo,shaped-no-demo");

@@ -206,7 +206,15 @@ void RunTrain(const TrainArgs& a) {
     if (n_demos <= 0) n_demos = 200;
   }
   if (n_demos <= 0) n_demos = 50;
-  double demo_speed = 0.5;  // m/s: the generated demonstrations' cruise speed
+  // m/s: the generated demonstrations' cruise speed. The policy keeps the
+  // pace it clones. Arm, 150k steps, final policies over 50 trials (seed 1):
+  // 0.5 m/s: task 1 98 % in 39.0 steps, task 2 96 % in 41.6; 0.8: 98 % in
+  // 33.6, 98 % in 35.1; 0.9: 96 % in 32.7, 100 % in 33.4; 1.0: 94 % in 32.9,
+  // 100 % in 33.7 (the joints' speed limits, not the demonstrations, then
+  // bound the pace).
+  double demo_speed = s->env_name == "arm" ? 0.9 : 0.5;
+  double demo_gain = sim::DemonstratorConfig{}.feedback_gain;  // 1/s: slowing within demo_speed / demo_gain of a disk
+  double demo_lift = sim::DemonstratorConfig{}.travel_height;  // m: lift between disks
   std::string demo_order = "fixed";  // which allowed disk a generated demonstration visits first
   if (a.steps > 0) c.total_steps = a.steps;
   if (!a.config.empty()) {
@@ -269,6 +277,8 @@ void RunTrain(const TrainArgs& a) {
     num("per_alpha", &c.per_alpha);
     num("per_beta_start", &c.per_beta_start);
     num("demo_speed", &demo_speed);
+    num("demo_gain", &demo_gain);
+    num("demo_lift", &demo_lift);
     known.insert("demo_order");
     if (y["demo_order"]) {
       demo_order = y["demo_order"].as<std::string>("?");
@@ -319,6 +329,8 @@ void RunTrain(const TrainArgs& a) {
         sim::DemonstratorConfig dc;
         dc.feedback = true;
         dc.cruise_speed = demo_speed;
+        dc.feedback_gain = demo_gain;
+        dc.travel_height = demo_lift;
         sim::DemoFile f;
         f.env = s->env_name;
         f.formula = s->task.formula().ToString();
@@ -367,7 +379,7 @@ void RunTrain(const TrainArgs& a) {
       << "\nfailure_penalty: " << s->product.failure_penalty << "\nabsorbing: " << flag(s->product.absorbing)
       << "\nprogress_bonus: " << s->product.progress_bonus << "\nhidden: [100, 100, 100]"
       << "\ndemos: " << (a.no_demos ? "none" : a.demos.empty() ? "generated " + std::to_string(n_demos) : a.demos)
-      << "\ndemo_speed: " << demo_speed << "\ndemo_order: " << demo_order << "\ndemo_transitions: " << demos.size() << "\nformula: \"" << s->task.formula().ToString() << "\"\n";
+      << "\ndemo_speed: " << demo_speed << "\ndemo_gain: " << demo_gain << "\ndemo_lift: " << demo_lift << "\ndemo_order: " << demo_order << "\ndemo_transitions: " << demos.size() << "\nformula: \"" << s->task.formula().ToString() << "\"\n";
   if (a.resume) {
     std::string saved;
     try {

@@ -31,7 +31,10 @@ enum class DiskOrder {
   kFixed,
   /// The first disk of the shortest tour through the automaton (straight
   /// lines from the gripper, disk to disk, to qf): a function of q and the
-  /// disks' positions, so a policy can clone it, and the quickest route.
+  /// disks' positions, and the quickest route. But not a continuous one:
+  /// the first disk flips where two tours are about as long. Arm, task 2,
+  /// 150k steps, seed 1: 6-14 % success (kFixed: 100 %), so training
+  /// demonstrations use kFixed (`demo_order: shortest` to try it).
   kShortest,
 };
 

@@ -105,6 +105,8 @@ double TorchUpdatesPerSecond(int n, int updates, std::string* version) {
 
 int Summary() {
   std::printf("learn: updates per second, one thread, networks 3 x 100, obs %d, actions %d\n", kObs, kAct);
+  std::printf("Eigen %d.%d.%d, SIMD: %s (cmake -DAGRL_ARCH=none for the compiler's default)\n", EIGEN_WORLD_VERSION,
+              EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION, Eigen::SimdInstructionSetsInUse());
   std::printf("%-28s %10s %10s %10s\n", "", "batch 64", "(32+32)", "");
   for (int n : {64}) {
     const int updates = 3000;

@@ -122,7 +122,8 @@ TEST(Train, ResumeContinuesBitForBit) {
 TEST(Experiment, EndToEndOnThePointWorld) {
   fs::path out = testing::TempDir() + "/exp";
   std::vector<std::string> args = {"experiment", "--env", "point", "--steps", "1500", "--seeds", "1",
-                                   "--tasks", "1,2", "--jobs", "2", "--episodes", "4", "--out", out.string()};
+                                   "--tasks", "1,2", "--methods", "ours,shaped-demo", "--jobs", "2", "--episodes", "4",
+                                   "--out", out.string()};
   RunResult r = Agrl(args);
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   const std::vector<std::string> runs = {"task1-ours-seed0", "task1-shaped-demo-seed0", "task2-ours-seed0",
