@@ -23,6 +23,7 @@ std::vector<learn::ProgressRow> ReadProgressCsv(const std::string& path, long lo
 /// filmstrip when the paths are not empty. Throws InputError.
 learn::EvalResult EvaluateRunDir(const std::string& run_dir, int episodes, uint64_t seed,
                                  const std::string& hold_q = "", const std::string& video = "",
-                                 const std::string& filmstrip = "");
+                                 const std::string& filmstrip = "", int video_episode = 0,
+                                 std::vector<std::string>* state_names = nullptr);
 
 }  // namespace agrl::app

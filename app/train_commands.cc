@@ -30,27 +30,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// learn::Env over a sim world.
-class WorldEnv final : public learn::Env {
- public:
-  explicit WorldEnv(sim::World* w) : w_(w) {}
-  int observation_size() const override { return w_->observation_size(); }
-  int action_size() const override { return w_->action_size(); }
-  double action_limit() const override { return w_->action_limit(); }
-  const std::vector<std::string>& feature_names() const override { return w_->feature_names(); }
-  int horizon() const override { return w_->horizon(); }
-  void Reset(uint64_t seed) override { w_->Reset(seed); }
-  learn::EnvStep Step(const double* a) override {
-    sim::StepResult r = w_->Step(a);
-    return {r.terminated, r.truncated};
-  }
-  void Observe(double* o) const override { w_->Observe(o); }
-  void Features(double* f) const override { w_->Features(f); }
-
- private:
-  sim::World* w_;
-};
-
 struct Setup {
   Task task;
   std::unique_ptr<sim::World> world;
@@ -80,7 +59,6 @@ std::unique_ptr<Setup> MakeSetup(const std::string& task_path, const std::string
   return s;
 }
 
-// Demonstrations as transitions of the MDP: (s ++ onehot(q), a/limit, r, s' ++ onehot(q')).
 // Demonstrations as transitions of the MDP. Ours: the Q-appended
 // demonstrations (learn). The baseline: (s, a/limit, r_phi, s') with the
 // progress bits b tracked along the demonstration.
@@ -493,21 +471,44 @@ void RunTrain(const TrainArgs& a) {
 
 struct EvalArgs {
   std::string run, hold_q, video;
-  int episodes = 10;
+  int episodes = 10, video_episode = 0;
   uint64_t seed = 0;
   bool json = false;
 };
 
 void RunEval(const EvalArgs& a) {
-  learn::EvalResult r = EvaluateRunDir(a.run, a.episodes, a.seed, a.hold_q, a.video);
+  if (a.video_episode >= a.episodes)
+    throw InputError("error: --video-episode " + std::to_string(a.video_episode) + ": expected less than --episodes (" +
+                     std::to_string(a.episodes) + ")");
+  std::vector<std::string> names;
+  learn::EvalResult r = EvaluateRunDir(a.run, a.episodes, a.seed, a.hold_q, a.video, "", a.video_episode, &names);
+  // The failed episodes: where the automaton stopped and why.
+  struct Failure {
+    int episode, steps;
+    std::string q, reason;
+  };
+  std::vector<Failure> failures;
+  for (size_t e = 0; e < r.outcomes.size(); ++e) {
+    const learn::EpisodeOutcome& o = r.outcomes[e];
+    if (o.success) continue;
+    std::string q = o.q >= 0 && o.q < static_cast<int>(names.size()) ? names[static_cast<size_t>(o.q)] : "?";
+    failures.push_back({static_cast<int>(e), o.steps, q, q == "trap" ? "trap" : o.terminated ? "terminated" : "timeout"});
+  }
   if (a.json) {
     std::cout << "{\"episodes\": " << r.episodes << ", \"success_rate\": " << fsa::JsonNumber(r.success_rate)
               << ", \"steps_to_finish_mean\": " << fsa::JsonNumber(r.steps_to_finish_mean)
               << ", \"robustness_mean\": " << fsa::JsonNumber(r.robustness_mean)
-              << ", \"robustness_std\": " << fsa::JsonNumber(r.robustness_std) << "}\n";
+              << ", \"robustness_std\": " << fsa::JsonNumber(r.robustness_std) << ", \"failures\": [";
+    for (size_t i = 0; i < failures.size(); ++i)
+      std::cout << (i ? ", " : "") << "{\"episode\": " << failures[i].episode << ", \"steps\": " << failures[i].steps
+                << ", \"q\": \"" << failures[i].q << "\", \"reason\": \"" << failures[i].reason << "\"}";
+    std::cout << "]}\n";
   } else {
     std::cout << "episodes " << r.episodes << "\nsuccess rate " << r.success_rate << "\nsteps to finish "
               << r.steps_to_finish_mean << "\nrobustness " << r.robustness_mean << " +- " << r.robustness_std << "\n";
+    for (const Failure& f : failures)
+      std::cout << "failed: episode " << f.episode << ", " << f.reason << " after " << f.steps << " steps in "
+                << f.q << " (--video-episode " << f.episode << " records it)\n";
   }
 }
 
@@ -550,7 +551,8 @@ std::vector<learn::ProgressRow> ReadProgressCsv(const std::string& path, long lo
 }
 
 learn::EvalResult EvaluateRunDir(const std::string& run_dir, int episodes, uint64_t seed, const std::string& hold_q,
-                                 const std::string& video, const std::string& filmstrip) {
+                                 const std::string& video, const std::string& filmstrip, int video_episode,
+                                 std::vector<std::string>* state_names) {
   fs::path run(run_dir);
   std::string cfg_path = (run / "config.yaml").string();
   YAML::Node cfg;
@@ -580,8 +582,13 @@ learn::EvalResult EvaluateRunDir(const std::string& run_dir, int episodes, uint6
   if (!video.empty() || !filmstrip.empty()) {
     if (!video.empty()) CheckWritable(video);
     if (!filmstrip.empty()) CheckWritable(filmstrip);
-    RecordEpisode(*s, agent, 700000 + seed, video, "evaluation of " + fs::path(run_dir).filename().string(), hold,
-                  filmstrip);
+    // The same seed as Evaluate()'s episode `video_episode`: the same episode.
+    RecordEpisode(*s, agent, 700000 + seed + static_cast<uint64_t>(video_episode), video,
+                  "evaluation of " + fs::path(run_dir).filename().string(), hold, filmstrip);
+  }
+  if (state_names != nullptr) {
+    state_names->clear();
+    for (const auto& st : s->automaton->states()) state_names->push_back(st.name);
   }
   return r;
 }
@@ -613,7 +620,8 @@ void RegisterLearnCommands(CLI::App* app) {
   ev->add_option("--episodes", e->episodes, "episodes")->check(CLI::PositiveNumber);
   ev->add_option("--seed", e->seed, "seed");
   ev->add_option("--hold-q", e->hold_q, "hold the automaton in this state (e.g. q1)");
-  ev->add_option("--video", e->video, "also record episode 0 as a video");
+  ev->add_option("--video", e->video, "also record an episode (--video-episode, default 0) as a video");
+  ev->add_option("--video-episode", e->video_episode, "the episode --video records")->check(CLI::NonNegativeNumber);
   ev->add_flag("--json", e->json, "print JSON");
   ev->callback([e] { RunEval(*e); });
 }

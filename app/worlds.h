@@ -10,6 +10,7 @@
 
 #include "fsa/automaton.h"
 #include "fsa/robustness.h"
+#include "learn/env.h"
 #include "sim/demo_file.h"
 #include "sim/demonstrator.h"
 #include "sim/world.h"
@@ -22,6 +23,27 @@ std::unique_ptr<sim::World> MakeWorld(const std::string& env, int horizon);
 std::string AssetPath(const std::string& relative);
 /// The observation groups of a world (robomimic obs keys).
 std::vector<sim::ObsKey> ObsKeys(const sim::World& world);
+
+/// learn::Env over a sim world (which it does not own).
+class WorldEnv final : public learn::Env {
+ public:
+  explicit WorldEnv(sim::World* w) : w_(w) {}
+  int observation_size() const override { return w_->observation_size(); }
+  int action_size() const override { return w_->action_size(); }
+  double action_limit() const override { return w_->action_limit(); }
+  const std::vector<std::string>& feature_names() const override { return w_->feature_names(); }
+  int horizon() const override { return w_->horizon(); }
+  void Reset(uint64_t seed) override { w_->Reset(seed); }
+  learn::EnvStep Step(const double* a) override {
+    sim::StepResult r = w_->Step(a);
+    return {r.terminated, r.truncated};
+  }
+  void Observe(double* o) const override { w_->Observe(o); }
+  void Features(double* f) const override { w_->Features(f); }
+
+ private:
+  sim::World* w_;
+};
 
 /// How the demonstrator picks among several disks D_q allows (task 2).
 enum class DiskOrder {

@@ -87,6 +87,13 @@ EvalResult Evaluate(Mdp& mdp, const Agent& agent, fsa::Formula phi, int episodes
     for (size_t i = 0; i < rows.size(); ++i)
       for (int k = 0; k < nf; ++k) m(static_cast<int>(i), k) = rows[i][k];
     double rho = rob.Robustness(fsa::Trace(env.feature_names(), m));
+    EpisodeOutcome o;
+    o.steps = steps;
+    o.success = success;
+    o.terminated = !success && steps < env.horizon();
+    o.q = mdp.q();
+    o.robustness = rho;
+    r.outcomes.push_back(o);
     sum += rho;
     sum2 += rho * rho;
     if (success) ++successes, steps_sum += steps;

@@ -68,8 +68,20 @@ std::vector<DemoTransition> QAppendedDemo(const fsa::Automaton& automaton, const
                                           const Eigen::MatrixXd& observations, const Eigen::MatrixXd& actions,
                                           const Eigen::MatrixXd& features, double action_limit);
 
+/// One evaluation episode: how it ended.
+struct EpisodeOutcome {
+  int steps = 0;
+  bool success = false;
+  /// Ended before the horizon without success: the world's termination
+  /// (the arm's gripper at the table) or the automaton's trap.
+  bool terminated = false;
+  int q = 0;  ///< the automaton state at the end
+  double robustness = 0;
+};
+
 struct EvalResult {
   int episodes = 0;
+  std::vector<EpisodeOutcome> outcomes;  ///< one per episode
   double success_rate = 0;
   double steps_to_finish_mean = 0;  ///< over successful episodes (horizon when none)
   double steps_all_mean = 0;        ///< over all episodes, a failure counting as the horizon (the paper's Table 1)

@@ -18,8 +18,8 @@
 
 namespace agrl::sim {
 
-Eigen::VectorXd ArmHome() {
-  Eigen::VectorXd q(7);
+Eigen::Matrix<double, 7, 1> ArmHome() {
+  Eigen::Matrix<double, 7, 1> q;
   q << 0.252, -1.372, -0.055, 1.522, 0.011, 1.421, 0.0;
   return q;
 }
@@ -73,7 +73,7 @@ class ArmWorld final : public World {
   void Reset(uint64_t seed) override {
     rng_.seed(seed);
     internal::PlaceDisks(rng_, config_.disk_x, config_.disk_y, config_.min_disk_separation, disks_);
-    Eigen::VectorXd home = ArmHome();
+    const Eigen::Matrix<double, 7, 1> home = ArmHome();
     std::uniform_real_distribution<double> u(-config_.start_spread, config_.start_spread);
     for (int attempt = 0;; ++attempt) {
       for (int i = 0; i < 7; ++i) {

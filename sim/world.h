@@ -125,6 +125,6 @@ std::unique_ptr<World> MakeArmWorld(const ArmWorldConfig& config = {});
 std::unique_ptr<World> MakePointWorld(const PointWorldConfig& config = {});
 
 /// The arm's home configuration (gripper down over the table).
-Eigen::VectorXd ArmHome();
+Eigen::Matrix<double, 7, 1> ArmHome();
 
 }  // namespace agrl::sim

@@ -58,7 +58,7 @@ agrl_add_test(learn_test
 # Its own binary: it replaces malloc to count allocations.
 agrl_add_test(learn_alloc_test
   SOURCES learn_alloc_test.cc support/learn_fixtures.cc
-  LIBS agrl_test_support agrl::learn)
+  LIBS agrl_test_support agrl_app_lib)
 
 agrl_add_test(train_test
   SOURCES app/train_test.cc

@@ -74,6 +74,22 @@ TEST(Train, PointWorldTask1WithDemonstrations) {
   RunResult held = Agrl({"eval", dir, "--episodes", "3", "--hold-q", "q1", "--json"});
   ASSERT_EQ(held.exit_code, 0) << held.err;
   EXPECT_EQ(JsonField(held.out, "success_rate"), 0);
+  // Every failed episode is listed with where the automaton stopped and why.
+  const std::string entry = "\"q\": \"q1\", \"reason\": \"timeout\"}";
+  size_t listed = 0;
+  for (size_t at = held.out.find(entry); at != std::string::npos; at = held.out.find(entry, at + 1)) ++listed;
+  EXPECT_EQ(listed, 3u) << held.out;
+  EXPECT_NE(held.out.find("{\"episode\": 2, \"steps\": 100,"), std::string::npos) << held.out;
+  // --video-episode records a chosen episode, here a failed one.
+  RunResult text = Agrl({"eval", dir, "--episodes", "3", "--hold-q", "q1", "--video",
+                         (fs::path(dir) / "fail.mp4").string(), "--video-episode", "2"});
+  ASSERT_EQ(text.exit_code, 0) << text.err;
+  EXPECT_NE(text.out.find("failed: episode 2, timeout after 100 steps in q1"), std::string::npos) << text.out;
+  EXPECT_EQ(VideoFrames(fs::path(dir) / "fail.mp4"), 101);
+  RunResult past = Agrl({"eval", dir, "--episodes", "3", "--video", (fs::path(dir) / "x.mp4").string(),
+                         "--video-episode", "3"});
+  EXPECT_EQ(past.exit_code, 2);
+  EXPECT_NE(past.err.find("--video-episode 3"), std::string::npos) << past.err;
   RunResult bad = Agrl({"eval", dir, "--hold-q", "q9"});
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("q9"), std::string::npos) << bad.err;
