@@ -430,7 +430,7 @@ void RunExperiment(ExperimentArgs a) {
     std::ostringstream gp;
     gp << "set style data histogram\nset style histogram errorbars gap 1 lw 1\n"
        << "set style fill solid 0.8 border -1\nset yrange [0:1.05]\nset ylabel 'success rate (final policy)'\n"
-       << "set grid ytics\nset key top left\nset xtics rotate by -15\n";
+       << "set grid ytics\nset key top right\nset xtics rotate by 20 right nomirror\nset bmargin 7\nset rmargin 3\n";
     gp << "plot ";
     const char* colors[] = {"#d62728", "#1f77b4", "#2ca02c", "#9467bd"};
     for (size_t k = 0; k < tasks.size(); ++k) {

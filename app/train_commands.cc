@@ -193,6 +193,12 @@ void RunTrain(const TrainArgs& a) {
   double demo_speed = s->env_name == "arm" ? 0.9 : 0.5;
   double demo_gain = sim::DemonstratorConfig{}.feedback_gain;  // 1/s: slowing within demo_speed / demo_gain of a disk
   double demo_lift = sim::DemonstratorConfig{}.travel_height;  // m: lift between disks
+  // m/s: the slowest approach to a disk. Arm, 0.9 m/s, seeds 0 and 1, final
+  // policies over 50 trials: 0 (slowing to rest at the aim point): task 1
+  // 100 / 96 % in 34.1 / 32.7 steps, task 2 98 / 100 % in 34.0 / 33.4, the
+  // failures stalled at a region's boundary; 0.3: 100 / 98 % in 32.5 / 32.4,
+  // 100 / 98 % in 33.1 / 33.4; 0.45: task 1 96 / 92 %.
+  double demo_min_speed = s->env_name == "arm" ? 0.3 : 0.0;
   std::string demo_order = "fixed";  // which allowed disk a generated demonstration visits first
   if (a.steps > 0) c.total_steps = a.steps;
   if (!a.config.empty()) {
@@ -257,6 +263,7 @@ void RunTrain(const TrainArgs& a) {
     num("demo_speed", &demo_speed);
     num("demo_gain", &demo_gain);
     num("demo_lift", &demo_lift);
+    num("demo_min_speed", &demo_min_speed);
     known.insert("demo_order");
     if (y["demo_order"]) {
       demo_order = y["demo_order"].as<std::string>("?");
@@ -309,6 +316,7 @@ void RunTrain(const TrainArgs& a) {
         dc.cruise_speed = demo_speed;
         dc.feedback_gain = demo_gain;
         dc.travel_height = demo_lift;
+        dc.min_speed = demo_min_speed;
         sim::DemoFile f;
         f.env = s->env_name;
         f.formula = s->task.formula().ToString();
@@ -357,7 +365,7 @@ void RunTrain(const TrainArgs& a) {
       << "\nfailure_penalty: " << s->product.failure_penalty << "\nabsorbing: " << flag(s->product.absorbing)
       << "\nprogress_bonus: " << s->product.progress_bonus << "\nhidden: [100, 100, 100]"
       << "\ndemos: " << (a.no_demos ? "none" : a.demos.empty() ? "generated " + std::to_string(n_demos) : a.demos)
-      << "\ndemo_speed: " << demo_speed << "\ndemo_gain: " << demo_gain << "\ndemo_lift: " << demo_lift << "\ndemo_order: " << demo_order << "\ndemo_transitions: " << demos.size() << "\nformula: \"" << s->task.formula().ToString() << "\"\n";
+      << "\ndemo_speed: " << demo_speed << "\ndemo_gain: " << demo_gain << "\ndemo_lift: " << demo_lift << "\ndemo_min_speed: " << demo_min_speed << "\ndemo_order: " << demo_order << "\ndemo_transitions: " << demos.size() << "\nformula: \"" << s->task.formula().ToString() << "\"\n";
   if (a.resume) {
     std::string saved;
     try {

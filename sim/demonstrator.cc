@@ -100,6 +100,10 @@ Trajectory Demonstrate(World& world, uint64_t seed, RegionChooser& chooser,
       v = c.feedback_gain * (aim - p);
       double cruise = c.cruise_speed * speed;
       if (v.norm() > cruise) v *= cruise / v.norm();
+      // Keep moving until the region is entered: a clone of a demonstration
+      // that slows to ~0 at the aim point stalls at the region's boundary.
+      const double floor_speed = std::min(c.min_speed * speed, cruise);
+      if (v.norm() > 1e-9 && v.norm() < floor_speed) v *= floor_speed / v.norm();
       v += noise;
     } else {
       v = ref_v + c.gain * (ref - world.gripper()) + noise;
@@ -125,7 +129,7 @@ Trajectory Demonstrate(World& world, uint64_t seed, RegionChooser& chooser,
       Eigen::MatrixXd G = JJ * JJ.transpose() + c.damping * c.damping * Eigen::MatrixXd::Identity(6, 6);
       Eigen::VectorXd qd = JJ.transpose() * G.ldlt().solve(e);
       // Null space: drift towards the home posture, away from the limits.
-      Eigen::VectorXd home = ArmHome();
+      const Eigen::Matrix<double, 7, 1> home = ArmHome();
       Eigen::VectorXd q = Eigen::Map<const Eigen::VectorXd>(st.data(), na);
       Eigen::MatrixXd N = Eigen::MatrixXd::Identity(na, na) - JJ.transpose() * G.ldlt().solve(JJ);
       qd += N * (0.5 * (home - q));

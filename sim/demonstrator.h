@@ -50,6 +50,7 @@ struct DemonstratorConfig {
   bool feedback = false;
   double cruise_speed = 0.5;    ///< m/s (feedback)
   double feedback_gain = 8.0;   ///< 1/s (feedback)
+  double min_speed = 0.0;       ///< m/s (feedback): the slowest approach, times the speed factor
 };
 
 /// One recorded demonstration: states s_0..s_N and actions a_0..a_{N-1}.

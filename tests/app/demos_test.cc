@@ -104,6 +104,28 @@ TEST(Demonstrator, ShortestOrderTakesTheShortestTour) {
   EXPECT_GE(orders.size(), 3u);
 }
 
+// Feedback demonstrations with a minimum approach speed never slow below
+// it (times the demo's speed factor, at least 1 - speed_variation) until
+// the task is done, and still satisfy it.
+TEST(Demonstrator, FeedbackKeepsTheMinimumSpeed) {
+  std::unique_ptr<sim::World> world = MakeWorld("point", 100000);
+  Task task = LoadTask(Src("assets/tasks/task1.yaml"), world->feature_names());
+  fsa::Automaton a = fsa::Automaton::Build(task.formula());
+  AutomatonChooser chooser(a, world->feature_names(), DiskOrder::kFixed);
+  sim::DemonstratorConfig dc;
+  dc.feedback = true;
+  dc.noise = 0;
+  dc.cruise_speed = 0.9;
+  dc.min_speed = 0.3;
+  for (int seed = 0; seed < 10; ++seed) {
+    sim::Trajectory tr = sim::Demonstrate(*world, 700 + seed, chooser, dc);
+    EXPECT_TRUE(tr.finished && Satisfies(task.formula(), world->feature_names(), tr.features)) << seed;
+    double slowest = 1e9;
+    for (int t = 0; t < tr.actions.rows(); ++t) slowest = std::min(slowest, tr.actions.row(t).norm());
+    EXPECT_GE(slowest, 0.3 * (1 - dc.speed_variation) - 1e-9) << seed;
+  }
+}
+
 class DemoCli : public ::testing::Test {
  protected:
   void SetUp() override { dir_ = testing::TempDir(); }
