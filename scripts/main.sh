@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # The main job: install what is missing, build, then reproduce the paper's
-# comparison with `agrl experiment --preset quick` (both tasks, ours against
-# the shaped reward, on the arm) and say where the videos, figures and
-# report are. About 15 minutes on 2 cores. Rerunning it skips what is done
-# (--resume); `rm -rf out/experiment` starts over.
+# comparison with `agrl experiment --preset quick` (both tasks, ours and the
+# shaped reward, each with and without demonstrations, on the arm) and say
+# where the videos, figures and report are. About 10 minutes on 2 cores.
+# Rerunning it skips what is done (--resume); `rm -rf out/experiment`
+# starts over.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/build.sh
