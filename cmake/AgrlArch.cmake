@@ -51,8 +51,13 @@ if(_agrl_march)
   # GCC 12 warns that the AVX-512 intrinsics' own _mm512_undefined_*()
   # values "may be used uninitialized" wherever Eigen's kernels inline them
   # (GCC bug 105593, fixed in GCC 13).
+  # With the sanitizers' instrumentation the same false positive comes as
+  # "is used uninitialized"; the plain build keeps -Wuninitialized on.
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
     add_compile_options(-Wno-maybe-uninitialized)
+    if(AGRL_SANITIZE)
+      add_compile_options(-Wno-uninitialized)
+    endif()
   endif()
 else()
   message(STATUS "agrl: instruction set: the compiler's default (AGRL_ARCH=${AGRL_ARCH})")
