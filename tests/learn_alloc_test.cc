@@ -44,14 +44,6 @@ std::atomic<long long> g_allocations{0};
 std::atomic<long long> g_bullet_allocations{0};
 uintptr_t g_bullet_begin = 0, g_bullet_end = 0;
 
-void Count(const void* caller) {
-  auto a = reinterpret_cast<uintptr_t>(caller);
-  if (a >= g_bullet_begin && a < g_bullet_end)
-    g_bullet_allocations.fetch_add(1, std::memory_order_relaxed);
-  else
-    g_allocations.fetch_add(1, std::memory_order_relaxed);
-}
-
 // The address range of Bullet's libLinearMath (its allocator's code).
 void FindBulletAllocator() {
   dl_iterate_phdr(
@@ -70,6 +62,16 @@ void FindBulletAllocator() {
 }  // namespace
 
 #if AGRL_COUNT_ALLOCATIONS
+namespace {
+void Count(const void* caller) {
+  auto a = reinterpret_cast<uintptr_t>(caller);
+  if (a >= g_bullet_begin && a < g_bullet_end)
+    g_bullet_allocations.fetch_add(1, std::memory_order_relaxed);
+  else
+    g_allocations.fetch_add(1, std::memory_order_relaxed);
+}
+}  // namespace
+
 extern "C" {
 void* __libc_malloc(size_t);
 void* __libc_calloc(size_t, size_t);
