@@ -472,6 +472,8 @@ void RunTrain(const TrainArgs& a) {
   save("final.h5", false);
   RecordEpisode(*s, trainer.agent(), 900000, (out / "videos" / "final.mp4").string(),
                 "final policy, " + std::to_string(trainer.env_steps()) + " env steps");
+  // Resumed at its end, the run evaluated nothing new: report its last evaluation.
+  if (trainer.env_steps() == start_steps && !rows.empty()) last = rows.back().eval;
   std::cout << "run " << a.out << ": " << trainer.env_steps() << " env steps, success "
             << last.success_rate << ", steps to finish " << last.steps_to_finish_mean << ", robustness "
             << last.robustness_mean << " +- " << last.robustness_std << "\n";

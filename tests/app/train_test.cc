@@ -198,7 +198,9 @@ TEST(Experiment, EndToEndOnThePointWorld) {
   RunResult resumed = Agrl(args);
   ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
   EXPECT_NE(resumed.out.find(runs[1] + ": resuming"), std::string::npos) << resumed.out;
-  EXPECT_NE(Slurp(out / "runs" / runs[1] / "train.log").find("resuming"), std::string::npos);
+  std::string log = Slurp(out / "runs" / runs[1] / "train.log");
+  EXPECT_NE(log.find("resuming"), std::string::npos);
+  EXPECT_EQ(log.find("steps to finish 0,"), std::string::npos) << log;  // the last evaluation, not an empty one
   EXPECT_TRUE(fs::exists(out / "runs" / runs[1] / "done"));
   // Without --resume an existing experiment is not overwritten.
   args.pop_back();
