@@ -190,15 +190,17 @@ void RunTrain(const TrainArgs& a) {
   // 33.6, 98 % in 35.1; 0.9: 96 % in 32.7, 100 % in 33.4; 1.0: 94 % in 32.9,
   // 100 % in 33.7 (the joints' speed limits, not the demonstrations, then
   // bound the pace).
-  double demo_speed = s->env_name == "arm" ? 0.9 : 0.5;
-  double demo_gain = sim::DemonstratorConfig{}.feedback_gain;  // 1/s: slowing within demo_speed / demo_gain of a disk
-  double demo_lift = sim::DemonstratorConfig{}.travel_height;  // m: lift between disks
+  // The generated demonstrations: state feedback (see below), overridable
+  // by the demo_* keys of --config.
+  sim::DemonstratorConfig dc;
+  dc.feedback = true;
+  dc.cruise_speed = s->env_name == "arm" ? 0.9 : 0.5;
   // m/s: the slowest approach to a disk. Arm, 0.9 m/s, seeds 0 and 1, final
   // policies over 50 trials: 0 (slowing to rest at the aim point): task 1
   // 100 / 96 % in 34.1 / 32.7 steps, task 2 98 / 100 % in 34.0 / 33.4, the
   // failures stalled at a region's boundary; 0.3: 100 / 98 % in 32.5 / 32.4,
   // 100 / 98 % in 33.1 / 33.4; 0.45: task 1 96 / 92 %.
-  double demo_min_speed = s->env_name == "arm" ? 0.3 : 0.0;
+  dc.min_speed = s->env_name == "arm" ? 0.3 : 0.0;
   std::string demo_order = "fixed";  // which allowed disk a generated demonstration visits first
   if (a.steps > 0) c.total_steps = a.steps;
   if (!a.config.empty()) {
@@ -260,10 +262,10 @@ void RunTrain(const TrainArgs& a) {
     num("warmup_steps", &c.warmup_steps);
     num("per_alpha", &c.per_alpha);
     num("per_beta_start", &c.per_beta_start);
-    num("demo_speed", &demo_speed);
-    num("demo_gain", &demo_gain);
-    num("demo_lift", &demo_lift);
-    num("demo_min_speed", &demo_min_speed);
+    num("demo_speed", &dc.cruise_speed);
+    num("demo_gain", &dc.feedback_gain);      // 1/s: slowing within demo_speed / demo_gain of a disk
+    num("demo_lift", &dc.travel_height);      // m: lift between disks
+    num("demo_min_speed", &dc.min_speed);
     known.insert("demo_order");
     if (y["demo_order"]) {
       demo_order = y["demo_order"].as<std::string>("?");
@@ -311,12 +313,6 @@ void RunTrain(const TrainArgs& a) {
         // of the state (it starts every leg at rest): demonstrations for
         // training use the state-feedback style, at a speed that finishes
         // well inside the horizon.
-        sim::DemonstratorConfig dc;
-        dc.feedback = true;
-        dc.cruise_speed = demo_speed;
-        dc.feedback_gain = demo_gain;
-        dc.travel_height = demo_lift;
-        dc.min_speed = demo_min_speed;
         sim::DemoFile f;
         f.env = s->env_name;
         f.formula = s->task.formula().ToString();
@@ -365,7 +361,8 @@ void RunTrain(const TrainArgs& a) {
       << "\nfailure_penalty: " << s->product.failure_penalty << "\nabsorbing: " << flag(s->product.absorbing)
       << "\nprogress_bonus: " << s->product.progress_bonus << "\nhidden: [100, 100, 100]"
       << "\ndemos: " << (a.no_demos ? "none" : a.demos.empty() ? "generated " + std::to_string(n_demos) : a.demos)
-      << "\ndemo_speed: " << demo_speed << "\ndemo_gain: " << demo_gain << "\ndemo_lift: " << demo_lift << "\ndemo_min_speed: " << demo_min_speed << "\ndemo_order: " << demo_order << "\ndemo_transitions: " << demos.size() << "\nformula: \"" << s->task.formula().ToString() << "\"\n";
+      << "\ndemo_speed: " << dc.cruise_speed << "\ndemo_gain: " << dc.feedback_gain
+      << "\ndemo_lift: " << dc.travel_height << "\ndemo_min_speed: " << dc.min_speed << "\ndemo_order: " << demo_order << "\ndemo_transitions: " << demos.size() << "\nformula: \"" << s->task.formula().ToString() << "\"\n";
   if (a.resume) {
     std::string saved;
     try {
