@@ -64,3 +64,10 @@ agrl_add_test(train_test
   SOURCES app/train_test.cc
   LIBS agrl_test_support agrl_app_lib)
 add_dependencies(train_test agrl)
+
+# The paper's numbers, bit for bit (hashes per instruction set).
+agrl_add_test(golden_test
+  SOURCES app/golden_test.cc
+  LIBS agrl_test_support agrl_app_lib)
+target_compile_definitions(golden_test PRIVATE AGRL_MARCH="${AGRL_MARCH}")
+add_dependencies(golden_test agrl)
