@@ -7,6 +7,7 @@ add_library(agrl_app_lib
   media_commands.cc
   sim_commands.cc
   task.cc
+  scene_file.cc
   train_commands.cc
   experiment_commands.cc
 )

@@ -142,9 +142,9 @@ void RunRenderFrame(const std::string& task_path, const std::string& env_flag, u
                     const std::string& out, const RecorderFlags& flags) {
   media::RecorderOptions opts = flags.Options();
   CheckWritable(out);
-  Task probe = LoadTask(task_path, sim::MakePointWorld()->feature_names());
-  std::unique_ptr<sim::World> world = MakeWorld(env_flag.empty() ? probe.env : env_flag, probe.horizon);
-  Task task = LoadTask(task_path, world->feature_names());
+  TaskWorld tw = LoadTaskWorld(task_path, env_flag);
+  const Task& task = tw.task;
+  std::unique_ptr<sim::World>& world = tw.world;
   fsa::Automaton a = fsa::Automaton::Build(task.formula());
   world->Reset(seed);
   std::vector<double> f(world->feature_names().size());

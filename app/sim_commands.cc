@@ -23,18 +23,19 @@
 namespace agrl::app {
 
 std::unique_ptr<sim::World> MakeWorld(const std::string& env, int horizon) {
+  sim::SceneSpec scene = env == "point" ? sim::PaperScene(sim::RobotSpec::Type::kPoint)
+                                        : sim::PaperScene(sim::RobotSpec::Type::kUrdf,
+                                                          AssetPath("assets/robots/baxter_arm/baxter_arm.urdf"));
+  scene.horizon = horizon;
+  return WorldOf(scene);
+}
+
+std::unique_ptr<sim::World> WorldOf(const sim::SceneSpec& scene) {
   try {
-    if (env == "point") {
-      sim::PointWorldConfig c;
-      c.horizon = horizon;
-      return sim::MakePointWorld(c);
-    }
-    sim::ArmWorldConfig c;
-    c.horizon = horizon;
-    std::string urdf = AssetPath(c.urdf);
-    c.urdf = urdf;
-    return sim::MakeArmWorld(c);
+    return sim::MakeWorld(scene);
   } catch (const sim::ModelError& e) {
+    throw InputError(e.what());
+  } catch (const sim::SceneError& e) {
     throw InputError(e.what());
   }
 }
@@ -49,43 +50,58 @@ std::string AssetPath(const std::string& relative) {
 std::vector<sim::ObsKey> ObsKeys(const sim::World& w) {
   std::vector<sim::ObsKey> keys;
   if (w.name() == "arm") {
-    keys.push_back({"joint_pos", 7});
+    keys.push_back({"joint_pos", w.action_size()});
   } else {
     keys.push_back({"gripper_pos", 3});
   }
-  for (const auto& d : sim::DiskNames()) keys.push_back({d + "_rel", 3});
+  for (const auto& r : w.scene().regions) keys.push_back({r.name + "_rel", 3});
   return keys;
 }
 
-AutomatonChooser::AutomatonChooser(const fsa::Automaton& a, const std::vector<std::string>& features, DiskOrder order)
-    : automaton_(a), atoms_(a.atoms(), features), rho_(a.atoms().size() + 1), features_(features.size()),
-      hypothetical_(features.size()), order_(order) {
-  // Which disk each atom is about: the disk whose name its features mention.
-  for (fsa::Formula atom : a.atoms()) {
-    std::vector<std::string> used;
-    fsa::Formula def = atom.kind() == fsa::Kind::kPredicate ? atom.definition() : atom;
-    std::function<void(fsa::Formula)> walk = [&](fsa::Formula f) {
-      if (f.is_null()) return;
-      if (f.kind() == fsa::Kind::kCompare) {
-        f.lhs().CollectFeatures(&used);
-        f.rhs().CollectFeatures(&used);
-      }
-      for (fsa::Formula c : f.children()) walk(c);
-    };
-    walk(def);
-    int disk = -1;
-    for (const auto& u : used)
-      for (int d = 0; d < sim::kNumDisks; ++d)
-        if (u.find(sim::DiskNames()[d]) != std::string::npos) disk = d;
-    atom_disk_.push_back(disk);
+int RegionOfAtom(fsa::Formula atom, const sim::SceneSpec& scene) {
+  // A predicate named after a region is about it; otherwise the region
+  // whose features (dist_<name>, <name>_x|y|z) the definition uses, when
+  // there is exactly one.
+  if (atom.kind() == fsa::Kind::kPredicate) {
+    int r = scene.FindRegion(atom.name());
+    if (r >= 0) return r;
   }
+  std::vector<std::string> used;
+  fsa::Formula def = atom.kind() == fsa::Kind::kPredicate ? atom.definition() : atom;
+  std::function<void(fsa::Formula)> walk = [&](fsa::Formula f) {
+    if (f.is_null()) return;
+    if (f.kind() == fsa::Kind::kCompare) {
+      f.lhs().CollectFeatures(&used);
+      f.rhs().CollectFeatures(&used);
+    }
+    for (fsa::Formula c : f.children()) walk(c);
+  };
+  walk(def);
+  int region = -1;
+  for (const auto& u : used) {
+    for (size_t i = 0; i < scene.regions.size(); ++i) {
+      const std::string& n = scene.regions[i].name;
+      if (u == "dist_" + n || u == n + "_x" || u == n + "_y" || u == n + "_z") {
+        if (region >= 0 && region != static_cast<int>(i)) return -1;  // about two regions
+        region = static_cast<int>(i);
+      }
+    }
+  }
+  return region;
+}
+
+AutomatonChooser::AutomatonChooser(const fsa::Automaton& a, const sim::SceneSpec& scene,
+                                   const std::vector<std::string>& features, DiskOrder order)
+    : automaton_(a), scene_(scene), atoms_(a.atoms(), features), rho_(a.atoms().size() + 1),
+      features_(features.size()), hypothetical_(features.size()), order_(order) {
+  for (fsa::Formula atom : a.atoms()) atom_region_.push_back(RegionOfAtom(atom, scene));
   auto index = [&](const std::string& name) {
     auto it = std::find(features.begin(), features.end(), name);
     return it == features.end() ? -1 : static_cast<int>(it - features.begin());
   };
-  for (int d = 0; d < sim::kNumDisks; ++d) {
-    dist_index_[d] = index("dist_" + sim::DiskNames()[d]);
-    rel_index_[d] = index(sim::DiskNames()[d] + "_x");
+  for (const auto& r : scene.regions) {
+    dist_index_.push_back(index("dist_" + r.name));
+    rel_index_.push_back(index(r.name + "_x"));
   }
 }
 
@@ -105,12 +121,12 @@ void AutomatonChooser::Observe(const double* features) {
 }
 
 std::vector<int> AutomatonChooser::Candidates(int q) const {
-  // Products of D_q with one positive literal about a disk: go there.
+  // Products of D_q with one positive literal about a region: go there.
   std::vector<int> candidates;
   for (const fsa::Cube& c : automaton_.states()[q].reward_guard) {
     int disk = -1, positives = 0;
-    for (size_t i = 0; i < atom_disk_.size(); ++i)
-      if ((c.care >> i & 1) && (c.value >> i & 1)) ++positives, disk = atom_disk_[i];
+    for (size_t i = 0; i < atom_region_.size(); ++i)
+      if ((c.care >> i & 1) && (c.value >> i & 1)) ++positives, disk = atom_region_[i];
     if (positives == 1 && disk >= 0 && std::find(candidates.begin(), candidates.end(), disk) == candidates.end())
       candidates.push_back(disk);
   }
@@ -122,17 +138,18 @@ double AutomatonChooser::Tour(int q, const Eigen::Vector3d& at, int depth, int* 
   *first = -1;
   if (q == automaton_.final_state()) return 0.0;
   double best = std::numeric_limits<double>::infinity();
-  if (depth > 2 * sim::kNumDisks || q == automaton_.trap_state()) return best;
+  const int nr = static_cast<int>(scene_.regions.size());
+  if (depth > 2 * nr || q == automaton_.trap_state()) return best;
   for (int c : Candidates(q)) {
     if (dist_index_[c] < 0 || rel_index_[c] < 0) continue;  // the features do not say where the disk is
     // The features with the gripper at disk c: its distances and offsets to
     // every disk; the other features as they are now.
     Eigen::Vector3d pc(&features_[static_cast<size_t>(rel_index_[c])]);
     hypothetical_ = features_;
-    for (int d = 0; d < sim::kNumDisks; ++d) {
+    for (int d = 0; d < nr; ++d) {
       if (dist_index_[d] < 0 || rel_index_[d] < 0) continue;
       Eigen::Vector3d rel = Eigen::Vector3d(&features_[static_cast<size_t>(rel_index_[d])]) - pc;
-      hypothetical_[static_cast<size_t>(dist_index_[d])] = rel.norm();
+      hypothetical_[static_cast<size_t>(dist_index_[d])] = sim::RegionDistance(scene_.regions[d], rel);
       for (int k = 0; k < 3; ++k) hypothetical_[static_cast<size_t>(rel_index_[d] + k)] = rel[k];
     }
     uint64_t letter = 0;
@@ -221,12 +238,12 @@ struct GenerateArgs {
 
 void RunGenerate(const GenerateArgs& args) {
   CheckWritable(args.out);
-  Task probe_task = LoadTask(args.task, sim::MakePointWorld()->feature_names());
-  std::string env = args.env.empty() ? probe_task.env : args.env;
-  std::unique_ptr<sim::World> world = MakeWorld(env, 100000);
-  Task task = LoadTask(args.task, world->feature_names());
+  TaskWorld tw = LoadTaskWorld(args.task, args.env, 100000);
+  const Task& task = tw.task;
+  const std::string env = task.env;
+  std::unique_ptr<sim::World>& world = tw.world;
   fsa::Automaton a = fsa::Automaton::Build(task.formula());
-  AutomatonChooser chooser(a, world->feature_names());
+  AutomatonChooser chooser(a, world->scene(), world->feature_names());
   sim::DemoFile file;
   file.env = env;
   file.formula = task.formula().ToString();
@@ -308,20 +325,21 @@ void RunInfo(const std::string& path, bool json) {
 void RunImport(const std::string& csv, const std::string& task_path, const std::string& out,
                const std::string& env_flag) {
   CheckWritable(out);
-  Task probe = LoadTask(task_path, sim::MakePointWorld()->feature_names());
-  std::string env = env_flag.empty() ? probe.env : env_flag;
-  std::unique_ptr<sim::World> world = MakeWorld(env, 100000);
-  Task task = LoadTask(task_path, world->feature_names());
+  TaskWorld tw = LoadTaskWorld(task_path, env_flag, 100000);
+  const Task& task = tw.task;
+  const std::string env = task.env;
+  std::unique_ptr<sim::World>& world = tw.world;
   fsa::Automaton a = fsa::Automaton::Build(task.formula());
   std::vector<std::string> expected = {"demo"};
-  const int nr = env == "arm" ? 7 : 3, na = world->action_size();
+  const int na = world->action_size(), nr = env == "arm" ? na : 3;
+  const int nregions = world->num_regions();
   if (env == "arm") {
-    for (int j = 0; j < 7; ++j) expected.push_back("j" + std::to_string(j));
+    for (int j = 0; j < na; ++j) expected.push_back("j" + std::to_string(j));
   } else {
     for (const char* c : {"x", "y", "z"}) expected.push_back(c);
   }
-  for (const auto& d : sim::DiskNames())
-    for (const char* c : {"_x", "_y", "_z"}) expected.push_back(d + c);
+  for (const auto& r : world->scene().regions)
+    for (const char* c : {"_x", "_y", "_z"}) expected.push_back(r.name + c);
   for (int k = 0; k < na; ++k) expected.push_back("a" + std::to_string(k));
   fsa::Trace rows = LoadTraceCsv(csv);  // numbers, rectangular, located errors
   if (rows.names() != expected) {
@@ -357,8 +375,8 @@ void RunImport(const std::string& csv, const std::string& task_path, const std::
       std::vector<double> s(state0.size(), 0.0);
       int r = start + t;
       for (int k = 0; k < nr; ++k) s[k] = rows.at(r, 1 + k);
-      int disk_at = env == "arm" ? 14 : 3;
-      for (int k = 0; k < 9; ++k) s[disk_at + k] = rows.at(r, 1 + nr + k);
+      int disk_at = env == "arm" ? 2 * na : 3;
+      for (int k = 0; k < 3 * nregions; ++k) s[disk_at + k] = rows.at(r, 1 + nr + k);
       s.back() = t;
       world->RestoreState(s);
       world->Observe(obs.data());
@@ -367,7 +385,7 @@ void RunImport(const std::string& csv, const std::string& task_path, const std::
       for (int k = 0; k < nf; ++k) d.features(t, k) = feat[k];
       for (size_t k = 0; k < s.size(); ++k) d.states(t, static_cast<int>(k)) = s[k];
       if (t + 1 < n)
-        for (int k = 0; k < na; ++k) d.actions(t, k) = rows.at(r, 1 + nr + 9 + k);
+        for (int k = 0; k < na; ++k) d.actions(t, k) = rows.at(r, 1 + nr + 3 * nregions + k);
     }
     AnnotateDemo(a, world->feature_names(), &d);
     file.demos.push_back(std::move(d));
@@ -391,10 +409,10 @@ struct RolloutArgs {
 
 void RunRollout(const RolloutArgs& args) {
   CheckWritable(args.csv);
-  Task probe = LoadTask(args.task, sim::MakePointWorld()->feature_names());
-  std::string env = args.env.empty() ? probe.env : args.env;
-  std::unique_ptr<sim::World> world = MakeWorld(env, probe.horizon);
-  Task task = LoadTask(args.task, world->feature_names());
+  TaskWorld tw = LoadTaskWorld(args.task, args.env);
+  const Task& task = tw.task;
+  const std::string env = task.env;
+  std::unique_ptr<sim::World>& world = tw.world;
   fsa::Automaton a = fsa::Automaton::Build(task.formula());
   fsa::AtomEvaluator atoms(a.atoms(), world->feature_names());
   world->Reset(args.seed);

@@ -43,10 +43,10 @@ struct Setup {
 std::unique_ptr<Setup> MakeSetup(const std::string& task_path, const std::string& env_flag,
                                  const std::string& reward) {
   auto s = std::make_unique<Setup>();
-  Task probe = LoadTask(task_path, sim::MakePointWorld()->feature_names());
-  s->env_name = env_flag.empty() ? probe.env : env_flag;
-  s->world = MakeWorld(s->env_name, probe.horizon);
-  s->task = LoadTask(task_path, s->world->feature_names());
+  TaskWorld tw = LoadTaskWorld(task_path, env_flag);
+  s->task = std::move(tw.task);
+  s->world = std::move(tw.world);
+  s->env_name = s->task.env;
   s->env = std::make_unique<WorldEnv>(s->world.get());
   s->automaton = std::make_unique<fsa::Automaton>(fsa::Automaton::Build(s->task.formula()));
   s->reward = reward;
@@ -303,8 +303,10 @@ void RunTrain(const TrainArgs& a) {
     if (path.empty()) {
       path = (out / "demos.h5").string();
       if (!fs::exists(path)) {
-        std::unique_ptr<sim::World> dw = MakeWorld(s->env_name, 100000);
-        AutomatonChooser chooser(*s->automaton, dw->feature_names(),
+        sim::SceneSpec demo_scene = s->task.scene;
+        demo_scene.horizon = 100000;
+        std::unique_ptr<sim::World> dw = WorldOf(demo_scene);
+        AutomatonChooser chooser(*s->automaton, dw->scene(), dw->feature_names(),
                                  demo_order == "shortest" ? DiskOrder::kShortest
                                  : demo_order == "random" ? DiskOrder::kRandom
                                                           : DiskOrder::kFixed);

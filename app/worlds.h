@@ -17,8 +17,11 @@
 
 namespace agrl::app {
 
-/// "arm" or "point"; InputError when the arm's URDF cannot be loaded.
+/// The paper's scene with the arm ("arm") or the point robot ("point");
+/// InputError when the arm's URDF cannot be loaded.
 std::unique_ptr<sim::World> MakeWorld(const std::string& env, int horizon);
+/// The world of a scene; InputError naming the scene when it cannot be built.
+std::unique_ptr<sim::World> WorldOf(const sim::SceneSpec& scene);
 /// A file under assets/: relative to the working directory, else to the source tree.
 std::string AssetPath(const std::string& relative);
 /// The observation groups of a world (robomimic obs keys).
@@ -60,14 +63,18 @@ enum class DiskOrder {
   kShortest,
 };
 
-/// Follows the task's automaton: in state q, head for a disk named by a
+/// The region an atom is about: the region of its name, else the one whose
+/// features its definition uses (-1: none, or several).
+int RegionOfAtom(fsa::Formula atom, const sim::SceneSpec& scene);
+
+/// Follows the task's automaton: in state q, head for a region named by a
 /// product of D_q with one positive literal; done at qf. Measured on the
 /// point world, task 2: choosing the nearest allowed disk makes cloning stall
 /// where two disks are about equally near (the cloned actions average to
 /// zero there): 0-10 %.
 class AutomatonChooser : public sim::RegionChooser {
  public:
-  AutomatonChooser(const fsa::Automaton& a, const std::vector<std::string>& features,
+  AutomatonChooser(const fsa::Automaton& a, const sim::SceneSpec& scene, const std::vector<std::string>& features,
                    DiskOrder order = DiskOrder::kRandom);
   void Reset(const double* features) override;
   void Observe(const double* features) override;
@@ -82,10 +89,11 @@ class AutomatonChooser : public sim::RegionChooser {
   double Tour(int q, const Eigen::Vector3d& at, int depth, int* first);
 
   const fsa::Automaton& automaton_;
+  const sim::SceneSpec& scene_;
   fsa::AtomEvaluator atoms_;
   std::vector<double> rho_, features_, hypothetical_;
-  std::vector<int> atom_disk_;
-  int dist_index_[sim::kNumDisks], rel_index_[sim::kNumDisks];  // dist_<disk>, <disk>_x (-1: absent)
+  std::vector<int> atom_region_;            // the region each atom is about (-1: none)
+  std::vector<int> dist_index_, rel_index_;  // dist_<region>, <region>_x (-1: absent)
   int q_ = 0, target_ = -1;
   DiskOrder order_ = DiskOrder::kRandom;
 };

@@ -16,10 +16,9 @@ namespace {
 using namespace agrl;
 
 std::unique_ptr<sim::World> Arm(int iterations) {
-  sim::ArmWorldConfig c;
-  c.urdf = app::AssetPath(c.urdf);
-  c.solver_iterations = iterations;
-  return sim::MakeArmWorld(c);
+  sim::SceneSpec c = sim::PaperScene(sim::RobotSpec::Type::kUrdf, app::AssetPath("assets/robots/baxter_arm/baxter_arm.urdf"));
+  c.robot.solver_iterations = iterations;
+  return sim::MakeWorld(c);
 }
 
 void Steps(benchmark::State& state, sim::World& w) {
@@ -43,14 +42,14 @@ BENCHMARK(BM_ArmStep)->ArgName("solver_iterations")->Arg(10)->Arg(4)->Arg(2);
 BENCHMARK(BM_ArmStep)->ArgName("solver_iterations")->Arg(10)->Threads(2)->UseRealTime();
 
 void BM_PointStep(benchmark::State& state) {
-  auto w = sim::MakePointWorld();
+  auto w = app::MakeWorld("point", 100);
   Steps(state, *w);
 }
 BENCHMARK(BM_PointStep);
 BENCHMARK(BM_PointStep)->Threads(2)->UseRealTime();
 
 void BM_Reset(benchmark::State& state, bool arm) {
-  auto w = arm ? Arm(10) : sim::MakePointWorld();
+  auto w = arm ? Arm(10) : app::MakeWorld("point", 100);
   uint64_t s = 0;
   for (auto _ : state) w->Reset(s++);
 }
@@ -61,7 +60,7 @@ void BM_Demonstration(benchmark::State& state, const char* env) {
   auto w = app::MakeWorld(env, 100000);
   app::Task task = app::LoadTask(app::AssetPath("assets/tasks/task1.yaml"), w->feature_names());
   fsa::Automaton a = fsa::Automaton::Build(task.formula());
-  app::AutomatonChooser chooser(a, w->feature_names());
+  app::AutomatonChooser chooser(a, w->scene(), w->feature_names());
   uint64_t s = 0;
   double steps = 0;
   for (auto _ : state) steps += sim::Demonstrate(*w, s++, chooser).length();

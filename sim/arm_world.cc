@@ -1,5 +1,7 @@
-// The paper's arm world in Bullet (Featherstone btMultiBody built from our
-// URDF model): velocity motors at 240 Hz under a 20 Hz control step.
+// A URDF robot's world in Bullet (Featherstone btMultiBody built from our
+// URDF model): velocity motors at 240 Hz under a 20 Hz control step, on the
+// scene's table among its regions (which are not solid: the task decides
+// what touching one means).
 
 #include <btBulletDynamicsCommon.h>
 #include <BulletDynamics/Featherstone/btMultiBody.h>
@@ -12,17 +14,9 @@
 #include <cmath>
 #include <random>
 
-#include "fsa/internal/check.h"
-#include "sim/internal/disks.h"
 #include "sim/world.h"
 
 namespace agrl::sim {
-
-Eigen::Matrix<double, 7, 1> ArmHome() {
-  Eigen::Matrix<double, 7, 1> q;
-  q << 0.252, -1.372, -0.055, 1.522, 0.011, 1.421, 0.0;
-  return q;
-}
 
 namespace {
 
@@ -37,52 +31,70 @@ btTransform BtT(const Eigen::Isometry3d& t) {
 
 class ArmWorld final : public World {
  public:
-  explicit ArmWorld(const ArmWorldConfig& c) : config_(c) {
-    model_ = LoadUrdf(c.urdf);
-    tip_ = model_.FindLink(c.tip_link);
-    if (tip_ < 0)
-      throw ModelError(c.urdf + ": error: no link named '" + c.tip_link +
-                       "' (the gripper point, ArmWorldConfig::tip_link)");
-    if (model_.num_dofs != 7)
-      throw ModelError(c.urdf + ": error: the arm world needs 7 joints, the model has " +
-                       std::to_string(model_.num_dofs));
-    substeps_ = std::max(1, static_cast<int>(std::lround(c.physics_hz / c.control_hz)));
-    dt_ = 1.0 / c.physics_hz;
-    for (int j = 0; j < 7; ++j) obs_names_.push_back("j" + std::to_string(j));
-    for (const auto& d : DiskNames())
-      for (const char* a : {"_x", "_y", "_z"}) obs_names_.push_back(d + a);
-    feature_names_ = internal::FeatureNames(7);
-    q_.setZero(7);
-    qd_.setZero(7);
+  explicit ArmWorld(const SceneSpec& scene) : scene_(scene), config_(scene.robot) {
+    LoadOptions lo;
+    lo.package_paths = config_.package_paths;
+    model_ = LoadUrdf(config_.urdf, lo);
+    tip_ = model_.FindLink(config_.tip);
+    if (tip_ < 0) {
+      std::string links;
+      for (const Link& l : model_.links) links += (links.empty() ? "" : ", ") + l.name;
+      throw SceneError(scene_.source + ": error: robot.tip: " + config_.urdf + " has no link named '" + config_.tip +
+                       "' (its links: " + links + ")");
+    }
+    ResolveJoints();
+    substeps_ = std::max(1, static_cast<int>(std::lround(config_.physics_hz / scene_.control_hz)));
+    dt_ = 1.0 / config_.physics_hz;
+    const int n = static_cast<int>(actuated_.size());
+    for (int j = 0; j < n; ++j) obs_names_.push_back("j" + std::to_string(j));
+    for (const auto& r : scene_.regions)
+      for (const char* a : {"_x", "_y", "_z"}) obs_names_.push_back(r.name + a);
+    feature_names_ = SceneFeatureNames(scene_, n);
+    centres_.assign(scene_.regions.size(), Eigen::Vector3d::Zero());
+    q_ = home_full_;
+    qd_.setZero(model_.num_dofs);
+    cmd_.setZero(model_.num_dofs);
     BuildBullet();
     Reset(0);
   }
 
   std::string name() const override { return "arm"; }
-  int observation_size() const override { return 16; }
-  int action_size() const override { return 7; }
+  const SceneSpec& scene() const override { return scene_; }
+  int observation_size() const override { return static_cast<int>(obs_names_.size()); }
+  int action_size() const override { return static_cast<int>(actuated_.size()); }
   double action_limit() const override { return config_.max_joint_velocity; }
   const std::vector<std::string>& observation_names() const override { return obs_names_; }
   const std::vector<std::string>& feature_names() const override { return feature_names_; }
   int step_count() const override { return step_; }
-  int horizon() const override { return config_.horizon; }
-  double control_period() const override { return 1.0 / config_.control_hz; }
+  int horizon() const override { return scene_.horizon; }
+  double control_period() const override { return 1.0 / scene_.control_hz; }
   const RobotModel* model() const override { return &model_; }
   int tip_link() const override { return tip_; }
+  Eigen::Vector3d tip_offset() const override { return config_.tip_offset; }
+  void Configuration(std::vector<double>* q) const override { q->assign(q_.data(), q_.data() + q_.size()); }
+  const std::vector<int>& actuated_dofs() const override { return actuated_; }
+  const std::vector<double>& home() const override { return home_; }
+  Eigen::Isometry3d base() const override { return config_.base; }
 
   void Reset(uint64_t seed) override {
     rng_.seed(seed);
-    internal::PlaceDisks(rng_, config_.disk_x, config_.disk_y, config_.min_disk_separation, disks_);
-    const Eigen::Matrix<double, 7, 1> home = ArmHome();
+    internal::PlaceRegions(scene_, rng_, centres_.data());
     std::uniform_real_distribution<double> u(-config_.start_spread, config_.start_spread);
+    q_ = home_full_;
     for (int attempt = 0;; ++attempt) {
-      for (int i = 0; i < 7; ++i) {
-        const Joint& j = model_.joints[model_.dof_joint[i]];
-        q_[i] = std::clamp(home[i] + u(rng_), j.lower, j.upper);
+      for (size_t i = 0; i < actuated_.size(); ++i) {
+        const Joint& j = model_.joints[model_.dof_joint[actuated_[i]]];
+        q_[actuated_[i]] = std::clamp(home_[i] + u(rng_), j.lower, j.upper);
       }
-      ForwardKinematics(model_, q_.data(), Eigen::Isometry3d::Identity(), &poses_);
-      if (poses_[tip_].translation().z() >= config_.min_start_height && LinksAboveTable()) break;
-      AGRL_CHECK(attempt < 100000, "no start configuration with the gripper above the table");
+      ForwardKinematics(model_, q_.data(), config_.base, &poses_);
+      if (gripper().z() >= config_.min_start_height && LinksAboveTable() &&
+          !internal::InsideObstacle(scene_, centres_.data(), gripper()))
+        break;
+      if (attempt >= 100000)
+        throw SceneError(scene_.source + ": error: no start configuration within robot.start_spread " +
+                         std::to_string(config_.start_spread) + " rad of robot.home puts the tip " +
+                         std::to_string(config_.min_start_height) +
+                         " m above the table, every moving link above it and the tip outside the obstacles");
     }
     qd_.setZero();
     step_ = 0;
@@ -91,20 +103,22 @@ class ArmWorld final : public World {
 
   StepResult Step(const double* action) override {
     double limit = config_.max_joint_velocity;
-    for (int i = 0; i < 7; ++i) {
+    for (size_t i = 0; i < actuated_.size(); ++i) {
       double a = std::isfinite(action[i]) ? action[i] : 0.0;
-      cmd_[i] = std::clamp(a, -limit, limit);
+      cmd_[actuated_[i]] = std::clamp(a, -limit, limit);
     }
+    const int nd = model_.num_dofs;
     // Baxter's joint velocity servo runs at 1 kHz, far above our 20 Hz: the
     // commanded velocity takes effect at once (set on the multibody), and
     // the motors hold it against the arm's dynamic coupling in between.
-    for (int i = 0; i < 7; ++i) {
+    // Joints off the actuated list are commanded to rest: held where they are.
+    for (int i = 0; i < nd; ++i) {
       const Joint& j = model_.joints[model_.dof_joint[i]];
       double q = mb_->getJointPos(link_of_dof_[i]);
       mb_->setJointVel(link_of_dof_[i], std::clamp(cmd_[i], (j.lower - q) / dt_, (j.upper - q) / dt_));
     }
     for (int s = 0; s < substeps_; ++s) {
-      for (int i = 0; i < 7; ++i) {
+      for (int i = 0; i < nd; ++i) {
         // Keep inside the joint limits: no velocity that would cross one this substep.
         const Joint& j = model_.joints[model_.dof_joint[i]];
         double q = mb_->getJointPos(link_of_dof_[i]);
@@ -114,7 +128,7 @@ class ArmWorld final : public World {
       world_->stepSimulation(dt_, 0, dt_);
       // The motors' iterative solve can overshoot a limit by a milliradian:
       // hold every joint inside its limits (a hard stop).
-      for (int i = 0; i < 7; ++i) {
+      for (int i = 0; i < nd; ++i) {
         const Joint& j = model_.joints[model_.dof_joint[i]];
         double q = mb_->getJointPos(link_of_dof_[i]);
         if (q < j.lower || q > j.upper) {
@@ -126,42 +140,53 @@ class ArmWorld final : public World {
     ReadBulletState();
     ++step_;
     StepResult r;
-    r.terminated = gripper().z() < config_.table_margin;
-    r.truncated = step_ >= config_.horizon;
+    r.terminated = gripper().z() < scene_.table_margin;
+    r.truncated = step_ >= scene_.horizon;
     return r;
   }
 
   void Observe(double* obs) const override {
-    for (int i = 0; i < 7; ++i) obs[i] = q_[i];
+    const int n = static_cast<int>(actuated_.size());
+    for (int i = 0; i < n; ++i) obs[i] = q_[actuated_[i]];
     Eigen::Vector3d g = gripper();
-    for (int d = 0; d < kNumDisks; ++d)
-      for (int c = 0; c < 3; ++c) obs[7 + 3 * d + c] = disks_[d][c] - g[c];
+    for (size_t d = 0; d < centres_.size(); ++d)
+      for (int c = 0; c < 3; ++c) obs[n + 3 * d + c] = centres_[d][c] - g[c];
   }
 
   void Features(double* f) const override {
-    for (int i = 0; i < 7; ++i) f[i] = q_[i];
-    internal::WriteDiskFeatures(gripper(), disks_, f + 7);
+    const int n = static_cast<int>(actuated_.size());
+    for (int i = 0; i < n; ++i) f[i] = q_[actuated_[i]];
+    internal::WriteRegionFeatures(scene_, gripper(), centres_.data(), f + n);
   }
 
-  Eigen::Vector3d gripper() const override { return poses_[tip_].translation(); }
-  Eigen::Vector3d disk(int i) const override { return disks_[i]; }
+  Eigen::Vector3d gripper() const override {
+    return config_.tip_offset.isZero(0) ? poses_[tip_].translation() : Eigen::Vector3d(poses_[tip_] * config_.tip_offset);
+  }
+  Eigen::Vector3d region(int i) const override { return centres_[static_cast<size_t>(i)]; }
 
   std::vector<double> SaveState() const override {
     std::vector<double> s;
-    for (int i = 0; i < 7; ++i) s.push_back(q_[i]);
-    for (int i = 0; i < 7; ++i) s.push_back(qd_[i]);
-    for (int d = 0; d < kNumDisks; ++d)
-      for (int c = 0; c < 3; ++c) s.push_back(disks_[d][c]);
+    for (int d : actuated_) s.push_back(q_[d]);
+    for (int d : actuated_) s.push_back(qd_[d]);
+    for (const auto& c : centres_)
+      for (int k = 0; k < 3; ++k) s.push_back(c[k]);
     s.push_back(step_);
     return s;
   }
   void RestoreState(const std::vector<double>& s) override {
-    AGRL_CHECK(s.size() == 24, "arm state has 24 values");
-    for (int i = 0; i < 7; ++i) q_[i] = s[i], qd_[i] = s[7 + i];
-    for (int d = 0; d < kNumDisks; ++d)
-      for (int c = 0; c < 3; ++c) disks_[d][c] = s[14 + 3 * d + c];
-    step_ = static_cast<int>(s[23]);
-    ForwardKinematics(model_, q_.data(), Eigen::Isometry3d::Identity(), &poses_);
+    const size_t n = actuated_.size(), expected = 2 * n + 3 * centres_.size() + 1;
+    if (s.size() != expected)
+      throw SceneError(scene_.source + ": error: a state of this world has " + std::to_string(expected) +
+                       " values (" + std::to_string(n) + " joints, their velocities, " +
+                       std::to_string(centres_.size()) + " region centres, the step), got " +
+                       std::to_string(s.size()) + ": recorded in another scene?");
+    q_ = home_full_;
+    qd_.setZero();
+    for (size_t i = 0; i < n; ++i) q_[actuated_[i]] = s[i], qd_[actuated_[i]] = s[n + i];
+    for (size_t d = 0; d < centres_.size(); ++d)
+      for (int c = 0; c < 3; ++c) centres_[d][c] = s[2 * n + 3 * d + c];
+    step_ = static_cast<int>(s.back());
+    ForwardKinematics(model_, q_.data(), config_.base, &poses_);
     SetBulletState();
   }
 
@@ -169,8 +194,7 @@ class ArmWorld final : public World {
     SceneState s;
     s.link_poses = poses_;
     s.gripper = gripper();
-    for (int d = 0; d < kNumDisks; ++d) s.disks[d] = disks_[d];
-    s.disk_radius = config_.disk_radius;
+    s.regions = centres_;
     return s;
   }
 
@@ -199,10 +223,60 @@ class ArmWorld final : public World {
   }
 
   bool LinksAboveTable() const {
-    // Every link origin beyond the shoulder stays above the table top.
-    for (size_t l = 2; l < poses_.size(); ++l)
-      if (poses_[l].translation().z() < 0.03) return false;
+    // Every link origin that a joint moves stays above the table top.
+    for (size_t l = 0; l < poses_.size(); ++l)
+      if (!fixed_to_root_[l] && poses_[l].translation().z() < 0.03) return false;
     return true;
+  }
+
+  // The actuated dofs (by name, or the movable joints from the root to the
+  // tip) and the home configuration of every dof.
+  void ResolveJoints() {
+    fixed_to_root_.assign(model_.links.size(), 0);
+    fixed_to_root_[model_.root] = 1;
+    for (const Joint& j : model_.joints)
+      if (j.type == JointType::kFixed && fixed_to_root_[j.parent]) fixed_to_root_[j.child] = 1;
+    if (config_.joints.empty()) {
+      for (int l = tip_; model_.links[l].parent_joint >= 0; l = model_.joints[model_.links[l].parent_joint].parent)
+        if (model_.joints[model_.links[l].parent_joint].dof >= 0)
+          actuated_.insert(actuated_.begin(), model_.joints[model_.links[l].parent_joint].dof);
+    } else {
+      for (const std::string& name : config_.joints) {
+        int j = model_.FindJoint(name);
+        if (j < 0 || model_.joints[j].dof < 0) {
+          std::string movable;
+          for (const Joint& m : model_.joints)
+            if (m.dof >= 0) movable += (movable.empty() ? "" : ", ") + m.name;
+          throw SceneError(scene_.source + ": error: robot.joints: '" + name + "' is not a movable joint of " +
+                           config_.urdf + " (its movable joints: " + movable + ")");
+        }
+        if (std::find(actuated_.begin(), actuated_.end(), model_.joints[j].dof) != actuated_.end())
+          throw SceneError(scene_.source + ": error: robot.joints: '" + name + "' is listed twice");
+        actuated_.push_back(model_.joints[j].dof);
+      }
+    }
+    if (actuated_.empty())
+      throw SceneError(scene_.source + ": error: " + config_.urdf + " has no movable joint between its root and '" +
+                       config_.tip + "': nothing to actuate");
+    auto mid = [](const Joint& j) {
+      if (!std::isfinite(j.lower) || !std::isfinite(j.upper)) return 0.0;
+      return 0.5 * (j.lower + j.upper);
+    };
+    home_full_.setZero(model_.num_dofs);
+    for (int d = 0; d < model_.num_dofs; ++d) home_full_[d] = mid(model_.joints[model_.dof_joint[d]]);
+    if (!config_.home.empty() && config_.home.size() != actuated_.size())
+      throw SceneError(scene_.source + ": error: robot.home has " + std::to_string(config_.home.size()) +
+                       " values, the robot has " + std::to_string(actuated_.size()) + " actuated joints");
+    home_.resize(actuated_.size());
+    for (size_t i = 0; i < actuated_.size(); ++i) {
+      const Joint& j = model_.joints[model_.dof_joint[actuated_[i]]];
+      double h = config_.home.empty() ? mid(j) : config_.home[i];
+      if (h < j.lower || h > j.upper)
+        throw SceneError(scene_.source + ": error: robot.home: " + std::to_string(h) + " is outside the limits [" +
+                         std::to_string(j.lower) + ", " + std::to_string(j.upper) + "] of joint " + j.name);
+      home_[i] = h;
+      home_full_[actuated_[i]] = h;
+    }
   }
 
   void BuildBullet() {
@@ -218,17 +292,18 @@ class ArmWorld final : public World {
     world_->getSolverInfo().m_numIterations = config_.solver_iterations;
 
     // The table: a static box whose top is z = 0.
-    table_shape_ = std::make_unique<btBoxShape>(btVector3(0.6, 0.8, 0.05));
+    const TableSpec& t = scene_.table;
+    table_shape_ = std::make_unique<btBoxShape>(btVector3(t.size.x() / 2, t.size.y() / 2, 0.05));
     table_ = std::make_unique<btCollisionObject>();
     table_->setCollisionShape(table_shape_.get());
-    table_->setWorldTransform(btTransform(btQuaternion::getIdentity(), btVector3(0.75, 0.1, -0.05)));
+    table_->setWorldTransform(btTransform(btQuaternion::getIdentity(), btVector3(t.center.x(), t.center.y(), -0.05)));
     world_->addCollisionObject(table_.get(), 2, 1);
 
     const int n = static_cast<int>(model_.joints.size());
     const Link& root = model_.links[model_.root];
     mb_ = std::make_unique<btMultiBody>(n, std::max(root.mass, 1e-3), btVector3(1e-4, 1e-4, 1e-4),
                                         /*fixedBase=*/true, /*canSleep=*/false);
-    mb_->setBaseWorldTransform(btTransform::getIdentity());
+    mb_->setBaseWorldTransform(BtT(config_.base));
     link_of_dof_.assign(model_.num_dofs, -1);
     for (int i = 0; i < n; ++i) {
       const Joint& j = model_.joints[i];
@@ -320,13 +395,13 @@ class ArmWorld final : public World {
   }
 
   void SetBulletState() {
-    for (int i = 0; i < 7; ++i) {
+    for (int i = 0; i < model_.num_dofs; ++i) {
       mb_->setJointPos(link_of_dof_[i], q_[i]);
       mb_->setJointVel(link_of_dof_[i], qd_[i]);
     }
     mb_->clearForcesAndTorques();
     mb_->clearVelocities();
-    for (int i = 0; i < 7; ++i) mb_->setJointVel(link_of_dof_[i], qd_[i]);
+    for (int i = 0; i < model_.num_dofs; ++i) mb_->setJointVel(link_of_dof_[i], qd_[i]);
     scratch_q_.resize(mb_->getNumLinks() + 1);
     scratch_m_.resize(mb_->getNumLinks() + 1);
     mb_->forwardKinematics(scratch_q_, scratch_m_);
@@ -343,18 +418,23 @@ class ArmWorld final : public World {
 
   void ReadBulletState() {
     mb_->forwardKinematics(scratch_q_, scratch_m_);  // refresh Bullet's cached link poses
-    for (int i = 0; i < 7; ++i) {
+    for (int i = 0; i < model_.num_dofs; ++i) {
       q_[i] = mb_->getJointPos(link_of_dof_[i]);
       qd_[i] = mb_->getJointVel(link_of_dof_[i]);
     }
-    ForwardKinematics(model_, q_.data(), Eigen::Isometry3d::Identity(), &poses_);
+    ForwardKinematics(model_, q_.data(), config_.base, &poses_);
   }
 
  public:
   // Members in creation order; destroyed in reverse.
-  ArmWorldConfig config_;
+  SceneSpec scene_;
+  RobotSpec config_;
   RobotModel model_;
   int tip_ = -1;
+  std::vector<int> actuated_;          // model dof of each action component
+  std::vector<double> home_;           // of the actuated joints
+  Eigen::VectorXd home_full_;          // of every dof
+  std::vector<char> fixed_to_root_;    // per link
   int substeps_ = 12;
   double dt_ = 1.0 / 240;
   std::vector<std::string> obs_names_, feature_names_;
@@ -374,9 +454,8 @@ class ArmWorld final : public World {
   btAlignedObjectArray<btVector3> scratch_m_;
 
   std::mt19937_64 rng_;
-  Eigen::Vector3d disks_[kNumDisks];
-  Eigen::VectorXd q_, qd_;
-  double cmd_[7] = {0, 0, 0, 0, 0, 0, 0};
+  std::vector<Eigen::Vector3d> centres_;
+  Eigen::VectorXd q_, qd_, cmd_;  // every dof
   std::vector<Eigen::Isometry3d> poses_;
   int step_ = 0;
 
@@ -391,8 +470,6 @@ class ArmWorld final : public World {
 
 }  // namespace
 
-std::unique_ptr<World> MakeArmWorld(const ArmWorldConfig& config) {
-  return std::make_unique<ArmWorld>(config);
-}
+std::unique_ptr<World> MakeArmWorld(const SceneSpec& scene) { return std::make_unique<ArmWorld>(scene); }
 
 }  // namespace agrl::sim

@@ -11,6 +11,14 @@ namespace {
 double MinJerk(double tau) { return tau * tau * tau * (10 - 15 * tau + 6 * tau * tau); }
 double MinJerkRate(double tau) { return 30 * tau * tau * (1 - tau) * (1 - tau); }
 
+// Where the gripper goes to visit region i: above a disk's centre by
+// `hover`, the centre of a sphere or a box.
+Eigen::Vector3d Goal(const World& world, int i, const DemonstratorConfig& c) {
+  const RegionSpec& r = world.scene().regions[static_cast<size_t>(i)];
+  if (r.shape == RegionShape::kDisk) return world.region(i) + Eigen::Vector3d(0, 0, c.hover);
+  return world.region(i);
+}
+
 struct Segment {
   Eigen::Vector3d from, to;
   double duration;
@@ -43,8 +51,22 @@ Trajectory Demonstrate(World& world, uint64_t seed, RegionChooser& chooser,
   // ends on arrival, before its descent and dwell are over: 2.4, measured).
   const double visit_time = c.mean_duration / 2.4 * speed;
   const RobotModel* model = world.model();
-  Eigen::MatrixXd J(3, na), Jh(3, na), JJ(6, na);
+  Eigen::MatrixXd J(3, na), Jh(3, na), JJ(6, na), Jfull;
   std::vector<Eigen::Isometry3d> poses;
+  std::vector<double> config;
+  // The hand: the tip link's parent. When a fixed joint holds the tip, the
+  // demonstrator keeps the hand `lever` metres straight above the tip.
+  int tip = -1, hand = -1;
+  double lever = 0;
+  if (model != nullptr) {
+    tip = world.tip_link();
+    Jfull.resize(3, model->num_dofs);
+    int pj = model->links[tip].parent_joint;
+    if (pj >= 0 && model->joints[pj].type == JointType::kFixed) {
+      hand = model->joints[pj].parent;
+      lever = (model->joints[pj].origin * world.tip_offset()).norm();
+    }
+  }
   Eigen::Vector3d noise = Eigen::Vector3d::Zero();
   std::normal_distribution<double> gauss(0, 1);
 
@@ -64,7 +86,7 @@ Trajectory Demonstrate(World& world, uint64_t seed, RegionChooser& chooser,
       // Up and over to the new disk, then down into it, minimum jerk.
       current = target;
       Eigen::Vector3d p = world.gripper();
-      Eigen::Vector3d goal = world.disk(target) + Eigen::Vector3d(0, 0, c.hover);
+      Eigen::Vector3d goal = Goal(world, target, c);
       double lift = std::max({p.z(), goal.z(), c.travel_height * (0.8 + 0.4 * u01(rng))});
       Eigen::Vector3d above = goal;
       above.z() = lift;
@@ -94,7 +116,7 @@ Trajectory Demonstrate(World& world, uint64_t seed, RegionChooser& chooser,
     if (c.feedback) {
       // Aim at the hover point, lifted by up to travel_height while far from
       // it horizontally; saturate the speed.
-      Eigen::Vector3d p = world.gripper(), goal = world.disk(current) + Eigen::Vector3d(0, 0, c.hover);
+      Eigen::Vector3d p = world.gripper(), goal = Goal(world, current, c);
       double horizontal = (goal - p).head<2>().norm();
       Eigen::Vector3d aim = goal + Eigen::Vector3d(0, 0, std::min(c.travel_height, 0.5 * horizontal));
       v = c.feedback_gain * (aim - p);
@@ -112,27 +134,41 @@ Trajectory Demonstrate(World& world, uint64_t seed, RegionChooser& chooser,
     if (model == nullptr) {
       for (int k = 0; k < na; ++k) act[k] = v[k];
     } else {
-      // Damped least squares on [tip; a point 13 cm above it]: move the tip
-      // by v and keep the hand above it (the gripper pointing down).
-      std::vector<double> st = world.SaveState();
-      int tip = world.tip_link();
-      int hand = model->links[tip].parent_joint >= 0 ? model->joints[model->links[tip].parent_joint].parent : tip;
-      ForwardKinematics(*model, st.data(), Eigen::Isometry3d::Identity(), &poses);
-      Eigen::Vector3d ptip = poses[tip].translation(), phand = poses[hand].translation();
-      PointJacobian(*model, poses, tip, ptip, J);
-      PointJacobian(*model, poses, hand, phand, Jh);
-      Eigen::Vector3d up_err = (ptip + Eigen::Vector3d(0, 0, 0.13)) - phand;
-      Eigen::VectorXd e(6);
-      e.head<3>() = v;
-      e.tail<3>() = v + c.gain * up_err;
-      JJ << J, Jh;
-      Eigen::MatrixXd G = JJ * JJ.transpose() + c.damping * c.damping * Eigen::MatrixXd::Identity(6, 6);
-      Eigen::VectorXd qd = JJ.transpose() * G.ldlt().solve(e);
-      // Null space: drift towards the home posture, away from the limits.
-      const Eigen::Matrix<double, 7, 1> home = ArmHome();
-      Eigen::VectorXd q = Eigen::Map<const Eigen::VectorXd>(st.data(), na);
-      Eigen::MatrixXd N = Eigen::MatrixXd::Identity(na, na) - JJ.transpose() * G.ldlt().solve(JJ);
-      qd += N * (0.5 * (home - q));
+      // Damped least squares on the actuated joints' columns of [tip; its
+      // hand]: move the tip by v and keep the hand above it (the gripper
+      // pointing down) when the tip hangs from the hand by a fixed joint;
+      // the tip alone otherwise.
+      world.Configuration(&config);
+      const std::vector<int>& dofs = world.actuated_dofs();
+      ForwardKinematics(*model, config.data(), world.base(), &poses);
+      Eigen::Vector3d ptip = world.tip_offset().isZero(0) ? poses[tip].translation()
+                                                          : Eigen::Vector3d(poses[tip] * world.tip_offset());
+      PointJacobian(*model, poses, tip, ptip, Jfull);
+      for (int k = 0; k < na; ++k) J.col(k) = Jfull.col(dofs[static_cast<size_t>(k)]);
+      Eigen::VectorXd qd;
+      const Eigen::Map<const Eigen::VectorXd> home(world.home().data(), na);
+      Eigen::VectorXd q(na);
+      for (int k = 0; k < na; ++k) q[k] = config[static_cast<size_t>(dofs[static_cast<size_t>(k)])];
+      if (lever > 0) {
+        Eigen::Vector3d phand = poses[hand].translation();
+        PointJacobian(*model, poses, hand, phand, Jfull);
+        for (int k = 0; k < na; ++k) Jh.col(k) = Jfull.col(dofs[static_cast<size_t>(k)]);
+        Eigen::Vector3d up_err = (ptip + Eigen::Vector3d(0, 0, lever)) - phand;
+        Eigen::VectorXd e(6);
+        e.head<3>() = v;
+        e.tail<3>() = v + c.gain * up_err;
+        JJ << J, Jh;
+        Eigen::MatrixXd G = JJ * JJ.transpose() + c.damping * c.damping * Eigen::MatrixXd::Identity(6, 6);
+        qd = JJ.transpose() * G.ldlt().solve(e);
+        // Null space: drift towards the home posture, away from the limits.
+        Eigen::MatrixXd N = Eigen::MatrixXd::Identity(na, na) - JJ.transpose() * G.ldlt().solve(JJ);
+        qd += N.lazyProduct(0.5 * (home - q));  // coefficient by coefficient: the rounding the paper's runs had
+      } else {
+        Eigen::MatrixXd G = J * J.transpose() + c.damping * c.damping * Eigen::MatrixXd::Identity(3, 3);
+        qd = J.transpose() * G.ldlt().solve(v);
+        Eigen::MatrixXd N = Eigen::MatrixXd::Identity(na, na) - J.transpose() * G.ldlt().solve(J);
+        qd += N * (0.5 * (home - q));
+      }
       for (int k = 0; k < na; ++k) act[k] = qd[k];
     }
     double lim = world.action_limit();

@@ -1,12 +1,10 @@
-// A point robot among the three disks: 3-D position, velocity actions, no
-// physics; the same features as the arm world (without joints).
+// A point robot among a scene's regions: 3-D position, velocity actions,
+// no physics; the same features as the arm world (without joints).
 
 #include <algorithm>
 #include <cmath>
 #include <random>
 
-#include "fsa/internal/check.h"
-#include "sim/internal/disks.h"
 #include "sim/world.h"
 
 namespace agrl::sim {
@@ -14,30 +12,37 @@ namespace {
 
 class PointWorld final : public World {
  public:
-  explicit PointWorld(const PointWorldConfig& c) : config_(c) {
+  explicit PointWorld(const SceneSpec& scene) : scene_(scene), config_(scene.robot) {
     for (const char* a : {"gripper_x", "gripper_y", "gripper_z"}) obs_names_.push_back(a);
-    for (const auto& d : DiskNames())
-      for (const char* a : {"_x", "_y", "_z"}) obs_names_.push_back(d + a);
-    feature_names_ = internal::FeatureNames(0);
+    for (const auto& r : scene_.regions)
+      for (const char* a : {"_x", "_y", "_z"}) obs_names_.push_back(r.name + a);
+    feature_names_ = SceneFeatureNames(scene_, 0);
+    centres_.assign(scene_.regions.size(), Eigen::Vector3d::Zero());
     Reset(0);
   }
 
   std::string name() const override { return "point"; }
-  int observation_size() const override { return 12; }
+  const SceneSpec& scene() const override { return scene_; }
+  int observation_size() const override { return static_cast<int>(obs_names_.size()); }
   int action_size() const override { return 3; }
   double action_limit() const override { return config_.max_speed; }
   const std::vector<std::string>& observation_names() const override { return obs_names_; }
   const std::vector<std::string>& feature_names() const override { return feature_names_; }
   int step_count() const override { return step_; }
-  int horizon() const override { return config_.horizon; }
-  double control_period() const override { return 1.0 / config_.control_hz; }
+  int horizon() const override { return scene_.horizon; }
+  double control_period() const override { return 1.0 / scene_.control_hz; }
 
   void Reset(uint64_t seed) override {
     rng_.seed(seed);
-    internal::PlaceDisks(rng_, config_.disk_x, config_.disk_y, config_.min_disk_separation, disks_);
+    internal::PlaceRegions(scene_, rng_, centres_.data());
     std::uniform_real_distribution<double> ux(config_.lower.x(), config_.upper.x()),
-        uy(config_.lower.y(), config_.upper.y()), uz(0.12, config_.upper.z());
-    p_ = Eigen::Vector3d(ux(rng_), uy(rng_), uz(rng_));
+        uy(config_.lower.y(), config_.upper.y()), uz(config_.min_start_height, config_.upper.z());
+    for (int attempt = 0;; ++attempt) {
+      p_ = Eigen::Vector3d(ux(rng_), uy(rng_), uz(rng_));
+      if (!internal::InsideObstacle(scene_, centres_.data(), p_)) break;
+      if (attempt >= 100000)
+        throw SceneError(scene_.source + ": error: no start position of the point outside the obstacles");
+    }
     step_ = 0;
   }
 
@@ -50,56 +55,63 @@ class PointWorld final : public World {
     }
     ++step_;
     StepResult r;
-    r.terminated = config_.terminate_at_table && p_.z() < config_.table_margin;
-    r.truncated = step_ >= config_.horizon;
+    r.terminated = config_.terminate_at_table && p_.z() < scene_.table_margin;
+    r.truncated = step_ >= scene_.horizon;
     return r;
   }
 
   void Observe(double* obs) const override {
     for (int c = 0; c < 3; ++c) obs[c] = p_[c];
-    for (int d = 0; d < kNumDisks; ++d)
-      for (int c = 0; c < 3; ++c) obs[3 + 3 * d + c] = disks_[d][c] - p_[c];
+    for (size_t d = 0; d < centres_.size(); ++d)
+      for (int c = 0; c < 3; ++c) obs[3 + 3 * d + c] = centres_[d][c] - p_[c];
   }
-  void Features(double* f) const override { internal::WriteDiskFeatures(p_, disks_, f); }
+  void Features(double* f) const override { internal::WriteRegionFeatures(scene_, p_, centres_.data(), f); }
   Eigen::Vector3d gripper() const override { return p_; }
-  Eigen::Vector3d disk(int i) const override { return disks_[i]; }
+  Eigen::Vector3d region(int i) const override { return centres_[static_cast<size_t>(i)]; }
 
   std::vector<double> SaveState() const override {
     std::vector<double> s = {p_.x(), p_.y(), p_.z()};
-    for (int d = 0; d < kNumDisks; ++d)
-      for (int c = 0; c < 3; ++c) s.push_back(disks_[d][c]);
+    for (const auto& c : centres_)
+      for (int k = 0; k < 3; ++k) s.push_back(c[k]);
     s.push_back(step_);
     return s;
   }
   void RestoreState(const std::vector<double>& s) override {
-    AGRL_CHECK(s.size() == 13, "point state has 13 values");
+    const size_t expected = 3 + 3 * centres_.size() + 1;
+    if (s.size() != expected)
+      throw SceneError(scene_.source + ": error: a state of the point world has " + std::to_string(expected) +
+                       " values (the point, " + std::to_string(centres_.size()) + " region centres, the step), got " +
+                       std::to_string(s.size()) + ": recorded in another scene?");
     p_ = Eigen::Vector3d(s[0], s[1], s[2]);
-    for (int d = 0; d < kNumDisks; ++d)
-      for (int c = 0; c < 3; ++c) disks_[d][c] = s[3 + 3 * d + c];
-    step_ = static_cast<int>(s[12]);
+    for (size_t d = 0; d < centres_.size(); ++d)
+      for (int c = 0; c < 3; ++c) centres_[d][c] = s[3 + 3 * d + c];
+    step_ = static_cast<int>(s.back());
   }
 
   SceneState Scene() const override {
     SceneState s;
     s.gripper = p_;
-    for (int d = 0; d < kNumDisks; ++d) s.disks[d] = disks_[d];
-    s.disk_radius = config_.disk_radius;
+    s.regions = centres_;
     return s;
   }
 
  private:
-  PointWorldConfig config_;
+  SceneSpec scene_;
+  RobotSpec config_;
   std::vector<std::string> obs_names_, feature_names_;
   std::mt19937_64 rng_;
-  Eigen::Vector3d disks_[kNumDisks];
+  std::vector<Eigen::Vector3d> centres_;
   Eigen::Vector3d p_ = Eigen::Vector3d::Zero();
   int step_ = 0;
 };
 
 }  // namespace
 
-std::unique_ptr<World> MakePointWorld(const PointWorldConfig& config) {
-  return std::make_unique<PointWorld>(config);
+std::unique_ptr<World> MakePointWorld(const SceneSpec& scene) { return std::make_unique<PointWorld>(scene); }
+
+std::unique_ptr<World> MakeWorld(const SceneSpec& scene) {
+  if (scene.robot.type == RobotSpec::Type::kPoint) return MakePointWorld(scene);
+  return MakeArmWorld(scene);
 }
 
 }  // namespace agrl::sim

@@ -1,8 +1,9 @@
 #pragma once
-// The worlds a task runs in: the paper's arm on a table with three coloured
-// disks (Bullet), and a point robot among the same disks (no physics). Each
-// world owns its RNG, seeded at every Reset; same seed, same trajectory, bit
-// for bit. Frames: world, z up, the table top at z = 0; metres, radians.
+// The worlds a task runs in, built from a scene (sim/scene.h): a URDF robot
+// on a table among named regions (Bullet), or a point robot among them (no
+// physics). Each world owns its RNG, seeded at every Reset; same seed, same
+// trajectory, bit for bit. Frames: world, z up, the table top at z = 0;
+// metres, radians.
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -12,14 +13,9 @@
 #include <vector>
 
 #include "sim/model.h"
+#include "sim/scene.h"
 
 namespace agrl::sim {
-
-inline constexpr int kNumDisks = 3;
-/// "red", "green", "blue".
-const std::vector<std::string>& DiskNames();
-/// Linear RGB colour of disk i.
-Eigen::Vector4f DiskColor(int i);
 
 /// Why an episode ended.
 struct StepResult {
@@ -32,15 +28,16 @@ struct StepResult {
 struct SceneState {
   std::vector<Eigen::Isometry3d> link_poses;  ///< per model link (empty for the point world)
   Eigen::Vector3d gripper = Eigen::Vector3d::Zero();
-  Eigen::Vector3d disks[kNumDisks];
-  double disk_radius = 0.05;
+  std::vector<Eigen::Vector3d> regions;  ///< centres, in the scene's order
 };
 
 class World {
  public:
   virtual ~World() = default;
 
-  virtual std::string name() const = 0;  ///< "arm" or "point"
+  virtual std::string name() const = 0;  ///< "arm" (a URDF robot) or "point"
+  /// What the world was built from.
+  virtual const SceneSpec& scene() const = 0;
   virtual int observation_size() const = 0;
   virtual int action_size() const = 0;
   /// Per-component action bound: actions are clipped to [-limit, limit].
@@ -62,9 +59,13 @@ class World {
 
   /// The gripper (end effector) position in the world frame.
   virtual Eigen::Vector3d gripper() const = 0;
-  virtual Eigen::Vector3d disk(int i) const = 0;
+  /// The centre of region i (the scene's order) in this episode.
+  virtual Eigen::Vector3d region(int i) const = 0;
+  int num_regions() const { return static_cast<int>(scene().regions.size()); }
 
-  /// The full state (robot, disks, step counter) and its restoration.
+  /// The full state (actuated joints and their velocities or the point,
+  /// region centres, step counter) and its restoration (SceneError when
+  /// the size is wrong).
   virtual std::vector<double> SaveState() const = 0;
   virtual void RestoreState(const std::vector<double>& state) = 0;
 
@@ -72,59 +73,38 @@ class World {
   /// The robot model (nullptr for the point world) and its gripper link.
   virtual const RobotModel* model() const { return nullptr; }
   virtual int tip_link() const { return -1; }
+  /// The gripper point in the tip link's frame.
+  virtual Eigen::Vector3d tip_offset() const { return Eigen::Vector3d::Zero(); }
+  /// The model's full configuration (every dof, held joints included).
+  virtual void Configuration(std::vector<double>* q) const { q->clear(); }
+  /// The model dof of each action component (empty for the point world).
+  virtual const std::vector<int>& actuated_dofs() const {
+    static const std::vector<int> none;
+    return none;
+  }
+  /// The home configuration of the actuated joints (empty for the point world).
+  virtual const std::vector<double>& home() const { return actuated_dofs_home_none(); }
+  /// The robot's root pose in the world.
+  virtual Eigen::Isometry3d base() const { return Eigen::Isometry3d::Identity(); }
   /// The physics engine's own link poses (link -> world), to check the
   /// model's kinematics against; empty for the point world.
   virtual std::vector<Eigen::Isometry3d> PhysicsLinkPoses() const { return {}; }
 
   /// Seconds per control step.
   virtual double control_period() const = 0;
+
+ private:
+  static const std::vector<double>& actuated_dofs_home_none() {
+    static const std::vector<double> none;
+    return none;
+  }
 };
 
-/// The arm world's parameters, with the paper's defaults.
-struct ArmWorldConfig {
-  std::string urdf = "assets/robots/baxter_arm/baxter_arm.urdf";
-  std::string tip_link = "gripper_tip";
-  double control_hz = 20;
-  double physics_hz = 240;
-  int horizon = 100;
-  double max_joint_velocity = 1.0;  ///< rad/s: the action clip
-  /// Reset when the gripper is lower than this above the table (m). The
-  /// disks lie on the table and the predicates ask for 5 cm: 1 cm leaves
-  /// them reachable.
-  double table_margin = 0.01;
-  double disk_radius = 0.05;
-  double min_disk_separation = 0.14;  ///< between disk centres (m)
-  Eigen::Vector2d disk_x{0.50, 0.85};  ///< sampling box on the table (m)
-  Eigen::Vector2d disk_y{-0.15, 0.40};
-  /// Initial joints: home +- spread (rad), inside the limits, gripper above
-  /// the table by at least min_start_height.
-  double start_spread = 0.45;
-  double min_start_height = 0.12;
-  int solver_iterations = 4;  // measured: worst velocity error 2.5 % (10 iterations: 1.1 %, 13 % slower)
-  double motor_max_impulse = 50;  ///< per joint, per physics step (N m s)
-};
-
-struct PointWorldConfig {
-  double control_hz = 20;
-  int horizon = 100;
-  double max_speed = 0.5;  ///< m/s per axis: the action clip
-  /// The point rests on the table (z >= 0) instead of ending the episode
-  /// there, unless this is set: the arm world's rule, off for quick experiments.
-  bool terminate_at_table = false;
-  double table_margin = 0.01;
-  double disk_radius = 0.05;
-  double min_disk_separation = 0.14;
-  Eigen::Vector2d disk_x{0.50, 0.85};
-  Eigen::Vector2d disk_y{-0.15, 0.40};
-  Eigen::Vector3d lower{0.3, -0.35, 0.0};  ///< the box the point stays in
-  Eigen::Vector3d upper{1.05, 0.6, 0.6};
-};
-
-/// The paper's arm world. Throws ModelError when the URDF cannot be used.
-std::unique_ptr<World> MakeArmWorld(const ArmWorldConfig& config = {});
-std::unique_ptr<World> MakePointWorld(const PointWorldConfig& config = {});
-
-/// The arm's home configuration (gripper down over the table).
-Eigen::Matrix<double, 7, 1> ArmHome();
+/// The world of a scene: the URDF robot's (Bullet) or the point robot's.
+/// SceneError when the scene cannot be built (ModelError for the URDF).
+std::unique_ptr<World> MakeWorld(const SceneSpec& scene);
+/// The two kinds MakeWorld chooses from by scene.robot.type.
+std::unique_ptr<World> MakeArmWorld(const SceneSpec& scene);
+std::unique_ptr<World> MakePointWorld(const SceneSpec& scene);
 
 }  // namespace agrl::sim

@@ -1,4 +1,5 @@
 # Task 2 of the paper: visit red, green and blue, in any order.
+scene: ../scenes/paper.yaml
 env: arm
 horizon: 100
 epsilon: 0.05    # region radius (m): the predicates below and the shaped-reward baseline

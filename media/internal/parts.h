@@ -27,9 +27,19 @@ class WorldScene {
     Eigen::Isometry3d local;
     render::Material material;
   };
+  // A piece of a region's picture, placed relative to its centre.
+  struct RegionPart {
+    int mesh;
+    int region;
+    Eigen::Isometry3d local;
+    Eigen::Vector3f scale;
+    render::Material material;
+    bool casts_shadow;
+  };
   std::vector<Part> robot_, fixed_;
+  std::vector<RegionPart> regions_;
   std::vector<uint8_t> fixed_links_;  // per link: never moves
-  int disk_mesh_ = -1, point_mesh_ = -1;
+  int point_mesh_ = -1;
 };
 
 /// DejaVu Sans through OpenCV's freetype module.

@@ -29,7 +29,7 @@ TEST(Demonstrator, SucceedsOnFiftySeeds) {
     for (const char* task_file : {"assets/tasks/task1.yaml", "assets/tasks/task2.yaml"}) {
       Task task = LoadTask(Src(task_file), world->feature_names());
       fsa::Automaton a = fsa::Automaton::Build(task.formula());
-      AutomatonChooser chooser(a, world->feature_names());
+      AutomatonChooser chooser(a, world->scene(), world->feature_names());
       int ok = 0;
       double seconds = 0;
       std::vector<int> first_disk(3, 0);
@@ -71,7 +71,7 @@ TEST(Demonstrator, ShortestOrderTakesTheShortestTour) {
   };
   Task task = LoadTask(Src("assets/tasks/task2.yaml"), names);
   fsa::Automaton a = fsa::Automaton::Build(task.formula());
-  AutomatonChooser chooser(a, names, DiskOrder::kShortest);
+  AutomatonChooser chooser(a, world->scene(), names, DiskOrder::kShortest);
   sim::DemonstratorConfig dc;
   dc.feedback = true;
   int shortest = 0, satisfied = 0;
@@ -82,13 +82,13 @@ TEST(Demonstrator, ShortestOrderTakesTheShortestTour) {
     std::vector<int> visited;
     for (int t = 0; t < tr.features.rows(); ++t)
       for (int d = 0; d < 3; ++d)
-        if (tr.features(t, index("dist_" + sim::DiskNames()[d])) < 0.05 &&
+        if (tr.features(t, index("dist_" + world->scene().regions[d].name)) < 0.05 &&
             std::find(visited.begin(), visited.end(), d) == visited.end())
           visited.push_back(d);
     // Disk centres relative to the gripper's start.
     std::vector<Eigen::Vector3d> disk(3);
     for (int d = 0; d < 3; ++d)
-      for (int k = 0; k < 3; ++k) disk[d][k] = tr.features(0, index(sim::DiskNames()[d] + "_x") + k);
+      for (int k = 0; k < 3; ++k) disk[d][k] = tr.features(0, index(world->scene().regions[d].name + "_x") + k);
     std::vector<int> order = {0, 1, 2}, best;
     double best_length = 1e9;
     do {
@@ -111,7 +111,7 @@ TEST(Demonstrator, FeedbackKeepsTheMinimumSpeed) {
   std::unique_ptr<sim::World> world = MakeWorld("point", 100000);
   Task task = LoadTask(Src("assets/tasks/task1.yaml"), world->feature_names());
   fsa::Automaton a = fsa::Automaton::Build(task.formula());
-  AutomatonChooser chooser(a, world->feature_names(), DiskOrder::kFixed);
+  AutomatonChooser chooser(a, world->scene(), world->feature_names(), DiskOrder::kFixed);
   sim::DemonstratorConfig dc;
   dc.feedback = true;
   dc.noise = 0;
@@ -223,7 +223,7 @@ TEST_F(DemoCli, TaskFileErrorsAreLocated) {
   std::string t = Write("t.yaml", "env: arm\nformula: F (red & F purple)\npredicates:\n  red: \"dist_red < 0.05\"\n");
   RunResult r = Agrl({"rollout", "--task", t, "--csv", dir_ + "/x.csv"});
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_EQ(r.err, t + ":2:21: error: unknown predicate 'purple' (defined: red)\nF (red & F purple)\n"
+  EXPECT_EQ(r.err, t + ":2:21: error: unknown predicate 'purple' (defined: red green blue)\nF (red & F purple)\n"
                        "           ^~~~~~\n");
   std::string e = Write("e.yaml", "env: moon\nformula: F red\npredicates:\n  red: \"dist_red < 0.05\"\n");
   r = Agrl({"rollout", "--task", e, "--csv", dir_ + "/x.csv"});

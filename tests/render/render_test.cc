@@ -98,13 +98,13 @@ TEST(Render, MovingADiskChangesOnlyPixelsNearIt) {
   media::Recorder rec(*arm.world, arm.automaton, o);
   render::Image before = rec.View(*arm.world);
   std::vector<double> s = arm.world->SaveState();
-  Eigen::Vector3d old_disk = arm.world->disk(0);
+  Eigen::Vector3d old_disk = arm.world->region(0);
   s[14] += 0.04;  // red disk x += 4 cm
   arm.world->RestoreState(s);
   render::Image after = rec.View(*arm.world);
   render::Camera cam = media::NamedCamera("iso");
   Eigen::Vector2f p0 = render::ProjectToPixel(cam, after.width, after.height, old_disk.cast<float>());
-  Eigen::Vector2f p1 = render::ProjectToPixel(cam, after.width, after.height, arm.world->disk(0).cast<float>());
+  Eigen::Vector2f p1 = render::ProjectToPixel(cam, after.width, after.height, arm.world->region(0).cast<float>());
   int changed = 0, far = 0;
   for (int y = 0; y < after.height; ++y)
     for (int x = 0; x < after.width; ++x) {

@@ -11,10 +11,9 @@ namespace agrl::sim {
 namespace {
 
 std::unique_ptr<World> Arm() {
-  ArmWorldConfig c;
-  c.urdf = testing::SourceDir() + "/" + c.urdf;
-  return MakeArmWorld(c);
+  return MakeWorld(PaperScene(RobotSpec::Type::kUrdf, testing::SourceDir() + "/assets/robots/baxter_arm/baxter_arm.urdf"));
 }
+std::unique_ptr<World> Point() { return MakeWorld(PaperScene(RobotSpec::Type::kPoint)); }
 
 // One episode of seeded random actions, as the rows of features.
 std::vector<std::vector<double>> Episode(World& w, uint64_t seed) {
@@ -33,7 +32,7 @@ std::vector<std::vector<double>> Episode(World& w, uint64_t seed) {
 }
 
 TEST(World, SameSeedIsBitIdenticalDifferentSeedsDiffer) {
-  for (auto make : {+[] { return Arm(); }, +[] { return MakePointWorld(); }}) {
+  for (auto make : {+[] { return Arm(); }, +[] { return Point(); }}) {
     std::unique_ptr<World> a = make(), b = make();
     auto ea = Episode(*a, 7);
     Episode(*b, 3);  // a different history first must not matter
@@ -57,13 +56,13 @@ TEST(World, ObservationsAndFeatures) {
   w->Observe(obs.data());
   w->Features(f.data());
   Eigen::Vector3d g = w->gripper();
-  for (int d = 0; d < kNumDisks; ++d) {
-    Eigen::Vector3d rel = w->disk(d) - g;
+  for (int d = 0; d < w->num_regions(); ++d) {
+    Eigen::Vector3d rel = w->region(d) - g;
     EXPECT_DOUBLE_EQ(obs[7 + 3 * d], rel.x());
     EXPECT_DOUBLE_EQ(f[7 + d], rel.norm());
   }
   EXPECT_DOUBLE_EQ(f[22], g.z());
-  EXPECT_EQ(MakePointWorld()->observation_size(), 12);
+  EXPECT_EQ(Point()->observation_size(), 12);
 }
 
 TEST(World, KinematicsMatchBulletsLinkPoses) {
@@ -128,15 +127,15 @@ TEST(World, VelocityTrackingWithinFivePercent) {
 }
 
 TEST(World, DisksApartOnTheTableAndStartAboveIt) {
-  for (auto make : {+[] { return Arm(); }, +[] { return MakePointWorld(); }}) {
+  for (auto make : {+[] { return Arm(); }, +[] { return Point(); }}) {
     std::unique_ptr<World> w = make();
     for (int seed = 0; seed < 200; ++seed) {
       w->Reset(seed);
-      for (int d = 0; d < kNumDisks; ++d) {
-        EXPECT_DOUBLE_EQ(w->disk(d).z(), 0.0);
-        EXPECT_GE(w->disk(d).x(), 0.5);
-        EXPECT_LE(w->disk(d).x(), 0.85);
-        for (int e = 0; e < d; ++e) EXPECT_GE((w->disk(d) - w->disk(e)).norm(), 0.14);
+      for (int d = 0; d < w->num_regions(); ++d) {
+        EXPECT_DOUBLE_EQ(w->region(d).z(), 0.0);
+        EXPECT_GE(w->region(d).x(), 0.5);
+        EXPECT_LE(w->region(d).x(), 0.85);
+        for (int e = 0; e < d; ++e) EXPECT_GE((w->region(d) - w->region(e)).norm(), 0.14);
       }
       EXPECT_GE(w->gripper().z(), 0.12) << w->name() << " seed " << seed;
     }
@@ -144,9 +143,9 @@ TEST(World, DisksApartOnTheTableAndStartAboveIt) {
 }
 
 TEST(World, TableTerminatesAndHorizonTruncates) {
-  PointWorldConfig c;
-  c.terminate_at_table = true;
-  std::unique_ptr<World> p = MakePointWorld(c);
+  SceneSpec c = PaperScene(RobotSpec::Type::kPoint);
+  c.robot.terminate_at_table = true;
+  std::unique_ptr<World> p = MakeWorld(c);
   p->Reset(1);
   double down[3] = {0, 0, -0.5};
   StepResult r;
@@ -162,7 +161,7 @@ TEST(World, TableTerminatesAndHorizonTruncates) {
   EXPECT_TRUE(r.truncated);
   EXPECT_FALSE(r.terminated);
   // By default the point rests on the table instead.
-  std::unique_ptr<World> q = MakePointWorld();
+  std::unique_ptr<World> q = Point();
   q->Reset(1);
   for (int t = 0; t < 30; ++t) ASSERT_FALSE(q->Step(down).terminated);
   EXPECT_DOUBLE_EQ(q->gripper().z(), 0.0);

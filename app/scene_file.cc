@@ -1,0 +1,355 @@
+#include "app/scene_file.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <filesystem>
+#include <set>
+
+#include "app/io.h"
+#include "app/worlds.h"
+
+namespace agrl::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+class Reader {
+ public:
+  explicit Reader(std::string file) : file_(std::move(file)) {}
+
+  std::string Where(const YAML::Node& n) const {
+    return file_ + ":" + std::to_string(n.Mark().line + 1) + ":" + std::to_string(n.Mark().column + 1);
+  }
+  [[noreturn]] void Fail(const YAML::Node& n, const std::string& what) const {
+    throw InputError(Where(n) + ": error: " + what);
+  }
+
+  // Every key of `map` must be one of `keys`.
+  void Keys(const YAML::Node& map, const std::string& what, const std::vector<std::string>& keys) const {
+    if (!map.IsMap()) Fail(map, what + " must be a mapping");
+    for (const auto& kv : map) {
+      std::string k = kv.first.Scalar();
+      if (std::find(keys.begin(), keys.end(), k) == keys.end()) {
+        std::string list;
+        for (const auto& v : keys) list += (list.empty() ? "" : ", ") + v;
+        Fail(kv.first, "unknown key '" + k + "' in " + what + " (expected one of: " + list + ")");
+      }
+    }
+  }
+
+  double Number(const YAML::Node& n, const std::string& key) const {
+    if (!n.IsScalar()) Fail(n, key + ": expected a number");
+    const std::string& s = n.Scalar();
+    char* end = nullptr;
+    double v = std::strtod(s.c_str(), &end);
+    if (s.empty() || end != s.c_str() + s.size()) Fail(n, key + ": expected a number, got '" + s + "'");
+    if (!std::isfinite(v)) Fail(n, key + ": expected a finite number, got '" + s + "'");
+    return v;
+  }
+  double Positive(const YAML::Node& n, const std::string& key) const {
+    double v = Number(n, key);
+    if (!(v > 0)) Fail(n, key + ": expected a positive number, got " + n.Scalar());
+    return v;
+  }
+  double NonNegative(const YAML::Node& n, const std::string& key) const {
+    double v = Number(n, key);
+    if (v < 0) Fail(n, key + ": expected a number >= 0, got " + n.Scalar());
+    return v;
+  }
+  int Integer(const YAML::Node& n, const std::string& key, int lo) const {
+    double v = Number(n, key);
+    if (v != std::floor(v) || v < lo || v > 1e9)
+      Fail(n, key + ": expected an integer >= " + std::to_string(lo) + ", got " + n.Scalar());
+    return static_cast<int>(v);
+  }
+  bool Bool(const YAML::Node& n, const std::string& key) const {
+    if (n.IsScalar()) {
+      if (n.Scalar() == "true") return true;
+      if (n.Scalar() == "false") return false;
+    }
+    Fail(n, key + ": expected true or false");
+  }
+  std::string String(const YAML::Node& n, const std::string& key) const {
+    if (!n.IsScalar() || n.Scalar().empty()) Fail(n, key + ": expected a string");
+    return n.Scalar();
+  }
+  std::vector<double> Numbers(const YAML::Node& n, const std::string& key, size_t lo, size_t hi) const {
+    std::string count = lo == hi ? std::to_string(lo) : std::to_string(lo) + " to " + std::to_string(hi);
+    if (!n.IsSequence() || n.size() < lo || n.size() > hi)
+      Fail(n, key + ": expected a list of " + count + " numbers, e.g. [" + std::string(lo >= 3 ? "0, 0, 0" : "0, 0") + "]");
+    std::vector<double> v;
+    for (const auto& e : n) v.push_back(Number(e, key));
+    return v;
+  }
+  Eigen::Vector3d Vec3(const YAML::Node& n, const std::string& key) const {
+    std::vector<double> v = Numbers(n, key, 3, 3);
+    return {v[0], v[1], v[2]};
+  }
+  Eigen::Vector2d Range(const YAML::Node& n, const std::string& key) const {
+    std::vector<double> v = Numbers(n, key, 2, 2);
+    if (v[0] > v[1]) Fail(n, key + ": expected [low, high] with low <= high, got [" + n[0].Scalar() + ", " + n[1].Scalar() + "]");
+    return {v[0], v[1]};
+  }
+  std::vector<std::string> Strings(const YAML::Node& n, const std::string& key) const {
+    if (!n.IsSequence()) Fail(n, key + ": expected a list of names");
+    std::vector<std::string> v;
+    for (const auto& e : n) v.push_back(String(e, key));
+    return v;
+  }
+
+  const std::string& file() const { return file_; }
+
+ private:
+  std::string file_;
+};
+
+// A colour: [r, g, b] linear in [0, 1], or "#rrggbb" (sRGB, as on the web).
+Eigen::Vector3f Color(const Reader& in, const YAML::Node& n) {
+  if (n.IsScalar()) {
+    const std::string& s = n.Scalar();
+    auto hex = [](char c) {
+      if (c >= '0' && c <= '9') return c - '0';
+      if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+      if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+      return -1;
+    };
+    bool ok = s.size() == 7 && s[0] == '#';
+    for (size_t i = 1; ok && i < 7; ++i) ok = hex(s[i]) >= 0;
+    if (!ok) in.Fail(n, "color: expected \"#rrggbb\" or [r, g, b] in [0, 1], got '" + s + "'");
+    Eigen::Vector3f c;
+    for (int k = 0; k < 3; ++k) {
+      float srgb = static_cast<float>(hex(s[1 + 2 * k]) * 16 + hex(s[2 + 2 * k])) / 255.0f;
+      c[k] = srgb <= 0.04045f ? srgb / 12.92f : std::pow((srgb + 0.055f) / 1.055f, 2.4f);
+    }
+    return c;
+  }
+  std::vector<double> v = in.Numbers(n, "color", 3, 3);
+  for (size_t k = 0; k < 3; ++k)
+    if (v[k] < 0 || v[k] > 1) in.Fail(n[k], "color: expected components in [0, 1] (linear RGB), got " + n[k].Scalar());
+  return Eigen::Vector3d(v[0], v[1], v[2]).cast<float>();
+}
+
+bool IsIdentifier(const std::string& s) {
+  if (s.empty() || !(std::isalpha(static_cast<unsigned char>(s[0])) || s[0] == '_')) return false;
+  for (char c : s)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_')) return false;
+  return true;
+}
+
+sim::RegionSpec ParseRegion(const Reader& in, const YAML::Node& n, const sim::SceneSpec& scene) {
+  in.Keys(n, "a region", {"name", "shape", "radius", "size", "color", "at", "sample", "role"});
+  sim::RegionSpec r;
+  if (!n["name"]) in.Fail(n, "a region needs a name, e.g. {name: red, shape: disk, at: [0.7, 0.1]}");
+  r.name = in.String(n["name"], "name");
+  // Names become features (dist_<name>, <name>_x) and predicates.
+  static const std::set<std::string> reserved = {"F", "G", "X", "U", "R", "W", "M", "true", "false",
+                                                 "gripper", "height", "eventually", "always", "until", "next"};
+  if (!IsIdentifier(r.name))
+    in.Fail(n["name"], "name: '" + r.name + "' is not a plain name (letters, digits and _, not starting with a digit)");
+  if (reserved.count(r.name) || (r.name.size() > 1 && r.name[0] == 'j' &&
+                                 r.name.find_first_not_of("0123456789", 1) == std::string::npos))
+    in.Fail(n["name"], "name: '" + r.name + "' is reserved (an operator, a constant or a robot feature)");
+  if (scene.FindRegion(r.name) >= 0) in.Fail(n["name"], "name: a second region named '" + r.name + "'");
+  std::string shape = n["shape"] ? in.String(n["shape"], "shape") : "disk";
+  if (shape == "disk") {
+    r.shape = sim::RegionShape::kDisk;
+  } else if (shape == "sphere") {
+    r.shape = sim::RegionShape::kSphere;
+  } else if (shape == "box") {
+    r.shape = sim::RegionShape::kBox;
+  } else {
+    in.Fail(n["shape"], "shape: expected disk, sphere or box, got '" + shape + "'");
+  }
+  if (r.shape == sim::RegionShape::kBox) {
+    if (n["radius"]) in.Fail(n["radius"], "radius: a box has a size [x, y, z], not a radius");
+    if (!n["size"]) in.Fail(n, "region '" + r.name + "': a box needs size: [x, y, z] (m)");
+    r.size = in.Vec3(n["size"], "size");
+    for (int k = 0; k < 3; ++k)
+      if (!(r.size[k] > 0)) in.Fail(n["size"], "size: expected positive extents (m)");
+  } else {
+    if (n["size"]) in.Fail(n["size"], "size: a " + shape + " has a radius, not a size");
+    r.radius = n["radius"] ? in.Positive(n["radius"], "radius") : 0.05;
+  }
+  if (n["color"]) r.color = Color(in, n["color"]);
+  if (n["role"]) {
+    std::string role = in.String(n["role"], "role");
+    if (role == "obstacle") {
+      r.role = sim::RegionRole::kObstacle;
+    } else if (role != "target") {
+      in.Fail(n["role"], "role: expected target or obstacle, got '" + role + "'");
+    }
+  }
+  const bool disk = r.shape == sim::RegionShape::kDisk;
+  if (n["at"] && n["sample"]) in.Fail(n["sample"], "region '" + r.name + "': give at or sample, not both");
+  if (!n["at"] && !n["sample"])
+    in.Fail(n, "region '" + r.name + "': needs at: [x, y" + std::string(disk ? "" : ", z") +
+                   "] or sample: {x: [lo, hi], y: [lo, hi]" + std::string(disk ? "" : ", z: [lo, hi]") + "}");
+  if (n["at"]) {
+    std::vector<double> at = in.Numbers(n["at"], "at", disk ? 2 : 3, 3);
+    if (disk && at.size() == 3 && at[2] != 0) in.Fail(n["at"], "at: a disk lies on the table (z = 0)");
+    r.at = Eigen::Vector3d(at[0], at[1], at.size() == 3 ? at[2] : 0.0);
+  } else {
+    const YAML::Node& s = n["sample"];
+    in.Keys(s, "sample", disk ? std::vector<std::string>{"x", "y"} : std::vector<std::string>{"x", "y", "z"});
+    if (!s["x"] || !s["y"] || (!disk && !s["z"]))
+      in.Fail(s, std::string("sample: expected {x: [lo, hi], y: [lo, hi]") + (disk ? "" : ", z: [lo, hi]") + "}");
+    r.sampled = true;
+    Eigen::Vector2d x = in.Range(s["x"], "sample.x"), y = in.Range(s["y"], "sample.y");
+    Eigen::Vector2d z = disk ? Eigen::Vector2d::Zero() : in.Range(s["z"], "sample.z");
+    r.sample_lo = Eigen::Vector3d(x[0], y[0], z[0]);
+    r.sample_hi = Eigen::Vector3d(x[1], y[1], z[1]);
+  }
+  // On the table (disks) and above it (the rest).
+  const sim::TableSpec& t = scene.table;
+  Eigen::Vector3d lo = r.sampled ? r.sample_lo : r.at, hi = r.sampled ? r.sample_hi : r.at;
+  const YAML::Node& where = n["at"] ? n["at"] : n["sample"];
+  if (disk) {
+    Eigen::Vector2d tlo = t.center - t.size / 2, thi = t.center + t.size / 2;
+    if (lo.x() - r.radius < tlo.x() || hi.x() + r.radius > thi.x() || lo.y() - r.radius < tlo.y() ||
+        hi.y() + r.radius > thi.y())
+      in.Fail(where, "region '" + r.name + "': the disk must lie on the table (x in [" + std::to_string(tlo.x()) +
+                         ", " + std::to_string(thi.x()) + "], y in [" + std::to_string(tlo.y()) + ", " +
+                         std::to_string(thi.y()) + "])");
+  } else if (lo.z() < 0) {
+    in.Fail(where, "region '" + r.name + "': below the table top (z < 0)");
+  }
+  return r;
+}
+
+}  // namespace
+
+std::string PaperArmUrdf() { return AssetPath("assets/robots/baxter_arm/baxter_arm.urdf"); }
+
+sim::SceneSpec ParseScene(const YAML::Node& node, const std::string& file, const std::string& base_dir) {
+  Reader in(file);
+  if (!node.IsMap()) in.Fail(node, "a scene must be a mapping with robot, table and regions");
+  in.Keys(node, "the scene", {"robot", "table", "regions", "min_separation", "control_hz", "table_margin"});
+  sim::SceneSpec s = sim::PaperScene(sim::RobotSpec::Type::kUrdf, PaperArmUrdf());
+  s.source = file;
+  s.regions.clear();
+  auto rel = [&](const std::string& p) { return fs::path(p).is_absolute() ? p : (fs::path(base_dir) / p).string(); };
+  if (const YAML::Node& r = node["robot"]) {
+    in.Keys(r, "robot", {"type", "urdf", "package_paths", "tip", "tip_offset", "base", "joints", "home",
+                         "start_spread", "min_start_height", "max_joint_velocity", "physics_hz", "solver_iterations",
+                         "motor_max_impulse", "max_speed", "bounds", "terminate_at_table"});
+    sim::RobotSpec& rb = s.robot;
+    std::string type = r["type"] ? in.String(r["type"], "robot.type") : (r["urdf"] ? "urdf" : "");
+    if (type.empty()) in.Fail(r, "robot: expected urdf: FILE or type: point");
+    const std::vector<std::string> urdf_keys = {"urdf", "package_paths", "tip", "tip_offset", "base", "joints", "home",
+                                                "start_spread", "max_joint_velocity", "physics_hz",
+                                                "solver_iterations", "motor_max_impulse"};
+    const std::vector<std::string> point_keys = {"max_speed", "bounds", "terminate_at_table"};
+    if (type == "point") {
+      rb = sim::RobotSpec();
+      rb.type = sim::RobotSpec::Type::kPoint;
+      for (const auto& k : urdf_keys)
+        if (r[k]) in.Fail(r[k], "robot." + k + ": the point robot has no " + k + " (it takes max_speed, bounds, terminate_at_table)");
+      if (r["max_speed"]) rb.max_speed = in.Positive(r["max_speed"], "robot.max_speed");
+      if (const YAML::Node& b = r["bounds"]) {
+        in.Keys(b, "robot.bounds", {"x", "y", "z"});
+        for (int k = 0; k < 3; ++k) {
+          const char* axis[] = {"x", "y", "z"};
+          if (!b[axis[k]]) continue;
+          Eigen::Vector2d v = in.Range(b[axis[k]], std::string("robot.bounds.") + axis[k]);
+          rb.lower[k] = v[0];
+          rb.upper[k] = v[1];
+        }
+        if (rb.lower.z() < 0) in.Fail(b, "robot.bounds.z: the point stays above the table (z >= 0)");
+        if (rb.upper.z() < rb.min_start_height)
+          in.Fail(b, "robot.bounds.z: the point starts at least " + std::to_string(rb.min_start_height) + " m above the table");
+      }
+      if (r["terminate_at_table"]) rb.terminate_at_table = in.Bool(r["terminate_at_table"], "robot.terminate_at_table");
+      if (r["min_start_height"]) rb.min_start_height = in.NonNegative(r["min_start_height"], "robot.min_start_height");
+    } else if (type == "urdf") {
+      for (const auto& k : point_keys)
+        if (r[k]) in.Fail(r[k], "robot." + k + ": only the point robot has " + k);
+      if (!r["urdf"]) in.Fail(r, "robot: type urdf needs urdf: FILE (relative to " + file + ")");
+      rb = sim::RobotSpec();
+      rb.urdf = rel(in.String(r["urdf"], "robot.urdf"));
+      std::error_code ec;
+      if (!fs::is_regular_file(rb.urdf, ec))
+        in.Fail(r["urdf"], "robot.urdf: " + rb.urdf + (fs::exists(rb.urdf, ec) ? " is not a file" : " does not exist"));
+      if (r["package_paths"])
+        for (const auto& p : in.Strings(r["package_paths"], "robot.package_paths")) rb.package_paths.push_back(rel(p));
+      if (r["tip"]) rb.tip = in.String(r["tip"], "robot.tip");
+      if (r["tip_offset"]) rb.tip_offset = in.Vec3(r["tip_offset"], "robot.tip_offset");
+      if (const YAML::Node& b = r["base"]) {
+        in.Keys(b, "robot.base", {"xyz", "rpy"});
+        Eigen::Vector3d xyz = b["xyz"] ? in.Vec3(b["xyz"], "robot.base.xyz") : Eigen::Vector3d::Zero();
+        Eigen::Vector3d rpy = b["rpy"] ? in.Vec3(b["rpy"], "robot.base.rpy") : Eigen::Vector3d::Zero();
+        rb.base = Eigen::Translation3d(xyz) * Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
+                  Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) * Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX());
+      }
+      if (r["joints"]) rb.joints = in.Strings(r["joints"], "robot.joints");
+      if (r["home"]) rb.home = in.Numbers(r["home"], "robot.home", 1, 64);
+      if (!rb.joints.empty() && !rb.home.empty() && rb.joints.size() != rb.home.size())
+        in.Fail(r["home"], "robot.home: " + std::to_string(rb.home.size()) + " values for " +
+                               std::to_string(rb.joints.size()) + " joints");
+      if (r["start_spread"]) rb.start_spread = in.NonNegative(r["start_spread"], "robot.start_spread");
+      if (r["min_start_height"]) rb.min_start_height = in.NonNegative(r["min_start_height"], "robot.min_start_height");
+      if (r["max_joint_velocity"]) rb.max_joint_velocity = in.Positive(r["max_joint_velocity"], "robot.max_joint_velocity");
+      if (r["physics_hz"]) rb.physics_hz = in.Positive(r["physics_hz"], "robot.physics_hz");
+      if (r["solver_iterations"]) rb.solver_iterations = in.Integer(r["solver_iterations"], "robot.solver_iterations", 1);
+      if (r["motor_max_impulse"]) rb.motor_max_impulse = in.Positive(r["motor_max_impulse"], "robot.motor_max_impulse");
+    } else {
+      in.Fail(r["type"], "robot.type: expected urdf or point, got '" + type + "'");
+    }
+  }
+  if (const YAML::Node& t = node["table"]) {
+    in.Keys(t, "table", {"size", "center"});
+    if (t["size"]) {
+      std::vector<double> v = in.Numbers(t["size"], "table.size", 2, 2);
+      if (!(v[0] > 0 && v[1] > 0)) in.Fail(t["size"], "table.size: expected positive extents (m)");
+      s.table.size = Eigen::Vector2d(v[0], v[1]);
+    }
+    if (t["center"]) {
+      std::vector<double> v = in.Numbers(t["center"], "table.center", 2, 2);
+      s.table.center = Eigen::Vector2d(v[0], v[1]);
+    }
+  }
+  if (node["min_separation"]) s.min_separation = in.NonNegative(node["min_separation"], "min_separation");
+  if (node["control_hz"]) s.control_hz = in.Positive(node["control_hz"], "control_hz");
+  if (node["table_margin"]) s.table_margin = in.NonNegative(node["table_margin"], "table_margin");
+  const YAML::Node& regions = node["regions"];
+  if (!regions || !regions.IsSequence() || regions.size() == 0)
+    in.Fail(regions ? regions : node, "regions: expected a list of regions, e.g. - {name: red, shape: disk, at: [0.7, 0.1]}");
+  if (regions.size() > 48) in.Fail(regions, "regions: at most 48 regions (got " + std::to_string(regions.size()) + ")");
+  for (const auto& r : regions) s.regions.push_back(ParseRegion(in, r, s));
+  // The point robot must be able to reach every region.
+  if (s.robot.type == sim::RobotSpec::Type::kPoint) {
+    for (size_t i = 0; i < s.regions.size(); ++i) {
+      const sim::RegionSpec& r = s.regions[i];
+      Eigen::Vector3d lo = r.sampled ? r.sample_lo : r.at, hi = r.sampled ? r.sample_hi : r.at;
+      if ((lo.array() < s.robot.lower.array()).any() || (hi.array() > s.robot.upper.array()).any())
+        in.Fail(regions[i], "region '" + r.name + "' lies outside the point robot's bounds: it cannot be reached");
+    }
+  }
+  return s;
+}
+
+sim::SceneSpec LoadSceneFile(const std::string& path) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) throw InputError(path + ": error: a directory, expected a scene file (YAML)");
+  std::string text = ReadFile(path);
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw InputError(path + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
+                     ": error: " + e.msg);
+  }
+  return ParseScene(root, path, fs::path(path).parent_path().string());
+}
+
+sim::SceneSpec WithEnv(sim::SceneSpec scene, const std::string& env) {
+  if (env == "point" && scene.robot.type != sim::RobotSpec::Type::kPoint) {
+    scene.robot = sim::RobotSpec();
+    scene.robot.type = sim::RobotSpec::Type::kPoint;
+  } else if (env == "arm" && scene.robot.type == sim::RobotSpec::Type::kPoint) {
+    scene.robot = sim::PaperScene(sim::RobotSpec::Type::kUrdf, PaperArmUrdf()).robot;
+  }
+  return scene;
+}
+
+}  // namespace agrl::app

@@ -1,0 +1,31 @@
+#pragma once
+// Scene files (YAML): the robot, the table and the regions of a world, read
+// strictly (unknown keys, wrong types and impossible values are errors with
+// file:line:column and what was expected). See docs/scenes.md.
+
+#include <string>
+
+#include "sim/scene.h"
+
+namespace YAML {
+class Node;
+}
+
+namespace agrl::app {
+
+/// The paper's arm (Baxter's left arm) as shipped in assets/.
+std::string PaperArmUrdf();
+
+/// Parses a scene from `node`, a mapping read from `file` (relative paths
+/// in it are relative to `base_dir`). InputError on any problem.
+sim::SceneSpec ParseScene(const YAML::Node& node, const std::string& file, const std::string& base_dir);
+
+/// Reads a scene file.
+sim::SceneSpec LoadSceneFile(const std::string& path);
+
+/// `env: point` (or --env point) on a scene: the same table and regions
+/// with the point robot; `arm` keeps the scene's robot (the paper's arm
+/// when the scene has the point robot).
+sim::SceneSpec WithEnv(sim::SceneSpec scene, const std::string& env);
+
+}  // namespace agrl::app

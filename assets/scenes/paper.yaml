@@ -1,0 +1,17 @@
+# The paper's world: Baxter's left arm at a table with a red, a green and a
+# blue disk (5 cm), placed at random 14 cm or more apart at every reset.
+# The paper's task files name this scene; a task file without `scene:` gets
+# the same world.
+robot:
+  urdf: ../robots/baxter_arm/baxter_arm.urdf
+  tip: gripper_tip
+  joints: [s0, s1, e0, e1, w0, w1, w2]
+  home: [0.252, -1.372, -0.055, 1.522, 0.011, 1.421, 0.0]   # the gripper down over the table
+  start_spread: 0.45
+  max_joint_velocity: 1.0
+table: {size: [1.2, 1.6], center: [0.75, 0.1]}
+regions:
+  - {name: red,   shape: disk, radius: 0.05, color: [0.80, 0.06, 0.05], sample: {x: [0.50, 0.85], y: [-0.15, 0.40]}}
+  - {name: green, shape: disk, radius: 0.05, color: [0.05, 0.55, 0.10], sample: {x: [0.50, 0.85], y: [-0.15, 0.40]}}
+  - {name: blue,  shape: disk, radius: 0.05, color: [0.04, 0.12, 0.80], sample: {x: [0.50, 0.85], y: [-0.15, 0.40]}}
+min_separation: 0.14
