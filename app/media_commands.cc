@@ -7,6 +7,9 @@
 #include "app/commands.h"
 #include "app/io.h"
 #include "app/media_support.h"
+#include <yaml-cpp/yaml.h>
+
+#include "app/scene_file.h"
 #include "app/task.h"
 #include "app/worlds.h"
 #include "fsa/robustness.h"
@@ -82,7 +85,21 @@ std::unique_ptr<DemoSource> OpenDemos(const std::string& path) {
   d->task = TaskOfDemoFile(d->file, path);
   d->phi = d->task->formula;
   d->automaton = std::make_unique<fsa::Automaton>(fsa::Automaton::Build(d->phi));
-  d->world = MakeWorld(d->file.env, 100000);
+  if (d->file.scene.empty()) {
+    d->world = MakeWorld(d->file.env, 100000);  // recorded before scenes: the paper's
+  } else {
+    YAML::Node node;
+    try {
+      node = YAML::Load(d->file.scene);
+    } catch (const YAML::Exception& e) {
+      throw InputError(path + ": error: the recorded scene (/data attribute agrl_scene) is not YAML: " + e.msg);
+    }
+    sim::SceneSpec scene = ParseScene(node, path + " (recorded scene)", "/");
+    scene.horizon = 100000;
+    d->world = WorldOf(scene);
+  }
+  if (d->world->feature_names() != d->file.feature_names)
+    throw InputError(path + ": error: the demonstrations' features are not those of their recorded scene");
   return d;
 }
 

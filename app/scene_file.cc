@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <set>
 
@@ -130,6 +131,12 @@ Eigen::Vector3f Color(const Reader& in, const YAML::Node& n) {
   return Eigen::Vector3d(v[0], v[1], v[2]).cast<float>();
 }
 
+std::string G(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", v);
+  return b;
+}
+
 bool IsIdentifier(const std::string& s) {
   if (s.empty() || !(std::isalpha(static_cast<unsigned char>(s[0])) || s[0] == '_')) return false;
   for (char c : s)
@@ -208,9 +215,9 @@ sim::RegionSpec ParseRegion(const Reader& in, const YAML::Node& n, const sim::Sc
     Eigen::Vector2d tlo = t.center - t.size / 2, thi = t.center + t.size / 2;
     if (lo.x() - r.radius < tlo.x() || hi.x() + r.radius > thi.x() || lo.y() - r.radius < tlo.y() ||
         hi.y() + r.radius > thi.y())
-      in.Fail(where, "region '" + r.name + "': the disk must lie on the table (x in [" + std::to_string(tlo.x()) +
-                         ", " + std::to_string(thi.x()) + "], y in [" + std::to_string(tlo.y()) + ", " +
-                         std::to_string(thi.y()) + "])");
+      in.Fail(where, "region '" + r.name + "': the disk must lie on the table (its centre within x [" +
+                         G(tlo.x() + r.radius) + ", " + G(thi.x() - r.radius) + "], y [" + G(tlo.y() + r.radius) +
+                         ", " + G(thi.y() - r.radius) + "])");
   } else if (lo.z() < 0) {
     in.Fail(where, "region '" + r.name + "': below the table top (z < 0)");
   }
@@ -232,11 +239,11 @@ sim::SceneSpec ParseScene(const YAML::Node& node, const std::string& file, const
   if (const YAML::Node& r = node["robot"]) {
     in.Keys(r, "robot", {"type", "urdf", "package_paths", "tip", "tip_offset", "base", "joints", "home",
                          "start_spread", "min_start_height", "max_joint_velocity", "physics_hz", "solver_iterations",
-                         "motor_max_impulse", "max_speed", "bounds", "terminate_at_table"});
+                         "motor_max_impulse", "max_speed", "bounds", "terminate_at_table", "urdf_hash"});
     sim::RobotSpec& rb = s.robot;
     std::string type = r["type"] ? in.String(r["type"], "robot.type") : (r["urdf"] ? "urdf" : "");
     if (type.empty()) in.Fail(r, "robot: expected urdf: FILE or type: point");
-    const std::vector<std::string> urdf_keys = {"urdf", "package_paths", "tip", "tip_offset", "base", "joints", "home",
+    const std::vector<std::string> urdf_keys = {"urdf", "urdf_hash", "package_paths", "tip", "tip_offset", "base", "joints", "home",
                                                 "start_spread", "max_joint_velocity", "physics_hz",
                                                 "solver_iterations", "motor_max_impulse"};
     const std::vector<std::string> point_keys = {"max_speed", "bounds", "terminate_at_table"};
@@ -270,6 +277,12 @@ sim::SceneSpec ParseScene(const YAML::Node& node, const std::string& file, const
       std::error_code ec;
       if (!fs::is_regular_file(rb.urdf, ec))
         in.Fail(r["urdf"], "robot.urdf: " + rb.urdf + (fs::exists(rb.urdf, ec) ? " is not a file" : " does not exist"));
+      if (r["urdf_hash"]) {
+        std::string want = in.String(r["urdf_hash"], "robot.urdf_hash"), got = FileHash(rb.urdf);
+        if (want != got)
+          in.Fail(r["urdf_hash"], "robot.urdf_hash: " + rb.urdf + " has changed since it was recorded (recorded hash " +
+                                      want + ", the file's now " + got + ")");
+      }
       if (r["package_paths"])
         for (const auto& p : in.Strings(r["package_paths"], "robot.package_paths")) rb.package_paths.push_back(rel(p));
       if (r["tip"]) rb.tip = in.String(r["tip"], "robot.tip");
@@ -340,6 +353,92 @@ sim::SceneSpec LoadSceneFile(const std::string& path) {
                      ": error: " + e.msg);
   }
   return ParseScene(root, path, fs::path(path).parent_path().string());
+}
+
+std::string FileHash(const std::string& path) {
+  std::string bytes = ReadFile(path);
+  uint64_t h = 1469598103934665603ULL;
+  for (unsigned char c : bytes) h = (h ^ c) * 1099511628211ULL;
+  char b[24];
+  std::snprintf(b, sizeof b, "%016llx", static_cast<unsigned long long>(h));
+  return b;
+}
+
+std::string SceneYaml(const sim::SceneSpec& s) {
+  auto num = [](double v) {
+    char b[40];
+    std::snprintf(b, sizeof b, "%.17g", v);
+    return std::string(b);
+  };
+  auto list = [&](std::initializer_list<double> v) {
+    std::string o = "[";
+    for (double x : v) o += (o.size() > 1 ? ", " : "") + num(x);
+    return o + "]";
+  };
+  auto quote = [](const std::string& t) {
+    std::string o = "\"";
+    for (char c : t) o += c == '"' || c == '\\' ? std::string("\\") + c : std::string(1, c);
+    return o + "\"";
+  };
+  const sim::RobotSpec& r = s.robot;
+  std::string o = "# resolved scene of " + s.source + "\nrobot:\n";
+  if (r.type == sim::RobotSpec::Type::kPoint) {
+    o += "  type: point\n  max_speed: " + num(r.max_speed) + "\n  bounds: {x: " + list({r.lower.x(), r.upper.x()}) +
+         ", y: " + list({r.lower.y(), r.upper.y()}) + ", z: " + list({r.lower.z(), r.upper.z()}) +
+         "}\n  terminate_at_table: " + (r.terminate_at_table ? "true" : "false") +
+         "\n  min_start_height: " + num(r.min_start_height) + "\n";
+  } else {
+    std::string urdf = fs::absolute(r.urdf).lexically_normal().string();
+    o += "  urdf: " + quote(urdf) + "\n  urdf_hash: \"" + FileHash(r.urdf) + "\"\n";
+    if (!r.package_paths.empty()) {
+      o += "  package_paths: [";
+      for (size_t i = 0; i < r.package_paths.size(); ++i)
+        o += (i ? ", " : "") + quote(fs::absolute(r.package_paths[i]).lexically_normal().string());
+      o += "]\n";
+    }
+    Eigen::Vector3d rpy = r.base.linear().eulerAngles(2, 1, 0);
+    o += "  tip: " + quote(r.tip) + "\n  tip_offset: " + list({r.tip_offset.x(), r.tip_offset.y(), r.tip_offset.z()}) +
+         "\n  base: {xyz: " + list({r.base.translation().x(), r.base.translation().y(), r.base.translation().z()}) +
+         ", rpy: " + list({rpy[2], rpy[1], rpy[0]}) + "}\n";
+    if (!r.joints.empty()) {
+      o += "  joints: [";
+      for (size_t i = 0; i < r.joints.size(); ++i) o += (i ? ", " : "") + quote(r.joints[i]);
+      o += "]\n";
+    }
+    if (!r.home.empty()) {
+      o += "  home: [";
+      for (size_t i = 0; i < r.home.size(); ++i) o += (i ? ", " : "") + num(r.home[i]);
+      o += "]\n";
+    }
+    o += "  start_spread: " + num(r.start_spread) + "\n  min_start_height: " + num(r.min_start_height) +
+         "\n  max_joint_velocity: " + num(r.max_joint_velocity) + "\n  physics_hz: " + num(r.physics_hz) +
+         "\n  solver_iterations: " + std::to_string(r.solver_iterations) +
+         "\n  motor_max_impulse: " + num(r.motor_max_impulse) + "\n";
+  }
+  o += "table: {size: " + list({s.table.size.x(), s.table.size.y()}) + ", center: " +
+       list({s.table.center.x(), s.table.center.y()}) + "}\nregions:\n";
+  for (const sim::RegionSpec& g : s.regions) {
+    const char* shape = g.shape == sim::RegionShape::kDisk ? "disk" : g.shape == sim::RegionShape::kSphere ? "sphere" : "box";
+    o += "  - {name: " + g.name + ", shape: " + shape;
+    if (g.shape == sim::RegionShape::kBox) {
+      o += ", size: " + list({g.size.x(), g.size.y(), g.size.z()});
+    } else {
+      o += ", radius: " + num(g.radius);
+    }
+    o += ", color: " + list({g.color.x(), g.color.y(), g.color.z()});
+    if (g.sampled) {
+      o += ", sample: {x: " + list({g.sample_lo.x(), g.sample_hi.x()}) + ", y: " + list({g.sample_lo.y(), g.sample_hi.y()});
+      if (g.shape != sim::RegionShape::kDisk) o += ", z: " + list({g.sample_lo.z(), g.sample_hi.z()});
+      o += "}";
+    } else {
+      o += ", at: " + list({g.at.x(), g.at.y(), g.at.z()});
+    }
+    if (g.role == sim::RegionRole::kObstacle) o += ", role: obstacle";
+    o += "}\n";
+  }
+  o += "min_separation: " + num(s.min_separation) + "\ncontrol_hz: " + num(s.control_hz) +
+       "\ntable_margin: " + num(s.table_margin) + "\n";
+  return o;
 }
 
 sim::SceneSpec WithEnv(sim::SceneSpec scene, const std::string& env) {

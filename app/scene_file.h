@@ -23,6 +23,13 @@ sim::SceneSpec ParseScene(const YAML::Node& node, const std::string& file, const
 /// Reads a scene file.
 sim::SceneSpec LoadSceneFile(const std::string& path);
 
+/// The resolved scene as YAML (absolute paths; numbers that read back bit
+/// for bit; robot.urdf_hash: the URDF's content hash), for demo files and
+/// run directories. ParseScene reads it back and checks the hash.
+std::string SceneYaml(const sim::SceneSpec& scene);
+/// FNV-1a 64 of a file's bytes, as 16 hex digits.
+std::string FileHash(const std::string& path);
+
 /// `env: point` (or --env point) on a scene: the same table and regions
 /// with the point robot; `arm` keeps the scene's robot (the paper's arm
 /// when the scene has the point robot).

@@ -13,6 +13,7 @@
 
 #include "app/commands.h"
 #include "app/io.h"
+#include "app/scene_file.h"
 #include "app/task.h"
 #include "app/worlds.h"
 #include "fsa/export.h"
@@ -185,6 +186,25 @@ int AutomatonChooser::Choose(std::mt19937_64& rng) {
   return target_;
 }
 
+void AutomatonChooser::Avoid(std::vector<int>* regions) const {
+  regions->clear();
+  if (target_ < 0) return;
+  for (size_t i = 0; i < scene_.regions.size(); ++i)
+    if (scene_.regions[i].role == sim::RegionRole::kObstacle && static_cast<int>(i) != target_)
+      regions->push_back(static_cast<int>(i));
+  // The negative literals of the products of D_q that lead to the target.
+  for (const fsa::Cube& c : automaton_.states()[q_].reward_guard) {
+    int positive = -1, positives = 0;
+    for (size_t i = 0; i < atom_region_.size(); ++i)
+      if ((c.care >> i & 1) && (c.value >> i & 1)) ++positives, positive = atom_region_[i];
+    if (positives != 1 || positive != target_) continue;
+    for (size_t i = 0; i < atom_region_.size(); ++i)
+      if ((c.care >> i & 1) && !(c.value >> i & 1) && atom_region_[i] >= 0 && atom_region_[i] != target_ &&
+          std::find(regions->begin(), regions->end(), atom_region_[i]) == regions->end())
+        regions->push_back(atom_region_[i]);
+  }
+}
+
 // Fills q (the automaton run) and the FSA rewards r_t = rho(s_{t+1}, D_{q_t}).
 void AnnotateDemo(const fsa::Automaton& a, const std::vector<std::string>& features,
                   sim::DemoRecord* d) {
@@ -250,8 +270,9 @@ void RunGenerate(const GenerateArgs& args) {
   file.predicates = PredicatesJson(*task.predicates);
   file.env_args = "{\"env_name\": \"agrl-" + env + "\", \"type\": 4, \"env_kwargs\": {\"task\": " +
                   fsa::JsonString(args.task) + ", \"control_hz\": 20, \"horizon\": " +
-                  std::to_string(task.horizon) + "}}";
+                  std::to_string(task.horizon) + ", \"scene\": " + fsa::JsonString(SceneYaml(world->scene())) + "}}";
   file.obs_keys = ObsKeys(*world);
+  file.scene = SceneYaml(world->scene());
   file.feature_names = world->feature_names();
   int dropped = 0;
   const int max_attempts = 2 * args.n + 10;
@@ -353,8 +374,10 @@ void RunImport(const std::string& csv, const std::string& task_path, const std::
   file.env = env;
   file.formula = task.formula().ToString();
   file.predicates = PredicatesJson(*task.predicates);
-  file.env_args = "{\"env_name\": \"agrl-" + env + "\", \"type\": 4, \"env_kwargs\": {}}";
+  file.env_args = "{\"env_name\": \"agrl-" + env + "\", \"type\": 4, \"env_kwargs\": {\"scene\": " +
+                  fsa::JsonString(SceneYaml(world->scene())) + "}}";
   file.obs_keys = ObsKeys(*world);
+  file.scene = SceneYaml(world->scene());
   file.feature_names = world->feature_names();
   const int no = world->observation_size(), nf = static_cast<int>(world->feature_names().size());
   std::vector<double> obs(no), feat(nf);

@@ -18,6 +18,7 @@
 #include "app/io.h"
 #include "app/media_support.h"
 #include "app/runs.h"
+#include "app/scene_file.h"
 #include "app/task.h"
 #include "app/worlds.h"
 #include "fsa/export.h"
@@ -320,6 +321,9 @@ void RunTrain(const TrainArgs& a) {
         f.formula = s->task.formula().ToString();
         f.predicates = PredicatesJson(*s->task.predicates);
         f.obs_keys = ObsKeys(*dw);
+        f.scene = SceneYaml(dw->scene());
+        f.env_args = "{\"env_name\": \"agrl-" + s->env_name + "\", \"type\": 4, \"env_kwargs\": {\"scene\": " +
+                     fsa::JsonString(f.scene) + "}}";
         f.feature_names = dw->feature_names();
         for (int i = 0; static_cast<int>(f.demos.size()) < n_demos && i < 3 * n_demos; ++i) {
           sim::Trajectory tr = sim::Demonstrate(*dw, 500000 + a.seed * 1000 + i, chooser, dc);

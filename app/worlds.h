@@ -79,6 +79,9 @@ class AutomatonChooser : public sim::RegionChooser {
   void Reset(const double* features) override;
   void Observe(const double* features) override;
   int Choose(std::mt19937_64& rng) override;
+  /// The scene's obstacles and the regions whose atoms the chosen product
+  /// of D_q negates (other than the target).
+  void Avoid(std::vector<int>* regions) const override;
   int q() const { return q_; }
 
  private:

@@ -67,7 +67,7 @@ std::string ToDot(const Automaton& a, const DotOptions& o) {
   }
   out += "  __start -> " + a.states()[a.initial()].name + ";\n";
   for (const AutomatonEdge& e : a.edges()) {
-    std::string attrs = "label=" + DotQuote(a.GuardText(e.guard));
+    std::string attrs = o.edge_labels ? "label=" + DotQuote(a.GuardText(e.guard)) : "tooltip=" + DotQuote(a.GuardText(e.guard));
     if (e.from == o.highlight_from && e.to == o.highlight_to)
       attrs += ", color=\"#d62728\", fontcolor=\"#d62728\", penwidth=2.5";
     out += "  " + a.states()[e.from].name + " -> " + a.states()[e.to].name + " [" + attrs + "];\n";

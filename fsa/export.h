@@ -13,6 +13,9 @@ struct DotOptions {
   int highlight_to = -1;
   std::string font = "DejaVu Sans";
   bool left_to_right = true;
+  /// Guards as edge labels (off: the layout leaves no room for them; a
+  /// viewer shows them elsewhere).
+  bool edge_labels = true;
 };
 
 /// qf is a double circle, the trap dashed and grey, guards label the edges,

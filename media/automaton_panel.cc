@@ -56,6 +56,8 @@ AutomatonPanel::AutomatonPanel(const fsa::Automaton& a) {
   static std::mutex mu;  // graphviz keeps global state
   std::lock_guard<std::mutex> lock(mu);
   fsa::DotOptions o;
+  compact_ = static_cast<int>(a.states().size()) > kCompactStates;
+  o.edge_labels = !compact_;
   std::string dot = fsa::ToDot(a, o);
   // One graphviz context for the whole process, never freed: graphviz caches
   // font data across contexts, and freeing one leaves that cache dangling
@@ -113,6 +115,9 @@ AutomatonPanel::AutomatonPanel(const fsa::Automaton& a) {
         edge.label = l->text != nullptr ? l->text : "";
         edge.label_pos = P(l->pos);
       }
+      if (compact_ && edge.from >= 0 && edge.to >= 0)
+        for (const auto& ae : a.edges())
+          if (ae.from == edge.from && ae.to == edge.to) edge.label = a.GuardText(ae.guard);
       edges_.push_back(std::move(edge));
     }
   }
@@ -121,6 +126,15 @@ AutomatonPanel::AutomatonPanel(const fsa::Automaton& a) {
 }
 
 void AutomatonPanel::Draw(cv::Mat& img, cv::Rect area, int q, int from, int to, const Text& text) const {
+  // Compact: the graph above, the guards out of q below it, one per line.
+  std::vector<const Edge*> out;
+  if (compact_) {
+    for (const Edge& e : edges_)
+      if (e.from == q && e.to != q) out.push_back(&e);
+    int lines = std::min<int>(static_cast<int>(out.size()), std::max(1, area.height / 2 / 13));
+    out.resize(static_cast<size_t>(lines));
+    area.height -= lines * 13 + 4;
+  }
   double scale = std::min(area.width / (width_ + 20), area.height / (height_ + 20));
   double ox = area.x + (area.width - width_ * scale) / 2, oy = area.y + (area.height - height_ * scale) / 2;
   auto map = [&](cv::Point2d p) {
@@ -132,7 +146,8 @@ void AutomatonPanel::Draw(cv::Mat& img, cv::Rect area, int q, int from, int to, 
   int font = std::max(9, static_cast<int>(std::lround(11 * scale)));
   for (const Edge& e : edges_) {
     bool taken = e.from == from && e.to == to && from >= 0;
-    cv::Scalar c = taken ? hot : ink;
+    bool leaving = compact_ && e.from == q && e.to != q;
+    cv::Scalar c = taken ? hot : leaving ? cv::Scalar(180, 110, 30) : compact_ ? cv::Scalar(170, 165, 160) : ink;
     int thick = taken ? std::max(2, static_cast<int>(std::lround(2.5 * scale))) : 1;
     std::vector<cv::Point> pts;
     // Cubic Bezier pieces p0 p1 p2 p3, p3 p4 p5 p6, ...
@@ -157,7 +172,7 @@ void AutomatonPanel::Draw(cv::Mat& img, cv::Rect area, int q, int from, int to, 
         cv::fillConvexPoly(img, tri, c, cv::LINE_AA, shift);
       }
     }
-    if (!e.label.empty()) {
+    if (!e.label.empty() && !compact_) {
       cv::Size sz = text.Measure(e.label, font);
       cv::Point2d p = map(e.label_pos);
       text.Put(img, e.label, cv::Point(static_cast<int>(p.x - sz.width / 2.0), static_cast<int>(p.y - sz.height / 2.0)), font, c);
@@ -173,6 +188,15 @@ void AutomatonPanel::Draw(cv::Mat& img, cv::Rect area, int q, int from, int to, 
     if (n.accepting) cv::circle(img, fix(c), static_cast<int>((r - 4 * scale) * 16), line, 1, cv::LINE_AA, shift);
     cv::Size sz = text.Measure(n.name, font + 2);
     text.Put(img, n.name, cv::Point(static_cast<int>(c.x - sz.width / 2.0), static_cast<int>(c.y - sz.height / 2.0)), font + 2, line);
+  }
+  // The guards out of q, as "q -> q': guard".
+  int y = area.y + area.height + 4;
+  for (const Edge* e : out) {
+    std::string s = state_names_[static_cast<size_t>(e->from)] + " \u2192 " + state_names_[static_cast<size_t>(e->to)] +
+                    ": " + PrettyFormula(e->label);
+    bool taken = e->from == from && e->to == to;
+    text.Put(img, s, cv::Point(area.x + 4, y), 11, taken ? hot : cv::Scalar(180, 110, 30));
+    y += 13;
   }
 }
 

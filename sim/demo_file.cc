@@ -162,6 +162,7 @@ void WriteDemoFile(const std::string& path, const DemoFile& f) {
     for (const DemoRecord& d : f.demos) total += d.length();
     WriteIntAttr(data.get(), "total", total);
     WriteStringAttr(data.get(), "env_args", f.env_args);
+    if (!f.scene.empty()) WriteStringAttr(data.get(), "agrl_scene", f.scene);
     WriteStringAttr(data.get(), "formula", f.formula);
     WriteStringAttr(data.get(), "predicates", f.predicates);
     WriteStringAttr(data.get(), "env", f.env);
@@ -266,10 +267,19 @@ DemoFile ReadDemoFile(const std::string& path) {
   long long total = rd.IntAttr(data.get(), "total", "/data");
   if (f.env != "arm" && f.env != "point")
     Fail(path, "/data", "attribute 'env' is '" + f.env + "', expected arm or point");
-  const long action_size = f.env == "arm" ? 7 : 3;
-  const long state_size = f.env == "arm" ? 24 : 13;
+  // Sizes from the observation groups: the robot's (joint_pos: n joints;
+  // gripper_pos: the point) and one <region>_rel per region.
+  // A state is the observation (the robot, then the regions) plus, on the
+  // arm, the joint velocities, and the step.
+  long joints = 0;
+  for (const ObsKey& k : f.obs_keys)
+    if (k.name == "joint_pos") joints = k.size;
+  if (f.env == "arm" && joints < 1) Fail(path, "/data", "obs_keys has no joint_pos group (an arm's joints)");
   int obs_size = 0;
   for (const ObsKey& k : f.obs_keys) obs_size += k.size;
+  const long action_size = f.env == "arm" ? joints : 3;
+  const long state_size = obs_size + (f.env == "arm" ? joints : 0) + 1;
+  if (H5Aexists(data.get(), "agrl_scene") > 0) f.scene = rd.StringAttr(data.get(), "agrl_scene", "/data");
   long long seen = 0;
   for (int i = 0;; ++i) {
     std::string name = "demo_" + std::to_string(i);

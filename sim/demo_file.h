@@ -47,6 +47,9 @@ struct DemoFile {
   std::string formula;  ///< the task formula
   std::string predicates = "{}";  ///< JSON {"name": "definition"} of the formula's predicates
   std::string env_args = "{}";  ///< JSON, robomimic's env_args
+  /// The resolved scene as YAML (attribute agrl_scene; empty: the paper's,
+  /// as files before scenes had none).
+  std::string scene;
   std::vector<ObsKey> obs_keys;  ///< split of an observation into named groups
   std::vector<std::string> feature_names;
   std::vector<DemoRecord> demos;

@@ -19,6 +19,25 @@ Eigen::Vector3d Goal(const World& world, int i, const DemonstratorConfig& c) {
   return world.region(i);
 }
 
+// The height the gripper must pass at to go from p to goal over the
+// regions in `avoid` (0: nothing in the way): a region is in the way when
+// the horizontal segment p -> goal comes within its extent plus clearance.
+double PassHeight(const World& world, const std::vector<int>& avoid, const Eigen::Vector3d& p,
+                  const Eigen::Vector3d& goal, double clearance) {
+  double need = 0;
+  for (int i : avoid) {
+    const RegionSpec& r = world.scene().regions[static_cast<size_t>(i)];
+    Eigen::Vector3d c = world.region(i);
+    double reach = r.shape == RegionShape::kBox ? 0.5 * r.size.head<2>().norm() : r.radius;
+    double top = c.z() + (r.shape == RegionShape::kBox ? 0.5 * r.size.z() : r.radius);
+    Eigen::Vector2d a = p.head<2>(), b = goal.head<2>(), x = c.head<2>();
+    Eigen::Vector2d ab = b - a;
+    double t = ab.squaredNorm() > 1e-12 ? std::clamp((x - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+    if ((a + t * ab - x).norm() < reach + clearance) need = std::max(need, top + clearance);
+  }
+  return need;
+}
+
 struct Segment {
   Eigen::Vector3d from, to;
   double duration;
@@ -54,6 +73,7 @@ Trajectory Demonstrate(World& world, uint64_t seed, RegionChooser& chooser,
   Eigen::MatrixXd J(3, na), Jh(3, na), JJ(6, na), Jfull;
   std::vector<Eigen::Isometry3d> poses;
   std::vector<double> config;
+  std::vector<int> avoid;
   // The hand: the tip link's parent. When a fixed joint holds the tip, the
   // demonstrator keeps the hand `lever` metres straight above the tip.
   int tip = -1, hand = -1;
@@ -88,10 +108,18 @@ Trajectory Demonstrate(World& world, uint64_t seed, RegionChooser& chooser,
       Eigen::Vector3d p = world.gripper();
       Eigen::Vector3d goal = Goal(world, target, c);
       double lift = std::max({p.z(), goal.z(), c.travel_height * (0.8 + 0.4 * u01(rng))});
+      chooser.Avoid(&avoid);
+      double pass = avoid.empty() ? 0.0 : PassHeight(world, avoid, p, goal, c.clearance);
+      lift = std::max(lift, pass);
       Eigen::Vector3d above = goal;
       above.z() = lift;
       double travel = visit_time - c.dwell;
       plan = {{p, above, 0.7 * travel}, {above, goal, 0.3 * travel}, {goal, goal, c.dwell}};
+      if (pass > 0) {  // straight up first, then over what is in the way
+        Eigen::Vector3d up = p;
+        up.z() = lift;
+        plan = {{p, up, 0.25 * travel}, {up, above, 0.45 * travel}, {above, goal, 0.3 * travel}, {goal, goal, c.dwell}};
+      }
       t_plan = 0;
       plan_length = 0;
       for (const Segment& s : plan) plan_length += s.duration;
@@ -119,6 +147,16 @@ Trajectory Demonstrate(World& world, uint64_t seed, RegionChooser& chooser,
       Eigen::Vector3d p = world.gripper(), goal = Goal(world, current, c);
       double horizontal = (goal - p).head<2>().norm();
       Eigen::Vector3d aim = goal + Eigen::Vector3d(0, 0, std::min(c.travel_height, 0.5 * horizontal));
+      chooser.Avoid(&avoid);
+      if (!avoid.empty()) {
+        // Over what is in the way: aim above it, and climb before moving on
+        // while lower than that.
+        double pass = PassHeight(world, avoid, p, goal, c.clearance);
+        if (pass > 0) {
+          aim.z() = std::max(aim.z(), pass + 0.02);
+          if (p.z() < pass) aim.head<2>() = p.head<2>() + 0.2 * (aim.head<2>() - p.head<2>());
+        }
+      }
       v = c.feedback_gain * (aim - p);
       double cruise = c.cruise_speed * speed;
       if (v.norm() > cruise) v *= cruise / v.norm();

@@ -25,8 +25,11 @@ class RegionChooser {
   virtual void Reset(const double* features) = 0;
   /// The state just reached.
   virtual void Observe(const double* features) = 0;
-  /// The disk to head for now, or -1 when the task is done.
+  /// The region to head for now, or -1 when the task is done.
   virtual int Choose(std::mt19937_64& rng) = 0;
+  /// The regions to stay out of on the way to the last choice (obstacles,
+  /// and regions the task forbids there); none by default.
+  virtual void Avoid(std::vector<int>* regions) const { regions->clear(); }
 };
 
 struct DemonstratorConfig {
@@ -51,6 +54,7 @@ struct DemonstratorConfig {
   double cruise_speed = 0.5;    ///< m/s (feedback)
   double feedback_gain = 8.0;   ///< 1/s (feedback)
   double min_speed = 0.0;       ///< m/s (feedback): the slowest approach, times the speed factor
+  double clearance = 0.04;      ///< m: passing over a region to avoid, this far above its top and beside it
 };
 
 /// One recorded demonstration: states s_0..s_N and actions a_0..a_{N-1}.

@@ -71,3 +71,7 @@ agrl_add_test(golden_test
   LIBS agrl_test_support agrl_app_lib)
 target_compile_definitions(golden_test PRIVATE AGRL_MARCH="${AGRL_MARCH}")
 add_dependencies(golden_test agrl)
+
+agrl_add_test(scene_test
+  SOURCES app/scene_test.cc
+  LIBS agrl_test_support agrl_app_lib yaml-cpp)

@@ -24,7 +24,7 @@ DemoFile Sample() {
     int n = 4 + k;
     d.observations = Eigen::MatrixXd::Random(n + 1, 6);
     d.actions = Eigen::MatrixXd::Random(n, 3);
-    d.states = Eigen::MatrixXd::Random(n + 1, 13);  // the point world's state
+    d.states = Eigen::MatrixXd::Random(n + 1, 7);  // a point world with one region: the point, red, the step
     d.features = Eigen::MatrixXd::Random(n + 1, 2);
     d.rewards = Eigen::VectorXd::Random(n);
     d.q = Eigen::VectorXi::LinSpaced(n + 1, 0, 1);
