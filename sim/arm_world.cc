@@ -126,6 +126,7 @@ class ArmWorld final : public World {
         motors_[i]->setVelocityTarget(v, 1.0);
       }
       world_->stepSimulation(dt_, 0, dt_);
+      if (!mimic_links_.empty()) HoldMimics();
       // The motors' iterative solve can overshoot a limit by a milliradian:
       // hold every joint inside its limits (a hard stop).
       for (int i = 0; i < nd; ++i) {
@@ -303,7 +304,8 @@ class ArmWorld final : public World {
     const Link& root = model_.links[model_.root];
     mb_ = std::make_unique<btMultiBody>(n, std::max(root.mass, 1e-3), btVector3(1e-4, 1e-4, 1e-4),
                                         /*fixedBase=*/true, /*canSleep=*/false);
-    mb_->setBaseWorldTransform(BtT(config_.base));
+    // Bullet's base frame is the root link's centre of mass.
+    mb_->setBaseWorldTransform(BtT(config_.base * Eigen::Translation3d(Com(model_.root))));
     link_of_dof_.assign(model_.num_dofs, -1);
     for (int i = 0; i < n; ++i) {
       const Joint& j = model_.joints[i];
@@ -332,6 +334,7 @@ class ArmWorld final : public World {
           break;
       }
       if (j.dof >= 0) link_of_dof_[j.dof] = i;
+      if (j.mimic >= 0) mimic_links_.push_back(i);
     }
     mb_->finalizeMultiDof();
     mb_->setLinearDamping(0);
@@ -394,11 +397,23 @@ class ArmWorld final : public World {
     }
   }
 
+  // Mimic joints follow their leaders (Bullet has no such constraint on a
+  // multibody's own joints): set after every physics step.
+  void HoldMimics() {
+    for (int i = 0; i < model_.num_dofs; ++i) mimic_q_[i] = mb_->getJointPos(link_of_dof_[i]);
+    for (int link : mimic_links_) {
+      mb_->setJointPos(link, model_.joints[link].Position(model_.joints, mimic_q_.data()));
+      mb_->setJointVel(link, 0.0);
+    }
+  }
+
   void SetBulletState() {
     for (int i = 0; i < model_.num_dofs; ++i) {
       mb_->setJointPos(link_of_dof_[i], q_[i]);
       mb_->setJointVel(link_of_dof_[i], qd_[i]);
     }
+    mimic_q_.resize(model_.num_dofs);
+    if (!mimic_links_.empty()) HoldMimics();
     mb_->clearForcesAndTorques();
     mb_->clearVelocities();
     for (int i = 0; i < model_.num_dofs; ++i) mb_->setJointVel(link_of_dof_[i], qd_[i]);
@@ -450,6 +465,8 @@ class ArmWorld final : public World {
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders_;
   std::vector<std::unique_ptr<btMultiBodyJointMotor>> motors_;
   std::vector<int> link_of_dof_;
+  std::vector<int> mimic_links_;   // Bullet links (= joint indices) of mimic joints
+  std::vector<double> mimic_q_;    // scratch: every dof's position
   btAlignedObjectArray<btQuaternion> scratch_q_;
   btAlignedObjectArray<btVector3> scratch_m_;
 

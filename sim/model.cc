@@ -6,6 +6,7 @@
 #include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
 
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -113,7 +114,13 @@ TriangleMesh MakeSphere(double radius, int rings, int segments) {
   return m;
 }
 
-TriangleMesh LoadMesh(const std::string& path, const Eigen::Vector3d& scale) {
+double Joint::Position(const std::vector<Joint>& joints, const double* q) const {
+  if (dof >= 0) return q[dof];
+  if (mimic >= 0) return mimic_multiplier * joints[static_cast<size_t>(mimic)].Position(joints, q) + mimic_offset;
+  return 0.0;
+}
+
+TriangleMesh LoadMesh(const std::string& path, const Eigen::Vector3d& scale, Eigen::Vector4f* color) {
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) throw ModelError(path + ": error: mesh file not found");
   Assimp::Importer importer;
@@ -123,19 +130,28 @@ TriangleMesh LoadMesh(const std::string& path, const Eigen::Vector3d& scale) {
   if (scene == nullptr || scene->mNumMeshes == 0)
     throw ModelError(path + ": error: cannot read mesh: " +
                      (scene == nullptr ? importer.GetErrorString() : "no meshes in the file"));
+  // assimp turns every COLLADA file y up (a Z_UP file is rotated by -90
+  // degrees about x); URDF meshes are z up: turn them back.
+  std::string ext = fs::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const bool y_up = ext == ".dae";
+  auto up = [&](float x, float y, float z) { return y_up ? Eigen::Vector3f(x, -z, y) : Eigen::Vector3f(x, y, z); };
   TriangleMesh m;
+  unsigned largest = 0, largest_faces = 0;
   for (unsigned k = 0; k < scene->mNumMeshes; ++k) {
     const aiMesh* mesh = scene->mMeshes[k];
+    if (mesh->mNumFaces > largest_faces) largest = k, largest_faces = mesh->mNumFaces;
     uint32_t base = static_cast<uint32_t>(m.positions.size());
     for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
       const aiVector3D& p = mesh->mVertices[v];
-      m.positions.push_back(Eigen::Vector3f(static_cast<float>(p.x * scale.x()),
-                                            static_cast<float>(p.y * scale.y()),
-                                            static_cast<float>(p.z * scale.z())));
+      Eigen::Vector3f pu = up(p.x, p.y, p.z);
+      m.positions.push_back(Eigen::Vector3f(static_cast<float>(pu.x() * scale.x()),
+                                            static_cast<float>(pu.y() * scale.y()),
+                                            static_cast<float>(pu.z() * scale.z())));
       Eigen::Vector3f n(0, 0, 1);
       if (mesh->HasNormals()) {
         const aiVector3D& q = mesh->mNormals[v];
-        n = Eigen::Vector3f(q.x, q.y, q.z);
+        n = up(q.x, q.y, q.z);
       }
       m.normals.push_back(n);
     }
@@ -146,6 +162,19 @@ TriangleMesh LoadMesh(const std::string& path, const Eigen::Vector3d& scale) {
     }
   }
   if (m.indices.empty()) throw ModelError(path + ": error: the mesh has no triangles");
+  if (color != nullptr && scene->mNumMaterials > 0) {
+    const aiMesh* mesh = scene->mMeshes[largest];
+    if (mesh->mMaterialIndex < scene->mNumMaterials) {
+      const aiMaterial* mat = scene->mMaterials[mesh->mMaterialIndex];
+      aiColor4D d;
+      aiString name;
+      mat->Get(AI_MATKEY_NAME, name);
+      // assimp's stand-in for files without materials is "DefaultMaterial".
+      if (std::string(name.C_Str()) != AI_DEFAULT_MATERIAL_NAME &&
+          aiGetMaterialColor(mat, AI_MATKEY_COLOR_DIFFUSE, &d) == AI_SUCCESS)
+        *color = Eigen::Vector4f(d.r, d.g, d.b, d.a);
+    }
+  }
   return m;
 }
 
@@ -203,8 +232,8 @@ std::string ResolveMesh(const std::string& urdf_path, const std::string& filenam
   return p.string();
 }
 
-Shape MakeShape(const urdf::GeometrySharedPtr& g, const urdf::Pose& origin,
-                const std::string& urdf_path, const LoadOptions& options, const std::string& link) {
+Shape MakeShape(const urdf::GeometrySharedPtr& g, const urdf::Pose& origin, const std::string& urdf_path,
+                const LoadOptions& options, const std::string& link, Eigen::Vector4f* color = nullptr) {
   if (!g) throw ModelError(urdf_path + ": error: link '" + link + "' has geometry without a shape");
   Shape s;
   s.origin = ToIso(origin);
@@ -236,7 +265,7 @@ Shape MakeShape(const urdf::GeometrySharedPtr& g, const urdf::Pose& origin,
       s.scale = Eigen::Vector3d(m->scale.x, m->scale.y, m->scale.z);
       s.mesh_file = ResolveMesh(urdf_path, m->filename, options, link);
       try {
-        s.mesh = LoadMesh(s.mesh_file, s.scale);
+        s.mesh = LoadMesh(s.mesh_file, s.scale, color);
       } catch (const ModelError& e) {
         throw ModelError(std::string(e.what()) + " (mesh of link '" + link + "' in " + urdf_path + ")");
       }
@@ -284,7 +313,7 @@ RobotModel LoadUrdf(const std::string& path, const LoadOptions& options) {
     }
     for (const auto& v : l->visual_array) {
       Visual vis;
-      vis.shape = MakeShape(v->geometry, v->origin, path, options, l->name);
+      vis.shape = MakeShape(v->geometry, v->origin, path, options, l->name, &vis.rgba);
       urdf::MaterialSharedPtr mat = v->material;
       if (!mat && !v->material_name.empty()) mat = urdf->getMaterial(v->material_name);
       if (mat) vis.rgba = Eigen::Vector4f(mat->color.r, mat->color.g, mat->color.b, mat->color.a);
@@ -331,7 +360,11 @@ RobotModel LoadUrdf(const std::string& path, const LoadOptions& options) {
           j.velocity = uj->limits->velocity;
           j.effort = uj->limits->effort;
         }
-        j.dof = model.num_dofs++;
+        if (uj->mimic) {
+          j.mimic = -2;  // resolved below, once every joint is known
+        } else {
+          j.dof = model.num_dofs++;
+        }
       }
       size_t joint_index = model.joints.size();
       model.joints.push_back(j);
@@ -342,6 +375,23 @@ RobotModel LoadUrdf(const std::string& path, const LoadOptions& options) {
   };
   add(urdf->getRoot());
   model.root = 0;
+  for (Joint& j : model.joints) {
+    if (j.mimic != -2) continue;
+    const urdf::JointConstSharedPtr uj = urdf->getJoint(j.name);
+    j.mimic = model.FindJoint(uj->mimic->joint_name);
+    if (j.mimic < 0)
+      throw ModelError(path + ": error: joint '" + j.name + "' mimics '" + uj->mimic->joint_name +
+                       "', which is not a joint of the model");
+    if (model.joints[j.mimic].dof < 0 && model.joints[j.mimic].mimic < 0)
+      throw ModelError(path + ": error: joint '" + j.name + "' mimics '" + uj->mimic->joint_name +
+                       "', which does not move");
+    j.mimic_multiplier = uj->mimic->multiplier;
+    j.mimic_offset = uj->mimic->offset;
+  }
+  for (const Joint& j : model.joints)
+    for (int k = j.mimic, hops = 0; k >= 0; k = model.joints[k].mimic)
+      if (++hops > static_cast<int>(model.joints.size()))
+        throw ModelError(path + ": error: joint '" + j.name + "': its <mimic> chain is a cycle");
   model.dof_joint.assign(model.num_dofs, -1);
   for (size_t i = 0; i < model.joints.size(); ++i)
     if (model.joints[i].dof >= 0) model.dof_joint[model.joints[i].dof] = static_cast<int>(i);
@@ -354,10 +404,19 @@ void ForwardKinematics(const RobotModel& model, const double* q, const Eigen::Is
   (*poses)[model.root] = base;
   for (const Joint& j : model.joints) {
     Eigen::Isometry3d motion = Eigen::Isometry3d::Identity();
-    if (j.type == JointType::kRevolute || j.type == JointType::kContinuous) {
-      motion.linear() = Eigen::AngleAxisd(q[j.dof], j.axis).toRotationMatrix();
-    } else if (j.type == JointType::kPrismatic) {
-      motion.translation() = q[j.dof] * j.axis;
+    if (j.dof >= 0) {
+      if (j.type == JointType::kRevolute || j.type == JointType::kContinuous) {
+        motion.linear() = Eigen::AngleAxisd(q[j.dof], j.axis).toRotationMatrix();
+      } else if (j.type == JointType::kPrismatic) {
+        motion.translation() = q[j.dof] * j.axis;
+      }
+    } else if (j.mimic >= 0) {
+      const double x = j.Position(model.joints, q);
+      if (j.type == JointType::kPrismatic) {
+        motion.translation() = x * j.axis;
+      } else {
+        motion.linear() = Eigen::AngleAxisd(x, j.axis).toRotationMatrix();
+      }
     }
     (*poses)[j.child] = (*poses)[j.parent] * j.origin * motion;
   }
@@ -377,6 +436,15 @@ void PointJacobian(const RobotModel& model, const std::vector<Eigen::Isometry3d>
       } else {
         jac.col(j.dof).head<3>() = axis.cross(point - child.translation());
       }
+    } else if (j.mimic >= 0) {
+      // A mimic joint moves the point with its leader's dof, scaled.
+      int lead = j.mimic;
+      double scale = j.mimic_multiplier;
+      while (model.joints[lead].dof < 0) scale *= model.joints[lead].mimic_multiplier, lead = model.joints[lead].mimic;
+      const Eigen::Isometry3d& child = poses[j.child];
+      Eigen::Vector3d axis = child.linear() * j.axis;
+      Eigen::Vector3d d = j.type == JointType::kPrismatic ? axis : Eigen::Vector3d(axis.cross(point - child.translation()));
+      jac.col(model.joints[lead].dof).head<3>() += scale * d;
     }
     l = j.parent;
   }

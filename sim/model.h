@@ -33,9 +33,13 @@ TriangleMesh MakeBox(const Eigen::Vector3d& size);
 TriangleMesh MakeCylinder(double radius, double length, int segments = 32);
 /// A UV sphere centred at the origin.
 TriangleMesh MakeSphere(double radius, int rings = 12, int segments = 24);
-/// Loads every mesh of a file (STL, OBJ, DAE, glTF, ...) into one, scaled.
+/// Loads every mesh of a file (STL, OBJ, DAE, glTF, ...) into one, scaled,
+/// in the file's own axes (a COLLADA file's up_axis is honoured: Z_UP as
+/// written, Y_UP turned to z up, as ROS tools show them). `color`, when
+/// given, gets the diffuse colour of the largest part's material (OBJ's
+/// MTL, COLLADA's effects), or stays as it is when the file has none.
 /// ModelError naming the file when it is missing or unreadable.
-TriangleMesh LoadMesh(const std::string& path, const Eigen::Vector3d& scale);
+TriangleMesh LoadMesh(const std::string& path, const Eigen::Vector3d& scale, Eigen::Vector4f* color = nullptr);
 
 enum class ShapeType { kBox, kCylinder, kSphere, kMesh };
 
@@ -52,7 +56,8 @@ struct Shape {
 
 struct Visual {
   Shape shape;
-  Eigen::Vector4f rgba{0.7f, 0.7f, 0.72f, 1.0f};  ///< linear RGB in [0, 1]
+  /// Linear RGB in [0, 1]: the URDF material's, else the mesh file's, else grey.
+  Eigen::Vector4f rgba{0.7f, 0.7f, 0.72f, 1.0f};
 };
 
 struct Link {
@@ -77,7 +82,12 @@ struct Joint {
   double lower = 0, upper = 0;  ///< position limits (rad or m); +-inf for continuous
   double velocity = 0;          ///< velocity limit (rad/s or m/s); 0 = none given
   double effort = 0;            ///< N m or N
-  int dof = -1;                 ///< index in the configuration q; -1 for fixed joints
+  int dof = -1;                 ///< index in the configuration q; -1 for fixed and mimic joints
+  /// <mimic>: this joint follows joint `mimic` (an index): q = multiplier * q_leader + offset.
+  int mimic = -1;
+  double mimic_multiplier = 1, mimic_offset = 0;
+  /// The joint's position in configuration q.
+  double Position(const std::vector<struct Joint>& joints, const double* q) const;
 };
 
 /// A tree of links and joints. joints are in topological order (a joint's
