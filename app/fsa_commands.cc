@@ -19,6 +19,7 @@ struct FormulaInput {
   std::string predicates_path;
   fsa::PredicateTable predicates;
   fsa::ParseResult parsed;
+  int max_states = fsa::Automaton::kDefaultMaxStates;
 };
 
 // Parses the formula (and the predicates file, if any); InputError with the
@@ -73,7 +74,7 @@ void RunFsa(FormulaInput& in, bool json, const std::string& dot_path, const std:
   if (!dot_path.empty()) CheckWritable(dot_path);
   if (!png_path.empty()) CheckWritable(png_path);
   ParseFormula(&in, /*free_atoms=*/true);
-  fsa::Automaton a = fsa::Automaton::Build(in.parsed.formula);
+  fsa::Automaton a = fsa::Automaton::Build(in.parsed.formula, in.max_states);
   if (!dot_path.empty()) WriteFileAtomic(dot_path, fsa::ToDot(a));
   if (!png_path.empty()) WriteAutomatonPng(a, png_path);
   std::cout << (json ? fsa::ToJson(a) : Table(a));
@@ -142,6 +143,8 @@ void RegisterFsaCommands(CLI::App* app) {
   fsa_cmd->add_option("--predicates", in->predicates_path,
                       "YAML file with predicates: {name: \"comparison\", ...}");
   fsa_cmd->add_flag("--json", *json, "print JSON instead of a table");
+  fsa_cmd->add_option("--max-states", in->max_states, "stop when the construction finds more states (default 10000)")
+      ->check(CLI::PositiveNumber);
   fsa_cmd->add_option("--dot", *dot, "also write the automaton as Graphviz DOT to this file");
   auto png = std::make_shared<std::string>();
   fsa_cmd->add_option("--png", *png, "also draw the automaton into this PNG");
@@ -159,7 +162,12 @@ void RegisterFsaCommands(CLI::App* app) {
   rob->add_option("--predicates", rin->predicates_path, "YAML predicates file");
   rob->add_flag("--json", *rjson, "print JSON");
   rob->add_option("--rho-max", *rho_max, "robustness of 'true' (default: infinity)")
-      ->check(CLI::PositiveNumber);
+      ->check([](const std::string& v) -> std::string {
+        char* end = nullptr;
+        double x = std::strtod(v.c_str(), &end);
+        if (v.empty() || *end != '\0' || !(x > 0)) return "expected a positive number or inf, got '" + v + "'";
+        return "";
+      });
   rob->callback([rin, trace, rjson, rho_max] { RunRobustness(*rin, *trace, *rjson, *rho_max); });
 }
 

@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "app/commands.h"
+#include "fsa/automaton.h"
 #include "app/io.h"
 
 int main(int argc, char** argv) {
@@ -23,6 +24,9 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : 2;  // bad command line is bad input
   } catch (const agrl::app::InputError& e) {
     std::cerr << e.what() << "\n";
+    return 2;
+  } catch (const agrl::fsa::AutomatonError& e) {
+    std::cerr << "error: " << e.what() << "\n";  // the formula is bad input
     return 2;
   } catch (const std::exception& e) {
     std::cerr << "agrl: error: " << e.what() << "\n";

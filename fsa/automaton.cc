@@ -461,9 +461,9 @@ class Rbdd {
 
 }  // namespace
 
-Automaton Automaton::Build(Formula phi) {
+Automaton Automaton::Build(Formula phi, int max_states) {
   std::string problem = CoSafeProblem(phi);
-  AGRL_CHECK(problem.empty(), "Automaton::Build needs a co-safe formula (see CoSafeProblem)");
+  if (!problem.empty()) throw AutomatonError("cannot build the automaton of " + phi.ToString() + ": " + problem);
   Automaton a;
   a.formula_ = phi;
   a.atoms_ = phi.Atoms();
@@ -486,6 +486,10 @@ Automaton Automaton::Build(Formula phi) {
   state_for(prog.MakeN(phi));
   std::vector<uint32_t> seen_stamp;
   for (size_t s = 0; s < res_of_state.size(); ++s) {
+    if (static_cast<int>(res_of_state.size()) > max_states)
+      throw AutomatonError("the automaton of " + phi.ToString() + " has more than " + std::to_string(max_states) +
+                           " states (" + std::to_string(res_of_state.size()) + " found after exploring " +
+                           std::to_string(s) + "): simplify the formula or raise the limit (--max-states)");
     int t = prog.ProgRes(res_of_state[s]);
     trans.push_back(t);
     // Visit the terminals of t.

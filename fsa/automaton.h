@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <memory>
 #include <span>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -38,13 +39,24 @@ struct AutomatonEdge {
   Sop guard;  ///< the letters that move `from` to `to`; guards out of a state partition 2^AP
 };
 
+/// A formula whose automaton cannot be built: outside the co-safe fragment,
+/// too many atoms, or more states than the limit.
+class AutomatonError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 class Automaton {
  public:
   /// Maximum number of atoms (letters are 64-bit masks).
   static constexpr int kMaxAtoms = 64;
 
-  /// Builds A_phi. phi must be co-safe (CoSafeProblem(phi) empty).
-  static Automaton Build(Formula phi);
+  /// The default bound on the states explored before minimisation.
+  static constexpr int kDefaultMaxStates = 10000;
+
+  /// Builds A_phi. AutomatonError when phi is not co-safe (CoSafeProblem)
+  /// or the construction explores more than max_states states.
+  static Automaton Build(Formula phi, int max_states = kDefaultMaxStates);
 
   Formula formula() const { return formula_; }
   /// AP in order of first appearance; atom i is bit i of a letter.

@@ -152,3 +152,38 @@ TEST_F(Cli, RobustnessInputErrors) {
 
 }  // namespace
 }  // namespace agrl::testing
+
+namespace agrl::app {
+namespace {
+
+// Formulas whose automaton cannot be built are refused (exit 2, a message
+// with the count), never an abort; so is a NaN rho_max.
+TEST(CliLimits, AutomatonLimitsAndRhoMax) {
+  auto agrl = [](std::vector<std::string> args) {
+    args.insert(args.begin(), testing::AgrlBinary());
+    return testing::Run(args);
+  };
+  std::string many = "F (a0";
+  for (int i = 1; i < 70; ++i) many += " | a" + std::to_string(i);
+  many += ")";
+  testing::RunResult r = agrl({"fsa", many});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("): more than 64 atoms (70)\n"), std::string::npos) << r.err;
+  r = agrl({"fsa", "F a & F b & F c", "--max-states", "3"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "error: the automaton of F a & F b & F c has more than 3 states (8 found after exploring 1): "
+                   "simplify the formula or raise the limit (--max-states)\n");
+  std::string big = "F a0";
+  for (int i = 1; i < 16; ++i) big += " & F a" + std::to_string(i);
+  r = agrl({"fsa", big});  // 65536 states: stopped at the default limit, quickly
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("has more than 10000 states"), std::string::npos) << r.err;
+  std::string trace = testing::TempDir() + "/t.csv";
+  { std::ofstream(trace) << "x\n1\n"; }
+  r = agrl({"robustness", "F x > 0", "--trace", trace, "--rho-max", "nan"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--rho-max: expected a positive number or inf, got 'nan'"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace agrl::app
