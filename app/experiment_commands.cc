@@ -236,6 +236,9 @@ bool Resumable(const RunSpec& r) {
 // resuming); returns the pid.
 pid_t StartRun(const RunSpec& r, const Preset& p) {
   const bool resume = Resumable(r);
+  // A run killed before its first checkpoint starts again from nothing
+  // (agrl train refuses a directory that holds a run without --resume).
+  if (!resume) fs::remove_all(r.dir);
   fs::create_directories(r.dir);
   const PaperRow& m = Method(r.method);
   std::vector<std::string> args = {"agrl",     "train",   "--task", r.task_path, "--env",

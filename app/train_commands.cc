@@ -6,10 +6,12 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <set>
 #include <sstream>
 #include <yaml-cpp/yaml.h>
@@ -31,6 +33,18 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// A short fingerprint of the resolved scene for config.yaml (the scene
+// itself is scene.yaml beside it).
+std::string SceneHash(const std::string& yaml) {
+  // The first line names the source file: not part of the world.
+  std::string body = yaml.substr(yaml.find('\n') + 1);
+  uint64_t h = 1469598103934665603ULL;
+  for (unsigned char c : body) h = (h ^ c) * 1099511628211ULL;
+  char b[24];
+  std::snprintf(b, sizeof b, "%016llx", static_cast<unsigned long long>(h));
+  return b;
+}
+
 struct Setup {
   Task task;
   std::unique_ptr<sim::World> world;
@@ -42,11 +56,18 @@ struct Setup {
 };
 
 std::unique_ptr<Setup> MakeSetup(const std::string& task_path, const std::string& env_flag,
-                                 const std::string& reward) {
+                                 const std::string& reward, const sim::SceneSpec* recorded = nullptr) {
   auto s = std::make_unique<Setup>();
   TaskWorld tw = LoadTaskWorld(task_path, env_flag);
   s->task = std::move(tw.task);
   s->world = std::move(tw.world);
+  if (recorded != nullptr) {
+    // The world the run was trained in, whatever the task file says now.
+    s->task.scene = *recorded;
+    s->task.scene.horizon = s->task.horizon;
+    s->world = WorldOf(s->task.scene);
+    CheckTaskFeatures(s->task, s->world->feature_names());
+  }
   s->env_name = s->task.env;
   s->env = std::make_unique<WorldEnv>(s->world.get());
   s->automaton = std::make_unique<fsa::Automaton>(fsa::Automaton::Build(s->task.formula()));
@@ -161,6 +182,17 @@ void RecordEpisode(Setup& s, const learn::Agent& agent, uint64_t seed, const std
 
 void RunTrain(const TrainArgs& a) {
   fs::path out(a.out);
+  std::error_code fec;
+  if (fs::exists(out, fec) && !fs::is_directory(out, fec))
+    throw InputError("error: --out " + a.out + " is a file, expected a run directory");
+  if (!a.resume) {
+    std::string held;
+    for (const char* f : {"config.yaml", "progress.csv", "demos.h5", "checkpoints/last.h5", "checkpoints/final.h5"})
+      if (fs::exists(out / f, fec)) held += (held.empty() ? "" : ", ") + std::string(f);
+    if (!held.empty())
+      throw InputError("error: --out " + a.out + " already holds a run (" + held +
+                       "): pass --resume to continue it, or choose a new --out");
+  }
   auto s = MakeSetup(a.task, a.env, a.reward);
   learn::TrainConfig c = learn::Preset(a.preset);
   c.seed = a.seed;
@@ -202,8 +234,12 @@ void RunTrain(const TrainArgs& a) {
   // failures stalled at a region's boundary; 0.3: 100 / 98 % in 32.5 / 32.4,
   // 100 / 98 % in 33.1 / 33.4; 0.45: task 1 96 / 92 %.
   dc.min_speed = s->env_name == "arm" ? 0.3 : 0.0;
-  std::string demo_order = "fixed";  // which allowed disk a generated demonstration visits first
-  if (a.steps > 0) c.total_steps = a.steps;
+  std::string demo_order = "fixed";
+  bool shaped_overrides = false;  // --config sets gamma or failure_penalty  // which allowed disk a generated demonstration visits first
+  if (a.steps != -1) {
+    if (a.steps < 1) throw InputError("error: --steps " + std::to_string(a.steps) + ": expected at least 1 env step");
+    c.total_steps = a.steps;
+  }
   if (!a.config.empty()) {
     YAML::Node y;
     try {
@@ -214,8 +250,29 @@ void RunTrain(const TrainArgs& a) {
     }
     if (!y.IsMap() && !y.IsNull())
       throw InputError(a.config + ":1:1: error: expected a mapping of option: value");
-    std::set<std::string> known = {"task", "env", "reward", "preset", "seed", "hidden", "demos", "demo_transitions",
-                                   "formula"};  // config.yaml's own lines (not options)
+    // config.yaml's lines that the command line sets, or that report
+    // rather than choose: refused by name, never silently ignored.
+    const std::map<std::string, std::string> flags = {
+        {"task", "the task is --task"},
+        {"env", "the world is --env (or the task file's env:)"},
+        {"reward", "the reward is --reward"},
+        {"preset", "the preset is --preset"},
+        {"seed", "the seed is --seed"},
+        {"demos", "demonstrations are --demos, --no-demos or --num-demos"},
+        {"hidden", "the network sizes are fixed at [100, 100, 100]"},
+        {"demo_transitions", "it reports how many demonstration transitions the run had"},
+        {"formula", "the formula is the task file's"},
+        {"scene", "the scene is the task file's"},
+        {"predicates", "the predicates are the task file's"}};
+    for (const auto& kv : y) {
+      auto it = flags.find(kv.first.as<std::string>());
+      if (it != flags.end())
+        throw InputError(a.config + ":" + std::to_string(kv.first.Mark().line + 1) + ":" +
+                         std::to_string(kv.first.Mark().column + 1) + ": error: '" + it->first +
+                         "' cannot be set by --config: " + it->second);
+    }
+    std::set<std::string> known;
+    shaped_overrides = y["gamma"] || y["failure_penalty"];
     auto num = [&](const char* k, auto* v) {
       known.insert(k);
       if (!y[k]) return;
@@ -285,13 +342,57 @@ void RunTrain(const TrainArgs& a) {
                          "' (expected one of: " + list + ")");
       }
     }
-    if (c.n_step < 1 || c.episodes_per_cycle < 1 || c.eval_every < 1 || c.eval_episodes < 1 ||
-        c.batch_interaction < 1 || c.batch_demo < 0 || c.agent.policy_delay < 1)
-      throw InputError(a.config + ": error: n_step, episodes_per_cycle, eval_every, eval_episodes, batch_interaction "
-                       "and policy_delay must be at least 1, batch_demo at least 0");
+    // Values in range, each refusal at its line.
+    auto range = [&](const char* k, bool ok, const std::string& expected) {
+      if (!y[k] || ok) return;
+      throw InputError(a.config + ":" + std::to_string(y[k].Mark().line + 1) + ":" +
+                       std::to_string(y[k].Mark().column + 1) + ": error: " + k + ": expected " + expected +
+                       ", got " + y[k].as<std::string>("?"));
+    };
+    range("total_steps", c.total_steps >= 1, "at least 1");
+    range("n_step", c.n_step >= 1, "at least 1");
+    range("episodes_per_cycle", c.episodes_per_cycle >= 1, "at least 1");
+    range("updates_per_cycle", c.updates_per_cycle >= 0, "at least 0");
+    range("updates_per_step", c.updates_per_step >= 0, "at least 0");
+    range("eval_every", c.eval_every >= 1, "at least 1");
+    range("eval_episodes", c.eval_episodes >= 1, "at least 1");
+    range("batch_interaction", c.batch_interaction >= 1, "at least 1");
+    range("batch_demo", c.batch_demo >= 0, "at least 0");
+    range("policy_delay", c.agent.policy_delay >= 1, "at least 1");
+    range("bc_updates", c.bc_updates >= 0, "at least 0");
+    range("critic_warmup", c.agent.critic_warmup >= 0, "at least 0");
+    range("warmup_steps", c.warmup_steps >= 0, "at least 0");
+    range("gamma", c.agent.gamma > 0 && c.agent.gamma <= 1, "a number in (0, 1]");
+    range("tau", c.agent.tau > 0 && c.agent.tau <= 1, "a number in (0, 1]");
+    range("actor_lr", c.agent.actor_lr > 0 && std::isfinite(c.agent.actor_lr), "a positive number");
+    range("critic_lr", c.agent.critic_lr > 0 && std::isfinite(c.agent.critic_lr), "a positive number");
+    range("exploration_noise", c.exploration_noise >= 0 && std::isfinite(c.exploration_noise), "a number >= 0");
+    range("target_noise", c.agent.target_noise >= 0 && std::isfinite(c.agent.target_noise), "a number >= 0");
+    range("target_noise_clip", c.agent.target_noise_clip >= 0 && std::isfinite(c.agent.target_noise_clip), "a number >= 0");
+    range("bc_lambda_start", c.agent.bc_lambda_start >= 0 && c.agent.bc_lambda_start <= 1, "a number in [0, 1]");
+    range("bc_lambda_end", c.agent.bc_lambda_end >= 0 && c.agent.bc_lambda_end <= 1, "a number in [0, 1]");
+    range("bc_decay_updates", c.agent.bc_decay_updates >= 0, "at least 0");
+    range("action_l2", c.agent.action_l2 >= 0 && std::isfinite(c.agent.action_l2), "a number >= 0");
+    range("per_alpha", c.per_alpha >= 0 && c.per_alpha <= 1, "a number in [0, 1]");
+    range("per_beta_start", c.per_beta_start >= 0 && c.per_beta_start <= 1, "a number in [0, 1]");
+    range("rho_max", s->product.rho_max > 0, "a positive number");
+    range("success_bonus", std::isfinite(s->product.success_bonus), "a finite number");
+    range("failure_penalty", std::isfinite(s->product.failure_penalty), "a finite number");
+    range("progress_bonus", std::isfinite(s->product.progress_bonus), "a finite number");
+    range("demo_speed", dc.cruise_speed > 0 && std::isfinite(dc.cruise_speed), "a positive number (m/s)");
+    range("demo_gain", dc.feedback_gain > 0 && std::isfinite(dc.feedback_gain), "a positive number (1/s)");
+    range("demo_lift", dc.travel_height >= 0 && std::isfinite(dc.travel_height), "a number >= 0 (m)");
+    range("demo_min_speed", dc.min_speed >= 0 && std::isfinite(dc.min_speed), "a number >= 0 (m/s)");
   }
   s->product.gamma = c.agent.gamma;
-  if (a.reward != "shaped") s->mdp = learn::MakeProductMdp(*s->env, *s->automaton, s->product);
+  if (a.reward != "shaped") {
+    s->mdp = learn::MakeProductMdp(*s->env, *s->automaton, s->product);
+  } else if (shaped_overrides) {
+    // The baseline with the run's gamma and failure penalty (made with the
+    // defaults otherwise: the paper's runs, bit for bit).
+    s->mdp = learn::MakeShapedMdp(*s->env, *s->automaton, s->task.shaped_regions, s->task.shaped_ordered,
+                                  s->task.epsilon, s->product.gamma, s->product.failure_penalty);
+  }
   std::error_code ec;
   fs::create_directories(out / "checkpoints", ec);
   fs::create_directories(out / "videos", ec);
@@ -346,6 +447,7 @@ void RunTrain(const TrainArgs& a) {
     demos = DemoTransitions(*s, f);
   }
   // The resolved configuration and the automaton, beside the results.
+  const std::string scene_yaml = SceneYaml(s->task.scene);
   std::ostringstream cfg;
   const learn::AgentConfig& ag = c.agent;
   auto flag = [](bool b) { return b ? "true" : "false"; };
@@ -368,7 +470,8 @@ void RunTrain(const TrainArgs& a) {
       << "\nprogress_bonus: " << s->product.progress_bonus << "\nhidden: [100, 100, 100]"
       << "\ndemos: " << (a.no_demos ? "none" : a.demos.empty() ? "generated " + std::to_string(n_demos) : a.demos)
       << "\ndemo_speed: " << dc.cruise_speed << "\ndemo_gain: " << dc.feedback_gain
-      << "\ndemo_lift: " << dc.travel_height << "\ndemo_min_speed: " << dc.min_speed << "\ndemo_order: " << demo_order << "\ndemo_transitions: " << demos.size() << "\nformula: \"" << s->task.formula().ToString() << "\"\n";
+      << "\ndemo_lift: " << dc.travel_height << "\ndemo_min_speed: " << dc.min_speed << "\ndemo_order: " << demo_order << "\ndemo_transitions: " << demos.size() << "\nformula: \"" << s->task.formula().ToString() << "\"\n"
+      << "predicates: " << PredicatesJson(*s->task.predicates) << "\nscene: " << SceneHash(scene_yaml) << "\n";
   if (a.resume) {
     std::string saved;
     try {
@@ -386,6 +489,7 @@ void RunTrain(const TrainArgs& a) {
     }
   }
   WriteFileAtomic((out / "config.yaml").string(), cfg.str());
+  WriteFileAtomic((out / "scene.yaml").string(), scene_yaml);
   WriteFileAtomic((out / "automaton.dot").string(), fsa::ToDot(*s->automaton));
   WriteFileAtomic((out / "automaton.json").string(), fsa::ToJson(*s->automaton));
   WriteAutomatonPng(*s->automaton, (out / "automaton.png").string());
@@ -574,7 +678,19 @@ learn::EvalResult EvaluateRunDir(const std::string& run_dir, int episodes, uint6
   } catch (const YAML::Exception&) {
     throw InputError("error: " + run_dir + " is not a run directory (no readable config.yaml)");
   }
-  auto s = MakeSetup(cfg["task"].as<std::string>(), cfg["env"].as<std::string>(), cfg["reward"].as<std::string>());
+  std::unique_ptr<sim::SceneSpec> recorded;
+  if (fs::exists(run / "scene.yaml")) {
+    std::string text = ReadFile((run / "scene.yaml").string());
+    YAML::Node node;
+    try {
+      node = YAML::Load(text);
+    } catch (const YAML::Exception& e) {
+      throw InputError((run / "scene.yaml").string() + ": error: " + e.msg);
+    }
+    recorded = std::make_unique<sim::SceneSpec>(ParseScene(node, (run / "scene.yaml").string(), "/"));
+  }
+  auto s = MakeSetup(cfg["task"].as<std::string>(), cfg["env"].as<std::string>(), cfg["reward"].as<std::string>(),
+                     recorded.get());
   learn::AgentConfig ac;
   learn::Agent agent(s->mdp->observation_size(), s->mdp->action_size(), ac, 0);
   learn::CheckpointMeta meta;

@@ -7,6 +7,7 @@
 #include <random>
 
 #include "app/task.h"
+#include "app/scene_file.h"
 #include "app/worlds.h"
 #include "sim/demonstrator.h"
 #include "sim/world.h"
@@ -47,6 +48,19 @@ void BM_PointStep(benchmark::State& state) {
 }
 BENCHMARK(BM_PointStep);
 BENCHMARK(BM_PointStep)->Threads(2)->UseRealTime();
+
+// Worlds from scene files: the paper's, the second arm's, ten regions; and
+// the point robot among the ten.
+void BM_SceneStep(benchmark::State& state, const char* scene, bool point) {
+  sim::SceneSpec s = app::LoadSceneFile(app::AssetPath(scene));
+  if (point) s = app::WithEnv(s, "point");
+  auto w = sim::MakeWorld(s);
+  Steps(state, *w);
+}
+BENCHMARK_CAPTURE(BM_SceneStep, paper_arm, "assets/scenes/paper.yaml", false);
+BENCHMARK_CAPTURE(BM_SceneStep, ur5, "assets/scenes/ur5.yaml", false);
+BENCHMARK_CAPTURE(BM_SceneStep, ten_disks_arm, "assets/scenes/ten_disks.yaml", false);
+BENCHMARK_CAPTURE(BM_SceneStep, ten_disks_point, "assets/scenes/ten_disks.yaml", true);
 
 void BM_Reset(benchmark::State& state, bool arm) {
   auto w = arm ? Arm(10) : app::MakeWorld("point", 100);
