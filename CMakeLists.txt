@@ -40,6 +40,7 @@ if(NOT CMAKE_SOURCE_DIR STREQUAL CMAKE_BINARY_DIR)
        ${CMAKE_SOURCE_DIR}/compile_commands.json SYMBOLIC COPY_ON_ERROR)
 endif()
 
+add_subdirectory(base)
 add_subdirectory(fsa)
 add_subdirectory(sim)
 add_subdirectory(render)

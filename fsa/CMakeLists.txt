@@ -6,4 +6,4 @@ agrl_library(fsa
   parse.cc
   robustness.cc
 )
-target_link_libraries(agrl_fsa PUBLIC Eigen3::Eigen)
+target_link_libraries(agrl_fsa PUBLIC agrl::base Eigen3::Eigen)

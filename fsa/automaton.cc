@@ -5,7 +5,7 @@
 #include <map>
 #include <unordered_map>
 
-#include "fsa/internal/check.h"
+#include "base/check.h"
 
 namespace agrl::fsa {
 

@@ -7,7 +7,7 @@
 #include <mutex>
 #include <unordered_set>
 
-#include "fsa/internal/check.h"
+#include "base/check.h"
 
 namespace agrl::fsa {
 namespace internal {

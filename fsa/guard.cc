@@ -4,7 +4,7 @@
 #include <functional>
 #include <limits>
 
-#include "fsa/internal/check.h"
+#include "base/check.h"
 
 namespace agrl::fsa {
 

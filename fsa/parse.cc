@@ -5,7 +5,7 @@
 #include <cstring>
 #include <optional>
 
-#include "fsa/internal/check.h"
+#include "base/check.h"
 
 namespace agrl::fsa {
 namespace {

@@ -4,7 +4,7 @@
 #include <deque>
 #include <unordered_map>
 
-#include "fsa/internal/check.h"
+#include "base/check.h"
 
 namespace agrl::fsa {
 

@@ -6,7 +6,7 @@
 #include <string_view>
 #include <vector>
 
-#include "fsa/internal/check.h"
+#include "base/check.h"
 
 namespace agrl::fsa {
 

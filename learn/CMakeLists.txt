@@ -6,4 +6,4 @@ agrl_library(learn
   replay.cc
   trainer.cc
 )
-target_link_libraries(agrl_learn PUBLIC agrl::fsa Eigen3::Eigen PRIVATE PkgConfig::HDF5)
+target_link_libraries(agrl_learn PUBLIC agrl::base agrl::fsa Eigen3::Eigen PRIVATE PkgConfig::HDF5)

@@ -1,7 +1,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "fsa/internal/check.h"
+#include "base/check.h"
 #include "learn/env.h"
 
 namespace agrl::learn {

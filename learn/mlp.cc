@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "fsa/internal/check.h"
+#include "base/check.h"
 
 namespace agrl::learn {
 

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "fsa/internal/check.h"
+#include "base/check.h"
 
 namespace agrl::learn {
 

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "fsa/internal/check.h"
+#include "base/check.h"
 #include "fsa/robustness.h"
 
 namespace agrl::learn {

@@ -3,4 +3,4 @@
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 
 agrl_library(render renderer.cc)
-target_link_libraries(agrl_render PUBLIC Eigen3::Eigen PRIVATE PkgConfig::OSMESA)
+target_link_libraries(agrl_render PUBLIC agrl::base Eigen3::Eigen PRIVATE PkgConfig::OSMESA)

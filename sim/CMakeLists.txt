@@ -10,4 +10,4 @@ agrl_library(sim
   model.cc
   point_world.cc
 )
-target_link_libraries(agrl_sim PUBLIC Eigen3::Eigen PRIVATE PkgConfig::BULLET PkgConfig::URDFDOM assimp::assimp PkgConfig::HDF5)
+target_link_libraries(agrl_sim PUBLIC agrl::base Eigen3::Eigen PRIVATE PkgConfig::BULLET PkgConfig::URDFDOM assimp::assimp PkgConfig::HDF5)

@@ -75,3 +75,13 @@ add_dependencies(golden_test agrl)
 agrl_add_test(scene_test
   SOURCES app/scene_test.cc
   LIBS agrl_test_support agrl_app_lib yaml-cpp)
+
+# The include rule of ARCHITECTURE.md over the source tree, and proof that
+# it fails on a tree that breaks it.
+add_test(NAME architecture.include_rule
+         COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${PROJECT_SOURCE_DIR}/cmake/check_includes.cmake)
+add_test(NAME architecture.include_rule_catches_violations
+         COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/data/include_rule_bad
+                 -P ${PROJECT_SOURCE_DIR}/cmake/check_includes.cmake)
+set_tests_properties(architecture.include_rule_catches_violations PROPERTIES
+                     PASS_REGULAR_EXPRESSION "sim includes learn/env.h, but sim does not link learn.*media includes sim/internal/detail.h, another module's internal header")

@@ -7,7 +7,7 @@
 #include <string>
 
 #include "fsa/automaton.h"
-#include "fsa/internal/check.h"
+#include "base/check.h"
 #include "fsa/parse.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

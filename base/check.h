@@ -1,6 +1,7 @@
 #pragma once
-// Always-on invariant checks. A failed check is a bug in agrl, not bad user
-// input: it prints the condition, the place and a message, then aborts.
+// agrl::base: always-on invariant checks for every module. A failed check
+// is a bug in agrl, not bad user input: it prints the condition, the place
+// and a message, then aborts.
 
 #include <cstdio>
 #include <cstdlib>

@@ -1,0 +1,1 @@
+#include "sim/internal/detail.h"  // another module's internals

@@ -1,0 +1,1 @@
+#include "learn/env.h"  // sim must not include learn
