@@ -205,6 +205,33 @@ void AutomatonChooser::Avoid(std::vector<int>* regions) const {
   }
 }
 
+// The most automaton transitions a run from q0 to qf can take without
+// revisiting a state (self-loops aside): how many visits the task asks for
+// at most. Bounded search; the number of states when it runs out.
+int ProgressSteps(const fsa::Automaton& a) {
+  const int n = a.num_states(), qf = a.final_state();
+  if (qf < 0) return 0;
+  std::vector<std::vector<int>> next(static_cast<size_t>(n));
+  for (const auto& e : a.edges())
+    if (e.from != e.to && e.to != a.trap_state()) next[static_cast<size_t>(e.from)].push_back(e.to);
+  std::vector<char> on(static_cast<size_t>(n), 0);
+  long budget = 1 << 16;
+  int best = 0;
+  std::function<void(int, int)> dfs = [&](int q, int depth) {
+    if (--budget < 0) return;
+    if (q == qf) {
+      best = std::max(best, depth);
+      return;
+    }
+    on[static_cast<size_t>(q)] = 1;
+    for (int t : next[static_cast<size_t>(q)])
+      if (!on[static_cast<size_t>(t)]) dfs(t, depth + 1);
+    on[static_cast<size_t>(q)] = 0;
+  };
+  dfs(a.initial(), 0);
+  return budget < 0 ? n : best;
+}
+
 // Fills q (the automaton run) and the FSA rewards r_t = rho(s_{t+1}, D_{q_t}).
 void AnnotateDemo(const fsa::Automaton& a, const std::vector<std::string>& features,
                   sim::DemoRecord* d) {

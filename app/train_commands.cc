@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <map>
 #include <set>
@@ -215,6 +216,14 @@ void RunTrain(const TrainArgs& a) {
     c.bc_updates = 10000;
     c.n_step = 5;
     if (n_demos <= 0) n_demos = 200;
+  }
+  if (c.preset == "fast") {
+    // Longer tasks get a longer budget: the fast preset's is for tasks of
+    // up to three visits (the paper's). Arm, four disks in order (seed 1,
+    // 50 trials): 150k steps 84 %, 200k 80 %, 300k 94 %: each visit beyond
+    // two gets the budget once more.
+    const int visits = ProgressSteps(*s->automaton);
+    if (visits > 3) c.total_steps *= visits - 2;
   }
   if (n_demos <= 0) n_demos = 50;
   // m/s: the generated demonstrations' cruise speed. The policy keeps the
@@ -451,7 +460,7 @@ void RunTrain(const TrainArgs& a) {
   std::ostringstream cfg;
   const learn::AgentConfig& ag = c.agent;
   auto flag = [](bool b) { return b ? "true" : "false"; };
-  cfg << "task: " << a.task << "\nenv: " << s->env_name << "\nreward: " << a.reward << "\npreset: " << c.preset
+  cfg << "task: " << fs::absolute(a.task).lexically_normal().string() << "\nenv: " << s->env_name << "\nreward: " << a.reward << "\npreset: " << c.preset
       << "\nseed: " << c.seed << "\ntotal_steps: " << c.total_steps << "\nepisodes_per_cycle: " << c.episodes_per_cycle
       << "\nupdates_per_cycle: " << c.updates_per_cycle << "\nupdates_per_step: " << c.updates_per_step
       << "\nbatch_interaction: " << c.batch_interaction << "\nbatch_demo: " << (demos.empty() ? 0 : c.batch_demo)

@@ -63,6 +63,11 @@ enum class DiskOrder {
   kShortest,
 };
 
+/// The most transitions from q0 to qf without revisiting a state
+/// (self-loops aside): the visits a task asks for at most (3 for both of
+/// the paper's tasks).
+int ProgressSteps(const fsa::Automaton& a);
+
 /// The region an atom is about: the region of its name, else the one whose
 /// features its definition uses (-1: none, or several).
 int RegionOfAtom(fsa::Formula atom, const sim::SceneSpec& scene);

@@ -79,10 +79,10 @@ class AutomatonPanel {
   std::vector<Edge> edges_;
   std::vector<std::string> state_names_;  // by automaton state id
   double width_ = 1, height_ = 1;  // bounding box, points
-  // More than kCompactStates states: laid out without labels; only the
+  // More than kCompactStates states (task 1 has 4): laid out without labels; only the
   // guards of the edges that leave the current state are drawn, beside
   // the graph, in the edges' colours.
-  static constexpr int kCompactStates = 5;
+  static constexpr int kCompactStates = 4;
   bool compact_ = false;
 };
 

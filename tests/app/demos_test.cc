@@ -235,3 +235,22 @@ TEST_F(DemoCli, TaskFileErrorsAreLocated) {
 
 }  // namespace
 }  // namespace agrl::app
+
+namespace agrl::app {
+namespace {
+
+TEST(ProgressSteps, VisitsATaskAsksFor) {
+  auto steps = [](const std::string& f) {
+    fsa::ParseOptions o;
+    o.free_atoms = true;
+    return ProgressSteps(fsa::Automaton::Build(fsa::Parse(f, o).formula));
+  };
+  EXPECT_EQ(steps("F (red & F (green & F blue))"), 3);
+  EXPECT_EQ(steps("F red & F green & F blue"), 3);
+  EXPECT_EQ(steps("F (red & F (green & F (blue & F yellow)))"), 4);
+  EXPECT_EQ(steps("!hazard U (red & (!hazard U green))"), 2);
+  EXPECT_EQ(steps("F orb & F crate & F (red & F green & F blue)"), 5);
+}
+
+}  // namespace
+}  // namespace agrl::app
