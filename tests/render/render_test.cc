@@ -67,6 +67,24 @@ TEST(Render, GoldenOverlayFrame) {
   EXPECT_TRUE(msg.empty()) << msg;
 }
 
+// A golden view of every shipped scene beyond the paper's: regions in their
+// shapes and colours (flat disks, outlined targets in the air, a solid
+// obstacle with a dark frame) and each robot in its materials.
+TEST(Render, GoldenSceneViews) {
+  for (const char* name : {"four_disks", "avoid_hazard", "point_five", "ur5_task1"}) {
+    app::TaskWorld tw = app::LoadTaskWorld(testing::SourceDir() + "/assets/tasks/" + name + ".yaml");
+    fsa::Automaton a = fsa::Automaton::Build(tw.task.formula());
+    tw.world->Reset(3);
+    media::RecorderOptions o;
+    o.width = 320;
+    o.height = 240;
+    media::Recorder rec(*tw.world, a, o);
+    render::Image view = rec.View(*tw.world);
+    std::string msg = testing::CompareWithGolden(view, std::string("scene_") + name + "_seed3_320x240.png", 48, 1.0);
+    EXPECT_TRUE(msg.empty()) << name << ": " << msg;
+  }
+}
+
 TEST(Render, DeterministicAndNotBlank) {
   Arm arm;
   arm.world->Reset(5);
