@@ -22,6 +22,7 @@
 
 #include "app/commands.h"
 #include "app/io.h"
+#include "app/task.h"
 #include "app/runs.h"
 #include "app/worlds.h"
 #include "fsa/export.h"
@@ -193,8 +194,16 @@ void PlotLearningCurves(const fs::path& stem, const std::vector<Series>& series)
 
 // --- runs ------------------------------------------------------------------
 
+// A task of the experiment: the paper's 1 or 2, or a task file.
+struct TaskEntry {
+  std::string key;    ///< run names and table columns: task1, task2, or the file's stem
+  std::string label;  ///< figures and tables: "Task 1", or the file's stem
+  std::string path;   ///< absolute
+  int paper = 0;      ///< 1 or 2: the paper's task (its Table 1 column); 0: none
+};
+
 struct RunSpec {
-  int task = 1;
+  int task = 0;  ///< index into the experiment's tasks
   std::string task_path, method, name;
   int seed = 0;
   fs::path dir;
@@ -219,9 +228,24 @@ Preset ExperimentPreset(const std::string& name) {
   return {"arm", "fast", "ours,ours-no-demo,shaped-demo,shaped-no-demo", 2, 0};
 }
 
-std::string TaskPath(const std::string& t) {
-  if (t == "1" || t == "2") return fs::absolute(AssetPath("assets/tasks/task" + t + ".yaml")).string();
-  throw InputError("error: --tasks: unknown task '" + t + "' (expected 1 or 2)");
+TaskEntry TaskOf(const std::string& t) {
+  TaskEntry e;
+  if (t == "1" || t == "2") {
+    e.key = "task" + t;
+    e.label = "Task " + t;
+    e.path = fs::absolute(AssetPath("assets/tasks/task" + t + ".yaml")).lexically_normal().string();
+    e.paper = t == "1" ? 1 : 2;
+    return e;
+  }
+  std::error_code ec;
+  if (!fs::is_regular_file(t, ec))
+    throw InputError("error: --tasks: '" + t + "' is neither 1, 2 nor a task file" +
+                     (fs::is_directory(t, ec) ? " (a directory)" : ""));
+  LoadTask(t);  // every error of the file now, before anything runs
+  e.path = fs::absolute(t).lexically_normal().string();
+  e.key = fs::path(t).stem().string();
+  e.label = e.key;
+  return e;
 }
 
 bool Finished(const RunSpec& r) { return fs::exists(r.dir / "done"); }
@@ -363,6 +387,24 @@ void RunExperiment(ExperimentArgs a) {
   if (a.steps > 0) p.steps = a.steps;
   if (a.jobs < 1) throw InputError("error: --jobs must be at least 1");
   RequireGnuplot();
+  // Every input checked before anything is created on disk.
+  std::vector<TaskEntry> entries;
+  std::vector<int> tasks;
+  for (const std::string& t : SplitList(a.tasks)) {
+    TaskEntry e = TaskOf(t);
+    for (const TaskEntry& o : entries)
+      if (o.key == e.key || o.path == e.path)
+        throw InputError("error: --tasks: '" + t + "' is listed twice (as " + o.key + ")");
+    tasks.push_back(static_cast<int>(entries.size()));
+    entries.push_back(e);
+  }
+  std::vector<std::string> methods = SplitList(p.methods);
+  if (tasks.empty() || methods.empty()) throw InputError("error: --tasks and --methods must not be empty");
+  for (size_t i = 0; i < methods.size(); ++i) {
+    Method(methods[i]);
+    for (size_t k = 0; k < i; ++k)
+      if (methods[k] == methods[i]) throw InputError("error: --methods: '" + methods[i] + "' is listed twice");
+  }
   fs::path out(a.out);
   if (!a.resume && fs::exists(out / "runs") && !fs::is_empty(out / "runs"))
     throw InputError("error: " + a.out + " already holds runs: pass --resume to continue it, or choose a new --out");
@@ -370,24 +412,16 @@ void RunExperiment(ExperimentArgs a) {
   for (const char* d : {"runs", "figures", "videos"}) fs::create_directories(out / d, ec);
   if (ec || access(out.c_str(), W_OK) != 0) throw InputError("error: cannot create " + a.out + ": " + ec.message());
 
-  std::vector<int> tasks;
-  for (const std::string& t : SplitList(a.tasks)) {
-    TaskPath(t);
-    tasks.push_back(std::stoi(t));
-  }
-  std::vector<std::string> methods = SplitList(p.methods);
-  if (tasks.empty() || methods.empty()) throw InputError("error: --tasks and --methods must not be empty");
-  for (const auto& m : methods) Method(m);
   std::vector<RunSpec> runs;
   for (int t : tasks)
     for (const std::string& m : methods)
       for (int s = 0; s < p.seeds; ++s) {
         RunSpec r;
         r.task = t;
-        r.task_path = TaskPath(std::to_string(t));
+        r.task_path = entries[t].path;
         r.method = m;
         r.seed = s;
-        r.name = "task" + std::to_string(t) + "-" + m + "-seed" + std::to_string(s);
+        r.name = entries[t].key + "-" + m + "-seed" + std::to_string(s);
         r.dir = out / "runs" / r.name;
         runs.push_back(r);
       }
@@ -411,12 +445,12 @@ void RunExperiment(ExperimentArgs a) {
   std::vector<Series> series;
   for (int t : tasks)
     for (const std::string& m : methods)
-      series.push_back({"Task " + std::to_string(t), Method(m).label, Pool(curves[{t, m}])});
+      series.push_back({entries[t].label, Method(m).label, Pool(curves[{t, m}])});
   PlotLearningCurves(out / "figures" / "learning_curves", series);
   {
     std::ostringstream csv;
     csv << "method";
-    for (int t : tasks) csv << ",task" << t << "_success_rate,task" << t << "_success_std";
+    for (int t : tasks) csv << "," << entries[t].key << "_success_rate," << entries[t].key << "_success_std";
     csv << "\n";
     for (const std::string& m : methods) {
       csv << Method(m).label;
@@ -439,7 +473,7 @@ void RunExperiment(ExperimentArgs a) {
     for (size_t k = 0; k < tasks.size(); ++k) {
       if (k) gp << ", \\\n     ";
       gp << "'success_rate.csv' skip 1 using " << 2 + 2 * k << ":" << 3 + 2 * k << (k == 0 ? ":xtic(1)" : "")
-         << " title 'Task " << tasks[k] << "' lc rgb '" << colors[k % 4] << "'";
+         << " title '" << entries[tasks[k]].label << "' lc rgb '" << colors[k % 4] << "'";
     }
     gp << "\n";
     Gnuplot(out / "figures" / "success_rate", gp.str(), "760,420");
@@ -451,8 +485,10 @@ void RunExperiment(ExperimentArgs a) {
   md << "| Method |";
   std::string rule = "|---|";
   for (int t : tasks) {
-    csv << ",task" << t << "_steps,task" << t << "_steps_paper,task" << t << "_success_rate";
-    md << " Task " << t << ": steps (ours) | Task " << t << ": steps (paper) | Task " << t << ": success |";
+    const std::string& k = entries[t].key;
+    const std::string& l = entries[t].label;
+    csv << "," << k << "_steps," << k << "_steps_paper," << k << "_success_rate";
+    md << " " << l << ": steps (ours) | " << l << ": steps (paper) | " << l << ": success |";
     rule += "---:|---:|---:|";
   }
   csv << "\n";
@@ -467,9 +503,13 @@ void RunExperiment(ExperimentArgs a) {
       for (const auto& r : rs) steps += r.eval.steps_all_mean, succ += r.eval.success_rate;
       steps /= rs.size();
       succ /= rs.size();
-      double paper = t == 1 ? row.task1 : row.task2;
-      csv << "," << steps << "," << paper << "," << succ;
-      md << " " << Fixed(steps) << " | " << Fixed(paper) << " | " << Fixed(100 * succ, 0) << " % |";
+      // The paper's Table 1 has its two tasks only.
+      const int pt = entries[t].paper;
+      double paper = pt == 1 ? row.task1 : row.task2;
+      csv << "," << steps << ",";
+      if (pt) csv << paper;
+      csv << "," << succ;
+      md << " " << Fixed(steps) << " | " << (pt ? Fixed(paper) : std::string("—")) << " | " << Fixed(100 * succ, 0) << " % |";
     }
     csv << "\n";
     md << "\n";
@@ -488,9 +528,9 @@ void RunExperiment(ExperimentArgs a) {
       for (const RunSpec& x : runs)
         if (x.task == t && x.method == methods[k] && x.seed == 0) r = &x;
       if (r == nullptr) continue;
-      const std::string stem = "task" + std::to_string(t) + "-" + methods[k];
+      const std::string stem = entries[t].key + "-" + methods[k];
       fs::path video = out / "videos" / (stem + ".mp4");
-      fs::path strip = out / "videos" / ("task" + std::to_string(t) + "_filmstrip.png");
+      fs::path strip = out / "videos" / (entries[t].key + "_filmstrip.png");
       bool want_strip = k == 0 && !fs::exists(strip);
       if (!fs::exists(video) || want_strip)
         EvaluateRunDir(r->dir.string(), 1, 0, "", fs::exists(video) ? "" : video.string(),
@@ -520,8 +560,8 @@ void RunExperiment(ExperimentArgs a) {
   rep << "\n## Videos\n\n";
   for (const std::string& v : videos) rep << "- [" << v << "](videos/" << v << ".mp4)\n";
   for (int t : tasks)
-    if (fs::exists(out / "videos" / ("task" + std::to_string(t) + "_filmstrip.png")))
-      rep << "\n![task " << t << " filmstrip](videos/task" << t << "_filmstrip.png)\n";
+    if (fs::exists(out / "videos" / (entries[t].key + "_filmstrip.png")))
+      rep << "\n![" << entries[t].label << " filmstrip](videos/" << entries[t].key << "_filmstrip.png)\n";
   rep << "\n## Configuration\n\nEach run's resolved configuration is `runs/<run>/config.yaml`; seed 0's:\n\n```yaml\n"
       << ReadFile((runs[0].dir / "config.yaml").string()) << "```\n";
   WriteFileAtomic((out / "report.md").string(), rep.str());
@@ -573,7 +613,7 @@ void RegisterExperimentCommands(CLI::App* app) {
   CLI::App* e = app->add_subcommand("experiment", "The paper's comparison: runs, figures, table, videos, report");
   e->add_option("--preset", a->preset, "quick (the fast preset, 4 methods, 2 seeds) or paper (the paper's loop, 1M steps, 1 seed)")
       ->check(CLI::IsMember({"quick", "paper"}));
-  e->add_option("--tasks", a->tasks, "comma-separated task numbers (1: in order, 2: any order)");
+  e->add_option("--tasks", a->tasks, "comma-separated tasks: 1 (in order), 2 (any order) or task files");
   e->add_option("--methods", a->methods, "comma-separated: ours,ours-no-demo,shaped-demo,shaped-no-demo");
   e->add_option("--seeds", a->seeds, "seeds per (task, method)")->check(CLI::PositiveNumber);
   e->add_option("--jobs", a->jobs, "runs in parallel")->check(CLI::PositiveNumber);

@@ -222,3 +222,28 @@ TEST(Experiment, EndToEndOnThePointWorld) {
 
 }  // namespace
 }  // namespace agrl::app
+
+namespace agrl::app {
+namespace {
+
+// --tasks takes task files: a scene of the user's, with no paper column.
+TEST(Experiment, TaskFilesAsTasks) {
+  fs::path out = testing::TempDir() + "/exp";
+  RunResult r = testing::Run({testing::AgrlBinary(), "experiment", "--env", "point", "--steps", "1500", "--seeds", "1",
+                              "--tasks", testing::SourceDir() + "/assets/tasks/avoid_hazard.yaml", "--methods", "ours",
+                              "--episodes", "2", "--out", out.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_TRUE(fs::exists(out / "runs" / "avoid_hazard-ours-seed0" / "checkpoints" / "final.h5"));
+  EXPECT_TRUE(fs::exists(out / "runs" / "avoid_hazard-ours-seed0" / "scene.yaml"));
+  std::ifstream in(out / "table_steps.md");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  EXPECT_NE(ss.str().find("| Method | avoid_hazard: steps (ours) | avoid_hazard: steps (paper) | avoid_hazard: success |"),
+            std::string::npos)
+      << ss.str();
+  EXPECT_NE(ss.str().find(" | — | "), std::string::npos) << ss.str();
+  fs::remove_all(out.parent_path());
+}
+
+}  // namespace
+}  // namespace agrl::app
