@@ -1,18 +1,18 @@
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 QUIET CONFIG)
 
+add_subdirectory(task)
+
+# The commands: options declared, the task library called.
 add_library(agrl_app_lib
   fsa_commands.cc
-  io.cc
   media_commands.cc
   sim_commands.cc
-  task.cc
-  scene_file.cc
   train_commands.cc
   experiment_commands.cc
 )
 target_include_directories(agrl_app_lib PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(agrl_app_lib PUBLIC agrl::fsa agrl::sim agrl::media agrl::learn PRIVATE yaml-cpp)
+target_link_libraries(agrl_app_lib PUBLIC agrl::task agrl::fsa agrl::sim agrl::media agrl::learn PRIVATE yaml-cpp)
 target_compile_definitions(agrl_app_lib PRIVATE AGRL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(TARGET CLI11::CLI11)
   target_link_libraries(agrl_app_lib PUBLIC CLI11::CLI11)

@@ -21,10 +21,10 @@
 #include <yaml-cpp/yaml.h>
 
 #include "app/commands.h"
-#include "app/io.h"
-#include "app/task.h"
+#include "app/task/io.h"
+#include "app/task/task.h"
 #include "app/runs.h"
-#include "app/worlds.h"
+#include "app/task/worlds.h"
 #include "fsa/export.h"
 #include "media/media.h"
 

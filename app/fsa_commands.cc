@@ -4,7 +4,7 @@
 #include <limits>
 
 #include "app/commands.h"
-#include "app/io.h"
+#include "app/task/io.h"
 #include "app/media_support.h"
 #include "fsa/automaton.h"
 #include "fsa/export.h"

@@ -6,7 +6,7 @@
 
 #include "app/commands.h"
 #include "fsa/automaton.h"
-#include "app/io.h"
+#include "app/task/io.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"agrl: automata-guided reinforcement learning from demonstrations"};

@@ -5,13 +5,13 @@
 #include <iostream>
 
 #include "app/commands.h"
-#include "app/io.h"
+#include "app/task/io.h"
 #include "app/media_support.h"
 #include <yaml-cpp/yaml.h>
 
-#include "app/scene_file.h"
-#include "app/task.h"
-#include "app/worlds.h"
+#include "app/task/scene_file.h"
+#include "app/task/task.h"
+#include "app/task/worlds.h"
 #include "fsa/robustness.h"
 #include "media/media.h"
 #include "sim/demo_file.h"

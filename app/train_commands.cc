@@ -18,12 +18,12 @@
 #include <yaml-cpp/yaml.h>
 
 #include "app/commands.h"
-#include "app/io.h"
+#include "app/task/io.h"
 #include "app/media_support.h"
 #include "app/runs.h"
-#include "app/scene_file.h"
-#include "app/task.h"
-#include "app/worlds.h"
+#include "app/task/scene_file.h"
+#include "app/task/task.h"
+#include "app/task/worlds.h"
 #include "fsa/export.h"
 #include "learn/checkpoint.h"
 #include "learn/trainer.h"
@@ -417,31 +417,21 @@ void RunTrain(const TrainArgs& a) {
         sim::SceneSpec demo_scene = s->task.scene;
         demo_scene.horizon = 100000;
         std::unique_ptr<sim::World> dw = WorldOf(demo_scene);
-        AutomatonChooser chooser(*s->automaton, dw->scene(), dw->feature_names(),
-                                 demo_order == "shortest" ? DiskOrder::kShortest
-                                 : demo_order == "random" ? DiskOrder::kRandom
-                                                          : DiskOrder::kFixed);
         // The paper's demonstrations last about 12 s, but an episode is
         // horizon / 20 Hz = 5 s, and a timed demonstration is not a function
         // of the state (it starts every leg at rest): demonstrations for
         // training use the state-feedback style, at a speed that finishes
         // well inside the horizon.
-        sim::DemoFile f;
-        f.env = s->env_name;
-        f.formula = s->task.formula().ToString();
-        f.predicates = PredicatesJson(*s->task.predicates);
-        f.obs_keys = ObsKeys(*dw);
-        f.scene = SceneYaml(dw->scene());
-        f.env_args = "{\"env_name\": \"agrl-" + s->env_name + "\", \"type\": 4, \"env_kwargs\": {\"scene\": " +
-                     fsa::JsonString(f.scene) + "}}";
-        f.feature_names = dw->feature_names();
-        for (int i = 0; static_cast<int>(f.demos.size()) < n_demos && i < 3 * n_demos; ++i) {
-          sim::Trajectory tr = sim::Demonstrate(*dw, 500000 + a.seed * 1000 + i, chooser, dc);
-          if (!tr.finished || !Satisfies(s->task.formula(), dw->feature_names(), tr.features)) continue;
-          sim::DemoRecord d{tr.observations, tr.actions, tr.states, tr.features, {}, {}};
-          AnnotateDemo(*s->automaton, dw->feature_names(), &d);
-          f.demos.push_back(std::move(d));
-        }
+        DemoGeneration g;
+        g.n = n_demos;
+        g.seed_base = 500000 + a.seed * 1000;
+        g.max_attempts = 3 * n_demos;
+        g.require_all = false;
+        g.config = dc;
+        g.order = demo_order == "shortest" ? DiskOrder::kShortest
+                  : demo_order == "random" ? DiskOrder::kRandom
+                                           : DiskOrder::kFixed;
+        sim::DemoFile f = GenerateDemos(s->task, *dw, *s->automaton, g);
         sim::WriteDemoFile(path, f);
       }
     }
@@ -453,6 +443,10 @@ void RunTrain(const TrainArgs& a) {
     }
     if (f.env != s->env_name)
       throw InputError(path + ": error: demonstrations of the " + f.env + " world, training on " + s->env_name);
+    if (f.feature_names != s->world->feature_names() || f.demos.empty() ||
+        f.demos[0].observations.cols() != s->world->observation_size())
+      throw InputError(path + ": error: the demonstrations were recorded in another scene (their features or "
+                       "observations are not this world's): generate them for this task");
     demos = DemoTransitions(*s, f);
   }
   // The resolved configuration and the automaton, beside the results.
@@ -535,6 +529,7 @@ void RunTrain(const TrainArgs& a) {
   meta.action_size = s->mdp->action_size();
   meta.action_limit = s->mdp->action_limit();
   meta.config = cfg.str();
+  meta.scene = scene_yaml;
   long long next_video = a.video_every > 0 ? (trainer.env_steps() / a.video_every + 1) * a.video_every : 0;
   if (a.video_every > 0 && !a.resume) next_video = a.video_every;
   auto save = [&](const std::string& name, bool with_trainer) {

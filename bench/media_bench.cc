@@ -7,8 +7,8 @@
 #include <unistd.h>
 
 #include "app/media_support.h"
-#include "app/task.h"
-#include "app/worlds.h"
+#include "app/task/task.h"
+#include "app/task/worlds.h"
 #include "media/media.h"
 
 namespace {

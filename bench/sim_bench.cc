@@ -6,9 +6,9 @@
 
 #include <random>
 
-#include "app/task.h"
-#include "app/scene_file.h"
-#include "app/worlds.h"
+#include "app/task/task.h"
+#include "app/task/scene_file.h"
+#include "app/task/worlds.h"
 #include "sim/demonstrator.h"
 #include "sim/world.h"
 

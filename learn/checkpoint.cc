@@ -156,6 +156,7 @@ CheckpointMeta Meta(const std::string& path, hid_t f) {
   m.env = ReadStr(path, f, "env");
   m.reward = ReadStr(path, f, "reward");
   m.config = ReadStr(path, f, "config");
+  if (H5Aexists(f, "scene") > 0) m.scene = ReadStr(path, f, "scene");  // absent before scenes
   m.obs_size = static_cast<int>(ReadNum(path, f, "obs_size"));
   m.action_size = static_cast<int>(ReadNum(path, f, "action_size"));
   m.env_steps = static_cast<long long>(ReadNum(path, f, "env_steps"));
@@ -177,6 +178,7 @@ void SaveCheckpoint(const std::string& path, const Agent& a, const CheckpointMet
     Str(f.id, "env", m.env);
     Str(f.id, "reward", m.reward);
     Str(f.id, "config", m.config);
+    if (!m.scene.empty()) Str(f.id, "scene", m.scene);
     Num(f.id, "obs_size", m.obs_size);
     Num(f.id, "action_size", m.action_size);
     Num(f.id, "env_steps", static_cast<double>(m.env_steps));

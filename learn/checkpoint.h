@@ -19,6 +19,7 @@ class CheckpointError : public std::runtime_error {
 struct CheckpointMeta {
   std::string formula, env, reward;  ///< reward: "fsa" or "shaped"
   std::string config;                ///< the run's resolved configuration (YAML text)
+  std::string scene;                 ///< the world's resolved scene (YAML, with the robot file's hash)
   int obs_size = 0, action_size = 0;
   long long env_steps = 0, episodes = 0;
   double action_limit = 1;

@@ -17,8 +17,8 @@
 #include <cstdio>
 #include <cstring>
 
-#include "app/task.h"
-#include "app/worlds.h"
+#include "app/task/task.h"
+#include "app/task/worlds.h"
 #include "learn/trainer.h"
 #include "tests/support/learn_fixtures.h"
 

@@ -8,8 +8,8 @@
 #include <set>
 #include <sstream>
 
-#include "app/task.h"
-#include "app/worlds.h"
+#include "app/task/task.h"
+#include "app/task/worlds.h"
 #include "sim/demo_file.h"
 #include "tests/support/run.h"
 

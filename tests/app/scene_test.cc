@@ -9,10 +9,10 @@
 #include <filesystem>
 #include <fstream>
 
-#include "app/io.h"
-#include "app/scene_file.h"
-#include "app/task.h"
-#include "app/worlds.h"
+#include "app/task/io.h"
+#include "app/task/scene_file.h"
+#include "app/task/task.h"
+#include "app/task/worlds.h"
 #include "tests/support/run.h"
 
 namespace agrl::app {

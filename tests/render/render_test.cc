@@ -11,8 +11,8 @@
 #include <filesystem>
 
 #include "app/media_support.h"
-#include "app/task.h"
-#include "app/worlds.h"
+#include "app/task/task.h"
+#include "app/task/worlds.h"
 #include "media/media.h"
 #include "tests/support/image_compare.h"
 #include "tests/support/run.h"

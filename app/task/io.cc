@@ -1,4 +1,4 @@
-#include "app/io.h"
+#include "app/task/io.h"
 
 #include <yaml-cpp/yaml.h>
 

@@ -1,4 +1,4 @@
-#include "app/scene_file.h"
+#include "app/task/scene_file.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -7,8 +7,8 @@
 #include <filesystem>
 #include <set>
 
-#include "app/io.h"
-#include "app/worlds.h"
+#include "app/task/io.h"
+#include "app/task/worlds.h"
 
 namespace agrl::app {
 namespace {

@@ -16,6 +16,10 @@
 #include "sim/world.h"
 
 namespace agrl::app {
+struct Task;
+}
+
+namespace agrl::app {
 
 /// The paper's scene with the arm ("arm") or the point robot ("point");
 /// InputError when the arm's URDF cannot be loaded.
@@ -113,6 +117,26 @@ struct FileTask {
   fsa::Formula formula;
 };
 std::unique_ptr<FileTask> TaskOfDemoFile(const sim::DemoFile& file, const std::string& path);
+
+/// How to generate demonstrations: `n` kept, demonstration i seeded
+/// `seed_base + seed_step * i`, at most `max_attempts` tried.
+struct DemoGeneration {
+  int n = 50;
+  uint64_t seed_base = 0, seed_step = 1;
+  int max_attempts = 110;
+  /// Fewer than n satisfied in max_attempts: InputError ("the demonstrator
+  /// cannot do this task"); otherwise keep what there is.
+  bool require_all = true;
+  sim::DemonstratorConfig config;
+  DiskOrder order = DiskOrder::kRandom;
+};
+
+/// Scripted demonstrations of the task in `world` (whose horizon does not
+/// stop them), each checked against the formula and annotated with the
+/// automaton's run; a file ready to write, with the resolved scene.
+/// `dropped` counts those that did not satisfy the task.
+sim::DemoFile GenerateDemos(const Task& task, sim::World& world, const fsa::Automaton& a, const DemoGeneration& g,
+                            int* dropped = nullptr);
 
 /// q (the automaton run) and r_t = rho(s_{t+1}, D_{q_t}) (rho_max 1) of a demo.
 void AnnotateDemo(const fsa::Automaton& a, const std::vector<std::string>& features,

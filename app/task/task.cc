@@ -1,13 +1,13 @@
-#include "app/task.h"
+#include "app/task/task.h"
 
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
 #include <filesystem>
 
-#include "app/io.h"
-#include "app/scene_file.h"
-#include "app/worlds.h"
+#include "app/task/io.h"
+#include "app/task/scene_file.h"
+#include "app/task/worlds.h"
 #include "fsa/export.h"
 #include "fsa/robustness.h"
 

@@ -1,0 +1,15 @@
+# agrl::task: a task in a world. Task and scene files, worlds built from
+# scenes, the sim -> learn adapter, the automaton-guided region chooser,
+# demonstrations checked against the automaton, files written atomically.
+# The agrl commands (app/) declare options and call it.
+add_library(agrl_task
+  io.cc
+  scene_file.cc
+  task.cc
+  worlds.cc
+)
+add_library(agrl::task ALIAS agrl_task)
+target_include_directories(agrl_task PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(agrl_task PUBLIC agrl::fsa agrl::sim agrl::learn yaml-cpp)
+target_compile_definitions(agrl_task PRIVATE AGRL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+agrl_target_warnings(agrl_task)
