@@ -20,6 +20,7 @@
 #include <sstream>
 #include <yaml-cpp/yaml.h>
 
+#include "app/cli_checks.h"
 #include "app/commands.h"
 #include "app/task/io.h"
 #include "app/task/task.h"
@@ -615,11 +616,11 @@ void RegisterExperimentCommands(CLI::App* app) {
       ->check(CLI::IsMember({"quick", "paper"}));
   e->add_option("--tasks", a->tasks, "comma-separated tasks: 1 (in order), 2 (any order) or task files");
   e->add_option("--methods", a->methods, "comma-separated: ours,ours-no-demo,shaped-demo,shaped-no-demo");
-  e->add_option("--seeds", a->seeds, "seeds per (task, method)")->check(CLI::PositiveNumber);
-  e->add_option("--jobs", a->jobs, "runs in parallel")->check(CLI::PositiveNumber);
+  e->add_option("--seeds", a->seeds, "seeds per (task, method)")->check(Count(1));
+  e->add_option("--jobs", a->jobs, "runs in parallel")->check(Count(1));
   e->add_option("--env", a->env, "arm or point (default: the preset's)")->check(CLI::IsMember({"arm", "point"}));
-  e->add_option("--steps", a->steps, "env steps per run (default: the preset's)")->check(CLI::PositiveNumber);
-  e->add_option("--episodes", a->episodes, "evaluation trials per final policy (default 50)")->check(CLI::PositiveNumber);
+  e->add_option("--steps", a->steps, "env steps per run (default: the preset's)")->check(Count(1));
+  e->add_option("--episodes", a->episodes, "evaluation trials per final policy (default 50)")->check(Count(1));
   e->add_option("--out", a->out, "experiment directory")->required();
   e->add_flag("--resume", a->resume, "continue: skip finished runs and evaluations");
   e->callback([a] { RunExperiment(*a); });

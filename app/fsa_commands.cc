@@ -3,6 +3,7 @@
 #include <iostream>
 #include <limits>
 
+#include "app/cli_checks.h"
 #include "app/commands.h"
 #include "app/task/io.h"
 #include "app/media_support.h"
@@ -144,7 +145,7 @@ void RegisterFsaCommands(CLI::App* app) {
                       "YAML file with predicates: {name: \"comparison\", ...}");
   fsa_cmd->add_flag("--json", *json, "print JSON instead of a table");
   fsa_cmd->add_option("--max-states", in->max_states, "stop when the construction finds more states (default 10000)")
-      ->check(CLI::PositiveNumber);
+      ->check(Count(1));
   fsa_cmd->add_option("--dot", *dot, "also write the automaton as Graphviz DOT to this file");
   auto png = std::make_shared<std::string>();
   fsa_cmd->add_option("--png", *png, "also draw the automaton into this PNG");

@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
+#include "app/cli_checks.h"
 #include "app/commands.h"
 #include "app/task/io.h"
 #include "app/media_support.h"
@@ -114,6 +115,7 @@ int CheckDemoIndex(const DemoSource& d, int n, const std::string& path) {
 void RunReplay(const std::string& path, int demo, bool all, const std::string& out,
                const RecorderFlags& flags) {
   media::RecorderOptions opts = flags.Options();
+  CheckWritable(out);  // before a single frame is rendered
   auto d = OpenDemos(path);
   if (!all) CheckDemoIndex(*d, demo, path);
   media::Recorder rec(*d->world, *d->automaton, opts);
@@ -218,7 +220,7 @@ void RegisterMediaCommands(CLI::App* app) {
   CLI::App* render = app->add_subcommand("render", "One annotated frame of a reset scene (PNG)");
   render->add_option("--task", g->task, "task file")->required();
   render->add_option("--env", g->env, "arm or point")->check(CLI::IsMember({"arm", "point"}));
-  render->add_option("--seed", g->seed, "reset seed");
+  render->add_option("--seed", g->seed, "reset seed")->check(Seed());
   render->add_option("--out", g->out, "output .png")->required();
   g->flags.Add(render);
   render->callback([g] { RunRenderFrame(g->task, g->env, g->seed, g->out, g->flags); });

@@ -11,6 +11,7 @@
 #include <random>
 #include <sstream>
 
+#include "app/cli_checks.h"
 #include "app/commands.h"
 #include "app/task/io.h"
 #include "app/task/scene_file.h"
@@ -232,9 +233,9 @@ void RegisterSimCommands(CLI::App* app) {
   auto g = std::make_shared<GenerateArgs>();
   CLI::App* gen = demos->add_subcommand("generate", "Scripted demonstrations of a task (HDF5)");
   gen->add_option("--task", g->task, "task file (YAML)")->required();
-  gen->add_option("--n", g->n, "number of demonstrations to keep")->check(CLI::PositiveNumber);
+  gen->add_option("--n", g->n, "number of demonstrations to keep")->check(Count(1));
   gen->add_option("--out", g->out, "output .h5 file")->required();
-  gen->add_option("--seed", g->seed, "seed of the first demonstration");
+  gen->add_option("--seed", g->seed, "seed of the first demonstration")->check(Seed());
   gen->add_option("--env", g->env, "arm or point (default: the task's)")->check(CLI::IsMember({"arm", "point"}));
   gen->callback([g] { RunGenerate(*g); });
 
@@ -258,7 +259,7 @@ void RegisterSimCommands(CLI::App* app) {
   ro->add_option("--task", r->task, "task file")->required();
   ro->add_option("--env", r->env, "arm or point")->check(CLI::IsMember({"arm", "point"}));
   ro->add_option("--policy", r->policy, "random or zero")->check(CLI::IsMember({"random", "zero"}));
-  ro->add_option("--seed", r->seed, "episode seed");
+  ro->add_option("--seed", r->seed, "episode seed")->check(Seed());
   ro->add_option("--csv", r->csv, "output CSV")->required();
   ro->callback([r] { RunRollout(*r); });
 }

@@ -17,6 +17,7 @@
 #include <sstream>
 #include <yaml-cpp/yaml.h>
 
+#include "app/cli_checks.h"
 #include "app/commands.h"
 #include "app/task/io.h"
 #include "app/media_support.h"
@@ -252,7 +253,7 @@ void RunTrain(const TrainArgs& a) {
   if (!a.config.empty()) {
     YAML::Node y;
     try {
-      y = YAML::LoadFile(a.config);
+      y = YAML::Load(ReadFile(a.config));  // a missing file or a directory: named as such
     } catch (const YAML::Exception& e) {
       throw InputError(a.config + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
                        ": error: " + e.msg);
@@ -285,8 +286,21 @@ void RunTrain(const TrainArgs& a) {
     auto num = [&](const char* k, auto* v) {
       known.insert(k);
       if (!y[k]) return;
+      using T = std::decay_t<decltype(*v)>;
+      if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>) {
+        // Integers may be written 1e5 or 150000.0, not 1.5.
+        const std::string text = y[k].IsScalar() ? y[k].Scalar() : "";
+        char* end = nullptr;
+        double d = std::strtod(text.c_str(), &end);
+        if (text.empty() || *end != '\0' || !std::isfinite(d) || d != std::floor(d) || std::fabs(d) > 9e15)
+          throw InputError(a.config + ":" + std::to_string(y[k].Mark().line + 1) + ":" +
+                           std::to_string(y[k].Mark().column + 1) + ": error: " + k + ": expected an integer, got '" +
+                           y[k].as<std::string>("?") + "'");
+        *v = static_cast<T>(d);
+        return;
+      }
       try {
-        *v = y[k].as<std::decay_t<decltype(*v)>>();
+        *v = y[k].as<T>();
       } catch (const YAML::Exception&) {
         throw InputError(a.config + ":" + std::to_string(y[k].Mark().line + 1) + ":" +
                          std::to_string(y[k].Mark().column + 1) + ": error: " + k + ": expected " +
@@ -737,24 +751,24 @@ void RegisterLearnCommands(CLI::App* app) {
   train->add_flag("--no-demos", t->no_demos, "train without demonstrations")->excludes(demos);
   train->add_option("--reward", t->reward, "fsa (ours) or shaped (the baseline)")->check(CLI::IsMember({"fsa", "shaped"}));
   train->add_option("--num-demos", t->n_demos, "demonstrations to generate when --demos is not given (default 50, the paper's; 200 on the arm)")
-      ->check(CLI::PositiveNumber);
-  train->add_option("--steps", t->steps, "env steps (default: paper 1,000,000; fast: 30,000 on the point world, 150,000 on the arm)");
-  train->add_option("--seed", t->seed, "seed");
+      ->check(Count(1));
+  train->add_option("--steps", t->steps, "env steps (default: paper 1,000,000; fast: 30,000 on the point world, 150,000 on the arm, more for tasks of more than three visits)")->check(Count(1));
+  train->add_option("--seed", t->seed, "seed")->check(Seed());
   train->add_option("--video-every", t->video_every, "an evaluation video every N env steps (0: the final one only)");
   train->add_option("--out", t->out, "run directory")->required();
   train->add_flag("--resume", t->resume, "continue the run in --out from checkpoints/last.h5, bit for bit");
   train->add_option("--stop-after", t->stop_after, "stop as if interrupted after N env steps (then --resume)")
-      ->check(CLI::PositiveNumber);
+      ->check(Count(1));
   train->callback([t] { RunTrain(*t); });
 
   auto e = std::make_shared<EvalArgs>();
   CLI::App* ev = app->add_subcommand("eval", "Evaluate a trained policy from q0 (or with q held)");
   ev->add_option("run", e->run, "run directory")->required();
-  ev->add_option("--episodes", e->episodes, "episodes")->check(CLI::PositiveNumber);
-  ev->add_option("--seed", e->seed, "seed");
+  ev->add_option("--episodes", e->episodes, "episodes")->check(Count(1));
+  ev->add_option("--seed", e->seed, "seed")->check(Seed());
   ev->add_option("--hold-q", e->hold_q, "hold the automaton in this state (e.g. q1)");
   ev->add_option("--video", e->video, "also record an episode (--video-episode, default 0) as a video");
-  ev->add_option("--video-episode", e->video_episode, "the episode --video records")->check(CLI::NonNegativeNumber);
+  ev->add_option("--video-episode", e->video_episode, "the episode --video records")->check(Count(0));
   ev->add_flag("--json", e->json, "print JSON");
   ev->callback([e] { RunEval(*e); });
 }

@@ -1,5 +1,7 @@
 #include "fsa/parse.h"
 
+#include <cstdio>
+
 #include <cctype>
 #include <charconv>
 #include <cstring>
@@ -708,16 +710,41 @@ ParseResult Parse(std::string_view text, const ParseOptions& options) {
   return result;
 }
 
+namespace {
+// Control characters and escape sequences are never echoed raw to a
+// terminal: in the source line each becomes one '?' (the caret stays
+// aligned); in a message, \xNN.
+std::string Printable(std::string_view text) {
+  std::string out(text);
+  for (char& c : out)
+    if ((static_cast<unsigned char>(c) < 0x20 && c != '\t') || c == 0x7f) c = '?';
+  return out;
+}
+std::string Escaped(std::string_view text) {
+  std::string out;
+  for (char c : text) {
+    if ((static_cast<unsigned char>(c) < 0x20 && c != '\t') || c == 0x7f) {
+      char b[8];
+      std::snprintf(b, sizeof b, "\\x%02x", static_cast<unsigned char>(c));
+      out += b;
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+}  // namespace
+
 std::string FormatDiagnostics(const Source& source, const std::vector<Diagnostic>& diagnostics) {
   std::string out;
   for (const Diagnostic& d : diagnostics) {
     const Source& s = d.source != nullptr ? *d.source : source;
     int line = s.base_line + d.location.line - 1;
     int column = d.location.line == 1 ? s.base_column + d.location.column - 1 : d.location.column;
-    out += s.name + ":" + std::to_string(line) + ":" + std::to_string(column) +
-           ": error: " + d.message + "\n";
+    out += Escaped(s.name) + ":" + std::to_string(line) + ":" + std::to_string(column) +
+           ": error: " + Escaped(d.message) + "\n";
     std::string_view text_line = LineOf(s.text, d.location.line);
-    out += std::string(text_line) + "\n";
+    out += Printable(text_line) + "\n";
     // The caret sits under the token and '~' runs along the rest of it.
     std::string_view rest = std::string_view(s.text).substr(std::min(d.location.offset, s.text.size()));
     size_t len = std::min(d.location.length, rest.size());

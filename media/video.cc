@@ -88,6 +88,8 @@ void InstallInterruptHandler() {
   sa.sa_handler = OnSignal;
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
+  sigaction(SIGHUP, &sa, nullptr);   // a closed SSH connection: finish as on Ctrl-C
+  sigaction(SIGUSR1, &sa, nullptr);  // what cluster schedulers send before a time limit
 }
 
 bool Interrupted() { return g_interrupted.load(); }

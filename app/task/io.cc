@@ -15,6 +15,9 @@
 namespace agrl::app {
 
 std::string ReadFile(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw InputError("cannot read " + path + ": it is a directory, expected a file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError("cannot read " + path + ": " + std::strerror(errno));
   std::ostringstream ss;
@@ -27,6 +30,8 @@ void CheckWritable(const std::string& path) {
   fs::path dir = fs::path(path).parent_path();
   if (dir.empty()) dir = ".";
   std::error_code ec;
+  if (fs::is_directory(path, ec))
+    throw InputError("cannot write " + path + ": it is a directory, expected a file name");
   if (!fs::is_directory(dir, ec))
     throw InputError("cannot write " + path + ": directory " + dir.string() + " does not exist");
   if (access(dir.c_str(), W_OK) != 0)
@@ -119,6 +124,8 @@ void LoadPredicates(const std::string& path, fsa::PredicateTable* table) {
 
 fsa::Trace LoadTraceCsv(const std::string& path) {
   std::string text = ReadFile(path);
+  // A UTF-8 byte order mark (spreadsheets write one) is not part of the first name.
+  if (text.rfind("\xEF\xBB\xBF", 0) == 0) text.erase(0, 3);
   std::vector<std::string> names;
   std::vector<std::vector<double>> rows;
   std::istringstream ss(text);

@@ -187,3 +187,69 @@ TEST(CliLimits, AutomatonLimitsAndRhoMax) {
 
 }  // namespace
 }  // namespace agrl::app
+
+namespace agrl::app {
+namespace {
+
+// The refusals a hostile user found, with their exact text.
+TEST(CliMessages, RefusalsNameTheValueAndWhatWasExpected) {
+  auto agrl = [](std::vector<std::string> args) {
+    args.insert(args.begin(), testing::AgrlBinary());
+    return testing::Run(args);
+  };
+  const std::string task = testing::SourceDir() + "/assets/tasks/task1.yaml";
+  const std::string dir = testing::TempDir();
+  struct Case {
+    std::vector<std::string> args;
+    std::string err;  // the first line of stderr
+  };
+  const std::vector<Case> cases = {
+      {{"train", "--task", task, "--steps", "-5", "--out", dir + "/r"}, "--steps: expected at least 1, got -5"},
+      {{"train", "--task", task, "--steps", "abc", "--out", dir + "/r"}, "--steps: expected an integer, got 'abc'"},
+      {{"train", "--task", task, "--seed", "-1", "--out", dir + "/r"},
+       "--seed: expected a seed: an integer from 0 to 18446744073709551615, got '-1'"},
+      {{"train", "--task", task, "--seed", "18446744073709551616", "--out", dir + "/r"},
+       "--seed: expected a seed from 0 to 18446744073709551615, got 18446744073709551616"},
+      {{"train", "--task", task, "--config", dir + "/none.yaml", "--out", dir + "/r"},
+       "cannot read " + dir + "/none.yaml: No such file or directory"},
+      {{"train", "--task", task, "--config", dir, "--out", dir + "/r"},
+       "cannot read " + dir + ": it is a directory, expected a file"},
+      {{"rollout", "--task", dir, "--csv", dir + "/x.csv"}, dir + ": error: a directory, expected a task file (YAML)"},
+      {{"demos", "generate", "--task", task, "--n", "2", "--out", dir},
+       "cannot write " + dir + ": it is a directory, expected a file name"},
+      {{"fsa", "F (a & \x1b[31m)"}, "formula:1:8: error: unexpected character '\\x1b'"},
+  };
+  for (const Case& c : cases) {
+    testing::RunResult r = agrl(c.args);
+    EXPECT_EQ(r.exit_code, 2) << c.err;
+    EXPECT_EQ(r.err.substr(0, r.err.find('\n')), c.err);
+    EXPECT_EQ(r.err.find('\x1b'), std::string::npos) << "raw escape echoed";
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir + "/r")) << "nothing is created before the input is checked";
+  // --config values: integers may be written 1e3; out of range is refused at its line.
+  {
+    std::ofstream(dir + "/c.yaml") << "total_steps: -5\n";
+    testing::RunResult r = agrl({"train", "--task", task, "--config", dir + "/c.yaml", "--out", dir + "/r"});
+    EXPECT_EQ(r.err, dir + "/c.yaml:1:14: error: total_steps: expected at least 1, got -5\n");
+    std::ofstream(dir + "/g.yaml") << "gamma: 2\n";
+    r = agrl({"train", "--task", task, "--config", dir + "/g.yaml", "--out", dir + "/r"});
+    EXPECT_EQ(r.err, dir + "/g.yaml:1:8: error: gamma: expected a number in (0, 1], got 2\n");
+    std::ofstream(dir + "/s.yaml") << "seed: 3\n";
+    r = agrl({"train", "--task", task, "--config", dir + "/s.yaml", "--out", dir + "/r"});
+    EXPECT_EQ(r.err, dir + "/s.yaml:1:1: error: 'seed' cannot be set by --config: the seed is --seed\n");
+    std::ofstream(dir + "/f.yaml") << "total_steps: 1.5e3x\n";
+    r = agrl({"train", "--task", task, "--config", dir + "/f.yaml", "--out", dir + "/r"});
+    EXPECT_EQ(r.err, dir + "/f.yaml:1:14: error: total_steps: expected an integer, got '1.5e3x'\n");
+  }
+  // A UTF-8 byte order mark is not part of a trace's first feature name.
+  {
+    std::ofstream(dir + "/bom.csv") << "\xEF\xBB\xBFx,y\n1,2\n";
+    testing::RunResult r = agrl({"robustness", "F x > 0", "--trace", dir + "/bom.csv", "--json"});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find("\"satisfied\": true"), std::string::npos) << r.out;
+  }
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace agrl::app
