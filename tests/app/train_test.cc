@@ -247,3 +247,42 @@ TEST(Experiment, TaskFilesAsTasks) {
 
 }  // namespace
 }  // namespace agrl::app
+
+#include <chrono>
+#include <csignal>
+#include <thread>
+
+namespace agrl::app {
+namespace {
+
+// A run directory has one writer: a second `agrl train` into it (even with
+// --resume) is refused while the first runs; without --resume a directory
+// that holds a run is refused.
+TEST(Train, OneWriterPerRunDirectory) {
+  std::string dir = testing::TempDir() + "/run";
+  std::string cmd = testing::AgrlBinary() + " train --task " + testing::SourceDir() +
+                    "/assets/tasks/task1.yaml --env point --steps 400000 --seed 1 --out " + dir +
+                    " > /dev/null 2>&1 & echo $! > " + dir + ".pid";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  for (int i = 0; i < 600 && !fs::exists(fs::path(dir) / "config.yaml"); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  ASSERT_TRUE(fs::exists(fs::path(dir) / "config.yaml"));
+  std::ifstream pf(dir + ".pid");
+  int pid = 0;
+  pf >> pid;
+  RunResult again = testing::Run({testing::AgrlBinary(), "train", "--task", testing::SourceDir() + "/assets/tasks/task1.yaml",
+                                  "--env", "point", "--steps", "400000", "--seed", "1", "--resume", "--out", dir});
+  EXPECT_EQ(again.exit_code, 2);
+  EXPECT_EQ(again.err, "error: another agrl process (pid " + std::to_string(pid) + ") is writing the run in " + dir +
+                           "; wait for it or stop it first\n");
+  RunResult fresh = testing::Run({testing::AgrlBinary(), "train", "--task", testing::SourceDir() + "/assets/tasks/task1.yaml",
+                                  "--env", "point", "--out", dir});
+  EXPECT_EQ(fresh.exit_code, 2);
+  EXPECT_NE(fresh.err.find("error: --out " + dir + " already holds a run (config.yaml"), std::string::npos) << fresh.err;
+  kill(pid, SIGKILL);
+  for (int i = 0; i < 100 && kill(pid, 0) == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  fs::remove_all(fs::path(dir).parent_path());
+}
+
+}  // namespace
+}  // namespace agrl::app
