@@ -1,9 +1,15 @@
 #include "learn/checkpoint.h"
 
 #include <hdf5.h>
+
+#include "base/atomic_file.h"
+#include "base/hdf5_image.h"
 #include <unistd.h>
 
+#include <cerrno>
 #include <cmath>
+#include <cstring>
+#include <vector>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
@@ -21,48 +27,73 @@ struct H {
   }
 };
 
+// A failed HDF5 call while writing; SaveCheckpoint adds the path and the
+// OS's reason.
+struct WriteFailed {
+  std::string what;
+};
+hid_t Must(hid_t id, const std::string& what) {
+  if (id < 0) throw WriteFailed{what};
+  return id;
+}
+void Must(herr_t status, const std::string& what) {
+  if (status < 0) throw WriteFailed{what};
+}
+
 void Str(hid_t obj, const char* name, const std::string& v) {
-  H type{H5Tcopy(H5T_C_S1), H5Tclose};
+  H type{Must(H5Tcopy(H5T_C_S1), "a string type"), H5Tclose};
   H5Tset_size(type.id, H5T_VARIABLE);
   H5Tset_cset(type.id, H5T_CSET_UTF8);
-  H space{H5Screate(H5S_SCALAR), H5Sclose};
-  H a{H5Acreate2(obj, name, type.id, space.id, H5P_DEFAULT, H5P_DEFAULT), H5Aclose};
+  H space{Must(H5Screate(H5S_SCALAR), "a dataspace"), H5Sclose};
+  H a{Must(H5Acreate2(obj, name, type.id, space.id, H5P_DEFAULT, H5P_DEFAULT), std::string("attribute ") + name), H5Aclose};
   const char* s = v.c_str();
-  H5Awrite(a.id, type.id, &s);
+  Must(H5Awrite(a.id, type.id, &s), std::string("attribute ") + name);
 }
 void Num(hid_t obj, const char* name, double v) {
-  H space{H5Screate(H5S_SCALAR), H5Sclose};
-  H a{H5Acreate2(obj, name, H5T_IEEE_F64LE, space.id, H5P_DEFAULT, H5P_DEFAULT), H5Aclose};
-  H5Awrite(a.id, H5T_NATIVE_DOUBLE, &v);
+  H space{Must(H5Screate(H5S_SCALAR), "a dataspace"), H5Sclose};
+  H a{Must(H5Acreate2(obj, name, H5T_IEEE_F64LE, space.id, H5P_DEFAULT, H5P_DEFAULT), std::string("attribute ") + name),
+      H5Aclose};
+  Must(H5Awrite(a.id, H5T_NATIVE_DOUBLE, &v), std::string("attribute ") + name);
 }
-// Datasets without modification times: the same state gives the same bytes.
-hid_t Untimed() {
-  static hid_t dcpl = [] {
-    hid_t p = H5Pcreate(H5P_DATASET_CREATE);
-    H5Pset_obj_track_times(p, false);
-    return p;
-  }();
-  return dcpl;
+// Datasets without modification times (the same state gives the same
+// bytes), each one chunk with a Fletcher-32 checksum (a flipped bit is an
+// error at read time, naming the dataset).
+hid_t Layout(int rank, const hsize_t* dims) {
+  hid_t p = Must(H5Pcreate(H5P_DATASET_CREATE), "dataset properties");
+  H5Pset_obj_track_times(p, false);
+  bool empty = false;
+  for (int i = 0; i < rank; ++i) empty = empty || dims[i] == 0;
+  if (!empty) {
+    H5Pset_chunk(p, rank, dims);
+    H5Pset_fletcher32(p);
+  }
+  return p;
 }
 
 void Vec(hid_t f, const char* name, const Eigen::VectorXf& v) {
   hsize_t n = static_cast<hsize_t>(v.size());
-  H space{H5Screate_simple(1, &n, nullptr), H5Sclose};
-  H d{H5Dcreate2(f, name, H5T_IEEE_F32LE, space.id, H5P_DEFAULT, Untimed(), H5P_DEFAULT), H5Dclose};
-  H5Dwrite(d.id, H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+  H space{Must(H5Screate_simple(1, &n, nullptr), "a dataspace"), H5Sclose};
+  H dcpl{Layout(1, &n), H5Pclose};
+  H d{Must(H5Dcreate2(f, name, H5T_IEEE_F32LE, space.id, H5P_DEFAULT, dcpl.id, H5P_DEFAULT), std::string("dataset ") + name),
+      H5Dclose};
+  if (n > 0) Must(H5Dwrite(d.id, H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), std::string("dataset ") + name);
 }
 
 void Mat(hid_t f, const char* name, const Eigen::MatrixXf& m) {
   hsize_t dims[2] = {static_cast<hsize_t>(m.cols()), static_cast<hsize_t>(m.rows())};  // row-major: one row per column
-  H space{H5Screate_simple(2, dims, nullptr), H5Sclose};
-  H d{H5Dcreate2(f, name, H5T_IEEE_F32LE, space.id, H5P_DEFAULT, Untimed(), H5P_DEFAULT), H5Dclose};
-  H5Dwrite(d.id, H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, m.data());
+  H space{Must(H5Screate_simple(2, dims, nullptr), "a dataspace"), H5Sclose};
+  H dcpl{Layout(2, dims), H5Pclose};
+  H d{Must(H5Dcreate2(f, name, H5T_IEEE_F32LE, space.id, H5P_DEFAULT, dcpl.id, H5P_DEFAULT), std::string("dataset ") + name),
+      H5Dclose};
+  if (m.size() > 0) Must(H5Dwrite(d.id, H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, m.data()), std::string("dataset ") + name);
 }
 void VecD(hid_t f, const char* name, const std::vector<double>& v) {
   hsize_t n = v.size();
-  H space{H5Screate_simple(1, &n, nullptr), H5Sclose};
-  H d{H5Dcreate2(f, name, H5T_IEEE_F64LE, space.id, H5P_DEFAULT, Untimed(), H5P_DEFAULT), H5Dclose};
-  if (n > 0) H5Dwrite(d.id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+  H space{Must(H5Screate_simple(1, &n, nullptr), "a dataspace"), H5Sclose};
+  H dcpl{Layout(1, &n), H5Pclose};
+  H d{Must(H5Dcreate2(f, name, H5T_IEEE_F64LE, space.id, H5P_DEFAULT, dcpl.id, H5P_DEFAULT), std::string("dataset ") + name),
+      H5Dclose};
+  if (n > 0) Must(H5Dwrite(d.id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), std::string("dataset ") + name);
 }
 template <typename T>
 std::string RngText(const T& rng) {
@@ -111,7 +142,8 @@ void ReadVec(const std::string& path, hid_t f, const char* name, Eigen::VectorXf
   if (static_cast<long>(n) != v->size())
     Fail(path, std::string("'") + name + "' has " + std::to_string(n) + " values, expected " +
                    std::to_string(v->size()) + " (a different network size?)");
-  H5Dread(d.id, H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, v->data());
+  if (n > 0 && H5Dread(d.id, H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, v->data()) < 0)
+    Fail(path, std::string("dataset '") + name + "' cannot be read (a checksum mismatch: the file is corrupt)");
   if (!v->allFinite()) Fail(path, std::string("'") + name + "' has NaN or infinite values");
 }
 
@@ -125,7 +157,8 @@ void ReadMat(const std::string& path, hid_t f, const char* name, int rows, int c
   if (dims[0] != static_cast<hsize_t>(cols) || dims[1] != static_cast<hsize_t>(rows))
     Fail(path, std::string("'") + name + "' has the wrong shape");
   m->resize(rows, cols);
-  if (m->size() > 0) H5Dread(d.id, H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, m->data());
+  if (m->size() > 0 && H5Dread(d.id, H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, m->data()) < 0)
+    Fail(path, std::string("dataset '") + name + "' cannot be read (a checksum mismatch: the file is corrupt)");
 }
 void ReadVecD(const std::string& path, hid_t f, const char* name, std::vector<double>* v) {
   if (H5Lexists(f, name, H5P_DEFAULT) <= 0) Fail(path, std::string("missing dataset '") + name + "'");
@@ -135,7 +168,8 @@ void ReadVecD(const std::string& path, hid_t f, const char* name, std::vector<do
   H5Sget_simple_extent_dims(space.id, &got, nullptr);
   const size_t n = got;
   v->resize(n);
-  if (n > 0) H5Dread(d.id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v->data());
+  if (n > 0 && H5Dread(d.id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v->data()) < 0)
+    Fail(path, std::string("dataset '") + name + "' cannot be read (a checksum mismatch: the file is corrupt)");
 }
 
 hid_t Open(const std::string& path) {
@@ -169,10 +203,24 @@ CheckpointMeta Meta(const std::string& path, hid_t f) {
 
 void SaveCheckpoint(const std::string& path, const Agent& a, const CheckpointMeta& m, const TrainerSnapshot* t) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  std::string tmp = path + ".tmp." + std::to_string(getpid());
-  {
-    H f{H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose};
-    if (f.id < 0) throw CheckpointError("cannot write " + path);
+  std::string tmp = path + ".tmp." + std::to_string(getpid());  // the in-memory file's name
+  hid_t fid = -1;
+  std::vector<char> image;
+  try {
+    // The 1.8 format: checksums on the metadata (attributes included);
+    // no creation times anywhere (the same run gives the same bytes).
+    // Built in memory (HDF5's core driver, no backing store), then written
+    // out by WriteFileBytes: every disk write is checked there, and HDF5
+    // never holds a half-written file.
+    H fapl{Must(H5Pcreate(H5P_FILE_ACCESS), "file properties"), H5Pclose};
+    H5Pset_libver_bounds(fapl.id, H5F_LIBVER_V18, H5F_LIBVER_LATEST);
+    H5Pset_fapl_core(fapl.id, 1 << 20, 0);
+    H fcpl{Must(H5Pcreate(H5P_FILE_CREATE), "file properties"), H5Pclose};
+    H5Pset_obj_track_times(fcpl.id, false);
+    fid = Must(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, fcpl.id, fapl.id), "the file");
+    struct {
+      hid_t id;
+    } f{fid};
     Num(f.id, "agrl_checkpoint_format", kFormat);
     Str(f.id, "formula", m.formula);
     Str(f.id, "env", m.env);
@@ -202,9 +250,9 @@ void SaveCheckpoint(const std::string& path, const Agent& a, const CheckpointMet
     Vec(f.id, "adam_critic2_v", a.critic2_opt.v);
     Str(f.id, "agent_noise_rng", RngText(a.noise_rng));
     if (t != nullptr) {
-      H gcpl{H5Pcreate(H5P_GROUP_CREATE), H5Pclose};
+      H gcpl{Must(H5Pcreate(H5P_GROUP_CREATE), "group properties"), H5Pclose};
       H5Pset_obj_track_times(gcpl.id, false);
-      H g{H5Gcreate2(f.id, "trainer", H5P_DEFAULT, gcpl.id, H5P_DEFAULT), H5Gclose};
+      H g{Must(H5Gcreate2(f.id, "trainer", H5P_DEFAULT, gcpl.id, H5P_DEFAULT), "group trainer"), H5Gclose};
       Str(g.id, "rng", t->rng);
       Num(g.id, "env_steps", static_cast<double>(t->env_steps));
       Num(g.id, "episodes", static_cast<double>(t->episodes));
@@ -224,10 +272,24 @@ void SaveCheckpoint(const std::string& path, const Agent& a, const CheckpointMet
       Vec(g.id, "discount", t->discount);
       VecD(g.id, "priorities", t->priorities);
     }
+    Must(H5Fflush(fid, H5F_SCOPE_GLOBAL), "the file (flushing)");
+    ssize_t size = H5Fget_file_image(fid, nullptr, 0);
+    if (size <= 0) throw WriteFailed{"the file image"};
+    image.resize(static_cast<size_t>(size));
+    if (H5Fget_file_image(fid, image.data(), image.size()) != size) throw WriteFailed{"the file image"};
+    base::SealHdf5Image(image);
+    hid_t closing = fid;
+    fid = -1;
+    Must(H5Fclose(closing), "the file (closing)");
+  } catch (const WriteFailed& e) {
+    if (fid >= 0) H5Fclose(fid);
+    throw CheckpointError("cannot write " + path + ": HDF5 could not build " + e.what +
+                          "; the previous checkpoint, if any, is unchanged");
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw CheckpointError("cannot write " + path);
+  try {
+    base::WriteFileBytes(path, image.data(), image.size());
+  } catch (const base::WriteError& e) {
+    throw CheckpointError(e.what());
   }
 }
 

@@ -2,7 +2,9 @@
 #include <opencv2/videoio.hpp>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
@@ -210,10 +212,14 @@ void Recorder::Begin(const std::string& path) {
                      " does not exist or is not writable");
   m.path = path;
   m.tmp = path + ".tmp." + std::to_string(getpid()) + ".mp4";
+  errno = 0;
   m.writer.open(m.tmp, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('a', 'v', 'c', '1'), m.o.fps,
                 cv::Size(m.o.width, m.o.height), true);
   if (!m.writer.isOpened()) {
+    const int err = errno;  // a failed write of the header, or no encoder
     std::remove(m.tmp.c_str());
+    if (err == ENOSPC || err == EIO || err == EDQUOT || err == EROFS || err == EACCES)
+      throw MediaError("cannot write " + path + ": " + std::strerror(err));
     throw MediaError("cannot write " + path + ": OpenCV has no H.264 (avc1) encoder through FFmpeg");
   }
   m.frames = 0;
@@ -234,11 +240,21 @@ void Recorder::Frame(const sim::World& world, const StepInfo& info) {
 int Recorder::Finish() {
   Impl& m = *impl_;
   if (!m.writer.isOpened()) return 0;
+  errno = 0;
   m.writer.release();
-  FastStart(m.tmp);
-  if (std::rename(m.tmp.c_str(), m.path.c_str()) != 0) {
+  const int err = errno;  // the encoder's last write error, if any (OpenCV does not report it)
+  try {
+    FastStart(m.tmp);
+  } catch (const MediaError& e) {
     std::remove(m.tmp.c_str());
-    throw MediaError("cannot write " + m.path);
+    m.tmp.clear();
+    throw MediaError("cannot write " + m.path + ": " + (err ? std::string(std::strerror(err)) + ": " : "") + e.what() +
+                     "; the previous file, if any, is unchanged");
+  }
+  if (std::rename(m.tmp.c_str(), m.path.c_str()) != 0) {
+    const int why = errno;
+    std::remove(m.tmp.c_str());
+    throw MediaError("cannot write " + m.path + ": " + std::strerror(why));
   }
   m.tmp.clear();
   return m.frames;

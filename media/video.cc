@@ -5,11 +5,15 @@
 #include <atomic>
 #include <csignal>
 #include <cstdio>
+#include <cerrno>
 #include <cstring>
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 #include "media/media.h"
+
+#include "base/atomic_file.h"
 
 namespace agrl::media {
 namespace {
@@ -106,7 +110,10 @@ void FastStart(const std::string& path) {
     if (top[i].type == "moov") moov = static_cast<int>(i);
     if (top[i].type == "mdat" && mdat < 0) mdat = static_cast<int>(i);
   }
-  if (moov < 0 || mdat < 0 || moov < mdat) return;  // nothing to do
+  if (moov < 0 || mdat < 0)  // the encoder stopped before its index: not a playable file
+    throw MediaError(path + " is incomplete (no " + std::string(moov < 0 ? "moov" : "mdat") +
+                     " box): the encoder could not write all of it");
+  if (moov < mdat) return;  // already streamable
   std::string moov_box = s.substr(top[moov].start, top[moov].size);
   ShiftOffsets(moov_box, 0, moov_box.size(), moov_box.size());
   std::string out;
@@ -116,25 +123,31 @@ void FastStart(const std::string& path) {
   out += moov_box;
   for (size_t i = static_cast<size_t>(mdat); i < top.size(); ++i)
     if (static_cast<int>(i) != moov) out += s.substr(top[i].start, top[i].size);
+  errno = 0;
   std::ofstream o(path, std::ios::binary | std::ios::trunc);
   o << out;
-  if (!o) throw MediaError("cannot write " + path);
+  o.flush();
+  if (!o) throw MediaError("cannot write " + path + ": " + (errno ? std::strerror(errno) : "write failed"));
 }
 
 void WritePng(const std::string& path, const render::Image& image) {
   cv::Mat rgb(image.height, image.width, CV_8UC3, const_cast<uint8_t*>(image.rgb.data()));
   cv::Mat bgr;
   cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
-  std::string tmp = path + ".tmp." + std::to_string(getpid()) + ".png";
+  // Encoded in memory, then written by WriteFileBytes (OpenCV's imwrite
+  // does not report a failed write).
+  std::vector<uint8_t> png;
   bool ok = false;
   try {
-    ok = cv::imwrite(tmp, bgr);
+    ok = cv::imencode(".png", bgr, png);
   } catch (const cv::Exception&) {
     ok = false;
   }
-  if (!ok || std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw MediaError("cannot write " + path);
+  if (!ok) throw MediaError("cannot write " + path + ": the PNG encoder failed");
+  try {
+    base::WriteFileBytes(path, png.data(), png.size());
+  } catch (const base::WriteError& e) {
+    throw MediaError(e.what());
   }
 }
 

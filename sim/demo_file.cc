@@ -1,9 +1,15 @@
 #include "sim/demo_file.h"
 
 #include <hdf5.h>
+
+#include "base/atomic_file.h"
+#include "base/hdf5_image.h"
 #include <unistd.h>
 
+#include <cerrno>
 #include <cmath>
+#include <cstring>
+#include <vector>
 #include <cstdio>
 #include <filesystem>
 
@@ -36,38 +42,80 @@ void Quiet() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
   throw DemoFileError(path + ": error: " + (where.empty() ? "" : where + ": ") + what);
 }
 
+// A failed HDF5 call while writing: what failed; the caller adds the path
+// and the OS's reason.
+struct WriteFailed {
+  std::string what;
+};
+hid_t Must(hid_t id, const std::string& what) {
+  if (id < 0) throw WriteFailed{what};
+  return id;
+}
+void Must(herr_t status, const char* what, const std::string& name) {
+  if (status < 0) throw WriteFailed{std::string(what) + " " + name};
+}
+
 void WriteStringAttr(hid_t obj, const char* name, const std::string& value) {
-  Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
+  Handle type(Must(H5Tcopy(H5T_C_S1), "string type"), H5Tclose);
   H5Tset_size(type.get(), H5T_VARIABLE);
   H5Tset_cset(type.get(), H5T_CSET_UTF8);
-  Handle space(H5Screate(H5S_SCALAR), H5Sclose);
-  Handle attr(H5Acreate2(obj, name, type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+  Handle space(Must(H5Screate(H5S_SCALAR), "dataspace"), H5Sclose);
+  Handle attr(Must(H5Acreate2(obj, name, type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT),
+                   std::string("attribute ") + name),
+              H5Aclose);
   const char* s = value.c_str();
-  H5Awrite(attr.get(), type.get(), &s);
+  Must(H5Awrite(attr.get(), type.get(), &s), "attribute", name);
 }
 
 void WriteIntAttr(hid_t obj, const char* name, long long value) {
-  Handle space(H5Screate(H5S_SCALAR), H5Sclose);
-  Handle attr(H5Acreate2(obj, name, H5T_STD_I64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
-  H5Awrite(attr.get(), H5T_NATIVE_LLONG, &value);
+  Handle space(Must(H5Screate(H5S_SCALAR), "dataspace"), H5Sclose);
+  Handle attr(Must(H5Acreate2(obj, name, H5T_STD_I64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT),
+                   std::string("attribute ") + name),
+              H5Aclose);
+  Must(H5Awrite(attr.get(), H5T_NATIVE_LLONG, &value), "attribute", name);
+}
+
+// Datasets carry a Fletcher-32 checksum (one chunk each): a flipped bit is
+// an error at read time, naming the dataset.
+hid_t ChecksummedLayout(int rank, const hsize_t* dims) {
+  hid_t p = Must(H5Pcreate(H5P_DATASET_CREATE), "dataset properties");
+  H5Pset_obj_track_times(p, false);  // no creation times: the same demonstrations, the same bytes
+  bool empty = false;
+  for (int i = 0; i < rank; ++i) empty = empty || dims[i] == 0;
+  if (!empty) {
+    H5Pset_chunk(p, rank, dims);
+    H5Pset_fletcher32(p);
+  }
+  return p;
+}
+
+hid_t Group(hid_t parent, const std::string& name) {
+  Handle gcpl(Must(H5Pcreate(H5P_GROUP_CREATE), "group properties"), H5Pclose);
+  H5Pset_obj_track_times(gcpl.get(), false);
+  return Must(H5Gcreate2(parent, name.c_str(), H5P_DEFAULT, gcpl.get(), H5P_DEFAULT), "group " + name);
 }
 
 // Row-major rows x cols doubles (h5py sees rows x cols).
 void WriteMatrix(hid_t group, const char* name, const Eigen::MatrixXd& m, bool as_vector = false) {
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> r = m;
   hsize_t dims[2] = {static_cast<hsize_t>(m.rows()), static_cast<hsize_t>(m.cols())};
-  Handle space(H5Screate_simple(as_vector ? 1 : 2, dims, nullptr), H5Sclose);
-  Handle set(H5Dcreate2(group, name, H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+  const int rank = as_vector ? 1 : 2;
+  Handle space(Must(H5Screate_simple(rank, dims, nullptr), "dataspace"), H5Sclose);
+  Handle dcpl(ChecksummedLayout(rank, dims), H5Pclose);
+  Handle set(Must(H5Dcreate2(group, name, H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
+                  std::string("dataset ") + name),
              H5Dclose);
-  H5Dwrite(set.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, r.data());
+  if (r.size() > 0) Must(H5Dwrite(set.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, r.data()), "dataset", name);
 }
 
 void WriteInts(hid_t group, const char* name, const std::vector<long long>& v) {
   hsize_t dims[1] = {v.size()};
-  Handle space(H5Screate_simple(1, dims, nullptr), H5Sclose);
-  Handle set(H5Dcreate2(group, name, H5T_STD_I64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+  Handle space(Must(H5Screate_simple(1, dims, nullptr), "dataspace"), H5Sclose);
+  Handle dcpl(ChecksummedLayout(1, dims), H5Pclose);
+  Handle set(Must(H5Dcreate2(group, name, H5T_STD_I64LE, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
+                  std::string("dataset ") + name),
              H5Dclose);
-  H5Dwrite(set.get(), H5T_NATIVE_LLONG, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+  if (!v.empty()) Must(H5Dwrite(set.get(), H5T_NATIVE_LLONG, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), "dataset", name);
 }
 
 std::string JsonList(const std::vector<std::string>& v) {
@@ -134,7 +182,7 @@ struct Reader {
                std::to_string(r) + ", " + std::to_string(c) + ")");
     Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> m(r, c);
     if (r * c > 0 && H5Dread(set.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, m.data()) < 0)
-      Fail(path, where, "cannot read as numbers");
+      Fail(path, where, "cannot read as numbers (a checksum mismatch: the file is corrupt, or not numbers)");
     for (long i = 0; i < r; ++i)
       for (long j = 0; j < c; ++j)
         if (!std::isfinite(m(i, j)))
@@ -153,11 +201,22 @@ void WriteDemoFile(const std::string& path, const DemoFile& f) {
   std::error_code ec;
   if (!dir.empty() && !fs::is_directory(dir, ec))
     throw DemoFileError("cannot write " + path + ": directory " + dir.string() + " does not exist");
-  std::string tmp = path + ".tmp." + std::to_string(getpid());
-  {
-    Handle file(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
-    if (!file.ok()) throw DemoFileError("cannot write " + path + ": cannot create " + tmp);
-    Handle data(H5Gcreate2(file.get(), "data", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+  std::string tmp = path + ".tmp." + std::to_string(getpid());  // the in-memory file's name
+  hid_t fid = -1;
+  std::vector<char> image;
+  try {
+    // The 1.8 file format: checksums on every piece of metadata (object
+    // headers and their attributes) too.
+    // Built in memory (HDF5's core driver, no backing store), then written
+    // out by WriteFileBytes: every disk write is checked there, and HDF5
+    // never holds a half-written file.
+    Handle fapl(Must(H5Pcreate(H5P_FILE_ACCESS), "file properties"), H5Pclose);
+    H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V18, H5F_LIBVER_LATEST);
+    H5Pset_fapl_core(fapl.get(), 1 << 20, 0);
+    Handle fcpl(Must(H5Pcreate(H5P_FILE_CREATE), "file properties"), H5Pclose);
+    H5Pset_obj_track_times(fcpl.get(), false);
+    fid = Must(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get()), "the file");
+    Handle data(Group(fid, "data"), H5Gclose);
     long long total = 0;
     for (const DemoRecord& d : f.demos) total += d.length();
     WriteIntAttr(data.get(), "total", total);
@@ -177,10 +236,10 @@ void WriteDemoFile(const std::string& path, const DemoFile& f) {
       const DemoRecord& d = f.demos[i];
       const int n = d.length();
       std::string name = "demo_" + std::to_string(i);
-      Handle g(H5Gcreate2(data.get(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+      Handle g(Group(data.get(), name), H5Gclose);
       WriteIntAttr(g.get(), "num_samples", n);
       for (const char* which : {"obs", "next_obs"}) {
-        Handle og(H5Gcreate2(g.get(), which, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+        Handle og(Group(g.get(), which), H5Gclose);
         int col = 0;
         int first = std::string(which) == "obs" ? 0 : 1;
         for (const ObsKey& k : f.obs_keys) {
@@ -199,18 +258,28 @@ void WriteDemoFile(const std::string& path, const DemoFile& f) {
       std::vector<long long> q(d.q.data(), d.q.data() + d.q.size());
       WriteInts(g.get(), "q", q);
       {
-        Handle set(H5Dopen2(g.get(), "features", H5P_DEFAULT), H5Dclose);
+        Handle set(Must(H5Dopen2(g.get(), "features", H5P_DEFAULT), "dataset features"), H5Dclose);
         WriteStringAttr(set.get(), "names", JsonList(f.feature_names));
       }
     }
-    if (H5Fflush(file.get(), H5F_SCOPE_GLOBAL) < 0) {
-      std::remove(tmp.c_str());
-      throw DemoFileError("cannot write " + tmp);
-    }
+    Must(H5Fflush(fid, H5F_SCOPE_GLOBAL), "flushing", "the file");
+    ssize_t size = H5Fget_file_image(fid, nullptr, 0);
+    if (size <= 0) throw WriteFailed{"the file image"};
+    image.resize(static_cast<size_t>(size));
+    if (H5Fget_file_image(fid, image.data(), image.size()) != size) throw WriteFailed{"the file image"};
+    base::SealHdf5Image(image);
+    hid_t closing = fid;
+    fid = -1;
+    Must(H5Fclose(closing), "closing", "the file");
+  } catch (const WriteFailed& e) {
+    if (fid >= 0) H5Fclose(fid);
+    throw DemoFileError("cannot write " + path + ": HDF5 could not build " + e.what +
+                        "; the previous file, if any, is unchanged");
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw DemoFileError("cannot write " + path + ": rename failed");
+  try {
+    base::WriteFileBytes(path, image.data(), image.size());
+  } catch (const base::WriteError& e) {
+    throw DemoFileError(e.what());
   }
 }
 

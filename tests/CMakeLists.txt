@@ -85,3 +85,15 @@ add_test(NAME architecture.include_rule_catches_violations
                  -P ${PROJECT_SOURCE_DIR}/cmake/check_includes.cmake)
 set_tests_properties(architecture.include_rule_catches_violations PROPERTIES
                      PASS_REGULAR_EXPRESSION "sim includes learn/env.h, but sim does not link learn.*media includes sim/internal/detail.h, another module's internal header")
+
+# Fault injection: a shim that fails writes (ENOSPC, EIO) to chosen files,
+# preloaded into agrl by the test (not under the sanitizers, whose runtime
+# must come first).
+add_library(agrl_fail_writes MODULE support/fail_writes.cc)
+target_link_libraries(agrl_fail_writes PRIVATE dl)
+agrl_add_test(fault_test
+  SOURCES app/fault_test.cc
+  LIBS agrl_test_support)
+target_compile_definitions(fault_test PRIVATE AGRL_FAIL_WRITES="$<TARGET_FILE:agrl_fail_writes>"
+                           AGRL_SANITIZED=$<BOOL:${AGRL_SANITIZE}>)
+add_dependencies(fault_test agrl agrl_fail_writes)

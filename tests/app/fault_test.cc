@@ -1,0 +1,135 @@
+// Fault injection: writes that fail (ENOSPC, EIO) at several points of
+// every kind of output. Each time: a clear message naming the reason, an
+// exit status that is not 0 and not a crash, the previous good file intact,
+// and no temporary file left behind.
+
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "tests/support/run.h"
+
+namespace agrl {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::RunResult;
+
+std::string Slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// A short fingerprint for messages (the files themselves are binary).
+std::string Fingerprint(const std::string& bytes) {
+  uint64_t h = 1469598103934665603ULL;
+  for (unsigned char c : bytes) h = (h ^ c) * 1099511628211ULL;
+  return std::to_string(bytes.size()) + " bytes, fnv " + std::to_string(h);
+}
+
+std::string Src(const std::string& p) { return testing::SourceDir() + "/" + p; }
+
+RunResult Agrl(std::vector<std::string> args) {
+  args.insert(args.begin(), testing::AgrlBinary());
+  return testing::Run(args);
+}
+
+// agrl with writes to paths containing `match` failing from the `after`-th on.
+RunResult Faulty(std::vector<std::string> args, const std::string& match, int after, const std::string& err) {
+  std::vector<std::string> cmd = {"env", std::string("LD_PRELOAD=") + AGRL_FAIL_WRITES, "AGRL_FAIL_MATCH=" + match,
+                                  "AGRL_FAIL_AFTER=" + std::to_string(after), "AGRL_FAIL_ERRNO=" + err,
+                                  testing::AgrlBinary()};
+  cmd.insert(cmd.end(), args.begin(), args.end());
+  return testing::Run(cmd);
+}
+
+int TempFiles(const fs::path& dir) {
+  int n = 0;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    if (e.path().filename().string().find(".tmp.") != std::string::npos) ++n;
+  return n;
+}
+
+class Faults : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (AGRL_SANITIZED) GTEST_SKIP() << "the sanitizers' runtime must come first: no LD_PRELOAD shim";
+    dir_ = testing::TempDir();
+  }
+  void TearDown() override {
+    if (!dir_.empty()) fs::remove_all(dir_);
+  }
+  // Runs `args` with failing writes at each point; the file `kept` must stay
+  // as it was and the message must give the reason.
+  void Expect(const std::vector<std::string>& args, const std::string& match, const fs::path& kept,
+              const std::vector<int>& points) {
+    const std::string before = Slurp(kept);
+    ASSERT_FALSE(before.empty()) << kept;
+    for (const char* err : {"ENOSPC", "EIO"})
+      for (int after : points) {
+        RunResult r = Faulty(args, match, after, err);
+        SCOPED_TRACE(match + " after " + std::to_string(after) + " " + err);
+        EXPECT_NE(r.exit_code, 0) << r.out;
+        EXPECT_LT(r.exit_code, 128) << "crashed: " << r.err.substr(0, 2000);
+        const char* reason = std::string(err) == "EIO" ? "Input/output error" : "No space left on device";
+        EXPECT_NE(r.err.find(reason), std::string::npos) << r.err.substr(0, 2000);
+        EXPECT_EQ(Fingerprint(Slurp(kept)), Fingerprint(before)) << kept << " changed";
+        EXPECT_EQ(TempFiles(kept.parent_path()), 0) << "a temporary file was left";
+      }
+  }
+  std::string dir_;
+};
+
+TEST_F(Faults, CheckpointOfATrainingRun) {
+  const fs::path run = fs::path(dir_) / "run";
+  std::vector<std::string> args = {"train", "--task", Src("assets/tasks/task1.yaml"), "--env", "point", "--steps",
+                                   "3000", "--seed", "1", "--out", run.string()};
+  std::vector<std::string> first = args;
+  first.insert(first.end(), {"--stop-after", "1000"});
+  RunResult r = Agrl(first);
+  ASSERT_EQ(r.exit_code, 2) << r.err;  // stopped, as if interrupted
+  std::vector<std::string> resume = args;
+  resume.push_back("--resume");
+  Expect(resume, "last.h5.tmp.", run / "checkpoints" / "last.h5", {0, 2, 4});
+  // The run still resumes from the good checkpoint.
+  r = Agrl(resume);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+}
+
+TEST_F(Faults, DemoFile) {
+  const fs::path out = fs::path(dir_) / "demos.h5";
+  std::vector<std::string> args = {"demos", "generate", "--task", Src("assets/tasks/task2.yaml"), "--env", "point",
+                                   "--n", "3", "--out", out.string()};
+  ASSERT_EQ(Agrl(args).exit_code, 0);
+  Expect(args, "demos.h5.tmp.", out, {0, 2, 4});
+}
+
+TEST_F(Faults, VideoPngAndCsv) {
+  const fs::path demos = fs::path(dir_) / "d.h5";
+  ASSERT_EQ(Agrl({"demos", "generate", "--task", Src("assets/tasks/task1.yaml"), "--env", "point", "--n", "1", "--out",
+                  demos.string()})
+                .exit_code,
+            0);
+  const fs::path video = fs::path(dir_) / "v.mp4";
+  std::vector<std::string> replay = {"replay", demos.string(), "--size", "160x80", "--out", video.string()};
+  ASSERT_EQ(Agrl(replay).exit_code, 0);
+  Expect(replay, "v.mp4.tmp.", video, {0, 1, 3});
+  const fs::path png = fs::path(dir_) / "f.png";
+  std::vector<std::string> render = {"render", "--task", Src("assets/tasks/task1.yaml"), "--env", "point",
+                                     "--size", "160x80", "--out", png.string()};
+  ASSERT_EQ(Agrl(render).exit_code, 0);
+  Expect(render, "f.png.tmp.", png, {0});  // one write: smaller than a 64 KiB piece
+  const fs::path csv = fs::path(dir_) / "e.csv";
+  std::vector<std::string> rollout = {"rollout", "--task", Src("assets/tasks/task1.yaml"), "--env", "point", "--csv",
+                                      csv.string()};
+  ASSERT_EQ(Agrl(rollout).exit_code, 0);
+  Expect(rollout, "e.csv.tmp.", csv, {0});
+}
+
+}  // namespace
+}  // namespace agrl
