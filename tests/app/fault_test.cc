@@ -133,3 +133,56 @@ TEST_F(Faults, VideoPngAndCsv) {
 
 }  // namespace
 }  // namespace agrl
+
+namespace agrl {
+namespace {
+
+// Bit flips in a checkpoint or a demo file: refused with a message, or (a
+// flip in unused bytes) read back to the same result, never silently into
+// a different one.
+TEST(Integrity, BitFlipsAreRefusedNotRead) {
+  const fs::path dir = testing::TempDir();
+  const fs::path run = dir / "run";
+  RunResult r = Agrl({"train", "--task", Src("assets/tasks/task1.yaml"), "--env", "point", "--steps", "1500", "--seed",
+                      "2", "--out", run.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const fs::path ck = run / "checkpoints" / "final.h5";
+  const std::string good = Slurp(ck);
+  RunResult base = Agrl({"eval", run.string(), "--episodes", "2", "--json"});
+  ASSERT_EQ(base.exit_code, 0) << base.err;
+  const std::string demos = Slurp(run / "demos.h5");
+  RunResult dbase = Agrl({"demos", "info", (run / "demos.h5").string(), "--json"});
+  ASSERT_EQ(dbase.exit_code, 0);
+  uint64_t x = 12345;
+  auto next = [&] { return x = x * 6364136223846793005ULL + 1442695040888963407ULL; };
+  int refused = 0, same = 0;
+  for (int i = 0; i < 24; ++i) {
+    std::string bad = good;
+    bad[static_cast<size_t>((next() >> 16) % bad.size())] ^= static_cast<char>(1 << (next() >> 60) % 8);
+    { std::ofstream(ck, std::ios::binary | std::ios::trunc) << bad; }
+    RunResult e = Agrl({"eval", run.string(), "--episodes", "2", "--json"});
+    EXPECT_LT(e.exit_code, 128) << "crashed";
+    if (e.exit_code != 0) {
+      ++refused;
+      EXPECT_NE(e.err.find(ck.string()), std::string::npos) << e.err;
+    } else {
+      ++same;
+      EXPECT_EQ(e.out, base.out) << "a flipped checkpoint was read into another policy";
+    }
+    std::string dbad = demos;
+    dbad[static_cast<size_t>((next() >> 16) % dbad.size())] ^= static_cast<char>(1 << (next() >> 60) % 8);
+    { std::ofstream(dir / "d.h5", std::ios::binary | std::ios::trunc) << dbad; }
+    RunResult d = Agrl({"demos", "info", (dir / "d.h5").string(), "--json"});
+    EXPECT_LT(d.exit_code, 128) << "crashed";
+    if (d.exit_code == 0) {
+      EXPECT_EQ(d.out, dbase.out) << "a flipped demo file was read into other data";
+    }
+  }
+  // eval reads the policy only: flips elsewhere (critics, optimiser state) are
+  // not read at all and give the same result.
+  EXPECT_GT(refused, 0) << same << " flips read back the same";
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace agrl
