@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <csignal>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -328,6 +329,12 @@ void RunAll(const std::vector<RunSpec>& runs, const Preset& p, const ExperimentA
     if (WIFEXITED(status) && WEXITSTATUS(status) == 0) {
       WriteFileAtomic((r->dir / "done").string(), "wall_seconds: " + std::to_string(secs) + "\n");
       std::cout << "  " << r->name << ": done in " << static_cast<int>(secs) << " s\n";
+    } else if (media::Interrupted() || (WIFSIGNALED(status) && (WTERMSIG(status) == SIGINT ||
+                                                               WTERMSIG(status) == SIGTERM ||
+                                                               WTERMSIG(status) == SIGHUP))) {
+      // Stopped by a signal (the run checkpointed): not a failure.
+      std::cout << "  " << r->name << ": interrupted after " << static_cast<int>(secs)
+                << " s (its checkpoint continues it with --resume)\n";
     } else {
       failed.push_back(r->name);
       std::cout << "  " << r->name << ": FAILED (see " << (r->dir / "train.log").string() << ")\n";

@@ -5,11 +5,13 @@
 // untouched, and the error names the path and the OS's reason.
 
 #include <fcntl.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <stdexcept>
 #include <string>
 
@@ -20,7 +22,30 @@ class WriteError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// Removes `<path>.tmp.<pid>...` files beside `path` whose process is gone
+/// (left by a kill -9): a later write of the same file cleans up after it.
+inline void RemoveStaleTemporaries(const std::string& path) {
+  namespace fs = std::filesystem;
+  const fs::path target(path);
+  fs::path dir = target.parent_path();
+  if (dir.empty()) dir = ".";
+  const std::string prefix = target.filename().string() + ".tmp.";
+  std::error_code ec;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.compare(0, prefix.size(), prefix) != 0) continue;
+    size_t i = prefix.size(), j = i;
+    while (j < name.size() && name[j] >= '0' && name[j] <= '9') ++j;
+    if (j == i || j - i > 9) continue;
+    const pid_t pid = static_cast<pid_t>(std::stol(name.substr(i, j - i)));
+    if (pid == getpid() || ::kill(pid, 0) == 0 || errno != ESRCH) continue;
+    std::error_code rm;
+    fs::remove(it->path(), rm);
+  }
+}
+
 inline void WriteFileBytes(const std::string& path, const void* data, size_t size) {
+  RemoveStaleTemporaries(path);
   const std::string tmp = path + ".tmp." + std::to_string(getpid());
   auto fail = [&](const std::string& what, int err) {
     std::remove(tmp.c_str());

@@ -12,6 +12,8 @@
 #include "media/internal/parts.h"
 #include "media/media.h"
 
+#include "base/atomic_file.h"
+
 namespace agrl::media {
 
 const std::vector<std::string>& CameraNames() {
@@ -211,6 +213,7 @@ void Recorder::Begin(const std::string& path) {
     throw MediaError("cannot write " + path + ": directory " + dir.string() +
                      " does not exist or is not writable");
   m.path = path;
+  base::RemoveStaleTemporaries(path);
   m.tmp = path + ".tmp." + std::to_string(getpid()) + ".mp4";
   errno = 0;
   m.writer.open(m.tmp, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('a', 'v', 'c', '1'), m.o.fps,

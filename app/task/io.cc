@@ -1,5 +1,7 @@
 #include "app/task/io.h"
 
+#include "base/atomic_file.h"
+
 #include <yaml-cpp/yaml.h>
 
 #include <cerrno>
@@ -40,21 +42,10 @@ void CheckWritable(const std::string& path) {
 
 void WriteFileAtomic(const std::string& path, const std::string& content) {
   CheckWritable(path);
-  std::string tmp = path + ".tmp." + std::to_string(getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError("cannot write " + tmp + ": " + std::strerror(errno));
-    out << content;
-    out.flush();
-    if (!out) {
-      std::remove(tmp.c_str());
-      throw InputError("cannot write " + tmp + ": " + std::strerror(errno));
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    int err = errno;
-    std::remove(tmp.c_str());
-    throw InputError("cannot write " + path + ": " + std::strerror(err));
+  try {
+    base::WriteFileBytes(path, content.data(), content.size());
+  } catch (const base::WriteError& e) {
+    throw InputError(e.what());
   }
 }
 

@@ -10,6 +10,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <unistd.h>
+
 #include "tests/support/run.h"
 
 namespace agrl {
@@ -181,6 +183,26 @@ TEST(Integrity, BitFlipsAreRefusedNotRead) {
   // eval reads the policy only: flips elsewhere (critics, optimiser state) are
   // not read at all and give the same result.
   EXPECT_GT(refused, 0) << same << " flips read back the same";
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace agrl
+
+namespace agrl {
+namespace {
+
+// A kill -9 leaves `<file>.tmp.<pid>`; the next write of that file by a
+// live process removes it (a live process's temporary is left alone).
+TEST(Integrity, StaleTemporariesAreRemoved) {
+  const fs::path dir = testing::TempDir();
+  const fs::path csv = dir / "e.csv";
+  { std::ofstream(dir / "e.csv.tmp.999999999") << "stale"; }  // no such pid
+  { std::ofstream(dir / ("e.csv.tmp." + std::to_string(getppid()))) << "live"; }
+  RunResult r = Agrl({"rollout", "--task", Src("assets/tasks/task1.yaml"), "--env", "point", "--csv", csv.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "e.csv.tmp.999999999"));
+  EXPECT_TRUE(fs::exists(dir / ("e.csv.tmp." + std::to_string(getppid()))));
   fs::remove_all(dir);
 }
 
