@@ -94,6 +94,11 @@ target_link_libraries(agrl_fail_writes PRIVATE dl)
 agrl_add_test(fault_test
   SOURCES app/fault_test.cc
   LIBS agrl_test_support)
+if(AGRL_SANITIZE)
+  set(_agrl_sanitized 1)
+else()
+  set(_agrl_sanitized 0)
+endif()
 target_compile_definitions(fault_test PRIVATE AGRL_FAIL_WRITES="$<TARGET_FILE:agrl_fail_writes>"
-                           AGRL_SANITIZED=$<BOOL:${AGRL_SANITIZE}>)
+                           AGRL_SANITIZED=${_agrl_sanitized})
 add_dependencies(fault_test agrl agrl_fail_writes)
