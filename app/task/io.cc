@@ -1,4 +1,5 @@
 #include "app/task/io.h"
+#include "app/task/yaml_file.h"
 
 #include "base/atomic_file.h"
 
@@ -63,14 +64,20 @@ std::string_view Trim(std::string_view s) {
 
 }  // namespace
 
-void LoadPredicates(const std::string& path, fsa::PredicateTable* table) {
-  std::string text = ReadFile(path);
-  YAML::Node root;
+std::string YamlWhere(const std::string& path, const YAML::Mark& m) { return Where(path, m); }
+
+YAML::Node ReadYaml(const std::string& path) {
+  std::string text = ReadFile(path);  // a missing file or a directory, named as such
   try {
-    root = YAML::Load(text);
+    return YAML::Load(text);
   } catch (const YAML::ParserException& e) {
     throw InputError(Where(path, e.mark) + ": error: " + e.msg);
   }
+}
+
+void LoadPredicates(const std::string& path, fsa::PredicateTable* table) {
+  std::string text = ReadFile(path);
+  YAML::Node root = ReadYaml(path);
   if (!root.IsMap() || !root["predicates"])
     throw InputError(path + ": error: expected a mapping with a 'predicates' key, e.g. "
                      "predicates: {red: \"dist_red < 0.05\"}");

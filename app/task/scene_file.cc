@@ -8,6 +8,7 @@
 #include <set>
 
 #include "app/task/io.h"
+#include "app/task/yaml_file.h"
 #include "app/task/worlds.h"
 
 namespace agrl::app {
@@ -344,15 +345,7 @@ sim::SceneSpec ParseScene(const YAML::Node& node, const std::string& file, const
 sim::SceneSpec LoadSceneFile(const std::string& path) {
   std::error_code ec;
   if (fs::is_directory(path, ec)) throw InputError(path + ": error: a directory, expected a scene file (YAML)");
-  std::string text = ReadFile(path);
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::ParserException& e) {
-    throw InputError(path + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
-                     ": error: " + e.msg);
-  }
-  return ParseScene(root, path, fs::path(path).parent_path().string());
+  return ParseScene(ReadYaml(path), path, fs::path(path).parent_path().string());
 }
 
 std::string FileHash(const std::string& path) {

@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "app/task/io.h"
+#include "app/task/yaml_file.h"
 #include "app/task/scene_file.h"
 #include "app/task/worlds.h"
 #include "fsa/export.h"
@@ -41,13 +42,7 @@ Task LoadTask(const std::string& path, const std::string& env_override) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec))
     throw InputError(path + ": error: a directory, expected a task file (YAML)");
-  std::string text = ReadFile(path);
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::ParserException& e) {
-    throw InputError(Where(path, e.mark) + ": error: " + e.msg);
-  }
+  YAML::Node root = ReadYaml(path);
   if (!root.IsMap()) throw InputError(path + ":1:1: error: a task file is a mapping with at least a 'formula' key");
   static const std::vector<std::string> keys = {"scene", "env", "horizon", "epsilon", "formula", "predicates", "shaped"};
   for (const auto& kv : root) {

@@ -34,12 +34,8 @@ std::string Fingerprint(const std::string& bytes) {
   return std::to_string(bytes.size()) + " bytes, fnv " + std::to_string(h);
 }
 
-std::string Src(const std::string& p) { return testing::SourceDir() + "/" + p; }
-
-RunResult Agrl(std::vector<std::string> args) {
-  args.insert(args.begin(), testing::AgrlBinary());
-  return testing::Run(args);
-}
+using testing::Agrl;
+using testing::Src;
 
 // agrl with writes to paths containing `match` failing from the `after`-th on.
 RunResult Faulty(std::vector<std::string> args, const std::string& match, int after, const std::string& err) {

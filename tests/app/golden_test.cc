@@ -26,12 +26,8 @@ namespace {
 namespace fs = std::filesystem;
 using testing::RunResult;
 
-std::string Src(const std::string& p) { return testing::SourceDir() + "/" + p; }
-
-RunResult Agrl(std::vector<std::string> args) {
-  args.insert(args.begin(), testing::AgrlBinary());
-  return testing::Run(args);
-}
+using testing::Agrl;
+using testing::Src;
 
 struct Fnv {
   uint64_t h = 1469598103934665603ULL;

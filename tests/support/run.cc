@@ -65,4 +65,11 @@ std::string SourceDir() {
   return s != nullptr ? s : ".";
 }
 
+RunResult Agrl(std::vector<std::string> args) {
+  args.insert(args.begin(), AgrlBinary());
+  return Run(args);
+}
+
+std::string Src(const std::string& relative) { return SourceDir() + "/" + relative; }
+
 }  // namespace agrl::testing

@@ -22,4 +22,9 @@ std::string SourceDir();
 /// A fresh temporary directory for one test.
 std::string TempDir();
 
+/// The agrl binary run with `args`.
+RunResult Agrl(std::vector<std::string> args);
+/// A path in the source tree.
+std::string Src(const std::string& relative);
+
 }  // namespace agrl::testing
