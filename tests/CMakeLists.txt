@@ -102,3 +102,11 @@ endif()
 target_compile_definitions(fault_test PRIVATE AGRL_FAIL_WRITES="$<TARGET_FILE:agrl_fail_writes>"
                            AGRL_SANITIZED=${_agrl_sanitized})
 add_dependencies(fault_test agrl agrl_fail_writes)
+
+# The input fuzz target (task files with inline scenes, trace CSVs), run by
+# the deterministic driver in every build.
+add_executable(input_fuzz_driver app/input_fuzz.cc fsa/fuzz_driver.cc)
+target_link_libraries(input_fuzz_driver PRIVATE agrl::task)
+agrl_target_warnings(input_fuzz_driver)
+add_test(NAME app.input_fuzz_driver
+         COMMAND input_fuzz_driver --runs 4000 --seed 1 ${CMAKE_CURRENT_SOURCE_DIR}/app/input_fuzz_corpus)

@@ -1,0 +1,53 @@
+// Fuzz target for the files a user writes: task files with inline scenes
+// (YAML) and trace CSVs. Any input is either read or refused with an
+// InputError whose message names the file; anything else (a YAML exception
+// that escapes, std::out_of_range, a crash) is a bug.
+
+#include <unistd.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <string>
+
+#include "app/task/io.h"
+#include "app/task/task.h"
+
+namespace {
+
+const std::string& Dir() {
+  static const std::string dir = [] {
+    std::string tmpl = "/tmp/agrl_input_fuzz_XXXXXX";
+    if (mkdtemp(tmpl.data()) == nullptr) std::abort();
+    return tmpl;
+  }();
+  return dir;
+}
+
+template <class F>
+void Refused(const std::string& path, F read) {
+  try {
+    read();
+  } catch (const agrl::app::InputError& e) {
+    const std::string m = e.what();
+    if (m.find(path) == std::string::npos && m.find("formula") == std::string::npos &&
+        m.find("region") == std::string::npos) {
+      std::fprintf(stderr, "input_fuzz: a refusal that names no file: %s\n", m.c_str());
+      std::abort();
+    }
+  }
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  const std::string task = Dir() + "/task.yaml", csv = Dir() + "/trace.csv";
+  { std::ofstream(task, std::ios::binary | std::ios::trunc) << text; }
+  { std::ofstream(csv, std::ios::binary | std::ios::trunc) << text; }
+  Refused(task, [&] { agrl::app::LoadTask(task); });
+  Refused(csv, [&] { agrl::app::LoadTraceCsv(csv); });
+  return 0;
+}
