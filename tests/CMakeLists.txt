@@ -69,7 +69,14 @@ add_dependencies(train_test agrl)
 agrl_add_test(golden_test
   SOURCES app/golden_test.cc
   LIBS agrl_test_support agrl_app_lib)
-target_compile_definitions(golden_test PRIVATE AGRL_MARCH="${AGRL_MARCH}")
+# The hashes hold for one instruction set in the Release build; a sanitizer
+# build compiles differently (its floating-point results differ in the last
+# bits) and has no golden values: the test says so and skips.
+if(AGRL_SANITIZE)
+  target_compile_definitions(golden_test PRIVATE AGRL_MARCH="${AGRL_MARCH}+sanitizers")
+else()
+  target_compile_definitions(golden_test PRIVATE AGRL_MARCH="${AGRL_MARCH}")
+endif()
 add_dependencies(golden_test agrl)
 
 agrl_add_test(scene_test
