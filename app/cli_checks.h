@@ -3,7 +3,6 @@
 // the value and what was expected (CLI11's own print DBL_MAX in full).
 
 #include <CLI/CLI.hpp>
-
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -18,9 +17,11 @@ inline CLI::Validator Count(long long min) {
       [min](std::string& v) -> std::string {
         char* end = nullptr;
         double x = std::strtod(v.c_str(), &end);
-        if (v.empty() || *end != '\0' || !std::isfinite(x) || x != std::floor(x) || std::fabs(x) > 9e15)
+        if (v.empty() || *end != '\0' || !std::isfinite(x) || x != std::floor(x) ||
+            std::fabs(x) > 9e15)
           return "expected an integer, got '" + v + "'";
-        if (x < static_cast<double>(min)) return "expected at least " + std::to_string(min) + ", got " + v;
+        if (x < static_cast<double>(min))
+          return "expected at least " + std::to_string(min) + ", got " + v;
         v = std::to_string(static_cast<long long>(x));
         return "";
       },

@@ -49,13 +49,15 @@ inline void WriteFileBytes(const std::string& path, const void* data, size_t siz
   const std::string tmp = path + ".tmp." + std::to_string(getpid());
   auto fail = [&](const std::string& what, int err) {
     std::remove(tmp.c_str());
-    throw WriteError("cannot write " + path + ": " + std::strerror(err) + (what.empty() ? "" : " (" + what + ")") +
+    throw WriteError("cannot write " + path + ": " + std::strerror(err) +
+                     (what.empty() ? "" : " (" + what + ")") +
                      "; the previous file, if any, is unchanged");
   };
   int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) {
     int err = errno;
-    throw WriteError("cannot write " + path + ": " + std::strerror(err) + " (creating " + tmp + ")");
+    throw WriteError("cannot write " + path + ": " + std::strerror(err) + " (creating " + tmp +
+                     ")");
   }
   const char* p = static_cast<const char*>(data);
   size_t left = size;

@@ -24,10 +24,12 @@ SceneSpec PaperScene(RobotSpec::Type robot, const std::string& urdf) {
   if (robot == RobotSpec::Type::kUrdf) {
     s.robot.tip = "gripper_tip";
     s.robot.joints = {"s0", "s1", "e0", "e1", "w0", "w1", "w2"};
-    s.robot.home = {0.252, -1.372, -0.055, 1.522, 0.011, 1.421, 0.0};  // gripper down over the table
+    s.robot.home = {0.252, -1.372, -0.055, 1.522,
+                    0.011, 1.421,  0.0};  // gripper down over the table
   }
   const char* names[] = {"red", "green", "blue"};
-  const Eigen::Vector3f colors[] = {{0.80f, 0.06f, 0.05f}, {0.05f, 0.55f, 0.10f}, {0.04f, 0.12f, 0.80f}};
+  const Eigen::Vector3f colors[] = {
+      {0.80f, 0.06f, 0.05f}, {0.05f, 0.55f, 0.10f}, {0.04f, 0.12f, 0.80f}};
   for (int i = 0; i < 3; ++i) {
     RegionSpec r;
     r.name = names[i];
@@ -88,9 +90,11 @@ void PlaceRegions(const SceneSpec& scene, std::mt19937_64& rng, Eigen::Vector3d*
     if (!scene.regions[i].sampled) centres[i] = scene.regions[i].at;
   for (int attempt = 0;; ++attempt) {
     if (attempt >= 100000)
-      throw SceneError(scene.source + ": error: cannot place the regions " + std::to_string(scene.min_separation) +
-                       " m apart without overlap in 100000 attempts: widen their sample boxes or lower "
-                       "min_separation");
+      throw SceneError(
+          scene.source + ": error: cannot place the regions " +
+          std::to_string(scene.min_separation) +
+          " m apart without overlap in 100000 attempts: widen their sample boxes or lower "
+          "min_separation");
     bool ok = true;
     for (int i = 0; i < n && ok; ++i) {
       const RegionSpec& r = scene.regions[i];
@@ -114,8 +118,8 @@ void PlaceRegions(const SceneSpec& scene, std::mt19937_64& rng, Eigen::Vector3d*
   }
 }
 
-void WriteRegionFeatures(const SceneSpec& scene, const Eigen::Vector3d& g, const Eigen::Vector3d* centres,
-                         double* out) {
+void WriteRegionFeatures(const SceneSpec& scene, const Eigen::Vector3d& g,
+                         const Eigen::Vector3d* centres, double* out) {
   const int n = static_cast<int>(scene.regions.size());
   for (int i = 0; i < n; ++i) out[i] = RegionDistance(scene.regions[i], centres[i] - g);
   for (int i = 0; i < n; ++i)
@@ -126,12 +130,12 @@ void WriteRegionFeatures(const SceneSpec& scene, const Eigen::Vector3d& g, const
   out[4 * n + 3] = g.z();  // the table top is z = 0
 }
 
-bool InsideObstacle(const SceneSpec& scene, const Eigen::Vector3d* centres, const Eigen::Vector3d& p) {
+bool InsideObstacle(const SceneSpec& scene, const Eigen::Vector3d* centres,
+                    const Eigen::Vector3d& p) {
   for (size_t i = 0; i < scene.regions.size(); ++i)
     if (scene.regions[i].role == RegionRole::kObstacle &&
-        RegionDistance(scene.regions[i], centres[i] - p) < (scene.regions[i].shape == RegionShape::kBox
-                                                                  ? 0.0
-                                                                  : scene.regions[i].radius))
+        RegionDistance(scene.regions[i], centres[i] - p) <
+            (scene.regions[i].shape == RegionShape::kBox ? 0.0 : scene.regions[i].radius))
       return true;
   return false;
 }

@@ -30,9 +30,9 @@ enum class RegionRole { kTarget, kObstacle };
 struct RegionSpec {
   std::string name;
   RegionShape shape = RegionShape::kDisk;
-  double radius = 0.05;                               ///< disk, sphere (m)
-  Eigen::Vector3d size = Eigen::Vector3d::Zero();     ///< box: full extents (m)
-  Eigen::Vector3f color{0.5f, 0.5f, 0.5f};            ///< linear RGB in [0, 1]
+  double radius = 0.05;                            ///< disk, sphere (m)
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();  ///< box: full extents (m)
+  Eigen::Vector3f color{0.5f, 0.5f, 0.5f};         ///< linear RGB in [0, 1]
   RegionRole role = RegionRole::kTarget;
   /// Fixed centre (`at`; a disk lies on the table: z = 0), or sampled
   /// uniformly from the box sample_lo..sample_hi at every reset.
@@ -47,10 +47,10 @@ struct RobotSpec {
   enum class Type { kUrdf, kPoint };
   Type type = Type::kUrdf;
   // A URDF robot (joint velocities).
-  std::string urdf;                        ///< resolved path
-  std::vector<std::string> package_paths;  ///< for package:// URIs
-  std::string tip = "gripper_tip";         ///< the link whose point is the gripper
-  Eigen::Vector3d tip_offset = Eigen::Vector3d::Zero();  ///< in the tip link's frame
+  std::string urdf;                                        ///< resolved path
+  std::vector<std::string> package_paths;                  ///< for package:// URIs
+  std::string tip = "gripper_tip";                         ///< the link whose point is the gripper
+  Eigen::Vector3d tip_offset = Eigen::Vector3d::Zero();    ///< in the tip link's frame
   Eigen::Isometry3d base = Eigen::Isometry3d::Identity();  ///< root link -> world
   /// Actuated joints by name, in action order; empty: the movable joints
   /// from the root to the tip. Other movable joints are held at home.
@@ -61,10 +61,11 @@ struct RobotSpec {
   double min_start_height = 0.12;   ///< reset: the tip at least this far above the table (m)
   double max_joint_velocity = 1.0;  ///< rad/s: the action clip
   double physics_hz = 240;
-  int solver_iterations = 4;        // measured: worst velocity error 2.5 % (10 iterations: 1.1 %, 13 % slower)
-  double motor_max_impulse = 50;    ///< per joint, per physics step (N m s)
+  int solver_iterations =
+      4;  // measured: worst velocity error 2.5 % (10 iterations: 1.1 %, 13 % slower)
+  double motor_max_impulse = 50;  ///< per joint, per physics step (N m s)
   // The point robot (velocities, no physics).
-  double max_speed = 0.5;           ///< m/s per axis: the action clip
+  double max_speed = 0.5;                  ///< m/s per axis: the action clip
   Eigen::Vector3d lower{0.3, -0.35, 0.0};  ///< the box the point stays in
   Eigen::Vector3d upper{1.05, 0.6, 0.6};
   /// The point rests on the table (z >= 0) instead of ending the episode
@@ -117,10 +118,11 @@ namespace internal {
 /// overlap. SceneError after many attempts.
 void PlaceRegions(const SceneSpec& scene, std::mt19937_64& rng, Eigen::Vector3d* centres);
 /// The features after the joints.
-void WriteRegionFeatures(const SceneSpec& scene, const Eigen::Vector3d& gripper, const Eigen::Vector3d* centres,
-                         double* out);
+void WriteRegionFeatures(const SceneSpec& scene, const Eigen::Vector3d& gripper,
+                         const Eigen::Vector3d* centres, double* out);
 /// True when p is inside an obstacle region.
-bool InsideObstacle(const SceneSpec& scene, const Eigen::Vector3d* centres, const Eigen::Vector3d& p);
+bool InsideObstacle(const SceneSpec& scene, const Eigen::Vector3d* centres,
+                    const Eigen::Vector3d& p);
 }  // namespace internal
 
 }  // namespace agrl::sim

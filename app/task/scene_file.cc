@@ -8,8 +8,8 @@
 #include <set>
 
 #include "app/task/io.h"
-#include "app/task/yaml_file.h"
 #include "app/task/worlds.h"
+#include "app/task/yaml_file.h"
 
 namespace agrl::app {
 namespace {
@@ -21,14 +21,16 @@ class Reader {
   explicit Reader(std::string file) : file_(std::move(file)) {}
 
   std::string Where(const YAML::Node& n) const {
-    return file_ + ":" + std::to_string(n.Mark().line + 1) + ":" + std::to_string(n.Mark().column + 1);
+    return file_ + ":" + std::to_string(n.Mark().line + 1) + ":" +
+           std::to_string(n.Mark().column + 1);
   }
   [[noreturn]] void Fail(const YAML::Node& n, const std::string& what) const {
     throw InputError(Where(n) + ": error: " + what);
   }
 
   // Every key of `map` must be one of `keys`.
-  void Keys(const YAML::Node& map, const std::string& what, const std::vector<std::string>& keys) const {
+  void Keys(const YAML::Node& map, const std::string& what,
+            const std::vector<std::string>& keys) const {
     if (!map.IsMap()) Fail(map, what + " must be a mapping");
     for (const auto& kv : map) {
       std::string k = kv.first.Scalar();
@@ -45,7 +47,8 @@ class Reader {
     const std::string& s = n.Scalar();
     char* end = nullptr;
     double v = std::strtod(s.c_str(), &end);
-    if (s.empty() || end != s.c_str() + s.size()) Fail(n, key + ": expected a number, got '" + s + "'");
+    if (s.empty() || end != s.c_str() + s.size())
+      Fail(n, key + ": expected a number, got '" + s + "'");
     if (!std::isfinite(v)) Fail(n, key + ": expected a finite number, got '" + s + "'");
     return v;
   }
@@ -76,10 +79,13 @@ class Reader {
     if (!n.IsScalar() || n.Scalar().empty()) Fail(n, key + ": expected a string");
     return n.Scalar();
   }
-  std::vector<double> Numbers(const YAML::Node& n, const std::string& key, size_t lo, size_t hi) const {
-    std::string count = lo == hi ? std::to_string(lo) : std::to_string(lo) + " to " + std::to_string(hi);
+  std::vector<double> Numbers(const YAML::Node& n, const std::string& key, size_t lo,
+                              size_t hi) const {
+    std::string count =
+        lo == hi ? std::to_string(lo) : std::to_string(lo) + " to " + std::to_string(hi);
     if (!n.IsSequence() || n.size() < lo || n.size() > hi)
-      Fail(n, key + ": expected a list of " + count + " numbers, e.g. [" + std::string(lo >= 3 ? "0, 0, 0" : "0, 0") + "]");
+      Fail(n, key + ": expected a list of " + count + " numbers, e.g. [" +
+                  std::string(lo >= 3 ? "0, 0, 0" : "0, 0") + "]");
     std::vector<double> v;
     for (const auto& e : n) v.push_back(Number(e, key));
     return v;
@@ -90,7 +96,9 @@ class Reader {
   }
   Eigen::Vector2d Range(const YAML::Node& n, const std::string& key) const {
     std::vector<double> v = Numbers(n, key, 2, 2);
-    if (v[0] > v[1]) Fail(n, key + ": expected [low, high] with low <= high, got [" + n[0].Scalar() + ", " + n[1].Scalar() + "]");
+    if (v[0] > v[1])
+      Fail(n, key + ": expected [low, high] with low <= high, got [" + n[0].Scalar() + ", " +
+                  n[1].Scalar() + "]");
     return {v[0], v[1]};
   }
   std::vector<std::string> Strings(const YAML::Node& n, const std::string& key) const {
@@ -128,7 +136,8 @@ Eigen::Vector3f Color(const Reader& in, const YAML::Node& n) {
   }
   std::vector<double> v = in.Numbers(n, "color", 3, 3);
   for (size_t k = 0; k < 3; ++k)
-    if (v[k] < 0 || v[k] > 1) in.Fail(n[k], "color: expected components in [0, 1] (linear RGB), got " + n[k].Scalar());
+    if (v[k] < 0 || v[k] > 1)
+      in.Fail(n[k], "color: expected components in [0, 1] (linear RGB), got " + n[k].Scalar());
   return Eigen::Vector3d(v[0], v[1], v[2]).cast<float>();
 }
 
@@ -148,17 +157,23 @@ bool IsIdentifier(const std::string& s) {
 sim::RegionSpec ParseRegion(const Reader& in, const YAML::Node& n, const sim::SceneSpec& scene) {
   in.Keys(n, "a region", {"name", "shape", "radius", "size", "color", "at", "sample", "role"});
   sim::RegionSpec r;
-  if (!n["name"]) in.Fail(n, "a region needs a name, e.g. {name: red, shape: disk, at: [0.7, 0.1]}");
+  if (!n["name"])
+    in.Fail(n, "a region needs a name, e.g. {name: red, shape: disk, at: [0.7, 0.1]}");
   r.name = in.String(n["name"], "name");
   // Names become features (dist_<name>, <name>_x) and predicates.
-  static const std::set<std::string> reserved = {"F", "G", "X", "U", "R", "W", "M", "true", "false",
-                                                 "gripper", "height", "eventually", "always", "until", "next"};
+  static const std::set<std::string> reserved = {
+      "F",     "G",       "X",      "U",          "R",      "W",     "M",   "true",
+      "false", "gripper", "height", "eventually", "always", "until", "next"};
   if (!IsIdentifier(r.name))
-    in.Fail(n["name"], "name: '" + r.name + "' is not a plain name (letters, digits and _, not starting with a digit)");
+    in.Fail(n["name"],
+            "name: '" + r.name +
+                "' is not a plain name (letters, digits and _, not starting with a digit)");
   if (reserved.count(r.name) || (r.name.size() > 1 && r.name[0] == 'j' &&
                                  r.name.find_first_not_of("0123456789", 1) == std::string::npos))
-    in.Fail(n["name"], "name: '" + r.name + "' is reserved (an operator, a constant or a robot feature)");
-  if (scene.FindRegion(r.name) >= 0) in.Fail(n["name"], "name: a second region named '" + r.name + "'");
+    in.Fail(n["name"],
+            "name: '" + r.name + "' is reserved (an operator, a constant or a robot feature)");
+  if (scene.FindRegion(r.name) >= 0)
+    in.Fail(n["name"], "name: a second region named '" + r.name + "'");
   std::string shape = n["shape"] ? in.String(n["shape"], "shape") : "disk";
   if (shape == "disk") {
     r.shape = sim::RegionShape::kDisk;
@@ -189,19 +204,24 @@ sim::RegionSpec ParseRegion(const Reader& in, const YAML::Node& n, const sim::Sc
     }
   }
   const bool disk = r.shape == sim::RegionShape::kDisk;
-  if (n["at"] && n["sample"]) in.Fail(n["sample"], "region '" + r.name + "': give at or sample, not both");
+  if (n["at"] && n["sample"])
+    in.Fail(n["sample"], "region '" + r.name + "': give at or sample, not both");
   if (!n["at"] && !n["sample"])
     in.Fail(n, "region '" + r.name + "': needs at: [x, y" + std::string(disk ? "" : ", z") +
-                   "] or sample: {x: [lo, hi], y: [lo, hi]" + std::string(disk ? "" : ", z: [lo, hi]") + "}");
+                   "] or sample: {x: [lo, hi], y: [lo, hi]" +
+                   std::string(disk ? "" : ", z: [lo, hi]") + "}");
   if (n["at"]) {
     std::vector<double> at = in.Numbers(n["at"], "at", disk ? 2 : 3, 3);
-    if (disk && at.size() == 3 && at[2] != 0) in.Fail(n["at"], "at: a disk lies on the table (z = 0)");
+    if (disk && at.size() == 3 && at[2] != 0)
+      in.Fail(n["at"], "at: a disk lies on the table (z = 0)");
     r.at = Eigen::Vector3d(at[0], at[1], at.size() == 3 ? at[2] : 0.0);
   } else {
     const YAML::Node& s = n["sample"];
-    in.Keys(s, "sample", disk ? std::vector<std::string>{"x", "y"} : std::vector<std::string>{"x", "y", "z"});
+    in.Keys(s, "sample",
+            disk ? std::vector<std::string>{"x", "y"} : std::vector<std::string>{"x", "y", "z"});
     if (!s["x"] || !s["y"] || (!disk && !s["z"]))
-      in.Fail(s, std::string("sample: expected {x: [lo, hi], y: [lo, hi]") + (disk ? "" : ", z: [lo, hi]") + "}");
+      in.Fail(s, std::string("sample: expected {x: [lo, hi], y: [lo, hi]") +
+                     (disk ? "" : ", z: [lo, hi]") + "}");
     r.sampled = true;
     Eigen::Vector2d x = in.Range(s["x"], "sample.x"), y = in.Range(s["y"], "sample.y");
     Eigen::Vector2d z = disk ? Eigen::Vector2d::Zero() : in.Range(s["z"], "sample.z");
@@ -216,9 +236,10 @@ sim::RegionSpec ParseRegion(const Reader& in, const YAML::Node& n, const sim::Sc
     Eigen::Vector2d tlo = t.center - t.size / 2, thi = t.center + t.size / 2;
     if (lo.x() - r.radius < tlo.x() || hi.x() + r.radius > thi.x() || lo.y() - r.radius < tlo.y() ||
         hi.y() + r.radius > thi.y())
-      in.Fail(where, "region '" + r.name + "': the disk must lie on the table (its centre within x [" +
-                         G(tlo.x() + r.radius) + ", " + G(thi.x() - r.radius) + "], y [" + G(tlo.y() + r.radius) +
-                         ", " + G(thi.y() - r.radius) + "])");
+      in.Fail(where, "region '" + r.name +
+                         "': the disk must lie on the table (its centre within x [" +
+                         G(tlo.x() + r.radius) + ", " + G(thi.x() - r.radius) + "], y [" +
+                         G(tlo.y() + r.radius) + ", " + G(thi.y() - r.radius) + "])");
   } else if (lo.z() < 0) {
     in.Fail(where, "region '" + r.name + "': below the table top (z < 0)");
   }
@@ -229,30 +250,48 @@ sim::RegionSpec ParseRegion(const Reader& in, const YAML::Node& n, const sim::Sc
 
 std::string PaperArmUrdf() { return AssetPath("assets/robots/baxter_arm/baxter_arm.urdf"); }
 
-sim::SceneSpec ParseScene(const YAML::Node& node, const std::string& file, const std::string& base_dir) {
+sim::SceneSpec ParseScene(const YAML::Node& node, const std::string& file,
+                          const std::string& base_dir) {
   Reader in(file);
   if (!node.IsMap()) in.Fail(node, "a scene must be a mapping with robot, table and regions");
-  in.Keys(node, "the scene", {"robot", "table", "regions", "min_separation", "control_hz", "table_margin"});
+  in.Keys(node, "the scene",
+          {"robot", "table", "regions", "min_separation", "control_hz", "table_margin"});
   sim::SceneSpec s = sim::PaperScene(sim::RobotSpec::Type::kUrdf, PaperArmUrdf());
   s.source = file;
   s.regions.clear();
-  auto rel = [&](const std::string& p) { return fs::path(p).is_absolute() ? p : (fs::path(base_dir) / p).string(); };
+  auto rel = [&](const std::string& p) {
+    return fs::path(p).is_absolute() ? p : (fs::path(base_dir) / p).string();
+  };
   if (const YAML::Node& r = node["robot"]) {
-    in.Keys(r, "robot", {"type", "urdf", "package_paths", "tip", "tip_offset", "base", "joints", "home",
-                         "start_spread", "min_start_height", "max_joint_velocity", "physics_hz", "solver_iterations",
-                         "motor_max_impulse", "max_speed", "bounds", "terminate_at_table", "urdf_hash"});
+    in.Keys(r, "robot",
+            {"type", "urdf", "package_paths", "tip", "tip_offset", "base", "joints", "home",
+             "start_spread", "min_start_height", "max_joint_velocity", "physics_hz",
+             "solver_iterations", "motor_max_impulse", "max_speed", "bounds", "terminate_at_table",
+             "urdf_hash"});
     sim::RobotSpec& rb = s.robot;
     std::string type = r["type"] ? in.String(r["type"], "robot.type") : (r["urdf"] ? "urdf" : "");
     if (type.empty()) in.Fail(r, "robot: expected urdf: FILE or type: point");
-    const std::vector<std::string> urdf_keys = {"urdf", "urdf_hash", "package_paths", "tip", "tip_offset", "base", "joints", "home",
-                                                "start_spread", "max_joint_velocity", "physics_hz",
-                                                "solver_iterations", "motor_max_impulse"};
+    const std::vector<std::string> urdf_keys = {"urdf",
+                                                "urdf_hash",
+                                                "package_paths",
+                                                "tip",
+                                                "tip_offset",
+                                                "base",
+                                                "joints",
+                                                "home",
+                                                "start_spread",
+                                                "max_joint_velocity",
+                                                "physics_hz",
+                                                "solver_iterations",
+                                                "motor_max_impulse"};
     const std::vector<std::string> point_keys = {"max_speed", "bounds", "terminate_at_table"};
     if (type == "point") {
       rb = sim::RobotSpec();
       rb.type = sim::RobotSpec::Type::kPoint;
       for (const auto& k : urdf_keys)
-        if (r[k]) in.Fail(r[k], "robot." + k + ": the point robot has no " + k + " (it takes max_speed, bounds, terminate_at_table)");
+        if (r[k])
+          in.Fail(r[k], "robot." + k + ": the point robot has no " + k +
+                            " (it takes max_speed, bounds, terminate_at_table)");
       if (r["max_speed"]) rb.max_speed = in.Positive(r["max_speed"], "robot.max_speed");
       if (const YAML::Node& b = r["bounds"]) {
         in.Keys(b, "robot.bounds", {"x", "y", "z"});
@@ -263,12 +302,16 @@ sim::SceneSpec ParseScene(const YAML::Node& node, const std::string& file, const
           rb.lower[k] = v[0];
           rb.upper[k] = v[1];
         }
-        if (rb.lower.z() < 0) in.Fail(b, "robot.bounds.z: the point stays above the table (z >= 0)");
+        if (rb.lower.z() < 0)
+          in.Fail(b, "robot.bounds.z: the point stays above the table (z >= 0)");
         if (rb.upper.z() < rb.min_start_height)
-          in.Fail(b, "robot.bounds.z: the point starts at least " + std::to_string(rb.min_start_height) + " m above the table");
+          in.Fail(b, "robot.bounds.z: the point starts at least " +
+                         std::to_string(rb.min_start_height) + " m above the table");
       }
-      if (r["terminate_at_table"]) rb.terminate_at_table = in.Bool(r["terminate_at_table"], "robot.terminate_at_table");
-      if (r["min_start_height"]) rb.min_start_height = in.NonNegative(r["min_start_height"], "robot.min_start_height");
+      if (r["terminate_at_table"])
+        rb.terminate_at_table = in.Bool(r["terminate_at_table"], "robot.terminate_at_table");
+      if (r["min_start_height"])
+        rb.min_start_height = in.NonNegative(r["min_start_height"], "robot.min_start_height");
     } else if (type == "urdf") {
       for (const auto& k : point_keys)
         if (r[k]) in.Fail(r[k], "robot." + k + ": only the point robot has " + k);
@@ -277,35 +320,46 @@ sim::SceneSpec ParseScene(const YAML::Node& node, const std::string& file, const
       rb.urdf = rel(in.String(r["urdf"], "robot.urdf"));
       std::error_code ec;
       if (!fs::is_regular_file(rb.urdf, ec))
-        in.Fail(r["urdf"], "robot.urdf: " + rb.urdf + (fs::exists(rb.urdf, ec) ? " is not a file" : " does not exist"));
+        in.Fail(r["urdf"], "robot.urdf: " + rb.urdf +
+                               (fs::exists(rb.urdf, ec) ? " is not a file" : " does not exist"));
       if (r["urdf_hash"]) {
         std::string want = in.String(r["urdf_hash"], "robot.urdf_hash"), got = FileHash(rb.urdf);
         if (want != got)
-          in.Fail(r["urdf_hash"], "robot.urdf_hash: " + rb.urdf + " has changed since it was recorded (recorded hash " +
-                                      want + ", the file's now " + got + ")");
+          in.Fail(r["urdf_hash"], "robot.urdf_hash: " + rb.urdf +
+                                      " has changed since it was recorded (recorded hash " + want +
+                                      ", the file's now " + got + ")");
       }
       if (r["package_paths"])
-        for (const auto& p : in.Strings(r["package_paths"], "robot.package_paths")) rb.package_paths.push_back(rel(p));
+        for (const auto& p : in.Strings(r["package_paths"], "robot.package_paths"))
+          rb.package_paths.push_back(rel(p));
       if (r["tip"]) rb.tip = in.String(r["tip"], "robot.tip");
       if (r["tip_offset"]) rb.tip_offset = in.Vec3(r["tip_offset"], "robot.tip_offset");
       if (const YAML::Node& b = r["base"]) {
         in.Keys(b, "robot.base", {"xyz", "rpy"});
-        Eigen::Vector3d xyz = b["xyz"] ? in.Vec3(b["xyz"], "robot.base.xyz") : Eigen::Vector3d::Zero();
-        Eigen::Vector3d rpy = b["rpy"] ? in.Vec3(b["rpy"], "robot.base.rpy") : Eigen::Vector3d::Zero();
+        Eigen::Vector3d xyz =
+            b["xyz"] ? in.Vec3(b["xyz"], "robot.base.xyz") : Eigen::Vector3d::Zero();
+        Eigen::Vector3d rpy =
+            b["rpy"] ? in.Vec3(b["rpy"], "robot.base.rpy") : Eigen::Vector3d::Zero();
         rb.base = Eigen::Translation3d(xyz) * Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
-                  Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) * Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX());
+                  Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
+                  Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX());
       }
       if (r["joints"]) rb.joints = in.Strings(r["joints"], "robot.joints");
       if (r["home"]) rb.home = in.Numbers(r["home"], "robot.home", 1, 64);
       if (!rb.joints.empty() && !rb.home.empty() && rb.joints.size() != rb.home.size())
         in.Fail(r["home"], "robot.home: " + std::to_string(rb.home.size()) + " values for " +
                                std::to_string(rb.joints.size()) + " joints");
-      if (r["start_spread"]) rb.start_spread = in.NonNegative(r["start_spread"], "robot.start_spread");
-      if (r["min_start_height"]) rb.min_start_height = in.NonNegative(r["min_start_height"], "robot.min_start_height");
-      if (r["max_joint_velocity"]) rb.max_joint_velocity = in.Positive(r["max_joint_velocity"], "robot.max_joint_velocity");
+      if (r["start_spread"])
+        rb.start_spread = in.NonNegative(r["start_spread"], "robot.start_spread");
+      if (r["min_start_height"])
+        rb.min_start_height = in.NonNegative(r["min_start_height"], "robot.min_start_height");
+      if (r["max_joint_velocity"])
+        rb.max_joint_velocity = in.Positive(r["max_joint_velocity"], "robot.max_joint_velocity");
       if (r["physics_hz"]) rb.physics_hz = in.Positive(r["physics_hz"], "robot.physics_hz");
-      if (r["solver_iterations"]) rb.solver_iterations = in.Integer(r["solver_iterations"], "robot.solver_iterations", 1);
-      if (r["motor_max_impulse"]) rb.motor_max_impulse = in.Positive(r["motor_max_impulse"], "robot.motor_max_impulse");
+      if (r["solver_iterations"])
+        rb.solver_iterations = in.Integer(r["solver_iterations"], "robot.solver_iterations", 1);
+      if (r["motor_max_impulse"])
+        rb.motor_max_impulse = in.Positive(r["motor_max_impulse"], "robot.motor_max_impulse");
     } else {
       in.Fail(r["type"], "robot.type: expected urdf or point, got '" + type + "'");
     }
@@ -322,13 +376,16 @@ sim::SceneSpec ParseScene(const YAML::Node& node, const std::string& file, const
       s.table.center = Eigen::Vector2d(v[0], v[1]);
     }
   }
-  if (node["min_separation"]) s.min_separation = in.NonNegative(node["min_separation"], "min_separation");
+  if (node["min_separation"])
+    s.min_separation = in.NonNegative(node["min_separation"], "min_separation");
   if (node["control_hz"]) s.control_hz = in.Positive(node["control_hz"], "control_hz");
   if (node["table_margin"]) s.table_margin = in.NonNegative(node["table_margin"], "table_margin");
   const YAML::Node& regions = node["regions"];
   if (!regions || !regions.IsSequence() || regions.size() == 0)
-    in.Fail(regions ? regions : node, "regions: expected a list of regions, e.g. - {name: red, shape: disk, at: [0.7, 0.1]}");
-  if (regions.size() > 48) in.Fail(regions, "regions: at most 48 regions (got " + std::to_string(regions.size()) + ")");
+    in.Fail(regions ? regions : node,
+            "regions: expected a list of regions, e.g. - {name: red, shape: disk, at: [0.7, 0.1]}");
+  if (regions.size() > 48)
+    in.Fail(regions, "regions: at most 48 regions (got " + std::to_string(regions.size()) + ")");
   for (const auto& r : regions) s.regions.push_back(ParseRegion(in, r, s));
   // The point robot must be able to reach every region.
   if (s.robot.type == sim::RobotSpec::Type::kPoint) {
@@ -336,7 +393,8 @@ sim::SceneSpec ParseScene(const YAML::Node& node, const std::string& file, const
       const sim::RegionSpec& r = s.regions[i];
       Eigen::Vector3d lo = r.sampled ? r.sample_lo : r.at, hi = r.sampled ? r.sample_hi : r.at;
       if ((lo.array() < s.robot.lower.array()).any() || (hi.array() > s.robot.upper.array()).any())
-        in.Fail(regions[i], "region '" + r.name + "' lies outside the point robot's bounds: it cannot be reached");
+        in.Fail(regions[i], "region '" + r.name +
+                                "' lies outside the point robot's bounds: it cannot be reached");
     }
   }
   return s;
@@ -344,7 +402,8 @@ sim::SceneSpec ParseScene(const YAML::Node& node, const std::string& file, const
 
 sim::SceneSpec LoadSceneFile(const std::string& path) {
   std::error_code ec;
-  if (fs::is_directory(path, ec)) throw InputError(path + ": error: a directory, expected a scene file (YAML)");
+  if (fs::is_directory(path, ec))
+    throw InputError(path + ": error: a directory, expected a scene file (YAML)");
   return ParseScene(ReadYaml(path), path, fs::path(path).parent_path().string());
 }
 
@@ -376,7 +435,8 @@ std::string SceneYaml(const sim::SceneSpec& s) {
   const sim::RobotSpec& r = s.robot;
   std::string o = "# resolved scene of " + s.source + "\nrobot:\n";
   if (r.type == sim::RobotSpec::Type::kPoint) {
-    o += "  type: point\n  max_speed: " + num(r.max_speed) + "\n  bounds: {x: " + list({r.lower.x(), r.upper.x()}) +
+    o += "  type: point\n  max_speed: " + num(r.max_speed) +
+         "\n  bounds: {x: " + list({r.lower.x(), r.upper.x()}) +
          ", y: " + list({r.lower.y(), r.upper.y()}) + ", z: " + list({r.lower.z(), r.upper.z()}) +
          "}\n  terminate_at_table: " + (r.terminate_at_table ? "true" : "false") +
          "\n  min_start_height: " + num(r.min_start_height) + "\n";
@@ -390,8 +450,10 @@ std::string SceneYaml(const sim::SceneSpec& s) {
       o += "]\n";
     }
     Eigen::Vector3d rpy = r.base.linear().eulerAngles(2, 1, 0);
-    o += "  tip: " + quote(r.tip) + "\n  tip_offset: " + list({r.tip_offset.x(), r.tip_offset.y(), r.tip_offset.z()}) +
-         "\n  base: {xyz: " + list({r.base.translation().x(), r.base.translation().y(), r.base.translation().z()}) +
+    o += "  tip: " + quote(r.tip) +
+         "\n  tip_offset: " + list({r.tip_offset.x(), r.tip_offset.y(), r.tip_offset.z()}) +
+         "\n  base: {xyz: " +
+         list({r.base.translation().x(), r.base.translation().y(), r.base.translation().z()}) +
          ", rpy: " + list({rpy[2], rpy[1], rpy[0]}) + "}\n";
     if (!r.joints.empty()) {
       o += "  joints: [";
@@ -403,15 +465,19 @@ std::string SceneYaml(const sim::SceneSpec& s) {
       for (size_t i = 0; i < r.home.size(); ++i) o += (i ? ", " : "") + num(r.home[i]);
       o += "]\n";
     }
-    o += "  start_spread: " + num(r.start_spread) + "\n  min_start_height: " + num(r.min_start_height) +
-         "\n  max_joint_velocity: " + num(r.max_joint_velocity) + "\n  physics_hz: " + num(r.physics_hz) +
+    o += "  start_spread: " + num(r.start_spread) +
+         "\n  min_start_height: " + num(r.min_start_height) +
+         "\n  max_joint_velocity: " + num(r.max_joint_velocity) +
+         "\n  physics_hz: " + num(r.physics_hz) +
          "\n  solver_iterations: " + std::to_string(r.solver_iterations) +
          "\n  motor_max_impulse: " + num(r.motor_max_impulse) + "\n";
   }
-  o += "table: {size: " + list({s.table.size.x(), s.table.size.y()}) + ", center: " +
-       list({s.table.center.x(), s.table.center.y()}) + "}\nregions:\n";
+  o += "table: {size: " + list({s.table.size.x(), s.table.size.y()}) +
+       ", center: " + list({s.table.center.x(), s.table.center.y()}) + "}\nregions:\n";
   for (const sim::RegionSpec& g : s.regions) {
-    const char* shape = g.shape == sim::RegionShape::kDisk ? "disk" : g.shape == sim::RegionShape::kSphere ? "sphere" : "box";
+    const char* shape = g.shape == sim::RegionShape::kDisk     ? "disk"
+                        : g.shape == sim::RegionShape::kSphere ? "sphere"
+                                                               : "box";
     o += "  - {name: " + g.name + ", shape: " + shape;
     if (g.shape == sim::RegionShape::kBox) {
       o += ", size: " + list({g.size.x(), g.size.y(), g.size.z()});
@@ -420,8 +486,10 @@ std::string SceneYaml(const sim::SceneSpec& s) {
     }
     o += ", color: " + list({g.color.x(), g.color.y(), g.color.z()});
     if (g.sampled) {
-      o += ", sample: {x: " + list({g.sample_lo.x(), g.sample_hi.x()}) + ", y: " + list({g.sample_lo.y(), g.sample_hi.y()});
-      if (g.shape != sim::RegionShape::kDisk) o += ", z: " + list({g.sample_lo.z(), g.sample_hi.z()});
+      o += ", sample: {x: " + list({g.sample_lo.x(), g.sample_hi.x()}) +
+           ", y: " + list({g.sample_lo.y(), g.sample_hi.y()});
+      if (g.shape != sim::RegionShape::kDisk)
+        o += ", z: " + list({g.sample_lo.z(), g.sample_hi.z()});
       o += "}";
     } else {
       o += ", at: " + list({g.at.x(), g.at.y(), g.at.z()});

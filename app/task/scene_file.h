@@ -18,7 +18,8 @@ std::string PaperArmUrdf();
 
 /// Parses a scene from `node`, a mapping read from `file` (relative paths
 /// in it are relative to `base_dir`). InputError on any problem.
-sim::SceneSpec ParseScene(const YAML::Node& node, const std::string& file, const std::string& base_dir);
+sim::SceneSpec ParseScene(const YAML::Node& node, const std::string& file,
+                          const std::string& base_dir);
 
 /// Reads a scene file.
 sim::SceneSpec LoadSceneFile(const std::string& path);

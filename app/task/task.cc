@@ -6,9 +6,9 @@
 #include <filesystem>
 
 #include "app/task/io.h"
-#include "app/task/yaml_file.h"
 #include "app/task/scene_file.h"
 #include "app/task/worlds.h"
+#include "app/task/yaml_file.h"
 #include "fsa/export.h"
 #include "fsa/robustness.h"
 
@@ -43,18 +43,21 @@ Task LoadTask(const std::string& path, const std::string& env_override) {
   if (std::filesystem::is_directory(path, ec))
     throw InputError(path + ": error: a directory, expected a task file (YAML)");
   YAML::Node root = ReadYaml(path);
-  if (!root.IsMap()) throw InputError(path + ":1:1: error: a task file is a mapping with at least a 'formula' key");
-  static const std::vector<std::string> keys = {"scene", "env", "horizon", "epsilon", "formula", "predicates", "shaped"};
+  if (!root.IsMap())
+    throw InputError(path + ":1:1: error: a task file is a mapping with at least a 'formula' key");
+  static const std::vector<std::string> keys = {"scene",   "env",        "horizon", "epsilon",
+                                                "formula", "predicates", "shaped"};
   for (const auto& kv : root) {
     std::string k = kv.first.Scalar();
     if (std::find(keys.begin(), keys.end(), k) == keys.end()) {
       std::string list;
       for (const auto& v : keys) list += (list.empty() ? "" : ", ") + v;
-      std::string hint = k == "robot" || k == "regions" || k == "table" || k == "urdf" || k == "obstacles"
-                             ? " (a scene's key: put it under scene:, or in a scene file that scene: names)"
-                             : "";
-      throw InputError(Where(path, kv.first.Mark()) + ": error: unknown key '" + k + "' (expected one of: " + list +
-                       ")" + hint);
+      std::string hint =
+          k == "robot" || k == "regions" || k == "table" || k == "urdf" || k == "obstacles"
+              ? " (a scene's key: put it under scene:, or in a scene file that scene: names)"
+              : "";
+      throw InputError(Where(path, kv.first.Mark()) + ": error: unknown key '" + k +
+                       "' (expected one of: " + list + ")" + hint);
     }
   }
   if (root["predicates"]) LoadPredicates(path, t.predicates.get());
@@ -63,7 +66,8 @@ Task LoadTask(const std::string& path, const std::string& env_override) {
   if (YAML::Node sc = root["scene"]) {
     if (sc.IsScalar()) {
       std::string file = sc.Scalar();
-      if (!std::filesystem::path(file).is_absolute()) file = (std::filesystem::path(dir) / file).string();
+      if (!std::filesystem::path(file).is_absolute())
+        file = (std::filesystem::path(dir) / file).string();
       if (!std::filesystem::exists(file, ec))
         throw InputError(Where(path, sc.Mark()) + ": error: scene: " + file + " does not exist");
       t.scene = LoadSceneFile(file);
@@ -74,7 +78,8 @@ Task LoadTask(const std::string& path, const std::string& env_override) {
       e << sc;
       t.scene_yaml = e.c_str();
     } else {
-      throw InputError(Where(path, sc.Mark()) + ": error: scene: expected a scene file or a mapping");
+      throw InputError(Where(path, sc.Mark()) +
+                       ": error: scene: expected a scene file or a mapping");
     }
   } else {
     t.scene = sim::PaperScene(sim::RobotSpec::Type::kUrdf, PaperArmUrdf());
@@ -83,7 +88,8 @@ Task LoadTask(const std::string& path, const std::string& env_override) {
   if (root["env"]) {
     env = root["env"].as<std::string>("");
     if (env != "arm" && env != "point")
-      throw InputError(Where(path, root["env"].Mark()) + ": error: env is '" + env + "', expected arm or point");
+      throw InputError(Where(path, root["env"].Mark()) + ": error: env is '" + env +
+                       "', expected arm or point");
   }
   if (!env_override.empty()) env = env_override;
   t.env = env;
@@ -93,25 +99,28 @@ Task LoadTask(const std::string& path, const std::string& env_override) {
     const YAML::Node& n = root[key];
     char* end = nullptr;
     double v = n.IsScalar() ? std::strtod(n.Scalar().c_str(), &end) : 0;
-    if (!n.IsScalar() || n.Scalar().empty() || end != n.Scalar().c_str() + n.Scalar().size() || !std::isfinite(v))
-      throw InputError(Where(path, n.Mark()) + ": error: '" + key + "' must be a finite number, got '" +
-                       (n.IsScalar() ? n.Scalar() : std::string("a ") + (n.IsMap() ? "mapping" : "list")) + "'");
+    if (!n.IsScalar() || n.Scalar().empty() || end != n.Scalar().c_str() + n.Scalar().size() ||
+        !std::isfinite(v))
+      throw InputError(
+          Where(path, n.Mark()) + ": error: '" + key + "' must be a finite number, got '" +
+          (n.IsScalar() ? n.Scalar() : std::string("a ") + (n.IsMap() ? "mapping" : "list")) + "'");
     return v;
   };
   double h = number("horizon", 100);
   if (h < 1 || h > 1e7 || h != static_cast<int>(h))
-    throw InputError(Where(path, root["horizon"].Mark()) + ": error: horizon must be a positive integer (steps)");
+    throw InputError(Where(path, root["horizon"].Mark()) +
+                     ": error: horizon must be a positive integer (steps)");
   t.horizon = static_cast<int>(h);
   t.scene.horizon = t.horizon;
   t.epsilon = number("epsilon", 0.05);
   if (!(t.epsilon > 0))
-    throw InputError(Where(path, root["epsilon"].Mark()) + ": error: epsilon must be positive (m), got " +
-                     root["epsilon"].Scalar());
+    throw InputError(Where(path, root["epsilon"].Mark()) +
+                     ": error: epsilon must be positive (m), got " + root["epsilon"].Scalar());
   // Every region not defined by the task is a predicate of its own name.
   for (const sim::RegionSpec& r : t.scene.regions) {
     if (t.predicates->Find(r.name) != nullptr) continue;
-    std::vector<fsa::Diagnostic> d =
-        t.predicates->Define(r.name, fsa::Source{t.scene.source + " (region " + r.name + ")", sim::DefaultPredicate(r)});
+    std::vector<fsa::Diagnostic> d = t.predicates->Define(
+        r.name, fsa::Source{t.scene.source + " (region " + r.name + ")", sim::DefaultPredicate(r)});
     if (!d.empty()) throw InputError(fsa::FormatDiagnostics(fsa::Source{}, d));
   }
   if (YAML::Node sh = root["shaped"]) {
@@ -120,12 +129,14 @@ Task LoadTask(const std::string& path, const std::string& env_override) {
       if (sh["regions"]) t.shaped_regions = sh["regions"].as<std::vector<std::string>>();
       if (sh["ordered"]) t.shaped_ordered = sh["ordered"].as<bool>();
     } catch (const YAML::Exception&) {
-      throw InputError(Where(path, sh.Mark()) +
-                       ": error: 'shaped' must be {regions: [red, green, blue], ordered: true|false}");
+      throw InputError(
+          Where(path, sh.Mark()) +
+          ": error: 'shaped' must be {regions: [red, green, blue], ordered: true|false}");
     }
     for (const auto& r : t.shaped_regions)
       if (t.scene.FindRegion(r) < 0)
-        throw InputError(Where(path, sh.Mark()) + ": error: shaped region '" + r + "' is not a region of the scene");
+        throw InputError(Where(path, sh.Mark()) + ": error: shaped region '" + r +
+                         "' is not a region of the scene");
   } else {
     // The baseline's default: the scene's target regions, in order.
     t.shaped_regions.clear();
@@ -138,8 +149,8 @@ Task LoadTask(const std::string& path, const std::string& env_override) {
   t.formula_text = f.Scalar();
   if (!f.Tag().empty() && f.Tag() != "?" && f.Tag() != "!")
     throw InputError(Where(path, f.Mark()) + ": error: YAML read '" + f.Tag() +
-                     "' as a tag: a formula that starts with '!' must be quoted, e.g. formula: \"" + f.Tag() + " " +
-                     t.formula_text + "\"");
+                     "' as a tag: a formula that starts with '!' must be quoted, e.g. formula: \"" +
+                     f.Tag() + " " + t.formula_text + "\"");
   fsa::ParseOptions o;
   o.predicates = t.predicates.get();
   t.parsed = fsa::Parse(t.formula_text, o);
@@ -191,7 +202,8 @@ std::string PredicatesJson(const fsa::PredicateTable& table) {
   std::string s = "{";
   bool first = true;
   for (const auto& n : table.names()) {
-    s += (first ? "" : ", ") + fsa::JsonString(n) + ": " + fsa::JsonString(table.Find(n)->source->text);
+    s += (first ? "" : ", ") + fsa::JsonString(n) + ": " +
+         fsa::JsonString(table.Find(n)->source->text);
     first = false;
   }
   return s + "}";

@@ -18,9 +18,10 @@
 namespace agrl::app {
 
 std::unique_ptr<sim::World> MakeWorld(const std::string& env, int horizon) {
-  sim::SceneSpec scene = env == "point" ? sim::PaperScene(sim::RobotSpec::Type::kPoint)
-                                        : sim::PaperScene(sim::RobotSpec::Type::kUrdf,
-                                                          AssetPath("assets/robots/baxter_arm/baxter_arm.urdf"));
+  sim::SceneSpec scene =
+      env == "point" ? sim::PaperScene(sim::RobotSpec::Type::kPoint)
+                     : sim::PaperScene(sim::RobotSpec::Type::kUrdf,
+                                       AssetPath("assets/robots/baxter_arm/baxter_arm.urdf"));
   scene.horizon = horizon;
   return WorldOf(scene);
 }
@@ -87,8 +88,13 @@ int RegionOfAtom(fsa::Formula atom, const sim::SceneSpec& scene) {
 
 AutomatonChooser::AutomatonChooser(const fsa::Automaton& a, const sim::SceneSpec& scene,
                                    const std::vector<std::string>& features, DiskOrder order)
-    : automaton_(a), scene_(scene), atoms_(a.atoms(), features), rho_(a.atoms().size() + 1),
-      features_(features.size()), hypothetical_(features.size()), order_(order) {
+    : automaton_(a),
+      scene_(scene),
+      atoms_(a.atoms(), features),
+      rho_(a.atoms().size() + 1),
+      features_(features.size()),
+      hypothetical_(features.size()),
+      order_(order) {
   for (fsa::Formula atom : a.atoms()) atom_region_.push_back(RegionOfAtom(atom, scene));
   auto index = [&](const std::string& name) {
     auto it = std::find(features.begin(), features.end(), name);
@@ -122,7 +128,8 @@ std::vector<int> AutomatonChooser::Candidates(int q) const {
     int disk = -1, positives = 0;
     for (size_t i = 0; i < atom_region_.size(); ++i)
       if ((c.care >> i & 1) && (c.value >> i & 1)) ++positives, disk = atom_region_[i];
-    if (positives == 1 && disk >= 0 && std::find(candidates.begin(), candidates.end(), disk) == candidates.end())
+    if (positives == 1 && disk >= 0 &&
+        std::find(candidates.begin(), candidates.end(), disk) == candidates.end())
       candidates.push_back(disk);
   }
   std::sort(candidates.begin(), candidates.end());
@@ -136,7 +143,8 @@ double AutomatonChooser::Tour(int q, const Eigen::Vector3d& at, int depth, int* 
   const int nr = static_cast<int>(scene_.regions.size());
   if (depth > 2 * nr || q == automaton_.trap_state()) return best;
   for (int c : Candidates(q)) {
-    if (dist_index_[c] < 0 || rel_index_[c] < 0) continue;  // the features do not say where the disk is
+    if (dist_index_[c] < 0 || rel_index_[c] < 0)
+      continue;  // the features do not say where the disk is
     // The features with the gripper at disk c: its distances and offsets to
     // every disk; the other features as they are now.
     Eigen::Vector3d pc(&features_[static_cast<size_t>(rel_index_[c])]);
@@ -144,7 +152,8 @@ double AutomatonChooser::Tour(int q, const Eigen::Vector3d& at, int depth, int* 
     for (int d = 0; d < nr; ++d) {
       if (dist_index_[d] < 0 || rel_index_[d] < 0) continue;
       Eigen::Vector3d rel = Eigen::Vector3d(&features_[static_cast<size_t>(rel_index_[d])]) - pc;
-      hypothetical_[static_cast<size_t>(dist_index_[d])] = sim::RegionDistance(scene_.regions[d], rel);
+      hypothetical_[static_cast<size_t>(dist_index_[d])] =
+          sim::RegionDistance(scene_.regions[d], rel);
       for (int k = 0; k < 3; ++k) hypothetical_[static_cast<size_t>(rel_index_[d] + k)] = rel[k];
     }
     uint64_t letter = 0;
@@ -193,7 +202,8 @@ void AutomatonChooser::Avoid(std::vector<int>* regions) const {
       if ((c.care >> i & 1) && (c.value >> i & 1)) ++positives, positive = atom_region_[i];
     if (positives != 1 || positive != target_) continue;
     for (size_t i = 0; i < atom_region_.size(); ++i)
-      if ((c.care >> i & 1) && !(c.value >> i & 1) && atom_region_[i] >= 0 && atom_region_[i] != target_ &&
+      if ((c.care >> i & 1) && !(c.value >> i & 1) && atom_region_[i] >= 0 &&
+          atom_region_[i] != target_ &&
           std::find(regions->begin(), regions->end(), atom_region_[i]) == regions->end())
         regions->push_back(atom_region_[i]);
   }
@@ -226,23 +236,27 @@ int ProgressSteps(const fsa::Automaton& a) {
   return budget < 0 ? n : best;
 }
 
-sim::DemoFile GenerateDemos(const Task& task, sim::World& world, const fsa::Automaton& a, const DemoGeneration& g,
-                            int* dropped) {
+sim::DemoFile GenerateDemos(const Task& task, sim::World& world, const fsa::Automaton& a,
+                            const DemoGeneration& g, int* dropped) {
   AutomatonChooser chooser(a, world.scene(), world.feature_names(), g.order);
   sim::DemoFile file;
   file.env = world.name();
   file.formula = task.formula().ToString();
   file.predicates = PredicatesJson(*task.predicates);
   file.scene = SceneYaml(world.scene());
-  file.env_args = "{\"env_name\": \"agrl-" + file.env + "\", \"type\": 4, \"env_kwargs\": {\"task\": " +
-                  fsa::JsonString(task.path) + ", \"control_hz\": " + std::to_string(world.scene().control_hz) +
-                  ", \"horizon\": " + std::to_string(task.horizon) + ", \"scene\": " + fsa::JsonString(file.scene) + "}}";
+  file.env_args = "{\"env_name\": \"agrl-" + file.env +
+                  "\", \"type\": 4, \"env_kwargs\": {\"task\": " + fsa::JsonString(task.path) +
+                  ", \"control_hz\": " + std::to_string(world.scene().control_hz) +
+                  ", \"horizon\": " + std::to_string(task.horizon) +
+                  ", \"scene\": " + fsa::JsonString(file.scene) + "}}";
   file.obs_keys = ObsKeys(world);
   file.feature_names = world.feature_names();
   int failed = 0, attempt = 0;
   for (; static_cast<int>(file.demos.size()) < g.n && attempt < g.max_attempts; ++attempt) {
-    sim::Trajectory tr = sim::Demonstrate(world, g.seed_base + g.seed_step * static_cast<uint64_t>(attempt), chooser, g.config);
-    if (!tr.finished || tr.length() == 0 || !Satisfies(task.formula(), world.feature_names(), tr.features)) {
+    sim::Trajectory tr = sim::Demonstrate(
+        world, g.seed_base + g.seed_step * static_cast<uint64_t>(attempt), chooser, g.config);
+    if (!tr.finished || tr.length() == 0 ||
+        !Satisfies(task.formula(), world.feature_names(), tr.features)) {
       ++failed;
       continue;
     }
@@ -251,8 +265,9 @@ sim::DemoFile GenerateDemos(const Task& task, sim::World& world, const fsa::Auto
     file.demos.push_back(std::move(d));
   }
   if (g.require_all && static_cast<int>(file.demos.size()) < g.n)
-    throw InputError("demos generate: only " + std::to_string(file.demos.size()) + " of " + std::to_string(attempt) +
-                     " demonstrations satisfied " + task.formula().ToString() + "; the demonstrator cannot do this task");
+    throw InputError("demos generate: only " + std::to_string(file.demos.size()) + " of " +
+                     std::to_string(attempt) + " demonstrations satisfied " +
+                     task.formula().ToString() + "; the demonstrator cannot do this task");
   if (dropped != nullptr) *dropped = failed;
   return file;
 }
@@ -295,7 +310,8 @@ std::unique_ptr<FileTask> TaskOfDemoFile(const sim::DemoFile& f, const std::stri
   return t;
 }
 
-bool Satisfies(fsa::Formula phi, const std::vector<std::string>& names, const Eigen::MatrixXd& features) {
+bool Satisfies(fsa::Formula phi, const std::vector<std::string>& names,
+               const Eigen::MatrixXd& features) {
   fsa::RobustnessEvaluator e(phi, names);
   return e.Satisfied(fsa::Trace(names, features));
 }

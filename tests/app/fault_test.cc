@@ -4,13 +4,12 @@
 // and no temporary file left behind.
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-
-#include <unistd.h>
 
 #include "tests/support/run.h"
 
@@ -38,9 +37,13 @@ using testing::Agrl;
 using testing::Src;
 
 // agrl with writes to paths containing `match` failing from the `after`-th on.
-RunResult Faulty(std::vector<std::string> args, const std::string& match, int after, const std::string& err) {
-  std::vector<std::string> cmd = {"env", std::string("LD_PRELOAD=") + AGRL_FAIL_WRITES, "AGRL_FAIL_MATCH=" + match,
-                                  "AGRL_FAIL_AFTER=" + std::to_string(after), "AGRL_FAIL_ERRNO=" + err,
+RunResult Faulty(std::vector<std::string> args, const std::string& match, int after,
+                 const std::string& err) {
+  std::vector<std::string> cmd = {"env",
+                                  std::string("LD_PRELOAD=") + AGRL_FAIL_WRITES,
+                                  "AGRL_FAIL_MATCH=" + match,
+                                  "AGRL_FAIL_AFTER=" + std::to_string(after),
+                                  "AGRL_FAIL_ERRNO=" + err,
                                   testing::AgrlBinary()};
   cmd.insert(cmd.end(), args.begin(), args.end());
   return testing::Run(cmd);
@@ -56,7 +59,8 @@ int TempFiles(const fs::path& dir) {
 class Faults : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (AGRL_SANITIZED) GTEST_SKIP() << "the sanitizers' runtime must come first: no LD_PRELOAD shim";
+    if (AGRL_SANITIZED)
+      GTEST_SKIP() << "the sanitizers' runtime must come first: no LD_PRELOAD shim";
     dir_ = testing::TempDir();
   }
   void TearDown() override {
@@ -74,7 +78,8 @@ class Faults : public ::testing::Test {
         SCOPED_TRACE(match + " after " + std::to_string(after) + " " + err);
         EXPECT_NE(r.exit_code, 0) << r.out;
         EXPECT_LT(r.exit_code, 128) << "crashed: " << r.err.substr(0, 2000);
-        const char* reason = std::string(err) == "EIO" ? "Input/output error" : "No space left on device";
+        const char* reason =
+            std::string(err) == "EIO" ? "Input/output error" : "No space left on device";
         EXPECT_NE(r.err.find(reason), std::string::npos) << r.err.substr(0, 2000);
         EXPECT_EQ(Fingerprint(Slurp(kept)), Fingerprint(before)) << kept << " changed";
         EXPECT_EQ(TempFiles(kept.parent_path()), 0) << "a temporary file was left";
@@ -85,8 +90,10 @@ class Faults : public ::testing::Test {
 
 TEST_F(Faults, CheckpointOfATrainingRun) {
   const fs::path run = fs::path(dir_) / "run";
-  std::vector<std::string> args = {"train", "--task", Src("assets/tasks/task1.yaml"), "--env", "point", "--steps",
-                                   "3000", "--seed", "1", "--out", run.string()};
+  std::vector<std::string> args = {"train", "--task",    Src("assets/tasks/task1.yaml"),
+                                   "--env", "point",     "--steps",
+                                   "3000",  "--seed",    "1",
+                                   "--out", run.string()};
   std::vector<std::string> first = args;
   first.insert(first.end(), {"--stop-after", "1000"});
   RunResult r = Agrl(first);
@@ -101,30 +108,33 @@ TEST_F(Faults, CheckpointOfATrainingRun) {
 
 TEST_F(Faults, DemoFile) {
   const fs::path out = fs::path(dir_) / "demos.h5";
-  std::vector<std::string> args = {"demos", "generate", "--task", Src("assets/tasks/task2.yaml"), "--env", "point",
-                                   "--n", "3", "--out", out.string()};
+  std::vector<std::string> args = {"demos", "generate",  "--task", Src("assets/tasks/task2.yaml"),
+                                   "--env", "point",     "--n",    "3",
+                                   "--out", out.string()};
   ASSERT_EQ(Agrl(args).exit_code, 0);
   Expect(args, "demos.h5.tmp.", out, {0, 2, 4});
 }
 
 TEST_F(Faults, VideoPngAndCsv) {
   const fs::path demos = fs::path(dir_) / "d.h5";
-  ASSERT_EQ(Agrl({"demos", "generate", "--task", Src("assets/tasks/task1.yaml"), "--env", "point", "--n", "1", "--out",
-                  demos.string()})
+  ASSERT_EQ(Agrl({"demos", "generate", "--task", Src("assets/tasks/task1.yaml"), "--env", "point",
+                  "--n", "1", "--out", demos.string()})
                 .exit_code,
             0);
   const fs::path video = fs::path(dir_) / "v.mp4";
-  std::vector<std::string> replay = {"replay", demos.string(), "--size", "160x80", "--out", video.string()};
+  std::vector<std::string> replay = {"replay", demos.string(), "--size",
+                                     "160x80", "--out",        video.string()};
   ASSERT_EQ(Agrl(replay).exit_code, 0);
   Expect(replay, "v.mp4.tmp.", video, {0, 1, 3});
   const fs::path png = fs::path(dir_) / "f.png";
-  std::vector<std::string> render = {"render", "--task", Src("assets/tasks/task1.yaml"), "--env", "point",
-                                     "--size", "160x80", "--out", png.string()};
+  std::vector<std::string> render = {"render", "--task", Src("assets/tasks/task1.yaml"),
+                                     "--env",  "point",  "--size",
+                                     "160x80", "--out",  png.string()};
   ASSERT_EQ(Agrl(render).exit_code, 0);
   Expect(render, "f.png.tmp.", png, {0});  // one write: smaller than a 64 KiB piece
   const fs::path csv = fs::path(dir_) / "e.csv";
-  std::vector<std::string> rollout = {"rollout", "--task", Src("assets/tasks/task1.yaml"), "--env", "point", "--csv",
-                                      csv.string()};
+  std::vector<std::string> rollout = {
+      "rollout", "--task", Src("assets/tasks/task1.yaml"), "--env", "point", "--csv", csv.string()};
   ASSERT_EQ(Agrl(rollout).exit_code, 0);
   Expect(rollout, "e.csv.tmp.", csv, {0});
 }
@@ -141,8 +151,8 @@ namespace {
 TEST(Integrity, BitFlipsAreRefusedNotRead) {
   const fs::path dir = testing::TempDir();
   const fs::path run = dir / "run";
-  RunResult r = Agrl({"train", "--task", Src("assets/tasks/task1.yaml"), "--env", "point", "--steps", "1500", "--seed",
-                      "2", "--out", run.string()});
+  RunResult r = Agrl({"train", "--task", Src("assets/tasks/task1.yaml"), "--env", "point",
+                      "--steps", "1500", "--seed", "2", "--out", run.string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const fs::path ck = run / "checkpoints" / "final.h5";
   const std::string good = Slurp(ck);
@@ -156,7 +166,8 @@ TEST(Integrity, BitFlipsAreRefusedNotRead) {
   int refused = 0, same = 0;
   for (int i = 0; i < 24; ++i) {
     std::string bad = good;
-    bad[static_cast<size_t>((next() >> 16) % bad.size())] ^= static_cast<char>(1 << (next() >> 60) % 8);
+    bad[static_cast<size_t>((next() >> 16) % bad.size())] ^=
+        static_cast<char>(1 << (next() >> 60) % 8);
     { std::ofstream(ck, std::ios::binary | std::ios::trunc) << bad; }
     RunResult e = Agrl({"eval", run.string(), "--episodes", "2", "--json"});
     EXPECT_LT(e.exit_code, 128) << "crashed";
@@ -168,7 +179,8 @@ TEST(Integrity, BitFlipsAreRefusedNotRead) {
       EXPECT_EQ(e.out, base.out) << "a flipped checkpoint was read into another policy";
     }
     std::string dbad = demos;
-    dbad[static_cast<size_t>((next() >> 16) % dbad.size())] ^= static_cast<char>(1 << (next() >> 60) % 8);
+    dbad[static_cast<size_t>((next() >> 16) % dbad.size())] ^=
+        static_cast<char>(1 << (next() >> 60) % 8);
     { std::ofstream(dir / "d.h5", std::ios::binary | std::ios::trunc) << dbad; }
     RunResult d = Agrl({"demos", "info", (dir / "d.h5").string(), "--json"});
     EXPECT_LT(d.exit_code, 128) << "crashed";
@@ -195,7 +207,8 @@ TEST(Integrity, StaleTemporariesAreRemoved) {
   const fs::path csv = dir / "e.csv";
   { std::ofstream(dir / "e.csv.tmp.999999999") << "stale"; }  // no such pid
   { std::ofstream(dir / ("e.csv.tmp." + std::to_string(getppid()))) << "live"; }
-  RunResult r = Agrl({"rollout", "--task", Src("assets/tasks/task1.yaml"), "--env", "point", "--csv", csv.string()});
+  RunResult r = Agrl({"rollout", "--task", Src("assets/tasks/task1.yaml"), "--env", "point",
+                      "--csv", csv.string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_FALSE(fs::exists(dir / "e.csv.tmp.999999999"));
   EXPECT_TRUE(fs::exists(dir / ("e.csv.tmp." + std::to_string(getppid()))));

@@ -66,7 +66,8 @@ uint64_t NetworkHash(const std::string& path) {
   learn::Agent agent(m.obs_size, m.action_size, ac, 0);
   learn::LoadCheckpoint(path, &agent, &m, /*policy_only=*/true);
   Fnv h;  // the policy: it depends on every critic update before it
-  h.Bytes(agent.actor.params().data(), sizeof(float) * static_cast<size_t>(agent.actor.params().size()));
+  h.Bytes(agent.actor.params().data(),
+          sizeof(float) * static_cast<size_t>(agent.actor.params().size()));
   return h.h;
 }
 
@@ -93,7 +94,8 @@ const std::map<std::string, std::string>& Golden() {
 void Check(const std::string& name, uint64_t got) {
   auto it = Golden().find(name);
   if (it == Golden().end()) {
-    std::printf("%s: %s (no golden value for -march=%s)\n", name.c_str(), Hex(got).c_str(), AGRL_MARCH);
+    std::printf("%s: %s (no golden value for -march=%s)\n", name.c_str(), Hex(got).c_str(),
+                AGRL_MARCH);
     return;
   }
   EXPECT_EQ(Hex(got), it->second) << name;
@@ -106,12 +108,12 @@ void SkipWithoutGoldens() {
 TEST(Golden, PaperDemonstrations) {
   SkipWithoutGoldens();
   std::string tmp = testing::TempDir();
-  RunResult arm = Agrl({"demos", "generate", "--task", Src("assets/tasks/task1.yaml"), "--n", "3", "--seed", "5",
-                        "--out", tmp + "/arm.h5"});
+  RunResult arm = Agrl({"demos", "generate", "--task", Src("assets/tasks/task1.yaml"), "--n", "3",
+                        "--seed", "5", "--out", tmp + "/arm.h5"});
   ASSERT_EQ(arm.exit_code, 0) << arm.err;
   Check("demos_arm_task1", DemoHash(tmp + "/arm.h5"));
-  RunResult point = Agrl({"demos", "generate", "--task", Src("assets/tasks/task2.yaml"), "--env", "point", "--n",
-                          "5", "--seed", "2", "--out", tmp + "/point.h5"});
+  RunResult point = Agrl({"demos", "generate", "--task", Src("assets/tasks/task2.yaml"), "--env",
+                          "point", "--n", "5", "--seed", "2", "--out", tmp + "/point.h5"});
   ASSERT_EQ(point.exit_code, 0) << point.err;
   Check("demos_point_task2", DemoHash(tmp + "/point.h5"));
   fs::remove_all(tmp);
@@ -124,13 +126,14 @@ TEST(Golden, PaperTrainingRuns) {
     std::ofstream cfg(tmp + "/short.yaml");
     cfg << "bc_updates: 300\ncritic_warmup: 200\neval_every: 1000\neval_episodes: 2\n";
   }
-  RunResult arm = Agrl({"train", "--task", Src("assets/tasks/task1.yaml"), "--seed", "4", "--steps", "1500",
-                        "--num-demos", "6", "--config", tmp + "/short.yaml", "--out", tmp + "/arm"});
+  RunResult arm =
+      Agrl({"train", "--task", Src("assets/tasks/task1.yaml"), "--seed", "4", "--steps", "1500",
+            "--num-demos", "6", "--config", tmp + "/short.yaml", "--out", tmp + "/arm"});
   ASSERT_EQ(arm.exit_code, 0) << arm.err;
   Check("train_arm_task1", NetworkHash(tmp + "/arm/checkpoints/final.h5"));
-  RunResult point = Agrl({"train", "--task", Src("assets/tasks/task2.yaml"), "--env", "point", "--seed", "2",
-                          "--steps", "3000", "--num-demos", "10", "--config", tmp + "/short.yaml", "--out",
-                          tmp + "/point"});
+  RunResult point = Agrl({"train", "--task", Src("assets/tasks/task2.yaml"), "--env", "point",
+                          "--seed", "2", "--steps", "3000", "--num-demos", "10", "--config",
+                          tmp + "/short.yaml", "--out", tmp + "/point"});
   ASSERT_EQ(point.exit_code, 0) << point.err;
   Check("train_point_task2", NetworkHash(tmp + "/point/checkpoints/final.h5"));
   fs::remove_all(tmp);

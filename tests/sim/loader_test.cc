@@ -23,13 +23,16 @@ RobotModel Gizmo() {
 
 TEST(Loader, PackageUrisResolveThroughThePackagePath) {
   RobotModel m = Gizmo();
-  EXPECT_EQ(m.links[m.FindLink("root")].visuals.at(0).shape.mesh_file, Data("pkg") + "/gizmo/meshes/block.obj");
+  EXPECT_EQ(m.links[m.FindLink("root")].visuals.at(0).shape.mesh_file,
+            Data("pkg") + "/gizmo/meshes/block.obj");
   try {
     LoadUrdf(Data("pkg/gizmo/gizmo.urdf"));
     ADD_FAILURE() << "loaded without a package path";
   } catch (const ModelError& e) {
-    EXPECT_NE(std::string(e.what()).find("mesh 'package://gizmo/meshes/block.obj' not found in the package path ( none given )"),
-              std::string::npos)
+    EXPECT_NE(
+        std::string(e.what()).find(
+            "mesh 'package://gizmo/meshes/block.obj' not found in the package path ( none given )"),
+        std::string::npos)
         << e.what();
   }
 }
@@ -43,8 +46,10 @@ TEST(Loader, MimicJointsFollowAndAreNoDofs) {
   double q[3] = {0.3, -0.2, 0.03};
   std::vector<Eigen::Isometry3d> poses;
   ForwardKinematics(m, q, Eigen::Isometry3d::Identity(), &poses);
-  Eigen::Vector3d a = poses[m.FindLink("hand")].inverse() * poses[m.FindLink("finger_a")].translation();
-  Eigen::Vector3d c = poses[m.FindLink("hand")].inverse() * poses[m.FindLink("finger_b")].translation();
+  Eigen::Vector3d a =
+      poses[m.FindLink("hand")].inverse() * poses[m.FindLink("finger_a")].translation();
+  Eigen::Vector3d c =
+      poses[m.FindLink("hand")].inverse() * poses[m.FindLink("finger_b")].translation();
   EXPECT_NEAR(a.y(), 0.01 + 0.03, 1e-12);
   EXPECT_NEAR(c.y(), -0.01 - 0.03, 1e-12);
   // The Jacobian of a point on finger_b: d/dq of its position, numerically.
@@ -95,7 +100,8 @@ TEST(Loader, BulletAgreesWithTheModelWithARootInertialOffsetAndMimics) {
   s.robot.tip = "tip";
   s.robot.joints = {"j1", "j2", "finger_a"};
   s.robot.home = {0.2, 0.1, 0.02};
-  s.robot.base = Eigen::Translation3d(0.7, 0.1, 0.3) * Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ());
+  s.robot.base =
+      Eigen::Translation3d(0.7, 0.1, 0.3) * Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ());
   s.robot.min_start_height = 0.05;
   s.robot.start_spread = 0.1;
   s.regions.resize(1);
@@ -111,7 +117,8 @@ TEST(Loader, BulletAgreesWithTheModelWithARootInertialOffsetAndMimics) {
   std::vector<Eigen::Isometry3d> bullet = w->PhysicsLinkPoses();
   ASSERT_EQ(bullet.size(), fk.size());
   for (size_t l = 0; l < fk.size(); ++l) {
-    EXPECT_LT((bullet[l].translation() - fk[l].translation()).norm(), 1e-9) << w->model()->links[l].name;
+    EXPECT_LT((bullet[l].translation() - fk[l].translation()).norm(), 1e-9)
+        << w->model()->links[l].name;
     EXPECT_LT((bullet[l].linear() - fk[l].linear()).norm(), 1e-9) << w->model()->links[l].name;
   }
 }
