@@ -12,7 +12,9 @@
 namespace agrl::fsa {
 namespace {
 
-constexpr int kMaxDepth = 200;
+// The deepest nesting a formula may have, counted as its author sees it: each
+// '(' and each operator applied to a nested operand is one level.
+constexpr int kMaxNesting = 100;
 
 enum class Tok {
   kEnd, kName, kNumber, kQuoted, kLParen, kRParen, kComma,
@@ -295,11 +297,14 @@ class Parser {
     return copy.Next();
   }
 
+  // One level of the formula's nesting; all recursion of the parser passes
+  // through one, so the limit also bounds the parser's stack.
   struct DepthGuard {
-    explicit DepthGuard(Parser* p) : p_(p) {
-      if (++p_->depth_ > kMaxDepth)
-        p_->Fail(p_->tok_.loc, "formula nested too deeply (more than " +
-                                   std::to_string(kMaxDepth) + " levels)");
+    DepthGuard(Parser* p, SourceLocation at) : p_(p) {
+      if (++p_->depth_ <= kMaxNesting) return;
+      --p_->depth_;  // a throwing constructor runs no destructor
+      p_->Fail(at, "formula nested too deeply: more than " + std::to_string(kMaxNesting) +
+                         " levels of parentheses and operators");
     }
     ~DepthGuard() { --p_->depth_; }
     Parser* p_;
@@ -316,12 +321,13 @@ class Parser {
   }
 
   Formula ParseImplies() {
-    DepthGuard guard(this);
     Formula lhs = ParseOr();
     if (tok_.kind != Tok::kImplies) return lhs;
     Token op = tok_;
     Advance();
     Operand(op);
+    std::optional<DepthGuard> guard;
+    if (tok_.kind != Tok::kLParen) guard.emplace(this, op.loc);
     Formula rhs = ParseImplies();
     if (options_.require_cosafe && !lhs.is_state_formula()) {
       Error(op.loc,
@@ -354,13 +360,16 @@ class Parser {
   }
 
   Formula ParseBinary() {
-    DepthGuard guard(this);
     Formula lhs = ParseUnary();
     Tok k = tok_.kind;
     if (k != Tok::kU && k != Tok::kT && k != Tok::kR && k != Tok::kW && k != Tok::kM) return lhs;
     Token op = tok_;
     Advance();
     Operand(op);
+    // A chain a U b U c nests to the right; a parenthesised right side
+    // counts as its parenthesis.
+    std::optional<DepthGuard> guard;
+    if (tok_.kind != Tok::kLParen) guard.emplace(this, op.loc);
     Formula rhs = ParseBinary();
     CheckTemporal(op);
     if (k == Tok::kR)
@@ -386,12 +395,12 @@ class Parser {
   }
 
   Formula ParseUnary() {
-    DepthGuard guard(this);
     Token op = tok_;
     switch (tok_.kind) {
       case Tok::kNot: {
         Advance();
         Operand(op);
+        DepthGuard guard(this, op.loc);
         Formula p = ParseUnary();
         if (options_.require_cosafe && !p.is_state_formula()) {
           Error(op.loc, "'!' over a temporal operator is outside the co-safe fragment: " +
@@ -404,6 +413,7 @@ class Parser {
       case Tok::kG: {
         Advance();
         Operand(op);
+        DepthGuard guard(this, op.loc);
         Formula p = ParseUnary();
         CheckTemporal(op);
         if (op.kind == Tok::kG) {
@@ -485,6 +495,7 @@ class Parser {
       if (is_comparison) return ParseComparison(&lex_, &tok_, false);
     }
     Token open = tok_;
+    DepthGuard guard(this, open.loc);
     Advance();
     Operand(open);
     Formula f = ParseImplies();
@@ -572,7 +583,6 @@ class Parser {
   }
 
   Expr ParseExpr(Lexer* lex, Token* tok, bool quoted) {
-    DepthGuard guard(this);
     Expr e = ParseTerm(lex, tok, quoted);
     while (tok->kind == Tok::kPlus || tok->kind == Tok::kMinus) {
       Token op = *tok;
@@ -595,8 +605,8 @@ class Parser {
   }
 
   Expr ParseFactor(Lexer* lex, Token* tok, bool quoted) {
-    DepthGuard guard(this);
     if (tok->kind == Tok::kMinus) {
+      DepthGuard guard(this, tok->loc);
       NextOn(lex, tok);
       return Expr::Neg(ParseFactor(lex, tok, quoted));
     }
@@ -606,6 +616,7 @@ class Parser {
         NextOn(lex, tok);
         return Expr::Number(t.number);
       case Tok::kLParen: {
+        DepthGuard guard(this, t.loc);
         NextOn(lex, tok);
         Expr e = ParseExpr(lex, tok, quoted);
         if (tok->kind != Tok::kRParen)
@@ -637,6 +648,7 @@ class Parser {
       Fail(tok->loc, "expected '(' after the function '" + std::string(fn.text) + "', found " +
                          Describe(*tok));
     Token open = *tok;
+    DepthGuard guard(this, open.loc);
     NextOn(lex, tok);
     std::vector<Expr> args;
     if (tok->kind != Tok::kRParen) {

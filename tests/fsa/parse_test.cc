@@ -224,5 +224,35 @@ TEST(Parse, DeepNestingIsAnErrorNotACrash) {
   EXPECT_NE(r.errors[0].message.find("nested too deeply"), std::string::npos);
 }
 
+// The limit counts the levels a reader sees: 100 parentheses or operators
+// parse, the 101st is refused where it opens.
+TEST(Parse, NestingLimitCountsVisibleLevels) {
+  auto nested = [](int n, const std::string& open, const std::string& close) {
+    std::string s;
+    for (int i = 0; i < n; ++i) s += open;
+    s += "a";
+    for (int i = 0; i < n; ++i) s += close;
+    return s;
+  };
+  ParseOptions o{nullptr, true};
+  o.free_atoms = true;
+  EXPECT_TRUE(Parse(nested(100, "(", ")"), o).ok());
+  EXPECT_TRUE(Parse(nested(100, "F ", ""), o).ok());
+  EXPECT_TRUE(Parse(nested(99, "(a U ", ")"), o).ok());
+  for (const auto& [open, close] : std::vector<std::pair<std::string, std::string>>{
+           {"(", ")"}, {"!", ""}, {"F ", ""}}) {
+    ParseResult r = Parse(nested(101, open, close), o);
+    ASSERT_FALSE(r.ok()) << open;
+    EXPECT_EQ(r.errors[0].message,
+              "formula nested too deeply: more than 100 levels of parentheses and operators");
+    EXPECT_EQ(r.errors[0].location.column, 1 + 100 * static_cast<int>(open.size())) << open;
+  }
+  std::string expr = "x";
+  for (int i = 0; i < 101; ++i) expr = "(" + expr + " + 1)";
+  ParseResult r = Parse(expr + " < 2", o);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.errors[0].message.find("more than 100 levels"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace agrl::fsa
