@@ -53,6 +53,21 @@ cv::Size Text::Measure(const std::string& text, int height) const {
 }
 
 AutomatonPanel::AutomatonPanel(const fsa::Automaton& a) {
+  for (const auto& st : a.states()) state_names_.push_back(st.name);
+  num_edges_ = static_cast<int>(a.edges().size());
+  table_ = static_cast<int>(a.states().size()) > kGraphStates || num_edges_ > kGraphEdges;
+  if (table_) {
+    compact_ = true;
+    for (const auto& st : a.states()) nodes_.push_back(Node{st.name, 0, 0, 0, 0, st.accepting, st.trap});
+    for (const auto& ae : a.edges()) {
+      Edge e{};
+      e.from = ae.from;
+      e.to = ae.to;
+      e.label = a.GuardText(ae.guard);
+      edges_.push_back(std::move(e));
+    }
+    return;
+  }
   static std::mutex mu;  // graphviz keeps global state
   std::lock_guard<std::mutex> lock(mu);
   fsa::DotOptions o;
@@ -66,7 +81,6 @@ AutomatonPanel::AutomatonPanel(const fsa::Automaton& a) {
   Agraph_t* g = agmemread(dot.c_str());
   if (g == nullptr) throw std::runtime_error("media: graphviz cannot read the automaton");
   gvLayout(gvc, g, "dot");
-  for (const auto& st : a.states()) state_names_.push_back(st.name);
   boxf bb = GD_bb(g);
   width_ = std::max(1.0, bb.UR.x - bb.LL.x);
   height_ = std::max(1.0, bb.UR.y - bb.LL.y);
@@ -126,6 +140,10 @@ AutomatonPanel::AutomatonPanel(const fsa::Automaton& a) {
 }
 
 void AutomatonPanel::Draw(cv::Mat& img, cv::Rect area, int q, int from, int to, const Text& text) const {
+  if (table_) {
+    DrawTable(img, area, q, from, to, text);
+    return;
+  }
   // Compact: the graph above, the guards out of q below it, one per line.
   std::vector<const Edge*> out;
   if (compact_) {
@@ -198,6 +216,38 @@ void AutomatonPanel::Draw(cv::Mat& img, cv::Rect area, int q, int from, int to, 
     text.Put(img, s, cv::Point(area.x + 4, y), 11, taken ? hot : cv::Scalar(180, 110, 30));
     y += 13;
   }
+}
+
+void AutomatonPanel::DrawTable(cv::Mat& img, cv::Rect area, int q, int from, int to,
+                               const Text& text) const {
+  const cv::Scalar ink(60, 50, 40), hot(40, 40, 214), leave(180, 110, 30), grey(140, 140, 140);
+  int x = area.x + 6, y = area.y + 4;
+  text.Put(img,
+           std::to_string(nodes_.size()) + " states, " + std::to_string(num_edges_) +
+               " edges: too many to draw",
+           cv::Point(x, y), 12, grey);
+  y += 18;
+  if (q < 0 || q >= static_cast<int>(nodes_.size())) return;
+  const Node& n = nodes_[static_cast<size_t>(q)];
+  std::string name = n.name + (n.accepting ? "  (accepting)" : n.trap ? "  (trap)" : "");
+  text.Put(img, name, cv::Point(x, y), 22, n.trap ? grey : ink);
+  y += 30;
+  int shown = 0, left = 0;
+  for (const Edge& e : edges_) {
+    if (e.from != q || e.to == q) continue;
+    if (y + 13 > area.y + area.height - 13) {
+      ++left;
+      continue;
+    }
+    std::string s = n.name + " \u2192 " + state_names_[static_cast<size_t>(e.to)] + ": " +
+                    PrettyFormula(e.label);
+    bool taken = e.from == from && e.to == to;
+    text.Put(img, s, cv::Point(x, y), 11, taken ? hot : leave);
+    y += 13;
+    ++shown;
+  }
+  if (left > 0) text.Put(img, "and " + std::to_string(left) + " more", cv::Point(x, y), 11, grey);
+  if (shown == 0 && left == 0) text.Put(img, "no edge leaves it", cv::Point(x, y), 11, grey);
 }
 
 }  // namespace agrl::media::internal

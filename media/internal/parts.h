@@ -62,6 +62,7 @@ class AutomatonPanel {
   void Draw(cv::Mat& img, cv::Rect area, int q, int from, int to, const Text& text) const;
 
  private:
+  void DrawTable(cv::Mat& img, cv::Rect area, int q, int from, int to, const Text& text) const;
   struct Node {
     std::string name;
     double x, y, w, h;  // points, y up
@@ -84,6 +85,14 @@ class AutomatonPanel {
   // the graph, in the edges' colours.
   static constexpr int kCompactStates = 4;
   bool compact_ = false;
+  // Beyond these sizes a picture of the graph is unreadable in a panel, and graphviz's
+  // layout grows to minutes (256 states, 6,561 edges: 48 s): the panel then
+  // lists the current state and the guards that leave it, and never calls
+  // graphviz. A fixed size rule rather than a time limit, so the picture
+  // does not depend on the machine's speed.
+  static constexpr int kGraphStates = 16, kGraphEdges = 40;
+  bool table_ = false;
+  int num_edges_ = 0;
 };
 
 /// "F (red & F green)" with the paper's symbols: "◇ (red ∧ ◇ green)".

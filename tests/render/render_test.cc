@@ -13,6 +13,7 @@
 #include "app/media_support.h"
 #include "app/task/task.h"
 #include "app/task/worlds.h"
+#include "fsa/parse.h"
 #include "media/media.h"
 #include "tests/support/image_compare.h"
 #include "tests/support/run.h"
@@ -156,6 +157,30 @@ TEST(Render, HighlightedStateFollowsQ) {
   };
   EXPECT_GT(yellow(q0), 0);
   EXPECT_GT(yellow(q1), yellow(q0));  // q1 is right of q0 in the layout
+}
+
+// 256 states and 6,561 edges: graphviz would take about a minute and draw an
+// unreadable picture. The panel lists the current state and its guards
+// instead: no filled node, and the list follows q.
+TEST(Render, LargeAutomatonIsListedNotLaidOut) {
+  fsa::ParseOptions o;
+  o.free_atoms = true;
+  fsa::ParseResult r = fsa::Parse("F a0 & F a1 & F a2 & F a3 & F a4 & F a5 & F a6 & F a7", o);
+  ASSERT_TRUE(r.ok());
+  fsa::Automaton a = fsa::Automaton::Build(r.formula);
+  ASSERT_EQ(a.states().size(), 256u);
+  render::Image q0 = media::AutomatonImage(a, 640, 360, 0);
+  render::Image q1 = media::AutomatonImage(a, 640, 360, 1);
+  EXPECT_NE(q0.rgb, q1.rgb);
+  long filled = 0, ink = 0;
+  for (int y = 0; y < q0.height; ++y)
+    for (int x = 0; x < q0.width; ++x) {
+      const uint8_t* p = q0.row(y) + 3 * x;
+      if (p[0] > 230 && p[1] > 180 && p[1] < 220 && p[2] < 100) ++filled;
+      if (p[0] < 128) ++ink;
+    }
+  EXPECT_EQ(filled, 0);
+  EXPECT_GT(ink, 500);  // the guards out of q0 are written
 }
 
 TEST(Render, BadInput) {
