@@ -27,7 +27,9 @@
 #include "app/task/io.h"
 #include "app/media_support.h"
 #include "app/runs.h"
+#include "app/task/run_config.h"
 #include "app/task/scene_file.h"
+#include "app/task/yaml_file.h"
 #include "app/task/task.h"
 #include "app/task/worlds.h"
 #include "fsa/export.h"
@@ -138,11 +140,11 @@ std::vector<learn::DemoTransition> DemoTransitions(const Setup& s, const sim::De
 }
 
 struct TrainArgs {
-  std::string task, env, preset = "fast", demos, reward = "fsa", out, config;
+  std::string task, env, preset = "fast", demos, reward = "fsa", out, config, show_preset;
   bool no_demos = false, resume = false;
   long long steps = -1, video_every = 0, stop_after = 0;
   uint64_t seed = 0;
-  int n_demos = 0;  ///< 0: the env's default (50, the paper's; 200 on the arm)
+  int n_demos = 0;  ///< 0: the preset's
 };
 
 std::string Csv(const std::vector<learn::ProgressRow>& rows) {
@@ -188,6 +190,12 @@ void RecordEpisode(Setup& s, const learn::Agent& agent, uint64_t seed, const std
 }
 
 void RunTrain(const TrainArgs& a) {
+  if (!a.show_preset.empty()) {
+    std::cout << ShowPreset(a.show_preset);
+    return;
+  }
+  if (a.task.empty()) throw InputError("error: train: --task is required");
+  if (a.out.empty()) throw InputError("error: train: --out is required");
   fs::path out(a.out);
   std::error_code fec;
   if (fs::exists(out, fec) && !fs::is_directory(out, fec))
@@ -201,225 +209,51 @@ void RunTrain(const TrainArgs& a) {
                        "): pass --resume to continue it, or choose a new --out");
   }
   auto s = MakeSetup(a.task, a.env, a.reward);
-  learn::TrainConfig c = learn::Preset(a.preset);
-  c.seed = a.seed;
-  int n_demos = a.n_demos;
-  if (c.preset == "fast" && s->env_name == "point") {
-    c.total_steps = 30000;  // half a minute on the point world
-    c.eval_every = 5000;
-  } else if (c.preset == "fast" && s->env_name == "arm") {
-    // Measured on the arm, task 1 (seed 0; success of 10 evaluation
-    // episodes): with the point world's settings RL undid behaviour cloning
-    // (60 % -> 0-10 % by 40k steps: exploration at 0.4 rad/s per joint hits
-    // the table, and the actor followed an untrained critic). A 10k-update
-    // critic warm-up, less noise, the cloning weight held at 0.8, 5-step
-    // returns and 200 demonstrations (cloning alone: 20 % with 50, 60 %
-    // with 200) reach 100 % from 120k steps on.
-    c.total_steps = 150000;
-    c.exploration_noise = 0.1;
-    c.agent.critic_warmup = 10000;
-    c.agent.bc_lambda_end = 0.8f;
-    c.bc_updates = 10000;
-    c.n_step = 5;
-    if (n_demos <= 0) n_demos = 200;
-  }
-  if (c.preset == "fast") {
-    // Longer tasks get a longer budget: the fast preset's is for tasks of
-    // up to three visits (the paper's). Arm, four disks in order (seed 1,
-    // 50 trials): 150k steps 84 %, 200k 80 %, 300k 94 %: each visit beyond
-    // two gets the budget once more.
+  // The options: the preset's values for this robot kind and demonstration
+  // setting (assets/presets.yaml), then --steps and --num-demos, then
+  // --config; each value checked where it is read.
+  RunConfig rc = ResolvePreset(a.preset, PresetCase{s->task.scene.robot.type != sim::RobotSpec::Type::kPoint,
+                                                    !a.no_demos});
+  if (rc.scale_steps_with_visits) {
+    // Arm, four disks in order (seed 1, 50 trials): 150k steps 84 %, 200k
+    // 80 %, 300k 94 %: each visit beyond two gets the budget once more.
     const int visits = ProgressSteps(*s->automaton);
-    if (visits > 3) c.total_steps *= visits - 2;
+    if (visits > 3) rc.train.total_steps *= visits - 2;
   }
-  if (n_demos <= 0) n_demos = 50;
-  // m/s: the generated demonstrations' cruise speed. The policy keeps the
-  // pace it clones. Arm, 150k steps, final policies over 50 trials (seed 1):
-  // 0.5 m/s: task 1 98 % in 39.0 steps, task 2 96 % in 41.6; 0.8: 98 % in
-  // 33.6, 98 % in 35.1; 0.9: 96 % in 32.7, 100 % in 33.4; 1.0: 94 % in 32.9,
-  // 100 % in 33.7 (the joints' speed limits, not the demonstrations, then
-  // bound the pace).
-  // The generated demonstrations: state feedback (see below), overridable
-  // by the demo_* keys of --config.
-  sim::DemonstratorConfig dc;
-  dc.feedback = true;
-  dc.cruise_speed = s->env_name == "arm" ? 0.9 : 0.5;
-  // m/s: the slowest approach to a disk. Arm, 0.9 m/s, seeds 0 and 1, final
-  // policies over 50 trials: 0 (slowing to rest at the aim point): task 1
-  // 100 / 96 % in 34.1 / 32.7 steps, task 2 98 / 100 % in 34.0 / 33.4, the
-  // failures stalled at a region's boundary; 0.3: 100 / 98 % in 32.5 / 32.4,
-  // 100 / 98 % in 33.1 / 33.4; 0.45: task 1 96 / 92 %.
-  dc.min_speed = s->env_name == "arm" ? 0.3 : 0.0;
-  std::string demo_order = "fixed";
-  bool shaped_overrides = false;  // --config sets gamma or failure_penalty  // which allowed disk a generated demonstration visits first
   if (a.steps != -1) {
     if (a.steps < 1) throw InputError("error: --steps " + std::to_string(a.steps) + ": expected at least 1 env step");
-    c.total_steps = a.steps;
+    rc.train.total_steps = a.steps;
   }
+  if (a.n_demos > 0) rc.num_demos = a.n_demos;
   if (!a.config.empty()) {
-    YAML::Node y;
-    try {
-      y = YAML::Load(ReadFile(a.config));  // a missing file or a directory: named as such
-    } catch (const YAML::Exception& e) {
-      throw InputError(a.config + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
-                       ": error: " + e.msg);
-    }
-    if (!y.IsMap() && !y.IsNull())
-      throw InputError(a.config + ":1:1: error: expected a mapping of option: value");
+    YAML::Node y = ReadYaml(a.config);  // a missing file or a directory: named as such
     // config.yaml's lines that the command line sets, or that report
     // rather than choose: refused by name, never silently ignored.
-    const std::map<std::string, std::string> flags = {
-        {"task", "the task is --task"},
-        {"env", "the world is --env (or the task file's env:)"},
-        {"reward", "the reward is --reward"},
-        {"preset", "the preset is --preset"},
-        {"seed", "the seed is --seed"},
-        {"demos", "demonstrations are --demos, --no-demos or --num-demos"},
-        {"hidden", "the network sizes are fixed at [100, 100, 100]"},
-        {"demo_transitions", "it reports how many demonstration transitions the run had"},
-        {"formula", "the formula is the task file's"},
-        {"scene", "the scene is the task file's"},
-        {"predicates", "the predicates are the task file's"}};
-    for (const auto& kv : y) {
-      auto it = flags.find(kv.first.as<std::string>());
-      if (it != flags.end())
-        throw InputError(a.config + ":" + std::to_string(kv.first.Mark().line + 1) + ":" +
-                         std::to_string(kv.first.Mark().column + 1) + ": error: '" + it->first +
-                         "' cannot be set by --config: " + it->second);
-    }
-    std::set<std::string> known;
-    shaped_overrides = y["gamma"] || y["failure_penalty"];
-    auto num = [&](const char* k, auto* v) {
-      known.insert(k);
-      if (!y[k]) return;
-      using T = std::decay_t<decltype(*v)>;
-      if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>) {
-        // Integers may be written 1e5 or 150000.0, not 1.5.
-        const std::string text = y[k].IsScalar() ? y[k].Scalar() : "";
-        char* end = nullptr;
-        double d = std::strtod(text.c_str(), &end);
-        if (text.empty() || *end != '\0' || !std::isfinite(d) || d != std::floor(d) || std::fabs(d) > 9e15)
-          throw InputError(a.config + ":" + std::to_string(y[k].Mark().line + 1) + ":" +
-                           std::to_string(y[k].Mark().column + 1) + ": error: " + k + ": expected an integer, got '" +
-                           y[k].as<std::string>("?") + "'");
-        *v = static_cast<T>(d);
-        return;
-      }
-      try {
-        *v = y[k].as<T>();
-      } catch (const YAML::Exception&) {
-        throw InputError(a.config + ":" + std::to_string(y[k].Mark().line + 1) + ":" +
-                         std::to_string(y[k].Mark().column + 1) + ": error: " + k + ": expected " +
-                         (std::is_same_v<std::decay_t<decltype(*v)>, bool> ? "true or false" : "a number") +
-                         ", got '" + y[k].as<std::string>("?") + "'");
-      }
-    };
-    num("total_steps", &c.total_steps);
-    num("episodes_per_cycle", &c.episodes_per_cycle);
-    num("updates_per_cycle", &c.updates_per_cycle);
-    num("updates_per_step", &c.updates_per_step);
-    num("exploration_noise", &c.exploration_noise);
-    num("eval_every", &c.eval_every);
-    num("eval_episodes", &c.eval_episodes);
-    num("bc_updates", &c.bc_updates);
-    num("batch_interaction", &c.batch_interaction);
-    num("batch_demo", &c.batch_demo);
-    num("actor_lr", &c.agent.actor_lr);
-    num("critic_lr", &c.agent.critic_lr);
-    num("critic_warmup", &c.agent.critic_warmup);
-    num("normalize_q", &c.agent.normalize_q);
-    num("action_l2", &c.agent.action_l2);
-    num("bc_lambda_start", &c.agent.bc_lambda_start);
-    num("bc_lambda_end", &c.agent.bc_lambda_end);
-    num("bc_decay_updates", &c.agent.bc_decay_updates);
-    num("progress_bonus", &s->product.progress_bonus);
-    num("absorbing", &s->product.absorbing);
-    num("success_bonus", &s->product.success_bonus);
-    num("failure_penalty", &s->product.failure_penalty);
-    num("rho_max", &s->product.rho_max);
-    num("tau", &c.agent.tau);
-    num("twin_critics", &c.agent.twin_critics);
-    num("target_noise", &c.agent.target_noise);
-    num("target_noise_clip", &c.agent.target_noise_clip);
-    num("policy_delay", &c.agent.policy_delay);
-    num("gamma", &c.agent.gamma);
-    num("curriculum", &c.curriculum);
-    num("prioritized", &c.prioritized);
-    num("n_step", &c.n_step);
-    num("warmup_steps", &c.warmup_steps);
-    num("per_alpha", &c.per_alpha);
-    num("per_beta_start", &c.per_beta_start);
-    num("demo_speed", &dc.cruise_speed);
-    num("demo_gain", &dc.feedback_gain);      // 1/s: slowing within demo_speed / demo_gain of a disk
-    num("demo_lift", &dc.travel_height);      // m: lift between disks
-    num("demo_min_speed", &dc.min_speed);
-    known.insert("demo_order");
-    if (y["demo_order"]) {
-      demo_order = y["demo_order"].as<std::string>("?");
-      if (demo_order != "fixed" && demo_order != "shortest" && demo_order != "random")
-        throw InputError(a.config + ":" + std::to_string(y["demo_order"].Mark().line + 1) + ":" +
-                         std::to_string(y["demo_order"].Mark().column + 1) +
-                         ": error: demo_order: expected fixed, shortest or random, got '" + demo_order + "'");
-    }
-    for (const auto& kv : y) {
-      const std::string key = kv.first.as<std::string>();
-      if (!known.count(key)) {
-        std::string list;
-        for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
-        throw InputError(a.config + ":" + std::to_string(kv.first.Mark().line + 1) + ":" +
-                         std::to_string(kv.first.Mark().column + 1) + ": error: unknown option '" + key +
-                         "' (expected one of: " + list + ")");
-      }
-    }
-    // Values in range, each refusal at its line.
-    auto range = [&](const char* k, bool ok, const std::string& expected) {
-      if (!y[k] || ok) return;
-      throw InputError(a.config + ":" + std::to_string(y[k].Mark().line + 1) + ":" +
-                       std::to_string(y[k].Mark().column + 1) + ": error: " + k + ": expected " + expected +
-                       ", got " + y[k].as<std::string>("?"));
-    };
-    range("total_steps", c.total_steps >= 1, "at least 1");
-    range("n_step", c.n_step >= 1, "at least 1");
-    range("episodes_per_cycle", c.episodes_per_cycle >= 1, "at least 1");
-    range("updates_per_cycle", c.updates_per_cycle >= 0, "at least 0");
-    range("updates_per_step", c.updates_per_step >= 0, "at least 0");
-    range("eval_every", c.eval_every >= 1, "at least 1");
-    range("eval_episodes", c.eval_episodes >= 1, "at least 1");
-    range("batch_interaction", c.batch_interaction >= 1, "at least 1");
-    range("batch_demo", c.batch_demo >= 0, "at least 0");
-    range("policy_delay", c.agent.policy_delay >= 1, "at least 1");
-    range("bc_updates", c.bc_updates >= 0, "at least 0");
-    range("critic_warmup", c.agent.critic_warmup >= 0, "at least 0");
-    range("warmup_steps", c.warmup_steps >= 0, "at least 0");
-    range("gamma", c.agent.gamma > 0 && c.agent.gamma <= 1, "a number in (0, 1]");
-    range("tau", c.agent.tau > 0 && c.agent.tau <= 1, "a number in (0, 1]");
-    range("actor_lr", c.agent.actor_lr > 0 && std::isfinite(c.agent.actor_lr), "a positive number");
-    range("critic_lr", c.agent.critic_lr > 0 && std::isfinite(c.agent.critic_lr), "a positive number");
-    range("exploration_noise", c.exploration_noise >= 0 && std::isfinite(c.exploration_noise), "a number >= 0");
-    range("target_noise", c.agent.target_noise >= 0 && std::isfinite(c.agent.target_noise), "a number >= 0");
-    range("target_noise_clip", c.agent.target_noise_clip >= 0 && std::isfinite(c.agent.target_noise_clip), "a number >= 0");
-    range("bc_lambda_start", c.agent.bc_lambda_start >= 0 && c.agent.bc_lambda_start <= 1, "a number in [0, 1]");
-    range("bc_lambda_end", c.agent.bc_lambda_end >= 0 && c.agent.bc_lambda_end <= 1, "a number in [0, 1]");
-    range("bc_decay_updates", c.agent.bc_decay_updates >= 0, "at least 0");
-    range("action_l2", c.agent.action_l2 >= 0 && std::isfinite(c.agent.action_l2), "a number >= 0");
-    range("per_alpha", c.per_alpha >= 0 && c.per_alpha <= 1, "a number in [0, 1]");
-    range("per_beta_start", c.per_beta_start >= 0 && c.per_beta_start <= 1, "a number in [0, 1]");
-    range("rho_max", s->product.rho_max > 0, "a positive number");
-    range("success_bonus", std::isfinite(s->product.success_bonus), "a finite number");
-    range("failure_penalty", std::isfinite(s->product.failure_penalty), "a finite number");
-    range("progress_bonus", std::isfinite(s->product.progress_bonus), "a finite number");
-    range("demo_speed", dc.cruise_speed > 0 && std::isfinite(dc.cruise_speed), "a positive number (m/s)");
-    range("demo_gain", dc.feedback_gain > 0 && std::isfinite(dc.feedback_gain), "a positive number (1/s)");
-    range("demo_lift", dc.travel_height >= 0 && std::isfinite(dc.travel_height), "a number >= 0 (m)");
-    range("demo_min_speed", dc.min_speed >= 0 && std::isfinite(dc.min_speed), "a number >= 0 (m/s)");
+    ApplyConfig(y, a.config, &rc, nullptr,
+                {{"task", "the task is --task"},
+                 {"env", "the world is --env (or the task file's env:)"},
+                 {"reward", "the reward is --reward"},
+                 {"preset", "the preset is --preset"},
+                 {"seed", "the seed is --seed"},
+                 {"demos", "demonstrations are --demos, --no-demos or --num-demos"},
+                 {"hidden", "the network sizes are fixed at [100, 100, 100]"},
+                 {"demo_transitions", "it reports how many demonstration transitions the run had"},
+                 {"formula", "the formula is the task file's"},
+                 {"scene", "the scene is the task file's"},
+                 {"predicates", "the predicates are the task file's"}});
   }
-  s->product.gamma = c.agent.gamma;
+  learn::TrainConfig c = rc.train;
+  c.seed = a.seed;
+  const int n_demos = rc.num_demos;
+  const sim::DemonstratorConfig dc = rc.demo;
+  const std::string demo_order = rc.demo_order;
+  s->product = rc.product;
+  s->product.gamma = c.agent.gamma;  // the agent's float discount
   if (a.reward != "shaped") {
     s->mdp = learn::MakeProductMdp(*s->env, *s->automaton, s->product);
-  } else if (shaped_overrides) {
-    // The baseline with the run's gamma and failure penalty (made with the
-    // defaults otherwise: the paper's runs, bit for bit).
+  } else {
     s->mdp = learn::MakeShapedMdp(*s->env, *s->automaton, s->task.shaped_regions, s->task.shaped_ordered,
-                                  s->task.epsilon, s->product.gamma, s->product.failure_penalty);
+                                  s->task.epsilon, rc.gamma, rc.product.failure_penalty);
   }
   std::error_code ec;
   fs::create_directories(out / "checkpoints", ec);
@@ -490,28 +324,13 @@ void RunTrain(const TrainArgs& a) {
   // The resolved configuration and the automaton, beside the results.
   const std::string scene_yaml = SceneYaml(s->task.scene);
   std::ostringstream cfg;
-  const learn::AgentConfig& ag = c.agent;
-  auto flag = [](bool b) { return b ? "true" : "false"; };
-  cfg << "task: " << fs::absolute(a.task).lexically_normal().string() << "\nenv: " << s->env_name << "\nreward: " << a.reward << "\npreset: " << c.preset
-      << "\nseed: " << c.seed << "\ntotal_steps: " << c.total_steps << "\nepisodes_per_cycle: " << c.episodes_per_cycle
-      << "\nupdates_per_cycle: " << c.updates_per_cycle << "\nupdates_per_step: " << c.updates_per_step
-      << "\nbatch_interaction: " << c.batch_interaction << "\nbatch_demo: " << (demos.empty() ? 0 : c.batch_demo)
-      << "\nexploration_noise: " << c.exploration_noise << "\ncurriculum: " << flag(c.curriculum)
-      << "\neval_every: " << c.eval_every << "\neval_episodes: " << c.eval_episodes << "\nbc_updates: " << c.bc_updates
-      << "\nprioritized: " << flag(c.prioritized) << "\nper_alpha: " << c.per_alpha
-      << "\nper_beta_start: " << c.per_beta_start << "\nn_step: " << c.n_step << "\nwarmup_steps: " << c.warmup_steps
-      << "\nactor_lr: " << ag.actor_lr << "\ncritic_lr: " << ag.critic_lr << "\ngamma: " << ag.gamma
-      << "\ntau: " << ag.tau << "\nbc_lambda_start: " << ag.bc_lambda_start << "\nbc_lambda_end: " << ag.bc_lambda_end
-      << "\nbc_decay_updates: " << ag.bc_decay_updates << "\ncritic_warmup: " << ag.critic_warmup
-      << "\nnormalize_q: " << flag(ag.normalize_q) << "\naction_l2: " << ag.action_l2
-      << "\ntwin_critics: " << flag(ag.twin_critics) << "\ntarget_noise: " << ag.target_noise
-      << "\ntarget_noise_clip: " << ag.target_noise_clip << "\npolicy_delay: " << ag.policy_delay
-      << "\nrho_max: " << s->product.rho_max << "\nsuccess_bonus: " << s->product.success_bonus
-      << "\nfailure_penalty: " << s->product.failure_penalty << "\nabsorbing: " << flag(s->product.absorbing)
-      << "\nprogress_bonus: " << s->product.progress_bonus << "\nhidden: [100, 100, 100]"
+  cfg << "task: " << fs::absolute(a.task).lexically_normal().string() << "\nenv: " << s->env_name
+      << "\nreward: " << a.reward << "\npreset: " << c.preset << "\nseed: " << c.seed
       << "\ndemos: " << (a.no_demos ? "none" : a.demos.empty() ? "generated " + std::to_string(n_demos) : a.demos)
-      << "\ndemo_speed: " << dc.cruise_speed << "\ndemo_gain: " << dc.feedback_gain
-      << "\ndemo_lift: " << dc.travel_height << "\ndemo_min_speed: " << dc.min_speed << "\ndemo_order: " << demo_order << "\ndemo_transitions: " << demos.size() << "\nformula: \"" << s->task.formula().ToString() << "\"\n"
+      << "\ndemo_transitions: " << demos.size() << "\nhidden: [100, 100, 100]\n";
+  RunConfig resolved = rc;
+  resolved.train = c;
+  cfg << ConfigLines(resolved) << "formula: \"" << s->task.formula().ToString() << "\"\n"
       << "predicates: " << PredicatesJson(*s->task.predicates) << "\nscene: " << SceneHash(scene_yaml) << "\n";
   if (a.resume) {
     std::string saved;
@@ -767,19 +586,20 @@ learn::EvalResult EvaluateRunDir(const std::string& run_dir, int episodes, uint6
 void RegisterLearnCommands(CLI::App* app) {
   auto t = std::make_shared<TrainArgs>();
   CLI::App* train = app->add_subcommand("train", "Train a policy: behaviour cloning, then DDPG (paper) or TD3 (fast) with a demonstration buffer");
-  train->add_option("--task", t->task, "task file")->required();
+  train->add_option("--task", t->task, "task file (required)");
   train->add_option("--env", t->env, "arm or point (default: the task's)")->check(CLI::IsMember({"arm", "point"}));
-  train->add_option("--preset", t->preset, "paper or fast")->check(CLI::IsMember({"paper", "fast"}));
-  train->add_option("--config", t->config, "YAML overrides of the preset (total_steps, updates_per_cycle, ...)");
+  train->add_option("--preset", t->preset, "a preset of assets/presets.yaml: fast (the default) or paper");
+  train->add_option("--show-preset", t->show_preset, "print every option of this preset, per robot kind and with or without demonstrations, and exit");
+  train->add_option("--config", t->config, "YAML overrides of the preset (any option --show-preset lists)");
   auto* demos = train->add_option("--demos", t->demos, "demonstrations (.h5); default: generate them (see --num-demos)");
   train->add_flag("--no-demos", t->no_demos, "train without demonstrations")->excludes(demos);
   train->add_option("--reward", t->reward, "fsa (ours) or shaped (the baseline)")->check(CLI::IsMember({"fsa", "shaped"}));
-  train->add_option("--num-demos", t->n_demos, "demonstrations to generate when --demos is not given (default 50, the paper's; 200 on the arm)")
+  train->add_option("--num-demos", t->n_demos, "demonstrations to generate when --demos is not given (default: the preset's num_demos)")
       ->check(Count(1));
-  train->add_option("--steps", t->steps, "env steps (default: paper 1,000,000; fast: 30,000 on the point world, 150,000 on the arm, more for tasks of more than three visits)")->check(Count(1));
+  train->add_option("--steps", t->steps, "env steps (default: the preset's total_steps, e.g. fast: 30,000 on the point world, 150,000 on the arm, more for tasks of more than three visits)")->check(Count(1));
   train->add_option("--seed", t->seed, "seed")->check(Seed());
   train->add_option("--video-every", t->video_every, "an evaluation video every N env steps (0: the final one only)");
-  train->add_option("--out", t->out, "run directory")->required();
+  train->add_option("--out", t->out, "run directory (required)");
   train->add_flag("--resume", t->resume, "continue the run in --out from checkpoints/last.h5, bit for bit");
   train->add_option("--stop-after", t->stop_after, "stop as if interrupted after N env steps (then --resume)")
       ->check(Count(1));

@@ -732,7 +732,9 @@ std::string Printable(std::string_view text) {
     if ((static_cast<unsigned char>(c) < 0x20 && c != '\t') || c == 0x7f) c = '?';
   return out;
 }
-std::string Escaped(std::string_view text) {
+}  // namespace
+
+std::string EscapeControlCharacters(std::string_view text) {
   std::string out;
   for (char c : text) {
     if ((static_cast<unsigned char>(c) < 0x20 && c != '\t') || c == 0x7f) {
@@ -745,6 +747,9 @@ std::string Escaped(std::string_view text) {
   }
   return out;
 }
+
+namespace {
+std::string Escaped(std::string_view text) { return EscapeControlCharacters(text); }
 }  // namespace
 
 std::string FormatDiagnostics(const Source& source, const std::vector<Diagnostic>& diagnostics) {

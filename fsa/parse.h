@@ -39,6 +39,10 @@ struct Diagnostic {
   const Source* source = nullptr;  ///< null: the text given to Parse()
 };
 
+/// `text` with each control character (but tab) as \xNN: safe to print to
+/// a terminal.
+std::string EscapeControlCharacters(std::string_view text);
+
 /// Renders diagnostics as a compiler would, one block per error:
 ///   formula:1:5: error: expected a formula after '&', found end of input
 ///   F a &

@@ -79,6 +79,11 @@ else()
 endif()
 add_dependencies(golden_test agrl)
 
+agrl_add_test(preset_test
+  SOURCES app/preset_test.cc
+  LIBS agrl_test_support agrl_app_lib yaml-cpp)
+add_dependencies(preset_test agrl)
+
 agrl_add_test(scene_test
   SOURCES app/scene_test.cc
   LIBS agrl_test_support agrl_app_lib yaml-cpp)

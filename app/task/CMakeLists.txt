@@ -4,6 +4,7 @@
 # The agrl commands (app/) declare options and call it.
 add_library(agrl_task
   io.cc
+  run_config.cc
   scene_file.cc
   task.cc
   worlds.cc

@@ -1,0 +1,77 @@
+#pragma once
+// The options of a training run, declared once: each key's name, type,
+// range and meaning. The table parses `--config` files and the preset table
+// (assets/presets.yaml), prints config.yaml and `agrl train --show-preset`,
+// and checks every value where it is read.
+
+#include <yaml-cpp/yaml.h>
+
+#include <set>
+#include <string>
+#include <vector>
+
+#include "learn/env.h"
+#include "learn/trainer.h"
+#include "sim/demonstrator.h"
+
+namespace agrl::app {
+
+/// Everything a run's options choose.
+struct RunConfig {
+  learn::TrainConfig train;
+  learn::ProductOptions product;
+  sim::DemonstratorConfig demo;  ///< the generated demonstrations (state feedback)
+  std::string demo_order = "fixed";
+  int num_demos = 50;
+  /// total_steps is for tasks of up to three visits; each visit beyond two
+  /// adds the budget once more (resolved before config.yaml is written).
+  bool scale_steps_with_visits = false;
+  /// The discount in double precision: the shaped baseline's. The agent and
+  /// the product's reward use it rounded to float.
+  double gamma = 0.99;
+
+  RunConfig();
+};
+
+/// One option.
+struct ConfigKey {
+  std::string name, help;
+  std::string expected;  ///< the accepted values, as refusals state them
+};
+
+/// Every option in config.yaml's order.
+const std::vector<ConfigKey>& ConfigKeys();
+
+/// Applies a YAML map of option: value to `c`; each refusal (unknown key,
+/// wrong type, out of range) is an InputError at "FILE:LINE:COL". Keys in
+/// `refused` (key -> why) are refused by name. The keys set go into `set`.
+void ApplyConfig(const YAML::Node& map, const std::string& file, RunConfig* c,
+                 std::set<std::string>* set = nullptr,
+                 const std::vector<std::pair<std::string, std::string>>& refused = {});
+
+/// "key: value" for one option.
+std::string ConfigValue(const RunConfig& c, const std::string& key);
+
+/// Every option as YAML lines, in ConfigKeys()'s order.
+std::string ConfigLines(const RunConfig& c);
+
+/// The robot kinds and demonstration settings a preset distinguishes.
+struct PresetCase {
+  bool arm = true;
+  bool demos = true;
+};
+
+/// The preset table: assets/presets.yaml unless `path` is given. A preset's
+/// values: library defaults, then its sections `all`, the robot kind
+/// (`point`, `arm`), `demos` or `no_demos`, and `<kind>_demos` or
+/// `<kind>_no_demos`, each overriding the ones before.
+RunConfig ResolvePreset(const std::string& name, PresetCase which, const std::string& path = "");
+
+/// The presets the table defines, in its order.
+std::vector<std::string> PresetNames(const std::string& path = "");
+
+/// `agrl train --show-preset NAME`: every key, its value in each case, and
+/// what it means.
+std::string ShowPreset(const std::string& name, const std::string& path = "");
+
+}  // namespace agrl::app

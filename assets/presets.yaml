@@ -1,0 +1,135 @@
+# agrl train's presets: every option's value, per robot kind (point or arm)
+# and with or without demonstrations. A preset's sections apply in this
+# order, each overriding the ones before: all, then point or arm, then demos
+# or no_demos, then e.g. arm_no_demos. `agrl train --show-preset NAME`
+# prints the result with each option's meaning; --steps, --num-demos and
+# --config override it.
+
+# The default. An update per env step collected (the paper: 10 per 5
+# episodes, i.e. 0.02), with TD3's twin critics, target smoothing and
+# delayed actor updates, a Q-normalised actor loss (TD3+BC), uniform
+# replay, faster targets and critic, and more exploration; each measured on
+# the point world, task 1.
+fast:
+  all:
+    total_steps: 150000
+    scale_steps_with_visits: true
+    episodes_per_cycle: 5
+    updates_per_cycle: 0
+    updates_per_step: 1
+    batch_interaction: 32
+    batch_demo: 32
+    exploration_noise: 0.4
+    curriculum: true
+    eval_every: 10000
+    eval_episodes: 10
+    bc_updates: 3000
+    replay_capacity: 1000000
+    prioritized: false
+    per_alpha: 0.6
+    per_beta_start: 0.4
+    n_step: 1
+    warmup_steps: 1000
+    actor_lr: 0.0003
+    critic_lr: 0.001
+    gamma: 0.99
+    tau: 0.02
+    bc_lambda_start: 0.8
+    bc_lambda_end: 0.1
+    bc_decay_updates: 30000
+    critic_warmup: 1000
+    normalize_q: true
+    action_l2: 0
+    twin_critics: true
+    target_noise: 0.2
+    target_noise_clip: 0.5
+    policy_delay: 2
+    rho_max: 1
+    success_bonus: 20
+    failure_penalty: 20
+    absorbing: false
+    progress_bonus: 0
+    num_demos: 50
+    demo_speed: 0.5
+    demo_gain: 8
+    demo_lift: 0.12
+    demo_min_speed: 0
+    demo_order: fixed
+  point:
+    total_steps: 30000   # half a minute on the point world
+    eval_every: 5000
+  # Measured on the arm, task 1 (seed 0; success of 10 evaluation episodes):
+  # with the point world's settings RL undid behaviour cloning (60 % -> 0-10 %
+  # by 40k steps: exploration at 0.4 rad/s per joint hits the table, and the
+  # actor followed an untrained critic). A 10k-update critic warm-up, less
+  # noise, the cloning weight held at 0.8, 5-step returns and 200
+  # demonstrations (cloning alone: 20 % with 50, 60 % with 200) reach 100 %
+  # from 120k steps on.
+  arm:
+    total_steps: 150000
+    exploration_noise: 0.1
+    critic_warmup: 10000
+    bc_lambda_end: 0.8
+    bc_updates: 10000
+    n_step: 5
+    num_demos: 200
+    # Arm, 150k steps, final policies over 50 trials (seed 1): demo_speed
+    # 0.5 m/s: task 1 98 % in 39.0 steps, task 2 96 % in 41.6; 0.8: 98 % in
+    # 33.6, 98 % in 35.1; 0.9: 96 % in 32.7, 100 % in 33.4; 1.0: 94 % in
+    # 32.9, 100 % in 33.7 (the joints' limits then bound the pace).
+    demo_speed: 0.9
+    # 0 (slowing to rest at the aim point): task 1 100 / 96 % in 34.1 / 32.7
+    # steps (seeds 0 / 1), the failures stalled at a region's boundary; 0.3:
+    # 100 / 98 % in 32.5 / 32.4; 0.45: 96 / 92 %.
+    demo_min_speed: 0.3
+
+# The paper's loop: 5 episodes, then 10 updates; DDPG; prioritized replay;
+# the cloning weight from 0.8 to 0.1 over 30k updates; 1M env steps.
+paper:
+  all:
+    total_steps: 1000000
+    scale_steps_with_visits: false
+    episodes_per_cycle: 5
+    updates_per_cycle: 10
+    updates_per_step: 0
+    batch_interaction: 32
+    batch_demo: 32
+    exploration_noise: 0.2
+    curriculum: true
+    eval_every: 25000
+    eval_episodes: 10
+    bc_updates: 2000
+    replay_capacity: 1000000
+    prioritized: true
+    per_alpha: 0.6
+    per_beta_start: 0.4
+    n_step: 1
+    warmup_steps: 1000
+    actor_lr: 0.0003
+    critic_lr: 0.0003
+    gamma: 0.99
+    tau: 0.005
+    bc_lambda_start: 0.8
+    bc_lambda_end: 0.1
+    bc_decay_updates: 30000
+    critic_warmup: 1000
+    normalize_q: false
+    action_l2: 0
+    twin_critics: false
+    target_noise: 0.2
+    target_noise_clip: 0.5
+    policy_delay: 1
+    rho_max: 1
+    success_bonus: 20
+    failure_penalty: 20
+    absorbing: false
+    progress_bonus: 0
+    num_demos: 50
+    demo_speed: 0.5
+    demo_gain: 8
+    demo_lift: 0.12
+    demo_min_speed: 0
+    demo_order: fixed
+  arm:
+    demo_speed: 0.9
+    demo_min_speed: 0.3

@@ -1,0 +1,107 @@
+// The option table and the preset table (assets/presets.yaml): every key
+// known, every value printed and read back, bad tables refused in place.
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "app/task/io.h"
+#include "app/task/run_config.h"
+#include "tests/support/run.h"
+
+namespace agrl::app {
+namespace {
+
+std::vector<PresetCase> Cases() { return {{false, true}, {false, false}, {true, true}, {true, false}}; }
+
+// What config.yaml prints, --config applies: printing a resolved preset and
+// reading it into the library defaults gives the same lines.
+TEST(Presets, EveryPrintedValueReadsBack) {
+  for (const std::string& name : PresetNames())
+    for (PresetCase k : Cases()) {
+      RunConfig c = ResolvePreset(name, k);
+      std::string lines = ConfigLines(c);
+      RunConfig back;
+      std::set<std::string> set;
+      ApplyConfig(YAML::Load(lines), "config.yaml", &back, &set);
+      EXPECT_EQ(ConfigLines(back), lines) << name;
+      EXPECT_EQ(set.size(), ConfigKeys().size());
+    }
+}
+
+// The paper preset is the paper's loop; the fast preset's arm values are
+// the ones measured on the arm.
+TEST(Presets, ValuesOfTheTable) {
+  RunConfig paper = ResolvePreset("paper", {true, true});
+  EXPECT_EQ(paper.train.episodes_per_cycle, 5);
+  EXPECT_EQ(paper.train.updates_per_cycle, 10);
+  EXPECT_EQ(paper.train.total_steps, 1000000);
+  EXPECT_TRUE(paper.train.prioritized);
+  EXPECT_FALSE(paper.train.agent.twin_critics);
+  EXPECT_EQ(paper.train.agent.bc_decay_updates, 30000);
+  RunConfig arm = ResolvePreset("fast", {true, true}), point = ResolvePreset("fast", {false, true});
+  EXPECT_EQ(arm.train.total_steps, 150000);
+  EXPECT_EQ(arm.train.n_step, 5);
+  EXPECT_EQ(arm.num_demos, 200);
+  EXPECT_EQ(arm.demo.cruise_speed, 0.9);
+  EXPECT_EQ(point.train.total_steps, 30000);
+  EXPECT_EQ(point.train.exploration_noise, 0.4);
+  EXPECT_EQ(point.train.agent.gamma, 0.99f);
+  EXPECT_EQ(point.gamma, 0.99);
+}
+
+TEST(Presets, ShowPresetPrintsEveryKeyInEveryCase) {
+  testing::RunResult r = testing::Agrl({"train", "--show-preset", "fast"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const ConfigKey& k : ConfigKeys()) {
+    std::istringstream in(r.out);
+    std::string line;
+    bool found = false;
+    while (std::getline(in, line)) {
+      std::istringstream w(line);
+      std::string key, v[4];
+      w >> key >> v[0] >> v[1] >> v[2] >> v[3];
+      if (key != k.name) continue;
+      found = true;
+      for (int i = 0; i < 4; ++i) EXPECT_FALSE(v[i].empty()) << line;
+      EXPECT_NE(line.find(k.help), std::string::npos) << line;
+    }
+    EXPECT_TRUE(found) << k.name;
+  }
+  r = testing::Agrl({"train", "--show-preset", "nope"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("error: --preset nope: no such preset in "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("(presets: fast, paper)"), std::string::npos) << r.err;
+}
+
+TEST(Presets, BadTablesAreRefusedWhereTheyAreWrong) {
+  const std::string dir = testing::TempDir();
+  struct Case {
+    std::string yaml, message;
+  };
+  const Case cases[] = {
+      {"fast:\n  all:\n    total_step: 5\n", ":3:5: error: unknown option 'total_step' (expected one of: total_steps,"},
+      {"fast:\n  arms:\n    n_step: 5\n", ":2:3: error: preset 'fast': unknown section 'arms' (expected all,"},
+      {"fast:\n  arm:\n    n_step: 0\n", ":3:13: error: n_step: expected an integer, at least 1, got '0'"},
+      {"fast:\n  arm:\n    prioritized: maybe\n", ":3:18: error: prioritized: expected true or false, got 'maybe'"},
+      {"fast:\n  arm:\n    demo_order: best\n",
+       ":3:17: error: demo_order: expected fixed, shortest or random, got 'best'"},
+      {"fast:\n  arm:\n    tau: [1]\n", ":3:10: error: tau: expected a number in (0, 1], got a list"},
+      {"fast: 3\n", ":1:7: error: preset 'fast': expected a mapping of section: options"},
+      {"- fast\n", ":1:1: error: expected a mapping of preset: sections"},
+  };
+  for (const Case& c : cases) {
+    const std::string path = dir + "/presets.yaml";
+    std::ofstream(path) << c.yaml;
+    try {
+      ResolvePreset("fast", {true, true}, path);
+      ADD_FAILURE() << c.yaml << " was accepted";
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()).rfind(path + c.message, 0), 0u) << e.what();
+    }
+  }
+}
+
+}  // namespace
+}  // namespace agrl::app
