@@ -24,6 +24,8 @@
 #include "app/cli_checks.h"
 #include "app/commands.h"
 #include "app/task/io.h"
+#include "app/task/run_config.h"
+#include "app/task/scene_file.h"
 #include "app/task/task.h"
 #include "app/runs.h"
 #include "app/task/worlds.h"
@@ -348,6 +350,57 @@ void RunAll(const std::vector<RunSpec>& runs, const Preset& p, const ExperimentA
   }
 }
 
+// --resume: every run that has begun must have been made with the options
+// asked for now (else the report would describe runs made otherwise).
+// Nothing runs before all of them are checked.
+void CheckRecordedRuns(const std::vector<RunSpec>& runs, const std::vector<TaskEntry>& entries, const Preset& p) {
+  struct Expected {
+    Task task;
+    std::unique_ptr<fsa::Automaton> automaton;
+  };
+  std::map<int, Expected> tasks;
+  std::string problems;
+  int bad = 0;
+  for (const RunSpec& r : runs) {
+    const fs::path saved_path = r.dir / "config.yaml";
+    if (!fs::exists(saved_path)) continue;
+    auto it = tasks.find(r.task);
+    if (it == tasks.end()) {
+      Expected e;
+      e.task = LoadTask(entries[static_cast<size_t>(r.task)].path, p.env);
+      e.automaton = std::make_unique<fsa::Automaton>(fsa::Automaton::Build(e.task.formula()));
+      it = tasks.emplace(r.task, std::move(e)).first;
+    }
+    const Expected& e = it->second;
+    const PaperRow& m = Method(r.method);
+    RunRequest q;
+    q.preset = p.train_preset;
+    q.demos = m.demos;
+    q.steps = p.steps > 0 ? p.steps : -1;
+    RunConfig rc = ResolveRunConfig(e.task, *e.automaton, q);
+    RunIdentity id;
+    id.task_path = r.task_path;
+    id.env = e.task.env;
+    id.reward = m.reward;
+    id.preset = p.train_preset;
+    id.seed = static_cast<unsigned long long>(r.seed);
+    id.demos = m.demos ? "generated " + std::to_string(rc.num_demos) : "none";
+    id.formula = e.task.formula().ToString();
+    id.predicates = PredicatesJson(*e.task.predicates);
+    id.scene_hash = SceneHash(SceneYaml(e.task.scene));
+    std::vector<std::string> diff = ConfigDifferences(ReadFile(saved_path.string()), ConfigYaml(id, rc),
+                                                      {"demo_transitions"});
+    if (diff.empty()) continue;
+    if (++bad > 3) continue;
+    problems += "\n  " + saved_path.string() + ":";
+    for (const std::string& d : diff) problems += "\n    " + d;
+  }
+  if (bad > 0)
+    throw InputError("error: --resume: " + std::to_string(bad) + " of the experiment's runs were made with other " +
+                     "options than these; rerun with the options they were made with, or choose a new --out:" +
+                     problems + (bad > 3 ? "\n  (and " + std::to_string(bad - 3) + " more)" : ""));
+}
+
 struct RunResult {
   learn::EvalResult eval;
   double wall_seconds = 0, steps_all = 0;  ///< steps_all: failures count as the horizon (the paper's Table 1)
@@ -433,6 +486,7 @@ void RunExperiment(ExperimentArgs a) {
         r.dir = out / "runs" / r.name;
         runs.push_back(r);
       }
+  if (a.resume) CheckRecordedRuns(runs, entries, p);
   auto t0 = std::chrono::steady_clock::now();
   media::InstallInterruptHandler();
   std::cout << "agrl experiment --preset " << a.preset << ": " << runs.size() << " runs on the " << p.env

@@ -42,18 +42,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// A short fingerprint of the resolved scene for config.yaml (the scene
-// itself is scene.yaml beside it).
-std::string SceneHash(const std::string& yaml) {
-  // The first line names the source file: not part of the world.
-  std::string body = yaml.substr(yaml.find('\n') + 1);
-  uint64_t h = 1469598103934665603ULL;
-  for (unsigned char c : body) h = (h ^ c) * 1099511628211ULL;
-  char b[24];
-  std::snprintf(b, sizeof b, "%016llx", static_cast<unsigned long long>(h));
-  return b;
-}
-
 struct Setup {
   Task task;
   std::unique_ptr<sim::World> world;
@@ -189,6 +177,20 @@ void RecordEpisode(Setup& s, const learn::Agent& agent, uint64_t seed, const std
   if (!filmstrip.empty()) rec.WriteFilmstrip(filmstrip);
 }
 
+// config.yaml's lines that say what the run is.
+RunIdentity Identity(const Setup& s, const std::string& task_path, const std::string& preset, uint64_t seed) {
+  RunIdentity id;
+  id.task_path = fs::absolute(task_path).lexically_normal().string();
+  id.env = s.env_name;
+  id.reward = s.reward;
+  id.preset = preset;
+  id.seed = seed;
+  id.formula = s.task.formula().ToString();
+  id.predicates = PredicatesJson(*s.task.predicates);
+  id.scene_hash = SceneHash(SceneYaml(s.task.scene));
+  return id;
+}
+
 void RunTrain(const TrainArgs& a) {
   if (!a.show_preset.empty()) {
     std::cout << ShowPreset(a.show_preset);
@@ -212,36 +214,13 @@ void RunTrain(const TrainArgs& a) {
   // The options: the preset's values for this robot kind and demonstration
   // setting (assets/presets.yaml), then --steps and --num-demos, then
   // --config; each value checked where it is read.
-  RunConfig rc = ResolvePreset(a.preset, PresetCase{s->task.scene.robot.type != sim::RobotSpec::Type::kPoint,
-                                                    !a.no_demos});
-  if (rc.scale_steps_with_visits) {
-    // Arm, four disks in order (seed 1, 50 trials): 150k steps 84 %, 200k
-    // 80 %, 300k 94 %: each visit beyond two gets the budget once more.
-    const int visits = ProgressSteps(*s->automaton);
-    if (visits > 3) rc.train.total_steps *= visits - 2;
-  }
-  if (a.steps != -1) {
-    if (a.steps < 1) throw InputError("error: --steps " + std::to_string(a.steps) + ": expected at least 1 env step");
-    rc.train.total_steps = a.steps;
-  }
-  if (a.n_demos > 0) rc.num_demos = a.n_demos;
-  if (!a.config.empty()) {
-    YAML::Node y = ReadYaml(a.config);  // a missing file or a directory: named as such
-    // config.yaml's lines that the command line sets, or that report
-    // rather than choose: refused by name, never silently ignored.
-    ApplyConfig(y, a.config, &rc, nullptr,
-                {{"task", "the task is --task"},
-                 {"env", "the world is --env (or the task file's env:)"},
-                 {"reward", "the reward is --reward"},
-                 {"preset", "the preset is --preset"},
-                 {"seed", "the seed is --seed"},
-                 {"demos", "demonstrations are --demos, --no-demos or --num-demos"},
-                 {"hidden", "the network sizes are fixed at [100, 100, 100]"},
-                 {"demo_transitions", "it reports how many demonstration transitions the run had"},
-                 {"formula", "the formula is the task file's"},
-                 {"scene", "the scene is the task file's"},
-                 {"predicates", "the predicates are the task file's"}});
-  }
+  RunRequest request;
+  request.preset = a.preset;
+  request.demos = !a.no_demos;
+  request.steps = a.steps;
+  request.num_demos = a.n_demos;
+  request.config = a.config;
+  RunConfig rc = ResolveRunConfig(s->task, *s->automaton, request);
   learn::TrainConfig c = rc.train;
   c.seed = a.seed;
   const int n_demos = rc.num_demos;
@@ -323,15 +302,12 @@ void RunTrain(const TrainArgs& a) {
   }
   // The resolved configuration and the automaton, beside the results.
   const std::string scene_yaml = SceneYaml(s->task.scene);
-  std::ostringstream cfg;
-  cfg << "task: " << fs::absolute(a.task).lexically_normal().string() << "\nenv: " << s->env_name
-      << "\nreward: " << a.reward << "\npreset: " << c.preset << "\nseed: " << c.seed
-      << "\ndemos: " << (a.no_demos ? "none" : a.demos.empty() ? "generated " + std::to_string(n_demos) : a.demos)
-      << "\ndemo_transitions: " << demos.size() << "\nhidden: [100, 100, 100]\n";
+  RunIdentity id = Identity(*s, a.task, c.preset, c.seed);
+  id.demos = a.no_demos ? "none" : a.demos.empty() ? "generated " + std::to_string(n_demos) : a.demos;
+  id.demo_transitions = static_cast<long long>(demos.size());
   RunConfig resolved = rc;
   resolved.train = c;
-  cfg << ConfigLines(resolved) << "formula: \"" << s->task.formula().ToString() << "\"\n"
-      << "predicates: " << PredicatesJson(*s->task.predicates) << "\nscene: " << SceneHash(scene_yaml) << "\n";
+  const std::string cfg = ConfigYaml(id, resolved);
   if (a.resume) {
     std::string saved;
     try {
@@ -339,16 +315,15 @@ void RunTrain(const TrainArgs& a) {
     } catch (const InputError&) {
       throw InputError("error: --resume: " + a.out + " has no config.yaml (nothing to resume)");
     }
-    if (saved != cfg.str()) {
-      std::istringstream x(saved), y(cfg.str());
-      std::string lx, ly;
-      while (std::getline(x, lx) && std::getline(y, ly) && lx == ly) {
-      }
-      throw InputError("error: --resume: the run in " + a.out + " was started with '" + lx + "', now '" + ly +
-                       "': pass the same options (or start a new --out)");
+    std::vector<std::string> diff = ConfigDifferences(saved, cfg);
+    if (!diff.empty()) {
+      std::string list;
+      for (const std::string& d : diff) list += "\n  " + d;
+      throw InputError("error: --resume: the run in " + a.out + " was made otherwise; pass the options it was " +
+                       "made with (or start a new --out):" + list);
     }
   }
-  WriteFileAtomic((out / "config.yaml").string(), cfg.str());
+  WriteFileAtomic((out / "config.yaml").string(), cfg);
   WriteFileAtomic((out / "scene.yaml").string(), scene_yaml);
   WriteFileAtomic((out / "automaton.dot").string(), fsa::ToDot(*s->automaton));
   WriteFileAtomic((out / "automaton.json").string(), fsa::ToJson(*s->automaton));
@@ -385,7 +360,7 @@ void RunTrain(const TrainArgs& a) {
   meta.obs_size = s->mdp->observation_size();
   meta.action_size = s->mdp->action_size();
   meta.action_limit = s->mdp->action_limit();
-  meta.config = cfg.str();
+  meta.config = cfg;
   meta.scene = scene_yaml;
   long long next_video = a.video_every > 0 ? (trainer.env_steps() / a.video_every + 1) * a.video_every : 0;
   if (a.video_every > 0 && !a.resume) next_video = a.video_every;

@@ -1,6 +1,7 @@
 #include "app/task/run_config.h"
 
 #include <climits>
+#include <cstdio>
 #include <cmath>
 #include <cstdlib>
 #include <functional>
@@ -367,6 +368,87 @@ std::string ShowPreset(const std::string& name, const std::string& path) {
     row(k.name, ConfigValue(cs[0], k.name), ConfigValue(cs[1], k.name), ConfigValue(cs[2], k.name),
         ConfigValue(cs[3], k.name), k.help + " (" + k.expected + ")");
   return o.str();
+}
+
+RunConfig ResolveRunConfig(const Task& task, const fsa::Automaton& automaton, const RunRequest& r) {
+  RunConfig rc =
+      ResolvePreset(r.preset, PresetCase{task.scene.robot.type != sim::RobotSpec::Type::kPoint, r.demos});
+  if (rc.scale_steps_with_visits) {
+    // Arm, four disks in order (seed 1, 50 trials): 150k steps 84 %, 200k
+    // 80 %, 300k 94 %: each visit beyond two gets the budget once more.
+    const int visits = ProgressSteps(automaton);
+    if (visits > 3) rc.train.total_steps *= visits - 2;
+  }
+  if (r.steps != -1) {
+    if (r.steps < 1)
+      throw InputError("error: --steps " + std::to_string(r.steps) + ": expected at least 1 env step");
+    rc.train.total_steps = r.steps;
+  }
+  if (r.num_demos > 0) rc.num_demos = r.num_demos;
+  if (!r.config.empty()) {
+    YAML::Node y = ReadYaml(r.config);  // a missing file or a directory: named as such
+    ApplyConfig(y, r.config, &rc, nullptr,
+                {{"task", "the task is --task"},
+                 {"env", "the world is --env (or the task file's env:)"},
+                 {"reward", "the reward is --reward"},
+                 {"preset", "the preset is --preset"},
+                 {"seed", "the seed is --seed"},
+                 {"demos", "demonstrations are --demos, --no-demos or --num-demos"},
+                 {"hidden", "the network sizes are fixed at [100, 100, 100]"},
+                 {"demo_transitions", "it reports how many demonstration transitions the run had"},
+                 {"formula", "the formula is the task file's"},
+                 {"scene", "the scene is the task file's"},
+                 {"predicates", "the predicates are the task file's"}});
+  }
+  return rc;
+}
+
+std::string ConfigYaml(const RunIdentity& id, const RunConfig& c) {
+  std::ostringstream o;
+  o << "task: " << id.task_path << "\nenv: " << id.env << "\nreward: " << id.reward << "\npreset: " << id.preset
+    << "\nseed: " << id.seed << "\ndemos: " << id.demos << "\ndemo_transitions: " << id.demo_transitions
+    << "\nhidden: [100, 100, 100]\n"
+    << ConfigLines(c) << "formula: \"" << id.formula << "\"\npredicates: " << id.predicates
+    << "\nscene: " << id.scene_hash << "\n";
+  return o.str();
+}
+
+std::vector<std::string> ConfigDifferences(const std::string& saved, const std::string& now,
+                                           const std::set<std::string>& ignore) {
+  auto lines = [](const std::string& text) {
+    std::vector<std::pair<std::string, std::string>> out;
+    std::istringstream in(text);
+    std::string line;
+    while (std::getline(in, line)) {
+      size_t colon = line.find(": ");
+      if (colon == std::string::npos) colon = line.size();
+      out.emplace_back(line.substr(0, colon), colon < line.size() ? line.substr(colon + 2) : "");
+    }
+    return out;
+  };
+  auto a = lines(saved), b = lines(now);
+  std::map<std::string, std::string> av(a.begin(), a.end());
+  std::vector<std::string> diff;
+  std::set<std::string> seen;
+  for (const auto& [k, v] : b) {
+    seen.insert(k);
+    if (ignore.count(k)) continue;
+    auto it = av.find(k);
+    if (it == av.end()) diff.push_back(k + ": not recorded, now " + v);
+    else if (it->second != v) diff.push_back(k + ": " + it->second + ", now " + v);
+  }
+  for (const auto& [k, v] : a)
+    if (!seen.count(k) && !ignore.count(k)) diff.push_back(k + ": " + v + ", now not an option");
+  return diff;
+}
+
+std::string SceneHash(const std::string& yaml) {
+  std::string body = yaml.substr(yaml.find('\n') + 1);
+  uint64_t h = 1469598103934665603ULL;
+  for (unsigned char ch : body) h = (h ^ ch) * 1099511628211ULL;
+  char b[24];
+  std::snprintf(b, sizeof b, "%016llx", static_cast<unsigned long long>(h));
+  return b;
 }
 
 }  // namespace agrl::app

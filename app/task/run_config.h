@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "app/task/task.h"
+#include "fsa/automaton.h"
 #include "learn/env.h"
 #include "learn/trainer.h"
 #include "sim/demonstrator.h"
@@ -73,5 +75,40 @@ std::vector<std::string> PresetNames(const std::string& path = "");
 /// `agrl train --show-preset NAME`: every key, its value in each case, and
 /// what it means.
 std::string ShowPreset(const std::string& name, const std::string& path = "");
+
+/// What `agrl train` is asked for, beside the task.
+struct RunRequest {
+  std::string preset = "fast";
+  bool demos = true;
+  long long steps = -1;    ///< --steps (-1: the preset's)
+  int num_demos = 0;       ///< --num-demos (0: the preset's)
+  std::string config;      ///< --config file (empty: none)
+};
+
+/// The run's options: the preset for the task's robot kind and the
+/// request's demonstrations, the visits scaling, --steps, --num-demos, then
+/// the --config file (config.yaml's lines that choose nothing are refused
+/// by name).
+RunConfig ResolveRunConfig(const Task& task, const fsa::Automaton& automaton, const RunRequest& request);
+
+/// What a run is, beside its options: config.yaml's other lines.
+struct RunIdentity {
+  std::string task_path, env, reward, preset, demos;
+  unsigned long long seed = 0;
+  long long demo_transitions = 0;
+  std::string formula, predicates, scene_hash;
+};
+
+/// config.yaml: the identity lines, then every option.
+std::string ConfigYaml(const RunIdentity& id, const RunConfig& c);
+
+/// The keys whose lines differ between two config.yaml texts, as
+/// "key: A, now B" (keys in `ignore` skipped).
+std::vector<std::string> ConfigDifferences(const std::string& saved, const std::string& now,
+                                           const std::set<std::string>& ignore = {});
+
+/// A short fingerprint of a resolved scene's YAML (its first line, naming
+/// the source file, left out).
+std::string SceneHash(const std::string& yaml);
 
 }  // namespace agrl::app

@@ -202,6 +202,25 @@ TEST(Experiment, EndToEndOnThePointWorld) {
   EXPECT_NE(log.find("resuming"), std::string::npos);
   EXPECT_EQ(log.find("steps to finish 0,"), std::string::npos) << log;  // the last evaluation, not an empty one
   EXPECT_TRUE(fs::exists(out / "runs" / runs[1] / "done"));
+  // --resume with other options than the runs were made with: refused before
+  // anything runs, naming each run's file and the keys that differ.
+  {
+    std::vector<std::string> other = args;
+    auto steps = std::find(other.begin(), other.end(), "--steps");
+    ASSERT_NE(steps, other.end());
+    *(steps + 1) = "1600";
+    auto before = stamp(out / "runs" / runs[0] / "checkpoints/final.h5");
+    RunResult changed = Agrl(other);
+    EXPECT_EQ(changed.exit_code, 2) << changed.out;
+    EXPECT_NE(changed.err.find("error: --resume: 4 of the experiment's runs were made with other options"),
+              std::string::npos)
+        << changed.err;
+    EXPECT_NE(changed.err.find((out / "runs" / runs[0] / "config.yaml").string() + ":\n    total_steps: 1500, now 1600"),
+              std::string::npos)
+        << changed.err;
+    EXPECT_NE(changed.err.find("(and 1 more)"), std::string::npos) << changed.err;
+    EXPECT_EQ(stamp(out / "runs" / runs[0] / "checkpoints/final.h5"), before);
+  }
   // Without --resume an existing experiment is not overwritten.
   args.pop_back();
   RunResult refused = Agrl(args);
