@@ -307,6 +307,7 @@ void RunAll(const std::vector<RunSpec>& runs, const Preset& p, const ExperimentA
   std::map<pid_t, std::chrono::steady_clock::time_point> started;
   size_t next = 0;
   std::vector<std::string> failed;
+  bool forwarded = false;
   while (next < todo.size() || !running.empty()) {
     while (next < todo.size() && static_cast<int>(running.size()) < a.jobs && !media::Interrupted()) {
       const RunSpec* r = todo[next++];
@@ -317,6 +318,12 @@ void RunAll(const std::vector<RunSpec>& runs, const Preset& p, const ExperimentA
       started[pid] = std::chrono::steady_clock::now();
     }
     if (running.empty()) break;
+    if (media::Interrupted() && !forwarded) {
+      // A signal sent to the experiment alone (kill PID, a scheduler) also
+      // stops its runs, each at a checkpoint.
+      for (const auto& [child, run] : running) kill(child, SIGTERM);
+      forwarded = true;
+    }
     int status = 0;
     pid_t pid = waitpid(-1, &status, 0);
     if (pid < 0) {

@@ -19,6 +19,7 @@
 #include "app/task/worlds.h"
 #include "fsa/export.h"
 #include "fsa/robustness.h"
+#include "media/media.h"
 #include "sim/demo_file.h"
 #include "sim/demonstrator.h"
 
@@ -44,6 +45,8 @@ void RunGenerate(const GenerateArgs& args) {
   g.seed_base = args.seed;
   g.max_attempts = 2 * args.n + 10;
   int dropped = 0;
+  media::InstallInterruptHandler();  // SIGINT, SIGTERM, SIGHUP: stop cleanly, write nothing
+  g.stop = [] { return media::Interrupted(); };
   sim::DemoFile file = GenerateDemos(task, *world, a, g, &dropped);
   try {
     sim::WriteDemoFile(args.out, file);

@@ -274,6 +274,8 @@ void RunTrain(const TrainArgs& a) {
         // training use the state-feedback style, at a speed that finishes
         // well inside the horizon.
         DemoGeneration g;
+        media::InstallInterruptHandler();
+        g.stop = [] { return media::Interrupted(); };
         g.n = n_demos;
         g.seed_base = 500000 + a.seed * 1000;
         g.max_attempts = 3 * n_demos;

@@ -79,6 +79,11 @@ else()
 endif()
 add_dependencies(golden_test agrl)
 
+agrl_add_test(signal_test
+  SOURCES app/signal_test.cc
+  LIBS agrl_test_support)
+add_dependencies(signal_test agrl)
+
 agrl_add_test(preset_test
   SOURCES app/preset_test.cc
   LIBS agrl_test_support agrl_app_lib yaml-cpp)

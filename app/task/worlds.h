@@ -3,6 +3,7 @@
 // and the automaton-driven region chooser the demonstrator follows.
 
 #include <Eigen/Core>
+#include <functional>
 #include <memory>
 #include <random>
 #include <string>
@@ -129,6 +130,9 @@ struct DemoGeneration {
   bool require_all = true;
   sim::DemonstratorConfig config;
   DiskOrder order = DiskOrder::kRandom;
+  /// Polled between demonstrations: true stops with an InputError
+  /// ("interrupted ..."), nothing returned (e.g. after SIGINT).
+  std::function<bool()> stop;
 };
 
 /// Scripted demonstrations of the task in `world` (whose horizon does not

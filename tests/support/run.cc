@@ -4,6 +4,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
+#include <csignal>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -53,6 +55,68 @@ RunResult Run(const std::vector<std::string>& args) {
   std::remove(err_path.c_str());
   rmdir(dir.c_str());
   return r;
+}
+
+Background::Background(const std::vector<std::string>& args) {
+  dir_ = TempDir();
+  const std::string out_path = dir_ + "/out", err_path = dir_ + "/err";
+  pid_ = fork();
+  if (pid_ == 0) {
+    setpgid(0, 0);  // its own process group: a signal to it reaches no test
+    int in = open("/dev/null", O_RDONLY);
+    int out = open(out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    int err = open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(in, 0);
+    dup2(out, 1);
+    dup2(err, 2);
+    std::vector<char*> argv;
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execvp(argv[0], argv.data());
+    _exit(127);
+  }
+}
+
+Background::~Background() {
+  if (!done_ && pid_ > 0) {
+    kill(pid_, SIGKILL);
+    Wait();
+  }
+  std::remove((dir_ + "/out").c_str());
+  std::remove((dir_ + "/err").c_str());
+  rmdir(dir_.c_str());
+}
+
+void Background::Signal(int signal) {
+  if (!done_) kill(pid_, signal);
+}
+
+RunResult Background::Wait() {
+  if (done_) return result_;
+  int status = 0;
+  while (waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
+  }
+  done_ = true;
+  result_.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  result_.out = Slurp(dir_ + "/out");
+  result_.err = Slurp(dir_ + "/err");
+  return result_;
+}
+
+bool Background::WaitForStderr(const std::string& text, double seconds) {
+  for (int i = 0; i < static_cast<int>(seconds * 100); ++i) {
+    if (Slurp(dir_ + "/err").find(text) != std::string::npos) return true;
+    int status = 0;
+    if (!done_ && waitpid(pid_, &status, WNOHANG) == pid_) {
+      done_ = true;
+      result_.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+      result_.out = Slurp(dir_ + "/out");
+      result_.err = Slurp(dir_ + "/err");
+      return result_.err.find(text) != std::string::npos;
+    }
+    usleep(10000);
+  }
+  return false;
 }
 
 std::string AgrlBinary() {

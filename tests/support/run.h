@@ -15,6 +15,29 @@ struct RunResult {
 /// Runs `args` (argv[0] is the program) without a shell; no stdin.
 RunResult Run(const std::vector<std::string>& args);
 
+/// A command running in the background, its output captured.
+class Background {
+ public:
+  explicit Background(const std::vector<std::string>& args);
+  ~Background();  ///< kills it (SIGKILL) if still running
+  Background(const Background&) = delete;
+  Background& operator=(const Background&) = delete;
+  int pid() const { return pid_; }
+  /// Sends `signal`.
+  void Signal(int signal);
+  /// Waits for it to end: exit code, or 128 + the signal that ended it.
+  RunResult Wait();
+  /// Whether `text` has appeared in its stderr (polled; false after
+  /// `seconds` without it or when it ended).
+  bool WaitForStderr(const std::string& text, double seconds);
+
+ private:
+  int pid_ = -1;
+  std::string dir_;
+  bool done_ = false;
+  RunResult result_;
+};
+
 /// The agrl binary under test ($AGRL_BINARY, set by ctest).
 std::string AgrlBinary();
 /// The source tree ($AGRL_SOURCE_DIR).
