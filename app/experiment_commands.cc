@@ -4,13 +4,17 @@
 
 #include <CLI/CLI.hpp>
 #include <signal.h>
+#include <fcntl.h>
+#include <sys/statvfs.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
 #include <csignal>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -117,6 +121,32 @@ void RequireGnuplot() {
     throw InputError("error: gnuplot is not installed; the figures need it (Debian: apt-get install gnuplot-nox)");
 }
 
+// Why the figure gnuplot wrote at `path` is not whole ("" when it is): a
+// PNG ends with its IEND chunk, an SVG with </svg>; the file is synced.
+std::string FigureProblem(const std::string& path, const std::string& ext) {
+  std::string bytes;
+  try {
+    bytes = ReadFile(path);
+  } catch (const InputError&) {
+    return "gnuplot wrote nothing";
+  }
+  static const std::string iend("IEND\xae\x42\x60\x82", 8);
+  size_t end = bytes.find_last_not_of(" \n\r\t");
+  const bool whole = ext == "png" ? bytes.size() > 8 && bytes.compare(0, 4, "\x89PNG") == 0 &&
+                                        bytes.size() >= iend.size() &&
+                                        bytes.compare(bytes.size() - iend.size(), iend.size(), iend) == 0
+                                  : end != std::string::npos && end >= 5 && bytes.compare(end - 5, 6, "</svg>") == 0;
+  int fd = open(path.c_str(), O_RDONLY);
+  const bool synced = fd >= 0 && fsync(fd) == 0;
+  const int sync_errno = errno;
+  if (fd >= 0) close(fd);
+  if (whole && synced) return "";
+  struct statvfs v;
+  if (statvfs(path.c_str(), &v) == 0 && v.f_bavail == 0) return std::strerror(ENOSPC);
+  if (!synced) return std::strerror(sync_errno);
+  return "gnuplot wrote an incomplete file (" + std::to_string(bytes.size()) + " bytes)";
+}
+
 // Runs `script` (written beside the figure as <stem>.gp) for the png and svg
 // terminals; each output is written to a temporary name and renamed.
 void Gnuplot(const fs::path& stem, const std::string& body, const std::string& size) {
@@ -136,6 +166,16 @@ void Gnuplot(const fs::path& stem, const std::string& body, const std::string& s
     if (std::system(cmd.c_str()) != 0) {
       fs::remove(dir / tmp);
       throw InputError("error: gnuplot failed on " + gp + " (its messages: " + (dir / log).string() + ")");
+    }
+    // gnuplot exits 0 even when its output could not be written (a full
+    // disk leaves a truncated PNG): the figure must be whole before it
+    // replaces the previous one.
+    const std::string why = FigureProblem((dir / tmp).string(), ext);
+    if (!why.empty()) {
+      fs::remove(dir / tmp);
+      fs::remove(dir / log);
+      throw InputError("error: cannot write " + (dir / (name + "." + ext)).string() + ": " + why +
+                       "; the previous figure, if any, is unchanged");
     }
     fs::rename(dir / tmp, dir / (name + "." + ext));
     fs::remove(dir / log);

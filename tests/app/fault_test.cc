@@ -139,6 +139,58 @@ TEST_F(Faults, VideoPngAndCsv) {
   Expect(rollout, "e.csv.tmp.", csv, {0});
 }
 
+// Figures are written by gnuplot, which the shim cannot reach (glibc's
+// stdio does not call the interposed write) and which exits 0 after a
+// failed write: a real full disk, a small tmpfs, where the test may mount
+// one (root).
+TEST(FullDisk, FiguresAreWholeOrNotReplaced) {
+  const fs::path dir = testing::TempDir();
+  const fs::path mnt = dir / "mnt";
+  fs::create_directories(mnt);
+  if (geteuid() != 0 || testing::Run({"mount", "-t", "tmpfs", "-o", "size=256k", "tmpfs", mnt.string()}).exit_code != 0) {
+    fs::remove_all(dir);
+    GTEST_SKIP() << "cannot mount a tmpfs here (needs root)";
+  }
+  struct Unmount {
+    fs::path dir, mnt;
+    ~Unmount() {
+      testing::Run({"umount", mnt.string()});
+      fs::remove_all(dir);
+    }
+  } unmount{dir, mnt};
+  const fs::path run = dir / "run";
+  ASSERT_EQ(Agrl({"train", "--task", Src("assets/tasks/task1.yaml"), "--env", "point", "--steps", "1000", "--out",
+                  run.string()})
+                .exit_code,
+            0);
+  const fs::path fig = mnt / "f.png";
+  ASSERT_EQ(Agrl({"plot", run.string(), "--out", fig.string()}).exit_code, 0);
+  const std::string png = Slurp(fig), svg = Slurp(mnt / "f.svg");
+  for (int free_kib : {0, 4, 12, 20}) {  // the PNG is 25 KiB
+    SCOPED_TRACE(std::to_string(free_kib) + " KiB free");
+    fs::remove(mnt / "filler");
+    RunResult df = testing::Run({"df", "-k", "--output=avail", mnt.string()});
+    long avail = std::stol(df.out.substr(df.out.find('\n') + 1));
+    if (avail > free_kib)
+      testing::Run({"dd", "if=/dev/zero", "of=" + (mnt / "filler").string(), "bs=1k",
+                    "count=" + std::to_string(avail - free_kib)});
+    RunResult r = Agrl({"plot", run.string(), "--out", fig.string()});
+    EXPECT_NE(r.exit_code, 0) << r.out;
+    EXPECT_LT(r.exit_code, 128) << r.err;
+    EXPECT_NE(r.err.find("No space left on device"), std::string::npos) << r.err;
+    EXPECT_EQ(Fingerprint(Slurp(fig)), Fingerprint(png));
+    EXPECT_EQ(Fingerprint(Slurp(mnt / "f.svg")), Fingerprint(svg));
+    EXPECT_EQ(TempFiles(mnt), 0);
+    // Every other output refuses the same way.
+    RunResult render = Agrl({"render", "--task", Src("assets/tasks/task1.yaml"), "--env", "point", "--size",
+                             "640x480", "--out", (mnt / "r.png").string()});
+    EXPECT_NE(render.exit_code, 0);
+    EXPECT_LT(render.exit_code, 128);
+    EXPECT_NE(render.err.find("No space left on device"), std::string::npos) << render.err;
+    EXPECT_FALSE(fs::exists(mnt / "r.png"));
+  }
+}
+
 }  // namespace
 }  // namespace agrl
 
