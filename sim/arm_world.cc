@@ -9,6 +9,7 @@
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 #include <BulletDynamics/Featherstone/btMultiBodyJointMotor.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
+#include <Eigen/Eigenvalues>
 
 #include <algorithm>
 #include <cmath>
@@ -213,7 +214,25 @@ class ArmWorld final : public World {
     btQuaternion r = com.getRotation();
     t.linear() = Eigen::Quaterniond(r.w(), r.x(), r.y(), r.z()).toRotationMatrix();
     t.translation() = Eigen::Vector3d(com.getOrigin().x(), com.getOrigin().y(), com.getOrigin().z());
-    return t * Eigen::Translation3d(-Com(link));
+    if (!rotated_[static_cast<size_t>(link)]) return t * Eigen::Translation3d(-Com(link));
+    return t * BodyFrame(link).inverse();
+  }
+
+  std::vector<Eigen::Matrix3d> PhysicsInertias() const override {
+    std::vector<Eigen::Matrix3d> out;
+    for (size_t l = 0; l < model_.links.size(); ++l) {
+      int j = model_.links[l].parent_joint;
+      if (j < 0) {
+        out.push_back(Eigen::Matrix3d::Zero());  // the fixed base: no dynamics
+        continue;
+      }
+      const btTransform& w = mb_->getLink(j).m_cachedWorldTransform;
+      btQuaternion r = w.getRotation();
+      Eigen::Matrix3d R = Eigen::Quaterniond(r.w(), r.x(), r.y(), r.z()).toRotationMatrix();
+      const btVector3& d = mb_->getLink(j).m_inertiaLocal;
+      out.push_back(R * Eigen::Vector3d(d.x(), d.y(), d.z()).asDiagonal() * R.transpose());
+    }
+    return out;
   }
 
   const Eigen::VectorXd& joint_velocities() const { return qd_; }
@@ -221,6 +240,40 @@ class ArmWorld final : public World {
  private:
   Eigen::Vector3d Com(int link) const {
     return model_.links[link].mass > 0 ? model_.links[link].com : Eigen::Vector3d::Zero();
+  }
+
+  // Bullet's frame of a link: at its centre of mass, along the principal
+  // axes of its inertia (Bullet takes a diagonal inertia); the link's own
+  // axes when its inertia is already diagonal there (rotated_ false).
+  Eigen::Isometry3d BodyFrame(int link) const {
+    Eigen::Isometry3d f = Eigen::Isometry3d::Identity();
+    f.translation() = Com(link);
+    f.linear() = principal_[static_cast<size_t>(link)];
+    return f;
+  }
+
+  // The principal axes (a rotation, columns the axes) and moments of each
+  // link's inertia about its COM.
+  void PrincipalAxes() {
+    const size_t n = model_.links.size();
+    principal_.assign(n, Eigen::Matrix3d::Identity());
+    moments_.assign(n, Eigen::Vector3d::Constant(1e-6));
+    rotated_.assign(n, false);
+    for (size_t l = 0; l < n; ++l) {
+      const Link& k = model_.links[l];
+      if (k.mass <= 0) continue;
+      const Eigen::Matrix3d& I = k.inertia;
+      if (I(0, 1) == 0 && I(0, 2) == 0 && I(1, 2) == 0 && I(1, 0) == 0 && I(2, 0) == 0 && I(2, 1) == 0) {
+        moments_[l] = I.diagonal();
+        continue;
+      }
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(0.5 * (I + I.transpose()));
+      Eigen::Matrix3d P = eig.eigenvectors();
+      if (P.determinant() < 0) P.col(2) = -P.col(2);  // a rotation
+      principal_[l] = P;
+      moments_[l] = eig.eigenvalues();
+      rotated_[l] = true;
+    }
   }
 
   bool LinksAboveTable() const {
@@ -305,27 +358,39 @@ class ArmWorld final : public World {
     mb_ = std::make_unique<btMultiBody>(n, std::max(root.mass, 1e-3), btVector3(1e-4, 1e-4, 1e-4),
                                         /*fixedBase=*/true, /*canSleep=*/false);
     // Bullet's base frame is the root link's centre of mass.
+    PrincipalAxes();
+    rotated_[static_cast<size_t>(model_.root)] = false;  // the fixed base has no dynamics: its COM frame
+    principal_[static_cast<size_t>(model_.root)].setIdentity();
     mb_->setBaseWorldTransform(BtT(config_.base * Eigen::Translation3d(Com(model_.root))));
     link_of_dof_.assign(model_.num_dofs, -1);
     for (int i = 0; i < n; ++i) {
       const Joint& j = model_.joints[i];
       const Link& child = model_.links[j.child];
       double mass = child.mass > 0 ? child.mass : 1e-3;
-      Eigen::Vector3d inertia = Eigen::Vector3d::Constant(1e-6);
-      if (child.mass > 0) inertia = child.inertia.diagonal();
-      inertia = inertia.cwiseMax(1e-6);
+      Eigen::Vector3d inertia = moments_[static_cast<size_t>(j.child)].cwiseMax(1e-6);
       btQuaternion rot_parent_to_this = BtQ(j.origin.linear().transpose());
       btVector3 parent_com_to_pivot = Bt(j.origin.translation() - Com(j.parent));
       btVector3 pivot_to_com = Bt(Com(j.child));
+      Eigen::Vector3d axis = j.axis;
+      if (rotated_[static_cast<size_t>(j.parent)] || rotated_[static_cast<size_t>(j.child)]) {
+        // Bullet's frames are the links' principal-axes frames: the joint's
+        // rotation, offsets and axis expressed in them.
+        const Eigen::Matrix3d& Pp = principal_[static_cast<size_t>(j.parent)];
+        const Eigen::Matrix3d& Pc = principal_[static_cast<size_t>(j.child)];
+        rot_parent_to_this = BtQ(Pc.transpose() * j.origin.linear().transpose() * Pp);
+        parent_com_to_pivot = Bt(Pp.transpose() * (j.origin.translation() - Com(j.parent)));
+        pivot_to_com = Bt(Pc.transpose() * Com(j.child));
+        axis = Pc.transpose() * j.axis;
+      }
       int parent = model_.links[j.parent].parent_joint;  // -1 for the base
       switch (j.type) {
         case JointType::kRevolute:
         case JointType::kContinuous:
-          mb_->setupRevolute(i, mass, Bt(inertia), parent, rot_parent_to_this, Bt(j.axis),
+          mb_->setupRevolute(i, mass, Bt(inertia), parent, rot_parent_to_this, Bt(axis),
                              parent_com_to_pivot, pivot_to_com, true);
           break;
         case JointType::kPrismatic:
-          mb_->setupPrismatic(i, mass, Bt(inertia), parent, rot_parent_to_this, Bt(j.axis),
+          mb_->setupPrismatic(i, mass, Bt(inertia), parent, rot_parent_to_this, Bt(axis),
                               parent_com_to_pivot, pivot_to_com, true);
           break;
         case JointType::kFixed:
@@ -364,7 +429,8 @@ class ArmWorld final : public World {
           }
         }
         // Shapes are placed relative to the link's COM frame.
-        Eigen::Isometry3d local = Eigen::Translation3d(-Com(link)) * s.origin;
+        Eigen::Isometry3d local = rotated_[static_cast<size_t>(link)] ? BodyFrame(link).inverse() * s.origin
+                                                                      : Eigen::Translation3d(-Com(link)) * s.origin;
         compound->addChildShape(BtT(local), shape.get());
         shapes_.push_back(std::move(shape));
       }
@@ -463,6 +529,9 @@ class ArmWorld final : public World {
   std::vector<std::unique_ptr<btCollisionShape>> shapes_;
   std::unique_ptr<btMultiBody> mb_;
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders_;
+  std::vector<Eigen::Matrix3d> principal_;  // by link: Bullet's frame's axes in the link's
+  std::vector<Eigen::Vector3d> moments_;    // by link: principal moments of inertia
+  std::vector<bool> rotated_;               // by link: principal_ is not the identity
   std::vector<std::unique_ptr<btMultiBodyJointMotor>> motors_;
   std::vector<int> link_of_dof_;
   std::vector<int> mimic_links_;   // Bullet links (= joint indices) of mimic joints

@@ -89,6 +89,9 @@ class World {
   /// The physics engine's own link poses (link -> world), to check the
   /// model's kinematics against; empty for the point world.
   virtual std::vector<Eigen::Isometry3d> PhysicsLinkPoses() const { return {}; }
+  /// The physics engine's inertia tensor of each link about its centre of
+  /// mass, in world axes (zero for the fixed base); empty for the point world.
+  virtual std::vector<Eigen::Matrix3d> PhysicsInertias() const { return {}; }
 
   /// Seconds per control step.
   virtual double control_period() const = 0;

@@ -1,7 +1,9 @@
 // A deterministic stand-in for libFuzzer so every build runs the fuzz target:
 // seeds from a corpus directory, then byte-level mutations (insert, delete,
-// replace with bytes and tokens of the grammar, splice) for --runs inputs.
+// replace with bytes and tokens of the grammar, splice) for --runs inputs,
+// or until --seconds have passed (for long runs by hand, e.g. under ASan).
 
+#include <chrono>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -16,12 +18,16 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size);
 
 int main(int argc, char** argv) {
   long runs = 10000;
+  double seconds = 0;
   uint64_t seed = 1;
   std::vector<std::string> corpus;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
     if (a == "--runs" && i + 1 < argc) {
       runs = std::stol(argv[++i]);
+    } else if (a == "--seconds" && i + 1 < argc) {
+      seconds = std::stod(argv[++i]);
+      runs = -1;
     } else if (a == "--seed" && i + 1 < argc) {
       seed = std::stoull(argv[++i]);
     } else {
@@ -40,7 +46,12 @@ int main(int argc, char** argv) {
   std::mt19937_64 rng(seed);
   for (const std::string& s : corpus)
     LLVMFuzzerTestOneInput(reinterpret_cast<const uint8_t*>(s.data()), s.size());
-  for (long r = 0; r < runs; ++r) {
+  const auto t0 = std::chrono::steady_clock::now();
+  long r = 0;
+  for (; runs < 0 || r < runs; ++r) {
+    if (runs < 0 && r % 256 == 0 &&
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > seconds)
+      break;
     std::string s = corpus[rng() % corpus.size()];
     int edits = 1 + static_cast<int>(rng() % 4);
     for (int e = 0; e < edits; ++e) {
@@ -61,6 +72,6 @@ int main(int argc, char** argv) {
     LLVMFuzzerTestOneInput(reinterpret_cast<const uint8_t*>(s.data()), s.size());
     if (rng() % 64 == 0) corpus.push_back(s);  // grow the pool a little
   }
-  std::printf("parse_fuzz_driver: %ld inputs, no failures\n", runs + static_cast<long>(0));
+  std::printf("%s: %ld inputs (%zu in the corpus at the end), no failures\n", argv[0], r, corpus.size());
   return 0;
 }

@@ -121,6 +121,18 @@ TEST(Loader, BulletAgreesWithTheModelWithARootInertialOffsetAndMimics) {
         << w->model()->links[l].name;
     EXPECT_LT((bullet[l].linear() - fk[l].linear()).norm(), 1e-9) << w->model()->links[l].name;
   }
+  // Products of inertia are kept: Bullet's diagonal inertia along the
+  // principal axes is the URDF's full tensor (here in world axes).
+  std::vector<Eigen::Matrix3d> inertia = w->PhysicsInertias();
+  ASSERT_EQ(inertia.size(), fk.size());
+  for (size_t l = 0; l < fk.size(); ++l) {
+    const Link& k = w->model()->links[l];
+    if (k.parent_joint < 0 || k.mass <= 0) continue;
+    Eigen::Matrix3d want = fk[l].linear() * k.inertia * fk[l].linear().transpose();
+    EXPECT_LT((inertia[l] - want).norm(), 1e-12 + 1e-9 * want.norm()) << k.name << "\n" << inertia[l] << "\n" << want;
+  }
+  const Link& arm = w->model()->links[static_cast<size_t>(w->model()->FindLink("arm"))];
+  EXPECT_GT(std::abs(arm.inertia(0, 1)), 1e-4);  // the case under test
 }
 
 }  // namespace
