@@ -44,6 +44,7 @@ class ArmWorld final : public World {
                        "' (its links: " + links + ")");
     }
     ResolveJoints();
+    ComputeReach();
     substeps_ = std::max(1, static_cast<int>(std::lround(config_.physics_hz / scene_.control_hz)));
     dt_ = 1.0 / config_.physics_hz;
     const int n = static_cast<int>(actuated_.size());
@@ -79,7 +80,7 @@ class ArmWorld final : public World {
 
   void Reset(uint64_t seed) override {
     rng_.seed(seed);
-    internal::PlaceRegions(scene_, rng_, centres_.data());
+    internal::PlaceRegions(scene_, rng_, centres_.data(), &reach_);
     std::uniform_real_distribution<double> u(-config_.start_spread, config_.start_spread);
     q_ = home_full_;
     for (int attempt = 0;; ++attempt) {
@@ -127,9 +128,9 @@ class ArmWorld final : public World {
         motors_[i]->setVelocityTarget(v, 1.0);
       }
       world_->stepSimulation(dt_, 0, dt_);
-      if (!mimic_links_.empty()) HoldMimics();
       // The motors' iterative solve can overshoot a limit by a milliradian:
-      // hold every joint inside its limits (a hard stop).
+      // hold every joint inside its limits (a hard stop), then the mimic
+      // joints at their leaders' positions.
       for (int i = 0; i < nd; ++i) {
         const Joint& j = model_.joints[model_.dof_joint[i]];
         double q = mb_->getJointPos(link_of_dof_[i]);
@@ -138,6 +139,7 @@ class ArmWorld final : public World {
           mb_->setJointVel(link_of_dof_[i], 0.0);
         }
       }
+      if (!mimic_links_.empty()) HoldMimics();
     }
     ReadBulletState();
     ++step_;
@@ -330,6 +332,44 @@ class ArmWorld final : public World {
                          std::to_string(j.lower) + ", " + std::to_string(j.upper) + "] of joint " + j.name);
       home_[i] = h;
       home_full_[actuated_[i]] = h;
+    }
+  }
+
+  // A bound on where the tip can be: within the summed lengths of the links
+  // from the first actuated joint to the tip (and the prismatic joints'
+  // travel) of that joint's pivot. Fixed regions beyond it are refused here.
+  void ComputeReach() {
+    std::vector<int> chain;  // joints from the tip up to the first actuated one
+    int first = -1;
+    for (int l = tip_; model_.links[l].parent_joint >= 0; l = model_.joints[model_.links[l].parent_joint].parent) {
+      const int j = model_.links[l].parent_joint;
+      chain.push_back(j);
+      if (model_.joints[j].dof >= 0 &&
+          std::find(actuated_.begin(), actuated_.end(), model_.joints[j].dof) != actuated_.end())
+        first = static_cast<int>(chain.size()) - 1;
+    }
+    chain.resize(static_cast<size_t>(first + 1));
+    double r = config_.tip_offset.norm();
+    for (int k = 0; k < first; ++k) {  // the joints below the first: their offsets from the one above
+      const Joint& j = model_.joints[chain[static_cast<size_t>(k)]];
+      r += j.origin.translation().norm();
+      if (j.type == JointType::kPrismatic) r += std::max(std::abs(j.lower), std::abs(j.upper));
+    }
+    const Joint& j0 = model_.joints[chain[static_cast<size_t>(first)]];
+    if (j0.type == JointType::kPrismatic) r += std::max(std::abs(j0.lower), std::abs(j0.upper));
+    std::vector<Eigen::Isometry3d> poses;
+    ForwardKinematics(model_, home_full_.data(), config_.base, &poses);
+    reach_.centre = poses[static_cast<size_t>(j0.parent)] * j0.origin.translation();
+    reach_.radius = r;
+    reach_.joint = j0.name;
+    for (const RegionSpec& g : scene_.regions) {
+      if (g.sampled) continue;
+      const double d = (g.at - reach_.centre).norm();
+      if (d <= reach_.radius) continue;
+      char b[160];
+      std::snprintf(b, sizeof b, "is %.3g m from joint %s, beyond the robot's reach of %.3g m", d, j0.name.c_str(),
+                    reach_.radius);
+      throw SceneError(scene_.source + ": error: region '" + g.name + "' " + b + ": move it closer");
     }
   }
 
@@ -532,6 +572,7 @@ class ArmWorld final : public World {
   std::vector<Eigen::Matrix3d> principal_;  // by link: Bullet's frame's axes in the link's
   std::vector<Eigen::Vector3d> moments_;    // by link: principal moments of inertia
   std::vector<bool> rotated_;               // by link: principal_ is not the identity
+  internal::Reach reach_;
   std::vector<std::unique_ptr<btMultiBodyJointMotor>> motors_;
   std::vector<int> link_of_dof_;
   std::vector<int> mimic_links_;   // Bullet links (= joint indices) of mimic joints

@@ -79,22 +79,35 @@ std::vector<std::string> SceneFeatureNames(const SceneSpec& scene, int num_joint
 
 namespace internal {
 
-void PlaceRegions(const SceneSpec& scene, std::mt19937_64& rng, Eigen::Vector3d* centres) {
+void PlaceRegions(const SceneSpec& scene, std::mt19937_64& rng, Eigen::Vector3d* centres, const Reach* reach) {
   const int n = static_cast<int>(scene.regions.size());
   auto apart = [&](int i, int k) {
     double need = std::max(scene.min_separation,
                            scene.regions[i].BoundingRadius() + scene.regions[k].BoundingRadius());
     return !((centres[i] - centres[k]).norm() < need);
   };
+  auto reachable = [&](int i) { return reach == nullptr || (centres[i] - reach->centre).norm() <= reach->radius; };
   for (int i = 0; i < n; ++i)
     if (!scene.regions[i].sampled) centres[i] = scene.regions[i].at;
-  for (int attempt = 0;; ++attempt) {
-    if (attempt >= 100000)
+  std::vector<long> out_of_reach(static_cast<size_t>(n), 0);
+  const long kAttempts = 100000;
+  for (long attempt = 0;; ++attempt) {
+    if (attempt >= kAttempts) {
+      for (int i = 0; i < n; ++i)
+        if (out_of_reach[static_cast<size_t>(i)] > kAttempts / 2) {
+          char b[64];
+          std::snprintf(b, sizeof b, "%.3g m", reach->radius);
+          throw SceneError(scene.source + ": error: region '" + scene.regions[i].name + "': " +
+                           std::to_string(out_of_reach[static_cast<size_t>(i)]) + " of " +
+                           std::to_string(kAttempts) + " samples were beyond the robot's reach (" + b +
+                           " from joint " + reach->joint + "): move its sample box closer");
+        }
       throw SceneError(
           scene.source + ": error: cannot place the regions " +
           std::to_string(scene.min_separation) +
           " m apart without overlap in 100000 attempts: widen their sample boxes or lower "
           "min_separation");
+    }
     bool ok = true;
     for (int i = 0; i < n && ok; ++i) {
       const RegionSpec& r = scene.regions[i];
@@ -109,6 +122,10 @@ void PlaceRegions(const SceneSpec& scene, std::mt19937_64& rng, Eigen::Vector3d*
           centres[i].z() = uz(rng);
         } else {
           centres[i].z() = r.sample_lo.z();
+        }
+        if (!reachable(i)) {
+          ++out_of_reach[static_cast<size_t>(i)];
+          ok = false;
         }
       }
       for (int k = 0; k < i && ok; ++k)

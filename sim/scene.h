@@ -113,10 +113,19 @@ std::string DefaultPredicate(const RegionSpec& r);
 std::vector<std::string> SceneFeatureNames(const SceneSpec& scene, int num_joints);
 
 namespace internal {
+/// Where a robot can reach: within `radius` of `centre` (its first actuated
+/// joint), a bound from the lengths of the links from there to the tip.
+struct Reach {
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  double radius = 0;
+  std::string joint;  ///< the first actuated joint, for messages
+};
 /// Region centres for one reset: fixed ones as given, sampled ones drawn in
 /// file order, redrawn until no two are closer than min_separation or
-/// overlap. SceneError after many attempts.
-void PlaceRegions(const SceneSpec& scene, std::mt19937_64& rng, Eigen::Vector3d* centres);
+/// overlap and (with `reach`) each is within reach. SceneError after many
+/// attempts, naming the cause.
+void PlaceRegions(const SceneSpec& scene, std::mt19937_64& rng, Eigen::Vector3d* centres,
+                  const Reach* reach = nullptr);
 /// The features after the joints.
 void WriteRegionFeatures(const SceneSpec& scene, const Eigen::Vector3d& gripper,
                          const Eigen::Vector3d* centres, double* out);

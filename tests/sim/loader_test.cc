@@ -104,7 +104,11 @@ TEST(Loader, BulletAgreesWithTheModelWithARootInertialOffsetAndMimics) {
       Eigen::Translation3d(0.7, 0.1, 0.3) * Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ());
   s.robot.min_start_height = 0.05;
   s.robot.start_spread = 0.1;
-  s.regions.resize(1);
+  s.regions.resize(1);  // within the small robot's reach
+  s.regions[0].shape = RegionShape::kSphere;
+  s.regions[0].radius = 0.03;
+  s.regions[0].sampled = false;
+  s.regions[0].at = Eigen::Vector3d(0.85, 0.15, 0.35);
   std::unique_ptr<World> w = MakeWorld(s);
   ASSERT_EQ(w->action_size(), 3);
   w->Reset(3);
