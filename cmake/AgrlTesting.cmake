@@ -4,7 +4,12 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 function(agrl_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  # LABELS: ctest labels (default "fast"; "slow" for the end-to-end learning
+  # runs, which the sanitizer step leaves out).
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  if(NOT ARG_LABELS)
+    set(ARG_LABELS fast)
+  endif()
   add_executable(${name} ${ARG_SOURCES} ${ARG_UNPARSED_ARGUMENTS}
                  ${PROJECT_SOURCE_DIR}/tests/support/test_env.cc
                  ${PROJECT_SOURCE_DIR}/tests/support/lsan_suppressions.cc)
@@ -13,5 +18,6 @@ function(agrl_add_test name)
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   agrl_target_warnings(${name})
-  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60
+                       PROPERTIES LABELS "${ARG_LABELS}")
 endfunction()

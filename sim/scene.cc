@@ -89,11 +89,11 @@ void PlaceRegions(const SceneSpec& scene, std::mt19937_64& rng, Eigen::Vector3d*
   auto reachable = [&](int i) { return reach == nullptr || (centres[i] - reach->centre).norm() <= reach->radius; };
   for (int i = 0; i < n; ++i)
     if (!scene.regions[i].sampled) centres[i] = scene.regions[i].at;
-  std::vector<long> out_of_reach(static_cast<size_t>(n), 0);
+  std::vector<long> out_of_reach;  // filled on the first rejection: a reset allocates nothing
   const long kAttempts = 100000;
   for (long attempt = 0;; ++attempt) {
     if (attempt >= kAttempts) {
-      for (int i = 0; i < n; ++i)
+      for (int i = 0; i < n && !out_of_reach.empty(); ++i)
         if (out_of_reach[static_cast<size_t>(i)] > kAttempts / 2) {
           char b[64];
           std::snprintf(b, sizeof b, "%.3g m", reach->radius);
@@ -124,6 +124,7 @@ void PlaceRegions(const SceneSpec& scene, std::mt19937_64& rng, Eigen::Vector3d*
           centres[i].z() = r.sample_lo.z();
         }
         if (!reachable(i)) {
+          if (out_of_reach.empty()) out_of_reach.assign(static_cast<size_t>(n), 0);
           ++out_of_reach[static_cast<size_t>(i)];
           ok = false;
         }

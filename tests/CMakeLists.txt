@@ -62,7 +62,8 @@ agrl_add_test(learn_alloc_test
 
 agrl_add_test(train_test
   SOURCES app/train_test.cc
-  LIBS agrl_test_support agrl_app_lib)
+  LIBS agrl_test_support agrl_app_lib
+  LABELS slow)
 add_dependencies(train_test agrl)
 
 # The paper's numbers, bit for bit (hashes per instruction set).
@@ -81,7 +82,8 @@ add_dependencies(golden_test agrl)
 
 agrl_add_test(signal_test
   SOURCES app/signal_test.cc
-  LIBS agrl_test_support)
+  LIBS agrl_test_support
+  LABELS slow)
 add_dependencies(signal_test agrl)
 
 agrl_add_test(preset_test
@@ -127,3 +129,8 @@ target_link_libraries(input_fuzz_driver PRIVATE agrl::task)
 agrl_target_warnings(input_fuzz_driver)
 add_test(NAME app.input_fuzz_driver
          COMMAND input_fuzz_driver --runs 4000 --seed 1 ${CMAKE_CURRENT_SOURCE_DIR}/app/input_fuzz_corpus)
+
+# The plain ctest entries are fast too (the sanitizer step runs -L fast).
+set_tests_properties(fsa.parse_fuzz_driver architecture.include_rule
+                     architecture.include_rule_catches_violations app.input_fuzz_driver
+                     PROPERTIES LABELS fast)

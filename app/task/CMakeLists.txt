@@ -1,9 +1,14 @@
 # agrl::task: a task in a world. Task and scene files, worlds built from
 # scenes, the sim -> learn adapter, the automaton-guided region chooser,
-# demonstrations checked against the automaton, files written atomically.
-# The agrl commands (app/) declare options and call it.
+# demonstrations checked against the automaton, files written atomically,
+# the option table and presets, training runs and their directories,
+# experiments and figures. The agrl commands (app/) declare options and
+# call it.
 add_library(agrl_task
+  experiment.cc
   io.cc
+  recording.cc
+  training.cc
   run_config.cc
   scene_file.cc
   task.cc
@@ -11,6 +16,6 @@ add_library(agrl_task
 )
 add_library(agrl::task ALIAS agrl_task)
 target_include_directories(agrl_task PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(agrl_task PUBLIC agrl::fsa agrl::sim agrl::learn yaml-cpp)
+target_link_libraries(agrl_task PUBLIC agrl::fsa agrl::sim agrl::learn agrl::media yaml-cpp)
 target_compile_definitions(agrl_task PRIVATE AGRL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 agrl_target_warnings(agrl_task)

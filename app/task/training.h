@@ -1,12 +1,40 @@
 #pragma once
-// What `agrl experiment` and `agrl plot` need from `agrl train` runs.
+// Training runs: `agrl train` and `agrl eval` as functions, and what
+// `agrl experiment` and `agrl plot` read from run directories.
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
 #include "learn/trainer.h"
 
 namespace agrl::app {
+
+/// The options of one training run (`agrl train`).
+struct TrainArgs {
+  std::string task, env, preset = "fast", demos, reward = "fsa", out, config, show_preset;
+  bool no_demos = false, resume = false;
+  long long steps = -1, video_every = 0, stop_after = 0;
+  uint64_t seed = 0;
+  int n_demos = 0;  ///< 0: the preset's
+};
+
+/// Trains into a run directory: refuses one that holds a run unless
+/// resuming, locks it, resolves the options (presets, --config), generates
+/// demonstrations, writes config.yaml, progress.csv, checkpoints and videos.
+/// InputError for bad input, interrupts and failed writes.
+void RunTrain(const TrainArgs& a);
+
+/// The options of `agrl eval`.
+struct EvalArgs {
+  std::string run, hold_q, video;
+  int episodes = 10, video_episode = 0;
+  uint64_t seed = 0;
+  bool json = false;
+};
+
+/// Evaluates a run's final policy and prints the result (JSON with json).
+void RunEval(const EvalArgs& a);
 
 /// progress.csv's header: one row per evaluation.
 inline constexpr const char* kProgressHeader =

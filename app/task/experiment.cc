@@ -1,0 +1,716 @@
+// agrl experiment and agrl plot: the paper's comparison (tasks x methods x
+// seeds) as `agrl train` runs in parallel, then evaluations, gnuplot
+// figures, the steps-to-finish table, videos and a one-page report.
+
+#include <signal.h>
+#include <fcntl.h>
+#include <sys/statvfs.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <csignal>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <limits>
+#include <map>
+#include <set>
+#include <sstream>
+#include <yaml-cpp/yaml.h>
+
+#include "app/task/io.h"
+#include "app/task/run_config.h"
+#include "app/task/scene_file.h"
+#include "app/task/task.h"
+#include "app/task/experiment.h"
+#include "app/task/training.h"
+#include "app/task/worlds.h"
+#include "fsa/export.h"
+#include "media/media.h"
+
+namespace agrl::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The paper's Table 1 (average steps to finish; failures count as the horizon).
+struct PaperRow {
+  const char* method;
+  const char* label;
+  double task1, task2;
+  const char* reward;
+  bool demos;
+};
+constexpr PaperRow kMethods[] = {
+    {"ours", "Ours", 36.5, 34.3, "fsa", true},
+    {"ours-no-demo", "Ours without demonstration", 35.7, 34.1, "fsa", false},
+    {"shaped-demo", "Shaped reward with demonstration", 100, 93.2, "shaped", true},
+    {"shaped-no-demo", "Shaped reward without demonstration", 99.6, 95.5, "shaped", false},
+};
+const PaperRow& Method(const std::string& name) {
+  for (const PaperRow& m : kMethods)
+    if (name == m.method) return m;
+  throw InputError("error: --methods: unknown method '" + name +
+                   "' (expected ours, ours-no-demo, shaped-demo, shaped-no-demo)");
+}
+
+std::vector<std::string> SplitList(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ','))
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+// --- progress.csv --------------------------------------------------------
+
+struct Curve {
+  std::vector<double> steps, rho_mean, rho_std, success;
+};
+
+Curve ReadProgress(const std::string& path) {
+  Curve c;
+  for (const learn::ProgressRow& r : ReadProgressCsv(path, std::numeric_limits<long long>::max())) {
+    const double steps = static_cast<double>(r.env_steps);
+    if (!c.steps.empty() && c.steps.back() == steps) continue;  // a closing evaluation repeating the last one
+    c.steps.push_back(steps);
+    c.rho_mean.push_back(r.eval.robustness_mean);
+    c.rho_std.push_back(r.eval.robustness_std);
+    c.success.push_back(r.eval.success_rate);
+  }
+  return c;
+}
+
+// Seeds of one (task, method) pooled: evaluation k of every run, the mean of
+// the means, and the standard deviation over all their trajectories.
+Curve Pool(const std::vector<Curve>& runs) {
+  Curve p;
+  if (runs.empty()) return p;
+  size_t n = runs[0].steps.size();
+  for (const Curve& c : runs) n = std::min(n, c.steps.size());
+  for (size_t k = 0; k < n; ++k) {
+    double steps = 0, mean = 0, second = 0, succ = 0;
+    for (const Curve& c : runs) {
+      steps += c.steps[k];
+      mean += c.rho_mean[k];
+      second += c.rho_std[k] * c.rho_std[k] + c.rho_mean[k] * c.rho_mean[k];
+      succ += c.success[k];
+    }
+    const double r = static_cast<double>(runs.size());
+    p.steps.push_back(steps / r);
+    p.rho_mean.push_back(mean / r);
+    p.rho_std.push_back(std::sqrt(std::max(0.0, second / r - (mean / r) * (mean / r))));
+    p.success.push_back(succ / r);
+  }
+  return p;
+}
+
+// --- gnuplot ---------------------------------------------------------------
+
+void RequireGnuplot() {
+  if (std::system("gnuplot --version > /dev/null 2>&1") != 0)
+    throw InputError("error: gnuplot is not installed; the figures need it (Debian: apt-get install gnuplot-nox)");
+}
+
+// Why the figure gnuplot wrote at `path` is not whole ("" when it is): a
+// PNG ends with its IEND chunk, an SVG with </svg>; the file is synced.
+std::string FigureProblem(const std::string& path, const std::string& ext) {
+  std::string bytes;
+  try {
+    bytes = ReadFile(path);
+  } catch (const InputError&) {
+    return "gnuplot wrote nothing";
+  }
+  static const std::string iend("IEND\xae\x42\x60\x82", 8);
+  size_t end = bytes.find_last_not_of(" \n\r\t");
+  const bool whole = ext == "png" ? bytes.size() > 8 && bytes.compare(0, 4, "\x89PNG") == 0 &&
+                                        bytes.size() >= iend.size() &&
+                                        bytes.compare(bytes.size() - iend.size(), iend.size(), iend) == 0
+                                  : end != std::string::npos && end >= 5 && bytes.compare(end - 5, 6, "</svg>") == 0;
+  int fd = open(path.c_str(), O_RDONLY);
+  const bool synced = fd >= 0 && fsync(fd) == 0;
+  const int sync_errno = errno;
+  if (fd >= 0) close(fd);
+  if (whole && synced) return "";
+  struct statvfs v;
+  if (statvfs(path.c_str(), &v) == 0 && v.f_bavail == 0) return std::strerror(ENOSPC);
+  if (!synced) return std::strerror(sync_errno);
+  return "gnuplot wrote an incomplete file (" + std::to_string(bytes.size()) + " bytes)";
+}
+
+// Runs `script` (written beside the figure as <stem>.gp) for the png and svg
+// terminals; each output is written to a temporary name and renamed.
+void Gnuplot(const fs::path& stem, const std::string& body, const std::string& size) {
+  const std::string name = stem.filename().string(), gp = stem.string() + ".gp";
+  WriteFileAtomic(gp, "# Regenerate with: gnuplot " + name + ".gp  (or -e \"term='svg'; out='" + name +
+                          ".svg'\")\n"
+                          "if (!exists(\"term\")) term = 'pngcairo'\n"
+                          "if (!exists(\"out\")) out = '" + name + ".png'\n"
+                          "set terminal @term size " + size + " font 'DejaVu Sans,11'\n"
+                          "set output out\nset datafile separator ','\n" + body);
+  const fs::path dir = stem.parent_path().empty() ? fs::path(".") : stem.parent_path();
+  for (const char* ext : {"png", "svg"}) {
+    const std::string term = std::string(ext) == "png" ? "pngcairo" : "svg";
+    const std::string tmp = name + ".tmp." + ext, log = name + ".gnuplot.log";
+    const std::string cmd = "cd '" + dir.string() + "' && gnuplot -e \"term='" + term + "'; out='" + tmp + "'\" '" +
+                            name + ".gp' 2> '" + log + "'";
+    if (std::system(cmd.c_str()) != 0) {
+      fs::remove(dir / tmp);
+      throw InputError("error: gnuplot failed on " + gp + " (its messages: " + (dir / log).string() + ")");
+    }
+    // gnuplot exits 0 even when its output could not be written (a full
+    // disk leaves a truncated PNG): the figure must be whole before it
+    // replaces the previous one.
+    const std::string why = FigureProblem((dir / tmp).string(), ext);
+    if (!why.empty()) {
+      fs::remove(dir / tmp);
+      fs::remove(dir / log);
+      throw InputError("error: cannot write " + (dir / (name + "." + ext)).string() + ": " + why +
+                       "; the previous figure, if any, is unchanged");
+    }
+    fs::rename(dir / tmp, dir / (name + "." + ext));
+    fs::remove(dir / log);
+  }
+}
+
+std::string GnuplotQuote(const std::string& s) {
+  std::string o;
+  for (char c : s) o += c == '\'' ? std::string("''") : std::string(1, c);
+  return o;
+}
+
+struct Series {
+  std::string panel, label;  ///< panel: a task; label: a method
+  Curve curve;
+};
+
+// The paper's Figure 5: robustness mean +- std against env steps, one panel
+// per task, one line per method. Writes <stem>.csv, .gp, .png, .svg.
+void PlotLearningCurves(const fs::path& stem, const std::vector<Series>& series) {
+  std::ostringstream csv;
+  csv << "panel,method,env_steps,robustness_mean,robustness_std,success_rate\n";
+  std::vector<std::string> panels, labels;
+  for (const Series& s : series) {
+    if (std::find(panels.begin(), panels.end(), s.panel) == panels.end()) panels.push_back(s.panel);
+    if (std::find(labels.begin(), labels.end(), s.label) == labels.end()) labels.push_back(s.label);
+    for (size_t k = 0; k < s.curve.steps.size(); ++k)
+      csv << s.panel << "," << s.label << "," << s.curve.steps[k] << "," << s.curve.rho_mean[k] << ","
+          << s.curve.rho_std[k] << "," << s.curve.success[k] << "\n";
+  }
+  WriteFileAtomic(stem.string() + ".csv", csv.str());
+  const char* colors[] = {"#d62728", "#1f77b4", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b"};
+  std::ostringstream gp;
+  const std::string data = stem.filename().string() + ".csv";
+  gp << "set multiplot layout 1," << panels.size() << "\n"
+     << "set xlabel 'env steps'\nset ylabel 'robustness of the task formula'\nset grid\n"
+     << "set key bottom right\nset format x '%.0s%c'\nset style fill transparent solid 0.2 noborder\n";
+  for (const std::string& panel : panels) {
+    gp << "set title '" << GnuplotQuote(panel) << "'\nplot ";
+    bool first = true;
+    for (size_t m = 0; m < labels.size(); ++m) {
+      bool has = false;
+      for (const Series& s : series) has |= s.panel == panel && s.label == labels[m];
+      if (!has) continue;
+      const std::string sel = "(strcol(1) eq '" + GnuplotQuote(panel) + "' && strcol(2) eq '" +
+                              GnuplotQuote(labels[m]) + "')";
+      const char* color = colors[m % 6];
+      if (!first) gp << ", \\\n     ";
+      first = false;
+      gp << "'" << data << "' skip 1 using 3:(" << sel << " ? $4-$5 : NaN):(" << sel
+         << " ? $4+$5 : NaN) with filledcurves lc rgb '" << color << "' notitle, \\\n     '" << data
+         << "' skip 1 using 3:(" << sel << " ? $4 : NaN) with linespoints lw 2 pt 7 ps 0.5 lc rgb '" << color
+         << "' title '" << GnuplotQuote(labels[m]) << "'";
+    }
+    gp << ", \\\n     0 with lines dt 2 lc rgb '#555555' notitle\n";
+  }
+  gp << "unset multiplot\n";
+  Gnuplot(stem, gp.str(), std::to_string(560 * panels.size()) + ",420");
+}
+
+// --- runs ------------------------------------------------------------------
+
+// A task of the experiment: the paper's 1 or 2, or a task file.
+struct TaskEntry {
+  std::string key;    ///< run names and table columns: task1, task2, or the file's stem
+  std::string label;  ///< figures and tables: "Task 1", or the file's stem
+  std::string path;   ///< absolute
+  int paper = 0;      ///< 1 or 2: the paper's task (its Table 1 column); 0: none
+};
+
+struct RunSpec {
+  int task = 0;  ///< index into the experiment's tasks
+  std::string task_path, method, name;
+  int seed = 0;
+  fs::path dir;
+};
+
+
+struct Preset {
+  std::string env, train_preset, methods;
+  int seeds;
+  long long steps;
+};
+
+Preset ExperimentPreset(const std::string& name) {
+  if (name == "paper") return {"arm", "paper", "ours,ours-no-demo,shaped-demo,shaped-no-demo", 1, 1000000};
+  // 0: agrl train's budget for the env (150k steps on the arm: 16 runs in ~11 min on 2 cores).
+  return {"arm", "fast", "ours,ours-no-demo,shaped-demo,shaped-no-demo", 2, 0};
+}
+
+TaskEntry TaskOf(const std::string& t) {
+  TaskEntry e;
+  if (t == "1" || t == "2") {
+    e.key = "task" + t;
+    e.label = "Task " + t;
+    e.path = fs::absolute(AssetPath("assets/tasks/task" + t + ".yaml")).lexically_normal().string();
+    e.paper = t == "1" ? 1 : 2;
+    return e;
+  }
+  std::error_code ec;
+  if (!fs::is_regular_file(t, ec))
+    throw InputError("error: --tasks: '" + t + "' is neither 1, 2 nor a task file" +
+                     (fs::is_directory(t, ec) ? " (a directory)" : ""));
+  LoadTask(t);  // every error of the file now, before anything runs
+  e.path = fs::absolute(t).lexically_normal().string();
+  e.key = fs::path(t).stem().string();
+  e.label = e.key;
+  return e;
+}
+
+bool Finished(const RunSpec& r) { return fs::exists(r.dir / "done"); }
+
+// A run that was started and stopped (interrupted, or killed after a
+// checkpoint): `agrl train --resume` continues it.
+bool Resumable(const RunSpec& r) {
+  return fs::exists(r.dir / "config.yaml") && fs::exists(r.dir / "checkpoints" / "last.h5");
+}
+
+// Starts `agrl train` for `r` with its output in train.log (appended to when
+// resuming); returns the pid.
+pid_t StartRun(const RunSpec& r, const Preset& p) {
+  const bool resume = Resumable(r);
+  // A run killed before its first checkpoint starts again from nothing
+  // (agrl train refuses a directory that holds a run without --resume).
+  if (!resume) fs::remove_all(r.dir);
+  fs::create_directories(r.dir);
+  const PaperRow& m = Method(r.method);
+  std::vector<std::string> args = {"agrl",     "train",   "--task", r.task_path, "--env",
+                                   p.env,      "--preset", p.train_preset, "--reward", m.reward,
+                                   "--seed",   std::to_string(r.seed), "--out", r.dir.string()};
+  if (!m.demos) args.push_back("--no-demos");
+  if (resume) args.push_back("--resume");
+  if (p.steps > 0) {
+    args.push_back("--steps");
+    args.push_back(std::to_string(p.steps));
+  }
+  std::string log = (r.dir / "train.log").string();
+  std::cout.flush();
+  pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error("fork failed");
+  if (pid == 0) {
+    FILE* f = std::freopen(log.c_str(), resume ? "a" : "w", stdout);
+    if (f == nullptr || dup2(fileno(stdout), 2) < 0) _exit(127);
+    std::vector<char*> argv;
+    for (auto& s : args) argv.push_back(s.data());
+    argv.push_back(nullptr);
+    execv("/proc/self/exe", argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+void RunAll(const std::vector<RunSpec>& runs, const Preset& p, const ExperimentArgs& a) {
+  std::vector<const RunSpec*> todo;
+  for (const RunSpec& r : runs) {
+    if (Finished(r)) {
+      std::cout << "  " << r.name << ": finished earlier, skipped\n";
+      continue;
+    }
+    todo.push_back(&r);
+  }
+  std::map<pid_t, const RunSpec*> running;
+  std::map<pid_t, std::chrono::steady_clock::time_point> started;
+  size_t next = 0;
+  std::vector<std::string> failed;
+  bool forwarded = false;
+  while (next < todo.size() || !running.empty()) {
+    while (next < todo.size() && static_cast<int>(running.size()) < a.jobs && !media::Interrupted()) {
+      const RunSpec* r = todo[next++];
+      std::cout << "  " << r->name << (Resumable(*r) ? ": resuming" : ": training") << " (log: "
+                << (r->dir / "train.log").string() << ")\n";
+      pid_t pid = StartRun(*r, p);
+      running[pid] = r;
+      started[pid] = std::chrono::steady_clock::now();
+    }
+    if (running.empty()) break;
+    if (media::Interrupted() && !forwarded) {
+      // A signal sent to the experiment alone (kill PID, a scheduler) also
+      // stops its runs, each at a checkpoint.
+      for (const auto& [child, run] : running) kill(child, SIGTERM);
+      forwarded = true;
+    }
+    int status = 0;
+    pid_t pid = waitpid(-1, &status, 0);
+    if (pid < 0) {
+      if (errno == EINTR) continue;
+      break;
+    }
+    auto it = running.find(pid);
+    if (it == running.end()) continue;
+    const RunSpec* r = it->second;
+    double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - started[pid]).count();
+    running.erase(it);
+    if (WIFEXITED(status) && WEXITSTATUS(status) == 0) {
+      WriteFileAtomic((r->dir / "done").string(), "wall_seconds: " + std::to_string(secs) + "\n");
+      std::cout << "  " << r->name << ": done in " << static_cast<int>(secs) << " s\n";
+    } else if (media::Interrupted() || (WIFSIGNALED(status) && (WTERMSIG(status) == SIGINT ||
+                                                               WTERMSIG(status) == SIGTERM ||
+                                                               WTERMSIG(status) == SIGHUP))) {
+      // Stopped by a signal (the run checkpointed): not a failure.
+      std::cout << "  " << r->name << ": interrupted after " << static_cast<int>(secs)
+                << " s (its checkpoint continues it with --resume)\n";
+    } else {
+      failed.push_back(r->name);
+      std::cout << "  " << r->name << ": FAILED (see " << (r->dir / "train.log").string() << ")\n";
+    }
+  }
+  if (media::Interrupted()) throw InputError("interrupted: rerun with --resume to continue");
+  if (!failed.empty()) {
+    std::string list;
+    for (const auto& f : failed) list += (list.empty() ? "" : ", ") + f;
+    throw InputError("error: training failed for " + list + "; rerun with --resume after fixing the cause");
+  }
+}
+
+// --resume: every run that has begun must have been made with the options
+// asked for now (else the report would describe runs made otherwise).
+// Nothing runs before all of them are checked.
+void CheckRecordedRuns(const std::vector<RunSpec>& runs, const std::vector<TaskEntry>& entries, const Preset& p) {
+  struct Expected {
+    Task task;
+    std::unique_ptr<fsa::Automaton> automaton;
+  };
+  std::map<int, Expected> tasks;
+  std::string problems;
+  int bad = 0;
+  for (const RunSpec& r : runs) {
+    const fs::path saved_path = r.dir / "config.yaml";
+    if (!fs::exists(saved_path)) continue;
+    auto it = tasks.find(r.task);
+    if (it == tasks.end()) {
+      Expected e;
+      e.task = LoadTask(entries[static_cast<size_t>(r.task)].path, p.env);
+      e.automaton = std::make_unique<fsa::Automaton>(fsa::Automaton::Build(e.task.formula()));
+      it = tasks.emplace(r.task, std::move(e)).first;
+    }
+    const Expected& e = it->second;
+    const PaperRow& m = Method(r.method);
+    RunRequest q;
+    q.preset = p.train_preset;
+    q.demos = m.demos;
+    q.steps = p.steps > 0 ? p.steps : -1;
+    RunConfig rc = ResolveRunConfig(e.task, *e.automaton, q);
+    RunIdentity id;
+    id.task_path = r.task_path;
+    id.env = e.task.env;
+    id.reward = m.reward;
+    id.preset = p.train_preset;
+    id.seed = static_cast<unsigned long long>(r.seed);
+    id.demos = m.demos ? "generated " + std::to_string(rc.num_demos) : "none";
+    id.formula = e.task.formula().ToString();
+    id.predicates = PredicatesJson(*e.task.predicates);
+    id.scene_hash = SceneHash(SceneYaml(e.task.scene));
+    std::vector<std::string> diff = ConfigDifferences(ReadFile(saved_path.string()), ConfigYaml(id, rc),
+                                                      {"demo_transitions"});
+    if (diff.empty()) continue;
+    if (++bad > 3) continue;
+    problems += "\n  " + saved_path.string() + ":";
+    for (const std::string& d : diff) problems += "\n    " + d;
+  }
+  if (bad > 0)
+    throw InputError("error: --resume: " + std::to_string(bad) + " of the experiment's runs were made with other " +
+                     "options than these; rerun with the options they were made with, or choose a new --out:" +
+                     problems + (bad > 3 ? "\n  (and " + std::to_string(bad - 3) + " more)" : ""));
+}
+
+struct RunResult {
+  learn::EvalResult eval;
+  double wall_seconds = 0, steps_all = 0;  ///< steps_all: failures count as the horizon (the paper's Table 1)
+};
+
+RunResult EvaluateRun(const RunSpec& r, int episodes) {
+  const fs::path cache = r.dir / "final_eval.yaml";
+  RunResult out;
+  YAML::Node done = YAML::LoadFile((r.dir / "done").string());
+  out.wall_seconds = done["wall_seconds"] ? done["wall_seconds"].as<double>() : 0;
+  if (fs::exists(cache)) {
+    YAML::Node y = YAML::LoadFile(cache.string());
+    if (y["episodes"] && y["episodes"].as<int>() == episodes) {
+      out.eval.episodes = episodes;
+      out.eval.success_rate = y["success_rate"].as<double>();
+      out.eval.steps_to_finish_mean = y["steps_to_finish_mean"].as<double>();
+      out.eval.robustness_mean = y["robustness_mean"].as<double>();
+      out.eval.robustness_std = y["robustness_std"].as<double>();
+      out.eval.steps_all_mean = y["steps_all_mean"].as<double>();
+      return out;
+    }
+  }
+  out.eval = EvaluateRunDir(r.dir.string(), episodes, 0);
+  std::ostringstream y;
+  y << "episodes: " << episodes << "\nsuccess_rate: " << out.eval.success_rate
+    << "\nsteps_to_finish_mean: " << out.eval.steps_to_finish_mean << "\nsteps_all_mean: " << out.eval.steps_all_mean
+    << "\nrobustness_mean: " << out.eval.robustness_mean << "\nrobustness_std: " << out.eval.robustness_std << "\n";
+  WriteFileAtomic(cache.string(), y.str());
+  return out;
+}
+
+std::string Fixed(double v, int digits = 1) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.*f", digits, v);
+  return b;
+}
+
+void ExperimentImpl(ExperimentArgs a) {
+  if (a.preset != "quick" && a.preset != "paper")
+    throw InputError("error: --preset " + a.preset + ": expected quick or paper");
+  Preset p = ExperimentPreset(a.preset);
+  if (!a.env.empty()) p.env = a.env;
+  if (!a.methods.empty()) p.methods = a.methods;
+  if (a.seeds > 0) p.seeds = a.seeds;
+  if (a.steps > 0) p.steps = a.steps;
+  if (a.jobs < 1) throw InputError("error: --jobs must be at least 1");
+  RequireGnuplot();
+  // Every input checked before anything is created on disk.
+  std::vector<TaskEntry> entries;
+  std::vector<int> tasks;
+  for (const std::string& t : SplitList(a.tasks)) {
+    TaskEntry e = TaskOf(t);
+    for (const TaskEntry& o : entries)
+      if (o.key == e.key || o.path == e.path)
+        throw InputError("error: --tasks: '" + t + "' is listed twice (as " + o.key + ")");
+    tasks.push_back(static_cast<int>(entries.size()));
+    entries.push_back(e);
+  }
+  std::vector<std::string> methods = SplitList(p.methods);
+  if (tasks.empty() || methods.empty()) throw InputError("error: --tasks and --methods must not be empty");
+  for (size_t i = 0; i < methods.size(); ++i) {
+    Method(methods[i]);
+    for (size_t k = 0; k < i; ++k)
+      if (methods[k] == methods[i]) throw InputError("error: --methods: '" + methods[i] + "' is listed twice");
+  }
+  fs::path out(a.out);
+  if (!a.resume && fs::exists(out / "runs") && !fs::is_empty(out / "runs"))
+    throw InputError("error: " + a.out + " already holds runs: pass --resume to continue it, or choose a new --out");
+  std::error_code ec;
+  for (const char* d : {"runs", "figures", "videos"}) fs::create_directories(out / d, ec);
+  if (ec || access(out.c_str(), W_OK) != 0) throw InputError("error: cannot create " + a.out + ": " + ec.message());
+
+  std::vector<RunSpec> runs;
+  for (int t : tasks)
+    for (const std::string& m : methods)
+      for (int s = 0; s < p.seeds; ++s) {
+        RunSpec r;
+        r.task = t;
+        r.task_path = entries[t].path;
+        r.method = m;
+        r.seed = s;
+        r.name = entries[t].key + "-" + m + "-seed" + std::to_string(s);
+        r.dir = out / "runs" / r.name;
+        runs.push_back(r);
+      }
+  if (a.resume) CheckRecordedRuns(runs, entries, p);
+  auto t0 = std::chrono::steady_clock::now();
+  media::InstallInterruptHandler();
+  std::cout << "agrl experiment --preset " << a.preset << ": " << runs.size() << " runs on the " << p.env
+            << " world (" << tasks.size() << " tasks x " << methods.size() << " methods x " << p.seeds
+            << " seeds, " << (p.steps > 0 ? std::to_string(p.steps) : std::string("the default")) << " env steps each, " << a.jobs << " at a time)\n";
+  RunAll(runs, p, a);
+
+  // Final policies: `episodes` seeded trials each from random configurations.
+  std::cout << "evaluating the final policies (" << a.episodes << " trials each)\n";
+  std::map<std::pair<int, std::string>, std::vector<RunResult>> results;
+  std::map<std::pair<int, std::string>, std::vector<Curve>> curves;
+  for (const RunSpec& r : runs) {
+    results[{r.task, r.method}].push_back(EvaluateRun(r, a.episodes));
+    curves[{r.task, r.method}].push_back(ReadProgress((r.dir / "progress.csv").string()));
+  }
+
+  // Figures.
+  std::vector<Series> series;
+  for (int t : tasks)
+    for (const std::string& m : methods)
+      series.push_back({entries[t].label, Method(m).label, Pool(curves[{t, m}])});
+  PlotLearningCurves(out / "figures" / "learning_curves", series);
+  {
+    std::ostringstream csv;
+    csv << "method";
+    for (int t : tasks) csv << "," << entries[t].key << "_success_rate," << entries[t].key << "_success_std";
+    csv << "\n";
+    for (const std::string& m : methods) {
+      csv << Method(m).label;
+      for (int t : tasks) {
+        const auto& rs = results[{t, m}];
+        double mean = 0, sq = 0;
+        for (const auto& r : rs) mean += r.eval.success_rate, sq += r.eval.success_rate * r.eval.success_rate;
+        mean /= rs.size();
+        csv << "," << mean << "," << std::sqrt(std::max(0.0, sq / rs.size() - mean * mean));
+      }
+      csv << "\n";
+    }
+    WriteFileAtomic((out / "figures" / "success_rate.csv").string(), csv.str());
+    std::ostringstream gp;
+    gp << "set style data histogram\nset style histogram errorbars gap 1 lw 1\n"
+       << "set style fill solid 0.8 border -1\nset yrange [0:1.05]\nset ylabel 'success rate (final policy)'\n"
+       << "set grid ytics\nset key top right\nset xtics rotate by 20 right nomirror\nset bmargin 7\nset rmargin 3\n";
+    gp << "plot ";
+    const char* colors[] = {"#d62728", "#1f77b4", "#2ca02c", "#9467bd"};
+    for (size_t k = 0; k < tasks.size(); ++k) {
+      if (k) gp << ", \\\n     ";
+      gp << "'success_rate.csv' skip 1 using " << 2 + 2 * k << ":" << 3 + 2 * k << (k == 0 ? ":xtic(1)" : "")
+         << " title '" << entries[tasks[k]].label << "' lc rgb '" << colors[k % 4] << "'";
+    }
+    gp << "\n";
+    Gnuplot(out / "figures" / "success_rate", gp.str(), "760,420");
+  }
+
+  // Table 1.
+  std::ostringstream md, csv;
+  csv << "method";
+  md << "| Method |";
+  std::string rule = "|---|";
+  for (int t : tasks) {
+    const std::string& k = entries[t].key;
+    const std::string& l = entries[t].label;
+    csv << "," << k << "_steps," << k << "_steps_paper," << k << "_success_rate";
+    md << " " << l << ": steps (ours) | " << l << ": steps (paper) | " << l << ": success |";
+    rule += "---:|---:|---:|";
+  }
+  csv << "\n";
+  md << "\n" << rule << "\n";
+  for (const std::string& m : methods) {
+    const PaperRow& row = Method(m);
+    csv << row.label;
+    md << "| " << row.label << " |";
+    for (int t : tasks) {
+      const auto& rs = results[{t, m}];
+      double steps = 0, succ = 0;
+      for (const auto& r : rs) steps += r.eval.steps_all_mean, succ += r.eval.success_rate;
+      steps /= rs.size();
+      succ /= rs.size();
+      // The paper's Table 1 has its two tasks only.
+      const int pt = entries[t].paper;
+      double paper = pt == 1 ? row.task1 : row.task2;
+      csv << "," << steps << ",";
+      if (pt) csv << paper;
+      csv << "," << succ;
+      md << " " << Fixed(steps) << " | " << (pt ? Fixed(paper) : std::string("—")) << " | " << Fixed(100 * succ, 0) << " % |";
+    }
+    csv << "\n";
+    md << "\n";
+  }
+  md << "\nSteps to finish: the mean over " << a.episodes
+     << " trials per run and over seeds, a failed trial counting as the horizon (100), as in the paper's Table 1.\n";
+  WriteFileAtomic((out / "table_steps.csv").string(), csv.str());
+  WriteFileAtomic((out / "table_steps.md").string(), md.str());
+
+  // Videos: seed 0 of each (task, method); a filmstrip per task of its first method.
+  std::cout << "recording the evaluation videos\n";
+  std::vector<std::string> videos;
+  for (int t : tasks)
+    for (size_t k = 0; k < methods.size(); ++k) {
+      const RunSpec* r = nullptr;
+      for (const RunSpec& x : runs)
+        if (x.task == t && x.method == methods[k] && x.seed == 0) r = &x;
+      if (r == nullptr) continue;
+      const std::string stem = entries[t].key + "-" + methods[k];
+      fs::path video = out / "videos" / (stem + ".mp4");
+      fs::path strip = out / "videos" / (entries[t].key + "_filmstrip.png");
+      bool want_strip = k == 0 && !fs::exists(strip);
+      if (!fs::exists(video) || want_strip)
+        EvaluateRunDir(r->dir.string(), 1, 0, "", fs::exists(video) ? "" : video.string(),
+                       want_strip ? strip.string() : "");
+      videos.push_back(stem);
+    }
+
+  // The report.
+  double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::ostringstream rep;
+  rep << "# agrl experiment: the paper's comparison\n\n"
+      << "Preset `" << a.preset << "` on the " << p.env << " world: tasks " << a.tasks << ", methods " << p.methods
+      << ", " << p.seeds << " seed(s) per method, "
+      << (p.steps > 0 ? std::to_string(p.steps) : std::string("agrl train's default number of")) << " env steps per run (train preset `"
+      << p.train_preset << "`). Wall time of this invocation: " << static_cast<int>(wall) << " s.\n\n"
+      << "## Learning curves (the paper's Figure 5)\n\n![learning curves](figures/learning_curves.png)\n\n"
+      << "Robustness of the task formula over " << "evaluation trajectories from q0, mean and standard deviation "
+      << "pooled over seeds.\n\n## Success rate of the final policies (Figure 6)\n\n"
+      << "![success rate](figures/success_rate.png)\n\n## Steps to finish (Table 1)\n\n"
+      << md.str() << "\n## Runs\n\n| Run | success | steps (successes) | robustness | wall time |\n|---|---:|---:|---:|---:|\n";
+  for (const RunSpec& r : runs) {
+    const RunResult& res = results[{r.task, r.method}][static_cast<size_t>(r.seed)];
+    rep << "| " << r.name << " | " << Fixed(100 * res.eval.success_rate, 0) << " % | "
+        << Fixed(res.eval.steps_to_finish_mean) << " | " << Fixed(res.eval.robustness_mean, 3) << " ± "
+        << Fixed(res.eval.robustness_std, 3) << " | " << static_cast<int>(res.wall_seconds) << " s |\n";
+  }
+  rep << "\n## Videos\n\n";
+  for (const std::string& v : videos) rep << "- [" << v << "](videos/" << v << ".mp4)\n";
+  for (int t : tasks)
+    if (fs::exists(out / "videos" / (entries[t].key + "_filmstrip.png")))
+      rep << "\n![" << entries[t].label << " filmstrip](videos/" << entries[t].key << "_filmstrip.png)\n";
+  rep << "\n## Configuration\n\nEach run's resolved configuration is `runs/<run>/config.yaml`; seed 0's:\n\n```yaml\n"
+      << ReadFile((runs[0].dir / "config.yaml").string()) << "```\n";
+  WriteFileAtomic((out / "report.md").string(), rep.str());
+  std::cout << "\nwrote " << (out / "report.md").string() << "\n      " << (out / "figures").string()
+            << "/{learning_curves,success_rate}.{png,svg,csv,gp}\n      " << (out / "table_steps.md").string()
+            << ", table_steps.csv\n      " << (out / "videos").string() << "/ (" << videos.size()
+            << " evaluation videos, filmstrips)\n\n"
+            << md.str();
+}
+
+// --- agrl plot -------------------------------------------------------------
+
+void PlotImpl(const std::vector<std::string>& run_dirs, const std::string& out) {
+  RequireGnuplot();
+  fs::path o(out);
+  if (o.extension() != ".png" && o.extension() != ".svg")
+    throw InputError("error: --out " + out + ": expected a .png or .svg file");
+  CheckWritable(out);
+  std::map<std::pair<std::string, std::string>, std::vector<Curve>> groups;
+  std::vector<std::pair<std::string, std::string>> order;
+  for (const std::string& d : run_dirs) {
+    YAML::Node cfg;
+    try {
+      cfg = YAML::LoadFile((fs::path(d) / "config.yaml").string());
+    } catch (const YAML::Exception&) {
+      throw InputError("error: " + d + " is not a run directory (no readable config.yaml)");
+    }
+    std::string task = fs::path(cfg["task"].as<std::string>()).stem().string();
+    bool demos = cfg["demo_transitions"] && cfg["demo_transitions"].as<long long>() > 0;
+    std::string method = cfg["reward"].as<std::string>() == "shaped"
+                             ? (demos ? "Shaped reward with demonstration" : "Shaped reward without demonstration")
+                             : (demos ? "Ours" : "Ours without demonstration");
+    auto key = std::make_pair(task, method);
+    if (!groups.count(key)) order.push_back(key);
+    groups[key].push_back(ReadProgress((fs::path(d) / "progress.csv").string()));
+  }
+  std::vector<Series> series;
+  for (const auto& k : order) series.push_back({k.first, k.second, Pool(groups[k])});
+  fs::path stem = o.parent_path() / o.stem();
+  if (stem.parent_path().empty()) stem = fs::path(".") / stem;
+  PlotLearningCurves(stem, series);
+  std::cout << "wrote " << stem.string() << ".{png,svg,csv,gp}\n";
+}
+
+}  // namespace
+
+void RunExperiment(const ExperimentArgs& a) { ExperimentImpl(a); }
+
+void RunPlot(const std::vector<std::string>& run_dirs, const std::string& out) { PlotImpl(run_dirs, out); }
+
+}  // namespace agrl::app

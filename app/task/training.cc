@@ -1,0 +1,551 @@
+// Training runs and their evaluation: the paper's learner on a sim world
+// (sim wired into learn::Env), with progress.csv, checkpoints and annotated
+// evaluation videos in the run directory.
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <iostream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <yaml-cpp/yaml.h>
+
+#include "app/task/io.h"
+#include "app/task/recording.h"
+#include "app/task/training.h"
+#include "app/task/run_config.h"
+#include "app/task/scene_file.h"
+#include "app/task/yaml_file.h"
+#include "app/task/task.h"
+#include "app/task/worlds.h"
+#include "fsa/export.h"
+#include "learn/checkpoint.h"
+#include "learn/trainer.h"
+#include "media/media.h"
+
+namespace agrl::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Setup {
+  Task task;
+  std::unique_ptr<sim::World> world;
+  std::unique_ptr<WorldEnv> env;
+  std::unique_ptr<fsa::Automaton> automaton;
+  std::unique_ptr<learn::Mdp> mdp;
+  learn::ProductOptions product;
+  std::string env_name, reward;
+};
+
+std::unique_ptr<Setup> MakeSetup(const std::string& task_path, const std::string& env_flag,
+                                 const std::string& reward, const sim::SceneSpec* recorded = nullptr) {
+  auto s = std::make_unique<Setup>();
+  TaskWorld tw = LoadTaskWorld(task_path, env_flag);
+  s->task = std::move(tw.task);
+  s->world = std::move(tw.world);
+  if (recorded != nullptr) {
+    // The world the run was trained in, whatever the task file says now.
+    s->task.scene = *recorded;
+    s->task.scene.horizon = s->task.horizon;
+    s->world = WorldOf(s->task.scene);
+    CheckTaskFeatures(s->task, s->world->feature_names());
+  }
+  s->env_name = s->task.env;
+  s->env = std::make_unique<WorldEnv>(s->world.get());
+  s->automaton = std::make_unique<fsa::Automaton>(fsa::Automaton::Build(s->task.formula()));
+  s->reward = reward;
+  if (reward == "shaped") {
+    s->mdp = learn::MakeShapedMdp(*s->env, *s->automaton, s->task.shaped_regions, s->task.shaped_ordered,
+                                  s->task.epsilon);
+  } else {
+    s->mdp = learn::MakeProductMdp(*s->env, *s->automaton, s->product);
+  }
+  return s;
+}
+
+// Demonstrations as transitions of the MDP. Ours: the Q-appended
+// demonstrations (learn). The baseline: (s, a/limit, r_phi, s') with the
+// progress bits b tracked along the demonstration.
+std::vector<learn::DemoTransition> DemoTransitions(const Setup& s, const sim::DemoFile& f) {
+  std::vector<learn::DemoTransition> out;
+  const double limit = s.world->action_limit();
+  if (s.reward != "shaped") {
+    for (const sim::DemoRecord& d : f.demos) {
+      std::vector<learn::DemoTransition> one = learn::QAppendedDemo(*s.automaton, s.product, f.feature_names,
+                                                                    d.observations, d.actions, d.features, limit);
+      out.insert(out.end(), std::make_move_iterator(one.begin()), std::make_move_iterator(one.end()));
+    }
+    return out;
+  }
+  std::vector<int> dist_index;
+  for (const auto& r : s.task.shaped_regions)
+    for (size_t i = 0; i < f.feature_names.size(); ++i)
+      if (f.feature_names[i] == "dist_" + r) dist_index.push_back(static_cast<int>(i));
+  std::vector<double> dist(dist_index.size());
+  for (const sim::DemoRecord& d : f.demos) {
+    unsigned b = 0;
+    auto bits = [&](int t) {
+      for (size_t i = 0; i < dist_index.size(); ++i)
+        if (d.features(t, dist_index[i]) < s.task.epsilon && (!s.task.shaped_ordered || b == (1u << i) - 1))
+          b |= 1u << i;
+    };
+    bits(0);
+    auto obs = [&](int k) {
+      std::vector<float> v(static_cast<size_t>(d.observations.cols()));
+      for (size_t j = 0; j < v.size(); ++j) v[j] = static_cast<float>(d.observations(k, static_cast<int>(j)));
+      return v;
+    };
+    for (int t = 0; t < d.length(); ++t) {
+      learn::DemoTransition tr;
+      tr.obs = obs(t);
+      tr.next_obs = obs(t + 1);
+      for (int j = 0; j < d.actions.cols(); ++j)
+        tr.action.push_back(static_cast<float>(std::clamp(d.actions(t, j) / limit, -1.0, 1.0)));
+      for (size_t i = 0; i < dist_index.size(); ++i) dist[i] = d.features(t + 1, dist_index[i]);
+      tr.reward = static_cast<float>(learn::ShapedReward(b, dist, s.task.shaped_ordered, s.task.epsilon));
+      bits(t + 1);
+      tr.terminal = d.q[static_cast<size_t>(t + 1)] == s.automaton->final_state();
+      out.push_back(std::move(tr));
+      if (out.back().terminal) break;
+    }
+  }
+  return out;
+}
+
+
+std::string Csv(const std::vector<learn::ProgressRow>& rows) {
+  std::ostringstream o;
+  o << kProgressHeader << "\n";
+  for (const auto& r : rows)
+    o << r.env_steps << "," << r.updates << "," << r.episodes << "," << r.seconds << ","
+      << r.eval.success_rate << "," << r.eval.steps_to_finish_mean << "," << r.eval.robustness_mean
+      << "," << r.eval.robustness_std << "," << r.losses.critic << "," << r.losses.actor << ","
+      << r.losses.bc << "\n";
+  return o.str();
+}
+
+// Records one evaluation episode as an annotated video.
+// Records one evaluation episode as an annotated video (when `path` is not
+// empty) and a filmstrip of its automaton changes (when `filmstrip` is not).
+void RecordEpisode(Setup& s, const learn::Agent& agent, uint64_t seed, const std::string& path,
+                   const std::string& caption, int hold_q = -1, const std::string& filmstrip = "") {
+  media::RecorderOptions o;
+  media::Recorder rec(*s.world, *s.automaton, o);
+  if (!path.empty()) rec.Begin(path);
+  std::vector<double> f(s.world->feature_names().size());
+  // Two passes: the features first (for the robustness so far), then frames.
+  std::vector<std::vector<double>> rows, states;
+  learn::Evaluate(*s.mdp, agent, s.task.formula(), 1, seed, hold_q, [&](int, int, const learn::Mdp&) {
+    s.world->Features(f.data());
+    rows.push_back(f);
+    states.push_back(s.world->SaveState());
+  });
+  Eigen::MatrixXd m(static_cast<int>(rows.size()), static_cast<int>(f.size()));
+  for (size_t i = 0; i < rows.size(); ++i)
+    for (size_t k = 0; k < f.size(); ++k) m(static_cast<int>(i), static_cast<int>(k)) = rows[i][k];
+  std::vector<media::StepInfo> info = AnnotateEpisode(*s.automaton, s.task.formula(), s.world->feature_names(), m);
+  for (size_t t = 0; t < states.size(); ++t) {
+    s.world->RestoreState(states[t]);
+    info[t].caption = caption;
+    if (!path.empty()) rec.Frame(*s.world, info[t]);
+    if (!filmstrip.empty() && (t == 0 || info[t].q != info[t - 1].q || t + 1 == states.size()))
+      rec.AddFilmstripFrame(*s.world, info[t]);
+  }
+  if (!path.empty()) rec.Finish();
+  if (!filmstrip.empty()) rec.WriteFilmstrip(filmstrip);
+}
+
+// config.yaml's lines that say what the run is.
+RunIdentity Identity(const Setup& s, const std::string& task_path, const std::string& preset, uint64_t seed) {
+  RunIdentity id;
+  id.task_path = fs::absolute(task_path).lexically_normal().string();
+  id.env = s.env_name;
+  id.reward = s.reward;
+  id.preset = preset;
+  id.seed = seed;
+  id.formula = s.task.formula().ToString();
+  id.predicates = PredicatesJson(*s.task.predicates);
+  id.scene_hash = SceneHash(SceneYaml(s.task.scene));
+  return id;
+}
+
+void TrainImpl(const TrainArgs& a) {
+  if (!a.show_preset.empty()) {
+    std::cout << ShowPreset(a.show_preset);
+    return;
+  }
+  if (a.task.empty()) throw InputError("error: train: --task is required");
+  if (a.out.empty()) throw InputError("error: train: --out is required");
+  fs::path out(a.out);
+  std::error_code fec;
+  if (fs::exists(out, fec) && !fs::is_directory(out, fec))
+    throw InputError("error: --out " + a.out + " is a file, expected a run directory");
+  if (!a.resume) {
+    std::string held;
+    for (const char* f : {"config.yaml", "progress.csv", "demos.h5", "checkpoints/last.h5", "checkpoints/final.h5"})
+      if (fs::exists(out / f, fec)) held += (held.empty() ? "" : ", ") + std::string(f);
+    if (!held.empty())
+      throw InputError("error: --out " + a.out + " already holds a run (" + held +
+                       "): pass --resume to continue it, or choose a new --out");
+  }
+  auto s = MakeSetup(a.task, a.env, a.reward);
+  // The options: the preset's values for this robot kind and demonstration
+  // setting (assets/presets.yaml), then --steps and --num-demos, then
+  // --config; each value checked where it is read.
+  RunRequest request;
+  request.preset = a.preset;
+  request.demos = !a.no_demos;
+  request.steps = a.steps;
+  request.num_demos = a.n_demos;
+  request.config = a.config;
+  RunConfig rc = ResolveRunConfig(s->task, *s->automaton, request);
+  learn::TrainConfig c = rc.train;
+  c.seed = a.seed;
+  const int n_demos = rc.num_demos;
+  const sim::DemonstratorConfig dc = rc.demo;
+  const std::string demo_order = rc.demo_order;
+  s->product = rc.product;
+  s->product.gamma = c.agent.gamma;  // the agent's float discount
+  if (a.reward != "shaped") {
+    s->mdp = learn::MakeProductMdp(*s->env, *s->automaton, s->product);
+  } else {
+    s->mdp = learn::MakeShapedMdp(*s->env, *s->automaton, s->task.shaped_regions, s->task.shaped_ordered,
+                                  s->task.epsilon, rc.gamma, rc.product.failure_penalty);
+  }
+  std::error_code ec;
+  fs::create_directories(out / "checkpoints", ec);
+  fs::create_directories(out / "videos", ec);
+  if (ec || access(out.c_str(), W_OK) != 0)
+    throw InputError("error: cannot create the run directory " + a.out + ": " + ec.message());
+  // One writer per run directory: an advisory lock held until exit.
+  {
+    const std::string lock = (out / ".lock").string();
+    int fd = open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd < 0) throw InputError("error: cannot create " + lock + ": " + std::strerror(errno));
+    if (flock(fd, LOCK_EX | LOCK_NB) != 0) {
+      char pid[32] = "";
+      ssize_t n = pread(fd, pid, sizeof pid - 1, 0);
+      pid[n > 0 ? n : 0] = '\0';
+      close(fd);
+      throw InputError("error: another agrl process" + std::string(pid[0] ? " (pid " + std::string(pid) + ")" : "") +
+                       " is writing the run in " + a.out + "; wait for it or stop it first");
+    }
+    std::string me = std::to_string(getpid());
+    if (ftruncate(fd, 0) != 0 || pwrite(fd, me.data(), me.size(), 0) < 0) {
+      // The pid is for the message only; the lock is what matters.
+    }
+    // fd stays open (and locked) for the life of the process.
+  }
+  // Demonstrations: the given file, or generated by the scripted demonstrator.
+  std::vector<learn::DemoTransition> demos;
+  if (!a.no_demos) {
+    std::string path = a.demos;
+    if (path.empty()) {
+      path = (out / "demos.h5").string();
+      if (!fs::exists(path)) {
+        sim::SceneSpec demo_scene = s->task.scene;
+        demo_scene.horizon = 100000;
+        std::unique_ptr<sim::World> dw = WorldOf(demo_scene);
+        // The paper's demonstrations last about 12 s, but an episode is
+        // horizon / 20 Hz = 5 s, and a timed demonstration is not a function
+        // of the state (it starts every leg at rest): demonstrations for
+        // training use the state-feedback style, at a speed that finishes
+        // well inside the horizon.
+        DemoGeneration g;
+        media::InstallInterruptHandler();
+        g.stop = [] { return media::Interrupted(); };
+        g.n = n_demos;
+        g.seed_base = 500000 + a.seed * 1000;
+        g.max_attempts = 3 * n_demos;
+        g.require_all = false;
+        g.config = dc;
+        g.order = demo_order == "shortest" ? DiskOrder::kShortest
+                  : demo_order == "random" ? DiskOrder::kRandom
+                                           : DiskOrder::kFixed;
+        sim::DemoFile f = GenerateDemos(s->task, *dw, *s->automaton, g);
+        sim::WriteDemoFile(path, f);
+      }
+    }
+    sim::DemoFile f;
+    try {
+      f = sim::ReadDemoFile(path);
+    } catch (const sim::DemoFileError& e) {
+      throw InputError(e.what());
+    }
+    if (f.env != s->env_name)
+      throw InputError(path + ": error: demonstrations of the " + f.env + " world, training on " + s->env_name);
+    if (f.feature_names != s->world->feature_names() || f.demos.empty() ||
+        f.demos[0].observations.cols() != s->world->observation_size())
+      throw InputError(path + ": error: the demonstrations were recorded in another scene (their features or "
+                       "observations are not this world's): generate them for this task");
+    demos = DemoTransitions(*s, f);
+  }
+  // The resolved configuration and the automaton, beside the results.
+  const std::string scene_yaml = SceneYaml(s->task.scene);
+  RunIdentity id = Identity(*s, a.task, c.preset, c.seed);
+  id.demos = a.no_demos ? "none" : a.demos.empty() ? "generated " + std::to_string(n_demos) : a.demos;
+  id.demo_transitions = static_cast<long long>(demos.size());
+  RunConfig resolved = rc;
+  resolved.train = c;
+  const std::string cfg = ConfigYaml(id, resolved);
+  if (a.resume) {
+    std::string saved;
+    try {
+      saved = ReadFile((out / "config.yaml").string());
+    } catch (const InputError&) {
+      throw InputError("error: --resume: " + a.out + " has no config.yaml (nothing to resume)");
+    }
+    std::vector<std::string> diff = ConfigDifferences(saved, cfg);
+    if (!diff.empty()) {
+      std::string list;
+      for (const std::string& d : diff) list += "\n  " + d;
+      throw InputError("error: --resume: the run in " + a.out + " was made otherwise; pass the options it was " +
+                       "made with (or start a new --out):" + list);
+    }
+  }
+  WriteFileAtomic((out / "config.yaml").string(), cfg);
+  WriteFileAtomic((out / "scene.yaml").string(), scene_yaml);
+  WriteFileAtomic((out / "automaton.dot").string(), fsa::ToDot(*s->automaton));
+  WriteFileAtomic((out / "automaton.json").string(), fsa::ToJson(*s->automaton));
+  WriteAutomatonPng(*s->automaton, (out / "automaton.png").string());
+
+  learn::Trainer trainer(*s->mdp, s->task.formula(), c, std::move(demos));
+  std::vector<learn::ProgressRow> rows;
+  const std::string last_path = (out / "checkpoints" / "last.h5").string();
+  if (a.resume) {
+    learn::CheckpointMeta m;
+    learn::TrainerSnapshot snap;
+    snap.obs.resize(s->mdp->observation_size(), 0);
+    snap.next_obs.resize(s->mdp->observation_size(), 0);
+    snap.actions.resize(s->mdp->action_size(), 0);
+    try {
+      learn::LoadCheckpoint(last_path, &trainer.agent(), &m);
+      learn::LoadTrainerSnapshot(last_path, &snap);
+    } catch (const learn::CheckpointError& e) {
+      throw InputError(std::string(e.what()) + " (--resume needs the run's checkpoints/last.h5)");
+    }
+    if (m.formula != s->task.formula().ToString() || m.obs_size != s->mdp->observation_size())
+      throw InputError(last_path + ": error: the checkpoint is of another task (" + m.formula + ")");
+    trainer.Restore(snap);
+    rows = ReadProgressCsv((out / "progress.csv").string(), snap.env_steps);
+    std::fprintf(stderr, "resuming %s at %lld env steps\n", a.out.c_str(), snap.env_steps);
+  }
+  bool tty = isatty(2);
+  auto t0 = std::chrono::steady_clock::now();
+  media::InstallInterruptHandler();
+  learn::CheckpointMeta meta;
+  meta.formula = s->task.formula().ToString();
+  meta.env = s->env_name;
+  meta.reward = a.reward;
+  meta.obs_size = s->mdp->observation_size();
+  meta.action_size = s->mdp->action_size();
+  meta.action_limit = s->mdp->action_limit();
+  meta.config = cfg;
+  meta.scene = scene_yaml;
+  long long next_video = a.video_every > 0 ? (trainer.env_steps() / a.video_every + 1) * a.video_every : 0;
+  if (a.video_every > 0 && !a.resume) next_video = a.video_every;
+  auto save = [&](const std::string& name, bool with_trainer) {
+    meta.env_steps = trainer.env_steps();
+    meta.episodes = trainer.episodes();
+    learn::TrainerSnapshot snap;
+    if (with_trainer) snap = trainer.Snapshot();
+    learn::SaveCheckpoint((out / "checkpoints" / name).string(), trainer.agent(), meta,
+                          with_trainer ? &snap : nullptr);
+  };
+  const long long start_steps = trainer.env_steps();
+  auto stop = [&] { return media::Interrupted() || (a.stop_after > 0 && trainer.env_steps() >= a.stop_after); };
+  learn::EvalResult last = trainer.Run(
+      [&](const learn::ProgressRow& r) {
+        rows.push_back(r);
+        WriteFileAtomic((out / "progress.csv").string(), Csv(rows));
+        save("last.h5", true);
+        double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        double rate = static_cast<double>(r.env_steps - start_steps) / std::max(secs, 1e-9);
+        char eta[32] = "--:--";
+        if (rate > 0) {
+          long long left = static_cast<long long>(std::max<double>(0, static_cast<double>(c.total_steps - r.env_steps) / rate));
+          std::snprintf(eta, sizeof eta, "%lld:%02lld", left / 60, left % 60);
+        }
+        char line[256];
+        int filled = static_cast<int>(30.0 * static_cast<double>(r.env_steps) / static_cast<double>(std::max<long long>(1, c.total_steps)));
+        std::snprintf(line, sizeof line, "[%-30s] %lld/%lld steps  %.0f steps/s  ETA %s  success %.2f  rho %.3f",
+                      std::string(static_cast<size_t>(std::clamp(filled, 0, 30)), '#').c_str(), r.env_steps,
+                      c.total_steps, rate, eta, r.eval.success_rate, r.eval.robustness_mean);
+        if (tty) {
+          std::fprintf(stderr, "\r%s", line);
+        } else {
+          std::fprintf(stderr, "%s\n", line);
+        }
+        if (a.video_every > 0 && r.env_steps >= next_video) {
+          char name[64];
+          std::snprintf(name, sizeof name, "eval_%08lld.mp4", r.env_steps);
+          RecordEpisode(*s, trainer.agent(), 900000, (out / "videos" / name).string(),
+                        "evaluation at " + std::to_string(r.env_steps) + " env steps");
+          next_video += a.video_every;
+        }
+      },
+      stop);
+  if (tty) std::fprintf(stderr, "\n");
+  save("last.h5", true);
+  if (trainer.env_steps() < c.total_steps) {
+    throw InputError(std::string(media::Interrupted() ? "interrupted" : "stopped") + " at " +
+                     std::to_string(trainer.env_steps()) + " env steps: checkpoints/last.h5 holds the run; continue it "
+                     "with the same command and --resume");
+  }
+  save("final.h5", false);
+  RecordEpisode(*s, trainer.agent(), 900000, (out / "videos" / "final.mp4").string(),
+                "final policy, " + std::to_string(trainer.env_steps()) + " env steps");
+  // Resumed at its end, the run evaluated nothing new: report its last evaluation.
+  if (trainer.env_steps() == start_steps && !rows.empty()) last = rows.back().eval;
+  std::cout << "run " << a.out << ": " << trainer.env_steps() << " env steps, success "
+            << last.success_rate << ", steps to finish " << last.steps_to_finish_mean << ", robustness "
+            << last.robustness_mean << " +- " << last.robustness_std << "\n";
+}
+
+
+void EvalImpl(const EvalArgs& a) {
+  if (a.video_episode >= a.episodes)
+    throw InputError("error: --video-episode " + std::to_string(a.video_episode) + ": expected less than --episodes (" +
+                     std::to_string(a.episodes) + ")");
+  std::vector<std::string> names;
+  learn::EvalResult r = EvaluateRunDir(a.run, a.episodes, a.seed, a.hold_q, a.video, "", a.video_episode, &names);
+  // The failed episodes: where the automaton stopped and why.
+  struct Failure {
+    int episode, steps;
+    std::string q, reason;
+  };
+  std::vector<Failure> failures;
+  for (size_t e = 0; e < r.outcomes.size(); ++e) {
+    const learn::EpisodeOutcome& o = r.outcomes[e];
+    if (o.success) continue;
+    std::string q = o.q >= 0 && o.q < static_cast<int>(names.size()) ? names[static_cast<size_t>(o.q)] : "?";
+    failures.push_back({static_cast<int>(e), o.steps, q, q == "trap" ? "trap" : o.terminated ? "terminated" : "timeout"});
+  }
+  if (a.json) {
+    std::cout << "{\"episodes\": " << r.episodes << ", \"success_rate\": " << fsa::JsonNumber(r.success_rate)
+              << ", \"steps_to_finish_mean\": " << fsa::JsonNumber(r.steps_to_finish_mean)
+              << ", \"robustness_mean\": " << fsa::JsonNumber(r.robustness_mean)
+              << ", \"robustness_std\": " << fsa::JsonNumber(r.robustness_std) << ", \"failures\": [";
+    for (size_t i = 0; i < failures.size(); ++i)
+      std::cout << (i ? ", " : "") << "{\"episode\": " << failures[i].episode << ", \"steps\": " << failures[i].steps
+                << ", \"q\": \"" << failures[i].q << "\", \"reason\": \"" << failures[i].reason << "\"}";
+    std::cout << "]}\n";
+  } else {
+    std::cout << "episodes " << r.episodes << "\nsuccess rate " << r.success_rate << "\nsteps to finish "
+              << r.steps_to_finish_mean << "\nrobustness " << r.robustness_mean << " +- " << r.robustness_std << "\n";
+    for (const Failure& f : failures)
+      std::cout << "failed: episode " << f.episode << ", " << f.reason << " after " << f.steps << " steps in "
+                << f.q << " (--video-episode " << f.episode << " records it)\n";
+  }
+}
+
+}  // namespace
+
+std::vector<learn::ProgressRow> ReadProgressCsv(const std::string& path, long long env_steps) {
+  std::ifstream in(path);
+  if (!in) throw InputError("error: cannot read " + path);
+  std::vector<learn::ProgressRow> rows;
+  std::string line;
+  std::getline(in, line);
+  if (line != kProgressHeader)
+    throw InputError(path + ":1: error: expected the header " + std::string(kProgressHeader));
+  int n = 1;
+  while (std::getline(in, line)) {
+    ++n;
+    std::vector<double> v;
+    std::stringstream ss(line);
+    std::string f;
+    try {
+      while (std::getline(ss, f, ',')) v.push_back(std::stod(f));
+    } catch (const std::exception&) {
+      throw InputError(path + ":" + std::to_string(n) + ": error: expected numbers");
+    }
+    if (v.size() != 11) throw InputError(path + ":" + std::to_string(n) + ": error: expected 11 fields");
+    learn::ProgressRow r;
+    r.env_steps = static_cast<long long>(v[0]);
+    if (r.env_steps > env_steps) break;
+    r.updates = static_cast<long long>(v[1]);
+    r.episodes = static_cast<long long>(v[2]);
+    r.seconds = v[3];
+    r.eval.success_rate = v[4];
+    r.eval.steps_to_finish_mean = v[5];
+    r.eval.robustness_mean = v[6];
+    r.eval.robustness_std = v[7];
+    r.losses = {static_cast<float>(v[8]), static_cast<float>(v[9]), static_cast<float>(v[10])};
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+learn::EvalResult EvaluateRunDir(const std::string& run_dir, int episodes, uint64_t seed, const std::string& hold_q,
+                                 const std::string& video, const std::string& filmstrip, int video_episode,
+                                 std::vector<std::string>* state_names) {
+  fs::path run(run_dir);
+  std::string cfg_path = (run / "config.yaml").string();
+  YAML::Node cfg;
+  try {
+    cfg = YAML::LoadFile(cfg_path);
+  } catch (const YAML::Exception&) {
+    throw InputError("error: " + run_dir + " is not a run directory (no readable config.yaml)");
+  }
+  std::unique_ptr<sim::SceneSpec> recorded;
+  if (fs::exists(run / "scene.yaml")) {
+    std::string text = ReadFile((run / "scene.yaml").string());
+    YAML::Node node;
+    try {
+      node = YAML::Load(text);
+    } catch (const YAML::Exception& e) {
+      throw InputError((run / "scene.yaml").string() + ": error: " + e.msg);
+    }
+    recorded = std::make_unique<sim::SceneSpec>(ParseScene(node, (run / "scene.yaml").string(), "/"));
+  }
+  auto s = MakeSetup(cfg["task"].as<std::string>(), cfg["env"].as<std::string>(), cfg["reward"].as<std::string>(),
+                     recorded.get());
+  learn::AgentConfig ac;
+  learn::Agent agent(s->mdp->observation_size(), s->mdp->action_size(), ac, 0);
+  learn::CheckpointMeta meta;
+  try {
+    learn::LoadCheckpoint((run / "checkpoints" / "final.h5").string(), &agent, &meta, true);
+  } catch (const learn::CheckpointError& e) {
+    throw InputError(e.what());
+  }
+  if (meta.formula != s->task.formula().ToString() || meta.obs_size != s->mdp->observation_size())
+    throw InputError("error: the checkpoint was trained on " + meta.formula + ", not this task");
+  int hold = -1;
+  if (!hold_q.empty()) {
+    for (const auto& st : s->automaton->states())
+      if (st.name == hold_q) hold = st.id;
+    if (hold < 0) throw InputError("error: --hold-q " + hold_q + ": no such automaton state");
+  }
+  learn::EvalResult r = learn::Evaluate(*s->mdp, agent, s->task.formula(), episodes, 700000 + seed, hold);
+  if (!video.empty() || !filmstrip.empty()) {
+    if (!video.empty()) CheckWritable(video);
+    if (!filmstrip.empty()) CheckWritable(filmstrip);
+    // The same seed as Evaluate()'s episode `video_episode`: the same episode.
+    RecordEpisode(*s, agent, 700000 + seed + static_cast<uint64_t>(video_episode), video,
+                  "evaluation of " + fs::path(run_dir).filename().string(), hold, filmstrip);
+  }
+  if (state_names != nullptr) {
+    state_names->clear();
+    for (const auto& st : s->automaton->states()) state_names->push_back(st.name);
+  }
+  return r;
+}
+
+void RunTrain(const TrainArgs& a) { TrainImpl(a); }
+
+void RunEval(const EvalArgs& a) { EvalImpl(a); }
+
+}  // namespace agrl::app
