@@ -202,6 +202,10 @@ CheckpointMeta Meta(const std::string& path, hid_t f) {
 }  // namespace
 
 void SaveCheckpoint(const std::string& path, const Agent& a, const CheckpointMeta& m, const TrainerSnapshot* t) {
+  // A checkpoint is a state to go back to: never one with NaN weights.
+  if (!a.finite())
+    throw CheckpointError(path + ": error: not written: a network parameter is NaN or infinite (the previous "
+                          "checkpoint, if any, is unchanged)");
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   std::string tmp = path + ".tmp." + std::to_string(getpid());  // the in-memory file's name
   hid_t fid = -1;

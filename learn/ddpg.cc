@@ -102,6 +102,7 @@ Losses Agent::Update(Batch& b, int num_demo, Eigen::VectorXf* td) {
     ++updates_;
     return L;
   }
+  L.actor_step = true;
   // Actor: -mean Q(s, pi(s)) / scale + lambda * BC on the demonstration columns.
   const Eigen::MatrixXf& a_pi = actor.Forward(b.obs);
   sa_.bottomRows(action_size_) = a_pi;

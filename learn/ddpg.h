@@ -43,6 +43,7 @@ struct AgentConfig {
 
 struct Losses {
   float critic = 0, actor = 0, bc = 0;
+  bool actor_step = false;  ///< this update trained the actor (not critic-only or delayed)
 };
 
 class Agent {

@@ -219,7 +219,14 @@ void Trainer::UpdateRound(long long steps_collected) {
       demos_.Sample(rng_, c_.batch_demo, c_.batch_interaction, 0.0, &batch_);
       for (int k = 0; k < c_.batch_demo; ++k) batch_.weights[c_.batch_interaction + k] = 1.0f;
     }
-    last_ = agent_.Update(batch_, c_.batch_demo, &td_);
+    const Losses l = agent_.Update(batch_, c_.batch_demo, &td_);
+    // progress.csv reports the last actor and cloning losses, not the 0 of
+    // a critic-only or delayed update.
+    last_.critic = l.critic;
+    if (l.actor_step) {
+      last_.actor = l.actor;
+      last_.bc = l.bc;
+    }
     replay_.UpdatePriorities(batch_.indices, td_, 0, c_.batch_interaction);
   }
 }
@@ -335,6 +342,10 @@ EvalResult Trainer::Run(const std::function<void(const ProgressRow&)>& on_eval,
         demos_.Sample(rng_, 64, 0, 0.0, &demo_batch_);
         agent_.CloneStep(demo_batch_);
       }
+      if (!agent_.finite())
+        throw std::runtime_error("behaviour cloning diverged: a network parameter is NaN or infinite after " +
+                                 std::to_string(c_.bc_updates) +
+                                 " cloning steps (check the demonstrations); nothing was checkpointed");
       agent_.SyncTargets();
     }
     started_ = true;

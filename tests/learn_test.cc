@@ -346,8 +346,15 @@ TEST(Trainer, LearnsA1DReach) {
   c.warmup_steps = 500;
   Trainer trainer(*mdp, phi, c, {});
   std::vector<double> success;
-  EvalResult last = trainer.Run([&](const ProgressRow& r) { success.push_back(r.eval.success_rate); });
+  std::vector<ProgressRow> rows;
+  EvalResult last = trainer.Run([&](const ProgressRow& r) {
+    success.push_back(r.eval.success_rate);
+    rows.push_back(r);
+  });
   EXPECT_EQ(success.front(), 0.0);  // the untrained policy does not reach red
+  // TD3 delays every other actor update: the losses reported are the last
+  // actor update's, never the 0 of a critic-only one.
+  for (size_t i = 1; i < rows.size(); ++i) EXPECT_NE(rows[i].losses.actor, 0.0f) << rows[i].env_steps;
   EXPECT_GE(last.success_rate, 0.9);
   EXPECT_LT(last.steps_to_finish_mean, 15);  // about 1.5 m at 0.2 per step: 7.5 steps on average
   EXPECT_GT(last.robustness_mean, 0.0);
@@ -429,6 +436,40 @@ TEST(Trainer, StopsOnNaN) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("NaN"), std::string::npos) << e.what();
   }
+}
+
+// Cloning that diverges (a NaN in the demonstrations) stops before the first
+// evaluation, so no checkpoint holds NaN weights; nor does any checkpoint
+// write accept them.
+TEST(Trainer, NaNInCloningStopsBeforeAnyCheckpoint) {
+  fsa::Formula phi = Task("F red");
+  fsa::Automaton a = fsa::Automaton::Build(phi);
+  Reach1D env;
+  auto mdp = MakeProductMdp(env, a);
+  TrainConfig c = Preset("fast");
+  c.total_steps = 1000;
+  c.bc_updates = 20;
+  std::vector<DemoTransition> demos(8);
+  for (DemoTransition& d : demos) {
+    d.obs.assign(static_cast<size_t>(mdp->observation_size()), 0.5f);
+    d.next_obs = d.obs;
+    d.action.assign(static_cast<size_t>(mdp->action_size()), std::nanf(""));
+  }
+  Trainer t(*mdp, phi, c, demos);
+  int evaluations = 0;
+  try {
+    t.Run([&](const ProgressRow&) { ++evaluations; });
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("behaviour cloning diverged"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(evaluations, 0);
+  ASSERT_FALSE(t.agent().finite());
+  const std::string path = testing::TempDir() + "/nan.h5";
+  CheckpointMeta m;
+  m.formula = "F red";
+  EXPECT_THROW(SaveCheckpoint(path, t.agent(), m), CheckpointError);
+  EXPECT_FALSE(std::filesystem::exists(path));
 }
 
 }  // namespace
