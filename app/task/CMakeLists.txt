@@ -5,8 +5,11 @@
 # experiments and figures. The agrl commands (app/) declare options and
 # call it.
 add_library(agrl_task
+  demos.cc
   experiment.cc
+  formulas.cc
   io.cc
+  playback.cc
   recording.cc
   training.cc
   run_config.cc

@@ -1,9 +1,10 @@
 #pragma once
-// What the recording commands and training share: per-step overlay values
-// of an episode, and the automaton picture.
+// Recording: per-step overlay values of an episode, the automaton picture,
+// and `agrl replay|filmstrip|render` as functions.
 
 #include <Eigen/Core>
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -20,5 +21,24 @@ std::vector<media::StepInfo> AnnotateEpisode(const fsa::Automaton& a, fsa::Formu
 
 /// The automaton picture (`agrl fsa --png`, a run's automaton.png).
 void WriteAutomatonPng(const fsa::Automaton& a, const std::string& path);
+
+/// How the recording commands render: frame size WxH, camera, frame rate.
+struct RecorderFlags {
+  std::string size = "960x480";
+  std::string camera = "iso";
+  int fps = 20;
+  /// InputError for a bad size or camera (before anything is rendered).
+  media::RecorderOptions Options() const;
+};
+
+/// `agrl replay`: demonstrations (one, or all) as an annotated video.
+void RunReplay(const std::string& path, int demo, bool all, const std::string& out, const RecorderFlags& flags);
+
+/// `agrl filmstrip`: the frames where a demonstration's automaton changes state.
+void RunFilmstrip(const std::string& path, int demo, const std::string& out, const RecorderFlags& flags);
+
+/// `agrl render`: one annotated frame of a task's world after a reset.
+void RunRenderFrame(const std::string& task_path, const std::string& env_flag, uint64_t seed,
+                    const std::string& out, const RecorderFlags& flags);
 
 }  // namespace agrl::app

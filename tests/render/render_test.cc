@@ -10,7 +10,7 @@
 #include <csignal>
 #include <filesystem>
 
-#include "app/media_support.h"
+#include "app/task/recording.h"
 #include "app/task/task.h"
 #include "app/task/worlds.h"
 #include "fsa/parse.h"

@@ -1,0 +1,151 @@
+// agrl render | replay | filmstrip: the recorder on sim worlds and
+// demonstration files.
+
+#include <iostream>
+
+#include "app/task/io.h"
+#include "app/task/recording.h"
+#include <yaml-cpp/yaml.h>
+
+#include "app/task/scene_file.h"
+#include "app/task/task.h"
+#include "app/task/worlds.h"
+#include "fsa/robustness.h"
+#include "media/media.h"
+#include "sim/demo_file.h"
+
+namespace agrl::app {
+
+media::RecorderOptions RecorderFlags::Options() const {
+  media::RecorderOptions o;
+  try {
+    media::ParseSize(size, &o.width, &o.height);
+    media::NamedCamera(camera);
+  } catch (const media::MediaError& e) {
+    throw InputError(std::string("error: ") + e.what());
+  }
+  o.camera = camera;
+  o.fps = fps;
+  return o;
+}
+
+
+namespace {
+
+struct DemoSource {
+  sim::DemoFile file;
+  std::unique_ptr<sim::World> world;
+  std::unique_ptr<FileTask> task;
+  fsa::Formula phi;
+  std::unique_ptr<fsa::Automaton> automaton;
+};
+
+std::unique_ptr<DemoSource> OpenDemos(const std::string& path) {
+  auto d = std::make_unique<DemoSource>();
+  try {
+    d->file = sim::ReadDemoFile(path);
+  } catch (const sim::DemoFileError& e) {
+    throw InputError(e.what());
+  }
+  d->task = TaskOfDemoFile(d->file, path);
+  d->phi = d->task->formula;
+  d->automaton = std::make_unique<fsa::Automaton>(fsa::Automaton::Build(d->phi));
+  if (d->file.scene.empty()) {
+    d->world = MakeWorld(d->file.env, 100000);  // recorded before scenes: the paper's
+  } else {
+    YAML::Node node;
+    try {
+      node = YAML::Load(d->file.scene);
+    } catch (const YAML::Exception& e) {
+      throw InputError(path + ": error: the recorded scene (/data attribute agrl_scene) is not YAML: " + e.msg);
+    }
+    sim::SceneSpec scene = ParseScene(node, path + " (recorded scene)", "/");
+    scene.horizon = 100000;
+    d->world = WorldOf(scene);
+  }
+  if (d->world->feature_names() != d->file.feature_names)
+    throw InputError(path + ": error: the demonstrations' features are not those of their recorded scene");
+  return d;
+}
+
+int CheckDemoIndex(const DemoSource& d, int n, const std::string& path) {
+  int count = static_cast<int>(d.file.demos.size());
+  if (n < 0 || n >= count)
+    throw InputError("error: --demo " + std::to_string(n) + " is out of range: " + path + " has " +
+                     std::to_string(count) + " demonstrations (0.." + std::to_string(count - 1) + ")");
+  return n;
+}
+
+void RunReplayImpl(const std::string& path, int demo, bool all, const std::string& out,
+               const RecorderFlags& flags) {
+  media::RecorderOptions opts = flags.Options();
+  CheckWritable(out);  // before a single frame is rendered
+  auto d = OpenDemos(path);
+  if (!all) CheckDemoIndex(*d, demo, path);
+  media::Recorder rec(*d->world, *d->automaton, opts);
+  try {
+    rec.Begin(out);
+  } catch (const media::MediaError& e) {
+    throw InputError(std::string("error: ") + e.what());
+  }
+  media::InstallInterruptHandler();
+  int first = all ? 0 : demo, last = all ? static_cast<int>(d->file.demos.size()) - 1 : demo;
+  for (int k = first; k <= last && !media::Interrupted(); ++k) {
+    const sim::DemoRecord& r = d->file.demos[k];
+    std::vector<media::StepInfo> info = AnnotateEpisode(*d->automaton, d->phi, d->file.feature_names, r.features);
+    sim::ReplayStates(*d->world, r.states, [&](int t, const sim::World& w) {
+      if (media::Interrupted()) return;
+      info[t].caption = "demo " + std::to_string(k) + " of " + std::to_string(d->file.demos.size()) +
+                        "   (" + path + ")";
+      rec.Frame(w, info[t]);
+    });
+  }
+  int frames = rec.Finish();
+  std::cout << "wrote " << out << " (" << frames << " frames, " << opts.width << "x" << opts.height
+            << ", " << opts.fps << " fps" << (media::Interrupted() ? ", interrupted" : "") << ")\n";
+  if (media::Interrupted()) throw InputError("interrupted: the video holds the frames written so far");
+}
+
+void RunFilmstripImpl(const std::string& path, int demo, const std::string& out, const RecorderFlags& flags) {
+  CheckWritable(out);
+  auto d = OpenDemos(path);
+  CheckDemoIndex(*d, demo, path);
+  media::Recorder rec(*d->world, *d->automaton, flags.Options());
+  const sim::DemoRecord& r = d->file.demos[demo];
+  std::vector<media::StepInfo> info = AnnotateEpisode(*d->automaton, d->phi, d->file.feature_names, r.features);
+  sim::ReplayStates(*d->world, r.states, [&](int t, const sim::World& w) {
+    bool change = t == 0 || info[t].q != info[t - 1].q;
+    if (change) rec.AddFilmstripFrame(w, info[t]);
+  });
+  rec.WriteFilmstrip(out);
+  std::cout << "wrote " << out << "\n";
+}
+
+void RunRenderFrameImpl(const std::string& task_path, const std::string& env_flag, uint64_t seed,
+                    const std::string& out, const RecorderFlags& flags) {
+  media::RecorderOptions opts = flags.Options();
+  CheckWritable(out);
+  TaskWorld tw = LoadTaskWorld(task_path, env_flag);
+  const Task& task = tw.task;
+  std::unique_ptr<sim::World>& world = tw.world;
+  fsa::Automaton a = fsa::Automaton::Build(task.formula());
+  world->Reset(seed);
+  std::vector<double> f(world->feature_names().size());
+  world->Features(f.data());
+  Eigen::MatrixXd feats = Eigen::Map<Eigen::MatrixXd>(f.data(), 1, static_cast<long>(f.size()));
+  media::StepInfo info = AnnotateEpisode(a, task.formula(), world->feature_names(), feats)[0];
+  info.caption = task_path + "   seed " + std::to_string(seed);
+  media::Recorder rec(*world, a, opts);
+  media::WritePng(out, rec.Compose(*world, info));
+  std::cout << "wrote " << out << "\n";
+}
+
+}  // namespace
+
+void RunReplay(const std::string& path, int demo, bool all, const std::string& out, const RecorderFlags& flags) { RunReplayImpl(path, demo, all, out, flags); }
+
+void RunFilmstrip(const std::string& path, int demo, const std::string& out, const RecorderFlags& flags) { RunFilmstripImpl(path, demo, out, flags); }
+
+void RunRenderFrame(const std::string& task_path, const std::string& env_flag, uint64_t seed, const std::string& out, const RecorderFlags& flags) { RunRenderFrameImpl(task_path, env_flag, seed, out, flags); }
+
+}  // namespace agrl::app
