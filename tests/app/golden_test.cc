@@ -101,12 +101,12 @@ void Check(const std::string& name, uint64_t got) {
   EXPECT_EQ(Hex(got), it->second) << name;
 }
 
-void SkipWithoutGoldens() {
-  if (Golden().empty()) GTEST_SKIP() << "no golden values for -march=" << AGRL_MARCH;
-}
+// A macro, not a function: GTEST_SKIP returns from the function it is in.
+#define AGRL_SKIP_WITHOUT_GOLDENS() \
+  if (Golden().empty()) GTEST_SKIP() << "no golden values for -march=" << AGRL_MARCH
 
 TEST(Golden, PaperDemonstrations) {
-  SkipWithoutGoldens();
+  AGRL_SKIP_WITHOUT_GOLDENS();
   std::string tmp = testing::TempDir();
   RunResult arm = Agrl({"demos", "generate", "--task", Src("assets/tasks/task1.yaml"), "--n", "3",
                         "--seed", "5", "--out", tmp + "/arm.h5"});
@@ -120,7 +120,7 @@ TEST(Golden, PaperDemonstrations) {
 }
 
 TEST(Golden, PaperTrainingRuns) {
-  SkipWithoutGoldens();
+  AGRL_SKIP_WITHOUT_GOLDENS();
   std::string tmp = testing::TempDir();
   {
     std::ofstream cfg(tmp + "/short.yaml");
