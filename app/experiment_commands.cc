@@ -2,7 +2,6 @@
 // (app/task/experiment.h).
 
 #include <CLI/CLI.hpp>
-
 #include <memory>
 
 #include "app/cli_checks.h"
@@ -13,25 +12,34 @@ namespace agrl::app {
 
 void RegisterExperimentCommands(CLI::App* app) {
   auto a = std::make_shared<ExperimentArgs>();
-  CLI::App* e = app->add_subcommand("experiment", "The paper's comparison: runs, figures, table, videos, report");
-  e->add_option("--preset", a->preset, "quick (the fast preset, 4 methods, 2 seeds) or paper (the paper's loop, 1M steps, 1 seed)")
+  CLI::App* e = app->add_subcommand("experiment",
+                                    "The paper's comparison: runs, figures, table, videos, report");
+  e->add_option(
+       "--preset", a->preset,
+       "quick (the fast preset, 4 methods, 2 seeds) or paper (the paper's loop, 1M steps, 1 seed)")
       ->check(CLI::IsMember({"quick", "paper"}));
-  e->add_option("--tasks", a->tasks, "comma-separated tasks: 1 (in order), 2 (any order) or task files");
-  e->add_option("--methods", a->methods, "comma-separated: ours,ours-no-demo,shaped-demo,shaped-no-demo");
+  e->add_option("--tasks", a->tasks,
+                "comma-separated tasks: 1 (in order), 2 (any order) or task files");
+  e->add_option("--methods", a->methods,
+                "comma-separated: ours,ours-no-demo,shaped-demo,shaped-no-demo");
   e->add_option("--seeds", a->seeds, "seeds per (task, method)")->check(Count(1));
   e->add_option("--jobs", a->jobs, "runs in parallel")->check(Count(1));
-  e->add_option("--env", a->env, "arm or point (default: the preset's)")->check(CLI::IsMember({"arm", "point"}));
+  e->add_option("--env", a->env, "arm or point (default: the preset's)")
+      ->check(CLI::IsMember({"arm", "point"}));
   e->add_option("--steps", a->steps, "env steps per run (default: the preset's)")->check(Count(1));
-  e->add_option("--episodes", a->episodes, "evaluation trials per final policy (default 50)")->check(Count(1));
+  e->add_option("--episodes", a->episodes, "evaluation trials per final policy (default 50)")
+      ->check(Count(1));
   e->add_option("--out", a->out, "experiment directory")->required();
   e->add_flag("--resume", a->resume, "continue: skip finished runs and evaluations");
   e->callback([a] { RunExperiment(*a); });
 
   auto runs = std::make_shared<std::vector<std::string>>();
   auto out = std::make_shared<std::string>();
-  CLI::App* p = app->add_subcommand("plot", "Learning curves (robustness mean +- std) of any set of runs");
+  CLI::App* p =
+      app->add_subcommand("plot", "Learning curves (robustness mean +- std) of any set of runs");
   p->add_option("runs", *runs, "run directories")->required();
-  p->add_option("--out", *out, "figure (.png or .svg; the .csv and .gp are written beside it)")->required();
+  p->add_option("--out", *out, "figure (.png or .svg; the .csv and .gp are written beside it)")
+      ->required();
   p->callback([runs, out] { RunPlot(*runs, *out); });
 }
 

@@ -2,7 +2,6 @@
 // (app/task/formulas.h).
 
 #include <CLI/CLI.hpp>
-
 #include <memory>
 
 #include "app/cli_checks.h"
@@ -22,7 +21,9 @@ void RegisterFsaCommands(CLI::App* app) {
   fsa_cmd->add_option("--predicates", in->predicates_path,
                       "YAML file with predicates: {name: \"comparison\", ...}");
   fsa_cmd->add_flag("--json", *json, "print JSON instead of a table");
-  fsa_cmd->add_option("--max-states", in->max_states, "stop when the construction finds more states (default 10000)")
+  fsa_cmd
+      ->add_option("--max-states", in->max_states,
+                   "stop when the construction finds more states (default 10000)")
       ->check(Count(1));
   fsa_cmd->add_option("--dot", *dot, "also write the automaton as Graphviz DOT to this file");
   auto png = std::make_shared<std::string>();
@@ -44,7 +45,8 @@ void RegisterFsaCommands(CLI::App* app) {
       ->check([](const std::string& v) -> std::string {
         char* end = nullptr;
         double x = std::strtod(v.c_str(), &end);
-        if (v.empty() || *end != '\0' || !(x > 0)) return "expected a positive number or inf, got '" + v + "'";
+        if (v.empty() || *end != '\0' || !(x > 0))
+          return "expected a positive number or inf, got '" + v + "'";
         return "";
       });
   rob->callback([rin, trace, rjson, rho_max] { RunRobustness(*rin, *trace, *rjson, *rho_max); });

@@ -2,7 +2,6 @@
 // agrl::task's (app/task/recording.h).
 
 #include <CLI/CLI.hpp>
-
 #include <memory>
 
 #include "app/cli_checks.h"
@@ -34,7 +33,8 @@ void RegisterMediaCommands(CLI::App* app) {
   replay->callback([r] { RunReplay(r->file, r->demo, r->all, r->out, r->flags); });
 
   auto f = std::make_shared<ReplayArgs>();
-  CLI::App* strip = app->add_subcommand("filmstrip", "The frames where the automaton changes state, with it (PNG)");
+  CLI::App* strip = app->add_subcommand(
+      "filmstrip", "The frames where the automaton changes state, with it (PNG)");
   strip->add_option("demos", f->file, "demo file (.h5)")->required();
   strip->add_option("--demo", f->demo, "which demonstration (0-based)");
   strip->add_option("--out", f->out, "output .png")->required();

@@ -2,7 +2,6 @@
 // work is agrl::task's (app/task/demos.h).
 
 #include <CLI/CLI.hpp>
-
 #include <memory>
 
 #include "app/cli_checks.h"
@@ -20,7 +19,8 @@ void RegisterSimCommands(CLI::App* app) {
   gen->add_option("--n", g->n, "number of demonstrations to keep")->check(Count(1));
   gen->add_option("--out", g->out, "output .h5 file")->required();
   gen->add_option("--seed", g->seed, "seed of the first demonstration")->check(Seed());
-  gen->add_option("--env", g->env, "arm or point (default: the task's)")->check(CLI::IsMember({"arm", "point"}));
+  gen->add_option("--env", g->env, "arm or point (default: the task's)")
+      ->check(CLI::IsMember({"arm", "point"}));
   gen->callback([g] { RunGenerate(*g); });
 
   auto info_path = std::make_shared<std::string>();
@@ -32,10 +32,12 @@ void RegisterSimCommands(CLI::App* app) {
 
   auto imp = std::make_shared<std::array<std::string, 4>>();
   CLI::App* im = demos->add_subcommand("import", "Hand-made demonstrations from CSV to HDF5");
-  im->add_option("csv", (*imp)[0], "CSV: demo, robot state, disks (world frame), action")->required();
+  im->add_option("csv", (*imp)[0], "CSV: demo, robot state, disks (world frame), action")
+      ->required();
   im->add_option("--task", (*imp)[1], "task file")->required();
   im->add_option("--out", (*imp)[2], "output .h5 file")->required();
-  im->add_option("--env", (*imp)[3], "arm or point (default: the task's)")->check(CLI::IsMember({"arm", "point"}));
+  im->add_option("--env", (*imp)[3], "arm or point (default: the task's)")
+      ->check(CLI::IsMember({"arm", "point"}));
   im->callback([imp] { RunImport((*imp)[0], (*imp)[1], (*imp)[2], (*imp)[3]); });
 
   auto r = std::make_shared<RolloutArgs>();

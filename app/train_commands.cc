@@ -2,7 +2,6 @@
 // (app/task/training.h).
 
 #include <CLI/CLI.hpp>
-
 #include <memory>
 
 #include "app/cli_checks.h"
@@ -13,23 +12,43 @@ namespace agrl::app {
 
 void RegisterLearnCommands(CLI::App* app) {
   auto t = std::make_shared<TrainArgs>();
-  CLI::App* train = app->add_subcommand("train", "Train a policy: behaviour cloning, then DDPG (paper) or TD3 (fast) with a demonstration buffer");
+  CLI::App* train = app->add_subcommand("train",
+                                        "Train a policy: behaviour cloning, then DDPG (paper) or "
+                                        "TD3 (fast) with a demonstration buffer");
   train->add_option("--task", t->task, "task file (required)");
-  train->add_option("--env", t->env, "arm or point (default: the task's)")->check(CLI::IsMember({"arm", "point"}));
-  train->add_option("--preset", t->preset, "a preset of assets/presets.yaml: fast (the default) or paper");
-  train->add_option("--show-preset", t->show_preset, "print every option of this preset, per robot kind and with or without demonstrations, and exit");
-  train->add_option("--config", t->config, "YAML overrides of the preset (any option --show-preset lists)");
-  auto* demos = train->add_option("--demos", t->demos, "demonstrations (.h5); default: generate them (see --num-demos)");
+  train->add_option("--env", t->env, "arm or point (default: the task's)")
+      ->check(CLI::IsMember({"arm", "point"}));
+  train->add_option("--preset", t->preset,
+                    "a preset of assets/presets.yaml: fast (the default) or paper");
+  train->add_option("--show-preset", t->show_preset,
+                    "print every option of this preset, per robot kind and with or without "
+                    "demonstrations, and exit");
+  train->add_option("--config", t->config,
+                    "YAML overrides of the preset (any option --show-preset lists)");
+  auto* demos = train->add_option("--demos", t->demos,
+                                  "demonstrations (.h5); default: generate them (see --num-demos)");
   train->add_flag("--no-demos", t->no_demos, "train without demonstrations")->excludes(demos);
-  train->add_option("--reward", t->reward, "fsa (ours) or shaped (the baseline)")->check(CLI::IsMember({"fsa", "shaped"}));
-  train->add_option("--num-demos", t->n_demos, "demonstrations to generate when --demos is not given (default: the preset's num_demos)")
+  train->add_option("--reward", t->reward, "fsa (ours) or shaped (the baseline)")
+      ->check(CLI::IsMember({"fsa", "shaped"}));
+  train
+      ->add_option(
+          "--num-demos", t->n_demos,
+          "demonstrations to generate when --demos is not given (default: the preset's num_demos)")
       ->check(Count(1));
-  train->add_option("--steps", t->steps, "env steps (default: the preset's total_steps, e.g. fast: 30,000 on the point world, 150,000 on the arm, more for tasks of more than three visits)")->check(Count(1));
+  train
+      ->add_option("--steps", t->steps,
+                   "env steps (default: the preset's total_steps, e.g. fast: 30,000 on the point "
+                   "world, 150,000 on the arm, more for tasks of more than three visits)")
+      ->check(Count(1));
   train->add_option("--seed", t->seed, "seed")->check(Seed());
-  train->add_option("--video-every", t->video_every, "an evaluation video every N env steps (0: the final one only)");
+  train->add_option("--video-every", t->video_every,
+                    "an evaluation video every N env steps (0: the final one only)");
   train->add_option("--out", t->out, "run directory (required)");
-  train->add_flag("--resume", t->resume, "continue the run in --out from checkpoints/last.h5, bit for bit");
-  train->add_option("--stop-after", t->stop_after, "stop as if interrupted after N env steps (then --resume)")
+  train->add_flag("--resume", t->resume,
+                  "continue the run in --out from checkpoints/last.h5, bit for bit");
+  train
+      ->add_option("--stop-after", t->stop_after,
+                   "stop as if interrupted after N env steps (then --resume)")
       ->check(Count(1));
   train->callback([t] { RunTrain(*t); });
 
@@ -39,8 +58,10 @@ void RegisterLearnCommands(CLI::App* app) {
   ev->add_option("--episodes", e->episodes, "episodes")->check(Count(1));
   ev->add_option("--seed", e->seed, "seed")->check(Seed());
   ev->add_option("--hold-q", e->hold_q, "hold the automaton in this state (e.g. q1)");
-  ev->add_option("--video", e->video, "also record an episode (--video-episode, default 0) as a video");
-  ev->add_option("--video-episode", e->video_episode, "the episode --video records")->check(Count(0));
+  ev->add_option("--video", e->video,
+                 "also record an episode (--video-episode, default 0) as a video");
+  ev->add_option("--video-episode", e->video_episode, "the episode --video records")
+      ->check(Count(0));
   ev->add_flag("--json", e->json, "print JSON");
   ev->callback([e] { RunEval(*e); });
 }

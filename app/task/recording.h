@@ -3,7 +3,6 @@
 // and `agrl replay|filmstrip|render` as functions.
 
 #include <Eigen/Core>
-
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -32,10 +31,12 @@ struct RecorderFlags {
 };
 
 /// `agrl replay`: demonstrations (one, or all) as an annotated video.
-void RunReplay(const std::string& path, int demo, bool all, const std::string& out, const RecorderFlags& flags);
+void RunReplay(const std::string& path, int demo, bool all, const std::string& out,
+               const RecorderFlags& flags);
 
 /// `agrl filmstrip`: the frames where a demonstration's automaton changes state.
-void RunFilmstrip(const std::string& path, int demo, const std::string& out, const RecorderFlags& flags);
+void RunFilmstrip(const std::string& path, int demo, const std::string& out,
+                  const RecorderFlags& flags);
 
 /// `agrl render`: one annotated frame of a task's world after a reset.
 void RunRenderFrame(const std::string& task_path, const std::string& env_flag, uint64_t seed,

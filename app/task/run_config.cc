@@ -1,8 +1,8 @@
 #include "app/task/run_config.h"
 
 #include <climits>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <functional>
 #include <iomanip>
@@ -58,15 +58,16 @@ std::string Expected(const Def& d, const Ref& r) {
   };
   if (integer) return "an integer, at least " + num(g.lo);
   if (std::isinf(g.lo) && std::isinf(g.hi)) return "a finite number";
-  if (std::isinf(g.hi)) return g.lo == 0 && g.lo_open ? "a positive number" : "a number >= " + num(g.lo);
+  if (std::isinf(g.hi))
+    return g.lo == 0 && g.lo_open ? "a positive number" : "a number >= " + num(g.lo);
   return std::string("a number in ") + (g.lo_open ? "(" : "[") + num(g.lo) + ", " + num(g.hi) +
          (g.hi_open ? ")" : "]");
 }
 
 std::vector<Def> MakeDefs() {
   std::vector<Def> d;
-  auto add = [&](const char* name, const char* help, Range range, std::function<Ref(RunConfig&)> ref,
-                 std::vector<std::string> choices = {}) {
+  auto add = [&](const char* name, const char* help, Range range,
+                 std::function<Ref(RunConfig&)> ref, std::vector<std::string> choices = {}) {
     Def def{ConfigKey{name, help, ""}, range, std::move(choices), std::move(ref)};
     RunConfig probe;
     def.key.expected = Expected(def, def.ref(probe));
@@ -76,18 +77,18 @@ std::vector<Def> MakeDefs() {
   // The schedule.
   add("total_steps", "env steps of the run", AtLeast(1), [](C& c) { return &c.train.total_steps; });
   add("scale_steps_with_visits",
-      "total_steps is for up to three visits; each visit beyond two adds it once more",
-      Finite(), [](C& c) { return &c.scale_steps_with_visits; });
+      "total_steps is for up to three visits; each visit beyond two adds it once more", Finite(),
+      [](C& c) { return &c.scale_steps_with_visits; });
   add("episodes_per_cycle", "exploration episodes before each round of updates", AtLeast(1),
       [](C& c) { return &c.train.episodes_per_cycle; });
   add("updates_per_cycle", "updates after each round of episodes (the paper: 10)", AtLeast(0),
       [](C& c) { return &c.train.updates_per_cycle; });
-  add("updates_per_step", "when > 0: this many updates per env step collected instead",
-      AtLeast(0), [](C& c) { return &c.train.updates_per_step; });
+  add("updates_per_step", "when > 0: this many updates per env step collected instead", AtLeast(0),
+      [](C& c) { return &c.train.updates_per_step; });
   add("batch_interaction", "interaction samples per update", AtLeast(1),
       [](C& c) { return &c.train.batch_interaction; });
-  add("batch_demo", "demonstration samples per update (unused without demonstrations)",
-      AtLeast(0), [](C& c) { return &c.train.batch_demo; });
+  add("batch_demo", "demonstration samples per update (unused without demonstrations)", AtLeast(0),
+      [](C& c) { return &c.train.batch_demo; });
   add("exploration_noise", "Gaussian action noise, in units of the action limit", AtLeast(0),
       [](C& c) { return &c.train.exploration_noise; });
   add("curriculum", "episodes start in a random automaton state (the paper)", Finite(),
@@ -111,7 +112,8 @@ std::vector<Def> MakeDefs() {
   add("warmup_steps", "env steps collected before the first update", AtLeast(0),
       [](C& c) { return &c.train.warmup_steps; });
   // The agent.
-  add("actor_lr", "Adam step size of the actor", Positive(), [](C& c) { return &c.train.agent.actor_lr; });
+  add("actor_lr", "Adam step size of the actor", Positive(),
+      [](C& c) { return &c.train.agent.actor_lr; });
   add("critic_lr", "Adam step size of the critic", Positive(),
       [](C& c) { return &c.train.agent.critic_lr; });
   add("gamma", "discount", Unit(true), [](C& c) { return &c.gamma; });
@@ -137,8 +139,10 @@ std::vector<Def> MakeDefs() {
   add("policy_delay", "TD3: critic updates per actor update", AtLeast(1),
       [](C& c) { return &c.train.agent.policy_delay; });
   // The reward.
-  add("rho_max", "robustness of `true` in the reward", Positive(), [](C& c) { return &c.product.rho_max; });
-  add("success_bonus", "added on reaching qf", Finite(), [](C& c) { return &c.product.success_bonus; });
+  add("rho_max", "robustness of `true` in the reward", Positive(),
+      [](C& c) { return &c.product.rho_max; });
+  add("success_bonus", "added on reaching qf", Finite(),
+      [](C& c) { return &c.product.success_bonus; });
   add("failure_penalty", "subtracted at the trap or the world's termination", Finite(),
       [](C& c) { return &c.product.failure_penalty; });
   add("absorbing", "credit the terminal step with the absorbing state's discounted tail", Finite(),
@@ -146,12 +150,16 @@ std::vector<Def> MakeDefs() {
   add("progress_bonus", "added when q moves to another non-trap state", Finite(),
       [](C& c) { return &c.product.progress_bonus; });
   // The generated demonstrations.
-  add("num_demos", "demonstrations generated for the run", AtLeast(1), [](C& c) { return &c.num_demos; });
-  add("demo_speed", "m/s: their cruise speed", Positive(), [](C& c) { return &c.demo.cruise_speed; });
+  add("num_demos", "demonstrations generated for the run", AtLeast(1),
+      [](C& c) { return &c.num_demos; });
+  add("demo_speed", "m/s: their cruise speed", Positive(),
+      [](C& c) { return &c.demo.cruise_speed; });
   add("demo_gain", "1/s: slowing within demo_speed / demo_gain of a region", Positive(),
       [](C& c) { return &c.demo.feedback_gain; });
-  add("demo_lift", "m: lift between regions", AtLeast(0), [](C& c) { return &c.demo.travel_height; });
-  add("demo_min_speed", "m/s: the slowest approach", AtLeast(0), [](C& c) { return &c.demo.min_speed; });
+  add("demo_lift", "m: lift between regions", AtLeast(0),
+      [](C& c) { return &c.demo.travel_height; });
+  add("demo_min_speed", "m/s: the slowest approach", AtLeast(0),
+      [](C& c) { return &c.demo.min_speed; });
   add("demo_order", "which allowed region a demonstration visits first", Finite(),
       [](C& c) { return &c.demo_order; }, {"fixed", "shortest", "random"});
   return d;
@@ -173,8 +181,10 @@ std::string Format(const Ref& r) {
   std::visit(
       [&](auto* p) {
         using T = std::remove_pointer_t<decltype(p)>;
-        if constexpr (std::is_same_v<T, bool>) o << (*p ? "true" : "false");
-        else o << *p;
+        if constexpr (std::is_same_v<T, bool>)
+          o << (*p ? "true" : "false");
+        else
+          o << *p;
       },
       r);
   return o.str();
@@ -191,7 +201,8 @@ void Set(const Def& d, const YAML::Node& value, const std::string& file, RunConf
   const std::string text = value.IsScalar() ? value.Scalar() : "";
   const std::string shown = value.IsScalar() ? "'" + fsa::EscapeControlCharacters(text) + "'"
                             : value.IsNull() ? "nothing"
-                                             : value.IsMap() ? "a mapping" : "a list";
+                            : value.IsMap()  ? "a mapping"
+                                             : "a list";
   auto fail = [&] {
     throw InputError(YamlWhere(file, value.Mark()) + ": error: " + d.key.name + ": expected " +
                      d.key.expected + ", got " + shown);
@@ -218,7 +229,8 @@ void Set(const Def& d, const YAML::Node& value, const std::string& file, RunConf
           *p = static_cast<T>(v);
         } else {
           T v{};
-          if (!YAML::convert<T>::decode(value, v) || !InRange(d.range, static_cast<double>(v))) fail();
+          if (!YAML::convert<T>::decode(value, v) || !InRange(d.range, static_cast<double>(v)))
+            fail();
           *p = v;
         }
       },
@@ -247,7 +259,8 @@ const std::vector<ConfigKey>& ConfigKeys() {
   return keys;
 }
 
-void ApplyConfig(const YAML::Node& map, const std::string& file, RunConfig* c, std::set<std::string>* set,
+void ApplyConfig(const YAML::Node& map, const std::string& file, RunConfig* c,
+                 std::set<std::string>* set,
                  const std::vector<std::pair<std::string, std::string>>& refused) {
   if (map.IsNull()) return;
   if (!map.IsMap())
@@ -260,8 +273,8 @@ void ApplyConfig(const YAML::Node& map, const std::string& file, RunConfig* c, s
                          "' cannot be set by --config: " + why);
     const Def* d = Find(key);
     if (d == nullptr)
-      throw InputError(YamlWhere(file, kv.first.Mark()) + ": error: unknown option '" + fsa::EscapeControlCharacters(key) +
-                       "' (expected one of: " + Keys() + ")");
+      throw InputError(YamlWhere(file, kv.first.Mark()) + ": error: unknown option '" +
+                       fsa::EscapeControlCharacters(key) + "' (expected one of: " + Keys() + ")");
     Set(*d, kv.second, file, c);
     if (set != nullptr) set->insert(key);
   }
@@ -276,7 +289,8 @@ std::string ConfigValue(const RunConfig& c, const std::string& key) {
 
 std::string ConfigLines(const RunConfig& c) {
   std::string out;
-  for (const Def& d : Defs()) out += d.key.name + ": " + Format(d.ref(const_cast<RunConfig&>(c))) + "\n";
+  for (const Def& d : Defs())
+    out += d.key.name + ": " + Format(d.ref(const_cast<RunConfig&>(c))) + "\n";
   return out;
 }
 
@@ -288,31 +302,35 @@ struct PresetTable {
   std::vector<std::string> names;
 };
 
-const char* const kSections[] = {"all", "point", "arm", "demos", "no_demos",
-                                 "point_demos", "point_no_demos", "arm_demos", "arm_no_demos"};
+const char* const kSections[] = {
+    "all",         "point",          "arm",       "demos",       "no_demos",
+    "point_demos", "point_no_demos", "arm_demos", "arm_no_demos"};
 
 PresetTable LoadPresets(const std::string& path_arg) {
   PresetTable t;
   t.path = path_arg.empty() ? AssetPath("assets/presets.yaml") : path_arg;
   t.root = ReadYaml(t.path);
   if (!t.root.IsMap())
-    throw InputError(YamlWhere(t.path, t.root.Mark()) + ": error: expected a mapping of preset: sections");
+    throw InputError(YamlWhere(t.path, t.root.Mark()) +
+                     ": error: expected a mapping of preset: sections");
   for (const auto& p : t.root) {
     const std::string name = p.first.Scalar();
     t.names.push_back(name);
     if (!p.second.IsMap())
-      throw InputError(YamlWhere(t.path, p.second.Mark()) + ": error: preset '" + name +
-                       "': expected a mapping of section: options (sections: all, point, arm, demos, "
-                       "no_demos, point_demos, point_no_demos, arm_demos, arm_no_demos)");
+      throw InputError(
+          YamlWhere(t.path, p.second.Mark()) + ": error: preset '" + name +
+          "': expected a mapping of section: options (sections: all, point, arm, demos, "
+          "no_demos, point_demos, point_no_demos, arm_demos, arm_no_demos)");
     for (const auto& s : p.second) {
       const std::string section = s.first.Scalar();
       bool known = false;
       for (const char* k : kSections) known = known || section == k;
       if (!known)
-        throw InputError(YamlWhere(t.path, s.first.Mark()) + ": error: preset '" + name +
-                         "': unknown section '" + fsa::EscapeControlCharacters(section) +
-                         "' (expected all, point, arm, demos, no_demos, point_demos, point_no_demos, "
-                         "arm_demos or arm_no_demos)");
+        throw InputError(
+            YamlWhere(t.path, s.first.Mark()) + ": error: preset '" + name +
+            "': unknown section '" + fsa::EscapeControlCharacters(section) +
+            "' (expected all, point, arm, demos, no_demos, point_demos, point_no_demos, "
+            "arm_demos or arm_no_demos)");
       RunConfig scratch;  // every value checked, used or not
       ApplyConfig(s.second, t.path, &scratch);
     }
@@ -328,8 +346,8 @@ RunConfig Resolve(const PresetTable& t, const std::string& name, PresetCase whic
   if (!found) {
     std::string list;
     for (const auto& n : t.names) list += (list.empty() ? "" : ", ") + n;
-    throw InputError("error: --preset " + fsa::EscapeControlCharacters(name) + ": no such preset in " + t.path +
-                     " (presets: " + list + ")");
+    throw InputError("error: --preset " + fsa::EscapeControlCharacters(name) +
+                     ": no such preset in " + t.path + " (presets: " + list + ")");
   }
   RunConfig c;
   c.train.preset = name;
@@ -357,10 +375,10 @@ std::string ShowPreset(const std::string& name, const std::string& path) {
   std::ostringstream o;
   o << "preset " << name << " (" << t.path << "): every option, per robot kind, with and without\n"
     << "demonstrations; --config and --steps override them\n\n";
-  auto row = [&](const std::string& k, const std::string& a, const std::string& b, const std::string& c,
-                 const std::string& d, const std::string& help) {
-    o << std::left << std::setw(static_cast<int>(w) + 2) << k << std::setw(11) << a << std::setw(11) << b
-      << std::setw(11) << c << std::setw(11) << d << help << "\n";
+  auto row = [&](const std::string& k, const std::string& a, const std::string& b,
+                 const std::string& c, const std::string& d, const std::string& help) {
+    o << std::left << std::setw(static_cast<int>(w) + 2) << k << std::setw(11) << a << std::setw(11)
+      << b << std::setw(11) << c << std::setw(11) << d << help << "\n";
   };
   row("", "point", "point", "arm", "arm", "");
   row("option", "demos", "no demos", "demos", "no demos", "meaning");
@@ -371,8 +389,8 @@ std::string ShowPreset(const std::string& name, const std::string& path) {
 }
 
 RunConfig ResolveRunConfig(const Task& task, const fsa::Automaton& automaton, const RunRequest& r) {
-  RunConfig rc =
-      ResolvePreset(r.preset, PresetCase{task.scene.robot.type != sim::RobotSpec::Type::kPoint, r.demos});
+  RunConfig rc = ResolvePreset(
+      r.preset, PresetCase{task.scene.robot.type != sim::RobotSpec::Type::kPoint, r.demos});
   if (rc.scale_steps_with_visits) {
     // Arm, four disks in order (seed 1, 50 trials): 150k steps 84 %, 200k
     // 80 %, 300k 94 %: each visit beyond two gets the budget once more.
@@ -381,7 +399,8 @@ RunConfig ResolveRunConfig(const Task& task, const fsa::Automaton& automaton, co
   }
   if (r.steps != -1) {
     if (r.steps < 1)
-      throw InputError("error: --steps " + std::to_string(r.steps) + ": expected at least 1 env step");
+      throw InputError("error: --steps " + std::to_string(r.steps) +
+                       ": expected at least 1 env step");
     rc.train.total_steps = r.steps;
   }
   if (r.num_demos > 0) rc.num_demos = r.num_demos;
@@ -405,9 +424,9 @@ RunConfig ResolveRunConfig(const Task& task, const fsa::Automaton& automaton, co
 
 std::string ConfigYaml(const RunIdentity& id, const RunConfig& c) {
   std::ostringstream o;
-  o << "task: " << id.task_path << "\nenv: " << id.env << "\nreward: " << id.reward << "\npreset: " << id.preset
-    << "\nseed: " << id.seed << "\ndemos: " << id.demos << "\ndemo_transitions: " << id.demo_transitions
-    << "\nhidden: [100, 100, 100]\n"
+  o << "task: " << id.task_path << "\nenv: " << id.env << "\nreward: " << id.reward
+    << "\npreset: " << id.preset << "\nseed: " << id.seed << "\ndemos: " << id.demos
+    << "\ndemo_transitions: " << id.demo_transitions << "\nhidden: [100, 100, 100]\n"
     << ConfigLines(c) << "formula: \"" << id.formula << "\"\npredicates: " << id.predicates
     << "\nscene: " << id.scene_hash << "\n";
   return o.str();
@@ -434,8 +453,10 @@ std::vector<std::string> ConfigDifferences(const std::string& saved, const std::
     seen.insert(k);
     if (ignore.count(k)) continue;
     auto it = av.find(k);
-    if (it == av.end()) diff.push_back(k + ": not recorded, now " + v);
-    else if (it->second != v) diff.push_back(k + ": " + it->second + ", now " + v);
+    if (it == av.end())
+      diff.push_back(k + ": not recorded, now " + v);
+    else if (it->second != v)
+      diff.push_back(k + ": " + it->second + ", now " + v);
   }
   for (const auto& [k, v] : a)
     if (!seen.count(k) && !ignore.count(k)) diff.push_back(k + ": " + v + ", now not an option");

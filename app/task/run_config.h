@@ -80,16 +80,17 @@ std::string ShowPreset(const std::string& name, const std::string& path = "");
 struct RunRequest {
   std::string preset = "fast";
   bool demos = true;
-  long long steps = -1;    ///< --steps (-1: the preset's)
-  int num_demos = 0;       ///< --num-demos (0: the preset's)
-  std::string config;      ///< --config file (empty: none)
+  long long steps = -1;  ///< --steps (-1: the preset's)
+  int num_demos = 0;     ///< --num-demos (0: the preset's)
+  std::string config;    ///< --config file (empty: none)
 };
 
 /// The run's options: the preset for the task's robot kind and the
 /// request's demonstrations, the visits scaling, --steps, --num-demos, then
 /// the --config file (config.yaml's lines that choose nothing are refused
 /// by name).
-RunConfig ResolveRunConfig(const Task& task, const fsa::Automaton& automaton, const RunRequest& request);
+RunConfig ResolveRunConfig(const Task& task, const fsa::Automaton& automaton,
+                           const RunRequest& request);
 
 /// What a run is, beside its options: config.yaml's other lines.
 struct RunIdentity {

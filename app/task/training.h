@@ -38,7 +38,8 @@ void RunEval(const EvalArgs& a);
 
 /// progress.csv's header: one row per evaluation.
 inline constexpr const char* kProgressHeader =
-    "env_steps,updates,episodes,seconds,success_rate,steps_to_finish,robustness_mean,robustness_std,"
+    "env_steps,updates,episodes,seconds,success_rate,steps_to_finish,robustness_mean,robustness_"
+    "std,"
     "critic_loss,actor_loss,bc_loss";
 
 /// A run's progress.csv: the rows up to `env_steps` (all: LLONG_MAX).

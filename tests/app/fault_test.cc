@@ -19,12 +19,7 @@ namespace {
 namespace fs = std::filesystem;
 using testing::RunResult;
 
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+std::string Slurp(const fs::path& p) { return testing::Slurp(p.string()); }
 
 // A short fingerprint for messages (the files themselves are binary).
 std::string Fingerprint(const std::string& bytes) {

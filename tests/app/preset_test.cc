@@ -13,7 +13,9 @@
 namespace agrl::app {
 namespace {
 
-std::vector<PresetCase> Cases() { return {{false, true}, {false, false}, {true, true}, {true, false}}; }
+std::vector<PresetCase> Cases() {
+  return {{false, true}, {false, false}, {true, true}, {true, false}};
+}
 
 // What config.yaml prints, --config applies: printing a resolved preset and
 // reading it into the library defaults gives the same lines.
@@ -81,13 +83,18 @@ TEST(Presets, BadTablesAreRefusedWhereTheyAreWrong) {
     std::string yaml, message;
   };
   const Case cases[] = {
-      {"fast:\n  all:\n    total_step: 5\n", ":3:5: error: unknown option 'total_step' (expected one of: total_steps,"},
-      {"fast:\n  arms:\n    n_step: 5\n", ":2:3: error: preset 'fast': unknown section 'arms' (expected all,"},
-      {"fast:\n  arm:\n    n_step: 0\n", ":3:13: error: n_step: expected an integer, at least 1, got '0'"},
-      {"fast:\n  arm:\n    prioritized: maybe\n", ":3:18: error: prioritized: expected true or false, got 'maybe'"},
+      {"fast:\n  all:\n    total_step: 5\n",
+       ":3:5: error: unknown option 'total_step' (expected one of: total_steps,"},
+      {"fast:\n  arms:\n    n_step: 5\n",
+       ":2:3: error: preset 'fast': unknown section 'arms' (expected all,"},
+      {"fast:\n  arm:\n    n_step: 0\n",
+       ":3:13: error: n_step: expected an integer, at least 1, got '0'"},
+      {"fast:\n  arm:\n    prioritized: maybe\n",
+       ":3:18: error: prioritized: expected true or false, got 'maybe'"},
       {"fast:\n  arm:\n    demo_order: best\n",
        ":3:17: error: demo_order: expected fixed, shortest or random, got 'best'"},
-      {"fast:\n  arm:\n    tau: [1]\n", ":3:10: error: tau: expected a number in (0, 1], got a list"},
+      {"fast:\n  arm:\n    tau: [1]\n",
+       ":3:10: error: tau: expected a number in (0, 1], got a list"},
       {"fast: 3\n", ":1:7: error: preset 'fast': expected a mapping of section: options"},
       {"- fast\n", ":1:1: error: expected a mapping of preset: sections"},
   };

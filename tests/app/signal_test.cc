@@ -3,9 +3,9 @@
 // exit status 2, every file whole or absent), and a training killed with
 // SIGKILL at any moment resumes to the uninterrupted run's bytes.
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <sys/file.h>
-#include <fcntl.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -26,12 +26,7 @@ using testing::Background;
 using testing::RunResult;
 using testing::Src;
 
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+std::string Slurp(const fs::path& p) { return testing::Slurp(p.string()); }
 
 int TempFiles(const fs::path& dir) {
   int n = 0;
@@ -66,15 +61,18 @@ std::string ProgressWithoutSeconds(const fs::path& p) {
 }
 
 int VideoFrames(const fs::path& p) {
-  RunResult r = testing::Run({"ffprobe", "-v", "error", "-count_frames", "-select_streams", "v:0",
-                              "-show_entries", "stream=nb_read_frames", "-of", "csv=p=0", p.string()});
+  RunResult r =
+      testing::Run({"ffprobe", "-v", "error", "-count_frames", "-select_streams", "v:0",
+                    "-show_entries", "stream=nb_read_frames", "-of", "csv=p=0", p.string()});
   if (r.exit_code != 0) return -1;
   return std::stoi(r.out);
 }
 
 const int kSignals[] = {SIGINT, SIGTERM, SIGHUP};
 
-std::string Name(int sig) { return sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "SIGHUP"; }
+std::string Name(int sig) {
+  return sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "SIGHUP";
+}
 
 TEST(Signals, DuringTrainTheRunCheckpoints) {
   const fs::path dir = testing::TempDir();
@@ -82,19 +80,21 @@ TEST(Signals, DuringTrainTheRunCheckpoints) {
   for (int sig : kSignals) {
     SCOPED_TRACE(Name(sig));
     const fs::path run = dir / Name(sig);
-    Background b({testing::AgrlBinary(), "train", "--task", Src("assets/tasks/task1.yaml"), "--env", "point",
-                  "--steps", "1000000", "--config", (dir / "ev.yaml").string(), "--out", run.string()});
+    Background b({testing::AgrlBinary(), "train", "--task", Src("assets/tasks/task1.yaml"), "--env",
+                  "point", "--steps", "1000000", "--config", (dir / "ev.yaml").string(), "--out",
+                  run.string()});
     ASSERT_TRUE(WaitForFile(run / "checkpoints" / "last.h5", b, 60));
     b.Signal(sig);
     RunResult r = b.Wait();
     EXPECT_EQ(r.exit_code, 2) << r.err;
     EXPECT_NE(r.err.find("interrupted at "), std::string::npos) << r.err;
-    EXPECT_NE(r.err.find("continue it with the same command and --resume"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("continue it with the same command and --resume"), std::string::npos)
+        << r.err;
     EXPECT_EQ(TempFiles(run), 0);
     // The checkpoint is whole: the run resumes from it (and stops at once).
-    RunResult e = Agrl({"train", "--task", Src("assets/tasks/task1.yaml"), "--env", "point", "--steps", "1000000",
-                        "--config", (dir / "ev.yaml").string(), "--out", run.string(), "--resume",
-                        "--stop-after", "1"});
+    RunResult e = Agrl({"train", "--task", Src("assets/tasks/task1.yaml"), "--env", "point",
+                        "--steps", "1000000", "--config", (dir / "ev.yaml").string(), "--out",
+                        run.string(), "--resume", "--stop-after", "1"});
     EXPECT_EQ(e.exit_code, 2) << e.err;
     EXPECT_NE(e.err.find("resuming " + run.string() + " at "), std::string::npos) << e.err;
     EXPECT_NE(e.err.find("stopped at "), std::string::npos) << e.err;
@@ -105,19 +105,21 @@ TEST(Signals, DuringTrainTheRunCheckpoints) {
 TEST(Signals, DuringReplayTheVideoHoldsTheFramesSoFar) {
   const fs::path dir = testing::TempDir();
   const fs::path demos = dir / "d.h5";
-  ASSERT_EQ(Agrl({"demos", "generate", "--task", Src("assets/tasks/task2.yaml"), "--env", "point", "--n", "20",
-                  "--out", demos.string()})
+  ASSERT_EQ(Agrl({"demos", "generate", "--task", Src("assets/tasks/task2.yaml"), "--env", "point",
+                  "--n", "20", "--out", demos.string()})
                 .exit_code,
             0);
   for (int sig : kSignals) {
     SCOPED_TRACE(Name(sig));
     const fs::path video = dir / (Name(sig) + ".mp4");
-    Background b({testing::AgrlBinary(), "replay", demos.string(), "--all", "--out", video.string()});
+    Background b(
+        {testing::AgrlBinary(), "replay", demos.string(), "--all", "--out", video.string()});
     // The encoder's temporary file exists once frames are being written.
     bool writing = false;
     for (int i = 0; i < 3000 && !writing; ++i) {
       for (const auto& e : fs::directory_iterator(dir))
-        writing = writing || e.path().filename().string().rfind(video.filename().string() + ".tmp.", 0) == 0;
+        writing = writing ||
+                  e.path().filename().string().rfind(video.filename().string() + ".tmp.", 0) == 0;
       if (!writing) usleep(10000);
     }
     ASSERT_TRUE(writing);
@@ -125,7 +127,9 @@ TEST(Signals, DuringReplayTheVideoHoldsTheFramesSoFar) {
     b.Signal(sig);
     RunResult r = b.Wait();
     EXPECT_EQ(r.exit_code, 2) << r.err;
-    EXPECT_NE(r.err.find("interrupted: the video holds the frames written so far"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("interrupted: the video holds the frames written so far"),
+              std::string::npos)
+        << r.err;
     EXPECT_GE(VideoFrames(video), 1);
     EXPECT_EQ(TempFiles(dir), 0);
   }
@@ -137,8 +141,8 @@ TEST(Signals, DuringDemosGenerateNothingIsWritten) {
   for (int sig : kSignals) {
     SCOPED_TRACE(Name(sig));
     const fs::path out = dir / (Name(sig) + ".h5");
-    Background b({testing::AgrlBinary(), "demos", "generate", "--task", Src("assets/tasks/task2.yaml"), "--n",
-                  "100000", "--out", out.string()});
+    Background b({testing::AgrlBinary(), "demos", "generate", "--task",
+                  Src("assets/tasks/task2.yaml"), "--n", "100000", "--out", out.string()});
     usleep(1500000);  // past start-up: generating
     b.Signal(sig);
     RunResult r = b.Wait();
@@ -155,16 +159,21 @@ TEST(Signals, DuringExperimentEveryRunStopsAtACheckpoint) {
   for (int sig : kSignals) {
     SCOPED_TRACE(Name(sig));
     const fs::path out = dir / Name(sig);
-    Background b({testing::AgrlBinary(), "experiment", "--env", "point", "--steps", "1000000", "--seeds", "1",
-                  "--tasks", "1", "--methods", "ours,ours-no-demo", "--jobs", "2", "--out", out.string()});
-    const fs::path runs[] = {out / "runs" / "task1-ours-seed0", out / "runs" / "task1-ours-no-demo-seed0"};
-    for (const fs::path& run : runs) ASSERT_TRUE(WaitForFile(run / "checkpoints" / "last.h5", b, 120));
+    Background b({testing::AgrlBinary(), "experiment", "--env", "point", "--steps", "1000000",
+                  "--seeds", "1", "--tasks", "1", "--methods", "ours,ours-no-demo", "--jobs", "2",
+                  "--out", out.string()});
+    const fs::path runs[] = {out / "runs" / "task1-ours-seed0",
+                             out / "runs" / "task1-ours-no-demo-seed0"};
+    for (const fs::path& run : runs)
+      ASSERT_TRUE(WaitForFile(run / "checkpoints" / "last.h5", b, 120));
     b.Signal(sig);  // the experiment alone, as `kill PID` or a scheduler does
     RunResult r = b.Wait();
     EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
-    EXPECT_NE(r.err.find("interrupted: rerun with --resume to continue"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("interrupted: rerun with --resume to continue"), std::string::npos)
+        << r.err;
     for (const fs::path& run : runs) {
-      EXPECT_NE(r.out.find(run.filename().string() + ": interrupted after"), std::string::npos) << r.out;
+      EXPECT_NE(r.out.find(run.filename().string() + ": interrupted after"), std::string::npos)
+          << r.out;
       // Its training ended too: the run's lock is free.
       int fd = open((run / ".lock").c_str(), O_RDWR);
       ASSERT_GE(fd, 0);
@@ -184,14 +193,26 @@ TEST(KillNine, AnyMomentResumesBitForBit) {
   const fs::path dir = testing::TempDir();
   std::ofstream(dir / "ev.yaml") << "eval_every: 500\n";
   auto args = [&](const fs::path& out) {
-    return std::vector<std::string>{testing::AgrlBinary(), "train", "--task", Src("assets/tasks/task2.yaml"),
-                                    "--env", "point", "--seed", "3", "--steps", "3000", "--config",
-                                    (dir / "ev.yaml").string(), "--out", out.string()};
+    return std::vector<std::string>{testing::AgrlBinary(),
+                                    "train",
+                                    "--task",
+                                    Src("assets/tasks/task2.yaml"),
+                                    "--env",
+                                    "point",
+                                    "--seed",
+                                    "3",
+                                    "--steps",
+                                    "3000",
+                                    "--config",
+                                    (dir / "ev.yaml").string(),
+                                    "--out",
+                                    out.string()};
   };
   auto t0 = std::chrono::steady_clock::now();
   RunResult straight = testing::Run(args(dir / "straight"));
   ASSERT_EQ(straight.exit_code, 0) << straight.err;
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const std::string final_bytes = Slurp(dir / "straight" / "checkpoints" / "final.h5");
   const std::string progress = ProgressWithoutSeconds(dir / "straight" / "progress.csv");
   int resumed = 0;

@@ -42,6 +42,9 @@ class Background {
 std::string AgrlBinary();
 /// The source tree ($AGRL_SOURCE_DIR).
 std::string SourceDir();
+/// A file's bytes ("" when it cannot be read).
+std::string Slurp(const std::string& path);
+
 /// A fresh temporary directory for one test.
 std::string TempDir();
 
