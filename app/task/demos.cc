@@ -24,10 +24,8 @@
 
 namespace agrl::app {
 
-namespace {
 
-
-void RunGenerateImpl(const GenerateArgs& args) {
+void RunGenerate(const GenerateArgs& args) {
   CheckWritable(args.out);
   TaskWorld tw = LoadTaskWorld(args.task, args.env, 100000);
   const Task& task = tw.task;
@@ -56,6 +54,8 @@ void RunGenerateImpl(const GenerateArgs& args) {
             << " that did not satisfy the task\n";
 }
 
+namespace {
+
 sim::DemoFile ReadDemos(const std::string& path) {
   try {
     return sim::ReadDemoFile(path);
@@ -64,7 +64,9 @@ sim::DemoFile ReadDemos(const std::string& path) {
   }
 }
 
-void RunInfoImpl(const std::string& path, bool json) {
+}  // namespace
+
+void RunInfo(const std::string& path, bool json) {
   sim::DemoFile f = ReadDemos(path);
   auto task = TaskOfDemoFile(f, path);
   int satisfied = 0;
@@ -88,9 +90,13 @@ void RunInfoImpl(const std::string& path, bool json) {
             << ")\nsatisfied   " << satisfied << " of " << f.demos.size() << "\n";
 }
 
+namespace {
+
 // CSV import: one row per state: demo, the robot (j0..j6 or x, y, z), the
 // disks (red_x .. blue_z, world frame), the action (a0 ..).
-void RunImportImpl(const std::string& csv, const std::string& task_path, const std::string& out,
+}  // namespace
+
+void RunImport(const std::string& csv, const std::string& task_path, const std::string& out,
                const std::string& env_flag) {
   CheckWritable(out);
   TaskWorld tw = LoadTaskWorld(task_path, env_flag, 100000);
@@ -173,7 +179,7 @@ void RunImportImpl(const std::string& csv, const std::string& task_path, const s
 }
 
 
-void RunRolloutImpl(const RolloutArgs& args) {
+void RunRollout(const RolloutArgs& args) {
   CheckWritable(args.csv);
   TaskWorld tw = LoadTaskWorld(args.task, args.env);
   const Task& task = tw.task;
@@ -218,14 +224,9 @@ void RunRolloutImpl(const RolloutArgs& args) {
             << args.csv << "\n";
 }
 
-}  // namespace
 
-void RunGenerate(const GenerateArgs& args) { RunGenerateImpl(args); }
 
-void RunInfo(const std::string& path, bool json) { RunInfoImpl(path, json); }
 
-void RunImport(const std::string& csv, const std::string& task_path, const std::string& out, const std::string& env_flag) { RunImportImpl(csv, task_path, out, env_flag); }
 
-void RunRollout(const RolloutArgs& args) { RunRolloutImpl(args); }
 
 }  // namespace agrl::app

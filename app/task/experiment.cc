@@ -477,7 +477,10 @@ std::string Fixed(double v, int digits = 1) {
   return b;
 }
 
-void ExperimentImpl(ExperimentArgs a) {
+}  // namespace
+
+void RunExperiment(const ExperimentArgs& args) {
+  ExperimentArgs a = args;  // the preset fills what is unset
   if (a.preset != "quick" && a.preset != "paper")
     throw InputError("error: --preset " + a.preset + ": expected quick or paper");
   Preset p = ExperimentPreset(a.preset);
@@ -675,7 +678,7 @@ void ExperimentImpl(ExperimentArgs a) {
 
 // --- agrl plot -------------------------------------------------------------
 
-void PlotImpl(const std::vector<std::string>& run_dirs, const std::string& out) {
+void RunPlot(const std::vector<std::string>& run_dirs, const std::string& out) {
   RequireGnuplot();
   fs::path o(out);
   if (o.extension() != ".png" && o.extension() != ".svg")
@@ -707,10 +710,7 @@ void PlotImpl(const std::vector<std::string>& run_dirs, const std::string& out) 
   std::cout << "wrote " << stem.string() << ".{png,svg,csv,gp}\n";
 }
 
-}  // namespace
 
-void RunExperiment(const ExperimentArgs& a) { ExperimentImpl(a); }
 
-void RunPlot(const std::vector<std::string>& run_dirs, const std::string& out) { PlotImpl(run_dirs, out); }
 
 }  // namespace agrl::app

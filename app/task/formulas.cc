@@ -63,7 +63,9 @@ std::string Table(const fsa::Automaton& a) {
   return out;
 }
 
-void RunFsaImpl(FormulaInput& in, bool json, const std::string& dot_path, const std::string& png_path) {
+}  // namespace
+
+void RunFsa(FormulaInput& in, bool json, const std::string& dot_path, const std::string& png_path) {
   if (!dot_path.empty()) CheckWritable(dot_path);
   if (!png_path.empty()) CheckWritable(png_path);
   ParseFormula(&in, /*free_atoms=*/true);
@@ -73,7 +75,8 @@ void RunFsaImpl(FormulaInput& in, bool json, const std::string& dot_path, const 
   std::cout << (json ? fsa::ToJson(a) : Table(a));
 }
 
-void RunRobustnessImpl(FormulaInput& in, const std::string& trace_path, bool json, double rho_max) {
+
+void RunRobustness(FormulaInput& in, const std::string& trace_path, bool json, double rho_max) {
   ParseFormula(&in, /*free_atoms=*/false);
   fsa::Trace trace = LoadTraceCsv(trace_path);
   std::vector<fsa::Diagnostic> missing = fsa::CheckFeatures(in.parsed.features, trace.names());
@@ -123,10 +126,7 @@ void RunRobustnessImpl(FormulaInput& in, const std::string& trace_path, bool jso
             << "\n";
 }
 
-}  // namespace
 
-void RunFsa(FormulaInput& in, bool json, const std::string& dot_path, const std::string& png_path) { RunFsaImpl(in, json, dot_path, png_path); }
 
-void RunRobustness(FormulaInput& in, const std::string& trace_path, bool json, double rho_max) { RunRobustnessImpl(in, trace_path, json, rho_max); }
 
 }  // namespace agrl::app

@@ -76,7 +76,9 @@ int CheckDemoIndex(const DemoSource& d, int n, const std::string& path) {
   return n;
 }
 
-void RunReplayImpl(const std::string& path, int demo, bool all, const std::string& out,
+}  // namespace
+
+void RunReplay(const std::string& path, int demo, bool all, const std::string& out,
                const RecorderFlags& flags) {
   media::RecorderOptions opts = flags.Options();
   CheckWritable(out);  // before a single frame is rendered
@@ -106,7 +108,8 @@ void RunReplayImpl(const std::string& path, int demo, bool all, const std::strin
   if (media::Interrupted()) throw InputError("interrupted: the video holds the frames written so far");
 }
 
-void RunFilmstripImpl(const std::string& path, int demo, const std::string& out, const RecorderFlags& flags) {
+
+void RunFilmstrip(const std::string& path, int demo, const std::string& out, const RecorderFlags& flags) {
   CheckWritable(out);
   auto d = OpenDemos(path);
   CheckDemoIndex(*d, demo, path);
@@ -121,7 +124,8 @@ void RunFilmstripImpl(const std::string& path, int demo, const std::string& out,
   std::cout << "wrote " << out << "\n";
 }
 
-void RunRenderFrameImpl(const std::string& task_path, const std::string& env_flag, uint64_t seed,
+
+void RunRenderFrame(const std::string& task_path, const std::string& env_flag, uint64_t seed,
                     const std::string& out, const RecorderFlags& flags) {
   media::RecorderOptions opts = flags.Options();
   CheckWritable(out);
@@ -140,12 +144,8 @@ void RunRenderFrameImpl(const std::string& task_path, const std::string& env_fla
   std::cout << "wrote " << out << "\n";
 }
 
-}  // namespace
 
-void RunReplay(const std::string& path, int demo, bool all, const std::string& out, const RecorderFlags& flags) { RunReplayImpl(path, demo, all, out, flags); }
 
-void RunFilmstrip(const std::string& path, int demo, const std::string& out, const RecorderFlags& flags) { RunFilmstripImpl(path, demo, out, flags); }
 
-void RunRenderFrame(const std::string& task_path, const std::string& env_flag, uint64_t seed, const std::string& out, const RecorderFlags& flags) { RunRenderFrameImpl(task_path, env_flag, seed, out, flags); }
 
 }  // namespace agrl::app

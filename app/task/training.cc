@@ -181,7 +181,9 @@ RunIdentity Identity(const Setup& s, const std::string& task_path, const std::st
   return id;
 }
 
-void TrainImpl(const TrainArgs& a) {
+}  // namespace
+
+void RunTrain(const TrainArgs& a) {
   if (!a.show_preset.empty()) {
     std::cout << ShowPreset(a.show_preset);
     return;
@@ -415,7 +417,7 @@ void TrainImpl(const TrainArgs& a) {
 }
 
 
-void EvalImpl(const EvalArgs& a) {
+void RunEval(const EvalArgs& a) {
   if (a.video_episode >= a.episodes)
     throw InputError("error: --video-episode " + std::to_string(a.video_episode) + ": expected less than --episodes (" +
                      std::to_string(a.episodes) + ")");
@@ -451,7 +453,6 @@ void EvalImpl(const EvalArgs& a) {
   }
 }
 
-}  // namespace
 
 std::vector<learn::ProgressRow> ReadProgressCsv(const std::string& path, long long env_steps) {
   std::ifstream in(path);
@@ -544,8 +545,6 @@ learn::EvalResult EvaluateRunDir(const std::string& run_dir, int episodes, uint6
   return r;
 }
 
-void RunTrain(const TrainArgs& a) { TrainImpl(a); }
 
-void RunEval(const EvalArgs& a) { EvalImpl(a); }
 
 }  // namespace agrl::app
