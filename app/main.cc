@@ -5,8 +5,8 @@
 #include <iostream>
 
 #include "app/commands.h"
-#include "fsa/automaton.h"
 #include "app/task/io.h"
+#include "fsa/automaton.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"agrl: automata-guided reinforcement learning from demonstrations"};

@@ -51,16 +51,31 @@ void Run(benchmark::State& state, int mode) {
     rec.Finish();
     std::remove(path.c_str());
   }
-  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["fps"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
 void BM_RenderOnly(benchmark::State& s) { Run(s, 0); }
 void BM_RenderOverlay(benchmark::State& s) { Run(s, 1); }
 void BM_RenderOverlayEncode(benchmark::State& s) { Run(s, 2); }
 // Args: height (480 -> 640x480 view, 720 -> 960x720 ... see below), shadow map size.
-BENCHMARK(BM_RenderOnly)->Args({480, 2048})->Args({480, 1024})->Args({480, 0})->Args({720, 1024})->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_RenderOverlay)->Args({480, 1024})->Args({720, 1024})->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_RenderOverlayEncode)->Args({480, 1024})->Args({720, 1024})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RenderOnly)
+    ->Args({480, 2048})
+    ->Args({480, 1024})
+    ->Args({480, 0})
+    ->Args({720, 1024})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_RenderOverlay)
+    ->Args({480, 1024})
+    ->Args({720, 1024})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_RenderOverlayEncode)
+    ->Args({480, 1024})
+    ->Args({720, 1024})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 

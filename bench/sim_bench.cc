@@ -6,8 +6,8 @@
 
 #include <random>
 
-#include "app/task/task.h"
 #include "app/task/scene_file.h"
+#include "app/task/task.h"
 #include "app/task/worlds.h"
 #include "sim/demonstrator.h"
 #include "sim/world.h"
@@ -17,7 +17,8 @@ namespace {
 using namespace agrl;
 
 std::unique_ptr<sim::World> Arm(int iterations) {
-  sim::SceneSpec c = sim::PaperScene(sim::RobotSpec::Type::kUrdf, app::AssetPath("assets/robots/baxter_arm/baxter_arm.urdf"));
+  sim::SceneSpec c = sim::PaperScene(sim::RobotSpec::Type::kUrdf,
+                                     app::AssetPath("assets/robots/baxter_arm/baxter_arm.urdf"));
   c.robot.solver_iterations = iterations;
   return sim::MakeWorld(c);
 }

@@ -1,9 +1,8 @@
 #include "fsa/parse.h"
 
-#include <cstdio>
-
 #include <cctype>
 #include <charconv>
+#include <cstdio>
 #include <cstring>
 #include <optional>
 
@@ -17,9 +16,36 @@ namespace {
 constexpr int kMaxNesting = 100;
 
 enum class Tok {
-  kEnd, kName, kNumber, kQuoted, kLParen, kRParen, kComma,
-  kNot, kAnd, kOr, kImplies, kLt, kLe, kGt, kGe, kPlus, kMinus, kStar, kSlash,
-  kF, kX, kU, kT, kG, kR, kW, kM, kTrue, kFalse, kInvalid,
+  kEnd,
+  kName,
+  kNumber,
+  kQuoted,
+  kLParen,
+  kRParen,
+  kComma,
+  kNot,
+  kAnd,
+  kOr,
+  kImplies,
+  kLt,
+  kLe,
+  kGt,
+  kGe,
+  kPlus,
+  kMinus,
+  kStar,
+  kSlash,
+  kF,
+  kX,
+  kU,
+  kT,
+  kG,
+  kR,
+  kW,
+  kM,
+  kTrue,
+  kFalse,
+  kInvalid,
 };
 
 struct Token {
@@ -91,18 +117,42 @@ class Lexer {
     } else if (c < 0x80) {
       Advance(1);
       switch (c) {
-        case '(': t.kind = Tok::kLParen; break;
-        case ')': t.kind = Tok::kRParen; break;
-        case ',': t.kind = Tok::kComma; break;
-        case '!': t.kind = Tok::kNot; break;
-        case '&': t.kind = Tok::kAnd; break;
-        case '|': t.kind = Tok::kOr; break;
-        case '<': t.kind = Tok::kLt; break;
-        case '>': t.kind = Tok::kGt; break;
-        case '+': t.kind = Tok::kPlus; break;
-        case '-': t.kind = Tok::kMinus; break;
-        case '*': t.kind = Tok::kStar; break;
-        case '/': t.kind = Tok::kSlash; break;
+        case '(':
+          t.kind = Tok::kLParen;
+          break;
+        case ')':
+          t.kind = Tok::kRParen;
+          break;
+        case ',':
+          t.kind = Tok::kComma;
+          break;
+        case '!':
+          t.kind = Tok::kNot;
+          break;
+        case '&':
+          t.kind = Tok::kAnd;
+          break;
+        case '|':
+          t.kind = Tok::kOr;
+          break;
+        case '<':
+          t.kind = Tok::kLt;
+          break;
+        case '>':
+          t.kind = Tok::kGt;
+          break;
+        case '+':
+          t.kind = Tok::kPlus;
+          break;
+        case '-':
+          t.kind = Tok::kMinus;
+          break;
+        case '*':
+          t.kind = Tok::kStar;
+          break;
+        case '/':
+          t.kind = Tok::kSlash;
+          break;
         case '=':
           t.kind = Tok::kInvalid;
           t.problem = "'=' is not an operator; use '<=' or '>=' (comparisons are <, <=, >, >=)";
@@ -121,19 +171,45 @@ class Lexer {
       } else {
         Advance(n);
         switch (cp) {
-          case U'\u00AC': t.kind = Tok::kNot; break;      // ¬
-          case U'\u2227': t.kind = Tok::kAnd; break;      // ∧
-          case U'\u2228': t.kind = Tok::kOr; break;       // ∨
-          case U'\u2192': t.kind = Tok::kImplies; break;  // →
-          case U'\u21D2': t.kind = Tok::kImplies; break;  // ⇒
-          case U'\u25C7': t.kind = Tok::kF; break;        // ◇
-          case U'\u25CA': t.kind = Tok::kF; break;        // ◊
-          case U'\u2662': t.kind = Tok::kF; break;        // ♢
-          case U'\u25CB': t.kind = Tok::kX; break;        // ○
-          case U'\u25EF': t.kind = Tok::kX; break;        // ◯
-          case U'\u25A1': t.kind = Tok::kG; break;        // □
-          case U'\u2264': t.kind = Tok::kLe; break;       // ≤
-          case U'\u2265': t.kind = Tok::kGe; break;       // ≥
+          case U'\u00AC':
+            t.kind = Tok::kNot;
+            break;  // ¬
+          case U'\u2227':
+            t.kind = Tok::kAnd;
+            break;  // ∧
+          case U'\u2228':
+            t.kind = Tok::kOr;
+            break;  // ∨
+          case U'\u2192':
+            t.kind = Tok::kImplies;
+            break;  // →
+          case U'\u21D2':
+            t.kind = Tok::kImplies;
+            break;  // ⇒
+          case U'\u25C7':
+            t.kind = Tok::kF;
+            break;  // ◇
+          case U'\u25CA':
+            t.kind = Tok::kF;
+            break;  // ◊
+          case U'\u2662':
+            t.kind = Tok::kF;
+            break;  // ♢
+          case U'\u25CB':
+            t.kind = Tok::kX;
+            break;  // ○
+          case U'\u25EF':
+            t.kind = Tok::kX;
+            break;  // ◯
+          case U'\u25A1':
+            t.kind = Tok::kG;
+            break;  // □
+          case U'\u2264':
+            t.kind = Tok::kLe;
+            break;  // ≤
+          case U'\u2265':
+            t.kind = Tok::kGe;
+            break;  // ≥
           default:
             t.kind = Tok::kInvalid;
             t.problem = "unexpected character '" + std::string(text_.substr(start, n)) + "'";
@@ -170,21 +246,32 @@ class Lexer {
     if (w == "false") return Tok::kFalse;
     if (quoted_ || w.size() != 1) return Tok::kName;
     switch (w[0]) {
-      case 'F': return Tok::kF;
-      case 'X': return Tok::kX;
-      case 'U': return Tok::kU;
-      case 'T': return Tok::kT;
-      case 'G': return Tok::kG;
-      case 'R': return Tok::kR;
-      case 'W': return Tok::kW;
-      case 'M': return Tok::kM;
-      default: return Tok::kName;
+      case 'F':
+        return Tok::kF;
+      case 'X':
+        return Tok::kX;
+      case 'U':
+        return Tok::kU;
+      case 'T':
+        return Tok::kT;
+      case 'G':
+        return Tok::kG;
+      case 'R':
+        return Tok::kR;
+      case 'W':
+        return Tok::kW;
+      case 'M':
+        return Tok::kM;
+      default:
+        return Tok::kName;
     }
   }
 
   void LexNumber(Token* t) {
     size_t start = pos_;
-    auto digit = [&] { return pos_ < end_ && std::isdigit(static_cast<unsigned char>(text_[pos_])); };
+    auto digit = [&] {
+      return pos_ < end_ && std::isdigit(static_cast<unsigned char>(text_[pos_]));
+    };
     while (digit()) Advance(1);
     if (pos_ < end_ && text_[pos_] == '.') {
       Advance(1);
@@ -202,8 +289,10 @@ class Lexer {
       while (digit()) Advance(1);
     }
     // A number glued to more digits, dots or letters ("1.2.3", "3x") is malformed.
-    if (pos_ < end_ && (text_[pos_] == '.' || IsNameChar(static_cast<unsigned char>(text_[pos_])))) {
-      while (pos_ < end_ && (text_[pos_] == '.' || IsNameChar(static_cast<unsigned char>(text_[pos_]))))
+    if (pos_ < end_ &&
+        (text_[pos_] == '.' || IsNameChar(static_cast<unsigned char>(text_[pos_])))) {
+      while (pos_ < end_ &&
+             (text_[pos_] == '.' || IsNameChar(static_cast<unsigned char>(text_[pos_]))))
         Advance(1);
       t->kind = Tok::kInvalid;
       t->problem = "malformed number '" + std::string(text_.substr(start, pos_ - start)) + "'";
@@ -244,9 +333,12 @@ class Lexer {
 
 std::string Describe(const Token& t) {
   switch (t.kind) {
-    case Tok::kEnd: return "end of input";
-    case Tok::kQuoted: return "\"" + std::string(t.text) + "\"";
-    default: return "'" + std::string(t.text) + "'";
+    case Tok::kEnd:
+      return "end of input";
+    case Tok::kQuoted:
+      return "\"" + std::string(t.text) + "\"";
+    default:
+      return "'" + std::string(t.text) + "'";
   }
 }
 
@@ -265,8 +357,7 @@ struct SyntaxError {
 class Parser {
  public:
   Parser(std::string_view text, const ParseOptions& options, ParseResult* result)
-      : text_(text), options_(options), result_(result),
-        lex_(text, 0, text.size(), 1, 1, false) {
+      : text_(text), options_(options), result_(result), lex_(text, 0, text.size(), 1, 1, false) {
     tok_ = lex_.Next();
   }
 
@@ -304,7 +395,7 @@ class Parser {
       if (++p_->depth_ <= kMaxNesting) return;
       --p_->depth_;  // a throwing constructor runs no destructor
       p_->Fail(at, "formula nested too deeply: more than " + std::to_string(kMaxNesting) +
-                         " levels of parentheses and operators");
+                       " levels of parentheses and operators");
     }
     ~DepthGuard() { --p_->depth_; }
     Parser* p_;
@@ -514,7 +605,8 @@ class Parser {
     Lexer inner(text_, begin, end, q.loc.line, q.loc.column + 1, true);
     Token t = inner.Next();
     if (t.kind == Tok::kInvalid) Fail(t.loc, t.problem);
-    if (t.kind == Tok::kEnd) Fail(q.loc, "empty quoted predicate: expected a comparison inside the quotes");
+    if (t.kind == Tok::kEnd)
+      Fail(q.loc, "empty quoted predicate: expected a comparison inside the quotes");
     Formula f;
     Lexer probe = inner;
     Token after = probe.Next();
@@ -549,8 +641,10 @@ class Parser {
       for (const auto& n : options_.predicates->names()) msg += " " + n;
       msg += ")";
     } else {
-      msg += ": no predicates are defined; give a predicates file or write a comparison such "
-             "as \"" + std::string(name) + " > 0\"";
+      msg +=
+          ": no predicates are defined; give a predicates file or write a comparison such "
+          "as \"" +
+          std::string(name) + " > 0\"";
     }
     Error(loc, msg);
     return Formula::Predicate(name);
@@ -631,8 +725,14 @@ class Parser {
         result_->features.push_back(FeatureUse{std::string(t.text), t.loc, nullptr});
         return Expr::Feature(t.text);
       }
-      case Tok::kF: case Tok::kX: case Tok::kU: case Tok::kT:
-      case Tok::kG: case Tok::kR: case Tok::kW: case Tok::kM:
+      case Tok::kF:
+      case Tok::kX:
+      case Tok::kU:
+      case Tok::kT:
+      case Tok::kG:
+      case Tok::kR:
+      case Tok::kW:
+      case Tok::kM:
         Fail(t.loc, "expected an expression, found the operator " + Describe(t) +
                         "; to use a feature with that name, quote the comparison: \"" +
                         std::string(t.text) + " < 1\"");
@@ -763,7 +863,8 @@ std::string FormatDiagnostics(const Source& source, const std::vector<Diagnostic
     std::string_view text_line = LineOf(s.text, d.location.line);
     out += Printable(text_line) + "\n";
     // The caret sits under the token and '~' runs along the rest of it.
-    std::string_view rest = std::string_view(s.text).substr(std::min(d.location.offset, s.text.size()));
+    std::string_view rest =
+        std::string_view(s.text).substr(std::min(d.location.offset, s.text.size()));
     size_t len = std::min(d.location.length, rest.size());
     size_t nl = rest.substr(0, len).find('\n');
     if (nl != std::string_view::npos) len = nl;
@@ -783,7 +884,8 @@ std::vector<Diagnostic> PredicateTable::Define(std::string_view name, Source def
   bool valid_name = !name.empty() && IsNameStart(static_cast<unsigned char>(name[0]));
   for (char c : name) valid_name = valid_name && IsNameChar(static_cast<unsigned char>(c));
   if (!valid_name) {
-    fail("'" + std::string(name) + "' is not a valid predicate name (letters, digits and '_', "
+    fail("'" + std::string(name) +
+         "' is not a valid predicate name (letters, digits and '_', "
          "starting with a letter)");
   } else if (Find(name) != nullptr) {
     fail("predicate '" + std::string(name) + "' is defined twice");

@@ -104,9 +104,9 @@ struct ParseOptions {
 };
 
 struct ParseResult {
-  Formula formula;                  ///< null when errors is not empty
-  std::vector<Diagnostic> errors;   ///< in source order
-  std::vector<FeatureUse> features; ///< every feature use, in source order
+  Formula formula;                   ///< null when errors is not empty
+  std::vector<Diagnostic> errors;    ///< in source order
+  std::vector<FeatureUse> features;  ///< every feature use, in source order
   bool ok() const { return errors.empty(); }
 };
 

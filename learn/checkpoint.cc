@@ -1,18 +1,18 @@
 #include "learn/checkpoint.h"
 
 #include <hdf5.h>
-
-#include "base/atomic_file.h"
-#include "base/hdf5_image.h"
 #include <unistd.h>
 
 #include <cerrno>
 #include <cmath>
-#include <cstring>
-#include <vector>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <sstream>
+#include <vector>
+
+#include "base/atomic_file.h"
+#include "base/hdf5_image.h"
 
 namespace agrl::learn {
 namespace {
@@ -45,13 +45,16 @@ void Str(hid_t obj, const char* name, const std::string& v) {
   H5Tset_size(type.id, H5T_VARIABLE);
   H5Tset_cset(type.id, H5T_CSET_UTF8);
   H space{Must(H5Screate(H5S_SCALAR), "a dataspace"), H5Sclose};
-  H a{Must(H5Acreate2(obj, name, type.id, space.id, H5P_DEFAULT, H5P_DEFAULT), std::string("attribute ") + name), H5Aclose};
+  H a{Must(H5Acreate2(obj, name, type.id, space.id, H5P_DEFAULT, H5P_DEFAULT),
+           std::string("attribute ") + name),
+      H5Aclose};
   const char* s = v.c_str();
   Must(H5Awrite(a.id, type.id, &s), std::string("attribute ") + name);
 }
 void Num(hid_t obj, const char* name, double v) {
   H space{Must(H5Screate(H5S_SCALAR), "a dataspace"), H5Sclose};
-  H a{Must(H5Acreate2(obj, name, H5T_IEEE_F64LE, space.id, H5P_DEFAULT, H5P_DEFAULT), std::string("attribute ") + name),
+  H a{Must(H5Acreate2(obj, name, H5T_IEEE_F64LE, space.id, H5P_DEFAULT, H5P_DEFAULT),
+           std::string("attribute ") + name),
       H5Aclose};
   Must(H5Awrite(a.id, H5T_NATIVE_DOUBLE, &v), std::string("attribute ") + name);
 }
@@ -74,26 +77,36 @@ void Vec(hid_t f, const char* name, const Eigen::VectorXf& v) {
   hsize_t n = static_cast<hsize_t>(v.size());
   H space{Must(H5Screate_simple(1, &n, nullptr), "a dataspace"), H5Sclose};
   H dcpl{Layout(1, &n), H5Pclose};
-  H d{Must(H5Dcreate2(f, name, H5T_IEEE_F32LE, space.id, H5P_DEFAULT, dcpl.id, H5P_DEFAULT), std::string("dataset ") + name),
+  H d{Must(H5Dcreate2(f, name, H5T_IEEE_F32LE, space.id, H5P_DEFAULT, dcpl.id, H5P_DEFAULT),
+           std::string("dataset ") + name),
       H5Dclose};
-  if (n > 0) Must(H5Dwrite(d.id, H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), std::string("dataset ") + name);
+  if (n > 0)
+    Must(H5Dwrite(d.id, H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()),
+         std::string("dataset ") + name);
 }
 
 void Mat(hid_t f, const char* name, const Eigen::MatrixXf& m) {
-  hsize_t dims[2] = {static_cast<hsize_t>(m.cols()), static_cast<hsize_t>(m.rows())};  // row-major: one row per column
+  hsize_t dims[2] = {static_cast<hsize_t>(m.cols()),
+                     static_cast<hsize_t>(m.rows())};  // row-major: one row per column
   H space{Must(H5Screate_simple(2, dims, nullptr), "a dataspace"), H5Sclose};
   H dcpl{Layout(2, dims), H5Pclose};
-  H d{Must(H5Dcreate2(f, name, H5T_IEEE_F32LE, space.id, H5P_DEFAULT, dcpl.id, H5P_DEFAULT), std::string("dataset ") + name),
+  H d{Must(H5Dcreate2(f, name, H5T_IEEE_F32LE, space.id, H5P_DEFAULT, dcpl.id, H5P_DEFAULT),
+           std::string("dataset ") + name),
       H5Dclose};
-  if (m.size() > 0) Must(H5Dwrite(d.id, H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, m.data()), std::string("dataset ") + name);
+  if (m.size() > 0)
+    Must(H5Dwrite(d.id, H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, m.data()),
+         std::string("dataset ") + name);
 }
 void VecD(hid_t f, const char* name, const std::vector<double>& v) {
   hsize_t n = v.size();
   H space{Must(H5Screate_simple(1, &n, nullptr), "a dataspace"), H5Sclose};
   H dcpl{Layout(1, &n), H5Pclose};
-  H d{Must(H5Dcreate2(f, name, H5T_IEEE_F64LE, space.id, H5P_DEFAULT, dcpl.id, H5P_DEFAULT), std::string("dataset ") + name),
+  H d{Must(H5Dcreate2(f, name, H5T_IEEE_F64LE, space.id, H5P_DEFAULT, dcpl.id, H5P_DEFAULT),
+           std::string("dataset ") + name),
       H5Dclose};
-  if (n > 0) Must(H5Dwrite(d.id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), std::string("dataset ") + name);
+  if (n > 0)
+    Must(H5Dwrite(d.id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()),
+         std::string("dataset ") + name);
 }
 template <typename T>
 std::string RngText(const T& rng) {
@@ -120,7 +133,8 @@ std::string ReadStr(const std::string& path, hid_t obj, const char* name) {
   H5Tset_size(mem.id, H5T_VARIABLE);
   H5Tset_cset(mem.id, H5Tget_cset(type.id));
   char* s = nullptr;
-  if (H5Aread(a.id, mem.id, &s) < 0) Fail(path, std::string("attribute '") + name + "' is not a string");
+  if (H5Aread(a.id, mem.id, &s) < 0)
+    Fail(path, std::string("attribute '") + name + "' is not a string");
   std::string out = s ? s : "";
   H5free_memory(s);
   return out;
@@ -129,39 +143,49 @@ double ReadNum(const std::string& path, hid_t obj, const char* name) {
   if (H5Aexists(obj, name) <= 0) Fail(path, std::string("missing attribute '") + name + "'");
   H a{H5Aopen(obj, name, H5P_DEFAULT), H5Aclose};
   double v = 0;
-  if (H5Aread(a.id, H5T_NATIVE_DOUBLE, &v) < 0) Fail(path, std::string("attribute '") + name + "' is not a number");
+  if (H5Aread(a.id, H5T_NATIVE_DOUBLE, &v) < 0)
+    Fail(path, std::string("attribute '") + name + "' is not a number");
   return v;
 }
 void ReadVec(const std::string& path, hid_t f, const char* name, Eigen::VectorXf* v) {
-  if (H5Lexists(f, name, H5P_DEFAULT) <= 0) Fail(path, std::string("missing dataset '") + name + "'");
+  if (H5Lexists(f, name, H5P_DEFAULT) <= 0)
+    Fail(path, std::string("missing dataset '") + name + "'");
   H d{H5Dopen2(f, name, H5P_DEFAULT), H5Dclose};
   H space{H5Dget_space(d.id), H5Sclose};
   hsize_t n = 0;
-  if (H5Sget_simple_extent_ndims(space.id) != 1) Fail(path, std::string("'") + name + "' is not 1-D");
+  if (H5Sget_simple_extent_ndims(space.id) != 1)
+    Fail(path, std::string("'") + name + "' is not 1-D");
   H5Sget_simple_extent_dims(space.id, &n, nullptr);
   if (static_cast<long>(n) != v->size())
     Fail(path, std::string("'") + name + "' has " + std::to_string(n) + " values, expected " +
                    std::to_string(v->size()) + " (a different network size?)");
   if (n > 0 && H5Dread(d.id, H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, v->data()) < 0)
-    Fail(path, std::string("dataset '") + name + "' cannot be read (a checksum mismatch: the file is corrupt)");
+    Fail(path, std::string("dataset '") + name +
+                   "' cannot be read (a checksum mismatch: the file is corrupt)");
   if (!v->allFinite()) Fail(path, std::string("'") + name + "' has NaN or infinite values");
 }
 
-void ReadMat(const std::string& path, hid_t f, const char* name, int rows, int cols, Eigen::MatrixXf* m) {
-  if (H5Lexists(f, name, H5P_DEFAULT) <= 0) Fail(path, std::string("missing dataset '") + name + "'");
+void ReadMat(const std::string& path, hid_t f, const char* name, int rows, int cols,
+             Eigen::MatrixXf* m) {
+  if (H5Lexists(f, name, H5P_DEFAULT) <= 0)
+    Fail(path, std::string("missing dataset '") + name + "'");
   H d{H5Dopen2(f, name, H5P_DEFAULT), H5Dclose};
   H space{H5Dget_space(d.id), H5Sclose};
   hsize_t dims[2] = {0, 0};
-  if (H5Sget_simple_extent_ndims(space.id) != 2) Fail(path, std::string("'") + name + "' is not 2-D");
+  if (H5Sget_simple_extent_ndims(space.id) != 2)
+    Fail(path, std::string("'") + name + "' is not 2-D");
   H5Sget_simple_extent_dims(space.id, dims, nullptr);
   if (dims[0] != static_cast<hsize_t>(cols) || dims[1] != static_cast<hsize_t>(rows))
     Fail(path, std::string("'") + name + "' has the wrong shape");
   m->resize(rows, cols);
-  if (m->size() > 0 && H5Dread(d.id, H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, m->data()) < 0)
-    Fail(path, std::string("dataset '") + name + "' cannot be read (a checksum mismatch: the file is corrupt)");
+  if (m->size() > 0 &&
+      H5Dread(d.id, H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, m->data()) < 0)
+    Fail(path, std::string("dataset '") + name +
+                   "' cannot be read (a checksum mismatch: the file is corrupt)");
 }
 void ReadVecD(const std::string& path, hid_t f, const char* name, std::vector<double>* v) {
-  if (H5Lexists(f, name, H5P_DEFAULT) <= 0) Fail(path, std::string("missing dataset '") + name + "'");
+  if (H5Lexists(f, name, H5P_DEFAULT) <= 0)
+    Fail(path, std::string("missing dataset '") + name + "'");
   H d{H5Dopen2(f, name, H5P_DEFAULT), H5Dclose};
   H space{H5Dget_space(d.id), H5Sclose};
   hsize_t got = 0;
@@ -169,7 +193,8 @@ void ReadVecD(const std::string& path, hid_t f, const char* name, std::vector<do
   const size_t n = got;
   v->resize(n);
   if (n > 0 && H5Dread(d.id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v->data()) < 0)
-    Fail(path, std::string("dataset '") + name + "' cannot be read (a checksum mismatch: the file is corrupt)");
+    Fail(path, std::string("dataset '") + name +
+                   "' cannot be read (a checksum mismatch: the file is corrupt)");
 }
 
 hid_t Open(const std::string& path) {
@@ -201,11 +226,14 @@ CheckpointMeta Meta(const std::string& path, hid_t f) {
 
 }  // namespace
 
-void SaveCheckpoint(const std::string& path, const Agent& a, const CheckpointMeta& m, const TrainerSnapshot* t) {
+void SaveCheckpoint(const std::string& path, const Agent& a, const CheckpointMeta& m,
+                    const TrainerSnapshot* t) {
   // A checkpoint is a state to go back to: never one with NaN weights.
   if (!a.finite())
-    throw CheckpointError(path + ": error: not written: a network parameter is NaN or infinite (the previous "
-                          "checkpoint, if any, is unchanged)");
+    throw CheckpointError(
+        path +
+        ": error: not written: a network parameter is NaN or infinite (the previous "
+        "checkpoint, if any, is unchanged)");
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   std::string tmp = path + ".tmp." + std::to_string(getpid());  // the in-memory file's name
   hid_t fid = -1;
@@ -256,7 +284,8 @@ void SaveCheckpoint(const std::string& path, const Agent& a, const CheckpointMet
     if (t != nullptr) {
       H gcpl{Must(H5Pcreate(H5P_GROUP_CREATE), "group properties"), H5Pclose};
       H5Pset_obj_track_times(gcpl.id, false);
-      H g{Must(H5Gcreate2(f.id, "trainer", H5P_DEFAULT, gcpl.id, H5P_DEFAULT), "group trainer"), H5Gclose};
+      H g{Must(H5Gcreate2(f.id, "trainer", H5P_DEFAULT, gcpl.id, H5P_DEFAULT), "group trainer"),
+          H5Gclose};
       Str(g.id, "rng", t->rng);
       Num(g.id, "env_steps", static_cast<double>(t->env_steps));
       Num(g.id, "episodes", static_cast<double>(t->episodes));
@@ -280,7 +309,8 @@ void SaveCheckpoint(const std::string& path, const Agent& a, const CheckpointMet
     ssize_t size = H5Fget_file_image(fid, nullptr, 0);
     if (size <= 0) throw WriteFailed{"the file image"};
     image.resize(static_cast<size_t>(size));
-    if (H5Fget_file_image(fid, image.data(), image.size()) != size) throw WriteFailed{"the file image"};
+    if (H5Fget_file_image(fid, image.data(), image.size()) != size)
+      throw WriteFailed{"the file image"};
     base::SealHdf5Image(image);
     hid_t closing = fid;
     fid = -1;
@@ -324,7 +354,8 @@ void LoadCheckpoint(const std::string& path, Agent* a, CheckpointMeta* meta, boo
   a->critic_opt.t = static_cast<long long>(ReadNum(path, f.id, "adam_t_critic"));
   a->critic2_opt.t = static_cast<long long>(ReadNum(path, f.id, "adam_t_critic2"));
   a->updates_ = static_cast<long long>(ReadNum(path, f.id, "updates"));
-  if (!ParseRng(ReadStr(path, f.id, "agent_noise_rng"), &a->noise_rng)) Fail(path, "bad 'agent_noise_rng'");
+  if (!ParseRng(ReadStr(path, f.id, "agent_noise_rng"), &a->noise_rng))
+    Fail(path, "bad 'agent_noise_rng'");
 }
 
 void LoadTrainerSnapshot(const std::string& path, TrainerSnapshot* t) {

@@ -19,7 +19,7 @@ class CheckpointError : public std::runtime_error {
 struct CheckpointMeta {
   std::string formula, env, reward;  ///< reward: "fsa" or "shaped"
   std::string config;                ///< the run's resolved configuration (YAML text)
-  std::string scene;                 ///< the world's resolved scene (YAML, with the robot file's hash)
+  std::string scene;  ///< the world's resolved scene (YAML, with the robot file's hash)
   int obs_size = 0, action_size = 0;
   long long env_steps = 0, episodes = 0;
   double action_limit = 1;
@@ -46,7 +46,8 @@ void SaveCheckpoint(const std::string& path, const Agent& agent, const Checkpoin
 CheckpointMeta ReadCheckpointMeta(const std::string& path);
 /// Restores `agent` (its sizes must match the file). `policy_only`: the
 /// actor alone (for evaluation; the critics' shapes then do not matter).
-void LoadCheckpoint(const std::string& path, Agent* agent, CheckpointMeta* meta, bool policy_only = false);
+void LoadCheckpoint(const std::string& path, Agent* agent, CheckpointMeta* meta,
+                    bool policy_only = false);
 /// Restores the trainer's state; CheckpointError when the file has none.
 void LoadTrainerSnapshot(const std::string& path, TrainerSnapshot* trainer);
 

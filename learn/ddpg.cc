@@ -26,15 +26,21 @@ Agent::Agent(int o, int a, const AgentConfig& c, uint64_t seed)
         std::mt19937_64 rng(seed * 2 + 2);
         return Mlp(Sizes(o + a, c.hidden, 1), Output::kLinear, Seeded(rng), 0.1f);
       }()),
-      actor_target(actor), critic_target(critic),
-      actor_opt(actor.num_params(), c.actor_lr), critic_opt(critic.num_params(), c.critic_lr),
+      actor_target(actor),
+      critic_target(critic),
+      actor_opt(actor.num_params(), c.actor_lr),
+      critic_opt(critic.num_params(), c.critic_lr),
       critic2([&] {
         std::mt19937_64 rng(seed * 2 + 3);
         return c.twin_critics ? Mlp(Sizes(o + a, c.hidden, 1), Output::kLinear, rng, 0.1f)
                               : Mlp({1, 1}, Output::kLinear, rng, 0.1f);
       }()),
-      critic2_target(critic2), critic2_opt(critic2.num_params(), c.critic_lr), noise_rng(seed * 2 + 4),
-      config(c), obs_size_(o), action_size_(a) {
+      critic2_target(critic2),
+      critic2_opt(critic2.num_params(), c.critic_lr),
+      noise_rng(seed * 2 + 4),
+      config(c),
+      obs_size_(o),
+      action_size_(a) {
   g_actor_.setZero(actor.num_params());
   g_critic_.setZero(critic.num_params());
   g_critic2_.setZero(critic2.num_params());
@@ -43,8 +49,10 @@ Agent::Agent(int o, int a, const AgentConfig& c, uint64_t seed)
 void Agent::Act(const float* obs, float* action) const { actor.Predict(obs, action); }
 
 float Agent::lambda() const {
-  double f = std::min(1.0, static_cast<double>(updates_) / std::max<long long>(1, config.bc_decay_updates));
-  return static_cast<float>(config.bc_lambda_start + f * (config.bc_lambda_end - config.bc_lambda_start));
+  double f = std::min(
+      1.0, static_cast<double>(updates_) / std::max<long long>(1, config.bc_decay_updates));
+  return static_cast<float>(config.bc_lambda_start +
+                            f * (config.bc_lambda_end - config.bc_lambda_start));
 }
 
 // Subnormal floats (Adam's second moments of tiny gradients) are 100 times
@@ -68,7 +76,8 @@ Losses Agent::Update(Batch& b, int num_demo, Eigen::VectorXf* td) {
     std::normal_distribution<float> gauss(0.0f, config.target_noise);
     smoothing_.resize(a_next.rows(), a_next.cols());
     for (int k = 0; k < smoothing_.size(); ++k)
-      smoothing_.data()[k] = std::clamp(gauss(noise_rng), -config.target_noise_clip, config.target_noise_clip);
+      smoothing_.data()[k] =
+          std::clamp(gauss(noise_rng), -config.target_noise_clip, config.target_noise_clip);
     a_next = (a_next + smoothing_).cwiseMax(-1.0f).cwiseMin(1.0f);
   }
   sa_next_.resize(obs_size_ + action_size_, n);

@@ -71,7 +71,7 @@ class Agent {
   Adam actor_opt, critic_opt;
   Mlp critic2, critic2_target;  ///< TD3's second critic (unused, and size 1, without twin_critics)
   Adam critic2_opt;
-  std::mt19937_64 noise_rng;    ///< target policy smoothing
+  std::mt19937_64 noise_rng;  ///< target policy smoothing
   AgentConfig config;
   long long updates_ = 0;
 

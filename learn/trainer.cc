@@ -103,14 +103,21 @@ EvalResult Evaluate(Mdp& mdp, const Agent& agent, fsa::Formula phi, int episodes
   r.steps_to_finish_mean = successes > 0 ? steps_sum / successes : mdp.env().horizon();
   r.steps_all_mean = all_sum / std::max(1, episodes);
   r.robustness_mean = sum / std::max(1, episodes);
-  r.robustness_std = std::sqrt(std::max(0.0, sum2 / std::max(1, episodes) - r.robustness_mean * r.robustness_mean));
+  r.robustness_std = std::sqrt(
+      std::max(0.0, sum2 / std::max(1, episodes) - r.robustness_mean * r.robustness_mean));
   return r;
 }
 
-Trainer::Trainer(Mdp& mdp, fsa::Formula phi, const TrainConfig& c, std::vector<DemoTransition> demos)
-    : mdp_(mdp), phi_(phi), c_(c), agent_(mdp.observation_size(), mdp.action_size(), WithBound(c.agent, mdp), c.seed),
-      replay_(c.replay_capacity, mdp.observation_size(), mdp.action_size(), c.prioritized, c.per_alpha),
-      demos_(std::max<int>(1, static_cast<int>(demos.size())), mdp.observation_size(), mdp.action_size(), false),
+Trainer::Trainer(Mdp& mdp, fsa::Formula phi, const TrainConfig& c,
+                 std::vector<DemoTransition> demos)
+    : mdp_(mdp),
+      phi_(phi),
+      c_(c),
+      agent_(mdp.observation_size(), mdp.action_size(), WithBound(c.agent, mdp), c.seed),
+      replay_(c.replay_capacity, mdp.observation_size(), mdp.action_size(), c.prioritized,
+              c.per_alpha),
+      demos_(std::max<int>(1, static_cast<int>(demos.size())), mdp.observation_size(),
+             mdp.action_size(), false),
       rng_(c.seed * 7919 + 17) {
   // Demonstrations as episodes: one ends at a terminal transition or where
   // the next transition does not start from this one's next state.
@@ -143,8 +150,8 @@ Trainer::Trainer(Mdp& mdp, fsa::Formula phi, const TrainConfig& c, std::vector<D
   episode_.rewards.resize(mdp.env().horizon());
 }
 
-void NStepReturns(const float* rewards, int length, bool terminal, int n, float gamma, float* returns,
-                  float* discounts, int* spans) {
+void NStepReturns(const float* rewards, int length, bool terminal, int n, float gamma,
+                  float* returns, float* discounts, int* spans) {
   n = std::max(1, n);
   for (int t = 0; t < length; ++t) {
     const int m = std::min(n, length - t);
@@ -160,11 +167,11 @@ void Trainer::AddEpisode(const Episode& e, ReplayBuffer* buffer) {
   returns_.resize(e.rewards.size());
   discounts_.resize(e.rewards.size());
   spans_.resize(e.rewards.size());
-  NStepReturns(e.rewards.data(), e.length, e.terminal, c_.n_step, c_.agent.gamma, returns_.data(), discounts_.data(),
-               spans_.data());
+  NStepReturns(e.rewards.data(), e.length, e.terminal, c_.n_step, c_.agent.gamma, returns_.data(),
+               discounts_.data(), spans_.data());
   for (int t = 0; t < e.length; ++t)
-    buffer->Add(e.obs.col(t).data(), e.actions.col(t).data(), returns_[t], e.obs.col(t + spans_[t]).data(),
-                discounts_[t]);
+    buffer->Add(e.obs.col(t).data(), e.actions.col(t).data(), returns_[t],
+                e.obs.col(t + spans_[t]).data(), discounts_[t]);
 }
 
 void Trainer::Explore(int episodes) {
@@ -191,10 +198,12 @@ void Trainer::Explore(int episodes) {
       ++env_steps_;
       mdp_.Observe(o.data());
       for (size_t k = 0; k < obs_.size(); ++k) obs_[k] = static_cast<float>(o[k]);
-      if (!std::isfinite(tr.reward) || !Eigen::Map<const Eigen::VectorXf>(obs_.data(), ep.obs.rows()).allFinite())
+      if (!std::isfinite(tr.reward) ||
+          !Eigen::Map<const Eigen::VectorXf>(obs_.data(), ep.obs.rows()).allFinite())
         throw std::runtime_error("the environment returned a NaN or infinite " +
-                                 std::string(std::isfinite(tr.reward) ? "observation" : "reward") + " at env step " +
-                                 std::to_string(env_steps_) + "; the last checkpoint holds the last good state");
+                                 std::string(std::isfinite(tr.reward) ? "observation" : "reward") +
+                                 " at env step " + std::to_string(env_steps_) +
+                                 "; the last checkpoint holds the last good state");
       ep.actions.col(t) = Eigen::Map<const Eigen::VectorXf>(act_.data(), ep.actions.rows());
       ep.obs.col(t + 1) = Eigen::Map<const Eigen::VectorXf>(obs_.data(), ep.obs.rows());
       ep.rewards[t] = static_cast<float>(tr.reward);
@@ -208,10 +217,12 @@ void Trainer::Explore(int episodes) {
 
 void Trainer::UpdateRound(long long steps_collected) {
   if (replay_.size() < c_.batch_interaction) return;
-  const long long updates = c_.updates_per_step > 0
-                                ? std::llround(c_.updates_per_step * static_cast<double>(steps_collected))
-                                : c_.updates_per_cycle;
-  double progress = static_cast<double>(env_steps_) / static_cast<double>(std::max<long long>(1, c_.total_steps));
+  const long long updates =
+      c_.updates_per_step > 0
+          ? std::llround(c_.updates_per_step * static_cast<double>(steps_collected))
+          : c_.updates_per_cycle;
+  double progress =
+      static_cast<double>(env_steps_) / static_cast<double>(std::max<long long>(1, c_.total_steps));
   double beta = c_.per_beta_start + (1.0 - c_.per_beta_start) * std::min(1.0, progress);
   for (long long u = 0; u < updates; ++u) {
     replay_.Sample(rng_, c_.batch_interaction, 0, beta, &batch_);
@@ -232,9 +243,10 @@ void Trainer::UpdateRound(long long steps_collected) {
 }
 
 std::vector<DemoTransition> QAppendedDemo(const fsa::Automaton& a, const ProductOptions& o,
-                                          const std::vector<std::string>& names, const Eigen::MatrixXd& obs,
-                                          const Eigen::MatrixXd& actions, const Eigen::MatrixXd& features,
-                                          double limit) {
+                                          const std::vector<std::string>& names,
+                                          const Eigen::MatrixXd& obs,
+                                          const Eigen::MatrixXd& actions,
+                                          const Eigen::MatrixXd& features, double limit) {
   AGRL_CHECK(obs.rows() == actions.rows() + 1 && features.rows() == obs.rows(),
              "a demonstration has one more state than actions");
   fsa::AtomEvaluator atoms(a.atoms(), names);
@@ -265,7 +277,8 @@ std::vector<DemoTransition> QAppendedDemo(const fsa::Automaton& a, const Product
     tr.next_obs = state(t + 1);
     for (int j = 0; j < actions.cols(); ++j)
       tr.action.push_back(static_cast<float>(std::clamp(actions(t, j) / limit, -1.0, 1.0)));
-    tr.reward = static_cast<float>(ProductReward(a, o, qt, qn, rhos[static_cast<size_t>(t + 1)].data(), false));
+    tr.reward = static_cast<float>(
+        ProductReward(a, o, qt, qn, rhos[static_cast<size_t>(t + 1)].data(), false));
     tr.terminal = qn == a.final_state() || qn == a.trap_state();
     out.push_back(std::move(tr));
     if (out.back().terminal) break;
@@ -308,20 +321,24 @@ void Trainer::Restore(const TrainerSnapshot& s) {
   started_ = s.started;
   last_ = s.last;
   const int n = s.replay_size;
-  AGRL_CHECK(n <= replay_.capacity() && s.obs.rows() == replay_.obs.rows() && s.actions.rows() == replay_.actions.rows(),
+  AGRL_CHECK(n <= replay_.capacity() && s.obs.rows() == replay_.obs.rows() &&
+                 s.actions.rows() == replay_.actions.rows(),
              "the snapshot's replay does not fit this trainer");
   replay_.obs.leftCols(n) = s.obs;
   replay_.next_obs.leftCols(n) = s.next_obs;
   replay_.actions.leftCols(n) = s.actions;
   replay_.rewards.head(n) = s.rewards;
   replay_.discount.head(n) = s.discount;
-  replay_.Restore(n, n == replay_.capacity() ? s.replay_head : n % replay_.capacity(), s.priorities, s.max_priority);
+  replay_.Restore(n, n == replay_.capacity() ? s.replay_head : n % replay_.capacity(), s.priorities,
+                  s.max_priority);
 }
 
 EvalResult Trainer::Run(const std::function<void(const ProgressRow&)>& on_eval,
                         const std::function<bool()>& stop) {
   auto t0 = std::chrono::steady_clock::now();
-  auto seconds = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+  auto seconds = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
   auto evaluate = [&] {
     ProgressRow row;
     row.env_steps = env_steps_;
@@ -343,9 +360,10 @@ EvalResult Trainer::Run(const std::function<void(const ProgressRow&)>& on_eval,
         agent_.CloneStep(demo_batch_);
       }
       if (!agent_.finite())
-        throw std::runtime_error("behaviour cloning diverged: a network parameter is NaN or infinite after " +
-                                 std::to_string(c_.bc_updates) +
-                                 " cloning steps (check the demonstrations); nothing was checkpointed");
+        throw std::runtime_error(
+            "behaviour cloning diverged: a network parameter is NaN or infinite after " +
+            std::to_string(c_.bc_updates) +
+            " cloning steps (check the demonstrations); nothing was checkpointed");
       agent_.SyncTargets();
     }
     started_ = true;
@@ -357,8 +375,9 @@ EvalResult Trainer::Run(const std::function<void(const ProgressRow&)>& on_eval,
     Explore(c_.episodes_per_cycle);
     UpdateRound(env_steps_ - before);
     if (!agent_.finite() || !std::isfinite(last_.critic) || !std::isfinite(last_.actor))
-      throw std::runtime_error("training diverged: a loss or network parameter is NaN or infinite after update " +
-                               std::to_string(agent_.updates()) + "; the last checkpoint holds the last good state");
+      throw std::runtime_error(
+          "training diverged: a loss or network parameter is NaN or infinite after update " +
+          std::to_string(agent_.updates()) + "; the last checkpoint holds the last good state");
     if (env_steps_ >= next_eval_) {
       next_eval_ += c_.eval_every;  // before on_eval, which may checkpoint
       last = evaluate();

@@ -1,8 +1,7 @@
-#include <opencv2/imgproc.hpp>
-
 #include <cmath>
 #include <map>
 #include <mutex>
+#include <opencv2/imgproc.hpp>
 
 #include "fsa/export.h"
 #include "media/internal/parts.h"
@@ -13,15 +12,24 @@ std::string PrettyFormula(const std::string& s) {
   std::string out;
   for (size_t i = 0; i < s.size(); ++i) {
     char c = s[i];
-    bool word_start = i == 0 || !(std::isalnum(static_cast<unsigned char>(s[i - 1])) || s[i - 1] == '_');
-    bool word_end = i + 1 == s.size() || !(std::isalnum(static_cast<unsigned char>(s[i + 1])) || s[i + 1] == '_');
-    if (c == '&') out += "\u2227";
-    else if (c == '|') out += "\u2228";
-    else if (c == '!') out += "\u00AC";
-    else if (c == '-' && i + 1 < s.size() && s[i + 1] == '>') out += "\u2192", ++i;
-    else if (c == 'F' && word_start && word_end) out += "\u25C7";
-    else if (c == 'X' && word_start && word_end) out += "\u25CB";
-    else out += c;
+    bool word_start =
+        i == 0 || !(std::isalnum(static_cast<unsigned char>(s[i - 1])) || s[i - 1] == '_');
+    bool word_end = i + 1 == s.size() ||
+                    !(std::isalnum(static_cast<unsigned char>(s[i + 1])) || s[i + 1] == '_');
+    if (c == '&')
+      out += "\u2227";
+    else if (c == '|')
+      out += "\u2228";
+    else if (c == '!')
+      out += "\u00AC";
+    else if (c == '-' && i + 1 < s.size() && s[i + 1] == '>')
+      out += "\u2192", ++i;
+    else if (c == 'F' && word_start && word_end)
+      out += "\u25C7";
+    else if (c == 'X' && word_start && word_end)
+      out += "\u25CB";
+    else
+      out += c;
   }
   return out;
 }
@@ -40,7 +48,8 @@ Text::Text() {
   throw std::runtime_error("media: DejaVu Sans not found (Debian package fonts-dejavu-core)");
 }
 
-int Text::Put(cv::Mat& img, const std::string& text, cv::Point org, int height, cv::Scalar bgr) const {
+int Text::Put(cv::Mat& img, const std::string& text, cv::Point org, int height,
+              cv::Scalar bgr) const {
   int baseline = 0;
   cv::Size sz = ft_->getTextSize(text, height, -1, &baseline);
   ft_->putText(img, text, cv::Point(org.x, org.y + sz.height), height, bgr, -1, cv::LINE_AA, true);
@@ -58,7 +67,8 @@ AutomatonPanel::AutomatonPanel(const fsa::Automaton& a) {
   table_ = static_cast<int>(a.states().size()) > kGraphStates || num_edges_ > kGraphEdges;
   if (table_) {
     compact_ = true;
-    for (const auto& st : a.states()) nodes_.push_back(Node{st.name, 0, 0, 0, 0, st.accepting, st.trap});
+    for (const auto& st : a.states())
+      nodes_.push_back(Node{st.name, 0, 0, 0, 0, st.accepting, st.trap});
     for (const auto& ae : a.edges()) {
       Edge e{};
       e.from = ae.from;
@@ -139,7 +149,8 @@ AutomatonPanel::AutomatonPanel(const fsa::Automaton& a) {
   agclose(g);
 }
 
-void AutomatonPanel::Draw(cv::Mat& img, cv::Rect area, int q, int from, int to, const Text& text) const {
+void AutomatonPanel::Draw(cv::Mat& img, cv::Rect area, int q, int from, int to,
+                          const Text& text) const {
   if (table_) {
     DrawTable(img, area, q, from, to, text);
     return;
@@ -154,18 +165,25 @@ void AutomatonPanel::Draw(cv::Mat& img, cv::Rect area, int q, int from, int to, 
     area.height -= lines * 13 + 4;
   }
   double scale = std::min(area.width / (width_ + 20), area.height / (height_ + 20));
-  double ox = area.x + (area.width - width_ * scale) / 2, oy = area.y + (area.height - height_ * scale) / 2;
+  double ox = area.x + (area.width - width_ * scale) / 2,
+         oy = area.y + (area.height - height_ * scale) / 2;
   auto map = [&](cv::Point2d p) {
     return cv::Point2d(ox + p.x * scale, oy + (height_ - p.y) * scale);  // y down
   };
   const int shift = 4;  // sub-pixel drawing
-  auto fix = [&](cv::Point2d p) { return cv::Point(static_cast<int>(std::lround(p.x * 16)), static_cast<int>(std::lround(p.y * 16))); };
+  auto fix = [&](cv::Point2d p) {
+    return cv::Point(static_cast<int>(std::lround(p.x * 16)),
+                     static_cast<int>(std::lround(p.y * 16)));
+  };
   const cv::Scalar ink(60, 50, 40), hot(40, 40, 214), fill(69, 201, 246), trap_ink(140, 140, 140);
   int font = std::max(9, static_cast<int>(std::lround(11 * scale)));
   for (const Edge& e : edges_) {
     bool taken = e.from == from && e.to == to && from >= 0;
     bool leaving = compact_ && e.from == q && e.to != q;
-    cv::Scalar c = taken ? hot : leaving ? cv::Scalar(180, 110, 30) : compact_ ? cv::Scalar(170, 165, 160) : ink;
+    cv::Scalar c = taken      ? hot
+                   : leaving  ? cv::Scalar(180, 110, 30)
+                   : compact_ ? cv::Scalar(170, 165, 160)
+                              : ink;
     int thick = taken ? std::max(2, static_cast<int>(std::lround(2.5 * scale))) : 1;
     std::vector<cv::Point> pts;
     // Cubic Bezier pieces p0 p1 p2 p3, p3 p4 p5 p6, ...
@@ -186,14 +204,18 @@ void AutomatonPanel::Draw(cv::Mat& img, cv::Rect area, int q, int from, int to, 
         d /= len;
         cv::Point2d nrm(-d.y, d.x);
         double s = 7 * std::max(scale, 0.6);
-        std::vector<cv::Point> tri = {fix(b), fix(b - d * s * 1.4 + nrm * s * 0.6), fix(b - d * s * 1.4 - nrm * s * 0.6)};
+        std::vector<cv::Point> tri = {fix(b), fix(b - d * s * 1.4 + nrm * s * 0.6),
+                                      fix(b - d * s * 1.4 - nrm * s * 0.6)};
         cv::fillConvexPoly(img, tri, c, cv::LINE_AA, shift);
       }
     }
     if (!e.label.empty() && !compact_) {
       cv::Size sz = text.Measure(e.label, font);
       cv::Point2d p = map(e.label_pos);
-      text.Put(img, e.label, cv::Point(static_cast<int>(p.x - sz.width / 2.0), static_cast<int>(p.y - sz.height / 2.0)), font, c);
+      text.Put(img, e.label,
+               cv::Point(static_cast<int>(p.x - sz.width / 2.0),
+                         static_cast<int>(p.y - sz.height / 2.0)),
+               font, c);
     }
   }
   for (const Node& n : nodes_) {
@@ -201,17 +223,22 @@ void AutomatonPanel::Draw(cv::Mat& img, cv::Rect area, int q, int from, int to, 
     double r = std::min(n.w, n.h) / 2 * scale;
     bool current = q >= 0 && q < static_cast<int>(state_names_.size()) && n.name == state_names_[q];
     cv::Scalar line = n.trap ? trap_ink : ink;
-    if (current) cv::circle(img, fix(c), static_cast<int>(r * 16), fill, cv::FILLED, cv::LINE_AA, shift);
+    if (current)
+      cv::circle(img, fix(c), static_cast<int>(r * 16), fill, cv::FILLED, cv::LINE_AA, shift);
     cv::circle(img, fix(c), static_cast<int>(r * 16), line, current ? 2 : 1, cv::LINE_AA, shift);
-    if (n.accepting) cv::circle(img, fix(c), static_cast<int>((r - 4 * scale) * 16), line, 1, cv::LINE_AA, shift);
+    if (n.accepting)
+      cv::circle(img, fix(c), static_cast<int>((r - 4 * scale) * 16), line, 1, cv::LINE_AA, shift);
     cv::Size sz = text.Measure(n.name, font + 2);
-    text.Put(img, n.name, cv::Point(static_cast<int>(c.x - sz.width / 2.0), static_cast<int>(c.y - sz.height / 2.0)), font + 2, line);
+    text.Put(
+        img, n.name,
+        cv::Point(static_cast<int>(c.x - sz.width / 2.0), static_cast<int>(c.y - sz.height / 2.0)),
+        font + 2, line);
   }
   // The guards out of q, as "q -> q': guard".
   int y = area.y + area.height + 4;
   for (const Edge* e : out) {
-    std::string s = state_names_[static_cast<size_t>(e->from)] + " \u2192 " + state_names_[static_cast<size_t>(e->to)] +
-                    ": " + PrettyFormula(e->label);
+    std::string s = state_names_[static_cast<size_t>(e->from)] + " \u2192 " +
+                    state_names_[static_cast<size_t>(e->to)] + ": " + PrettyFormula(e->label);
     bool taken = e->from == from && e->to == to;
     text.Put(img, s, cv::Point(area.x + 4, y), 11, taken ? hot : cv::Scalar(180, 110, 30));
     y += 13;

@@ -1,18 +1,17 @@
-#include <opencv2/imgproc.hpp>
-#include <opencv2/videoio.hpp>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cmath>
-#include <cstring>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
 #include <sstream>
 
+#include "base/atomic_file.h"
 #include "media/internal/parts.h"
 #include "media/media.h"
-
-#include "base/atomic_file.h"
 
 namespace agrl::media {
 
@@ -58,7 +57,9 @@ void ParseSize(const std::string& text, int* w, int* h) {
 
 namespace {
 
-cv::Mat AsMat(render::Image& img) { return cv::Mat(img.height, img.width, CV_8UC3, img.rgb.data()); }
+cv::Mat AsMat(render::Image& img) {
+  return cv::Mat(img.height, img.width, CV_8UC3, img.rgb.data());
+}
 
 std::string Fixed(double v, int digits = 3) {
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
@@ -139,11 +140,13 @@ struct Recorder::Impl {
       y += big + 4;
     }
     int graph_h = static_cast<int>(h * 0.38);
-    panel.Draw(img, cv::Rect(area.x + 4, y, area.width - 8, graph_h), info.q, info.from, info.to, text);
+    panel.Draw(img, cv::Rect(area.x + 4, y, area.width - 8, graph_h), info.q, info.from, info.to,
+               text);
     y += graph_h + 4;
     const auto& st = automaton.states()[info.q];
     std::string dq = automaton.GuardText(st.reward_guard);
-    text.Put(img, "step " + std::to_string(info.step) + "    q = " + st.name, cv::Point(x, y), big, ink);
+    text.Put(img, "step " + std::to_string(info.step) + "    q = " + st.name, cv::Point(x, y), big,
+             ink);
     y += big + 6;
     text.Put(img, "D_q = " + internal::PrettyFormula(dq), cv::Point(x, y), small, ink);
     y += small + 5;
@@ -157,8 +160,11 @@ struct Recorder::Impl {
     cv::rectangle(img, chart, cv::Scalar(235, 232, 228), cv::FILLED);
     double lo = -0.5, hi = 0.1;
     for (double r : rewards) lo = std::min(lo, r), hi = std::max(hi, r);
-    auto cy = [&](double r) { return chart.y + static_cast<int>((hi - r) / (hi - lo) * (chart_h - 1)); };
-    cv::line(img, cv::Point(chart.x, cy(0)), cv::Point(chart.x + w - 1, cy(0)), soft, 1, cv::LINE_AA);
+    auto cy = [&](double r) {
+      return chart.y + static_cast<int>((hi - r) / (hi - lo) * (chart_h - 1));
+    };
+    cv::line(img, cv::Point(chart.x, cy(0)), cv::Point(chart.x + w - 1, cy(0)), soft, 1,
+             cv::LINE_AA);
     size_t n = rewards.size();
     size_t span = std::max<size_t>(100, n);
     std::vector<cv::Point> pts;
@@ -178,7 +184,8 @@ struct Recorder::Impl {
       int end = bx + static_cast<int>(bw * std::clamp((r + 0.4) / 0.5, 0.0, 1.0));
       cv::rectangle(img, cv::Rect(bx, y + 2, bw, small - 2), cv::Scalar(235, 232, 228), cv::FILLED);
       cv::Scalar col = r >= 0 ? cv::Scalar(60, 170, 60) : cv::Scalar(70, 110, 220);
-      cv::rectangle(img, cv::Rect(std::min(zero, end), y + 2, std::abs(end - zero) + 1, small - 2), col, cv::FILLED);
+      cv::rectangle(img, cv::Rect(std::min(zero, end), y + 2, std::abs(end - zero) + 1, small - 2),
+                    col, cv::FILLED);
       cv::line(img, cv::Point(zero, y), cv::Point(zero, y + small), ink, 1);
       y += small + 6;
     }
@@ -223,7 +230,8 @@ void Recorder::Begin(const std::string& path) {
     std::remove(m.tmp.c_str());
     if (err == ENOSPC || err == EIO || err == EDQUOT || err == EROFS || err == EACCES)
       throw MediaError("cannot write " + path + ": " + std::strerror(err));
-    throw MediaError("cannot write " + path + ": OpenCV has no H.264 (avc1) encoder through FFmpeg");
+    throw MediaError("cannot write " + path +
+                     ": OpenCV has no H.264 (avc1) encoder through FFmpeg");
   }
   m.frames = 0;
   m.rewards.clear();
@@ -251,7 +259,8 @@ int Recorder::Finish() {
   } catch (const MediaError& e) {
     std::remove(m.tmp.c_str());
     m.tmp.clear();
-    throw MediaError("cannot write " + m.path + ": " + (err ? std::string(std::strerror(err)) + ": " : "") + e.what() +
+    throw MediaError("cannot write " + m.path + ": " +
+                     (err ? std::string(std::strerror(err)) + ": " : "") + e.what() +
                      "; the previous file, if any, is unchanged");
   }
   if (std::rename(m.tmp.c_str(), m.path.c_str()) != 0) {
@@ -337,7 +346,8 @@ void Recorder::WriteFilmstrip(const std::string& path) {
                cv::Point(x + 4, gap + tile_h + 4), 16, cv::Scalar(40, 40, 40));
   }
   const StepInfo& last = m.strip.back().second;
-  m.panel.Draw(canvas, cv::Rect(W - graph_w - gap, gap, graph_w, tile_h + label), last.q, -1, -1, m.text);
+  m.panel.Draw(canvas, cv::Rect(W - graph_w - gap, gap, graph_w, tile_h + label), last.q, -1, -1,
+               m.text);
   cv::cvtColor(canvas, canvas, cv::COLOR_BGR2RGB);
   WritePng(path, out);
   m.strip.clear();

@@ -1,19 +1,18 @@
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
 #include <csignal>
 #include <cstdio>
-#include <cerrno>
 #include <cstring>
 #include <fstream>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <sstream>
 #include <vector>
 
-#include "media/media.h"
-
 #include "base/atomic_file.h"
+#include "media/media.h"
 
 namespace agrl::media {
 namespace {
@@ -127,7 +126,9 @@ void FastStart(const std::string& path) {
   std::ofstream o(path, std::ios::binary | std::ios::trunc);
   o << out;
   o.flush();
-  if (!o) throw MediaError("cannot write " + path + ": " + (errno ? std::strerror(errno) : "write failed"));
+  if (!o)
+    throw MediaError("cannot write " + path + ": " +
+                     (errno ? std::strerror(errno) : "write failed"));
 }
 
 void WritePng(const std::string& path, const render::Image& image) {

@@ -3,14 +3,14 @@
 // scene's table among its regions (which are not solid: the task decides
 // what touching one means).
 
-#include <btBulletDynamicsCommon.h>
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 #include <BulletDynamics/Featherstone/btMultiBodyJointMotor.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
-#include <Eigen/Eigenvalues>
+#include <btBulletDynamicsCommon.h>
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <random>
@@ -40,8 +40,8 @@ class ArmWorld final : public World {
     if (tip_ < 0) {
       std::string links;
       for (const Link& l : model_.links) links += (links.empty() ? "" : ", ") + l.name;
-      throw SceneError(scene_.source + ": error: robot.tip: " + config_.urdf + " has no link named '" + config_.tip +
-                       "' (its links: " + links + ")");
+      throw SceneError(scene_.source + ": error: robot.tip: " + config_.urdf +
+                       " has no link named '" + config_.tip + "' (its links: " + links + ")");
     }
     ResolveJoints();
     ComputeReach();
@@ -73,7 +73,9 @@ class ArmWorld final : public World {
   const RobotModel* model() const override { return &model_; }
   int tip_link() const override { return tip_; }
   Eigen::Vector3d tip_offset() const override { return config_.tip_offset; }
-  void Configuration(std::vector<double>* q) const override { q->assign(q_.data(), q_.data() + q_.size()); }
+  void Configuration(std::vector<double>* q) const override {
+    q->assign(q_.data(), q_.data() + q_.size());
+  }
   const std::vector<int>& actuated_dofs() const override { return actuated_; }
   const std::vector<double>& home() const override { return home_; }
   Eigen::Isometry3d base() const override { return config_.base; }
@@ -93,10 +95,11 @@ class ArmWorld final : public World {
           !internal::InsideObstacle(scene_, centres_.data(), gripper()))
         break;
       if (attempt >= 100000)
-        throw SceneError(scene_.source + ": error: no start configuration within robot.start_spread " +
-                         std::to_string(config_.start_spread) + " rad of robot.home puts the tip " +
-                         std::to_string(config_.min_start_height) +
-                         " m above the table, every moving link above it and the tip outside the obstacles");
+        throw SceneError(
+            scene_.source + ": error: no start configuration within robot.start_spread " +
+            std::to_string(config_.start_spread) + " rad of robot.home puts the tip " +
+            std::to_string(config_.min_start_height) +
+            " m above the table, every moving link above it and the tip outside the obstacles");
     }
     qd_.setZero();
     step_ = 0;
@@ -117,7 +120,8 @@ class ArmWorld final : public World {
     for (int i = 0; i < nd; ++i) {
       const Joint& j = model_.joints[model_.dof_joint[i]];
       double q = mb_->getJointPos(link_of_dof_[i]);
-      mb_->setJointVel(link_of_dof_[i], std::clamp(cmd_[i], (j.lower - q) / dt_, (j.upper - q) / dt_));
+      mb_->setJointVel(link_of_dof_[i],
+                       std::clamp(cmd_[i], (j.lower - q) / dt_, (j.upper - q) / dt_));
     }
     for (int s = 0; s < substeps_; ++s) {
       for (int i = 0; i < nd; ++i) {
@@ -164,7 +168,8 @@ class ArmWorld final : public World {
   }
 
   Eigen::Vector3d gripper() const override {
-    return config_.tip_offset.isZero(0) ? poses_[tip_].translation() : Eigen::Vector3d(poses_[tip_] * config_.tip_offset);
+    return config_.tip_offset.isZero(0) ? poses_[tip_].translation()
+                                        : Eigen::Vector3d(poses_[tip_] * config_.tip_offset);
   }
   Eigen::Vector3d region(int i) const override { return centres_[static_cast<size_t>(i)]; }
 
@@ -180,10 +185,11 @@ class ArmWorld final : public World {
   void RestoreState(const std::vector<double>& s) override {
     const size_t n = actuated_.size(), expected = 2 * n + 3 * centres_.size() + 1;
     if (s.size() != expected)
-      throw SceneError(scene_.source + ": error: a state of this world has " + std::to_string(expected) +
-                       " values (" + std::to_string(n) + " joints, their velocities, " +
-                       std::to_string(centres_.size()) + " region centres, the step), got " +
-                       std::to_string(s.size()) + ": recorded in another scene?");
+      throw SceneError(scene_.source + ": error: a state of this world has " +
+                       std::to_string(expected) + " values (" + std::to_string(n) +
+                       " joints, their velocities, " + std::to_string(centres_.size()) +
+                       " region centres, the step), got " + std::to_string(s.size()) +
+                       ": recorded in another scene?");
     q_ = home_full_;
     qd_.setZero();
     for (size_t i = 0; i < n; ++i) q_[actuated_[i]] = s[i], qd_[actuated_[i]] = s[n + i];
@@ -204,7 +210,8 @@ class ArmWorld final : public World {
 
   std::vector<Eigen::Isometry3d> PhysicsLinkPoses() const override {
     std::vector<Eigen::Isometry3d> out;
-    for (size_t l = 0; l < model_.links.size(); ++l) out.push_back(BulletLinkPose(static_cast<int>(l)));
+    for (size_t l = 0; l < model_.links.size(); ++l)
+      out.push_back(BulletLinkPose(static_cast<int>(l)));
     return out;
   }
 
@@ -215,7 +222,8 @@ class ArmWorld final : public World {
     Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
     btQuaternion r = com.getRotation();
     t.linear() = Eigen::Quaterniond(r.w(), r.x(), r.y(), r.z()).toRotationMatrix();
-    t.translation() = Eigen::Vector3d(com.getOrigin().x(), com.getOrigin().y(), com.getOrigin().z());
+    t.translation() =
+        Eigen::Vector3d(com.getOrigin().x(), com.getOrigin().y(), com.getOrigin().z());
     if (!rotated_[static_cast<size_t>(link)]) return t * Eigen::Translation3d(-Com(link));
     return t * BodyFrame(link).inverse();
   }
@@ -265,7 +273,8 @@ class ArmWorld final : public World {
       const Link& k = model_.links[l];
       if (k.mass <= 0) continue;
       const Eigen::Matrix3d& I = k.inertia;
-      if (I(0, 1) == 0 && I(0, 2) == 0 && I(1, 2) == 0 && I(1, 0) == 0 && I(2, 0) == 0 && I(2, 1) == 0) {
+      if (I(0, 1) == 0 && I(0, 2) == 0 && I(1, 2) == 0 && I(1, 0) == 0 && I(2, 0) == 0 &&
+          I(2, 1) == 0) {
         moments_[l] = I.diagonal();
         continue;
       }
@@ -293,7 +302,8 @@ class ArmWorld final : public World {
     for (const Joint& j : model_.joints)
       if (j.type == JointType::kFixed && fixed_to_root_[j.parent]) fixed_to_root_[j.child] = 1;
     if (config_.joints.empty()) {
-      for (int l = tip_; model_.links[l].parent_joint >= 0; l = model_.joints[model_.links[l].parent_joint].parent)
+      for (int l = tip_; model_.links[l].parent_joint >= 0;
+           l = model_.joints[model_.links[l].parent_joint].parent)
         if (model_.joints[model_.links[l].parent_joint].dof >= 0)
           actuated_.insert(actuated_.begin(), model_.joints[model_.links[l].parent_joint].dof);
     } else {
@@ -303,8 +313,9 @@ class ArmWorld final : public World {
           std::string movable;
           for (const Joint& m : model_.joints)
             if (m.dof >= 0) movable += (movable.empty() ? "" : ", ") + m.name;
-          throw SceneError(scene_.source + ": error: robot.joints: '" + name + "' is not a movable joint of " +
-                           config_.urdf + " (its movable joints: " + movable + ")");
+          throw SceneError(scene_.source + ": error: robot.joints: '" + name +
+                           "' is not a movable joint of " + config_.urdf +
+                           " (its movable joints: " + movable + ")");
         }
         if (std::find(actuated_.begin(), actuated_.end(), model_.joints[j].dof) != actuated_.end())
           throw SceneError(scene_.source + ": error: robot.joints: '" + name + "' is listed twice");
@@ -312,24 +323,28 @@ class ArmWorld final : public World {
       }
     }
     if (actuated_.empty())
-      throw SceneError(scene_.source + ": error: " + config_.urdf + " has no movable joint between its root and '" +
-                       config_.tip + "': nothing to actuate");
+      throw SceneError(scene_.source + ": error: " + config_.urdf +
+                       " has no movable joint between its root and '" + config_.tip +
+                       "': nothing to actuate");
     auto mid = [](const Joint& j) {
       if (!std::isfinite(j.lower) || !std::isfinite(j.upper)) return 0.0;
       return 0.5 * (j.lower + j.upper);
     };
     home_full_.setZero(model_.num_dofs);
-    for (int d = 0; d < model_.num_dofs; ++d) home_full_[d] = mid(model_.joints[model_.dof_joint[d]]);
+    for (int d = 0; d < model_.num_dofs; ++d)
+      home_full_[d] = mid(model_.joints[model_.dof_joint[d]]);
     if (!config_.home.empty() && config_.home.size() != actuated_.size())
-      throw SceneError(scene_.source + ": error: robot.home has " + std::to_string(config_.home.size()) +
-                       " values, the robot has " + std::to_string(actuated_.size()) + " actuated joints");
+      throw SceneError(scene_.source + ": error: robot.home has " +
+                       std::to_string(config_.home.size()) + " values, the robot has " +
+                       std::to_string(actuated_.size()) + " actuated joints");
     home_.resize(actuated_.size());
     for (size_t i = 0; i < actuated_.size(); ++i) {
       const Joint& j = model_.joints[model_.dof_joint[actuated_[i]]];
       double h = config_.home.empty() ? mid(j) : config_.home[i];
       if (h < j.lower || h > j.upper)
-        throw SceneError(scene_.source + ": error: robot.home: " + std::to_string(h) + " is outside the limits [" +
-                         std::to_string(j.lower) + ", " + std::to_string(j.upper) + "] of joint " + j.name);
+        throw SceneError(scene_.source + ": error: robot.home: " + std::to_string(h) +
+                         " is outside the limits [" + std::to_string(j.lower) + ", " +
+                         std::to_string(j.upper) + "] of joint " + j.name);
       home_[i] = h;
       home_full_[actuated_[i]] = h;
     }
@@ -341,7 +356,8 @@ class ArmWorld final : public World {
   void ComputeReach() {
     std::vector<int> chain;  // joints from the tip up to the first actuated one
     int first = -1;
-    for (int l = tip_; model_.links[l].parent_joint >= 0; l = model_.joints[model_.links[l].parent_joint].parent) {
+    for (int l = tip_; model_.links[l].parent_joint >= 0;
+         l = model_.joints[model_.links[l].parent_joint].parent) {
       const int j = model_.links[l].parent_joint;
       chain.push_back(j);
       if (model_.joints[j].dof >= 0 &&
@@ -350,7 +366,8 @@ class ArmWorld final : public World {
     }
     chain.resize(static_cast<size_t>(first + 1));
     double r = config_.tip_offset.norm();
-    for (int k = 0; k < first; ++k) {  // the joints below the first: their offsets from the one above
+    for (int k = 0; k < first;
+         ++k) {  // the joints below the first: their offsets from the one above
       const Joint& j = model_.joints[chain[static_cast<size_t>(k)]];
       r += j.origin.translation().norm();
       if (j.type == JointType::kPrismatic) r += std::max(std::abs(j.lower), std::abs(j.upper));
@@ -367,9 +384,10 @@ class ArmWorld final : public World {
       const double d = (g.at - reach_.centre).norm();
       if (d <= reach_.radius) continue;
       char b[160];
-      std::snprintf(b, sizeof b, "is %.3g m from joint %s, beyond the robot's reach of %.3g m", d, j0.name.c_str(),
-                    reach_.radius);
-      throw SceneError(scene_.source + ": error: region '" + g.name + "' " + b + ": move it closer");
+      std::snprintf(b, sizeof b, "is %.3g m from joint %s, beyond the robot's reach of %.3g m", d,
+                    j0.name.c_str(), reach_.radius);
+      throw SceneError(scene_.source + ": error: region '" + g.name + "' " + b +
+                       ": move it closer");
     }
   }
 
@@ -390,7 +408,8 @@ class ArmWorld final : public World {
     table_shape_ = std::make_unique<btBoxShape>(btVector3(t.size.x() / 2, t.size.y() / 2, 0.05));
     table_ = std::make_unique<btCollisionObject>();
     table_->setCollisionShape(table_shape_.get());
-    table_->setWorldTransform(btTransform(btQuaternion::getIdentity(), btVector3(t.center.x(), t.center.y(), -0.05)));
+    table_->setWorldTransform(
+        btTransform(btQuaternion::getIdentity(), btVector3(t.center.x(), t.center.y(), -0.05)));
     world_->addCollisionObject(table_.get(), 2, 1);
 
     const int n = static_cast<int>(model_.joints.size());
@@ -399,7 +418,8 @@ class ArmWorld final : public World {
                                         /*fixedBase=*/true, /*canSleep=*/false);
     // Bullet's base frame is the root link's centre of mass.
     PrincipalAxes();
-    rotated_[static_cast<size_t>(model_.root)] = false;  // the fixed base has no dynamics: its COM frame
+    rotated_[static_cast<size_t>(model_.root)] =
+        false;  // the fixed base has no dynamics: its COM frame
     principal_[static_cast<size_t>(model_.root)].setIdentity();
     mb_->setBaseWorldTransform(BtT(config_.base * Eigen::Translation3d(Com(model_.root))));
     link_of_dof_.assign(model_.num_dofs, -1);
@@ -455,22 +475,29 @@ class ArmWorld final : public World {
       for (const Shape& s : l.collisions) {
         std::unique_ptr<btCollisionShape> shape;
         switch (s.type) {
-          case ShapeType::kBox: shape = std::make_unique<btBoxShape>(Bt(s.size / 2)); break;
-          case ShapeType::kCylinder:
-            shape = std::make_unique<btCylinderShapeZ>(btVector3(s.size[0], s.size[0], s.size[1] / 2));
+          case ShapeType::kBox:
+            shape = std::make_unique<btBoxShape>(Bt(s.size / 2));
             break;
-          case ShapeType::kSphere: shape = std::make_unique<btSphereShape>(s.size[0]); break;
+          case ShapeType::kCylinder:
+            shape =
+                std::make_unique<btCylinderShapeZ>(btVector3(s.size[0], s.size[0], s.size[1] / 2));
+            break;
+          case ShapeType::kSphere:
+            shape = std::make_unique<btSphereShape>(s.size[0]);
+            break;
           case ShapeType::kMesh: {
             auto hull = std::make_unique<btConvexHullShape>();
-            for (const auto& p : s.mesh.positions) hull->addPoint(btVector3(p.x(), p.y(), p.z()), false);
+            for (const auto& p : s.mesh.positions)
+              hull->addPoint(btVector3(p.x(), p.y(), p.z()), false);
             hull->recalcLocalAabb();
             shape = std::move(hull);
             break;
           }
         }
         // Shapes are placed relative to the link's COM frame.
-        Eigen::Isometry3d local = rotated_[static_cast<size_t>(link)] ? BodyFrame(link).inverse() * s.origin
-                                                                      : Eigen::Translation3d(-Com(link)) * s.origin;
+        Eigen::Isometry3d local = rotated_[static_cast<size_t>(link)]
+                                      ? BodyFrame(link).inverse() * s.origin
+                                      : Eigen::Translation3d(-Com(link)) * s.origin;
         compound->addChildShape(BtT(local), shape.get());
         shapes_.push_back(std::move(shape));
       }
@@ -552,10 +579,10 @@ class ArmWorld final : public World {
   RobotSpec config_;
   RobotModel model_;
   int tip_ = -1;
-  std::vector<int> actuated_;          // model dof of each action component
-  std::vector<double> home_;           // of the actuated joints
-  Eigen::VectorXd home_full_;          // of every dof
-  std::vector<char> fixed_to_root_;    // per link
+  std::vector<int> actuated_;        // model dof of each action component
+  std::vector<double> home_;         // of the actuated joints
+  Eigen::VectorXd home_full_;        // of every dof
+  std::vector<char> fixed_to_root_;  // per link
   int substeps_ = 12;
   double dt_ = 1.0 / 240;
   std::vector<std::string> obs_names_, feature_names_;
@@ -575,8 +602,8 @@ class ArmWorld final : public World {
   internal::Reach reach_;
   std::vector<std::unique_ptr<btMultiBodyJointMotor>> motors_;
   std::vector<int> link_of_dof_;
-  std::vector<int> mimic_links_;   // Bullet links (= joint indices) of mimic joints
-  std::vector<double> mimic_q_;    // scratch: every dof's position
+  std::vector<int> mimic_links_;  // Bullet links (= joint indices) of mimic joints
+  std::vector<double> mimic_q_;   // scratch: every dof's position
   btAlignedObjectArray<btQuaternion> scratch_q_;
   btAlignedObjectArray<btVector3> scratch_m_;
 
@@ -597,6 +624,8 @@ class ArmWorld final : public World {
 
 }  // namespace
 
-std::unique_ptr<World> MakeArmWorld(const SceneSpec& scene) { return std::make_unique<ArmWorld>(scene); }
+std::unique_ptr<World> MakeArmWorld(const SceneSpec& scene) {
+  return std::make_unique<ArmWorld>(scene);
+}
 
 }  // namespace agrl::sim

@@ -1,17 +1,17 @@
 #include "sim/demo_file.h"
 
 #include <hdf5.h>
-
-#include "base/atomic_file.h"
-#include "base/hdf5_image.h"
 #include <unistd.h>
 
 #include <cerrno>
 #include <cmath>
-#include <cstring>
-#include <vector>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
+#include <vector>
+
+#include "base/atomic_file.h"
+#include "base/hdf5_image.h"
 
 namespace agrl::sim {
 namespace {
@@ -92,7 +92,8 @@ hid_t ChecksummedLayout(int rank, const hsize_t* dims) {
 hid_t Group(hid_t parent, const std::string& name) {
   Handle gcpl(Must(H5Pcreate(H5P_GROUP_CREATE), "group properties"), H5Pclose);
   H5Pset_obj_track_times(gcpl.get(), false);
-  return Must(H5Gcreate2(parent, name.c_str(), H5P_DEFAULT, gcpl.get(), H5P_DEFAULT), "group " + name);
+  return Must(H5Gcreate2(parent, name.c_str(), H5P_DEFAULT, gcpl.get(), H5P_DEFAULT),
+              "group " + name);
 }
 
 // Row-major rows x cols doubles (h5py sees rows x cols).
@@ -102,20 +103,26 @@ void WriteMatrix(hid_t group, const char* name, const Eigen::MatrixXd& m, bool a
   const int rank = as_vector ? 1 : 2;
   Handle space(Must(H5Screate_simple(rank, dims, nullptr), "dataspace"), H5Sclose);
   Handle dcpl(ChecksummedLayout(rank, dims), H5Pclose);
-  Handle set(Must(H5Dcreate2(group, name, H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
+  Handle set(Must(H5Dcreate2(group, name, H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, dcpl.get(),
+                             H5P_DEFAULT),
                   std::string("dataset ") + name),
              H5Dclose);
-  if (r.size() > 0) Must(H5Dwrite(set.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, r.data()), "dataset", name);
+  if (r.size() > 0)
+    Must(H5Dwrite(set.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, r.data()), "dataset",
+         name);
 }
 
 void WriteInts(hid_t group, const char* name, const std::vector<long long>& v) {
   hsize_t dims[1] = {v.size()};
   Handle space(Must(H5Screate_simple(1, dims, nullptr), "dataspace"), H5Sclose);
   Handle dcpl(ChecksummedLayout(1, dims), H5Pclose);
-  Handle set(Must(H5Dcreate2(group, name, H5T_STD_I64LE, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
+  Handle set(Must(H5Dcreate2(group, name, H5T_STD_I64LE, space.get(), H5P_DEFAULT, dcpl.get(),
+                             H5P_DEFAULT),
                   std::string("dataset ") + name),
              H5Dclose);
-  if (!v.empty()) Must(H5Dwrite(set.get(), H5T_NATIVE_LLONG, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), "dataset", name);
+  if (!v.empty())
+    Must(H5Dwrite(set.get(), H5T_NATIVE_LLONG, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), "dataset",
+         name);
 }
 
 std::string JsonList(const std::vector<std::string>& v) {
@@ -131,7 +138,8 @@ struct Reader {
   hid_t file;
 
   std::string StringAttr(hid_t obj, const char* name, const std::string& where) {
-    if (H5Aexists(obj, name) <= 0) Fail(path, where, std::string("missing attribute '") + name + "'");
+    if (H5Aexists(obj, name) <= 0)
+      Fail(path, where, std::string("missing attribute '") + name + "'");
     Handle attr(H5Aopen(obj, name, H5P_DEFAULT), H5Aclose);
     Handle type(H5Aget_type(attr.get()), H5Tclose);
     if (H5Tget_class(type.get()) != H5T_STRING)
@@ -155,7 +163,8 @@ struct Reader {
   }
 
   long long IntAttr(hid_t obj, const char* name, const std::string& where) {
-    if (H5Aexists(obj, name) <= 0) Fail(path, where, std::string("missing attribute '") + name + "'");
+    if (H5Aexists(obj, name) <= 0)
+      Fail(path, where, std::string("missing attribute '") + name + "'");
     Handle attr(H5Aopen(obj, name, H5P_DEFAULT), H5Aclose);
     long long v = 0;
     if (H5Aread(attr.get(), H5T_NATIVE_LLONG, &v) < 0)
@@ -181,13 +190,16 @@ struct Reader {
                (cols >= 0 ? std::to_string(cols) : std::string("k")) + "), found (" +
                std::to_string(r) + ", " + std::to_string(c) + ")");
     Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> m(r, c);
-    if (r * c > 0 && H5Dread(set.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, m.data()) < 0)
-      Fail(path, where, "cannot read as numbers (a checksum mismatch: the file is corrupt, or not numbers)");
+    if (r * c > 0 &&
+        H5Dread(set.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, m.data()) < 0)
+      Fail(path, where,
+           "cannot read as numbers (a checksum mismatch: the file is corrupt, or not numbers)");
     for (long i = 0; i < r; ++i)
       for (long j = 0; j < c; ++j)
         if (!std::isfinite(m(i, j)))
-          Fail(path, where, "value at [" + std::to_string(i) + "][" + std::to_string(j) + "] is " +
-                                (std::isnan(m(i, j)) ? "NaN" : "infinite"));
+          Fail(path, where,
+               "value at [" + std::to_string(i) + "][" + std::to_string(j) + "] is " +
+                   (std::isnan(m(i, j)) ? "NaN" : "infinite"));
     return m;
   }
 };
@@ -266,7 +278,8 @@ void WriteDemoFile(const std::string& path, const DemoFile& f) {
     ssize_t size = H5Fget_file_image(fid, nullptr, 0);
     if (size <= 0) throw WriteFailed{"the file image"};
     image.resize(static_cast<size_t>(size));
-    if (H5Fget_file_image(fid, image.data(), image.size()) != size) throw WriteFailed{"the file image"};
+    if (H5Fget_file_image(fid, image.data(), image.size()) != size)
+      throw WriteFailed{"the file image"};
     base::SealHdf5Image(image);
     hid_t closing = fid;
     fid = -1;
@@ -319,7 +332,8 @@ std::vector<ObsKey> ParseObsKeys(const std::string& s, const std::string& path) 
 DemoFile ReadDemoFile(const std::string& path) {
   Quiet();
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throw DemoFileError(path + ": error: no such file");
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw DemoFileError(path + ": error: no such file");
   if (H5Fis_hdf5(path.c_str()) <= 0) throw DemoFileError(path + ": error: not an HDF5 file");
   Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
   if (!file.ok()) throw DemoFileError(path + ": error: cannot open");
@@ -343,12 +357,14 @@ DemoFile ReadDemoFile(const std::string& path) {
   long joints = 0;
   for (const ObsKey& k : f.obs_keys)
     if (k.name == "joint_pos") joints = k.size;
-  if (f.env == "arm" && joints < 1) Fail(path, "/data", "obs_keys has no joint_pos group (an arm's joints)");
+  if (f.env == "arm" && joints < 1)
+    Fail(path, "/data", "obs_keys has no joint_pos group (an arm's joints)");
   int obs_size = 0;
   for (const ObsKey& k : f.obs_keys) obs_size += k.size;
   const long action_size = f.env == "arm" ? joints : 3;
   const long state_size = obs_size + (f.env == "arm" ? joints : 0) + 1;
-  if (H5Aexists(data.get(), "agrl_scene") > 0) f.scene = rd.StringAttr(data.get(), "agrl_scene", "/data");
+  if (H5Aexists(data.get(), "agrl_scene") > 0)
+    f.scene = rd.StringAttr(data.get(), "agrl_scene", "/data");
   long long seen = 0;
   for (int i = 0;; ++i) {
     std::string name = "demo_" + std::to_string(i);
@@ -365,7 +381,8 @@ DemoFile ReadDemoFile(const std::string& path) {
     d.states << states, final_state;
     d.rewards = rd.Matrix(g.get(), gp, "rewards", n, 1).col(0);
     rd.Matrix(g.get(), gp, "dones", n, 1);
-    d.features = rd.Matrix(g.get(), gp, "features", n + 1, static_cast<long>(f.feature_names.size()));
+    d.features =
+        rd.Matrix(g.get(), gp, "features", n + 1, static_cast<long>(f.feature_names.size()));
     d.q = rd.Matrix(g.get(), gp, "q", n + 1, 1).col(0).cast<int>();
     d.observations.resize(n + 1, obs_size);
     for (const char* which : {"obs", "next_obs"}) {
@@ -386,10 +403,12 @@ DemoFile ReadDemoFile(const std::string& path) {
     seen += n;
     f.demos.push_back(std::move(d));
   }
-  if (f.demos.empty()) Fail(path, "/data", "no demonstrations (expected groups demo_0, demo_1, ...)");
+  if (f.demos.empty())
+    Fail(path, "/data", "no demonstrations (expected groups demo_0, demo_1, ...)");
   if (seen != total)
-    Fail(path, "/data", "attribute 'total' is " + std::to_string(total) + " but the demonstrations have " +
-                            std::to_string(seen) + " samples");
+    Fail(path, "/data",
+         "attribute 'total' is " + std::to_string(total) + " but the demonstrations have " +
+             std::to_string(seen) + " samples");
   return f;
 }
 

@@ -79,14 +79,17 @@ std::vector<std::string> SceneFeatureNames(const SceneSpec& scene, int num_joint
 
 namespace internal {
 
-void PlaceRegions(const SceneSpec& scene, std::mt19937_64& rng, Eigen::Vector3d* centres, const Reach* reach) {
+void PlaceRegions(const SceneSpec& scene, std::mt19937_64& rng, Eigen::Vector3d* centres,
+                  const Reach* reach) {
   const int n = static_cast<int>(scene.regions.size());
   auto apart = [&](int i, int k) {
     double need = std::max(scene.min_separation,
                            scene.regions[i].BoundingRadius() + scene.regions[k].BoundingRadius());
     return !((centres[i] - centres[k]).norm() < need);
   };
-  auto reachable = [&](int i) { return reach == nullptr || (centres[i] - reach->centre).norm() <= reach->radius; };
+  auto reachable = [&](int i) {
+    return reach == nullptr || (centres[i] - reach->centre).norm() <= reach->radius;
+  };
   for (int i = 0; i < n; ++i)
     if (!scene.regions[i].sampled) centres[i] = scene.regions[i].at;
   std::vector<long> out_of_reach;  // filled on the first rejection: a reset allocates nothing
@@ -97,10 +100,10 @@ void PlaceRegions(const SceneSpec& scene, std::mt19937_64& rng, Eigen::Vector3d*
         if (out_of_reach[static_cast<size_t>(i)] > kAttempts / 2) {
           char b[64];
           std::snprintf(b, sizeof b, "%.3g m", reach->radius);
-          throw SceneError(scene.source + ": error: region '" + scene.regions[i].name + "': " +
-                           std::to_string(out_of_reach[static_cast<size_t>(i)]) + " of " +
-                           std::to_string(kAttempts) + " samples were beyond the robot's reach (" + b +
-                           " from joint " + reach->joint + "): move its sample box closer");
+          throw SceneError(scene.source + ": error: region '" + scene.regions[i].name +
+                           "': " + std::to_string(out_of_reach[static_cast<size_t>(i)]) + " of " +
+                           std::to_string(kAttempts) + " samples were beyond the robot's reach (" +
+                           b + " from joint " + reach->joint + "): move its sample box closer");
         }
       throw SceneError(
           scene.source + ": error: cannot place the regions " +

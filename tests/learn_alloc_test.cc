@@ -8,7 +8,6 @@
 // sanitizers, which own malloc themselves.
 
 #include <gtest/gtest.h>
-
 #include <link.h>
 
 #include <atomic>
@@ -48,7 +47,8 @@ uintptr_t g_bullet_begin = 0, g_bullet_end = 0;
 void FindBulletAllocator() {
   dl_iterate_phdr(
       [](dl_phdr_info* info, size_t, void*) {
-        if (info->dlpi_name == nullptr || std::strstr(info->dlpi_name, "libLinearMath") == nullptr) return 0;
+        if (info->dlpi_name == nullptr || std::strstr(info->dlpi_name, "libLinearMath") == nullptr)
+          return 0;
         for (int i = 0; i < info->dlpi_phnum; ++i) {
           const auto& ph = info->dlpi_phdr[i];
           if (ph.p_type != PT_LOAD || !(ph.p_flags & PF_X)) continue;
@@ -178,7 +178,8 @@ TEST(Allocations, TrainingCyclesAllocateNothing) {
   if (!AGRL_COUNT_ALLOCATIONS) GTEST_SKIP() << "the sanitizers replace malloc";
   fsa::Formula phi = Task("F red");
   fsa::Automaton a = fsa::Automaton::Build(phi);
-  for (Case k : {Case{"DDPG + PER (paper)", true, false, 1}, Case{"TD3, uniform, 3-step (fast)", false, true, 3}}) {
+  for (Case k : {Case{"DDPG + PER (paper)", true, false, 1},
+                 Case{"TD3, uniform, 3-step (fast)", false, true, 3}}) {
     SCOPED_TRACE(k.name);
     Reach1D env;
     auto mdp = MakeProductMdp(env, a);
@@ -196,8 +197,9 @@ TEST(Allocations, TrainingCyclesAllocateNothing) {
     int measured = MeasureCycles(trainer, 4, &allocating);
     EXPECT_GT(trainer.agent().updates(), 200);  // paper: 10 per cycle of 5 episodes
     EXPECT_GE(measured, 6);
-    EXPECT_TRUE(allocating.empty()) << allocating.size() << " of " << measured
-                                    << " cycles allocated, the first at env step " << allocating.front();
+    EXPECT_TRUE(allocating.empty())
+        << allocating.size() << " of " << measured << " cycles allocated, the first at env step "
+        << allocating.front();
   }
 }
 
@@ -209,7 +211,8 @@ TEST(Allocations, TrainingCyclesAllocateNothing) {
 TEST(Allocations, ArmTrainingCyclesAllocateNothing) {
   if (!AGRL_COUNT_ALLOCATIONS) GTEST_SKIP() << "the sanitizers replace malloc";
   std::unique_ptr<sim::World> world = app::MakeWorld("arm", 100);
-  app::Task task = app::LoadTask(AGRL_TEST_SOURCE_DIR "/assets/tasks/task1.yaml", world->feature_names());
+  app::Task task =
+      app::LoadTask(AGRL_TEST_SOURCE_DIR "/assets/tasks/task1.yaml", world->feature_names());
   fsa::Automaton a = fsa::Automaton::Build(task.formula());
   app::WorldEnv env(world.get());
   auto mdp = MakeProductMdp(env, a);
@@ -229,12 +232,13 @@ TEST(Allocations, ArmTrainingCyclesAllocateNothing) {
   int measured = MeasureCycles(trainer, 2, &allocating);
   EXPECT_GE(measured, 5);
   EXPECT_TRUE(allocating.empty()) << allocating.size() << " of " << measured
-                                  << " cycles allocated, the first at env step " << allocating.front();
+                                  << " cycles allocated, the first at env step "
+                                  << allocating.front();
   // Bullet's own (not ours): about 0.15 per env step.
   const long long bullet = g_bullet_allocations.load() - bullet_before;
   RecordProperty("bullet_allocations", std::to_string(bullet));
-  std::printf("Bullet allocated %lld times over the run (%lld env steps and the evaluations)\n", bullet,
-              trainer.env_steps());
+  std::printf("Bullet allocated %lld times over the run (%lld env steps and the evaluations)\n",
+              bullet, trainer.env_steps());
 }
 
 }  // namespace

@@ -231,7 +231,8 @@ TEST(ProductMdp, QAppendedDemonstration) {
   act.setConstant(0.5);
   act(0, 0) = 3.0;  // beyond the limit: clipped
   ProductOptions opt;
-  std::vector<DemoTransition> d = QAppendedDemo(a, opt, {"dist_red", "dist_green"}, obs, act, feat, 1.0);
+  std::vector<DemoTransition> d =
+      QAppendedDemo(a, opt, {"dist_red", "dist_green"}, obs, act, feat, 1.0);
   ASSERT_EQ(d.size(), 4u);  // s_0 -> s_4 = qf; the step after qf is not a transition
   const int nq = a.num_states();
   auto q_of = [&](const std::vector<float>& v) {
@@ -283,9 +284,9 @@ TEST(ShapedReward, ThePapersCases) {
   const double e = 0.05;
   // r_phi1: the next region in order, -2 out of order.
   EXPECT_DOUBLE_EQ(ShapedReward(0b000, d, true, e), e - 0.2);
-  EXPECT_DOUBLE_EQ(ShapedReward(0b001, d, true, e), e - 0.03);   // b = 100: green next
-  EXPECT_DOUBLE_EQ(ShapedReward(0b011, d, true, e), e - 0.5);    // b = 110: blue next
-  EXPECT_DOUBLE_EQ(ShapedReward(0b010, d, true, e), -2);         // green before red
+  EXPECT_DOUBLE_EQ(ShapedReward(0b001, d, true, e), e - 0.03);  // b = 100: green next
+  EXPECT_DOUBLE_EQ(ShapedReward(0b011, d, true, e), e - 0.5);   // b = 110: blue next
+  EXPECT_DOUBLE_EQ(ShapedReward(0b010, d, true, e), -2);        // green before red
   EXPECT_DOUBLE_EQ(ShapedReward(0b111, d, true, e), -2);
   // r_phi2: the best region not yet reached.
   EXPECT_DOUBLE_EQ(ShapedReward(0b000, d, false, e), e - 0.03);
@@ -354,7 +355,8 @@ TEST(Trainer, LearnsA1DReach) {
   EXPECT_EQ(success.front(), 0.0);  // the untrained policy does not reach red
   // TD3 delays every other actor update: the losses reported are the last
   // actor update's, never the 0 of a critic-only one.
-  for (size_t i = 1; i < rows.size(); ++i) EXPECT_NE(rows[i].losses.actor, 0.0f) << rows[i].env_steps;
+  for (size_t i = 1; i < rows.size(); ++i)
+    EXPECT_NE(rows[i].losses.actor, 0.0f) << rows[i].env_steps;
   EXPECT_GE(last.success_rate, 0.9);
   EXPECT_LT(last.steps_to_finish_mean, 15);  // about 1.5 m at 0.2 per step: 7.5 steps on average
   EXPECT_GT(last.robustness_mean, 0.0);
@@ -401,7 +403,8 @@ TEST(Trainer, ResumeIsBitExact) {
     second.Run([&](const ProgressRow& r) { rho2.push_back(r.eval.robustness_mean); });
     EXPECT_EQ(second.env_steps(), straight.env_steps());
     EXPECT_EQ(second.agent().updates(), straight.agent().updates());
-    EXPECT_TRUE(second.agent().actor.params() == straight.agent().actor.params()) << "prioritized " << prioritized;
+    EXPECT_TRUE(second.agent().actor.params() == straight.agent().actor.params())
+        << "prioritized " << prioritized;
     EXPECT_TRUE(second.agent().critic2.params() == straight.agent().critic2.params());
     EXPECT_EQ(rho1, rho2);
   }
@@ -461,7 +464,8 @@ TEST(Trainer, NaNInCloningStopsBeforeAnyCheckpoint) {
     t.Run([&](const ProgressRow&) { ++evaluations; });
     FAIL() << "no error";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("behaviour cloning diverged"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("behaviour cloning diverged"), std::string::npos)
+        << e.what();
   }
   EXPECT_EQ(evaluations, 0);
   ASSERT_FALSE(t.agent().finite());

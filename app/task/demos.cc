@@ -1,6 +1,8 @@
 // agrl demos generate|info|import and agrl rollout: the sim worlds, the
 // scripted demonstrator and demonstration files, checked with fsa.
 
+#include "app/task/demos.h"
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -20,10 +22,7 @@
 #include "sim/demo_file.h"
 #include "sim/demonstrator.h"
 
-#include "app/task/demos.h"
-
 namespace agrl::app {
-
 
 void RunGenerate(const GenerateArgs& args) {
   CheckWritable(args.out);
@@ -48,9 +47,9 @@ void RunGenerate(const GenerateArgs& args) {
   double mean = 0;
   for (const auto& d : file.demos) mean += d.length();
   mean /= static_cast<double>(file.demos.size());
-  std::cout << "wrote " << file.demos.size() << " demonstrations of " << file.formula << " ("
-            << env << ", mean " << mean * world->control_period() << " s) to " << args.out
-            << "\ndropped " << dropped << " of " << file.demos.size() + dropped
+  std::cout << "wrote " << file.demos.size() << " demonstrations of " << file.formula << " (" << env
+            << ", mean " << mean * world->control_period() << " s) to " << args.out << "\ndropped "
+            << dropped << " of " << file.demos.size() + dropped
             << " that did not satisfy the task\n";
 }
 
@@ -86,8 +85,9 @@ void RunInfo(const std::string& path, bool json) {
   for (int l : lengths) total += l, lo = std::min(lo, l), hi = std::max(hi, l);
   std::cout << "file        " << path << "\nenv         " << f.env << "\nformula     " << f.formula
             << "\ndemos       " << f.demos.size() << " (" << total << " steps; lengths " << lo
-            << ".." << hi << ", mean " << static_cast<double>(total) / static_cast<double>(lengths.size())
-            << ")\nsatisfied   " << satisfied << " of " << f.demos.size() << "\n";
+            << ".." << hi << ", mean "
+            << static_cast<double>(total) / static_cast<double>(lengths.size()) << ")\nsatisfied   "
+            << satisfied << " of " << f.demos.size() << "\n";
 }
 
 namespace {
@@ -139,8 +139,9 @@ void RunImport(const std::string& csv, const std::string& task_path, const std::
     while (end < rows.num_steps() && rows.at(end, 0) == rows.at(start, 0)) ++end;
     int n = end - start;  // states; n - 1 transitions
     if (n < 2)
-      throw InputError(csv + ": error: demo " + std::to_string(static_cast<long>(rows.at(start, 0))) +
-                       " has " + std::to_string(n) + " row; a demonstration needs at least 2 states");
+      throw InputError(csv + ": error: demo " +
+                       std::to_string(static_cast<long>(rows.at(start, 0))) + " has " +
+                       std::to_string(n) + " row; a demonstration needs at least 2 states");
     sim::DemoRecord d;
     d.observations.resize(n, no);
     d.features.resize(n, nf);
@@ -173,11 +174,11 @@ void RunImport(const std::string& csv, const std::string& task_path, const std::
     throw InputError(e.what());
   }
   int satisfied = 0;
-  for (const auto& d : file.demos) satisfied += Satisfies(task.formula(), file.feature_names, d.features);
-  std::cout << "imported " << file.demos.size() << " demonstrations (" << satisfied
-            << " satisfy " << file.formula << ") to " << out << "\n";
+  for (const auto& d : file.demos)
+    satisfied += Satisfies(task.formula(), file.feature_names, d.features);
+  std::cout << "imported " << file.demos.size() << " demonstrations (" << satisfied << " satisfy "
+            << file.formula << ") to " << out << "\n";
 }
-
 
 void RunRollout(const RolloutArgs& args) {
   CheckWritable(args.csv);
@@ -223,10 +224,5 @@ void RunRollout(const RolloutArgs& args) {
   std::cout << "wrote " << world->step_count() + 1 << " states of one " << env << " episode to "
             << args.csv << "\n";
 }
-
-
-
-
-
 
 }  // namespace agrl::app

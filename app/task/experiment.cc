@@ -2,19 +2,22 @@
 // seeds) as `agrl train` runs in parallel, then evaluations, gnuplot
 // figures, the steps-to-finish table, videos and a one-page report.
 
-#include <signal.h>
+#include "app/task/experiment.h"
+
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/statvfs.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
-#include <chrono>
-#include <csignal>
 #include <cerrno>
+#include <chrono>
 #include <cmath>
-#include <cstring>
+#include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -22,13 +25,11 @@
 #include <map>
 #include <set>
 #include <sstream>
-#include <yaml-cpp/yaml.h>
 
 #include "app/task/io.h"
 #include "app/task/run_config.h"
 #include "app/task/scene_file.h"
 #include "app/task/task.h"
-#include "app/task/experiment.h"
 #include "app/task/training.h"
 #include "app/task/worlds.h"
 #include "fsa/export.h"
@@ -79,7 +80,8 @@ Curve ReadProgress(const std::string& path) {
   Curve c;
   for (const learn::ProgressRow& r : ReadProgressCsv(path, std::numeric_limits<long long>::max())) {
     const double steps = static_cast<double>(r.env_steps);
-    if (!c.steps.empty() && c.steps.back() == steps) continue;  // a closing evaluation repeating the last one
+    if (!c.steps.empty() && c.steps.back() == steps)
+      continue;  // a closing evaluation repeating the last one
     c.steps.push_back(steps);
     c.rho_mean.push_back(r.eval.robustness_mean);
     c.rho_std.push_back(r.eval.robustness_std);
@@ -116,7 +118,9 @@ Curve Pool(const std::vector<Curve>& runs) {
 
 void RequireGnuplot() {
   if (std::system("gnuplot --version > /dev/null 2>&1") != 0)
-    throw InputError("error: gnuplot is not installed; the figures need it (Debian: apt-get install gnuplot-nox)");
+    throw InputError(
+        "error: gnuplot is not installed; the figures need it (Debian: apt-get install "
+        "gnuplot-nox)");
 }
 
 // Why the figure gnuplot wrote at `path` is not whole ("" when it is): a
@@ -130,10 +134,12 @@ std::string FigureProblem(const std::string& path, const std::string& ext) {
   }
   static const std::string iend("IEND\xae\x42\x60\x82", 8);
   size_t end = bytes.find_last_not_of(" \n\r\t");
-  const bool whole = ext == "png" ? bytes.size() > 8 && bytes.compare(0, 4, "\x89PNG") == 0 &&
-                                        bytes.size() >= iend.size() &&
-                                        bytes.compare(bytes.size() - iend.size(), iend.size(), iend) == 0
-                                  : end != std::string::npos && end >= 5 && bytes.compare(end - 5, 6, "</svg>") == 0;
+  const bool whole =
+      ext == "png"
+          ? bytes.size() > 8 && bytes.compare(0, 4, "\x89PNG") == 0 &&
+                bytes.size() >= iend.size() &&
+                bytes.compare(bytes.size() - iend.size(), iend.size(), iend) == 0
+          : end != std::string::npos && end >= 5 && bytes.compare(end - 5, 6, "</svg>") == 0;
   int fd = open(path.c_str(), O_RDONLY);
   const bool synced = fd >= 0 && fsync(fd) == 0;
   const int sync_errno = errno;
@@ -149,21 +155,28 @@ std::string FigureProblem(const std::string& path, const std::string& ext) {
 // terminals; each output is written to a temporary name and renamed.
 void Gnuplot(const fs::path& stem, const std::string& body, const std::string& size) {
   const std::string name = stem.filename().string(), gp = stem.string() + ".gp";
-  WriteFileAtomic(gp, "# Regenerate with: gnuplot " + name + ".gp  (or -e \"term='svg'; out='" + name +
+  WriteFileAtomic(gp, "# Regenerate with: gnuplot " + name + ".gp  (or -e \"term='svg'; out='" +
+                          name +
                           ".svg'\")\n"
                           "if (!exists(\"term\")) term = 'pngcairo'\n"
-                          "if (!exists(\"out\")) out = '" + name + ".png'\n"
-                          "set terminal @term size " + size + " font 'DejaVu Sans,11'\n"
-                          "set output out\nset datafile separator ','\n" + body);
+                          "if (!exists(\"out\")) out = '" +
+                          name +
+                          ".png'\n"
+                          "set terminal @term size " +
+                          size +
+                          " font 'DejaVu Sans,11'\n"
+                          "set output out\nset datafile separator ','\n" +
+                          body);
   const fs::path dir = stem.parent_path().empty() ? fs::path(".") : stem.parent_path();
   for (const char* ext : {"png", "svg"}) {
     const std::string term = std::string(ext) == "png" ? "pngcairo" : "svg";
     const std::string tmp = name + ".tmp." + ext, log = name + ".gnuplot.log";
-    const std::string cmd = "cd '" + dir.string() + "' && gnuplot -e \"term='" + term + "'; out='" + tmp + "'\" '" +
-                            name + ".gp' 2> '" + log + "'";
+    const std::string cmd = "cd '" + dir.string() + "' && gnuplot -e \"term='" + term + "'; out='" +
+                            tmp + "'\" '" + name + ".gp' 2> '" + log + "'";
     if (std::system(cmd.c_str()) != 0) {
       fs::remove(dir / tmp);
-      throw InputError("error: gnuplot failed on " + gp + " (its messages: " + (dir / log).string() + ")");
+      throw InputError("error: gnuplot failed on " + gp +
+                       " (its messages: " + (dir / log).string() + ")");
     }
     // gnuplot exits 0 even when its output could not be written (a full
     // disk leaves a truncated PNG): the figure must be whole before it
@@ -201,8 +214,8 @@ void PlotLearningCurves(const fs::path& stem, const std::vector<Series>& series)
     if (std::find(panels.begin(), panels.end(), s.panel) == panels.end()) panels.push_back(s.panel);
     if (std::find(labels.begin(), labels.end(), s.label) == labels.end()) labels.push_back(s.label);
     for (size_t k = 0; k < s.curve.steps.size(); ++k)
-      csv << s.panel << "," << s.label << "," << s.curve.steps[k] << "," << s.curve.rho_mean[k] << ","
-          << s.curve.rho_std[k] << "," << s.curve.success[k] << "\n";
+      csv << s.panel << "," << s.label << "," << s.curve.steps[k] << "," << s.curve.rho_mean[k]
+          << "," << s.curve.rho_std[k] << "," << s.curve.success[k] << "\n";
   }
   WriteFileAtomic(stem.string() + ".csv", csv.str());
   const char* colors[] = {"#d62728", "#1f77b4", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b"};
@@ -210,7 +223,8 @@ void PlotLearningCurves(const fs::path& stem, const std::vector<Series>& series)
   const std::string data = stem.filename().string() + ".csv";
   gp << "set multiplot layout 1," << panels.size() << "\n"
      << "set xlabel 'env steps'\nset ylabel 'robustness of the task formula'\nset grid\n"
-     << "set key bottom right\nset format x '%.0s%c'\nset style fill transparent solid 0.2 noborder\n";
+     << "set key bottom right\nset format x '%.0s%c'\nset style fill transparent solid 0.2 "
+        "noborder\n";
   for (const std::string& panel : panels) {
     gp << "set title '" << GnuplotQuote(panel) << "'\nplot ";
     bool first = true;
@@ -225,8 +239,8 @@ void PlotLearningCurves(const fs::path& stem, const std::vector<Series>& series)
       first = false;
       gp << "'" << data << "' skip 1 using 3:(" << sel << " ? $4-$5 : NaN):(" << sel
          << " ? $4+$5 : NaN) with filledcurves lc rgb '" << color << "' notitle, \\\n     '" << data
-         << "' skip 1 using 3:(" << sel << " ? $4 : NaN) with linespoints lw 2 pt 7 ps 0.5 lc rgb '" << color
-         << "' title '" << GnuplotQuote(labels[m]) << "'";
+         << "' skip 1 using 3:(" << sel << " ? $4 : NaN) with linespoints lw 2 pt 7 ps 0.5 lc rgb '"
+         << color << "' title '" << GnuplotQuote(labels[m]) << "'";
     }
     gp << ", \\\n     0 with lines dt 2 lc rgb '#555555' notitle\n";
   }
@@ -251,7 +265,6 @@ struct RunSpec {
   fs::path dir;
 };
 
-
 struct Preset {
   std::string env, train_preset, methods;
   int seeds;
@@ -259,7 +272,8 @@ struct Preset {
 };
 
 Preset ExperimentPreset(const std::string& name) {
-  if (name == "paper") return {"arm", "paper", "ours,ours-no-demo,shaped-demo,shaped-no-demo", 1, 1000000};
+  if (name == "paper")
+    return {"arm", "paper", "ours,ours-no-demo,shaped-demo,shaped-no-demo", 1, 1000000};
   // 0: agrl train's budget for the env (150k steps on the arm: 16 runs in ~11 min on 2 cores).
   return {"arm", "fast", "ours,ours-no-demo,shaped-demo,shaped-no-demo", 2, 0};
 }
@@ -301,9 +315,10 @@ pid_t StartRun(const RunSpec& r, const Preset& p) {
   if (!resume) fs::remove_all(r.dir);
   fs::create_directories(r.dir);
   const PaperRow& m = Method(r.method);
-  std::vector<std::string> args = {"agrl",     "train",   "--task", r.task_path, "--env",
-                                   p.env,      "--preset", p.train_preset, "--reward", m.reward,
-                                   "--seed",   std::to_string(r.seed), "--out", r.dir.string()};
+  std::vector<std::string> args = {"agrl",     "train",       "--task",   r.task_path,
+                                   "--env",    p.env,         "--preset", p.train_preset,
+                                   "--reward", m.reward,      "--seed",   std::to_string(r.seed),
+                                   "--out",    r.dir.string()};
   if (!m.demos) args.push_back("--no-demos");
   if (resume) args.push_back("--resume");
   if (p.steps > 0) {
@@ -341,10 +356,11 @@ void RunAll(const std::vector<RunSpec>& runs, const Preset& p, const ExperimentA
   std::vector<std::string> failed;
   bool forwarded = false;
   while (next < todo.size() || !running.empty()) {
-    while (next < todo.size() && static_cast<int>(running.size()) < a.jobs && !media::Interrupted()) {
+    while (next < todo.size() && static_cast<int>(running.size()) < a.jobs &&
+           !media::Interrupted()) {
       const RunSpec* r = todo[next++];
-      std::cout << "  " << r->name << (Resumable(*r) ? ": resuming" : ": training") << " (log: "
-                << (r->dir / "train.log").string() << ")\n";
+      std::cout << "  " << r->name << (Resumable(*r) ? ": resuming" : ": training")
+                << " (log: " << (r->dir / "train.log").string() << ")\n";
       pid_t pid = StartRun(*r, p);
       running[pid] = r;
       started[pid] = std::chrono::steady_clock::now();
@@ -365,14 +381,15 @@ void RunAll(const std::vector<RunSpec>& runs, const Preset& p, const ExperimentA
     auto it = running.find(pid);
     if (it == running.end()) continue;
     const RunSpec* r = it->second;
-    double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - started[pid]).count();
+    double secs =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started[pid]).count();
     running.erase(it);
     if (WIFEXITED(status) && WEXITSTATUS(status) == 0) {
       WriteFileAtomic((r->dir / "done").string(), "wall_seconds: " + std::to_string(secs) + "\n");
       std::cout << "  " << r->name << ": done in " << static_cast<int>(secs) << " s\n";
-    } else if (media::Interrupted() || (WIFSIGNALED(status) && (WTERMSIG(status) == SIGINT ||
-                                                               WTERMSIG(status) == SIGTERM ||
-                                                               WTERMSIG(status) == SIGHUP))) {
+    } else if (media::Interrupted() ||
+               (WIFSIGNALED(status) && (WTERMSIG(status) == SIGINT || WTERMSIG(status) == SIGTERM ||
+                                        WTERMSIG(status) == SIGHUP))) {
       // Stopped by a signal (the run checkpointed): not a failure.
       std::cout << "  " << r->name << ": interrupted after " << static_cast<int>(secs)
                 << " s (its checkpoint continues it with --resume)\n";
@@ -385,14 +402,16 @@ void RunAll(const std::vector<RunSpec>& runs, const Preset& p, const ExperimentA
   if (!failed.empty()) {
     std::string list;
     for (const auto& f : failed) list += (list.empty() ? "" : ", ") + f;
-    throw InputError("error: training failed for " + list + "; rerun with --resume after fixing the cause");
+    throw InputError("error: training failed for " + list +
+                     "; rerun with --resume after fixing the cause");
   }
 }
 
 // --resume: every run that has begun must have been made with the options
 // asked for now (else the report would describe runs made otherwise).
 // Nothing runs before all of them are checked.
-void CheckRecordedRuns(const std::vector<RunSpec>& runs, const std::vector<TaskEntry>& entries, const Preset& p) {
+void CheckRecordedRuns(const std::vector<RunSpec>& runs, const std::vector<TaskEntry>& entries,
+                       const Preset& p) {
   struct Expected {
     Task task;
     std::unique_ptr<fsa::Automaton> automaton;
@@ -427,22 +446,25 @@ void CheckRecordedRuns(const std::vector<RunSpec>& runs, const std::vector<TaskE
     id.formula = e.task.formula().ToString();
     id.predicates = PredicatesJson(*e.task.predicates);
     id.scene_hash = SceneHash(SceneYaml(e.task.scene));
-    std::vector<std::string> diff = ConfigDifferences(ReadFile(saved_path.string()), ConfigYaml(id, rc),
-                                                      {"demo_transitions"});
+    std::vector<std::string> diff =
+        ConfigDifferences(ReadFile(saved_path.string()), ConfigYaml(id, rc), {"demo_transitions"});
     if (diff.empty()) continue;
     if (++bad > 3) continue;
     problems += "\n  " + saved_path.string() + ":";
     for (const std::string& d : diff) problems += "\n    " + d;
   }
   if (bad > 0)
-    throw InputError("error: --resume: " + std::to_string(bad) + " of the experiment's runs were made with other " +
-                     "options than these; rerun with the options they were made with, or choose a new --out:" +
-                     problems + (bad > 3 ? "\n  (and " + std::to_string(bad - 3) + " more)" : ""));
+    throw InputError(
+        "error: --resume: " + std::to_string(bad) +
+        " of the experiment's runs were made with other " +
+        "options than these; rerun with the options they were made with, or choose a new --out:" +
+        problems + (bad > 3 ? "\n  (and " + std::to_string(bad - 3) + " more)" : ""));
 }
 
 struct RunResult {
   learn::EvalResult eval;
-  double wall_seconds = 0, steps_all = 0;  ///< steps_all: failures count as the horizon (the paper's Table 1)
+  double wall_seconds = 0,
+         steps_all = 0;  ///< steps_all: failures count as the horizon (the paper's Table 1)
 };
 
 RunResult EvaluateRun(const RunSpec& r, int episodes) {
@@ -465,8 +487,10 @@ RunResult EvaluateRun(const RunSpec& r, int episodes) {
   out.eval = EvaluateRunDir(r.dir.string(), episodes, 0);
   std::ostringstream y;
   y << "episodes: " << episodes << "\nsuccess_rate: " << out.eval.success_rate
-    << "\nsteps_to_finish_mean: " << out.eval.steps_to_finish_mean << "\nsteps_all_mean: " << out.eval.steps_all_mean
-    << "\nrobustness_mean: " << out.eval.robustness_mean << "\nrobustness_std: " << out.eval.robustness_std << "\n";
+    << "\nsteps_to_finish_mean: " << out.eval.steps_to_finish_mean
+    << "\nsteps_all_mean: " << out.eval.steps_all_mean
+    << "\nrobustness_mean: " << out.eval.robustness_mean
+    << "\nrobustness_std: " << out.eval.robustness_std << "\n";
   WriteFileAtomic(cache.string(), y.str());
   return out;
 }
@@ -502,18 +526,22 @@ void RunExperiment(const ExperimentArgs& args) {
     entries.push_back(e);
   }
   std::vector<std::string> methods = SplitList(p.methods);
-  if (tasks.empty() || methods.empty()) throw InputError("error: --tasks and --methods must not be empty");
+  if (tasks.empty() || methods.empty())
+    throw InputError("error: --tasks and --methods must not be empty");
   for (size_t i = 0; i < methods.size(); ++i) {
     Method(methods[i]);
     for (size_t k = 0; k < i; ++k)
-      if (methods[k] == methods[i]) throw InputError("error: --methods: '" + methods[i] + "' is listed twice");
+      if (methods[k] == methods[i])
+        throw InputError("error: --methods: '" + methods[i] + "' is listed twice");
   }
   fs::path out(a.out);
   if (!a.resume && fs::exists(out / "runs") && !fs::is_empty(out / "runs"))
-    throw InputError("error: " + a.out + " already holds runs: pass --resume to continue it, or choose a new --out");
+    throw InputError("error: " + a.out +
+                     " already holds runs: pass --resume to continue it, or choose a new --out");
   std::error_code ec;
   for (const char* d : {"runs", "figures", "videos"}) fs::create_directories(out / d, ec);
-  if (ec || access(out.c_str(), W_OK) != 0) throw InputError("error: cannot create " + a.out + ": " + ec.message());
+  if (ec || access(out.c_str(), W_OK) != 0)
+    throw InputError("error: cannot create " + a.out + ": " + ec.message());
 
   std::vector<RunSpec> runs;
   for (int t : tasks)
@@ -531,9 +559,11 @@ void RunExperiment(const ExperimentArgs& args) {
   if (a.resume) CheckRecordedRuns(runs, entries, p);
   auto t0 = std::chrono::steady_clock::now();
   media::InstallInterruptHandler();
-  std::cout << "agrl experiment --preset " << a.preset << ": " << runs.size() << " runs on the " << p.env
-            << " world (" << tasks.size() << " tasks x " << methods.size() << " methods x " << p.seeds
-            << " seeds, " << (p.steps > 0 ? std::to_string(p.steps) : std::string("the default")) << " env steps each, " << a.jobs << " at a time)\n";
+  std::cout << "agrl experiment --preset " << a.preset << ": " << runs.size() << " runs on the "
+            << p.env << " world (" << tasks.size() << " tasks x " << methods.size() << " methods x "
+            << p.seeds << " seeds, "
+            << (p.steps > 0 ? std::to_string(p.steps) : std::string("the default"))
+            << " env steps each, " << a.jobs << " at a time)\n";
   RunAll(runs, p, a);
 
   // Final policies: `episodes` seeded trials each from random configurations.
@@ -554,14 +584,16 @@ void RunExperiment(const ExperimentArgs& args) {
   {
     std::ostringstream csv;
     csv << "method";
-    for (int t : tasks) csv << "," << entries[t].key << "_success_rate," << entries[t].key << "_success_std";
+    for (int t : tasks)
+      csv << "," << entries[t].key << "_success_rate," << entries[t].key << "_success_std";
     csv << "\n";
     for (const std::string& m : methods) {
       csv << Method(m).label;
       for (int t : tasks) {
         const auto& rs = results[{t, m}];
         double mean = 0, sq = 0;
-        for (const auto& r : rs) mean += r.eval.success_rate, sq += r.eval.success_rate * r.eval.success_rate;
+        for (const auto& r : rs)
+          mean += r.eval.success_rate, sq += r.eval.success_rate * r.eval.success_rate;
         mean /= rs.size();
         csv << "," << mean << "," << std::sqrt(std::max(0.0, sq / rs.size() - mean * mean));
       }
@@ -570,14 +602,17 @@ void RunExperiment(const ExperimentArgs& args) {
     WriteFileAtomic((out / "figures" / "success_rate.csv").string(), csv.str());
     std::ostringstream gp;
     gp << "set style data histogram\nset style histogram errorbars gap 1 lw 1\n"
-       << "set style fill solid 0.8 border -1\nset yrange [0:1.05]\nset ylabel 'success rate (final policy)'\n"
-       << "set grid ytics\nset key top right\nset xtics rotate by 20 right nomirror\nset bmargin 7\nset rmargin 3\n";
+       << "set style fill solid 0.8 border -1\nset yrange [0:1.05]\nset ylabel 'success rate "
+          "(final policy)'\n"
+       << "set grid ytics\nset key top right\nset xtics rotate by 20 right nomirror\nset bmargin "
+          "7\nset rmargin 3\n";
     gp << "plot ";
     const char* colors[] = {"#d62728", "#1f77b4", "#2ca02c", "#9467bd"};
     for (size_t k = 0; k < tasks.size(); ++k) {
       if (k) gp << ", \\\n     ";
-      gp << "'success_rate.csv' skip 1 using " << 2 + 2 * k << ":" << 3 + 2 * k << (k == 0 ? ":xtic(1)" : "")
-         << " title '" << entries[tasks[k]].label << "' lc rgb '" << colors[k % 4] << "'";
+      gp << "'success_rate.csv' skip 1 using " << 2 + 2 * k << ":" << 3 + 2 * k
+         << (k == 0 ? ":xtic(1)" : "") << " title '" << entries[tasks[k]].label << "' lc rgb '"
+         << colors[k % 4] << "'";
     }
     gp << "\n";
     Gnuplot(out / "figures" / "success_rate", gp.str(), "760,420");
@@ -613,13 +648,15 @@ void RunExperiment(const ExperimentArgs& args) {
       csv << "," << steps << ",";
       if (pt) csv << paper;
       csv << "," << succ;
-      md << " " << Fixed(steps) << " | " << (pt ? Fixed(paper) : std::string("—")) << " | " << Fixed(100 * succ, 0) << " % |";
+      md << " " << Fixed(steps) << " | " << (pt ? Fixed(paper) : std::string("—")) << " | "
+         << Fixed(100 * succ, 0) << " % |";
     }
     csv << "\n";
     md << "\n";
   }
   md << "\nSteps to finish: the mean over " << a.episodes
-     << " trials per run and over seeds, a failed trial counting as the horizon (100), as in the paper's Table 1.\n";
+     << " trials per run and over seeds, a failed trial counting as the horizon (100), as in the "
+        "paper's Table 1.\n";
   WriteFileAtomic((out / "table_steps.csv").string(), csv.str());
   WriteFileAtomic((out / "table_steps.md").string(), md.str());
 
@@ -646,32 +683,42 @@ void RunExperiment(const ExperimentArgs& args) {
   double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::ostringstream rep;
   rep << "# agrl experiment: the paper's comparison\n\n"
-      << "Preset `" << a.preset << "` on the " << p.env << " world: tasks " << a.tasks << ", methods " << p.methods
-      << ", " << p.seeds << " seed(s) per method, "
-      << (p.steps > 0 ? std::to_string(p.steps) : std::string("agrl train's default number of")) << " env steps per run (train preset `"
-      << p.train_preset << "`). Wall time of this invocation: " << static_cast<int>(wall) << " s.\n\n"
-      << "## Learning curves (the paper's Figure 5)\n\n![learning curves](figures/learning_curves.png)\n\n"
-      << "Robustness of the task formula over " << "evaluation trajectories from q0, mean and standard deviation "
+      << "Preset `" << a.preset << "` on the " << p.env << " world: tasks " << a.tasks
+      << ", methods " << p.methods << ", " << p.seeds << " seed(s) per method, "
+      << (p.steps > 0 ? std::to_string(p.steps) : std::string("agrl train's default number of"))
+      << " env steps per run (train preset `" << p.train_preset
+      << "`). Wall time of this invocation: " << static_cast<int>(wall) << " s.\n\n"
+      << "## Learning curves (the paper's Figure 5)\n\n![learning "
+         "curves](figures/learning_curves.png)\n\n"
+      << "Robustness of the task formula over "
+      << "evaluation trajectories from q0, mean and standard deviation "
       << "pooled over seeds.\n\n## Success rate of the final policies (Figure 6)\n\n"
       << "![success rate](figures/success_rate.png)\n\n## Steps to finish (Table 1)\n\n"
-      << md.str() << "\n## Runs\n\n| Run | success | steps (successes) | robustness | wall time |\n|---|---:|---:|---:|---:|\n";
+      << md.str()
+      << "\n## Runs\n\n| Run | success | steps (successes) | robustness | wall time "
+         "|\n|---|---:|---:|---:|---:|\n";
   for (const RunSpec& r : runs) {
     const RunResult& res = results[{r.task, r.method}][static_cast<size_t>(r.seed)];
     rep << "| " << r.name << " | " << Fixed(100 * res.eval.success_rate, 0) << " % | "
-        << Fixed(res.eval.steps_to_finish_mean) << " | " << Fixed(res.eval.robustness_mean, 3) << " ± "
-        << Fixed(res.eval.robustness_std, 3) << " | " << static_cast<int>(res.wall_seconds) << " s |\n";
+        << Fixed(res.eval.steps_to_finish_mean) << " | " << Fixed(res.eval.robustness_mean, 3)
+        << " ± " << Fixed(res.eval.robustness_std, 3) << " | " << static_cast<int>(res.wall_seconds)
+        << " s |\n";
   }
   rep << "\n## Videos\n\n";
   for (const std::string& v : videos) rep << "- [" << v << "](videos/" << v << ".mp4)\n";
   for (int t : tasks)
     if (fs::exists(out / "videos" / (entries[t].key + "_filmstrip.png")))
-      rep << "\n![" << entries[t].label << " filmstrip](videos/" << entries[t].key << "_filmstrip.png)\n";
-  rep << "\n## Configuration\n\nEach run's resolved configuration is `runs/<run>/config.yaml`; seed 0's:\n\n```yaml\n"
+      rep << "\n![" << entries[t].label << " filmstrip](videos/" << entries[t].key
+          << "_filmstrip.png)\n";
+  rep << "\n## Configuration\n\nEach run's resolved configuration is `runs/<run>/config.yaml`; "
+         "seed 0's:\n\n```yaml\n"
       << ReadFile((runs[0].dir / "config.yaml").string()) << "```\n";
   WriteFileAtomic((out / "report.md").string(), rep.str());
-  std::cout << "\nwrote " << (out / "report.md").string() << "\n      " << (out / "figures").string()
-            << "/{learning_curves,success_rate}.{png,svg,csv,gp}\n      " << (out / "table_steps.md").string()
-            << ", table_steps.csv\n      " << (out / "videos").string() << "/ (" << videos.size()
+  std::cout << "\nwrote " << (out / "report.md").string() << "\n      "
+            << (out / "figures").string()
+            << "/{learning_curves,success_rate}.{png,svg,csv,gp}\n      "
+            << (out / "table_steps.md").string() << ", table_steps.csv\n      "
+            << (out / "videos").string() << "/ (" << videos.size()
             << " evaluation videos, filmstrips)\n\n"
             << md.str();
 }
@@ -695,9 +742,10 @@ void RunPlot(const std::vector<std::string>& run_dirs, const std::string& out) {
     }
     std::string task = fs::path(cfg["task"].as<std::string>()).stem().string();
     bool demos = cfg["demo_transitions"] && cfg["demo_transitions"].as<long long>() > 0;
-    std::string method = cfg["reward"].as<std::string>() == "shaped"
-                             ? (demos ? "Shaped reward with demonstration" : "Shaped reward without demonstration")
-                             : (demos ? "Ours" : "Ours without demonstration");
+    std::string method =
+        cfg["reward"].as<std::string>() == "shaped"
+            ? (demos ? "Shaped reward with demonstration" : "Shaped reward without demonstration")
+            : (demos ? "Ours" : "Ours without demonstration");
     auto key = std::make_pair(task, method);
     if (!groups.count(key)) order.push_back(key);
     groups[key].push_back(ReadProgress((fs::path(d) / "progress.csv").string()));
@@ -709,8 +757,5 @@ void RunPlot(const std::vector<std::string>& run_dirs, const std::string& out) {
   PlotLearningCurves(stem, series);
   std::cout << "wrote " << stem.string() << ".{png,svg,csv,gp}\n";
 }
-
-
-
 
 }  // namespace agrl::app

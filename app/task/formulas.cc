@@ -1,3 +1,5 @@
+#include "app/task/formulas.h"
+
 #include <cstdio>
 #include <iostream>
 #include <limits>
@@ -9,11 +11,8 @@
 #include "fsa/parse.h"
 #include "fsa/robustness.h"
 
-#include "app/task/formulas.h"
-
 namespace agrl::app {
 namespace {
-
 
 // Parses the formula (and the predicates file, if any); InputError with the
 // located diagnostics on failure.
@@ -55,8 +54,8 @@ std::string Table(const fsa::Automaton& a) {
   for (const auto& s : a.states()) out += Pad(s.name, w) + a.GuardText(s.reward_guard) + "\n";
   out += "\n" + Pad("from", w) + Pad("to", w) + "guard\n";
   for (const auto& e : a.edges())
-    out += Pad(a.states()[e.from].name, w) + Pad(a.states()[e.to].name, w) +
-           a.GuardText(e.guard) + "\n";
+    out += Pad(a.states()[e.from].name, w) + Pad(a.states()[e.to].name, w) + a.GuardText(e.guard) +
+           "\n";
   if (!a.guards_minimal())
     out += "\nnote: some guards have more than " + std::to_string(fsa::kExactSupport) +
            " atoms in their support; they are prime and irredundant but may not be minimum\n";
@@ -74,7 +73,6 @@ void RunFsa(FormulaInput& in, bool json, const std::string& dot_path, const std:
   if (!png_path.empty()) WriteAutomatonPng(a, png_path);
   std::cout << (json ? fsa::ToJson(a) : Table(a));
 }
-
 
 void RunRobustness(FormulaInput& in, const std::string& trace_path, bool json, double rho_max) {
   ParseFormula(&in, /*free_atoms=*/false);
@@ -125,8 +123,5 @@ void RunRobustness(FormulaInput& in, const std::string& trace_path, bool json, d
             << "steps to accept  " << (first < 0 ? std::string("never") : std::to_string(first))
             << "\n";
 }
-
-
-
 
 }  // namespace agrl::app

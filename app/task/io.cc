@@ -1,8 +1,6 @@
 #include "app/task/io.h"
-#include "app/task/yaml_file.h"
 
-#include "base/atomic_file.h"
-
+#include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
 #include <cerrno>
@@ -13,7 +11,9 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <unistd.h>
+
+#include "app/task/yaml_file.h"
+#include "base/atomic_file.h"
 
 namespace agrl::app {
 
@@ -57,8 +57,10 @@ std::string Where(const std::string& path, const YAML::Mark& m) {
 }
 
 std::string_view Trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r'))
+    s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
+    s.remove_suffix(1);
   return s;
 }
 
@@ -79,7 +81,8 @@ void LoadPredicates(const std::string& path, fsa::PredicateTable* table) {
   std::string text = ReadFile(path);
   YAML::Node root = ReadYaml(path);
   if (!root.IsMap() || !root["predicates"])
-    throw InputError(path + ": error: expected a mapping with a 'predicates' key, e.g. "
+    throw InputError(path +
+                     ": error: expected a mapping with a 'predicates' key, e.g. "
                      "predicates: {red: \"dist_red < 0.05\"}");
   YAML::Node preds = root["predicates"];
   if (!preds.IsMap())
@@ -134,7 +137,8 @@ fsa::Trace LoadTraceCsv(const std::string& path) {
     size_t start = 0;
     while (true) {
       size_t comma = l.find(',', start);
-      fields.push_back(Trim(l.substr(start, comma == std::string_view::npos ? l.npos : comma - start)));
+      fields.push_back(
+          Trim(l.substr(start, comma == std::string_view::npos ? l.npos : comma - start)));
       if (comma == std::string_view::npos) break;
       start = comma + 1;
     }
@@ -180,7 +184,8 @@ fsa::Trace LoadTraceCsv(const std::string& path) {
     throw InputError(path + ": error: the file is empty; expected a header line of feature names");
   if (rows.empty())
     throw InputError(path + ": error: no data rows; a trace has at least one state");
-  Eigen::MatrixXd values(static_cast<Eigen::Index>(rows.size()), static_cast<Eigen::Index>(names.size()));
+  Eigen::MatrixXd values(static_cast<Eigen::Index>(rows.size()),
+                         static_cast<Eigen::Index>(names.size()));
   for (size_t t = 0; t < rows.size(); ++t)
     for (size_t i = 0; i < names.size(); ++i) values(t, i) = rows[t][i];
   return fsa::Trace(std::move(names), std::move(values));

@@ -1,12 +1,12 @@
 // agrl render | replay | filmstrip: the recorder on sim worlds and
 // demonstration files.
 
+#include <yaml-cpp/yaml.h>
+
 #include <iostream>
 
 #include "app/task/io.h"
 #include "app/task/recording.h"
-#include <yaml-cpp/yaml.h>
-
 #include "app/task/scene_file.h"
 #include "app/task/task.h"
 #include "app/task/worlds.h"
@@ -28,7 +28,6 @@ media::RecorderOptions RecorderFlags::Options() const {
   o.fps = fps;
   return o;
 }
-
 
 namespace {
 
@@ -57,14 +56,16 @@ std::unique_ptr<DemoSource> OpenDemos(const std::string& path) {
     try {
       node = YAML::Load(d->file.scene);
     } catch (const YAML::Exception& e) {
-      throw InputError(path + ": error: the recorded scene (/data attribute agrl_scene) is not YAML: " + e.msg);
+      throw InputError(
+          path + ": error: the recorded scene (/data attribute agrl_scene) is not YAML: " + e.msg);
     }
     sim::SceneSpec scene = ParseScene(node, path + " (recorded scene)", "/");
     scene.horizon = 100000;
     d->world = WorldOf(scene);
   }
   if (d->world->feature_names() != d->file.feature_names)
-    throw InputError(path + ": error: the demonstrations' features are not those of their recorded scene");
+    throw InputError(path +
+                     ": error: the demonstrations' features are not those of their recorded scene");
   return d;
 }
 
@@ -72,7 +73,8 @@ int CheckDemoIndex(const DemoSource& d, int n, const std::string& path) {
   int count = static_cast<int>(d.file.demos.size());
   if (n < 0 || n >= count)
     throw InputError("error: --demo " + std::to_string(n) + " is out of range: " + path + " has " +
-                     std::to_string(count) + " demonstrations (0.." + std::to_string(count - 1) + ")");
+                     std::to_string(count) + " demonstrations (0.." + std::to_string(count - 1) +
+                     ")");
   return n;
 }
 
@@ -94,28 +96,31 @@ void RunReplay(const std::string& path, int demo, bool all, const std::string& o
   int first = all ? 0 : demo, last = all ? static_cast<int>(d->file.demos.size()) - 1 : demo;
   for (int k = first; k <= last && !media::Interrupted(); ++k) {
     const sim::DemoRecord& r = d->file.demos[k];
-    std::vector<media::StepInfo> info = AnnotateEpisode(*d->automaton, d->phi, d->file.feature_names, r.features);
+    std::vector<media::StepInfo> info =
+        AnnotateEpisode(*d->automaton, d->phi, d->file.feature_names, r.features);
     sim::ReplayStates(*d->world, r.states, [&](int t, const sim::World& w) {
       if (media::Interrupted()) return;
-      info[t].caption = "demo " + std::to_string(k) + " of " + std::to_string(d->file.demos.size()) +
-                        "   (" + path + ")";
+      info[t].caption = "demo " + std::to_string(k) + " of " +
+                        std::to_string(d->file.demos.size()) + "   (" + path + ")";
       rec.Frame(w, info[t]);
     });
   }
   int frames = rec.Finish();
   std::cout << "wrote " << out << " (" << frames << " frames, " << opts.width << "x" << opts.height
             << ", " << opts.fps << " fps" << (media::Interrupted() ? ", interrupted" : "") << ")\n";
-  if (media::Interrupted()) throw InputError("interrupted: the video holds the frames written so far");
+  if (media::Interrupted())
+    throw InputError("interrupted: the video holds the frames written so far");
 }
 
-
-void RunFilmstrip(const std::string& path, int demo, const std::string& out, const RecorderFlags& flags) {
+void RunFilmstrip(const std::string& path, int demo, const std::string& out,
+                  const RecorderFlags& flags) {
   CheckWritable(out);
   auto d = OpenDemos(path);
   CheckDemoIndex(*d, demo, path);
   media::Recorder rec(*d->world, *d->automaton, flags.Options());
   const sim::DemoRecord& r = d->file.demos[demo];
-  std::vector<media::StepInfo> info = AnnotateEpisode(*d->automaton, d->phi, d->file.feature_names, r.features);
+  std::vector<media::StepInfo> info =
+      AnnotateEpisode(*d->automaton, d->phi, d->file.feature_names, r.features);
   sim::ReplayStates(*d->world, r.states, [&](int t, const sim::World& w) {
     bool change = t == 0 || info[t].q != info[t - 1].q;
     if (change) rec.AddFilmstripFrame(w, info[t]);
@@ -123,7 +128,6 @@ void RunFilmstrip(const std::string& path, int demo, const std::string& out, con
   rec.WriteFilmstrip(out);
   std::cout << "wrote " << out << "\n";
 }
-
 
 void RunRenderFrame(const std::string& task_path, const std::string& env_flag, uint64_t seed,
                     const std::string& out, const RecorderFlags& flags) {
@@ -143,9 +147,5 @@ void RunRenderFrame(const std::string& task_path, const std::string& env_flag, u
   media::WritePng(out, rec.Compose(*world, info));
   std::cout << "wrote " << out << "\n";
 }
-
-
-
-
 
 }  // namespace agrl::app

@@ -2,16 +2,18 @@
 // (sim wired into learn::Env), with progress.csv, checkpoints and annotated
 // evaluation videos in the run directory.
 
+#include "app/task/training.h"
+
 #include <fcntl.h>
 #include <sys/file.h>
 #include <unistd.h>
+#include <yaml-cpp/yaml.h>
 
 #include <cerrno>
-#include <cstring>
-
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -19,16 +21,14 @@
 #include <map>
 #include <set>
 #include <sstream>
-#include <yaml-cpp/yaml.h>
 
 #include "app/task/io.h"
 #include "app/task/recording.h"
-#include "app/task/training.h"
 #include "app/task/run_config.h"
 #include "app/task/scene_file.h"
-#include "app/task/yaml_file.h"
 #include "app/task/task.h"
 #include "app/task/worlds.h"
+#include "app/task/yaml_file.h"
 #include "fsa/export.h"
 #include "learn/checkpoint.h"
 #include "learn/trainer.h"
@@ -50,7 +50,8 @@ struct Setup {
 };
 
 std::unique_ptr<Setup> MakeSetup(const std::string& task_path, const std::string& env_flag,
-                                 const std::string& reward, const sim::SceneSpec* recorded = nullptr) {
+                                 const std::string& reward,
+                                 const sim::SceneSpec* recorded = nullptr) {
   auto s = std::make_unique<Setup>();
   TaskWorld tw = LoadTaskWorld(task_path, env_flag);
   s->task = std::move(tw.task);
@@ -67,8 +68,8 @@ std::unique_ptr<Setup> MakeSetup(const std::string& task_path, const std::string
   s->automaton = std::make_unique<fsa::Automaton>(fsa::Automaton::Build(s->task.formula()));
   s->reward = reward;
   if (reward == "shaped") {
-    s->mdp = learn::MakeShapedMdp(*s->env, *s->automaton, s->task.shaped_regions, s->task.shaped_ordered,
-                                  s->task.epsilon);
+    s->mdp = learn::MakeShapedMdp(*s->env, *s->automaton, s->task.shaped_regions,
+                                  s->task.shaped_ordered, s->task.epsilon);
   } else {
     s->mdp = learn::MakeProductMdp(*s->env, *s->automaton, s->product);
   }
@@ -83,9 +84,10 @@ std::vector<learn::DemoTransition> DemoTransitions(const Setup& s, const sim::De
   const double limit = s.world->action_limit();
   if (s.reward != "shaped") {
     for (const sim::DemoRecord& d : f.demos) {
-      std::vector<learn::DemoTransition> one = learn::QAppendedDemo(*s.automaton, s.product, f.feature_names,
-                                                                    d.observations, d.actions, d.features, limit);
-      out.insert(out.end(), std::make_move_iterator(one.begin()), std::make_move_iterator(one.end()));
+      std::vector<learn::DemoTransition> one = learn::QAppendedDemo(
+          *s.automaton, s.product, f.feature_names, d.observations, d.actions, d.features, limit);
+      out.insert(out.end(), std::make_move_iterator(one.begin()),
+                 std::make_move_iterator(one.end()));
     }
     return out;
   }
@@ -98,13 +100,15 @@ std::vector<learn::DemoTransition> DemoTransitions(const Setup& s, const sim::De
     unsigned b = 0;
     auto bits = [&](int t) {
       for (size_t i = 0; i < dist_index.size(); ++i)
-        if (d.features(t, dist_index[i]) < s.task.epsilon && (!s.task.shaped_ordered || b == (1u << i) - 1))
+        if (d.features(t, dist_index[i]) < s.task.epsilon &&
+            (!s.task.shaped_ordered || b == (1u << i) - 1))
           b |= 1u << i;
     };
     bits(0);
     auto obs = [&](int k) {
       std::vector<float> v(static_cast<size_t>(d.observations.cols()));
-      for (size_t j = 0; j < v.size(); ++j) v[j] = static_cast<float>(d.observations(k, static_cast<int>(j)));
+      for (size_t j = 0; j < v.size(); ++j)
+        v[j] = static_cast<float>(d.observations(k, static_cast<int>(j)));
       return v;
     };
     for (int t = 0; t < d.length(); ++t) {
@@ -114,7 +118,8 @@ std::vector<learn::DemoTransition> DemoTransitions(const Setup& s, const sim::De
       for (int j = 0; j < d.actions.cols(); ++j)
         tr.action.push_back(static_cast<float>(std::clamp(d.actions(t, j) / limit, -1.0, 1.0)));
       for (size_t i = 0; i < dist_index.size(); ++i) dist[i] = d.features(t + 1, dist_index[i]);
-      tr.reward = static_cast<float>(learn::ShapedReward(b, dist, s.task.shaped_ordered, s.task.epsilon));
+      tr.reward =
+          static_cast<float>(learn::ShapedReward(b, dist, s.task.shaped_ordered, s.task.epsilon));
       bits(t + 1);
       tr.terminal = d.q[static_cast<size_t>(t + 1)] == s.automaton->final_state();
       out.push_back(std::move(tr));
@@ -123,7 +128,6 @@ std::vector<learn::DemoTransition> DemoTransitions(const Setup& s, const sim::De
   }
   return out;
 }
-
 
 std::string Csv(const std::vector<learn::ProgressRow>& rows) {
   std::ostringstream o;
@@ -147,15 +151,17 @@ void RecordEpisode(Setup& s, const learn::Agent& agent, uint64_t seed, const std
   std::vector<double> f(s.world->feature_names().size());
   // Two passes: the features first (for the robustness so far), then frames.
   std::vector<std::vector<double>> rows, states;
-  learn::Evaluate(*s.mdp, agent, s.task.formula(), 1, seed, hold_q, [&](int, int, const learn::Mdp&) {
-    s.world->Features(f.data());
-    rows.push_back(f);
-    states.push_back(s.world->SaveState());
-  });
+  learn::Evaluate(*s.mdp, agent, s.task.formula(), 1, seed, hold_q,
+                  [&](int, int, const learn::Mdp&) {
+                    s.world->Features(f.data());
+                    rows.push_back(f);
+                    states.push_back(s.world->SaveState());
+                  });
   Eigen::MatrixXd m(static_cast<int>(rows.size()), static_cast<int>(f.size()));
   for (size_t i = 0; i < rows.size(); ++i)
     for (size_t k = 0; k < f.size(); ++k) m(static_cast<int>(i), static_cast<int>(k)) = rows[i][k];
-  std::vector<media::StepInfo> info = AnnotateEpisode(*s.automaton, s.task.formula(), s.world->feature_names(), m);
+  std::vector<media::StepInfo> info =
+      AnnotateEpisode(*s.automaton, s.task.formula(), s.world->feature_names(), m);
   for (size_t t = 0; t < states.size(); ++t) {
     s.world->RestoreState(states[t]);
     info[t].caption = caption;
@@ -168,7 +174,8 @@ void RecordEpisode(Setup& s, const learn::Agent& agent, uint64_t seed, const std
 }
 
 // config.yaml's lines that say what the run is.
-RunIdentity Identity(const Setup& s, const std::string& task_path, const std::string& preset, uint64_t seed) {
+RunIdentity Identity(const Setup& s, const std::string& task_path, const std::string& preset,
+                     uint64_t seed) {
   RunIdentity id;
   id.task_path = fs::absolute(task_path).lexically_normal().string();
   id.env = s.env_name;
@@ -196,7 +203,8 @@ void RunTrain(const TrainArgs& a) {
     throw InputError("error: --out " + a.out + " is a file, expected a run directory");
   if (!a.resume) {
     std::string held;
-    for (const char* f : {"config.yaml", "progress.csv", "demos.h5", "checkpoints/last.h5", "checkpoints/final.h5"})
+    for (const char* f :
+         {"config.yaml", "progress.csv", "demos.h5", "checkpoints/last.h5", "checkpoints/final.h5"})
       if (fs::exists(out / f, fec)) held += (held.empty() ? "" : ", ") + std::string(f);
     if (!held.empty())
       throw InputError("error: --out " + a.out + " already holds a run (" + held +
@@ -223,8 +231,9 @@ void RunTrain(const TrainArgs& a) {
   if (a.reward != "shaped") {
     s->mdp = learn::MakeProductMdp(*s->env, *s->automaton, s->product);
   } else {
-    s->mdp = learn::MakeShapedMdp(*s->env, *s->automaton, s->task.shaped_regions, s->task.shaped_ordered,
-                                  s->task.epsilon, rc.gamma, rc.product.failure_penalty);
+    s->mdp =
+        learn::MakeShapedMdp(*s->env, *s->automaton, s->task.shaped_regions, s->task.shaped_ordered,
+                             s->task.epsilon, rc.gamma, rc.product.failure_penalty);
   }
   std::error_code ec;
   fs::create_directories(out / "checkpoints", ec);
@@ -241,7 +250,8 @@ void RunTrain(const TrainArgs& a) {
       ssize_t n = pread(fd, pid, sizeof pid - 1, 0);
       pid[n > 0 ? n : 0] = '\0';
       close(fd);
-      throw InputError("error: another agrl process" + std::string(pid[0] ? " (pid " + std::string(pid) + ")" : "") +
+      throw InputError("error: another agrl process" +
+                       std::string(pid[0] ? " (pid " + std::string(pid) + ")" : "") +
                        " is writing the run in " + a.out + "; wait for it or stop it first");
     }
     std::string me = std::to_string(getpid());
@@ -287,17 +297,22 @@ void RunTrain(const TrainArgs& a) {
       throw InputError(e.what());
     }
     if (f.env != s->env_name)
-      throw InputError(path + ": error: demonstrations of the " + f.env + " world, training on " + s->env_name);
+      throw InputError(path + ": error: demonstrations of the " + f.env + " world, training on " +
+                       s->env_name);
     if (f.feature_names != s->world->feature_names() || f.demos.empty() ||
         f.demos[0].observations.cols() != s->world->observation_size())
-      throw InputError(path + ": error: the demonstrations were recorded in another scene (their features or "
-                       "observations are not this world's): generate them for this task");
+      throw InputError(
+          path +
+          ": error: the demonstrations were recorded in another scene (their features or "
+          "observations are not this world's): generate them for this task");
     demos = DemoTransitions(*s, f);
   }
   // The resolved configuration and the automaton, beside the results.
   const std::string scene_yaml = SceneYaml(s->task.scene);
   RunIdentity id = Identity(*s, a.task, c.preset, c.seed);
-  id.demos = a.no_demos ? "none" : a.demos.empty() ? "generated " + std::to_string(n_demos) : a.demos;
+  id.demos = a.no_demos        ? "none"
+             : a.demos.empty() ? "generated " + std::to_string(n_demos)
+                               : a.demos;
   id.demo_transitions = static_cast<long long>(demos.size());
   RunConfig resolved = rc;
   resolved.train = c;
@@ -313,7 +328,8 @@ void RunTrain(const TrainArgs& a) {
     if (!diff.empty()) {
       std::string list;
       for (const std::string& d : diff) list += "\n  " + d;
-      throw InputError("error: --resume: the run in " + a.out + " was made otherwise; pass the options it was " +
+      throw InputError("error: --resume: the run in " + a.out +
+                       " was made otherwise; pass the options it was " +
                        "made with (or start a new --out):" + list);
     }
   }
@@ -339,7 +355,8 @@ void RunTrain(const TrainArgs& a) {
       throw InputError(std::string(e.what()) + " (--resume needs the run's checkpoints/last.h5)");
     }
     if (m.formula != s->task.formula().ToString() || m.obs_size != s->mdp->observation_size())
-      throw InputError(last_path + ": error: the checkpoint is of another task (" + m.formula + ")");
+      throw InputError(last_path + ": error: the checkpoint is of another task (" + m.formula +
+                       ")");
     trainer.Restore(snap);
     rows = ReadProgressCsv((out / "progress.csv").string(), snap.env_steps);
     std::fprintf(stderr, "resuming %s at %lld env steps\n", a.out.c_str(), snap.env_steps);
@@ -356,7 +373,8 @@ void RunTrain(const TrainArgs& a) {
   meta.action_limit = s->mdp->action_limit();
   meta.config = cfg;
   meta.scene = scene_yaml;
-  long long next_video = a.video_every > 0 ? (trainer.env_steps() / a.video_every + 1) * a.video_every : 0;
+  long long next_video =
+      a.video_every > 0 ? (trainer.env_steps() / a.video_every + 1) * a.video_every : 0;
   if (a.video_every > 0 && !a.resume) next_video = a.video_every;
   auto save = [&](const std::string& name, bool with_trainer) {
     meta.env_steps = trainer.env_steps();
@@ -367,7 +385,9 @@ void RunTrain(const TrainArgs& a) {
                           with_trainer ? &snap : nullptr);
   };
   const long long start_steps = trainer.env_steps();
-  auto stop = [&] { return media::Interrupted() || (a.stop_after > 0 && trainer.env_steps() >= a.stop_after); };
+  auto stop = [&] {
+    return media::Interrupted() || (a.stop_after > 0 && trainer.env_steps() >= a.stop_after);
+  };
   learn::EvalResult last = trainer.Run(
       [&](const learn::ProgressRow& r) {
         rows.push_back(r);
@@ -377,14 +397,18 @@ void RunTrain(const TrainArgs& a) {
         double rate = static_cast<double>(r.env_steps - start_steps) / std::max(secs, 1e-9);
         char eta[32] = "--:--";
         if (rate > 0) {
-          long long left = static_cast<long long>(std::max<double>(0, static_cast<double>(c.total_steps - r.env_steps) / rate));
+          long long left = static_cast<long long>(
+              std::max<double>(0, static_cast<double>(c.total_steps - r.env_steps) / rate));
           std::snprintf(eta, sizeof eta, "%lld:%02lld", left / 60, left % 60);
         }
         char line[256];
-        int filled = static_cast<int>(30.0 * static_cast<double>(r.env_steps) / static_cast<double>(std::max<long long>(1, c.total_steps)));
-        std::snprintf(line, sizeof line, "[%-30s] %lld/%lld steps  %.0f steps/s  ETA %s  success %.2f  rho %.3f",
-                      std::string(static_cast<size_t>(std::clamp(filled, 0, 30)), '#').c_str(), r.env_steps,
-                      c.total_steps, rate, eta, r.eval.success_rate, r.eval.robustness_mean);
+        int filled = static_cast<int>(30.0 * static_cast<double>(r.env_steps) /
+                                      static_cast<double>(std::max<long long>(1, c.total_steps)));
+        std::snprintf(line, sizeof line,
+                      "[%-30s] %lld/%lld steps  %.0f steps/s  ETA %s  success %.2f  rho %.3f",
+                      std::string(static_cast<size_t>(std::clamp(filled, 0, 30)), '#').c_str(),
+                      r.env_steps, c.total_steps, rate, eta, r.eval.success_rate,
+                      r.eval.robustness_mean);
         if (tty) {
           std::fprintf(stderr, "\r%s", line);
         } else {
@@ -403,7 +427,8 @@ void RunTrain(const TrainArgs& a) {
   save("last.h5", true);
   if (trainer.env_steps() < c.total_steps) {
     throw InputError(std::string(media::Interrupted() ? "interrupted" : "stopped") + " at " +
-                     std::to_string(trainer.env_steps()) + " env steps: checkpoints/last.h5 holds the run; continue it "
+                     std::to_string(trainer.env_steps()) +
+                     " env steps: checkpoints/last.h5 holds the run; continue it "
                      "with the same command and --resume");
   }
   save("final.h5", false);
@@ -412,17 +437,17 @@ void RunTrain(const TrainArgs& a) {
   // Resumed at its end, the run evaluated nothing new: report its last evaluation.
   if (trainer.env_steps() == start_steps && !rows.empty()) last = rows.back().eval;
   std::cout << "run " << a.out << ": " << trainer.env_steps() << " env steps, success "
-            << last.success_rate << ", steps to finish " << last.steps_to_finish_mean << ", robustness "
-            << last.robustness_mean << " +- " << last.robustness_std << "\n";
+            << last.success_rate << ", steps to finish " << last.steps_to_finish_mean
+            << ", robustness " << last.robustness_mean << " +- " << last.robustness_std << "\n";
 }
-
 
 void RunEval(const EvalArgs& a) {
   if (a.video_episode >= a.episodes)
-    throw InputError("error: --video-episode " + std::to_string(a.video_episode) + ": expected less than --episodes (" +
-                     std::to_string(a.episodes) + ")");
+    throw InputError("error: --video-episode " + std::to_string(a.video_episode) +
+                     ": expected less than --episodes (" + std::to_string(a.episodes) + ")");
   std::vector<std::string> names;
-  learn::EvalResult r = EvaluateRunDir(a.run, a.episodes, a.seed, a.hold_q, a.video, "", a.video_episode, &names);
+  learn::EvalResult r =
+      EvaluateRunDir(a.run, a.episodes, a.seed, a.hold_q, a.video, "", a.video_episode, &names);
   // The failed episodes: where the automaton stopped and why.
   struct Failure {
     int episode, steps;
@@ -432,27 +457,34 @@ void RunEval(const EvalArgs& a) {
   for (size_t e = 0; e < r.outcomes.size(); ++e) {
     const learn::EpisodeOutcome& o = r.outcomes[e];
     if (o.success) continue;
-    std::string q = o.q >= 0 && o.q < static_cast<int>(names.size()) ? names[static_cast<size_t>(o.q)] : "?";
-    failures.push_back({static_cast<int>(e), o.steps, q, q == "trap" ? "trap" : o.terminated ? "terminated" : "timeout"});
+    std::string q =
+        o.q >= 0 && o.q < static_cast<int>(names.size()) ? names[static_cast<size_t>(o.q)] : "?";
+    failures.push_back({static_cast<int>(e), o.steps, q,
+                        q == "trap"    ? "trap"
+                        : o.terminated ? "terminated"
+                                       : "timeout"});
   }
   if (a.json) {
-    std::cout << "{\"episodes\": " << r.episodes << ", \"success_rate\": " << fsa::JsonNumber(r.success_rate)
+    std::cout << "{\"episodes\": " << r.episodes
+              << ", \"success_rate\": " << fsa::JsonNumber(r.success_rate)
               << ", \"steps_to_finish_mean\": " << fsa::JsonNumber(r.steps_to_finish_mean)
               << ", \"robustness_mean\": " << fsa::JsonNumber(r.robustness_mean)
-              << ", \"robustness_std\": " << fsa::JsonNumber(r.robustness_std) << ", \"failures\": [";
+              << ", \"robustness_std\": " << fsa::JsonNumber(r.robustness_std)
+              << ", \"failures\": [";
     for (size_t i = 0; i < failures.size(); ++i)
-      std::cout << (i ? ", " : "") << "{\"episode\": " << failures[i].episode << ", \"steps\": " << failures[i].steps
-                << ", \"q\": \"" << failures[i].q << "\", \"reason\": \"" << failures[i].reason << "\"}";
+      std::cout << (i ? ", " : "") << "{\"episode\": " << failures[i].episode
+                << ", \"steps\": " << failures[i].steps << ", \"q\": \"" << failures[i].q
+                << "\", \"reason\": \"" << failures[i].reason << "\"}";
     std::cout << "]}\n";
   } else {
-    std::cout << "episodes " << r.episodes << "\nsuccess rate " << r.success_rate << "\nsteps to finish "
-              << r.steps_to_finish_mean << "\nrobustness " << r.robustness_mean << " +- " << r.robustness_std << "\n";
+    std::cout << "episodes " << r.episodes << "\nsuccess rate " << r.success_rate
+              << "\nsteps to finish " << r.steps_to_finish_mean << "\nrobustness "
+              << r.robustness_mean << " +- " << r.robustness_std << "\n";
     for (const Failure& f : failures)
-      std::cout << "failed: episode " << f.episode << ", " << f.reason << " after " << f.steps << " steps in "
-                << f.q << " (--video-episode " << f.episode << " records it)\n";
+      std::cout << "failed: episode " << f.episode << ", " << f.reason << " after " << f.steps
+                << " steps in " << f.q << " (--video-episode " << f.episode << " records it)\n";
   }
 }
-
 
 std::vector<learn::ProgressRow> ReadProgressCsv(const std::string& path, long long env_steps) {
   std::ifstream in(path);
@@ -473,7 +505,8 @@ std::vector<learn::ProgressRow> ReadProgressCsv(const std::string& path, long lo
     } catch (const std::exception&) {
       throw InputError(path + ":" + std::to_string(n) + ": error: expected numbers");
     }
-    if (v.size() != 11) throw InputError(path + ":" + std::to_string(n) + ": error: expected 11 fields");
+    if (v.size() != 11)
+      throw InputError(path + ":" + std::to_string(n) + ": error: expected 11 fields");
     learn::ProgressRow r;
     r.env_steps = static_cast<long long>(v[0]);
     if (r.env_steps > env_steps) break;
@@ -490,8 +523,9 @@ std::vector<learn::ProgressRow> ReadProgressCsv(const std::string& path, long lo
   return rows;
 }
 
-learn::EvalResult EvaluateRunDir(const std::string& run_dir, int episodes, uint64_t seed, const std::string& hold_q,
-                                 const std::string& video, const std::string& filmstrip, int video_episode,
+learn::EvalResult EvaluateRunDir(const std::string& run_dir, int episodes, uint64_t seed,
+                                 const std::string& hold_q, const std::string& video,
+                                 const std::string& filmstrip, int video_episode,
                                  std::vector<std::string>* state_names) {
   fs::path run(run_dir);
   std::string cfg_path = (run / "config.yaml").string();
@@ -510,10 +544,11 @@ learn::EvalResult EvaluateRunDir(const std::string& run_dir, int episodes, uint6
     } catch (const YAML::Exception& e) {
       throw InputError((run / "scene.yaml").string() + ": error: " + e.msg);
     }
-    recorded = std::make_unique<sim::SceneSpec>(ParseScene(node, (run / "scene.yaml").string(), "/"));
+    recorded =
+        std::make_unique<sim::SceneSpec>(ParseScene(node, (run / "scene.yaml").string(), "/"));
   }
-  auto s = MakeSetup(cfg["task"].as<std::string>(), cfg["env"].as<std::string>(), cfg["reward"].as<std::string>(),
-                     recorded.get());
+  auto s = MakeSetup(cfg["task"].as<std::string>(), cfg["env"].as<std::string>(),
+                     cfg["reward"].as<std::string>(), recorded.get());
   learn::AgentConfig ac;
   learn::Agent agent(s->mdp->observation_size(), s->mdp->action_size(), ac, 0);
   learn::CheckpointMeta meta;
@@ -530,7 +565,8 @@ learn::EvalResult EvaluateRunDir(const std::string& run_dir, int episodes, uint6
       if (st.name == hold_q) hold = st.id;
     if (hold < 0) throw InputError("error: --hold-q " + hold_q + ": no such automaton state");
   }
-  learn::EvalResult r = learn::Evaluate(*s->mdp, agent, s->task.formula(), episodes, 700000 + seed, hold);
+  learn::EvalResult r =
+      learn::Evaluate(*s->mdp, agent, s->task.formula(), episodes, 700000 + seed, hold);
   if (!video.empty() || !filmstrip.empty()) {
     if (!video.empty()) CheckWritable(video);
     if (!filmstrip.empty()) CheckWritable(filmstrip);
@@ -544,7 +580,5 @@ learn::EvalResult EvaluateRunDir(const std::string& run_dir, int episodes, uint6
   }
   return r;
 }
-
-
 
 }  // namespace agrl::app

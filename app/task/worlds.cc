@@ -254,8 +254,8 @@ sim::DemoFile GenerateDemos(const Task& task, sim::World& world, const fsa::Auto
   int failed = 0, attempt = 0;
   for (; static_cast<int>(file.demos.size()) < g.n && attempt < g.max_attempts; ++attempt) {
     if (g.stop && g.stop())
-      throw InputError("interrupted after " + std::to_string(file.demos.size()) + " of " + std::to_string(g.n) +
-                       " demonstrations; nothing written");
+      throw InputError("interrupted after " + std::to_string(file.demos.size()) + " of " +
+                       std::to_string(g.n) + " demonstrations; nothing written");
     sim::Trajectory tr = sim::Demonstrate(
         world, g.seed_base + g.seed_step * static_cast<uint64_t>(attempt), chooser, g.config);
     if (!tr.finished || tr.length() == 0 ||

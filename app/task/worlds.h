@@ -84,8 +84,8 @@ int RegionOfAtom(fsa::Formula atom, const sim::SceneSpec& scene);
 /// zero there): 0-10 %.
 class AutomatonChooser : public sim::RegionChooser {
  public:
-  AutomatonChooser(const fsa::Automaton& a, const sim::SceneSpec& scene, const std::vector<std::string>& features,
-                   DiskOrder order = DiskOrder::kRandom);
+  AutomatonChooser(const fsa::Automaton& a, const sim::SceneSpec& scene,
+                   const std::vector<std::string>& features, DiskOrder order = DiskOrder::kRandom);
   void Reset(const double* features) override;
   void Observe(const double* features) override;
   int Choose(std::mt19937_64& rng) override;
@@ -105,7 +105,7 @@ class AutomatonChooser : public sim::RegionChooser {
   const sim::SceneSpec& scene_;
   fsa::AtomEvaluator atoms_;
   std::vector<double> rho_, features_, hypothetical_;
-  std::vector<int> atom_region_;            // the region each atom is about (-1: none)
+  std::vector<int> atom_region_;             // the region each atom is about (-1: none)
   std::vector<int> dist_index_, rel_index_;  // dist_<region>, <region>_x (-1: absent)
   int q_ = 0, target_ = -1;
   DiskOrder order_ = DiskOrder::kRandom;
@@ -139,13 +139,14 @@ struct DemoGeneration {
 /// stop them), each checked against the formula and annotated with the
 /// automaton's run; a file ready to write, with the resolved scene.
 /// `dropped` counts those that did not satisfy the task.
-sim::DemoFile GenerateDemos(const Task& task, sim::World& world, const fsa::Automaton& a, const DemoGeneration& g,
-                            int* dropped = nullptr);
+sim::DemoFile GenerateDemos(const Task& task, sim::World& world, const fsa::Automaton& a,
+                            const DemoGeneration& g, int* dropped = nullptr);
 
 /// q (the automaton run) and r_t = rho(s_{t+1}, D_{q_t}) (rho_max 1) of a demo.
 void AnnotateDemo(const fsa::Automaton& a, const std::vector<std::string>& features,
                   sim::DemoRecord* demo);
 /// Boolean semantics of phi on a features matrix (rows = states).
-bool Satisfies(fsa::Formula phi, const std::vector<std::string>& names, const Eigen::MatrixXd& features);
+bool Satisfies(fsa::Formula phi, const std::vector<std::string>& names,
+               const Eigen::MatrixXd& features);
 
 }  // namespace agrl::app

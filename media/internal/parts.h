@@ -79,7 +79,7 @@ class AutomatonPanel {
   std::vector<Node> nodes_;
   std::vector<Edge> edges_;
   std::vector<std::string> state_names_;  // by automaton state id
-  double width_ = 1, height_ = 1;  // bounding box, points
+  double width_ = 1, height_ = 1;         // bounding box, points
   // More than kCompactStates states (task 1 has 4): laid out without labels; only the
   // guards of the edges that leave the current state are drawn, beside
   // the graph, in the edges' colours.

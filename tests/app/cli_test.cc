@@ -95,8 +95,8 @@ TEST_F(Cli, RobustnessJson) {
                           "0.01,0.4,0.4\n"
                           "0.3,0.02,0.3\n"
                           "0.3,0.3,0.04\n");
-  RunResult r = Agrl({"robustness", "F (red & F (green & F blue))", "--trace", csv,
-                      "--predicates", preds, "--json"});
+  RunResult r = Agrl({"robustness", "F (red & F (green & F blue))", "--trace", csv, "--predicates",
+                      preds, "--json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.out,
             "{\"robustness\": 0.010000000000000002, \"satisfied\": true, \"accepted\": true, "
@@ -135,9 +135,10 @@ TEST_F(Cli, RobustnessInputErrors) {
   std::string bad_pred = Write("bp.yaml", "predicates:\n  red: \"dist_red <\"\n");
   r = Agrl({"robustness", "F red", "--trace", other, "--predicates", bad_pred});
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_EQ(r.err, bad_pred + ":2:19: error: expected an expression after '<', found end of input\n"
-                              "dist_red <\n"
-                              "          ^\n");
+  EXPECT_EQ(r.err, bad_pred +
+                       ":2:19: error: expected an expression after '<', found end of input\n"
+                       "dist_red <\n"
+                       "          ^\n");
   std::string bad_yaml = Write("by.yaml", "predicates: {red: [\n");
   r = Agrl({"robustness", "F red", "--trace", other, "--predicates", bad_yaml});
   EXPECT_EQ(r.exit_code, 2);
@@ -171,8 +172,10 @@ TEST(CliLimits, AutomatonLimitsAndRhoMax) {
   EXPECT_NE(r.err.find("): more than 64 atoms (70)\n"), std::string::npos) << r.err;
   r = agrl({"fsa", "F a & F b & F c", "--max-states", "3"});
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_EQ(r.err, "error: the automaton of F a & F b & F c has more than 3 states (8 found after exploring 1): "
-                   "simplify the formula or raise the limit (--max-states)\n");
+  EXPECT_EQ(
+      r.err,
+      "error: the automaton of F a & F b & F c has more than 3 states (8 found after exploring 1): "
+      "simplify the formula or raise the limit (--max-states)\n");
   std::string big = "F a0";
   for (int i = 1; i < 16; ++i) big += " & F a" + std::to_string(i);
   r = agrl({"fsa", big});  // 65536 states: stopped at the default limit, quickly
@@ -182,7 +185,9 @@ TEST(CliLimits, AutomatonLimitsAndRhoMax) {
   { std::ofstream(trace) << "x\n1\n"; }
   r = agrl({"robustness", "F x > 0", "--trace", trace, "--rho-max", "nan"});
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("--rho-max: expected a positive number or inf, got 'nan'"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--rho-max: expected a positive number or inf, got 'nan'"),
+            std::string::npos)
+      << r.err;
 }
 
 }  // namespace
@@ -204,8 +209,10 @@ TEST(CliMessages, RefusalsNameTheValueAndWhatWasExpected) {
     std::string err;  // the first line of stderr
   };
   const std::vector<Case> cases = {
-      {{"train", "--task", task, "--steps", "-5", "--out", dir + "/r"}, "--steps: expected at least 1, got -5"},
-      {{"train", "--task", task, "--steps", "abc", "--out", dir + "/r"}, "--steps: expected an integer, got 'abc'"},
+      {{"train", "--task", task, "--steps", "-5", "--out", dir + "/r"},
+       "--steps: expected at least 1, got -5"},
+      {{"train", "--task", task, "--steps", "abc", "--out", dir + "/r"},
+       "--steps: expected an integer, got 'abc'"},
       {{"train", "--task", task, "--seed", "-1", "--out", dir + "/r"},
        "--seed: expected a seed: an integer from 0 to 18446744073709551615, got '-1'"},
       {{"train", "--task", task, "--seed", "18446744073709551616", "--out", dir + "/r"},
@@ -214,7 +221,8 @@ TEST(CliMessages, RefusalsNameTheValueAndWhatWasExpected) {
        "cannot read " + dir + "/none.yaml: No such file or directory"},
       {{"train", "--task", task, "--config", dir, "--out", dir + "/r"},
        "cannot read " + dir + ": it is a directory, expected a file"},
-      {{"rollout", "--task", dir, "--csv", dir + "/x.csv"}, dir + ": error: a directory, expected a task file (YAML)"},
+      {{"rollout", "--task", dir, "--csv", dir + "/x.csv"},
+       dir + ": error: a directory, expected a task file (YAML)"},
       {{"demos", "generate", "--task", task, "--n", "2", "--out", dir},
        "cannot write " + dir + ": it is a directory, expected a file name"},
       {{"fsa", "F (a & \x1b[31m)"}, "formula:1:8: error: unexpected character '\\x1b'"},
@@ -225,21 +233,28 @@ TEST(CliMessages, RefusalsNameTheValueAndWhatWasExpected) {
     EXPECT_EQ(r.err.substr(0, r.err.find('\n')), c.err);
     EXPECT_EQ(r.err.find('\x1b'), std::string::npos) << "raw escape echoed";
   }
-  EXPECT_FALSE(std::filesystem::exists(dir + "/r")) << "nothing is created before the input is checked";
+  EXPECT_FALSE(std::filesystem::exists(dir + "/r"))
+      << "nothing is created before the input is checked";
   // --config values: integers may be written 1e3; out of range is refused at its line.
   {
     std::ofstream(dir + "/c.yaml") << "total_steps: -5\n";
-    testing::RunResult r = agrl({"train", "--task", task, "--config", dir + "/c.yaml", "--out", dir + "/r"});
-    EXPECT_EQ(r.err, dir + "/c.yaml:1:14: error: total_steps: expected an integer, at least 1, got '-5'\n");
+    testing::RunResult r =
+        agrl({"train", "--task", task, "--config", dir + "/c.yaml", "--out", dir + "/r"});
+    EXPECT_EQ(
+        r.err,
+        dir + "/c.yaml:1:14: error: total_steps: expected an integer, at least 1, got '-5'\n");
     std::ofstream(dir + "/g.yaml") << "gamma: 2\n";
     r = agrl({"train", "--task", task, "--config", dir + "/g.yaml", "--out", dir + "/r"});
     EXPECT_EQ(r.err, dir + "/g.yaml:1:8: error: gamma: expected a number in (0, 1], got '2'\n");
     std::ofstream(dir + "/s.yaml") << "seed: 3\n";
     r = agrl({"train", "--task", task, "--config", dir + "/s.yaml", "--out", dir + "/r"});
-    EXPECT_EQ(r.err, dir + "/s.yaml:1:1: error: 'seed' cannot be set by --config: the seed is --seed\n");
+    EXPECT_EQ(r.err,
+              dir + "/s.yaml:1:1: error: 'seed' cannot be set by --config: the seed is --seed\n");
     std::ofstream(dir + "/f.yaml") << "total_steps: 1.5e3x\n";
     r = agrl({"train", "--task", task, "--config", dir + "/f.yaml", "--out", dir + "/r"});
-    EXPECT_EQ(r.err, dir + "/f.yaml:1:14: error: total_steps: expected an integer, at least 1, got '1.5e3x'\n");
+    EXPECT_EQ(
+        r.err,
+        dir + "/f.yaml:1:14: error: total_steps: expected an integer, at least 1, got '1.5e3x'\n");
   }
   // A UTF-8 byte order mark is not part of a trace's first feature name.
   {

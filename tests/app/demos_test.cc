@@ -50,7 +50,8 @@ TEST(Demonstrator, SucceedsOnFiftySeeds) {
         }
       }
       EXPECT_GE(ok, 49) << env << " " << task_file;
-      EXPECT_NEAR(seconds / 50, 12.0, 1.5) << env << " " << task_file;  // about 12 s, as in the paper
+      EXPECT_NEAR(seconds / 50, 12.0, 1.5)
+          << env << " " << task_file;  // about 12 s, as in the paper
       if (std::string(task_file).find("task1") != std::string::npos) {
         EXPECT_EQ(first_disk[0], 50) << env;  // always red first
       } else {
@@ -88,7 +89,8 @@ TEST(Demonstrator, ShortestOrderTakesTheShortestTour) {
     // Disk centres relative to the gripper's start.
     std::vector<Eigen::Vector3d> disk(3);
     for (int d = 0; d < 3; ++d)
-      for (int k = 0; k < 3; ++k) disk[d][k] = tr.features(0, index(world->scene().regions[d].name + "_x") + k);
+      for (int k = 0; k < 3; ++k)
+        disk[d][k] = tr.features(0, index(world->scene().regions[d].name + "_x") + k);
     std::vector<int> order = {0, 1, 2}, best;
     double best_length = 1e9;
     do {
@@ -119,9 +121,11 @@ TEST(Demonstrator, FeedbackKeepsTheMinimumSpeed) {
   dc.min_speed = 0.3;
   for (int seed = 0; seed < 10; ++seed) {
     sim::Trajectory tr = sim::Demonstrate(*world, 700 + seed, chooser, dc);
-    EXPECT_TRUE(tr.finished && Satisfies(task.formula(), world->feature_names(), tr.features)) << seed;
+    EXPECT_TRUE(tr.finished && Satisfies(task.formula(), world->feature_names(), tr.features))
+        << seed;
     double slowest = 1e9;
-    for (int t = 0; t < tr.actions.rows(); ++t) slowest = std::min(slowest, tr.actions.row(t).norm());
+    for (int t = 0; t < tr.actions.rows(); ++t)
+      slowest = std::min(slowest, tr.actions.row(t).norm());
     EXPECT_GE(slowest, 0.3 * (1 - dc.speed_variation) - 1e-9) << seed;
   }
 }
@@ -153,7 +157,9 @@ TEST_F(DemoCli, GenerateInfoAndRoundTrip) {
   RunResult r = Agrl({"demos", "generate", "--task", Src("assets/tasks/task2.yaml"), "--n", "3",
                       "--out", out, "--seed", "5"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.out.find("wrote 3 demonstrations of F red & F green & F blue (arm"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("wrote 3 demonstrations of F red & F green & F blue (arm"),
+            std::string::npos)
+      << r.out;
   EXPECT_NE(r.out.find("dropped 0 of 3"), std::string::npos) << r.out;
   r = Agrl({"demos", "info", out, "--json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -168,26 +174,27 @@ TEST_F(DemoCli, GenerateInfoAndRoundTrip) {
   r = Agrl({"demos", "info", Write("bad.h5", "not hdf5")});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(r.err, dir_ + "/bad.h5: error: not an HDF5 file\n");
-  r = Agrl({"demos", "generate", "--task", Src("assets/tasks/task1.yaml"), "--out", dir_ + "/no/d.h5"});
+  r = Agrl(
+      {"demos", "generate", "--task", Src("assets/tasks/task1.yaml"), "--out", dir_ + "/no/d.h5"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("does not exist"), std::string::npos);
 }
 
 TEST_F(DemoCli, ImportCsv) {
   std::string task = Src("assets/tasks/task1.yaml");
-  std::string header = "demo,x,y,z,red_x,red_y,red_z,green_x,green_y,green_z,blue_x,blue_y,blue_z,a0,a1,a2\n";
+  std::string header =
+      "demo,x,y,z,red_x,red_y,red_z,green_x,green_y,green_z,blue_x,blue_y,blue_z,a0,a1,a2\n";
   std::string disks = "0.6,0,0,0.7,0.2,0,0.8,-0.1,0";
-  std::string csv = Write("d.csv", header +
-      "0,0.6,0,0.3," + disks + ",0,0,-0.5\n" +
-      "0,0.6,0,0.02," + disks + ",0.5,0.5,0\n" +
-      "0,0.7,0.2,0.02," + disks + ",0.5,-0.5,0\n" +
-      "0,0.8,-0.1,0.02," + disks + ",0,0,0\n" +
-      "1,0.5,0.3,0.3," + disks + ",0,0,0\n" +
-      "1,0.5,0.3,0.31," + disks + ",0,0,0\n");
+  std::string csv =
+      Write("d.csv", header + "0,0.6,0,0.3," + disks + ",0,0,-0.5\n" + "0,0.6,0,0.02," + disks +
+                         ",0.5,0.5,0\n" + "0,0.7,0.2,0.02," + disks + ",0.5,-0.5,0\n" +
+                         "0,0.8,-0.1,0.02," + disks + ",0,0,0\n" + "1,0.5,0.3,0.3," + disks +
+                         ",0,0,0\n" + "1,0.5,0.3,0.31," + disks + ",0,0,0\n");
   std::string out = dir_ + "/i.h5";
   RunResult r = Agrl({"demos", "import", csv, "--task", task, "--env", "point", "--out", out});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_EQ(r.out, "imported 2 demonstrations (1 satisfy F (red & F (green & F blue))) to " + out + "\n");
+  EXPECT_EQ(r.out,
+            "imported 2 demonstrations (1 satisfy F (red & F (green & F blue))) to " + out + "\n");
   sim::DemoFile f = sim::ReadDemoFile(out);
   ASSERT_EQ(f.demos.size(), 2u);
   EXPECT_EQ(f.demos[0].length(), 3);
@@ -200,16 +207,27 @@ TEST_F(DemoCli, ImportCsv) {
   std::string wrong = Write("w.csv", "demo,x,y\n0,1,2\n");
   r = Agrl({"demos", "import", wrong, "--task", task, "--env", "point", "--out", dir_ + "/w.h5"});
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find(wrong + ":1: error: header is 'demo,x,y', expected 'demo,x,y,z,red_x"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(wrong + ":1: error: header is 'demo,x,y', expected 'demo,x,y,z,red_x"),
+            std::string::npos)
+      << r.err;
 }
 
 TEST_F(DemoCli, RolloutIsDeterministic) {
   std::string task = Src("assets/tasks/task1.yaml");
   for (const char* env : {"arm", "point"}) {
     std::string a = dir_ + "/a.csv", b = dir_ + "/b.csv", c = dir_ + "/c.csv";
-    ASSERT_EQ(Agrl({"rollout", "--task", task, "--env", env, "--policy", "random", "--seed", "4", "--csv", a}).exit_code, 0);
-    ASSERT_EQ(Agrl({"rollout", "--task", task, "--env", env, "--policy", "random", "--seed", "4", "--csv", b}).exit_code, 0);
-    ASSERT_EQ(Agrl({"rollout", "--task", task, "--env", env, "--policy", "random", "--seed", "5", "--csv", c}).exit_code, 0);
+    ASSERT_EQ(Agrl({"rollout", "--task", task, "--env", env, "--policy", "random", "--seed", "4",
+                    "--csv", a})
+                  .exit_code,
+              0);
+    ASSERT_EQ(Agrl({"rollout", "--task", task, "--env", env, "--policy", "random", "--seed", "4",
+                    "--csv", b})
+                  .exit_code,
+              0);
+    ASSERT_EQ(Agrl({"rollout", "--task", task, "--env", env, "--policy", "random", "--seed", "5",
+                    "--csv", c})
+                  .exit_code,
+              0);
     EXPECT_EQ(Slurp(a), Slurp(b)) << env;
     EXPECT_NE(Slurp(a), Slurp(c)) << env;
     EXPECT_EQ(Slurp(a).rfind("step,", 0), 0u);
@@ -220,12 +238,16 @@ TEST_F(DemoCli, RolloutIsDeterministic) {
 }
 
 TEST_F(DemoCli, TaskFileErrorsAreLocated) {
-  std::string t = Write("t.yaml", "env: arm\nformula: F (red & F purple)\npredicates:\n  red: \"dist_red < 0.05\"\n");
+  std::string t = Write(
+      "t.yaml", "env: arm\nformula: F (red & F purple)\npredicates:\n  red: \"dist_red < 0.05\"\n");
   RunResult r = Agrl({"rollout", "--task", t, "--csv", dir_ + "/x.csv"});
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_EQ(r.err, t + ":2:21: error: unknown predicate 'purple' (defined: red green blue)\nF (red & F purple)\n"
-                       "           ^~~~~~\n");
-  std::string e = Write("e.yaml", "env: moon\nformula: F red\npredicates:\n  red: \"dist_red < 0.05\"\n");
+  EXPECT_EQ(
+      r.err,
+      t + ":2:21: error: unknown predicate 'purple' (defined: red green blue)\nF (red & F purple)\n"
+          "           ^~~~~~\n");
+  std::string e =
+      Write("e.yaml", "env: moon\nformula: F red\npredicates:\n  red: \"dist_red < 0.05\"\n");
   r = Agrl({"rollout", "--task", e, "--csv", dir_ + "/x.csv"});
   EXPECT_EQ(r.err, e + ":1:6: error: env is 'moon', expected arm or point\n");
   std::string f = Write("f.yaml", "formula: F red\npredicates:\n  red: \"dist_rd < 0.05\"\n");

@@ -142,7 +142,9 @@ TEST(FullDisk, FiguresAreWholeOrNotReplaced) {
   const fs::path dir = testing::TempDir();
   const fs::path mnt = dir / "mnt";
   fs::create_directories(mnt);
-  if (geteuid() != 0 || testing::Run({"mount", "-t", "tmpfs", "-o", "size=256k", "tmpfs", mnt.string()}).exit_code != 0) {
+  if (geteuid() != 0 ||
+      testing::Run({"mount", "-t", "tmpfs", "-o", "size=256k", "tmpfs", mnt.string()}).exit_code !=
+          0) {
     fs::remove_all(dir);
     GTEST_SKIP() << "cannot mount a tmpfs here (needs root)";
   }
@@ -154,8 +156,8 @@ TEST(FullDisk, FiguresAreWholeOrNotReplaced) {
     }
   } unmount{dir, mnt};
   const fs::path run = dir / "run";
-  ASSERT_EQ(Agrl({"train", "--task", Src("assets/tasks/task1.yaml"), "--env", "point", "--steps", "1000", "--out",
-                  run.string()})
+  ASSERT_EQ(Agrl({"train", "--task", Src("assets/tasks/task1.yaml"), "--env", "point", "--steps",
+                  "1000", "--out", run.string()})
                 .exit_code,
             0);
   const fs::path fig = mnt / "f.png";
@@ -177,8 +179,8 @@ TEST(FullDisk, FiguresAreWholeOrNotReplaced) {
     EXPECT_EQ(Fingerprint(Slurp(mnt / "f.svg")), Fingerprint(svg));
     EXPECT_EQ(TempFiles(mnt), 0);
     // Every other output refuses the same way.
-    RunResult render = Agrl({"render", "--task", Src("assets/tasks/task1.yaml"), "--env", "point", "--size",
-                             "640x480", "--out", (mnt / "r.png").string()});
+    RunResult render = Agrl({"render", "--task", Src("assets/tasks/task1.yaml"), "--env", "point",
+                             "--size", "640x480", "--out", (mnt / "r.png").string()});
     EXPECT_NE(render.exit_code, 0);
     EXPECT_LT(render.exit_code, 128);
     EXPECT_NE(render.err.find("No space left on device"), std::string::npos) << render.err;

@@ -108,16 +108,22 @@ TEST(SceneFile, BadScenesHaveExactLocatedMessages) {
 TEST(SceneFile, RegionsBeyondTheArmsReach) {
   std::string dir = testing::TempDir();
   const std::string urdf = Src("assets/robots/baxter_arm/baxter_arm.urdf");
-  Write(dir + "/far.yaml", "robot: {urdf: " + urdf + "}\nregions:\n  - {name: red, at: [1.3, 0.85]}\n");
+  Write(dir + "/far.yaml",
+        "robot: {urdf: " + urdf + "}\nregions:\n  - {name: red, at: [1.3, 0.85]}\n");
   Write(dir + "/t.yaml", "scene: far.yaml\nformula: F red\n");
-  Write(dir + "/box.yaml", "robot: {urdf: " + urdf +
-                               "}\nregions:\n  - {name: red, sample: {x: [1.25, 1.3], y: [0.8, 0.85]}}\n");
+  Write(dir + "/box.yaml",
+        "robot: {urdf: " + urdf +
+            "}\nregions:\n  - {name: red, sample: {x: [1.25, 1.3], y: [0.8, 0.85]}}\n");
   Write(dir + "/u.yaml", "scene: box.yaml\nformula: F red\n");
   for (const auto& [task, want] : std::vector<std::pair<std::string, std::string>>{
-           {"/t.yaml", "/far.yaml: error: region 'red' is 1.51 m from joint s0, beyond the robot's reach of 1.39 m: "
-                       "move it closer"},
-           {"/u.yaml", "/box.yaml: error: region 'red': 100000 of 100000 samples were beyond the robot's reach "
-                       "(1.39 m from joint s0): move its sample box closer"}}) {
+           {"/t.yaml",
+            "/far.yaml: error: region 'red' is 1.51 m from joint s0, beyond the robot's reach of "
+            "1.39 m: "
+            "move it closer"},
+           {"/u.yaml",
+            "/box.yaml: error: region 'red': 100000 of 100000 samples were beyond the robot's "
+            "reach "
+            "(1.39 m from joint s0): move its sample box closer"}}) {
     try {
       LoadTaskWorld(dir + task);
       ADD_FAILURE() << task << " accepted";

@@ -45,8 +45,9 @@ std::string FirstLine(const fs::path& p) {
 }
 
 int VideoFrames(const fs::path& p) {
-  RunResult r = testing::Run({"ffprobe", "-v", "error", "-count_frames", "-select_streams", "v:0", "-show_entries",
-                              "stream=nb_read_frames", "-of", "csv=p=0", p.string()});
+  RunResult r =
+      testing::Run({"ffprobe", "-v", "error", "-count_frames", "-select_streams", "v:0",
+                    "-show_entries", "stream=nb_read_frames", "-of", "csv=p=0", p.string()});
   if (r.exit_code != 0) return -1;
   return std::stoi(r.out);
 }
@@ -56,13 +57,16 @@ int VideoFrames(const fs::path& p) {
 // (30,000 env steps, about half a minute). Seeded: the same every run.
 TEST(Train, PointWorldTask1WithDemonstrations) {
   std::string dir = testing::TempDir() + "/run";
-  RunResult r = Agrl({"train", "--task", Src("assets/tasks/task1.yaml"), "--env", "point", "--seed", "1", "--out", dir});
+  RunResult r = Agrl({"train", "--task", Src("assets/tasks/task1.yaml"), "--env", "point", "--seed",
+                      "1", "--out", dir});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  for (const char* f : {"config.yaml", "automaton.dot", "automaton.json", "automaton.png", "progress.csv",
-                        "demos.h5", "checkpoints/final.h5", "checkpoints/last.h5", "videos/final.mp4"})
+  for (const char* f :
+       {"config.yaml", "automaton.dot", "automaton.json", "automaton.png", "progress.csv",
+        "demos.h5", "checkpoints/final.h5", "checkpoints/last.h5", "videos/final.mp4"})
     EXPECT_TRUE(fs::exists(fs::path(dir) / f)) << f;
   EXPECT_EQ(FirstLine(fs::path(dir) / "progress.csv"),
-            "env_steps,updates,episodes,seconds,success_rate,steps_to_finish,robustness_mean,robustness_std,"
+            "env_steps,updates,episodes,seconds,success_rate,steps_to_finish,robustness_mean,"
+            "robustness_std,"
             "critic_loss,actor_loss,bc_loss");
   RunResult e = Agrl({"eval", dir, "--episodes", "50", "--json"});
   ASSERT_EQ(e.exit_code, 0) << e.err;
@@ -77,17 +81,19 @@ TEST(Train, PointWorldTask1WithDemonstrations) {
   // Every failed episode is listed with where the automaton stopped and why.
   const std::string entry = "\"q\": \"q1\", \"reason\": \"timeout\"}";
   size_t listed = 0;
-  for (size_t at = held.out.find(entry); at != std::string::npos; at = held.out.find(entry, at + 1)) ++listed;
+  for (size_t at = held.out.find(entry); at != std::string::npos; at = held.out.find(entry, at + 1))
+    ++listed;
   EXPECT_EQ(listed, 3u) << held.out;
   EXPECT_NE(held.out.find("{\"episode\": 2, \"steps\": 100,"), std::string::npos) << held.out;
   // --video-episode records a chosen episode, here a failed one.
   RunResult text = Agrl({"eval", dir, "--episodes", "3", "--hold-q", "q1", "--video",
                          (fs::path(dir) / "fail.mp4").string(), "--video-episode", "2"});
   ASSERT_EQ(text.exit_code, 0) << text.err;
-  EXPECT_NE(text.out.find("failed: episode 2, timeout after 100 steps in q1"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("failed: episode 2, timeout after 100 steps in q1"), std::string::npos)
+      << text.out;
   EXPECT_EQ(VideoFrames(fs::path(dir) / "fail.mp4"), 101);
-  RunResult past = Agrl({"eval", dir, "--episodes", "3", "--video", (fs::path(dir) / "x.mp4").string(),
-                         "--video-episode", "3"});
+  RunResult past = Agrl({"eval", dir, "--episodes", "3", "--video",
+                         (fs::path(dir) / "x.mp4").string(), "--video-episode", "3"});
   EXPECT_EQ(past.exit_code, 2);
   EXPECT_NE(past.err.find("--video-episode 3"), std::string::npos) << past.err;
   RunResult bad = Agrl({"eval", dir, "--hold-q", "q9"});
@@ -99,8 +105,9 @@ TEST(Train, PointWorldTask1WithDemonstrations) {
 // uninterrupted run's final checkpoint, byte for byte.
 TEST(Train, ResumeContinuesBitForBit) {
   std::string tmp = testing::TempDir();
-  std::vector<std::string> common = {"train", "--task", Src("assets/tasks/task2.yaml"), "--env", "point",
-                                     "--seed", "3", "--steps", "3000"};
+  std::vector<std::string> common = {"train", "--task",  Src("assets/tasks/task2.yaml"),
+                                     "--env", "point",   "--seed",
+                                     "3",     "--steps", "3000"};
   auto with = [&](std::vector<std::string> extra, const std::string& out) {
     std::vector<std::string> a = common;
     a.insert(a.end(), extra.begin(), extra.end());
@@ -115,10 +122,13 @@ TEST(Train, ResumeContinuesBitForBit) {
   EXPECT_FALSE(fs::exists(tmp + "/resumed/checkpoints/final.h5"));
   RunResult resumed = with({"--resume"}, tmp + "/resumed");
   ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
-  EXPECT_EQ(Slurp(tmp + "/straight/checkpoints/final.h5"), Slurp(tmp + "/resumed/checkpoints/final.h5"));
+  EXPECT_EQ(Slurp(tmp + "/straight/checkpoints/final.h5"),
+            Slurp(tmp + "/resumed/checkpoints/final.h5"));
   // Other options than the run's: a clear error, nothing overwritten.
-  std::vector<std::string> other = {"train", "--task", Src("assets/tasks/task2.yaml"), "--env", "point", "--seed",
-                                    "4", "--steps", "3000", "--out", tmp + "/resumed", "--resume"};
+  std::vector<std::string> other = {"train", "--task",         Src("assets/tasks/task2.yaml"),
+                                    "--env", "point",          "--seed",
+                                    "4",     "--steps",        "3000",
+                                    "--out", tmp + "/resumed", "--resume"};
   RunResult mismatch = Agrl(other);
   EXPECT_EQ(mismatch.exit_code, 2);
   EXPECT_NE(mismatch.err.find("seed: 3"), std::string::npos) << mismatch.err;
@@ -129,7 +139,9 @@ TEST(Train, ResumeContinuesBitForBit) {
   std::ofstream(tmp + "/bad.yaml") << "n_step: 3\nexploration_nosie: 0.1\n";
   RunResult bad = with({"--config", tmp + "/bad.yaml"}, tmp + "/bad");
   EXPECT_EQ(bad.exit_code, 2);
-  EXPECT_NE(bad.err.find("bad.yaml:2:1: error: unknown option 'exploration_nosie'"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("bad.yaml:2:1: error: unknown option 'exploration_nosie'"),
+            std::string::npos)
+      << bad.err;
   EXPECT_FALSE(fs::exists(tmp + "/bad"));
 }
 
@@ -137,13 +149,14 @@ TEST(Train, ResumeContinuesBitForBit) {
 // formed, and --resume trains, evaluates and records nothing again.
 TEST(Experiment, EndToEndOnThePointWorld) {
   fs::path out = testing::TempDir() + "/exp";
-  std::vector<std::string> args = {"experiment", "--env", "point", "--steps", "1500", "--seeds", "1",
-                                   "--tasks", "1,2", "--methods", "ours,shaped-demo", "--jobs", "2", "--episodes", "4",
-                                   "--out", out.string()};
+  std::vector<std::string> args = {
+      "experiment", "--env", "point",     "--steps",          "1500",   "--seeds", "1",
+      "--tasks",    "1,2",   "--methods", "ours,shaped-demo", "--jobs", "2",       "--episodes",
+      "4",          "--out", out.string()};
   RunResult r = Agrl(args);
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
-  const std::vector<std::string> runs = {"task1-ours-seed0", "task1-shaped-demo-seed0", "task2-ours-seed0",
-                                         "task2-shaped-demo-seed0"};
+  const std::vector<std::string> runs = {"task1-ours-seed0", "task1-shaped-demo-seed0",
+                                         "task2-ours-seed0", "task2-shaped-demo-seed0"};
   for (const auto& run : runs) {
     EXPECT_TRUE(fs::exists(out / "runs" / run / "checkpoints/final.h5")) << run;
     EXPECT_TRUE(fs::exists(out / "runs" / run / "final_eval.yaml")) << run;
@@ -166,8 +179,8 @@ TEST(Experiment, EndToEndOnThePointWorld) {
   EXPECT_NE(table.find("| Ours | "), std::string::npos) << table;
   EXPECT_NE(table.find("36.5"), std::string::npos) << table;  // the paper's column
   std::string report = Slurp(out / "report.md");
-  for (const char* s : {"figures/learning_curves.png", "figures/success_rate.png", "videos/task1-ours.mp4",
-                        "task1_filmstrip.png", "```yaml"})
+  for (const char* s : {"figures/learning_curves.png", "figures/success_rate.png",
+                        "videos/task1-ours.mp4", "task1_filmstrip.png", "```yaml"})
     EXPECT_NE(report.find(s), std::string::npos) << s;
   for (const char* v : {"task1-ours", "task1-shaped-demo", "task2-ours", "task2-shaped-demo"}) {
     int frames = VideoFrames(out / "videos" / (std::string(v) + ".mp4"));
@@ -185,7 +198,8 @@ TEST(Experiment, EndToEndOnThePointWorld) {
   RunResult again = Agrl(args);
   ASSERT_EQ(again.exit_code, 0) << again.err;
   size_t skipped = 0;
-  for (size_t at = again.out.find("skipped"); at != std::string::npos; at = again.out.find("skipped", at + 1))
+  for (size_t at = again.out.find("skipped"); at != std::string::npos;
+       at = again.out.find("skipped", at + 1))
     ++skipped;
   EXPECT_EQ(skipped, runs.size()) << again.out;
   EXPECT_EQ(again.out.find("training ("), std::string::npos) << again.out;
@@ -200,7 +214,8 @@ TEST(Experiment, EndToEndOnThePointWorld) {
   EXPECT_NE(resumed.out.find(runs[1] + ": resuming"), std::string::npos) << resumed.out;
   std::string log = Slurp(out / "runs" / runs[1] / "train.log");
   EXPECT_NE(log.find("resuming"), std::string::npos);
-  EXPECT_EQ(log.find("steps to finish 0,"), std::string::npos) << log;  // the last evaluation, not an empty one
+  EXPECT_EQ(log.find("steps to finish 0,"), std::string::npos)
+      << log;  // the last evaluation, not an empty one
   EXPECT_TRUE(fs::exists(out / "runs" / runs[1] / "done"));
   // --resume with other options than the runs were made with: refused before
   // anything runs, naming each run's file and the keys that differ.
@@ -212,10 +227,12 @@ TEST(Experiment, EndToEndOnThePointWorld) {
     auto before = stamp(out / "runs" / runs[0] / "checkpoints/final.h5");
     RunResult changed = Agrl(other);
     EXPECT_EQ(changed.exit_code, 2) << changed.out;
-    EXPECT_NE(changed.err.find("error: --resume: 4 of the experiment's runs were made with other options"),
+    EXPECT_NE(changed.err.find(
+                  "error: --resume: 4 of the experiment's runs were made with other options"),
               std::string::npos)
         << changed.err;
-    EXPECT_NE(changed.err.find((out / "runs" / runs[0] / "config.yaml").string() + ":\n    total_steps: 1500, now 1600"),
+    EXPECT_NE(changed.err.find((out / "runs" / runs[0] / "config.yaml").string() +
+                               ":\n    total_steps: 1500, now 1600"),
               std::string::npos)
         << changed.err;
     EXPECT_NE(changed.err.find("(and 1 more)"), std::string::npos) << changed.err;
@@ -228,8 +245,8 @@ TEST(Experiment, EndToEndOnThePointWorld) {
   EXPECT_NE(refused.err.find("--resume"), std::string::npos) << refused.err;
 
   // agrl plot: the learning-curve figure of any runs.
-  RunResult plot = Agrl({"plot", (out / "runs" / runs[0]).string(), (out / "runs" / runs[1]).string(), "--out",
-                         (out / "mine.png").string()});
+  RunResult plot = Agrl({"plot", (out / "runs" / runs[0]).string(),
+                         (out / "runs" / runs[1]).string(), "--out", (out / "mine.png").string()});
   ASSERT_EQ(plot.exit_code, 0) << plot.err;
   EXPECT_GT(media::ReadPng((out / "mine.png").string()).width, 300);
   EXPECT_TRUE(fs::exists(out / "mine.csv"));
@@ -248,16 +265,18 @@ namespace {
 // --tasks takes task files: a scene of the user's, with no paper column.
 TEST(Experiment, TaskFilesAsTasks) {
   fs::path out = testing::TempDir() + "/exp";
-  RunResult r = testing::Run({testing::AgrlBinary(), "experiment", "--env", "point", "--steps", "1500", "--seeds", "1",
-                              "--tasks", testing::SourceDir() + "/assets/tasks/avoid_hazard.yaml", "--methods", "ours",
-                              "--episodes", "2", "--out", out.string()});
+  RunResult r = testing::Run({testing::AgrlBinary(), "experiment", "--env", "point", "--steps",
+                              "1500", "--seeds", "1", "--tasks",
+                              testing::SourceDir() + "/assets/tasks/avoid_hazard.yaml", "--methods",
+                              "ours", "--episodes", "2", "--out", out.string()});
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   EXPECT_TRUE(fs::exists(out / "runs" / "avoid_hazard-ours-seed0" / "checkpoints" / "final.h5"));
   EXPECT_TRUE(fs::exists(out / "runs" / "avoid_hazard-ours-seed0" / "scene.yaml"));
   std::ifstream in(out / "table_steps.md");
   std::stringstream ss;
   ss << in.rdbuf();
-  EXPECT_NE(ss.str().find("| Method | avoid_hazard: steps (ours) | avoid_hazard: steps (paper) | avoid_hazard: success |"),
+  EXPECT_NE(ss.str().find("| Method | avoid_hazard: steps (ours) | avoid_hazard: steps (paper) | "
+                          "avoid_hazard: success |"),
             std::string::npos)
       << ss.str();
   EXPECT_NE(ss.str().find(" | — | "), std::string::npos) << ss.str();
@@ -289,17 +308,22 @@ TEST(Train, OneWriterPerRunDirectory) {
   std::ifstream pf(dir + ".pid");
   int pid = 0;
   pf >> pid;
-  RunResult again = testing::Run({testing::AgrlBinary(), "train", "--task", testing::SourceDir() + "/assets/tasks/task1.yaml",
-                                  "--env", "point", "--steps", "400000", "--seed", "1", "--resume", "--out", dir});
+  RunResult again = testing::Run(
+      {testing::AgrlBinary(), "train", "--task", testing::SourceDir() + "/assets/tasks/task1.yaml",
+       "--env", "point", "--steps", "400000", "--seed", "1", "--resume", "--out", dir});
   EXPECT_EQ(again.exit_code, 2);
-  EXPECT_EQ(again.err, "error: another agrl process (pid " + std::to_string(pid) + ") is writing the run in " + dir +
-                           "; wait for it or stop it first\n");
-  RunResult fresh = testing::Run({testing::AgrlBinary(), "train", "--task", testing::SourceDir() + "/assets/tasks/task1.yaml",
-                                  "--env", "point", "--out", dir});
+  EXPECT_EQ(again.err, "error: another agrl process (pid " + std::to_string(pid) +
+                           ") is writing the run in " + dir + "; wait for it or stop it first\n");
+  RunResult fresh = testing::Run({testing::AgrlBinary(), "train", "--task",
+                                  testing::SourceDir() + "/assets/tasks/task1.yaml", "--env",
+                                  "point", "--out", dir});
   EXPECT_EQ(fresh.exit_code, 2);
-  EXPECT_NE(fresh.err.find("error: --out " + dir + " already holds a run (config.yaml"), std::string::npos) << fresh.err;
+  EXPECT_NE(fresh.err.find("error: --out " + dir + " already holds a run (config.yaml"),
+            std::string::npos)
+      << fresh.err;
   kill(pid, SIGKILL);
-  for (int i = 0; i < 100 && kill(pid, 0) == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  for (int i = 0; i < 100 && kill(pid, 0) == 0; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
   fs::remove_all(fs::path(dir).parent_path());
 }
 

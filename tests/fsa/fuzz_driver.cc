@@ -40,9 +40,10 @@ int main(int argc, char** argv) {
     }
   }
   if (corpus.empty()) corpus.push_back("F (a & F b)");
-  static const char* tokens[] = {"F ", "X ", " U ", " T ", " G ", "!", " & ", " | ", " -> ", "(",
-                                 ")", "\"", "<", "<=", ">", " 0.05", "-", "*", "/", "abs(", "norm(",
-                                 ",", "true", "false", "x", "red", "\xe2\x97\x87", "\xc2\xac", "\n"};
+  static const char* tokens[] = {
+      "F ",   "X ",    " U ", " T ", " G ",          "!",        " & ", " | ", " -> ", "(",     ")",
+      "\"",   "<",     "<=",  ">",   " 0.05",        "-",        "*",   "/",   "abs(", "norm(", ",",
+      "true", "false", "x",   "red", "\xe2\x97\x87", "\xc2\xac", "\n"};
   std::mt19937_64 rng(seed);
   for (const std::string& s : corpus)
     LLVMFuzzerTestOneInput(reinterpret_cast<const uint8_t*>(s.data()), s.size());
@@ -57,10 +58,18 @@ int main(int argc, char** argv) {
     for (int e = 0; e < edits; ++e) {
       size_t pos = s.empty() ? 0 : rng() % (s.size() + 1);
       switch (rng() % 5) {
-        case 0: s.insert(pos, tokens[rng() % (sizeof tokens / sizeof *tokens)]); break;
-        case 1: if (!s.empty() && pos < s.size()) s.erase(pos, 1 + rng() % 3); break;
-        case 2: if (pos < s.size()) s[pos] = static_cast<char>(rng() & 0xff); break;
-        case 3: s.insert(pos, 1, static_cast<char>(rng() % 128)); break;
+        case 0:
+          s.insert(pos, tokens[rng() % (sizeof tokens / sizeof *tokens)]);
+          break;
+        case 1:
+          if (!s.empty() && pos < s.size()) s.erase(pos, 1 + rng() % 3);
+          break;
+        case 2:
+          if (pos < s.size()) s[pos] = static_cast<char>(rng() & 0xff);
+          break;
+        case 3:
+          s.insert(pos, 1, static_cast<char>(rng() % 128));
+          break;
         default: {
           const std::string& other = corpus[rng() % corpus.size()];
           size_t from = other.empty() ? 0 : rng() % other.size();
@@ -72,6 +81,7 @@ int main(int argc, char** argv) {
     LLVMFuzzerTestOneInput(reinterpret_cast<const uint8_t*>(s.data()), s.size());
     if (rng() % 64 == 0) corpus.push_back(s);  // grow the pool a little
   }
-  std::printf("%s: %ld inputs (%zu in the corpus at the end), no failures\n", argv[0], r, corpus.size());
+  std::printf("%s: %ld inputs (%zu in the corpus at the end), no failures\n", argv[0], r,
+              corpus.size());
   return 0;
 }

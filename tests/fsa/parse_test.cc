@@ -239,8 +239,8 @@ TEST(Parse, NestingLimitCountsVisibleLevels) {
   EXPECT_TRUE(Parse(nested(100, "(", ")"), o).ok());
   EXPECT_TRUE(Parse(nested(100, "F ", ""), o).ok());
   EXPECT_TRUE(Parse(nested(99, "(a U ", ")"), o).ok());
-  for (const auto& [open, close] : std::vector<std::pair<std::string, std::string>>{
-           {"(", ")"}, {"!", ""}, {"F ", ""}}) {
+  for (const auto& [open, close] :
+       std::vector<std::pair<std::string, std::string>>{{"(", ")"}, {"!", ""}, {"F ", ""}}) {
     ParseResult r = Parse(nested(101, open, close), o);
     ASSERT_FALSE(r.ok()) << open;
     EXPECT_EQ(r.errors[0].message,

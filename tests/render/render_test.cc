@@ -1,8 +1,8 @@
 // Offscreen rendering and the media pipeline: golden images, properties,
 // video files and bad input. Run with GALLIUM_DRIVER=llvmpipe (ctest sets it).
 
-#include <gtest/gtest.h>
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -25,7 +25,8 @@ namespace fs = std::filesystem;
 
 struct Arm {
   std::unique_ptr<sim::World> world = app::MakeWorld("arm", 100);
-  app::Task task = app::LoadTask(testing::SourceDir() + "/assets/tasks/task1.yaml", world->feature_names());
+  app::Task task =
+      app::LoadTask(testing::SourceDir() + "/assets/tasks/task1.yaml", world->feature_names());
   fsa::Automaton automaton = fsa::Automaton::Build(task.formula());
 };
 
@@ -60,7 +61,8 @@ TEST(Render, GoldenOverlayFrame) {
   std::vector<double> f(arm.world->feature_names().size());
   arm.world->Features(f.data());
   Eigen::MatrixXd feats = Eigen::Map<Eigen::MatrixXd>(f.data(), 1, static_cast<long>(f.size()));
-  media::StepInfo info = app::AnnotateEpisode(arm.automaton, arm.task.formula(), arm.world->feature_names(), feats)[0];
+  media::StepInfo info =
+      app::AnnotateEpisode(arm.automaton, arm.task.formula(), arm.world->feature_names(), feats)[0];
   info.caption = "golden frame";
   render::Image frame = rec.Compose(*arm.world, info);
   EXPECT_EQ(frame.width, 960);
@@ -73,7 +75,8 @@ TEST(Render, GoldenOverlayFrame) {
 // obstacle with a dark frame) and each robot in its materials.
 TEST(Render, GoldenSceneViews) {
   for (const char* name : {"four_disks", "avoid_hazard", "point_five", "ur5_task1"}) {
-    app::TaskWorld tw = app::LoadTaskWorld(testing::SourceDir() + "/assets/tasks/" + name + ".yaml");
+    app::TaskWorld tw =
+        app::LoadTaskWorld(testing::SourceDir() + "/assets/tasks/" + name + ".yaml");
     fsa::Automaton a = fsa::Automaton::Build(tw.task.formula());
     tw.world->Reset(3);
     media::RecorderOptions o;
@@ -81,7 +84,8 @@ TEST(Render, GoldenSceneViews) {
     o.height = 240;
     media::Recorder rec(*tw.world, a, o);
     render::Image view = rec.View(*tw.world);
-    std::string msg = testing::CompareWithGolden(view, std::string("scene_") + name + "_seed3_320x240.png", 48, 1.0);
+    std::string msg = testing::CompareWithGolden(
+        view, std::string("scene_") + name + "_seed3_320x240.png", 48, 1.0);
     EXPECT_TRUE(msg.empty()) << name << ": " << msg;
   }
 }
@@ -122,13 +126,16 @@ TEST(Render, MovingADiskChangesOnlyPixelsNearIt) {
   arm.world->RestoreState(s);
   render::Image after = rec.View(*arm.world);
   render::Camera cam = media::NamedCamera("iso");
-  Eigen::Vector2f p0 = render::ProjectToPixel(cam, after.width, after.height, old_disk.cast<float>());
-  Eigen::Vector2f p1 = render::ProjectToPixel(cam, after.width, after.height, arm.world->region(0).cast<float>());
+  Eigen::Vector2f p0 =
+      render::ProjectToPixel(cam, after.width, after.height, old_disk.cast<float>());
+  Eigen::Vector2f p1 =
+      render::ProjectToPixel(cam, after.width, after.height, arm.world->region(0).cast<float>());
   int changed = 0, far = 0;
   for (int y = 0; y < after.height; ++y)
     for (int x = 0; x < after.width; ++x) {
       bool diff = false;
-      for (int c = 0; c < 3; ++c) diff = diff || before.row(y)[3 * x + c] != after.row(y)[3 * x + c];
+      for (int c = 0; c < 3; ++c)
+        diff = diff || before.row(y)[3 * x + c] != after.row(y)[3 * x + c];
       if (!diff) continue;
       ++changed;
       float d = std::min((Eigen::Vector2f(x, y) - p0).norm(), (Eigen::Vector2f(x, y) - p1).norm());
@@ -209,10 +216,9 @@ class Video : public ::testing::Test {
   void SetUp() override { dir_ = testing::TempDir(); }
   void TearDown() override { fs::remove_all(dir_); }
   std::string Probe(const std::string& path) {
-    testing::RunResult r = testing::Run({"/usr/bin/ffprobe", "-v", "error", "-select_streams", "v:0",
-                                         "-count_frames", "-show_entries",
-                                         "stream=codec_name,width,height,nb_read_frames", "-of",
-                                         "csv=p=0", path});
+    testing::RunResult r = testing::Run(
+        {"/usr/bin/ffprobe", "-v", "error", "-select_streams", "v:0", "-count_frames",
+         "-show_entries", "stream=codec_name,width,height,nb_read_frames", "-of", "csv=p=0", path});
     return r.out;
   }
   std::string dir_;
@@ -222,11 +228,13 @@ TEST_F(Video, ReplayWritesH264WithMoovFirst) {
   std::string demos = dir_ + "/d.h5", video = dir_ + "/v.mp4";
   ASSERT_EQ(testing::Run({testing::AgrlBinary(), "demos", "generate", "--task",
                           testing::SourceDir() + "/assets/tasks/task1.yaml", "--n", "1", "--env",
-                          "point", "--out", demos}).exit_code, 0);
+                          "point", "--out", demos})
+                .exit_code,
+            0);
   sim::DemoFile f = sim::ReadDemoFile(demos);
   int states = f.demos[0].length() + 1;
-  testing::RunResult r = testing::Run({testing::AgrlBinary(), "replay", demos, "--demo", "0", "--out",
-                                       video, "--size", "320x160"});
+  testing::RunResult r = testing::Run(
+      {testing::AgrlBinary(), "replay", demos, "--demo", "0", "--out", video, "--size", "320x160"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(Probe(video), "h264,320,160," + std::to_string(states) + "\n");
   // moov before mdat: streamable.
@@ -253,14 +261,16 @@ TEST_F(Video, InterruptedReplayLeavesAFinishedFile) {
   std::string demos = dir_ + "/d.h5", video = dir_ + "/v.mp4";
   ASSERT_EQ(testing::Run({testing::AgrlBinary(), "demos", "generate", "--task",
                           testing::SourceDir() + "/assets/tasks/task2.yaml", "--n", "20", "--env",
-                          "point", "--out", demos}).exit_code, 0);
+                          "point", "--out", demos})
+                .exit_code,
+            0);
   pid_t pid = fork();
   if (pid == 0) {
     int null = open("/dev/null", O_WRONLY);
     dup2(null, 1);
     dup2(null, 2);
-    execl(testing::AgrlBinary().c_str(), "agrl", "replay", demos.c_str(), "--all", "--out", video.c_str(),
-          "--size", "320x160", static_cast<char*>(nullptr));
+    execl(testing::AgrlBinary().c_str(), "agrl", "replay", demos.c_str(), "--all", "--out",
+          video.c_str(), "--size", "320x160", static_cast<char*>(nullptr));
     _exit(127);
   }
   // Wait until frames are being written, then interrupt.

@@ -133,7 +133,9 @@ TEST(Loader, BulletAgreesWithTheModelWithARootInertialOffsetAndMimics) {
     const Link& k = w->model()->links[l];
     if (k.parent_joint < 0 || k.mass <= 0) continue;
     Eigen::Matrix3d want = fk[l].linear() * k.inertia * fk[l].linear().transpose();
-    EXPECT_LT((inertia[l] - want).norm(), 1e-12 + 1e-9 * want.norm()) << k.name << "\n" << inertia[l] << "\n" << want;
+    EXPECT_LT((inertia[l] - want).norm(), 1e-12 + 1e-9 * want.norm()) << k.name << "\n"
+                                                                      << inertia[l] << "\n"
+                                                                      << want;
   }
   const Link& arm = w->model()->links[static_cast<size_t>(w->model()->FindLink("arm"))];
   EXPECT_GT(std::abs(arm.inertia(0, 1)), 1e-4);  // the case under test
