@@ -30,6 +30,10 @@ fast:
     per_beta_start: 0.4
     n_step: 1
     warmup_steps: 1000
+    warmup_noise: 1
+    noise_theta: 1
+    crm: false
+    normalize_obs: false
     actor_lr: 0.0003
     critic_lr: 0.001
     gamma: 0.99
@@ -105,6 +109,10 @@ paper:
     per_beta_start: 0.4
     n_step: 1
     warmup_steps: 1000
+    warmup_noise: 1
+    noise_theta: 1
+    crm: false
+    normalize_obs: false
     actor_lr: 0.0003
     critic_lr: 0.0003
     gamma: 0.99

@@ -17,7 +17,7 @@
 namespace agrl::learn {
 namespace {
 
-constexpr long long kFormat = 2;
+constexpr long long kFormat = 3;  // 3: observation normaliser, counterfactual replay
 
 struct H {
   hid_t id;
@@ -109,6 +109,29 @@ void VecD(hid_t f, const char* name, const std::vector<double>& v) {
          std::string("dataset ") + name);
 }
 template <typename T>
+void Ints(hid_t f, const char* name, const std::vector<T>& v, hid_t file_type, hid_t mem_type) {
+  hsize_t n = v.size();
+  H space{Must(H5Screate_simple(1, &n, nullptr), "a dataspace"), H5Sclose};
+  H dcpl{Layout(1, &n), H5Pclose};
+  H d{Must(H5Dcreate2(f, name, file_type, space.id, H5P_DEFAULT, dcpl.id, H5P_DEFAULT),
+           std::string("dataset ") + name),
+      H5Dclose};
+  if (n > 0)
+    Must(H5Dwrite(d.id, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()),
+         std::string("dataset ") + name);
+}
+void MatD(hid_t f, const char* name, const Eigen::MatrixXd& m) {
+  hsize_t dims[2] = {static_cast<hsize_t>(m.cols()), static_cast<hsize_t>(m.rows())};
+  H space{Must(H5Screate_simple(2, dims, nullptr), "a dataspace"), H5Sclose};
+  H dcpl{Layout(2, dims), H5Pclose};
+  H d{Must(H5Dcreate2(f, name, H5T_IEEE_F64LE, space.id, H5P_DEFAULT, dcpl.id, H5P_DEFAULT),
+           std::string("dataset ") + name),
+      H5Dclose};
+  if (m.size() > 0)
+    Must(H5Dwrite(d.id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, m.data()),
+         std::string("dataset ") + name);
+}
+template <typename T>
 std::string RngText(const T& rng) {
   std::ostringstream o;
   o << rng;
@@ -175,6 +198,7 @@ void ReadMat(const std::string& path, hid_t f, const char* name, int rows, int c
   if (H5Sget_simple_extent_ndims(space.id) != 2)
     Fail(path, std::string("'") + name + "' is not 2-D");
   H5Sget_simple_extent_dims(space.id, dims, nullptr);
+  if (rows < 0) rows = static_cast<int>(dims[1]);  // the file's
   if (dims[0] != static_cast<hsize_t>(cols) || dims[1] != static_cast<hsize_t>(rows))
     Fail(path, std::string("'") + name + "' has the wrong shape");
   m->resize(rows, cols);
@@ -193,6 +217,45 @@ void ReadVecD(const std::string& path, hid_t f, const char* name, std::vector<do
   const size_t n = got;
   v->resize(n);
   if (n > 0 && H5Dread(d.id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v->data()) < 0)
+    Fail(path, std::string("dataset '") + name +
+                   "' cannot be read (a checksum mismatch: the file is corrupt)");
+}
+
+template <typename T>
+void ReadInts(const std::string& path, hid_t f, const char* name, size_t expected, hid_t mem_type,
+              std::vector<T>* v) {
+  if (H5Lexists(f, name, H5P_DEFAULT) <= 0)
+    Fail(path, std::string("missing dataset '") + name + "'");
+  H d{H5Dopen2(f, name, H5P_DEFAULT), H5Dclose};
+  H space{H5Dget_space(d.id), H5Sclose};
+  hsize_t got = 0;
+  if (H5Sget_simple_extent_ndims(space.id) != 1)
+    Fail(path, std::string("'") + name + "' is not 1-D");
+  H5Sget_simple_extent_dims(space.id, &got, nullptr);
+  if (got != expected)
+    Fail(path, std::string("'") + name + "' has " + std::to_string(got) + " values, expected " +
+                   std::to_string(expected));
+  v->resize(expected);
+  if (expected > 0 && H5Dread(d.id, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, v->data()) < 0)
+    Fail(path, std::string("dataset '") + name +
+                   "' cannot be read (a checksum mismatch: the file is corrupt)");
+}
+void ReadMatD(const std::string& path, hid_t f, const char* name, int rows, int cols,
+              Eigen::MatrixXd* m) {
+  if (H5Lexists(f, name, H5P_DEFAULT) <= 0)
+    Fail(path, std::string("missing dataset '") + name + "'");
+  H d{H5Dopen2(f, name, H5P_DEFAULT), H5Dclose};
+  H space{H5Dget_space(d.id), H5Sclose};
+  hsize_t dims[2] = {0, 0};
+  if (H5Sget_simple_extent_ndims(space.id) != 2)
+    Fail(path, std::string("'") + name + "' is not 2-D");
+  H5Sget_simple_extent_dims(space.id, dims, nullptr);
+  if (rows < 0) rows = static_cast<int>(dims[1]);  // the file's
+  if (dims[0] != static_cast<hsize_t>(cols) || dims[1] != static_cast<hsize_t>(rows))
+    Fail(path, std::string("'") + name + "' has the wrong shape");
+  m->resize(rows, cols);
+  if (m->size() > 0 &&
+      H5Dread(d.id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, m->data()) < 0)
     Fail(path, std::string("dataset '") + name +
                    "' cannot be read (a checksum mismatch: the file is corrupt)");
 }
@@ -281,6 +344,11 @@ void SaveCheckpoint(const std::string& path, const Agent& a, const CheckpointMet
     Vec(f.id, "adam_critic2_m", a.critic2_opt.m);
     Vec(f.id, "adam_critic2_v", a.critic2_opt.v);
     Str(f.id, "agent_noise_rng", RngText(a.noise_rng));
+    Num(f.id, "obs_norm_count", a.norm.count());
+    VecD(f.id, "obs_norm_mean",
+         std::vector<double>(a.norm.mean().data(), a.norm.mean().data() + a.norm.dims()));
+    VecD(f.id, "obs_norm_m2",
+         std::vector<double>(a.norm.m2().data(), a.norm.m2().data() + a.norm.dims()));
     if (t != nullptr) {
       H gcpl{Must(H5Pcreate(H5P_GROUP_CREATE), "group properties"), H5Pclose};
       H5Pset_obj_track_times(gcpl.id, false);
@@ -304,6 +372,13 @@ void SaveCheckpoint(const std::string& path, const Agent& a, const CheckpointMet
       Vec(g.id, "rewards", t->rewards);
       Vec(g.id, "discount", t->discount);
       VecD(g.id, "priorities", t->priorities);
+      Num(g.id, "crm", t->crm ? 1 : 0);
+      if (t->crm) {
+        MatD(g.id, "atom_rho", t->atom_rho);
+        Ints(g.id, "letters", t->letters, H5T_STD_U64LE, H5T_NATIVE_UINT64);
+        Ints(g.id, "own_q", t->own_q, H5T_STD_I32LE, H5T_NATIVE_INT32);
+        Ints(g.id, "flags", t->flags, H5T_STD_U8LE, H5T_NATIVE_UINT8);
+      }
     }
     Must(H5Fflush(fid, H5F_SCOPE_GLOBAL), "the file (flushing)");
     ssize_t size = H5Fget_file_image(fid, nullptr, 0);
@@ -339,6 +414,17 @@ void LoadCheckpoint(const std::string& path, Agent* a, CheckpointMeta* meta, boo
   *meta = Meta(path, f.id);
   ReadVec(path, f.id, "actor", &a->actor.params());
   ReadVec(path, f.id, "actor_target", &a->actor_target.params());
+  // The observation normaliser is part of the policy: its size is the file's.
+  std::vector<double> mean, m2;
+  ReadVecD(path, f.id, "obs_norm_mean", &mean);
+  ReadVecD(path, f.id, "obs_norm_m2", &m2);
+  const double count = ReadNum(path, f.id, "obs_norm_count");
+  if (mean.size() != m2.size() || mean.size() > static_cast<size_t>(a->actor.in()) ||
+      !std::isfinite(count) || count < 0)
+    Fail(path, "the observation normaliser's sizes do not match the policy");
+  a->norm = ObsNorm(static_cast<int>(mean.size()));
+  a->norm.Restore(count, Eigen::Map<const Eigen::VectorXd>(mean.data(), static_cast<long>(mean.size())),
+                  Eigen::Map<const Eigen::VectorXd>(m2.data(), static_cast<long>(m2.size())));
   if (policy_only) return;
   ReadVec(path, f.id, "critic", &a->critic.params());
   ReadVec(path, f.id, "critic_target", &a->critic_target.params());
@@ -381,16 +467,24 @@ void LoadTrainerSnapshot(const std::string& path, TrainerSnapshot* t) {
   t->max_priority = ReadNum(path, g.id, "max_priority");
   if (t->replay_size < 0) Fail(path, "negative replay size");
   const int n = t->replay_size;
-  ReadMat(path, g.id, "obs", static_cast<int>(t->obs.rows()), n, &t->obs);
-  ReadMat(path, g.id, "next_obs", static_cast<int>(t->next_obs.rows()), n, &t->next_obs);
-  ReadMat(path, g.id, "actions", static_cast<int>(t->actions.rows()), n, &t->actions);
-  t->rewards.resize(n);
-  t->discount.resize(n);
+  t->crm = ReadNum(path, g.id, "crm") != 0;
+  // Row counts are the file's; Trainer::Restore checks them against its buffers.
+  ReadMat(path, g.id, "obs", -1, n, &t->obs);
+  ReadMat(path, g.id, "next_obs", static_cast<int>(t->obs.rows()), n, &t->next_obs);
+  ReadMat(path, g.id, "actions", -1, n, &t->actions);
+  t->rewards.resize(t->crm ? 0 : n);
+  t->discount.resize(t->crm ? 0 : n);
   ReadVec(path, g.id, "rewards", &t->rewards);
   ReadVec(path, g.id, "discount", &t->discount);
   ReadVecD(path, g.id, "priorities", &t->priorities);
   if (!t->priorities.empty() && t->priorities.size() != static_cast<size_t>(n))
     Fail(path, "'priorities' does not match the replay size");
+  if (t->crm) {
+    ReadMatD(path, g.id, "atom_rho", -1, n, &t->atom_rho);
+    ReadInts(path, g.id, "letters", static_cast<size_t>(n), H5T_NATIVE_UINT64, &t->letters);
+    ReadInts(path, g.id, "own_q", static_cast<size_t>(n), H5T_NATIVE_INT32, &t->own_q);
+    ReadInts(path, g.id, "flags", static_cast<size_t>(n), H5T_NATIVE_UINT8, &t->flags);
+  }
 }
 
 }  // namespace agrl::learn

@@ -36,6 +36,13 @@ struct TrainerSnapshot {
   Eigen::MatrixXf obs, next_obs, actions;  ///< the filled replay slots (columns)
   Eigen::VectorXf rewards, discount;
   std::vector<double> priorities;  ///< leaf priorities (empty: uniform replay)
+  /// Counterfactual replay (crm): obs and next_obs hold env observations,
+  /// rewards and discount are empty, and these hold the rest of each row.
+  bool crm = false;
+  Eigen::MatrixXd atom_rho;
+  std::vector<uint64_t> letters;
+  std::vector<int32_t> own_q;
+  std::vector<uint8_t> flags;
 };
 
 /// Writes the agent (networks, targets, Adam state, its noise generator) and,

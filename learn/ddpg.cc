@@ -39,18 +39,78 @@ Agent::Agent(int o, int a, const AgentConfig& c, uint64_t seed)
       critic2_opt(critic2.num_params(), c.critic_lr),
       noise_rng(seed * 2 + 4),
       config(c),
+      norm(std::min(c.normalize_obs, o)),
       obs_size_(o),
       action_size_(a) {
+  act_in_.setZero(o);
   g_actor_.setZero(actor.num_params());
   g_critic_.setZero(critic.num_params());
   g_critic2_.setZero(critic2.num_params());
 }
 
-void Agent::Act(const float* obs, float* action) const { actor.Predict(obs, action); }
+ObsNorm::ObsNorm(int dims) : mean_(Eigen::VectorXd::Zero(dims)), m2_(Eigen::VectorXd::Zero(dims)) {
+  Refresh();
+}
+
+void ObsNorm::Update(const float* x) {
+  if (mean_.size() == 0) return;
+  count_ += 1;
+  for (int i = 0; i < mean_.size(); ++i) {
+    const double d = x[i] - mean_[i];
+    mean_[i] += d / count_;
+    m2_[i] += d * (x[i] - mean_[i]);
+  }
+  Refresh();
+}
+
+void ObsNorm::Refresh() {
+  shift_.resize(mean_.size());
+  scale_.resize(mean_.size());
+  for (int i = 0; i < mean_.size(); ++i) {
+    const double var = count_ > 1 ? m2_[i] / count_ : 1.0;
+    shift_[i] = static_cast<float>(mean_[i]);
+    scale_[i] = static_cast<float>(1.0 / std::max(std::sqrt(var), 1e-2));
+  }
+}
+
+void ObsNorm::Apply(const float* x, float* out, int size) const {
+  const int d = dims();
+  for (int i = 0; i < d; ++i) out[i] = std::clamp((x[i] - shift_[i]) * scale_[i], -5.0f, 5.0f);
+  for (int i = d; i < size; ++i) out[i] = x[i];
+}
+
+void ObsNorm::ApplyColumns(Eigen::MatrixXf* m) const {
+  const int d = dims();
+  if (d == 0) return;
+  for (int c = 0; c < m->cols(); ++c)
+    for (int i = 0; i < d; ++i)
+      (*m)(i, c) = std::clamp(((*m)(i, c) - shift_[i]) * scale_[i], -5.0f, 5.0f);
+}
+
+void ObsNorm::Restore(double count, const Eigen::VectorXd& mean, const Eigen::VectorXd& m2) {
+  count_ = count;
+  mean_ = mean;
+  m2_ = m2;
+  Refresh();
+}
+
+void Agent::Act(const float* obs, float* action) const {
+  if (norm.dims() == 0) return actor.Predict(obs, action);
+  norm.Apply(obs, act_in_.data(), obs_size_);
+  actor.Predict(act_in_.data(), action);
+}
+
+long long Agent::actor_updates() const {
+  // Updates u in [critic_warmup, updates_) with u % policy_delay == 0.
+  const long long d = std::max(1, config.policy_delay), w = config.critic_warmup;
+  if (updates_ <= w) return 0;
+  auto upto = [d](long long n) { return n <= 0 ? 0 : (n - 1) / d + 1; };  // multiples of d in [0, n)
+  return upto(updates_) - upto(w);
+}
 
 float Agent::lambda() const {
-  double f = std::min(
-      1.0, static_cast<double>(updates_) / std::max<long long>(1, config.bc_decay_updates));
+  double f = std::min(1.0, static_cast<double>(actor_updates()) /
+                               std::max<long long>(1, config.bc_decay_updates));
   return static_cast<float>(config.bc_lambda_start +
                             f * (config.bc_lambda_end - config.bc_lambda_start));
 }
@@ -67,6 +127,8 @@ Losses Agent::Update(Batch& b, int num_demo, Eigen::VectorXf* td) {
   FlushDenormals();
   const int n = static_cast<int>(b.obs.cols());
   Losses L;
+  norm.ApplyColumns(&b.obs);
+  norm.ApplyColumns(&b.next_obs);
   // Critic: y = R + discount * Q'(s', pi'(s')), clipped to q_max (R, discount:
   // the n-step return and gamma^n, or 0 at a terminal);
   // TD3: the smaller of two target critics at a smoothed target action.
@@ -123,11 +185,18 @@ Losses Agent::Update(Batch& b, int num_demo, Eigen::VectorXf* td) {
   da_ = dx_.bottomRows(action_size_);
   if (config.action_l2 > 0) da_ += (2.0f * config.action_l2 / n) * a_pi;
   if (num_demo > 0) {
+    // Over the demonstration columns in their own automaton state (all of
+    // them without counterfactual experience).
     float lam = lambda();
     diff_.resize(action_size_, num_demo);
     diff_.noalias() = a_pi.rightCols(num_demo) - b.actions.rightCols(num_demo);
-    L.bc = diff_.squaredNorm() / static_cast<float>(num_demo);
-    da_.rightCols(num_demo) += (2.0f * lam / static_cast<float>(num_demo)) * diff_;
+    const auto mask = b.bc_mask.tail(num_demo);
+    const float own = mask.sum();
+    if (own > 0) {
+      diff_ *= mask.asDiagonal();
+      L.bc = diff_.squaredNorm() / own;
+      da_.rightCols(num_demo) += (2.0f * lam / own) * diff_;
+    }
   }
   g_actor_.setZero();
   actor.Backward(da_, &g_actor_);
@@ -142,7 +211,9 @@ Losses Agent::Update(Batch& b, int num_demo, Eigen::VectorXf* td) {
 float Agent::CloneStep(const Batch& d) {
   FlushDenormals();
   const int n = static_cast<int>(d.obs.cols());
-  const Eigen::MatrixXf& a = actor.Forward(d.obs);
+  clone_obs_ = d.obs;
+  norm.ApplyColumns(&clone_obs_);
+  const Eigen::MatrixXf& a = actor.Forward(clone_obs_);
   diff_.resize(a.rows(), n);
   diff_.noalias() = a - d.actions;
   const float loss = diff_.squaredNorm() / static_cast<float>(n);

@@ -39,6 +39,34 @@ struct AgentConfig {
   bool twin_critics = false;
   float target_noise = 0.2f, target_noise_clip = 0.5f;  ///< normalised action units
   int policy_delay = 1;
+  /// Running observation normalisation of the first `normalize_obs` inputs
+  /// (the env's observation; the one-hot q is left as it is); 0: off.
+  int normalize_obs = 0;
+};
+
+/// Running mean and standard deviation of the observations (Welford, in
+/// double), applied as (x - mean) / max(std, 1e-2) clipped to +-5. The
+/// trainer updates it with the states it collects; evaluation only reads
+/// it. Saved in checkpoints and resumed bit for bit.
+class ObsNorm {
+ public:
+  explicit ObsNorm(int dims = 0);
+  int dims() const { return static_cast<int>(mean_.size()); }
+  void Update(const float* x);
+  /// out[i] = normalised x[i] for i < dims, x[i] for dims <= i < size.
+  void Apply(const float* x, float* out, int size) const;
+  /// Normalises the first dims rows of every column in place.
+  void ApplyColumns(Eigen::MatrixXf* m) const;
+  double count() const { return count_; }
+  const Eigen::VectorXd& mean() const { return mean_; }
+  const Eigen::VectorXd& m2() const { return m2_; }
+  void Restore(double count, const Eigen::VectorXd& mean, const Eigen::VectorXd& m2);
+
+ private:
+  void Refresh();
+  double count_ = 0;
+  Eigen::VectorXd mean_, m2_;
+  Eigen::VectorXf shift_, scale_;  // cached: out = (x - shift) * scale
 };
 
 struct Losses {
@@ -65,6 +93,8 @@ class Agent {
     critic2_target.params() = critic2.params();
   }
   long long updates() const { return updates_; }
+  /// Updates that trained the actor (the cloning weight follows these).
+  long long actor_updates() const;
   bool finite() const;
 
   Mlp actor, critic, actor_target, critic_target;
@@ -74,10 +104,12 @@ class Agent {
   std::mt19937_64 noise_rng;  ///< target policy smoothing
   AgentConfig config;
   long long updates_ = 0;
+  ObsNorm norm;
 
  private:
+  mutable Eigen::VectorXf act_in_;  // Act's normalised input
   int obs_size_, action_size_;
-  Eigen::MatrixXf sa_, sa_next_, dq_, dx_, da_, smoothing_, a_next_, diff_;
+  Eigen::MatrixXf sa_, sa_next_, dq_, dx_, da_, smoothing_, a_next_, diff_, clone_obs_;
   Eigen::VectorXf g_actor_, g_critic_, g_critic2_, y_, q_, q2_, q_pi_;
 };
 

@@ -41,6 +41,9 @@ struct Transition {
   bool success = false;  ///< reached qf
 };
 
+struct ProductModel;
+struct StepLabel;
+
 /// A reward and episode structure over an Env: the product with the
 /// automaton (ours) or the paper's shaped reward (the baseline).
 class Mdp {
@@ -63,6 +66,13 @@ class Mdp {
   /// An upper bound on the discounted return from any state: the critic's
   /// targets are clipped to it (they can only exceed it by extrapolation).
   virtual double value_max() const = 0;
+  /// The product's automaton and reward, for counterfactual experience;
+  /// null for an MDP without one (the shaped baseline).
+  virtual const ProductModel* product() const { return nullptr; }
+  /// What the last Step() read from the world: its letter, the atoms'
+  /// robustness (AtomEvaluator layout) and the world's termination. Only
+  /// an MDP with a product() has one.
+  virtual StepLabel label() const;
 };
 
 struct ProductOptions {
@@ -91,6 +101,21 @@ struct ProductOptions {
   double gamma = 0.99;
 };
 
+/// The product's parts that turn one env step into the transition of every
+/// automaton state (counterfactual experience, after reward machines' CRM).
+struct ProductModel {
+  const fsa::Automaton* automaton = nullptr;
+  ProductOptions options;
+  int env_obs_size = 0;     ///< the observation is env obs ++ one-hot(q)
+  std::vector<int> active;  ///< the non-final, non-trap states
+};
+
+struct StepLabel {
+  uint64_t letter = 0;
+  const double* atom_rho = nullptr;
+  bool world_terminated = false;
+};
+
 /// sum_{k >= 1} gamma^k * value: the tail of an absorbing state whose every
 /// step is worth `value`.
 double AbsorbingTail(double value, double gamma);
@@ -101,6 +126,16 @@ double AbsorbingTail(double value, double gamma);
 /// episode. The MDP and the demonstration buffer both use it.
 double ProductReward(const fsa::Automaton& automaton, const ProductOptions& options, int q, int next,
                      const double* atom_rho, bool world_terminated);
+
+/// Whether the product's step q -> next ends the episode (qf, the trap, or
+/// the world's termination).
+bool ProductTerminal(const fsa::Automaton& automaton, int next, bool world_terminated);
+
+/// An upper bound on the product's discounted return. Positive robustness
+/// of D_q means leaving q, so when the non-final, non-trap states form no
+/// cycle a return holds at most one positive step per state of the longest
+/// path, then the success bonus; otherwise rho_max / (1 - gamma) + bonuses.
+double ProductValueBound(const fsa::Automaton& automaton, const ProductOptions& options);
 
 /// (s, q): observation = env observation ++ one-hot(q); r_t = rho(s_{t+1}, D_{q_t}).
 std::unique_ptr<Mdp> MakeProductMdp(Env& env, const fsa::Automaton& automaton,

@@ -1,5 +1,7 @@
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <stdexcept>
 
 #include "base/check.h"
 #include "learn/env.h"
@@ -24,11 +26,14 @@ class Tracker {
   const std::vector<double>& rho() const { return rho_; }
   const std::vector<double>& features() const { return features_; }
   const fsa::Automaton& automaton() const { return a_; }
+  uint64_t letter() const { return letter_; }
+  void set_letter(uint64_t l) { letter_ = l; }
 
  private:
   const fsa::Automaton& a_;
   fsa::AtomEvaluator atoms_;
   std::vector<double> features_, rho_;
+  uint64_t letter_ = 0;
 };
 
 class ProductMdp final : public Mdp {
@@ -37,6 +42,14 @@ class ProductMdp final : public Mdp {
       : env_(env), a_(a), o_(o), tracker_(env, a) {
     for (const auto& s : a.states())
       if (!s.accepting && !s.trap) start_states_.push_back(s.id);
+    model_.automaton = &a;
+    model_.options = o;
+    model_.env_obs_size = env.observation_size();
+    model_.active = start_states_;
+  }
+  const ProductModel* product() const override { return &model_; }
+  StepLabel label() const override {
+    return {tracker_.letter(), tracker_.rho().data(), world_terminated_};
   }
   int observation_size() const override { return env_.observation_size() + a_.num_states(); }
   int action_size() const override { return env_.action_size(); }
@@ -44,12 +57,7 @@ class ProductMdp final : public Mdp {
   const Env& env() const override { return env_; }
   int q() const override { return q_; }
   void HoldQ(int q) override { hold_ = q; }
-  // Every step is worth at most rho_max (a D_q robustness, or the absorbing
-  // tail of qf, which is rho_max per step), plus the bonuses, each earned once.
-  double value_max() const override {
-    return o_.rho_max / (1 - o_.gamma) + std::max(0.0, o_.success_bonus) +
-           std::max(0.0, o_.progress_bonus) * a_.num_states();
-  }
+  double value_max() const override { return ProductValueBound(a_, o_); }
 
   void Reset(uint64_t seed, bool curriculum) override {
     env_.Reset(seed);
@@ -62,6 +70,8 @@ class ProductMdp final : public Mdp {
   Transition Step(const double* action) override {
     EnvStep s = env_.Step(action);
     uint64_t letter = tracker_.Read(env_);
+    tracker_.set_letter(letter);
+    world_terminated_ = s.terminated;
     Transition t;
     int next = hold_ >= 0 ? hold_ : a_.Step(q_, letter);
     if (hold_ >= 0) {
@@ -90,6 +100,8 @@ class ProductMdp final : public Mdp {
   ProductOptions o_;
   Tracker tracker_;
   std::vector<int> start_states_;
+  ProductModel model_;
+  bool world_terminated_ = false;
   int q_ = 0, hold_ = -1;
 };
 
@@ -165,7 +177,47 @@ class ShapedMdp final : public Mdp {
 
 }  // namespace
 
+StepLabel Mdp::label() const {
+  throw std::logic_error("this MDP has no automaton product: no step label");
+}
+
 double AbsorbingTail(double value, double gamma) { return value * gamma / (1 - gamma); }
+
+bool ProductTerminal(const fsa::Automaton& a, int next, bool world_terminated) {
+  return next == a.final_state() || next == a.trap_state() || world_terminated;
+}
+
+double ProductValueBound(const fsa::Automaton& a, const ProductOptions& o) {
+  const double step = o.rho_max + std::max(0.0, o.progress_bonus);
+  const double tail = std::max(0.0, o.success_bonus) + (o.absorbing ? AbsorbingTail(o.rho_max, o.gamma) : 0.0);
+  const double loose = o.rho_max / (1 - o.gamma) + std::max(0.0, o.success_bonus) +
+                       std::max(0.0, o.progress_bonus) * a.num_states() +
+                       (o.absorbing ? AbsorbingTail(o.rho_max, o.gamma) : 0.0);
+  // The longest path (in edges) from each state to qf over the non-trap
+  // states, by depth-first search; a cycle gives the loose bound.
+  const int n = a.num_states();
+  std::vector<int> longest(static_cast<size_t>(n), -1), mark(static_cast<size_t>(n), 0);
+  bool cycle = false;
+  std::function<int(int)> visit = [&](int q) -> int {
+    if (q == a.final_state()) return 0;
+    if (mark[static_cast<size_t>(q)] == 2) return longest[static_cast<size_t>(q)];
+    if (mark[static_cast<size_t>(q)] == 1) {
+      cycle = true;
+      return 0;
+    }
+    mark[static_cast<size_t>(q)] = 1;
+    int best = 0;
+    for (const fsa::AutomatonEdge& e : a.edges())
+      if (e.from == q && e.to != q && e.to != a.trap_state()) best = std::max(best, 1 + visit(e.to));
+    mark[static_cast<size_t>(q)] = 2;
+    return longest[static_cast<size_t>(q)] = best;
+  };
+  int path = 0;
+  for (const fsa::AutomatonState& s : a.states())
+    if (!s.accepting && !s.trap) path = std::max(path, visit(s.id));
+  if (cycle) return loose;
+  return std::min(loose, path * step + tail);
+}
 
 double ProductReward(const fsa::Automaton& a, const ProductOptions& o, int q, int next, const double* atom_rho,
                      bool world_terminated) {

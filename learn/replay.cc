@@ -39,6 +39,7 @@ void Batch::Resize(int o, int a, int n) {
   discount.resize(n);
   weights.resize(n);
   indices.resize(n);
+  bc_mask.setOnes(n);
 }
 
 ReplayBuffer::ReplayBuffer(int capacity, int o, int a, bool prioritized, double alpha)
@@ -100,6 +101,126 @@ void ReplayBuffer::Restore(int size, int head, const std::vector<double>& leaf, 
 
 void ReplayBuffer::UpdatePriorities(const std::vector<int>& slots, const Eigen::VectorXf& td, int offset,
                                     int n) {
+  if (!prioritized_) return;
+  for (int k = 0; k < n; ++k) {
+    double p = std::fabs(td[offset + k]) + 1e-3;
+    max_priority_ = std::max(max_priority_, p);
+    tree_.Set(slots[offset + k], std::pow(p, alpha_));
+  }
+}
+
+CounterfactualBuffer::CounterfactualBuffer(int capacity, const ProductModel& m, int a, int n_step,
+                                           float gamma, bool prioritized, double alpha)
+    : obs(m.env_obs_size, capacity), next_obs(m.env_obs_size, capacity), actions(a, capacity),
+      atom_rho(static_cast<int>(m.automaton->atoms().size()) + 1, capacity),
+      letters(static_cast<size_t>(capacity)), own_q(static_cast<size_t>(capacity)),
+      flags(static_cast<size_t>(capacity)), capacity_(capacity), n_step_(std::max(1, n_step)),
+      gamma_(gamma), model_(m), prioritized_(prioritized), alpha_(alpha),
+      tree_(prioritized ? capacity : 1) {
+  AGRL_CHECK(!m.active.empty(), "counterfactual experience: the automaton has no active state");
+}
+
+size_t CounterfactualBuffer::BytesPerRow(int o, int a, int atoms) {
+  return sizeof(float) * static_cast<size_t>(2 * o + a) + sizeof(double) * static_cast<size_t>(atoms + 1) +
+         sizeof(uint64_t) + sizeof(int32_t) + sizeof(uint8_t);
+}
+
+void CounterfactualBuffer::Add(const float* o, const float* a, const float* o2, const StepLabel& l,
+                               int q, bool episode_end) {
+  const int i = head_;
+  obs.col(i) = Eigen::Map<const Eigen::VectorXf>(o, obs.rows());
+  next_obs.col(i) = Eigen::Map<const Eigen::VectorXf>(o2, obs.rows());
+  actions.col(i) = Eigen::Map<const Eigen::VectorXf>(a, actions.rows());
+  atom_rho.col(i) = Eigen::Map<const Eigen::VectorXd>(l.atom_rho, atom_rho.rows());
+  letters[static_cast<size_t>(i)] = l.letter;
+  own_q[static_cast<size_t>(i)] = q;
+  flags[static_cast<size_t>(i)] =
+      static_cast<uint8_t>((l.world_terminated ? 1 : 0) | (episode_end ? 2 : 0));
+  if (prioritized_) tree_.Set(i, std::pow(max_priority_, alpha_));
+  head_ = (head_ + 1) % capacity_;
+  size_ = std::min(size_ + 1, capacity_);
+}
+
+void CounterfactualBuffer::Transition(int row, int q, float* reward, float* discount, int* next_q,
+                                      int* bootstrap_row) const {
+  const fsa::Automaton& a = *model_.automaton;
+  double ret = 0, g = 1;
+  int j = row, cur = q;
+  for (int k = 0; k < n_step_; ++k) {
+    const size_t jj = static_cast<size_t>(j);
+    const bool world = (flags[jj] & 1) != 0;
+    const int next = a.Step(cur, letters[jj]);
+    ret += g * ProductReward(a, model_.options, cur, next, atom_rho.col(j).data(), world);
+    g *= gamma_;
+    cur = next;
+    if (ProductTerminal(a, next, world)) {
+      g = 0;
+      break;
+    }
+    if ((flags[jj] & 2) != 0 || k + 1 == n_step_) break;
+    j = (j + 1) % capacity_;
+  }
+  *reward = static_cast<float>(ret);
+  *discount = static_cast<float>(g);
+  *next_q = cur;
+  *bootstrap_row = j;
+}
+
+void CounterfactualBuffer::Sample(std::mt19937_64& rng, int n, int offset, double beta, Batch* b,
+                                  bool own) const {
+  AGRL_CHECK(size_ > 0, "sampling an empty buffer");
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const int no = static_cast<int>(obs.rows()), nq = model_.automaton->num_states();
+  const uint64_t na = model_.active.size();
+  double max_w = 0;
+  for (int k = 0; k < n; ++k) {
+    int i;
+    double w = 1.0;
+    if (prioritized_) {
+      double total = tree_.Total();
+      double mass = (k + u(rng)) * total / n;
+      i = tree_.Find(std::min(mass, total * (1 - 1e-12)));
+      double p = tree_.Get(i) / total;
+      w = std::pow(size_ * p, -beta);
+      max_w = std::max(max_w, w);
+    } else {
+      i = static_cast<int>(rng() % static_cast<uint64_t>(size_));
+    }
+    const int q = own ? own_q[static_cast<size_t>(i)] : model_.active[rng() % na];
+    float r = 0, d = 0;
+    int next = 0, j = 0;
+    Transition(i, q, &r, &d, &next, &j);
+    const int c = offset + k;
+    b->obs.col(c).head(no) = obs.col(i);
+    b->obs.col(c).tail(nq).setZero();
+    b->obs(no + q, c) = 1.0f;
+    b->next_obs.col(c).head(no) = next_obs.col(j);
+    b->next_obs.col(c).tail(nq).setZero();
+    b->next_obs(no + next, c) = 1.0f;
+    b->actions.col(c) = actions.col(i);
+    b->rewards[c] = r;
+    b->discount[c] = d;
+    b->weights[c] = static_cast<float>(w);
+    b->indices[c] = i;
+    b->bc_mask[c] = q == own_q[static_cast<size_t>(i)] ? 1.0f : 0.0f;
+  }
+  if (prioritized_ && max_w > 0)
+    for (int k = 0; k < n; ++k) b->weights[offset + k] /= static_cast<float>(max_w);
+}
+
+void CounterfactualBuffer::Restore(int size, int head, const std::vector<double>& leaf,
+                                   double max_priority) {
+  AGRL_CHECK(size >= 0 && size <= capacity_ && head >= 0 && head < capacity_,
+             "replay restore: bad fill level");
+  size_ = size;
+  head_ = head;
+  max_priority_ = max_priority;
+  if (prioritized_)
+    for (int i = 0; i < size; ++i) tree_.Set(i, leaf[static_cast<size_t>(i)]);
+}
+
+void CounterfactualBuffer::UpdatePriorities(const std::vector<int>& slots, const Eigen::VectorXf& td,
+                                            int offset, int n) {
   if (!prioritized_) return;
   for (int k = 0; k < n; ++k) {
     double p = std::fabs(td[offset + k]) + 1e-3;

@@ -10,8 +10,9 @@
 
 namespace agrl::learn {
 namespace {
-AgentConfig WithBound(AgentConfig a, const Mdp& mdp) {
+AgentConfig ForMdp(AgentConfig a, const TrainConfig& c, const Mdp& mdp) {
   a.q_max = std::min(a.q_max, static_cast<float>(mdp.value_max()));
+  a.normalize_obs = c.normalize_obs ? mdp.env().observation_size() : 0;
   return a;
 }
 }  // namespace
@@ -113,12 +114,36 @@ Trainer::Trainer(Mdp& mdp, fsa::Formula phi, const TrainConfig& c,
     : mdp_(mdp),
       phi_(phi),
       c_(c),
-      agent_(mdp.observation_size(), mdp.action_size(), WithBound(c.agent, mdp), c.seed),
-      replay_(c.replay_capacity, mdp.observation_size(), mdp.action_size(), c.prioritized,
-              c.per_alpha),
-      demos_(std::max<int>(1, static_cast<int>(demos.size())), mdp.observation_size(),
-             mdp.action_size(), false),
+      agent_(mdp.observation_size(), mdp.action_size(), ForMdp(c.agent, c, mdp), c.seed),
+      crm_model_(c.crm ? mdp.product() : nullptr),
+      has_demos_(!demos.empty()),
+      replay_(crm_model_ ? 1 : c.replay_capacity, mdp.observation_size(), mdp.action_size(),
+              c.prioritized, c.per_alpha),
+      demos_(crm_model_ ? 1 : std::max<int>(1, static_cast<int>(demos.size())),
+             mdp.observation_size(), mdp.action_size(), false),
       rng_(c.seed * 7919 + 17) {
+  // The observation normaliser starts from the demonstrations' states, so
+  // that behaviour cloning and RL see the same inputs.
+  if (agent_.norm.dims() > 0)
+    for (const DemoTransition& d : demos) agent_.norm.Update(d.obs.data());
+  if (crm_model_ != nullptr) {
+    crm_replay_ = std::make_unique<CounterfactualBuffer>(c.replay_capacity, *crm_model_,
+                                                         mdp.action_size(), c.n_step,
+                                                         c.agent.gamma, c.prioritized, c.per_alpha);
+    crm_demos_ = std::make_unique<CounterfactualBuffer>(
+        std::max<int>(1, static_cast<int>(demos.size())), *crm_model_, mdp.action_size(), c.n_step,
+        c.agent.gamma, false);
+    const size_t atoms = static_cast<size_t>(crm_demos_->atom_rho.rows());
+    for (size_t i = 0; i < demos.size(); ++i) {
+      const DemoTransition& d = demos[i];
+      AGRL_CHECK(d.atom_rho.size() == atoms,
+                 "counterfactual experience: a demonstration transition has no atom robustness");
+      const bool end = d.terminal || i + 1 == demos.size() || demos[i + 1].obs != d.next_obs;
+      crm_demos_->Add(d.obs.data(), d.action.data(), d.next_obs.data(),
+                      {d.letter, d.atom_rho.data(), false}, d.q, end);
+    }
+    demos.clear();
+  }
   // Demonstrations as episodes: one ends at a terminal transition or where
   // the next transition does not start from this one's next state.
   Episode e;
@@ -138,7 +163,7 @@ Trainer::Trainer(Mdp& mdp, fsa::Formula phi, const TrainConfig& c,
       e.rewards.clear();
     }
   }
-  if (demos.empty()) c_.batch_demo = 0;
+  if (!has_demos_) c_.batch_demo = 0;
   batch_.Resize(mdp.observation_size(), mdp.action_size(), c_.batch_interaction + c_.batch_demo);
   demo_batch_.Resize(mdp.observation_size(), mdp.action_size(), 64);
   obs_.resize(mdp.observation_size());
@@ -175,35 +200,70 @@ void Trainer::AddEpisode(const Episode& e, ReplayBuffer* buffer) {
 }
 
 void Trainer::Explore(int episodes) {
+  // Distributions live for one call: Explore runs whole cycles, and a
+  // checkpoint (between cycles) then holds the generator's full state.
   std::normal_distribution<float> noise(0.0f, static_cast<float>(c_.exploration_noise));
-  std::uniform_real_distribution<float> uniform(-1.0f, 1.0f);
+  std::normal_distribution<float> unit(0.0f, 1.0f);
+  const bool white = c_.noise_theta >= 1.0;
+  const float keep = static_cast<float>(1.0 - c_.noise_theta);
+  const float fresh = std::sqrt(1.0f - keep * keep);
+  const float sigma = static_cast<float>(c_.exploration_noise);
+  const float warm_sigma = static_cast<float>(c_.warmup_noise);
   std::vector<double>& o = obs_d_;
+  noise_state_.resize(act_.size());
+  prev_obs_.resize(obs_.size());
   for (int e = 0; e < episodes; ++e) {
     mdp_.Reset(c_.seed * 1000003 + static_cast<uint64_t>(episodes_++), c_.curriculum);
     mdp_.Observe(o.data());
     for (size_t k = 0; k < obs_.size(); ++k) obs_[k] = static_cast<float>(o[k]);
+    if (agent_.norm.dims() > 0) agent_.norm.Update(obs_.data());
+    // A correlated process starts in its stationary distribution.
+    if (!white)
+      for (float& x : noise_state_) x = unit(rng_);
     Episode& ep = episode_;
     ep.length = 0;
     ep.terminal = false;
     ep.obs.col(0) = Eigen::Map<const Eigen::VectorXf>(obs_.data(), ep.obs.rows());
     for (int t = 0; t < mdp_.env().horizon(); ++t) {
-      if (env_steps_ < c_.warmup_steps && demos_.size() <= 1) {
-        for (float& a : act_) a = uniform(rng_);
+      const bool warm = !has_demos_ && env_steps_ < c_.warmup_steps;
+      if (white) {
+        if (warm) {
+          for (float& a : act_) a = std::clamp(warm_sigma * unit(rng_), -1.0f, 1.0f);
+        } else {
+          agent_.Act(obs_.data(), act_.data());
+          for (float& a : act_) a = std::clamp(a + noise(rng_), -1.0f, 1.0f);
+        }
       } else {
-        agent_.Act(obs_.data(), act_.data());
-        for (float& a : act_) a = std::clamp(a + noise(rng_), -1.0f, 1.0f);
+        for (float& x : noise_state_) x = keep * x + fresh * unit(rng_);
+        if (warm) {
+          for (size_t k = 0; k < act_.size(); ++k)
+            act_[k] = std::clamp(warm_sigma * noise_state_[k], -1.0f, 1.0f);
+        } else {
+          agent_.Act(obs_.data(), act_.data());
+          for (size_t k = 0; k < act_.size(); ++k)
+            act_[k] = std::clamp(act_[k] + sigma * noise_state_[k], -1.0f, 1.0f);
+        }
       }
       for (size_t k = 0; k < act_.size(); ++k) act_env_[k] = act_[k] * mdp_.action_limit();
+      const int q_before = mdp_.q();
+      prev_obs_ = obs_;
       Transition tr = mdp_.Step(act_env_.data());
       ++env_steps_;
       mdp_.Observe(o.data());
       for (size_t k = 0; k < obs_.size(); ++k) obs_[k] = static_cast<float>(o[k]);
+      if (agent_.norm.dims() > 0) agent_.norm.Update(obs_.data());
       if (!std::isfinite(tr.reward) ||
           !Eigen::Map<const Eigen::VectorXf>(obs_.data(), ep.obs.rows()).allFinite())
         throw std::runtime_error("the environment returned a NaN or infinite " +
                                  std::string(std::isfinite(tr.reward) ? "observation" : "reward") +
                                  " at env step " + std::to_string(env_steps_) +
                                  "; the last checkpoint holds the last good state");
+      if (crm_replay_) {
+        const bool last = tr.done || t + 1 == mdp_.env().horizon();
+        crm_replay_->Add(prev_obs_.data(), act_.data(), obs_.data(), mdp_.label(), q_before, last);
+        if (tr.done) break;
+        continue;
+      }
       ep.actions.col(t) = Eigen::Map<const Eigen::VectorXf>(act_.data(), ep.actions.rows());
       ep.obs.col(t + 1) = Eigen::Map<const Eigen::VectorXf>(obs_.data(), ep.obs.rows());
       ep.rewards[t] = static_cast<float>(tr.reward);
@@ -211,12 +271,13 @@ void Trainer::Explore(int episodes) {
       ep.terminal = tr.terminal;
       if (tr.done) break;
     }
-    AddEpisode(ep, &replay_);
+    if (!crm_replay_) AddEpisode(ep, &replay_);
   }
 }
 
 void Trainer::UpdateRound(long long steps_collected) {
-  if (replay_.size() < c_.batch_interaction) return;
+  if ((crm_replay_ ? crm_replay_->size() : replay_.size()) < c_.batch_interaction) return;
+  if (!has_demos_ && env_steps_ < c_.warmup_steps) return;
   const long long updates =
       c_.updates_per_step > 0
           ? std::llround(c_.updates_per_step * static_cast<double>(steps_collected))
@@ -225,9 +286,15 @@ void Trainer::UpdateRound(long long steps_collected) {
       static_cast<double>(env_steps_) / static_cast<double>(std::max<long long>(1, c_.total_steps));
   double beta = c_.per_beta_start + (1.0 - c_.per_beta_start) * std::min(1.0, progress);
   for (long long u = 0; u < updates; ++u) {
-    replay_.Sample(rng_, c_.batch_interaction, 0, beta, &batch_);
+    if (crm_replay_)
+      crm_replay_->Sample(rng_, c_.batch_interaction, 0, beta, &batch_);
+    else
+      replay_.Sample(rng_, c_.batch_interaction, 0, beta, &batch_);
     if (c_.batch_demo > 0) {
-      demos_.Sample(rng_, c_.batch_demo, c_.batch_interaction, 0.0, &batch_);
+      if (crm_demos_)
+        crm_demos_->Sample(rng_, c_.batch_demo, c_.batch_interaction, 0.0, &batch_);
+      else
+        demos_.Sample(rng_, c_.batch_demo, c_.batch_interaction, 0.0, &batch_);
       for (int k = 0; k < c_.batch_demo; ++k) batch_.weights[c_.batch_interaction + k] = 1.0f;
     }
     const Losses l = agent_.Update(batch_, c_.batch_demo, &td_);
@@ -238,7 +305,10 @@ void Trainer::UpdateRound(long long steps_collected) {
       last_.actor = l.actor;
       last_.bc = l.bc;
     }
-    replay_.UpdatePriorities(batch_.indices, td_, 0, c_.batch_interaction);
+    if (crm_replay_)
+      crm_replay_->UpdatePriorities(batch_.indices, td_, 0, c_.batch_interaction);
+    else
+      replay_.UpdatePriorities(batch_.indices, td_, 0, c_.batch_interaction);
   }
 }
 
@@ -253,6 +323,7 @@ std::vector<DemoTransition> QAppendedDemo(const fsa::Automaton& a, const Product
   std::vector<double> rho(a.atoms().size() + 1), row(static_cast<size_t>(features.cols()));
   const int no = static_cast<int>(obs.cols()), nq = a.num_states();
   std::vector<int> q(static_cast<size_t>(obs.rows()));
+  std::vector<uint64_t> letters(static_cast<size_t>(obs.rows()));
   std::vector<std::vector<double>> rhos(static_cast<size_t>(obs.rows()));
   int prev = a.initial();
   for (int t = 0; t < obs.rows(); ++t) {
@@ -260,6 +331,7 @@ std::vector<DemoTransition> QAppendedDemo(const fsa::Automaton& a, const Product
     uint64_t letter = 0;
     atoms.Evaluate(row.data(), rho.data(), &letter);
     rhos[static_cast<size_t>(t)] = rho;
+    letters[static_cast<size_t>(t)] = letter;
     prev = q[static_cast<size_t>(t)] = a.Step(prev, letter);
   }
   auto state = [&](int t) {
@@ -280,6 +352,9 @@ std::vector<DemoTransition> QAppendedDemo(const fsa::Automaton& a, const Product
     tr.reward = static_cast<float>(
         ProductReward(a, o, qt, qn, rhos[static_cast<size_t>(t + 1)].data(), false));
     tr.terminal = qn == a.final_state() || qn == a.trap_state();
+    tr.letter = letters[static_cast<size_t>(t + 1)];
+    tr.atom_rho = rhos[static_cast<size_t>(t + 1)];
+    tr.q = qt;
     out.push_back(std::move(tr));
     if (out.back().terminal) break;
   }
@@ -297,6 +372,24 @@ TrainerSnapshot Trainer::Snapshot(bool with_replay) const {
   s.last_eval = last_eval_;
   s.started = started_;
   s.last = last_;
+  if (crm_replay_) {
+    const CounterfactualBuffer& b = *crm_replay_;
+    const int n = with_replay ? b.size() : 0;
+    s.crm = true;
+    s.replay_head = b.head();
+    s.max_priority = b.max_priority();
+    s.replay_size = n;
+    s.obs = b.obs.leftCols(n);
+    s.next_obs = b.next_obs.leftCols(n);
+    s.actions = b.actions.leftCols(n);
+    s.atom_rho = b.atom_rho.leftCols(n);
+    s.letters.assign(b.letters.begin(), b.letters.begin() + n);
+    s.own_q.assign(b.own_q.begin(), b.own_q.begin() + n);
+    s.flags.assign(b.flags.begin(), b.flags.begin() + n);
+    if (b.prioritized())
+      for (int i = 0; i < n; ++i) s.priorities.push_back(b.priority(i));
+    return s;
+  }
   s.replay_head = replay_.head();
   s.max_priority = replay_.max_priority();
   const int n = with_replay ? replay_.size() : 0;
@@ -321,6 +414,25 @@ void Trainer::Restore(const TrainerSnapshot& s) {
   started_ = s.started;
   last_ = s.last;
   const int n = s.replay_size;
+  AGRL_CHECK(s.crm == (crm_replay_ != nullptr),
+             "the snapshot's replay is not of this trainer's kind (counterfactual or not)");
+  if (crm_replay_) {
+    CounterfactualBuffer& b = *crm_replay_;
+    AGRL_CHECK(n <= b.capacity() && s.obs.rows() == b.obs.rows() &&
+                   s.actions.rows() == b.actions.rows() && s.atom_rho.rows() == b.atom_rho.rows() &&
+                   s.letters.size() == static_cast<size_t>(n) &&
+                   s.own_q.size() == static_cast<size_t>(n) && s.flags.size() == static_cast<size_t>(n),
+               "the snapshot's replay does not fit this trainer");
+    b.obs.leftCols(n) = s.obs;
+    b.next_obs.leftCols(n) = s.next_obs;
+    b.actions.leftCols(n) = s.actions;
+    b.atom_rho.leftCols(n) = s.atom_rho;
+    std::copy(s.letters.begin(), s.letters.end(), b.letters.begin());
+    std::copy(s.own_q.begin(), s.own_q.end(), b.own_q.begin());
+    std::copy(s.flags.begin(), s.flags.end(), b.flags.begin());
+    b.Restore(n, n == b.capacity() ? s.replay_head : n % b.capacity(), s.priorities, s.max_priority);
+    return;
+  }
   AGRL_CHECK(n <= replay_.capacity() && s.obs.rows() == replay_.obs.rows() &&
                  s.actions.rows() == replay_.actions.rows(),
              "the snapshot's replay does not fit this trainer");
@@ -354,9 +466,12 @@ EvalResult Trainer::Run(const std::function<void(const ProgressRow&)>& on_eval,
   EvalResult last;
   if (!started_) {
     // Behaviour cloning on the demonstrations first.
-    if (demos_.size() > 1 && c_.bc_updates > 0) {
+    if ((crm_demos_ ? crm_demos_->size() : demos_.size()) > 1 && c_.bc_updates > 0) {
       for (int u = 0; u < c_.bc_updates; ++u) {
-        demos_.Sample(rng_, 64, 0, 0.0, &demo_batch_);
+        if (crm_demos_)
+          crm_demos_->Sample(rng_, 64, 0, 0.0, &demo_batch_, /*own_q=*/true);
+        else
+          demos_.Sample(rng_, 64, 0, 0.0, &demo_batch_);
         agent_.CloneStep(demo_batch_);
       }
       if (!agent_.finite())

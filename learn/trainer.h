@@ -24,7 +24,15 @@ struct TrainConfig {
   int updates_per_cycle = 10;         ///< the paper: 5 episodes, then 10 updates
   double updates_per_step = 0;        ///< when > 0: this many updates per env step collected instead
   int batch_interaction = 32, batch_demo = 32;
-  double exploration_noise = 0.2;     ///< Gaussian, in units of the action limit
+  double exploration_noise = 0.2;     ///< stationary std, in units of the action limit
+  /// The noise process per action dimension: x <- (1 - theta) x + noise *
+  /// sqrt(1 - (1 - theta)^2) N(0, 1), i.e. Ornstein-Uhlenbeck in discrete
+  /// time with a correlation time of about 1 / theta steps and stationary
+  /// std `exploration_noise`; 1: independent Gaussian per step.
+  double noise_theta = 1.0;
+  /// Without demonstrations: the std of the same process, alone, for the
+  /// first warmup_steps env steps, before the first update.
+  double warmup_noise = 1.0;
   bool curriculum = true;             ///< random initial automaton state (the paper)
   long long eval_every = 25000;       ///< env steps; the paper: 25,000
   int eval_episodes = 10;
@@ -32,7 +40,14 @@ struct TrainConfig {
   int replay_capacity = 1000000;
   bool prioritized = true;
   double per_alpha = 0.6, per_beta_start = 0.4;
-  long long warmup_steps = 1000;      ///< random actions before the first update
+  /// Without demonstrations: env steps of random actions (warmup_noise)
+  /// collected before the first update.
+  long long warmup_steps = 1000;
+  /// Counterfactual experience: every env step is replayed in every
+  /// non-final, non-trap automaton state (product MDPs only).
+  bool crm = false;
+  /// Running normalisation of the env's observation (ObsNorm).
+  bool normalize_obs = false;
   /// n-step returns (1: the paper's one-step TD): R = sum_{k<n} gamma^k r,
   /// bootstrapped with gamma^n, for interaction and demonstration data.
   int n_step = 1;
@@ -56,6 +71,11 @@ struct DemoTransition {
   std::vector<float> obs, action, next_obs;  ///< action normalised to [-1, 1]
   float reward = 0;
   bool terminal = false;
+  // What counterfactual experience needs: the letter and atom robustness
+  // of the next state, and the automaton state the step was taken in.
+  uint64_t letter = 0;
+  std::vector<double> atom_rho;
+  int q = 0;
 };
 
 /// The paper's Q-appended demonstration (Algorithm 1, step 2): runs the
@@ -129,6 +149,7 @@ class Trainer {
     bool terminal = false;
   };
   void AddEpisode(const Episode& e, ReplayBuffer* buffer);
+
   std::vector<float> returns_, discounts_;  // AddEpisode's scratch (no allocation once sized)
   std::vector<int> spans_;
   void UpdateRound(long long steps_collected);
@@ -137,7 +158,11 @@ class Trainer {
   fsa::Formula phi_;
   TrainConfig c_;
   Agent agent_;
+  const ProductModel* crm_model_;  // null: plain replay
+  bool has_demos_;
   ReplayBuffer replay_, demos_;
+  std::unique_ptr<CounterfactualBuffer> crm_replay_, crm_demos_;
+  std::vector<float> noise_state_, prev_obs_;
   std::mt19937_64 rng_;
   Batch batch_, demo_batch_;
   Eigen::VectorXf td_;

@@ -131,9 +131,10 @@ TEST(Allocations, TheCounterSeesMallocAndNew) {
   EXPECT_EQ(m.sum(), 0.0f);
 }
 
-std::vector<DemoTransition> Demos(int n, int obs_size, int action_size = 1) {
+std::vector<DemoTransition> Demos(int n, int obs_size, int action_size = 1, int atoms = 1) {
   std::vector<DemoTransition> d(static_cast<size_t>(n));
   for (int i = 0; i < n; ++i) {
+    d[i].atom_rho.assign(static_cast<size_t>(atoms + 1), -0.5);  // for counterfactual replay
     d[i].obs.assign(static_cast<size_t>(obs_size), 0.01f * static_cast<float>(i));
     d[i].next_obs.assign(static_cast<size_t>(obs_size), 0.01f * static_cast<float>(i + 1));
     d[i].action.assign(static_cast<size_t>(action_size), 0.5f);
@@ -169,6 +170,8 @@ struct Case {
   const char* name;
   bool prioritized, twin_critics;
   int n_step;
+  bool crm = false, normalize_obs = false;
+  double noise_theta = 1;
 };
 
 // Every cycle without an evaluation after the first few allocates nothing:
@@ -179,7 +182,9 @@ TEST(Allocations, TrainingCyclesAllocateNothing) {
   fsa::Formula phi = Task("F red");
   fsa::Automaton a = fsa::Automaton::Build(phi);
   for (Case k : {Case{"DDPG + PER (paper)", true, false, 1},
-                 Case{"TD3, uniform, 3-step (fast)", false, true, 3}}) {
+                 Case{"TD3, uniform, 3-step (fast)", false, true, 3},
+                 Case{"CRM, PER, normalised, OU noise", true, true, 3, true, true, 0.15},
+                 Case{"CRM, uniform, 1-step", false, true, 1, true, false, 1}}) {
     SCOPED_TRACE(k.name);
     Reach1D env;
     auto mdp = MakeProductMdp(env, a);
@@ -187,6 +192,9 @@ TEST(Allocations, TrainingCyclesAllocateNothing) {
     c.prioritized = k.prioritized;
     c.agent.twin_critics = k.twin_critics;
     c.n_step = k.n_step;
+    c.crm = k.crm;
+    c.normalize_obs = k.normalize_obs;
+    c.noise_theta = k.noise_theta;
     c.total_steps = 3000;
     c.eval_every = 1000;
     c.warmup_steps = 200;
@@ -224,7 +232,14 @@ TEST(Allocations, ArmTrainingCyclesAllocateNothing) {
   c.bc_updates = 10;
   c.n_step = 5;
   c.agent.critic_warmup = 100;
-  Trainer trainer(*mdp, task.formula(), c, Demos(40, mdp->observation_size(), mdp->action_size()));
+  // Counterfactual replay, normalisation and correlated noise: the no-demo
+  // presets' machinery, all in the measured cycles.
+  c.crm = true;
+  c.normalize_obs = true;
+  c.noise_theta = 0.15;
+  Trainer trainer(*mdp, task.formula(), c,
+                  Demos(40, mdp->observation_size(), mdp->action_size(),
+                        static_cast<int>(a.atoms().size())));
   FindBulletAllocator();
   ASSERT_LT(g_bullet_begin, g_bullet_end) << "libLinearMath is not loaded";
   std::vector<long long> allocating;

@@ -434,6 +434,7 @@ void CheckRecordedRuns(const std::vector<RunSpec>& runs, const std::vector<TaskE
     RunRequest q;
     q.preset = p.train_preset;
     q.demos = m.demos;
+    q.shaped = std::string(m.reward) == "shaped";
     q.steps = p.steps > 0 ? p.steps : -1;
     RunConfig rc = ResolveRunConfig(e.task, *e.automaton, q);
     RunIdentity id;

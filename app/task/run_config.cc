@@ -89,7 +89,7 @@ std::vector<Def> MakeDefs() {
       [](C& c) { return &c.train.batch_interaction; });
   add("batch_demo", "demonstration samples per update (unused without demonstrations)", AtLeast(0),
       [](C& c) { return &c.train.batch_demo; });
-  add("exploration_noise", "Gaussian action noise, in units of the action limit", AtLeast(0),
+  add("exploration_noise", "std of the action noise, in units of the action limit", AtLeast(0),
       [](C& c) { return &c.train.exploration_noise; });
   add("curriculum", "episodes start in a random automaton state (the paper)", Finite(),
       [](C& c) { return &c.train.curriculum; });
@@ -109,8 +109,17 @@ std::vector<Def> MakeDefs() {
       [](C& c) { return &c.train.per_beta_start; });
   add("n_step", "n-step returns (1: the paper's one-step TD)", AtLeast(1),
       [](C& c) { return &c.train.n_step; });
-  add("warmup_steps", "env steps collected before the first update", AtLeast(0),
-      [](C& c) { return &c.train.warmup_steps; });
+  add("warmup_steps", "without demonstrations: env steps of random actions before the first update",
+      AtLeast(0), [](C& c) { return &c.train.warmup_steps; });
+  add("warmup_noise", "std of the warm-up's random actions (the noise process alone)", Positive(),
+      [](C& c) { return &c.train.warmup_noise; });
+  add("noise_theta",
+      "exploration noise: 1 independent per step, < 1 Ornstein-Uhlenbeck over ~1/theta steps",
+      Unit(true), [](C& c) { return &c.train.noise_theta; });
+  add("crm", "counterfactual experience: every step replayed in every automaton state", Finite(),
+      [](C& c) { return &c.train.crm; });
+  add("normalize_obs", "running mean / std normalisation of the observation", Finite(),
+      [](C& c) { return &c.train.normalize_obs; });
   // The agent.
   add("actor_lr", "Adam step size of the actor", Positive(),
       [](C& c) { return &c.train.agent.actor_lr; });
@@ -122,7 +131,7 @@ std::vector<Def> MakeDefs() {
       [](C& c) { return &c.train.agent.bc_lambda_start; });
   add("bc_lambda_end", "weight of the cloning term after bc_decay_updates", Unit(),
       [](C& c) { return &c.train.agent.bc_lambda_end; });
-  add("bc_decay_updates", "updates over which the cloning weight decays", AtLeast(0),
+  add("bc_decay_updates", "actor updates over which the cloning weight decays", AtLeast(0),
       [](C& c) { return &c.train.agent.bc_decay_updates; });
   add("critic_warmup", "updates that train only the critic first", AtLeast(0),
       [](C& c) { return &c.train.agent.critic_warmup; });
@@ -419,6 +428,9 @@ RunConfig ResolveRunConfig(const Task& task, const fsa::Automaton& automaton, co
                  {"scene", "the scene is the task file's"},
                  {"predicates", "the predicates are the task file's"}});
   }
+  // The shaped baseline has no automaton state to replay counterfactually;
+  // everything else (exploration, normalisation, budget) it shares.
+  if (r.shaped) rc.train.crm = false;
   return rc;
 }
 

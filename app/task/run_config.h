@@ -80,6 +80,7 @@ std::string ShowPreset(const std::string& name, const std::string& path = "");
 struct RunRequest {
   std::string preset = "fast";
   bool demos = true;
+  bool shaped = false;   ///< the shaped baseline: no product, so no counterfactual experience
   long long steps = -1;  ///< --steps (-1: the preset's)
   int num_demos = 0;     ///< --num-demos (0: the preset's)
   std::string config;    ///< --config file (empty: none)

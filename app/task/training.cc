@@ -217,6 +217,7 @@ void RunTrain(const TrainArgs& a) {
   RunRequest request;
   request.preset = a.preset;
   request.demos = !a.no_demos;
+  request.shaped = a.reward == "shaped";
   request.steps = a.steps;
   request.num_demos = a.n_demos;
   request.config = a.config;

@@ -2,7 +2,10 @@
 // (every number the demonstrator and the worlds produce) and of the networks
 // after a short training run, on the arm and the point world. Recorded
 // before scenes became data (issue 11); a change that alters any of these
-// numbers breaks the paper's table and must say why.
+// numbers breaks the paper's table and must say why. The training hashes
+// changed once since (issue 12): the critic's targets are clipped to the
+// product's real value bound (23 on task 1, not 120), and the cloning
+// weight decays over actor updates only (the point world's preset decays it).
 //
 // Floating-point results depend on the instruction set the build targets
 // (Eigen's kernels differ by SIMD width), so the hashes are per -march.
@@ -83,8 +86,8 @@ const std::map<std::string, std::string>& Golden() {
       {"x86-64-v4",
        {{"demos_arm_task1", "0c80c8c0011e81fa"},
         {"demos_point_task2", "ab051032bcbb222f"},
-        {"train_arm_task1", "836160ac81b2a8c0"},
-        {"train_point_task2", "2602f3697816034e"}}},
+        {"train_arm_task1", "d8275f8eb544091d"},
+        {"train_point_task2", "fa9b35027bb7bca7"}}},
   };
   static const std::map<std::string, std::string> none;
   auto it = all.find(AGRL_MARCH);

@@ -34,4 +34,15 @@ class Reach1D : public Env {
   std::vector<std::string> names_ = {"dist_red"};
 };
 
+/// Reach1D with a second region: green at x = -1 (dist_green = |x + 1|).
+class Reach1DTwo : public Reach1D {
+ public:
+  const std::vector<std::string>& feature_names() const override { return two_; }
+  void Features(double* f) const override {
+    f[0] = std::fabs(x_ - 1);
+    f[1] = std::fabs(x_ + 1);
+  }
+  std::vector<std::string> two_ = {"dist_red", "dist_green"};
+};
+
 }  // namespace agrl::learn::test
