@@ -16,12 +16,15 @@ void RegisterExperimentCommands(CLI::App* app) {
                                     "The paper's comparison: runs, figures, table, videos, report");
   e->add_option(
        "--preset", a->preset,
-       "quick (the fast preset, 4 methods, 2 seeds) or paper (the paper's loop, 1M steps, 1 seed)")
-      ->check(CLI::IsMember({"quick", "paper"}));
+       "quick (the fast preset, 4 methods, 2 seeds, runs without demonstrations cut to 150k "
+       "steps), full (the fast preset's whole budgets, 4 methods and the 2 CRM ablations, 3 "
+       "seeds) or paper (the paper's loop, 1M steps, 1 seed)")
+      ->check(CLI::IsMember({"quick", "full", "paper"}));
   e->add_option("--tasks", a->tasks,
                 "comma-separated tasks: 1 (in order), 2 (any order) or task files");
   e->add_option("--methods", a->methods,
-                "comma-separated: ours,ours-no-demo,shaped-demo,shaped-no-demo");
+                "comma-separated: ours, ours-no-demo, shaped-demo, shaped-no-demo, ours-no-crm, "
+                "ours-no-demo-no-crm");
   e->add_option("--seeds", a->seeds, "seeds per (task, method)")->check(Count(1));
   e->add_option("--jobs", a->jobs, "runs in parallel")->check(Count(1));
   e->add_option("--env", a->env, "arm or point (default: the preset's)")

@@ -62,6 +62,27 @@ fast:
   point:
     total_steps: 30000   # half a minute on the point world
     eval_every: 5000
+  # Without demonstrations nothing shows the way: counterfactual experience
+  # (every step replayed in every automaton state), correlated exploration
+  # that moves the robot, random actions before the first update, no critic
+  # warm-up, observations normalised. Point world, task 1, seed 0, final
+  # success of the 10-trial evaluations (150k steps): these settings reach
+  # 90 % at 60k steps and hold 100 % from 80k; without CRM 70 % at 150k;
+  # independent Gaussian noise instead of OU 90 % at 60k but not held;
+  # without normalisation 90 % at 70k, not held; 1-step returns 90 % at 90k.
+  no_demos:
+    crm: true
+    noise_theta: 0.15      # correlated over about 7 steps (0.35 s at 20 Hz)
+    exploration_noise: 0.3
+    target_noise: 0.2      # no larger than the behaviour noise
+    critic_warmup: 0
+    normalize_obs: true
+    warmup_steps: 5000
+    n_step: 3
+    progress_bonus: 2
+  point_no_demos:
+    total_steps: 100000
+    eval_every: 5000
   # Measured on the arm, task 1 (seed 0; success of 10 evaluation episodes):
   # with the point world's settings RL undid behaviour cloning (60 % -> 0-10 %
   # by 40k steps: exploration at 0.4 rad/s per joint hits the table, and the
@@ -86,6 +107,15 @@ fast:
     # steps (seeds 0 / 1), the failures stalled at a region's boundary; 0.3:
     # 100 / 98 % in 32.5 / 32.4; 0.45: 96 / 92 %.
     demo_min_speed: 0.3
+  # The arm without demonstrations, task 1, seed 0 (10-trial evaluations):
+  # without the progress bonus the policy hovers a few cm above the first
+  # disk (0 % at 300k steps, as with 256-sample batches, or exploration 0.2
+  # and target smoothing 0.1); with a bonus of 2 per automaton step it
+  # reaches 80 % at 475k and 90-100 % from 550k; a bonus of 5: 60-70 %.
+  arm_no_demos:
+    total_steps: 1000000   # the paper's budget; about 10 minutes on one core
+    warmup_steps: 10000
+    eval_every: 25000
 
 # The paper's loop: 5 episodes, then 10 updates; DDPG; prioritized replay;
 # the cloning weight from 0.8 to 0.1 over 30k updates; 1M env steps.

@@ -47,18 +47,23 @@ struct PaperRow {
   double task1, task2;
   const char* reward;
   bool demos;
+  bool crm_off = false;  ///< the preset's counterfactual experience turned off (an ablation)
 };
+// task1, task2: the paper's Table 1 (steps to finish); -1: not in the paper.
 constexpr PaperRow kMethods[] = {
     {"ours", "Ours", 36.5, 34.3, "fsa", true},
     {"ours-no-demo", "Ours without demonstration", 35.7, 34.1, "fsa", false},
     {"shaped-demo", "Shaped reward with demonstration", 100, 93.2, "shaped", true},
     {"shaped-no-demo", "Shaped reward without demonstration", 99.6, 95.5, "shaped", false},
+    {"ours-no-crm", "Ours without CRM", -1, -1, "fsa", true, true},
+    {"ours-no-demo-no-crm", "Ours without demonstration or CRM", -1, -1, "fsa", false, true},
 };
 const PaperRow& Method(const std::string& name) {
   for (const PaperRow& m : kMethods)
     if (name == m.method) return m;
   throw InputError("error: --methods: unknown method '" + name +
-                   "' (expected ours, ours-no-demo, shaped-demo, shaped-no-demo)");
+                   "' (expected ours, ours-no-demo, shaped-demo, shaped-no-demo, ours-no-crm or "
+                   "ours-no-demo-no-crm)");
 }
 
 std::vector<std::string> SplitList(const std::string& s) {
@@ -205,8 +210,10 @@ struct Series {
 };
 
 // The paper's Figure 5: robustness mean +- std against env steps, one panel
-// per task, one line per method. Writes <stem>.csv, .gp, .png, .svg.
-void PlotLearningCurves(const fs::path& stem, const std::vector<Series>& series) {
+// per task, one line per method; or (`success`) the evaluations' success
+// rate, mean over seeds. Writes <stem>.csv, .gp, .png, .svg.
+void PlotLearningCurves(const fs::path& stem, const std::vector<Series>& series,
+                        bool success = false) {
   std::ostringstream csv;
   csv << "panel,method,env_steps,robustness_mean,robustness_std,success_rate\n";
   std::vector<std::string> panels, labels;
@@ -222,7 +229,9 @@ void PlotLearningCurves(const fs::path& stem, const std::vector<Series>& series)
   std::ostringstream gp;
   const std::string data = stem.filename().string() + ".csv";
   gp << "set multiplot layout 1," << panels.size() << "\n"
-     << "set xlabel 'env steps'\nset ylabel 'robustness of the task formula'\nset grid\n"
+     << "set xlabel 'env steps'\nset ylabel '"
+     << (success ? "success rate (10-trial evaluations)" : "robustness of the task formula")
+     << "'\nset grid\n" << (success ? "set yrange [0:1.05]\n" : "")
      << "set key bottom right\nset format x '%.0s%c'\nset style fill transparent solid 0.2 "
         "noborder\n";
   for (const std::string& panel : panels) {
@@ -237,12 +246,18 @@ void PlotLearningCurves(const fs::path& stem, const std::vector<Series>& series)
       const char* color = colors[m % 6];
       if (!first) gp << ", \\\n     ";
       first = false;
+      if (success) {
+        gp << "'" << data << "' skip 1 using 3:(" << sel
+           << " ? $6 : NaN) with linespoints lw 2 pt 7 ps 0.5 lc rgb '" << color << "' title '"
+           << GnuplotQuote(labels[m]) << "'";
+        continue;
+      }
       gp << "'" << data << "' skip 1 using 3:(" << sel << " ? $4-$5 : NaN):(" << sel
          << " ? $4+$5 : NaN) with filledcurves lc rgb '" << color << "' notitle, \\\n     '" << data
          << "' skip 1 using 3:(" << sel << " ? $4 : NaN) with linespoints lw 2 pt 7 ps 0.5 lc rgb '"
          << color << "' title '" << GnuplotQuote(labels[m]) << "'";
     }
-    gp << ", \\\n     0 with lines dt 2 lc rgb '#555555' notitle\n";
+    gp << ", \\\n     " << (success ? "0.9" : "0") << " with lines dt 2 lc rgb '#555555' notitle\n";
   }
   gp << "unset multiplot\n";
   Gnuplot(stem, gp.str(), std::to_string(560 * panels.size()) + ",420");
@@ -268,14 +283,36 @@ struct RunSpec {
 struct Preset {
   std::string env, train_preset, methods;
   int seeds;
-  long long steps;
+  long long steps;          ///< every run's budget (0: agrl train's for the env and demos)
+  long long no_demo_steps;  ///< when > 0 (and steps is 0): the budget of runs without demos
 };
 
 Preset ExperimentPreset(const std::string& name) {
   if (name == "paper")
-    return {"arm", "paper", "ours,ours-no-demo,shaped-demo,shaped-no-demo", 1, 1000000};
-  // 0: agrl train's budget for the env (150k steps on the arm: 16 runs in ~11 min on 2 cores).
-  return {"arm", "fast", "ours,ours-no-demo,shaped-demo,shaped-no-demo", 2, 0};
+    return {"arm", "paper", "ours,ours-no-demo,shaped-demo,shaped-no-demo", 1, 1000000, 0};
+  if (name == "full")
+    return {"arm", "fast",
+            "ours,ours-no-demo,shaped-demo,shaped-no-demo,ours-no-crm,ours-no-demo-no-crm", 3, 0,
+            0};
+  // With demonstrations agrl train's budget (150k steps on the arm); the
+  // runs without them are cut to the same 150k, short of their preset's
+  // budget: 16 runs in ~12 min on 2 cores.
+  return {"arm", "fast", "ours,ours-no-demo,shaped-demo,shaped-no-demo", 2, 0, 150000};
+}
+
+// A run's --steps (-1: agrl train's default).
+long long RunSteps(const Preset& p, const PaperRow& m) {
+  if (p.steps > 0) return p.steps;
+  if (!m.demos && p.no_demo_steps > 0) return p.no_demo_steps;
+  return -1;
+}
+
+// The ablations' overrides, as the --config file agrl train gets.
+fs::path MethodConfig(const fs::path& run_dir, const PaperRow& m) {
+  if (!m.crm_off) return {};
+  const fs::path path = run_dir / "method.yaml";
+  WriteFileAtomic(path.string(), "crm: false\n");
+  return path;
 }
 
 TaskEntry TaskOf(const std::string& t) {
@@ -321,9 +358,14 @@ pid_t StartRun(const RunSpec& r, const Preset& p) {
                                    "--out",    r.dir.string()};
   if (!m.demos) args.push_back("--no-demos");
   if (resume) args.push_back("--resume");
-  if (p.steps > 0) {
+  if (RunSteps(p, m) > 0) {
     args.push_back("--steps");
-    args.push_back(std::to_string(p.steps));
+    args.push_back(std::to_string(RunSteps(p, m)));
+  }
+  const fs::path method_config = MethodConfig(r.dir, m);
+  if (!method_config.empty()) {
+    args.push_back("--config");
+    args.push_back(method_config.string());
   }
   std::string log = (r.dir / "train.log").string();
   std::cout.flush();
@@ -435,7 +477,8 @@ void CheckRecordedRuns(const std::vector<RunSpec>& runs, const std::vector<TaskE
     q.preset = p.train_preset;
     q.demos = m.demos;
     q.shaped = std::string(m.reward) == "shaped";
-    q.steps = p.steps > 0 ? p.steps : -1;
+    q.steps = RunSteps(p, m);
+    q.config = MethodConfig(r.dir, m).string();
     RunConfig rc = ResolveRunConfig(e.task, *e.automaton, q);
     RunIdentity id;
     id.task_path = r.task_path;
@@ -506,8 +549,8 @@ std::string Fixed(double v, int digits = 1) {
 
 void RunExperiment(const ExperimentArgs& args) {
   ExperimentArgs a = args;  // the preset fills what is unset
-  if (a.preset != "quick" && a.preset != "paper")
-    throw InputError("error: --preset " + a.preset + ": expected quick or paper");
+  if (a.preset != "quick" && a.preset != "full" && a.preset != "paper")
+    throw InputError("error: --preset " + a.preset + ": expected quick, full or paper");
   Preset p = ExperimentPreset(a.preset);
   if (!a.env.empty()) p.env = a.env;
   if (!a.methods.empty()) p.methods = a.methods;
@@ -564,7 +607,11 @@ void RunExperiment(const ExperimentArgs& args) {
             << p.env << " world (" << tasks.size() << " tasks x " << methods.size() << " methods x "
             << p.seeds << " seeds, "
             << (p.steps > 0 ? std::to_string(p.steps) : std::string("the default"))
-            << " env steps each, " << a.jobs << " at a time)\n";
+            << " env steps each"
+            << (p.steps == 0 && p.no_demo_steps > 0
+                    ? ", " + std::to_string(p.no_demo_steps) + " without demonstrations"
+                    : std::string())
+            << ", " << a.jobs << " at a time)\n";
   RunAll(runs, p, a);
 
   // Final policies: `episodes` seeded trials each from random configurations.
@@ -582,6 +629,54 @@ void RunExperiment(const ExperimentArgs& args) {
     for (const std::string& m : methods)
       series.push_back({entries[t].label, Method(m).label, Pool(curves[{t, m}])});
   PlotLearningCurves(out / "figures" / "learning_curves", series);
+  PlotLearningCurves(out / "figures" / "success_curves", series, /*success=*/true);
+
+  // Figure 5's claim, measured: the env steps until a run's 10-trial
+  // evaluation first reaches 90 %, and from which it stays there.
+  std::ostringstream conv_md, conv_csv;
+  conv_csv << "task,method,seed,first_90,holds_90\n";
+  conv_md << "| Method |";
+  std::string conv_rule = "|---|";
+  for (int t : tasks) {
+    conv_md << " " << entries[t].label << ": first at 90 % | " << entries[t].label
+            << ": holds 90 % from |";
+    conv_rule += "---:|---:|";
+  }
+  conv_md << "\n" << conv_rule << "\n";
+  auto thousands = [](double steps) { return Fixed(steps / 1000.0, 0) + "k"; };
+  for (const std::string& m : methods) {
+    conv_md << "| " << Method(m).label << " |";
+    for (int t : tasks) {
+      std::vector<double> first, holds;
+      const auto& cs = curves[{t, m}];
+      for (size_t k = 0; k < cs.size(); ++k) {
+        const Curve& c = cs[k];
+        double f = -1, h = -1;
+        for (size_t i = 0; i < c.steps.size(); ++i)
+          if (c.success[i] >= 0.9) {
+            f = c.steps[i];
+            break;
+          }
+        for (size_t i = c.steps.size(); i-- > 0 && c.success[i] >= 0.9;) h = c.steps[i];
+        if (f >= 0) first.push_back(f);
+        if (h >= 0) holds.push_back(h);
+        conv_csv << entries[t].key << "," << m << "," << k << "," << (f >= 0 ? Fixed(f, 0) : "")
+                 << "," << (h >= 0 ? Fixed(h, 0) : "") << "\n";
+      }
+      auto cell = [&](const std::vector<double>& v) {
+        const std::string of = " (" + std::to_string(v.size()) + "/" + std::to_string(cs.size()) + ")";
+        if (v.empty()) return std::string("never") + of;
+        double mean = 0;
+        for (double x : v) mean += x;
+        return thousands(mean / static_cast<double>(v.size())) + of;
+      };
+      conv_md << " " << cell(first) << " | " << cell(holds) << " |";
+    }
+    conv_md << "\n";
+  }
+  conv_md << "\nMean env steps over the seeds that got there (how many of them in brackets); "
+             "\"holds\" is the first evaluation after which every evaluation is at 90 % or more.\n";
+  WriteFileAtomic((out / "figures" / "convergence.csv").string(), conv_csv.str());
   {
     std::ostringstream csv;
     csv << "method";
@@ -645,11 +740,11 @@ void RunExperiment(const ExperimentArgs& args) {
       succ /= rs.size();
       // The paper's Table 1 has its two tasks only.
       const int pt = entries[t].paper;
-      double paper = pt == 1 ? row.task1 : row.task2;
+      double paper = pt == 1 ? row.task1 : pt == 2 ? row.task2 : -1;
       csv << "," << steps << ",";
-      if (pt) csv << paper;
+      if (paper >= 0) csv << paper;
       csv << "," << succ;
-      md << " " << Fixed(steps) << " | " << (pt ? Fixed(paper) : std::string("—")) << " | "
+      md << " " << Fixed(steps) << " | " << (paper >= 0 ? Fixed(paper) : std::string("—")) << " | "
          << Fixed(100 * succ, 0) << " % |";
     }
     csv << "\n";
@@ -688,12 +783,25 @@ void RunExperiment(const ExperimentArgs& args) {
       << ", methods " << p.methods << ", " << p.seeds << " seed(s) per method, "
       << (p.steps > 0 ? std::to_string(p.steps) : std::string("agrl train's default number of"))
       << " env steps per run (train preset `" << p.train_preset
-      << "`). Wall time of this invocation: " << static_cast<int>(wall) << " s.\n\n"
-      << "## Learning curves (the paper's Figure 5)\n\n![learning "
+      << "`). Wall time of this invocation: " << static_cast<int>(wall) << " s.\n\n";
+  if (p.steps == 0 && p.no_demo_steps > 0) {
+    bool cut = false;
+    for (const std::string& m : methods) cut = cut || !Method(m).demos;
+    if (cut)
+      rep << "**The runs without demonstrations are cut short:** " << p.no_demo_steps
+          << " env steps, against their preset's budget (`agrl train --show-preset "
+          << p.train_preset
+          << "`), so that this preset stays within a quarter of an hour. They are not "
+             "expected to converge in it; `agrl experiment --preset full` gives them their "
+             "whole budget.\n\n";
+  }
+  rep << "## Learning curves (the paper's Figure 5)\n\n![learning "
          "curves](figures/learning_curves.png)\n\n"
       << "Robustness of the task formula over "
       << "evaluation trajectories from q0, mean and standard deviation "
-      << "pooled over seeds.\n\n## Success rate of the final policies (Figure 6)\n\n"
+      << "pooled over seeds.\n\n## Convergence: demonstrations and counterfactual experience\n\n"
+      << "![success during training](figures/success_curves.png)\n\n" << conv_md.str()
+      << "\n## Success rate of the final policies (Figure 6)\n\n"
       << "![success rate](figures/success_rate.png)\n\n## Steps to finish (Table 1)\n\n"
       << md.str()
       << "\n## Runs\n\n| Run | success | steps (successes) | robustness | wall time "

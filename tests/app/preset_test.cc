@@ -53,6 +53,28 @@ TEST(Presets, ValuesOfTheTable) {
   EXPECT_EQ(point.gamma, 0.99);
 }
 
+// Without demonstrations nothing shows the way: in every preset the runs
+// without them explore with noise that moves the robot, smooth their
+// targets by no more than they explore, start updating the actor at once,
+// and (fast) replay every step in every automaton state.
+TEST(Presets, NoDemonstrationRunsExplore) {
+  for (const std::string& name : PresetNames())
+    for (bool arm : {false, true}) {
+      SCOPED_TRACE(name + (arm ? " arm" : " point"));
+      RunConfig c = ResolvePreset(name, {arm, false});
+      if (c.train.agent.twin_critics) {
+        EXPECT_LE(c.train.agent.target_noise, c.train.exploration_noise);
+      }
+      if (name != "fast") continue;
+      EXPECT_EQ(c.train.agent.critic_warmup, 0);
+      EXPECT_GT(c.train.warmup_steps, 0);
+      EXPECT_LT(c.train.noise_theta, 1.0);
+      EXPECT_TRUE(c.train.crm);
+      EXPECT_TRUE(c.train.normalize_obs);
+      EXPECT_LE(c.train.total_steps, 1000000);  // the paper's budget
+    }
+}
+
 TEST(Presets, ShowPresetPrintsEveryKeyInEveryCase) {
   testing::RunResult r = testing::Agrl({"train", "--show-preset", "fast"});
   ASSERT_EQ(r.exit_code, 0) << r.err;

@@ -55,6 +55,28 @@ int VideoFrames(const fs::path& p) {
 // The claim: on the point world, task 1 with (generated)
 // demonstrations reaches >= 90 % success from q0 with the default budget
 // (30,000 env steps, about half a minute). Seeded: the same every run.
+// Without demonstrations the fast preset's no-demo settings (counterfactual
+// experience, OU exploration, warm-up, normalisation) learn task 1 on the
+// point world: seeded, 100k env steps, about 25 s. Seeds 0, 1, 2 measured
+// 100 %, 94 % and 98 % over 50 trials.
+TEST(Train, PointWorldTask1WithoutDemonstrations) {
+  std::string dir = testing::TempDir() + "/nodemo";
+  fs::remove_all(dir);
+  RunResult r = Agrl({"train", "--task", Src("assets/tasks/task1.yaml"), "--env", "point",
+                      "--no-demos", "--seed", "0", "--video-every", "0", "--out", dir});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string cfg = Slurp((fs::path(dir) / "config.yaml").string());
+  for (const char* line : {"crm: true", "normalize_obs: true", "noise_theta: 0.15",
+                           "critic_warmup: 0", "total_steps: 100000"})
+    EXPECT_NE(cfg.find(std::string("\n") + line + "\n"), std::string::npos) << line;
+  EXPECT_FALSE(fs::exists(fs::path(dir) / "demos.h5"));
+  RunResult e = Agrl({"eval", dir, "--episodes", "50", "--json"});
+  ASSERT_EQ(e.exit_code, 0) << e.err;
+  EXPECT_GE(JsonField(e.out, "success_rate"), 0.9) << e.out;
+  EXPECT_LT(JsonField(e.out, "steps_to_finish_mean"), 40) << e.out;
+  fs::remove_all(dir);
+}
+
 TEST(Train, PointWorldTask1WithDemonstrations) {
   std::string dir = testing::TempDir() + "/run";
   RunResult r = Agrl({"train", "--task", Src("assets/tasks/task1.yaml"), "--env", "point", "--seed",
