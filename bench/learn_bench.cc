@@ -15,7 +15,11 @@
 #include <string>
 #include <unistd.h>
 
+#include "fsa/automaton.h"
+#include "fsa/parse.h"
+#include "fsa/robustness.h"
 #include "learn/ddpg.h"
+#include "learn/replay.h"
 
 namespace {
 
@@ -75,6 +79,78 @@ void BM_Act(benchmark::State& state) {
 }
 BENCHMARK(BM_Act);
 
+// Counterfactual replay on task 2's automaton (8 states, 7 of them active;
+// 3 atoms): `rows` env steps of random features in episodes of 100, the
+// arm's sizes (16 observation values, 7 actions), 3-step returns.
+struct CrmSetup {
+  agrl::fsa::Automaton automaton;
+  ProductModel model;
+  std::unique_ptr<CounterfactualBuffer> buffer;
+};
+
+std::unique_ptr<CrmSetup> MakeCrm(int rows) {
+  static agrl::fsa::PredicateTable* preds = [] {
+    auto* t = new agrl::fsa::PredicateTable;
+    for (const char* r : {"red", "green", "blue"})
+      t->Define(r, agrl::fsa::Source{"bench", std::string("dist_") + r + " < 0.05"});
+    return t;
+  }();
+  agrl::fsa::ParseOptions o;
+  o.predicates = preds;
+  auto s = std::make_unique<CrmSetup>(CrmSetup{
+      agrl::fsa::Automaton::Build(agrl::fsa::Parse("F red & F green & F blue", o).formula), {}, {}});
+  s->model.automaton = &s->automaton;
+  s->model.env_obs_size = kObs - 5;
+  for (const auto& st : s->automaton.states())
+    if (!st.accepting && !st.trap) s->model.active.push_back(st.id);
+  s->buffer = std::make_unique<CounterfactualBuffer>(rows, s->model, kAct, 3, 0.99f, false);
+  agrl::fsa::AtomEvaluator atoms(s->automaton.atoms(), {"dist_red", "dist_green", "dist_blue"});
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(0.0, 0.4);
+  std::vector<float> obs(kObs, 0.1f), act(kAct, 0.2f);
+  std::vector<double> rho(s->automaton.atoms().size() + 1);
+  for (int i = 0; i < rows; ++i) {
+    double f[3] = {u(rng), u(rng), u(rng)};
+    uint64_t letter = 0;
+    atoms.Evaluate(f, rho.data(), &letter);
+    s->buffer->Add(obs.data(), act.data(), obs.data(), {letter, rho.data(), false}, 0,
+                   i % 100 == 99);
+  }
+  return s;
+}
+
+void BM_UpdateCrm(benchmark::State& state) {
+  auto crm = MakeCrm(100000);
+  Agent agent(kObs + 3, kAct, Config(true), 1);  // 16 + 8 one-hot states
+  Batch b;
+  b.Resize(kObs + 3, kAct, 64);
+  std::mt19937_64 rng(1);
+  Eigen::VectorXf td;
+  for (auto _ : state) {
+    crm->buffer->Sample(rng, 64, 0, 0.0, &b);
+    benchmark::DoNotOptimize(agent.Update(b, 0, &td));
+  }
+  state.counters["updates/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_UpdateCrm)->Unit(benchmark::kMicrosecond);
+
+double CrmUpdatesPerSecond(int n, int updates) {
+  auto crm = MakeCrm(100000);
+  Agent agent(kObs + 3, kAct, Config(true), 1);
+  Batch b;
+  b.Resize(kObs + 3, kAct, n);
+  std::mt19937_64 rng(1);
+  Eigen::VectorXf td;
+  auto step = [&] {
+    crm->buffer->Sample(rng, n, 0, 0.0, &b);
+    agent.Update(b, 0, &td);
+  };
+  for (int i = 0; i < 200; ++i) step();
+  auto t0 = std::chrono::steady_clock::now();
+  for (int i = 0; i < updates; ++i) step();
+  return updates / std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
 double UpdatesPerSecond(bool td3, int n, int updates) {
   Agent agent(kObs, kAct, Config(td3), 1);
   Batch b = RandomBatch(n);
@@ -115,13 +191,21 @@ int Summary() {
     double torch = TorchUpdatesPerSecond(n, updates, &version);
     std::printf("%-28s %10.0f\n", "agrl DDPG (paper preset)", ddpg);
     std::printf("%-28s %10.0f\n", "agrl TD3 (fast preset)", td3);
+    const double crm = CrmUpdatesPerSecond(n, updates);
+    std::printf("%-28s %10.0f   (sampling 7 automaton states, 3-step returns, task 2)\n",
+                "agrl TD3 + CRM (no demos)", crm);
     if (torch > 0) {
       std::printf("%-28s %10.0f   (%s)\n", "PyTorch DDPG, same update", torch, version.c_str());
       std::printf("%-28s %10.2fx\n", "agrl DDPG / PyTorch", ddpg / torch);
+      std::printf("%-28s %10.2fx\n", "agrl TD3 + CRM / PyTorch", crm / torch);
     } else {
       std::printf("PyTorch: not available (Debian: apt-get install python3-torch libopenblas0-pthread)\n");
     }
   }
+  const size_t row = CounterfactualBuffer::BytesPerRow(kObs - 5, kAct, 3);
+  std::printf("counterfactual replay, task 2 (8 states, 3 atoms), arm sizes: %zu bytes per env step, "
+              "%.0f MB at 1M steps (a plain buffer holding the 7 active states' transitions: %.0f MB)\n",
+              row, row * 1e6 / 1e6, 7.0 * ((2.0 * (kObs + 3) + kAct) * 4 + 8) * 1e6 / 1e6);
   return 0;
 }
 

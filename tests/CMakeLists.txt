@@ -60,6 +60,10 @@ agrl_add_test(learn_alloc_test
   SOURCES learn_alloc_test.cc support/learn_fixtures.cc
   LIBS agrl_test_support agrl_app_lib)
 
+agrl_add_test(exploration_test
+  SOURCES app/exploration_test.cc
+  LIBS agrl_test_support agrl_app_lib)
+
 agrl_add_test(train_test
   SOURCES app/train_test.cc
   LIBS agrl_test_support agrl_app_lib
