@@ -6,6 +6,7 @@
 //   build/bench/learn_bench --summary       agrl against PyTorch (bench/torch_ddpg.py), same run
 
 #include <benchmark/benchmark.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <cstdio>
@@ -13,7 +14,6 @@
 #include <cstring>
 #include <memory>
 #include <string>
-#include <unistd.h>
 
 #include "fsa/automaton.h"
 #include "fsa/parse.h"
@@ -57,9 +57,14 @@ void BM_Update(benchmark::State& state, bool td3) {
   Eigen::VectorXf td;
   for (auto _ : state) benchmark::DoNotOptimize(agent.Update(b, n / 2, &td));
   state.SetItemsProcessed(state.iterations());
-  state.counters["updates/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["updates/s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
-BENCHMARK_CAPTURE(BM_Update, ddpg, false)->ArgName("batch")->Arg(64)->Arg(256)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Update, ddpg, false)
+    ->ArgName("batch")
+    ->Arg(64)
+    ->Arg(256)
+    ->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_Update, td3, true)->ArgName("batch")->Arg(64)->Unit(benchmark::kMicrosecond);
 
 void BM_CloneStep(benchmark::State& state) {
@@ -97,8 +102,10 @@ std::unique_ptr<CrmSetup> MakeCrm(int rows) {
   }();
   agrl::fsa::ParseOptions o;
   o.predicates = preds;
-  auto s = std::make_unique<CrmSetup>(CrmSetup{
-      agrl::fsa::Automaton::Build(agrl::fsa::Parse("F red & F green & F blue", o).formula), {}, {}});
+  auto s = std::make_unique<CrmSetup>(
+      CrmSetup{agrl::fsa::Automaton::Build(agrl::fsa::Parse("F red & F green & F blue", o).formula),
+               {},
+               {}});
   s->model.automaton = &s->automaton;
   s->model.env_obs_size = kObs - 5;
   for (const auto& st : s->automaton.states())
@@ -130,13 +137,14 @@ void BM_UpdateCrm(benchmark::State& state) {
     crm->buffer->Sample(rng, 64, 0, 0.0, &b);
     benchmark::DoNotOptimize(agent.Update(b, 0, &td));
   }
-  state.counters["updates/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["updates/s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_UpdateCrm)->Unit(benchmark::kMicrosecond);
 
-double CrmUpdatesPerSecond(int n, int updates) {
+double CrmUpdatesPerSecond(bool td3, int n, int updates) {
   auto crm = MakeCrm(100000);
-  Agent agent(kObs + 3, kAct, Config(true), 1);
+  Agent agent(kObs + 3, kAct, Config(td3), 1);
   Batch b;
   b.Resize(kObs + 3, kAct, n);
   std::mt19937_64 rng(1);
@@ -165,24 +173,28 @@ double UpdatesPerSecond(bool td3, int n, int updates) {
 double TorchUpdatesPerSecond(int n, int updates, std::string* version) {
   // Debian's python3 (python3-torch installs there), not a python3 earlier in PATH.
   const char* python = access("/usr/bin/python3", X_OK) == 0 ? "/usr/bin/python3" : "python3";
-  std::string cmd = std::string("OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 ") + python + " " AGRL_BENCH_DIR "/torch_ddpg.py --obs " +
-                    std::to_string(kObs) + " --act " + std::to_string(kAct) + " --batch " + std::to_string(n) +
-                    " --updates " + std::to_string(updates) + " 2>/dev/null";
+  std::string cmd = std::string("OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 ") + python +
+                    " " AGRL_BENCH_DIR "/torch_ddpg.py --obs " + std::to_string(kObs) + " --act " +
+                    std::to_string(kAct) + " --batch " + std::to_string(n) + " --updates " +
+                    std::to_string(updates) + " 2>/dev/null";
   std::unique_ptr<FILE, int (*)(FILE*)> p(popen(cmd.c_str(), "r"), pclose);
   if (!p) return -1;
   char line[256];
   double ups = -1;
   while (std::fgets(line, sizeof line, p.get())) {
     if (std::strncmp(line, "updates_per_second ", 19) == 0) ups = std::atof(line + 19);
-    if (std::strncmp(line, "torch ", 6) == 0) *version = std::string(line).substr(0, std::strlen(line) - 1);
+    if (std::strncmp(line, "torch ", 6) == 0)
+      *version = std::string(line).substr(0, std::strlen(line) - 1);
   }
   return ups;
 }
 
 int Summary() {
-  std::printf("learn: updates per second, one thread, networks 3 x 100, obs %d, actions %d\n", kObs, kAct);
-  std::printf("Eigen %d.%d.%d, SIMD: %s (cmake -DAGRL_ARCH=none for the compiler's default)\n", EIGEN_WORLD_VERSION,
-              EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION, Eigen::SimdInstructionSetsInUse());
+  std::printf("learn: updates per second, one thread, networks 3 x 100, obs %d, actions %d\n", kObs,
+              kAct);
+  std::printf("Eigen %d.%d.%d, SIMD: %s (cmake -DAGRL_ARCH=none for the compiler's default)\n",
+              EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION,
+              Eigen::SimdInstructionSetsInUse());
   std::printf("%-28s %10s %10s %10s\n", "", "batch 64", "(32+32)", "");
   for (int n : {64}) {
     const int updates = 3000;
@@ -191,21 +203,26 @@ int Summary() {
     double torch = TorchUpdatesPerSecond(n, updates, &version);
     std::printf("%-28s %10.0f\n", "agrl DDPG (paper preset)", ddpg);
     std::printf("%-28s %10.0f\n", "agrl TD3 (fast preset)", td3);
-    const double crm = CrmUpdatesPerSecond(n, updates);
+    const double crm = CrmUpdatesPerSecond(true, n, updates);
+    const double crm_ddpg = CrmUpdatesPerSecond(false, n, updates);
     std::printf("%-28s %10.0f   (sampling 7 automaton states, 3-step returns, task 2)\n",
                 "agrl TD3 + CRM (no demos)", crm);
+    std::printf("%-28s %10.0f   (the same replay, PyTorch's update)\n", "agrl DDPG + CRM", crm_ddpg);
     if (torch > 0) {
       std::printf("%-28s %10.0f   (%s)\n", "PyTorch DDPG, same update", torch, version.c_str());
       std::printf("%-28s %10.2fx\n", "agrl DDPG / PyTorch", ddpg / torch);
+      std::printf("%-28s %10.2fx\n", "agrl DDPG + CRM / PyTorch", crm_ddpg / torch);
       std::printf("%-28s %10.2fx\n", "agrl TD3 + CRM / PyTorch", crm / torch);
     } else {
-      std::printf("PyTorch: not available (Debian: apt-get install python3-torch libopenblas0-pthread)\n");
+      std::printf(
+          "PyTorch: not available (Debian: apt-get install python3-torch libopenblas0-pthread)\n");
     }
   }
   const size_t row = CounterfactualBuffer::BytesPerRow(kObs - 5, kAct, 3);
-  std::printf("counterfactual replay, task 2 (8 states, 3 atoms), arm sizes: %zu bytes per env step, "
-              "%.0f MB at 1M steps (a plain buffer holding the 7 active states' transitions: %.0f MB)\n",
-              row, row * 1e6 / 1e6, 7.0 * ((2.0 * (kObs + 3) + kAct) * 4 + 8) * 1e6 / 1e6);
+  std::printf(
+      "counterfactual replay, task 2 (8 states, 3 atoms), arm sizes: %zu bytes per env step, "
+      "%.0f MB at 1M steps (a plain buffer holding the 7 active states' transitions: %.0f MB)\n",
+      row, row * 1e6 / 1e6, 7.0 * ((2.0 * (kObs + 3) + kAct) * 4 + 8) * 1e6 / 1e6);
   return 0;
 }
 

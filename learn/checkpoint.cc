@@ -423,7 +423,8 @@ void LoadCheckpoint(const std::string& path, Agent* a, CheckpointMeta* meta, boo
       !std::isfinite(count) || count < 0)
     Fail(path, "the observation normaliser's sizes do not match the policy");
   a->norm = ObsNorm(static_cast<int>(mean.size()));
-  a->norm.Restore(count, Eigen::Map<const Eigen::VectorXd>(mean.data(), static_cast<long>(mean.size())),
+  a->norm.Restore(count,
+                  Eigen::Map<const Eigen::VectorXd>(mean.data(), static_cast<long>(mean.size())),
                   Eigen::Map<const Eigen::VectorXd>(m2.data(), static_cast<long>(m2.size())));
   if (policy_only) return;
   ReadVec(path, f.id, "critic", &a->critic.params());

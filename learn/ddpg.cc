@@ -104,13 +104,15 @@ long long Agent::actor_updates() const {
   // Updates u in [critic_warmup, updates_) with u % policy_delay == 0.
   const long long d = std::max(1, config.policy_delay), w = config.critic_warmup;
   if (updates_ <= w) return 0;
-  auto upto = [d](long long n) { return n <= 0 ? 0 : (n - 1) / d + 1; };  // multiples of d in [0, n)
+  auto upto = [d](long long n) {
+    return n <= 0 ? 0 : (n - 1) / d + 1;
+  };  // multiples of d in [0, n)
   return upto(updates_) - upto(w);
 }
 
 float Agent::lambda() const {
-  double f = std::min(1.0, static_cast<double>(actor_updates()) /
-                               std::max<long long>(1, config.bc_decay_updates));
+  double f = std::min(
+      1.0, static_cast<double>(actor_updates()) / std::max<long long>(1, config.bc_decay_updates));
   return static_cast<float>(config.bc_lambda_start +
                             f * (config.bc_lambda_end - config.bc_lambda_start));
 }

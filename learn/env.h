@@ -36,9 +36,9 @@ class Env {
 /// How an MDP step ended.
 struct Transition {
   double reward = 0;
-  bool done = false;     ///< the episode is over (any reason)
-  bool terminal = false; ///< no bootstrapping: success, failure, or the world's termination
-  bool success = false;  ///< reached qf
+  bool done = false;      ///< the episode is over (any reason)
+  bool terminal = false;  ///< no bootstrapping: success, failure, or the world's termination
+  bool success = false;   ///< reached qf
 };
 
 struct ProductModel;
@@ -76,7 +76,7 @@ class Mdp {
 };
 
 struct ProductOptions {
-  double rho_max = 1.0;           ///< robustness of `true` in the reward
+  double rho_max = 1.0;  ///< robustness of `true` in the reward
   /// Added on reaching qf. With the paper's reward alone the values of the
   /// later automaton states are negative (robustness is negative on the way
   /// to each next region, and nothing follows qf), so discounting rewards
@@ -124,8 +124,8 @@ double AbsorbingTail(double value, double gamma);
 /// `atom_rho` (AtomEvaluator layout): rho(s', D_q), plus the bonuses and
 /// absorbing tails of `options`. `world_terminated`: the world ended the
 /// episode. The MDP and the demonstration buffer both use it.
-double ProductReward(const fsa::Automaton& automaton, const ProductOptions& options, int q, int next,
-                     const double* atom_rho, bool world_terminated);
+double ProductReward(const fsa::Automaton& automaton, const ProductOptions& options, int q,
+                     int next, const double* atom_rho, bool world_terminated);
 
 /// Whether the product's step q -> next ends the episode (qf, the trap, or
 /// the world's termination).
@@ -149,7 +149,8 @@ std::unique_ptr<Mdp> MakeProductMdp(Env& env, const fsa::Automaton& automaton,
 /// `termination_penalty`, as a failure does in the product.
 std::unique_ptr<Mdp> MakeShapedMdp(Env& env, const fsa::Automaton& automaton,
                                    const std::vector<std::string>& regions, bool ordered,
-                                   double epsilon, double gamma = 0.99, double termination_penalty = 20.0);
+                                   double epsilon, double gamma = 0.99,
+                                   double termination_penalty = 20.0);
 
 /// The shaped reward of one step: b before the step, distances after it.
 double ShapedReward(unsigned b, const std::vector<double>& dist, bool ordered, double epsilon);

@@ -13,7 +13,9 @@ namespace {
 class Tracker {
  public:
   Tracker(const Env& env, const fsa::Automaton& a)
-      : a_(a), atoms_(a.atoms(), env.feature_names()), features_(env.feature_names().size()),
+      : a_(a),
+        atoms_(a.atoms(), env.feature_names()),
+        features_(env.feature_names().size()),
         rho_(a.atoms().size() + 1) {}
 
   // Reads the env's current state: updates rho and returns its letter.
@@ -107,9 +109,14 @@ class ProductMdp final : public Mdp {
 
 class ShapedMdp final : public Mdp {
  public:
-  ShapedMdp(Env& env, const fsa::Automaton& a, const std::vector<std::string>& regions, bool ordered,
-            double epsilon, double gamma, double termination_penalty)
-      : env_(env), a_(a), tracker_(env, a), ordered_(ordered), epsilon_(epsilon), gamma_(gamma),
+  ShapedMdp(Env& env, const fsa::Automaton& a, const std::vector<std::string>& regions,
+            bool ordered, double epsilon, double gamma, double termination_penalty)
+      : env_(env),
+        a_(a),
+        tracker_(env, a),
+        ordered_(ordered),
+        epsilon_(epsilon),
+        gamma_(gamma),
         termination_penalty_(termination_penalty) {
     for (const auto& r : regions) {
       int idx = -1;
@@ -189,7 +196,8 @@ bool ProductTerminal(const fsa::Automaton& a, int next, bool world_terminated) {
 
 double ProductValueBound(const fsa::Automaton& a, const ProductOptions& o) {
   const double step = o.rho_max + std::max(0.0, o.progress_bonus);
-  const double tail = std::max(0.0, o.success_bonus) + (o.absorbing ? AbsorbingTail(o.rho_max, o.gamma) : 0.0);
+  const double tail =
+      std::max(0.0, o.success_bonus) + (o.absorbing ? AbsorbingTail(o.rho_max, o.gamma) : 0.0);
   const double loose = o.rho_max / (1 - o.gamma) + std::max(0.0, o.success_bonus) +
                        std::max(0.0, o.progress_bonus) * a.num_states() +
                        (o.absorbing ? AbsorbingTail(o.rho_max, o.gamma) : 0.0);
@@ -208,7 +216,8 @@ double ProductValueBound(const fsa::Automaton& a, const ProductOptions& o) {
     mark[static_cast<size_t>(q)] = 1;
     int best = 0;
     for (const fsa::AutomatonEdge& e : a.edges())
-      if (e.from == q && e.to != q && e.to != a.trap_state()) best = std::max(best, 1 + visit(e.to));
+      if (e.from == q && e.to != q && e.to != a.trap_state())
+        best = std::max(best, 1 + visit(e.to));
     mark[static_cast<size_t>(q)] = 2;
     return longest[static_cast<size_t>(q)] = best;
   };
@@ -219,10 +228,11 @@ double ProductValueBound(const fsa::Automaton& a, const ProductOptions& o) {
   return std::min(loose, path * step + tail);
 }
 
-double ProductReward(const fsa::Automaton& a, const ProductOptions& o, int q, int next, const double* atom_rho,
-                     bool world_terminated) {
+double ProductReward(const fsa::Automaton& a, const ProductOptions& o, int q, int next,
+                     const double* atom_rho, bool world_terminated) {
   double r = a.Reward(q, atom_rho, o.rho_max);
-  const bool success = next == a.final_state(), failure = next == a.trap_state() || (world_terminated && !success);
+  const bool success = next == a.final_state(),
+             failure = next == a.trap_state() || (world_terminated && !success);
   if (next != q && next != a.trap_state()) r += o.progress_bonus;
   if (success) r += o.success_bonus + (o.absorbing ? AbsorbingTail(o.rho_max, o.gamma) : 0.0);
   if (failure) r += -o.failure_penalty + (o.absorbing ? AbsorbingTail(-o.rho_max, o.gamma) : 0.0);
@@ -250,8 +260,8 @@ std::unique_ptr<Mdp> MakeProductMdp(Env& env, const fsa::Automaton& a, const Pro
 }
 
 std::unique_ptr<Mdp> MakeShapedMdp(Env& env, const fsa::Automaton& a,
-                                   const std::vector<std::string>& regions, bool ordered, double eps,
-                                   double gamma, double termination_penalty) {
+                                   const std::vector<std::string>& regions, bool ordered,
+                                   double eps, double gamma, double termination_penalty) {
   return std::make_unique<ShapedMdp>(env, a, regions, ordered, eps, gamma, termination_penalty);
 }
 

@@ -43,8 +43,14 @@ void Batch::Resize(int o, int a, int n) {
 }
 
 ReplayBuffer::ReplayBuffer(int capacity, int o, int a, bool prioritized, double alpha)
-    : obs(o, capacity), next_obs(o, capacity), actions(a, capacity), rewards(capacity),
-      discount(capacity), capacity_(capacity), prioritized_(prioritized), alpha_(alpha),
+    : obs(o, capacity),
+      next_obs(o, capacity),
+      actions(a, capacity),
+      rewards(capacity),
+      discount(capacity),
+      capacity_(capacity),
+      prioritized_(prioritized),
+      alpha_(alpha),
       tree_(prioritized ? capacity : 1) {}
 
 void ReplayBuffer::Add(const float* o, const float* a, float r, const float* o2, float d) {
@@ -90,8 +96,10 @@ void ReplayBuffer::Sample(std::mt19937_64& rng, int n, int offset, double beta, 
     for (int k = 0; k < n; ++k) b->weights[offset + k] /= static_cast<float>(max_w);
 }
 
-void ReplayBuffer::Restore(int size, int head, const std::vector<double>& leaf, double max_priority) {
-  AGRL_CHECK(size >= 0 && size <= capacity_ && head >= 0 && head < capacity_, "replay restore: bad fill level");
+void ReplayBuffer::Restore(int size, int head, const std::vector<double>& leaf,
+                           double max_priority) {
+  AGRL_CHECK(size >= 0 && size <= capacity_ && head >= 0 && head < capacity_,
+             "replay restore: bad fill level");
   size_ = size;
   head_ = head;
   max_priority_ = max_priority;
@@ -99,8 +107,8 @@ void ReplayBuffer::Restore(int size, int head, const std::vector<double>& leaf, 
     for (int i = 0; i < size; ++i) tree_.Set(i, leaf[static_cast<size_t>(i)]);
 }
 
-void ReplayBuffer::UpdatePriorities(const std::vector<int>& slots, const Eigen::VectorXf& td, int offset,
-                                    int n) {
+void ReplayBuffer::UpdatePriorities(const std::vector<int>& slots, const Eigen::VectorXf& td,
+                                    int offset, int n) {
   if (!prioritized_) return;
   for (int k = 0; k < n; ++k) {
     double p = std::fabs(td[offset + k]) + 1e-3;
@@ -111,18 +119,27 @@ void ReplayBuffer::UpdatePriorities(const std::vector<int>& slots, const Eigen::
 
 CounterfactualBuffer::CounterfactualBuffer(int capacity, const ProductModel& m, int a, int n_step,
                                            float gamma, bool prioritized, double alpha)
-    : obs(m.env_obs_size, capacity), next_obs(m.env_obs_size, capacity), actions(a, capacity),
+    : obs(m.env_obs_size, capacity),
+      next_obs(m.env_obs_size, capacity),
+      actions(a, capacity),
       atom_rho(static_cast<int>(m.automaton->atoms().size()) + 1, capacity),
-      letters(static_cast<size_t>(capacity)), own_q(static_cast<size_t>(capacity)),
-      flags(static_cast<size_t>(capacity)), capacity_(capacity), n_step_(std::max(1, n_step)),
-      gamma_(gamma), model_(m), prioritized_(prioritized), alpha_(alpha),
+      letters(static_cast<size_t>(capacity)),
+      own_q(static_cast<size_t>(capacity)),
+      flags(static_cast<size_t>(capacity)),
+      capacity_(capacity),
+      n_step_(std::max(1, n_step)),
+      gamma_(gamma),
+      model_(m),
+      prioritized_(prioritized),
+      alpha_(alpha),
       tree_(prioritized ? capacity : 1) {
   AGRL_CHECK(!m.active.empty(), "counterfactual experience: the automaton has no active state");
 }
 
 size_t CounterfactualBuffer::BytesPerRow(int o, int a, int atoms) {
-  return sizeof(float) * static_cast<size_t>(2 * o + a) + sizeof(double) * static_cast<size_t>(atoms + 1) +
-         sizeof(uint64_t) + sizeof(int32_t) + sizeof(uint8_t);
+  return sizeof(float) * static_cast<size_t>(2 * o + a) +
+         sizeof(double) * static_cast<size_t>(atoms + 1) + sizeof(uint64_t) + sizeof(int32_t) +
+         sizeof(uint8_t);
 }
 
 void CounterfactualBuffer::Add(const float* o, const float* a, const float* o2, const StepLabel& l,
@@ -172,6 +189,9 @@ void CounterfactualBuffer::Sample(std::mt19937_64& rng, int n, int offset, doubl
   std::uniform_real_distribution<double> u(0.0, 1.0);
   const int no = static_cast<int>(obs.rows()), nq = model_.automaton->num_states();
   const uint64_t na = model_.active.size();
+  // First every draw, prefetching the rows the transitions read: the
+  // samples' memory latencies then overlap instead of adding up.
+  if (picks_.size() < static_cast<size_t>(n)) picks_.resize(static_cast<size_t>(n));
   double max_w = 0;
   for (int k = 0; k < n; ++k) {
     int i;
@@ -187,6 +207,16 @@ void CounterfactualBuffer::Sample(std::mt19937_64& rng, int n, int offset, doubl
       i = static_cast<int>(rng() % static_cast<uint64_t>(size_));
     }
     const int q = own ? own_q[static_cast<size_t>(i)] : model_.active[rng() % na];
+    picks_[static_cast<size_t>(k)] = {i, q, w};
+    __builtin_prefetch(obs.col(i).data());
+    __builtin_prefetch(next_obs.col(i).data());
+    __builtin_prefetch(actions.col(i).data());
+    __builtin_prefetch(atom_rho.col(i).data());
+    __builtin_prefetch(&letters[static_cast<size_t>(i)]);
+    __builtin_prefetch(&flags[static_cast<size_t>(i)]);
+  }
+  for (int k = 0; k < n; ++k) {
+    const auto [i, q, w] = picks_[static_cast<size_t>(k)];
     float r = 0, d = 0;
     int next = 0, j = 0;
     Transition(i, q, &r, &d, &next, &j);
@@ -219,8 +249,8 @@ void CounterfactualBuffer::Restore(int size, int head, const std::vector<double>
     for (int i = 0; i < size; ++i) tree_.Set(i, leaf[static_cast<size_t>(i)]);
 }
 
-void CounterfactualBuffer::UpdatePriorities(const std::vector<int>& slots, const Eigen::VectorXf& td,
-                                            int offset, int n) {
+void CounterfactualBuffer::UpdatePriorities(const std::vector<int>& slots,
+                                            const Eigen::VectorXf& td, int offset, int n) {
   if (!prioritized_) return;
   for (int k = 0; k < n; ++k) {
     double p = std::fabs(td[offset + k]) + 1e-3;

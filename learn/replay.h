@@ -42,13 +42,15 @@ struct Batch {
 class ReplayBuffer {
  public:
   ReplayBuffer(int capacity, int obs_size, int action_size, bool prioritized, double alpha = 0.6);
-  void Add(const float* obs, const float* action, float reward, const float* next_obs, float discount);
+  void Add(const float* obs, const float* action, float reward, const float* next_obs,
+           float discount);
   int size() const { return size_; }
   int capacity() const { return capacity_; }
   /// Writes n samples into columns [offset, offset + n) of `batch`.
   void Sample(std::mt19937_64& rng, int n, int offset, double beta, Batch* batch) const;
   /// New priorities from |TD error| of the sampled slots.
-  void UpdatePriorities(const std::vector<int>& slots, const Eigen::VectorXf& td, int offset, int n);
+  void UpdatePriorities(const std::vector<int>& slots, const Eigen::VectorXf& td, int offset,
+                        int n);
   bool prioritized() const { return prioritized_; }
   double priority(int i) const { return tree_.Get(i); }
   // The stored data, for checkpoints.
@@ -93,8 +95,10 @@ class CounterfactualBuffer {
               bool own_q = false) const;
   /// The transition of row `row` taken in state `q` (tests; no allocation
   /// besides the outputs).
-  void Transition(int row, int q, float* reward, float* discount, int* next_q, int* bootstrap_row) const;
-  void UpdatePriorities(const std::vector<int>& slots, const Eigen::VectorXf& td, int offset, int n);
+  void Transition(int row, int q, float* reward, float* discount, int* next_q,
+                  int* bootstrap_row) const;
+  void UpdatePriorities(const std::vector<int>& slots, const Eigen::VectorXf& td, int offset,
+                        int n);
   bool prioritized() const { return prioritized_; }
   double priority(int i) const { return tree_.Get(i); }
   /// Bytes stored per row.
@@ -116,6 +120,11 @@ class CounterfactualBuffer {
   bool prioritized_;
   double alpha_, max_priority_ = 1.0;
   SumTree tree_;
+  struct Pick {
+    int row, q;
+    double weight;
+  };
+  mutable std::vector<Pick> picks_;  // Sample's draws (sized once)
 };
 
 }  // namespace agrl::learn

@@ -127,9 +127,9 @@ Trainer::Trainer(Mdp& mdp, fsa::Formula phi, const TrainConfig& c,
   if (agent_.norm.dims() > 0)
     for (const DemoTransition& d : demos) agent_.norm.Update(d.obs.data());
   if (crm_model_ != nullptr) {
-    crm_replay_ = std::make_unique<CounterfactualBuffer>(c.replay_capacity, *crm_model_,
-                                                         mdp.action_size(), c.n_step,
-                                                         c.agent.gamma, c.prioritized, c.per_alpha);
+    crm_replay_ =
+        std::make_unique<CounterfactualBuffer>(c.replay_capacity, *crm_model_, mdp.action_size(),
+                                               c.n_step, c.agent.gamma, c.prioritized, c.per_alpha);
     crm_demos_ = std::make_unique<CounterfactualBuffer>(
         std::max<int>(1, static_cast<int>(demos.size())), *crm_model_, mdp.action_size(), c.n_step,
         c.agent.gamma, false);
@@ -418,11 +418,11 @@ void Trainer::Restore(const TrainerSnapshot& s) {
              "the snapshot's replay is not of this trainer's kind (counterfactual or not)");
   if (crm_replay_) {
     CounterfactualBuffer& b = *crm_replay_;
-    AGRL_CHECK(n <= b.capacity() && s.obs.rows() == b.obs.rows() &&
-                   s.actions.rows() == b.actions.rows() && s.atom_rho.rows() == b.atom_rho.rows() &&
-                   s.letters.size() == static_cast<size_t>(n) &&
-                   s.own_q.size() == static_cast<size_t>(n) && s.flags.size() == static_cast<size_t>(n),
-               "the snapshot's replay does not fit this trainer");
+    AGRL_CHECK(
+        n <= b.capacity() && s.obs.rows() == b.obs.rows() && s.actions.rows() == b.actions.rows() &&
+            s.atom_rho.rows() == b.atom_rho.rows() && s.letters.size() == static_cast<size_t>(n) &&
+            s.own_q.size() == static_cast<size_t>(n) && s.flags.size() == static_cast<size_t>(n),
+        "the snapshot's replay does not fit this trainer");
     b.obs.leftCols(n) = s.obs;
     b.next_obs.leftCols(n) = s.next_obs;
     b.actions.leftCols(n) = s.actions;
@@ -430,7 +430,8 @@ void Trainer::Restore(const TrainerSnapshot& s) {
     std::copy(s.letters.begin(), s.letters.end(), b.letters.begin());
     std::copy(s.own_q.begin(), s.own_q.end(), b.own_q.begin());
     std::copy(s.flags.begin(), s.flags.end(), b.flags.begin());
-    b.Restore(n, n == b.capacity() ? s.replay_head : n % b.capacity(), s.priorities, s.max_priority);
+    b.Restore(n, n == b.capacity() ? s.replay_head : n % b.capacity(), s.priorities,
+              s.max_priority);
     return;
   }
   AGRL_CHECK(n <= replay_.capacity() && s.obs.rows() == replay_.obs.rows() &&

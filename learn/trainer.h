@@ -19,12 +19,12 @@ namespace agrl::learn {
 
 struct TrainConfig {
   std::string preset = "fast";
-  long long total_steps = 200000;     ///< env steps
-  int episodes_per_cycle = 5;         ///< exploration episodes before each round of updates
-  int updates_per_cycle = 10;         ///< the paper: 5 episodes, then 10 updates
-  double updates_per_step = 0;        ///< when > 0: this many updates per env step collected instead
+  long long total_steps = 200000;  ///< env steps
+  int episodes_per_cycle = 5;      ///< exploration episodes before each round of updates
+  int updates_per_cycle = 10;      ///< the paper: 5 episodes, then 10 updates
+  double updates_per_step = 0;     ///< when > 0: this many updates per env step collected instead
   int batch_interaction = 32, batch_demo = 32;
-  double exploration_noise = 0.2;     ///< stationary std, in units of the action limit
+  double exploration_noise = 0.2;  ///< stationary std, in units of the action limit
   /// The noise process per action dimension: x <- (1 - theta) x + noise *
   /// sqrt(1 - (1 - theta)^2) N(0, 1), i.e. Ornstein-Uhlenbeck in discrete
   /// time with a correlation time of about 1 / theta steps and stationary
@@ -33,10 +33,10 @@ struct TrainConfig {
   /// Without demonstrations: the std of the same process, alone, for the
   /// first warmup_steps env steps, before the first update.
   double warmup_noise = 1.0;
-  bool curriculum = true;             ///< random initial automaton state (the paper)
-  long long eval_every = 25000;       ///< env steps; the paper: 25,000
+  bool curriculum = true;        ///< random initial automaton state (the paper)
+  long long eval_every = 25000;  ///< env steps; the paper: 25,000
   int eval_episodes = 10;
-  int bc_updates = 2000;              ///< behaviour-cloning steps before RL (0: none)
+  int bc_updates = 2000;  ///< behaviour-cloning steps before RL (0: none)
   int replay_capacity = 1000000;
   bool prioritized = true;
   double per_alpha = 0.6, per_beta_start = 0.4;
@@ -63,8 +63,8 @@ TrainConfig Preset(const std::string& name);
 /// returns[t] = sum_{k<m} gamma^k r_{t+k} with m = min(n, length - t),
 /// spans[t] = m (the bootstrap state is s_{t+m}) and discounts[t] = gamma^m,
 /// or 0 when the episode ended in a terminal state inside the window.
-void NStepReturns(const float* rewards, int length, bool terminal, int n, float gamma, float* returns,
-                  float* discounts, int* spans);
+void NStepReturns(const float* rewards, int length, bool terminal, int n, float gamma,
+                  float* returns, float* discounts, int* spans);
 
 /// One demonstration transition in the MDP's observation space.
 struct DemoTransition {
@@ -83,9 +83,11 @@ struct DemoTransition {
 /// and returns its transitions in the product's terms: (s_t ++ onehot(q_t),
 /// a_t / action_limit clipped to [-1, 1], the product's reward, s_{t+1} ++
 /// onehot(q_{t+1}), terminal at qf or the trap), up to the first terminal.
-std::vector<DemoTransition> QAppendedDemo(const fsa::Automaton& automaton, const ProductOptions& options,
+std::vector<DemoTransition> QAppendedDemo(const fsa::Automaton& automaton,
+                                          const ProductOptions& options,
                                           const std::vector<std::string>& feature_names,
-                                          const Eigen::MatrixXd& observations, const Eigen::MatrixXd& actions,
+                                          const Eigen::MatrixXd& observations,
+                                          const Eigen::MatrixXd& actions,
                                           const Eigen::MatrixXd& features, double action_limit);
 
 /// One evaluation episode: how it ended.
@@ -104,7 +106,8 @@ struct EvalResult {
   std::vector<EpisodeOutcome> outcomes;  ///< one per episode
   double success_rate = 0;
   double steps_to_finish_mean = 0;  ///< over successful episodes (horizon when none)
-  double steps_all_mean = 0;        ///< over all episodes, a failure counting as the horizon (the paper's Table 1)
+  double steps_all_mean =
+      0;  ///< over all episodes, a failure counting as the horizon (the paper's Table 1)
   double robustness_mean = 0, robustness_std = 0;
 };
 

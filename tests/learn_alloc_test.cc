@@ -237,9 +237,9 @@ TEST(Allocations, ArmTrainingCyclesAllocateNothing) {
   c.crm = true;
   c.normalize_obs = true;
   c.noise_theta = 0.15;
-  Trainer trainer(*mdp, task.formula(), c,
-                  Demos(40, mdp->observation_size(), mdp->action_size(),
-                        static_cast<int>(a.atoms().size())));
+  Trainer trainer(
+      *mdp, task.formula(), c,
+      Demos(40, mdp->observation_size(), mdp->action_size(), static_cast<int>(a.atoms().size())));
   FindBulletAllocator();
   ASSERT_LT(g_bullet_begin, g_bullet_end) << "libLinearMath is not loaded";
   std::vector<long long> allocating;

@@ -5,8 +5,8 @@
 
 #include <array>
 #include <cmath>
-#include <set>
 #include <filesystem>
+#include <set>
 
 #include "fsa/robustness.h"
 #include "learn/checkpoint.h"
@@ -167,10 +167,10 @@ TEST(Counterfactual, MemoryPerStepDoesNotGrowWithTheAutomaton) {
   EXPECT_EQ(row, 3 * sizeof(float) + 3 * sizeof(double) + 8 + 4 + 1);
   for (const fsa::Automaton* a : {&small, &large}) {
     CounterfactualBuffer b(1000, Model(*a, o), 1, 1, 0.99f, false);
-    const size_t bytes = sizeof(float) * static_cast<size_t>(b.obs.size() + b.next_obs.size() +
-                                                             b.actions.size()) +
-                         sizeof(double) * static_cast<size_t>(b.atom_rho.size()) +
-                         b.letters.size() * 8 + b.own_q.size() * 4 + b.flags.size();
+    const size_t bytes =
+        sizeof(float) * static_cast<size_t>(b.obs.size() + b.next_obs.size() + b.actions.size()) +
+        sizeof(double) * static_cast<size_t>(b.atom_rho.size()) + b.letters.size() * 8 +
+        b.own_q.size() * 4 + b.flags.size();
     EXPECT_EQ(bytes, 1000 * row) << a->num_states() << " states";
   }
   // The trainer: one row per env step.

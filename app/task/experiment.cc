@@ -231,7 +231,8 @@ void PlotLearningCurves(const fs::path& stem, const std::vector<Series>& series,
   gp << "set multiplot layout 1," << panels.size() << "\n"
      << "set xlabel 'env steps'\nset ylabel '"
      << (success ? "success rate (10-trial evaluations)" : "robustness of the task formula")
-     << "'\nset grid\n" << (success ? "set yrange [0:1.05]\n" : "")
+     << "'\nset grid\n"
+     << (success ? "set yrange [0:1.05]\n" : "")
      << "set key bottom right\nset format x '%.0s%c'\nset style fill transparent solid 0.2 "
         "noborder\n";
   for (const std::string& panel : panels) {
@@ -291,8 +292,11 @@ Preset ExperimentPreset(const std::string& name) {
   if (name == "paper")
     return {"arm", "paper", "ours,ours-no-demo,shaped-demo,shaped-no-demo", 1, 1000000, 0};
   if (name == "full")
-    return {"arm", "fast",
-            "ours,ours-no-demo,shaped-demo,shaped-no-demo,ours-no-crm,ours-no-demo-no-crm", 3, 0,
+    return {"arm",
+            "fast",
+            "ours,ours-no-demo,shaped-demo,shaped-no-demo,ours-no-crm,ours-no-demo-no-crm",
+            3,
+            0,
             0};
   // With demonstrations agrl train's budget (150k steps on the arm); the
   // runs without them are cut to the same 150k, short of their preset's
@@ -664,7 +668,8 @@ void RunExperiment(const ExperimentArgs& args) {
                  << "," << (h >= 0 ? Fixed(h, 0) : "") << "\n";
       }
       auto cell = [&](const std::vector<double>& v) {
-        const std::string of = " (" + std::to_string(v.size()) + "/" + std::to_string(cs.size()) + ")";
+        const std::string of =
+            " (" + std::to_string(v.size()) + "/" + std::to_string(cs.size()) + ")";
         if (v.empty()) return std::string("never") + of;
         double mean = 0;
         for (double x : v) mean += x;
@@ -800,8 +805,8 @@ void RunExperiment(const ExperimentArgs& args) {
       << "Robustness of the task formula over "
       << "evaluation trajectories from q0, mean and standard deviation "
       << "pooled over seeds.\n\n## Convergence: demonstrations and counterfactual experience\n\n"
-      << "![success during training](figures/success_curves.png)\n\n" << conv_md.str()
-      << "\n## Success rate of the final policies (Figure 6)\n\n"
+      << "![success during training](figures/success_curves.png)\n\n"
+      << conv_md.str() << "\n## Success rate of the final policies (Figure 6)\n\n"
       << "![success rate](figures/success_rate.png)\n\n## Steps to finish (Table 1)\n\n"
       << md.str()
       << "\n## Runs\n\n| Run | success | steps (successes) | robustness | wall time "

@@ -53,9 +53,10 @@ double MeanReach(double theta, double sigma) {
 
 TEST(Exploration, CorrelatedNoiseMovesTheArm) {
   const double white = MeanReach(1.0, 0.2), ou = MeanReach(0.15, 0.2), ou3 = MeanReach(0.15, 0.3);
-  std::printf("gripper reach in an episode (mean of the largest distance from the start): "
-              "independent 0.2 rad/s %.3f m, OU theta 0.15 0.2 rad/s %.3f m, 0.3 rad/s %.3f m\n",
-              white, ou, ou3);
+  std::printf(
+      "gripper reach in an episode (mean of the largest distance from the start): "
+      "independent 0.2 rad/s %.3f m, OU theta 0.15 0.2 rad/s %.3f m, 0.3 rad/s %.3f m\n",
+      white, ou, ou3);
   RecordProperty("reach_white", std::to_string(white));
   RecordProperty("reach_ou", std::to_string(ou));
   EXPECT_GT(ou, 2 * white);
