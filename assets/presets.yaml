@@ -116,7 +116,62 @@ fast:
   # with a table penalty of 5 instead of 20 the first 100 % comes at 325k.
   # Task 2 (bonus 2, penalty 20): 90-100 % from 500k.
   arm_no_demos:
-    total_steps: 600000   # about 9 minutes on one core
+    total_steps: 600000   # 5-6 minutes on one core
     warmup_steps: 10000
     eval_every: 25000
     failure_penalty: 5
+
+# The paper's loop: 5 episodes, then 10 updates; DDPG; prioritized replay;
+# the cloning weight from 0.8 to 0.1 over 30k updates; 1M env steps.
+paper:
+  all:
+    total_steps: 1000000
+    scale_steps_with_visits: false
+    episodes_per_cycle: 5
+    updates_per_cycle: 10
+    updates_per_step: 0
+    batch_interaction: 32
+    batch_demo: 32
+    exploration_noise: 0.2
+    curriculum: true
+    eval_every: 25000
+    eval_episodes: 10
+    bc_updates: 2000
+    replay_capacity: 1000000
+    prioritized: true
+    per_alpha: 0.6
+    per_beta_start: 0.4
+    n_step: 1
+    warmup_steps: 1000
+    warmup_noise: 1
+    noise_theta: 1
+    crm: false
+    normalize_obs: false
+    actor_lr: 0.0003
+    critic_lr: 0.0003
+    gamma: 0.99
+    tau: 0.005
+    bc_lambda_start: 0.8
+    bc_lambda_end: 0.1
+    bc_decay_updates: 30000
+    critic_warmup: 1000
+    normalize_q: false
+    action_l2: 0
+    twin_critics: false
+    target_noise: 0.2
+    target_noise_clip: 0.5
+    policy_delay: 1
+    rho_max: 1
+    success_bonus: 20
+    failure_penalty: 20
+    absorbing: false
+    progress_bonus: 0
+    num_demos: 50
+    demo_speed: 0.5
+    demo_gain: 8
+    demo_lift: 0.12
+    demo_min_speed: 0
+    demo_order: fixed
+  arm:
+    demo_speed: 0.9
+    demo_min_speed: 0.3

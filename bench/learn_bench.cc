@@ -207,7 +207,8 @@ int Summary() {
     const double crm_ddpg = CrmUpdatesPerSecond(false, n, updates);
     std::printf("%-28s %10.0f   (sampling 7 automaton states, 3-step returns, task 2)\n",
                 "agrl TD3 + CRM (no demos)", crm);
-    std::printf("%-28s %10.0f   (the same replay, PyTorch's update)\n", "agrl DDPG + CRM", crm_ddpg);
+    std::printf("%-28s %10.0f   (the same replay, PyTorch's update)\n", "agrl DDPG + CRM",
+                crm_ddpg);
     if (torch > 0) {
       std::printf("%-28s %10.0f   (%s)\n", "PyTorch DDPG, same update", torch, version.c_str());
       std::printf("%-28s %10.2fx\n", "agrl DDPG / PyTorch", ddpg / torch);

@@ -85,17 +85,24 @@ void Vec(hid_t f, const char* name, const Eigen::VectorXf& v) {
          std::string("dataset ") + name);
 }
 
-void Mat(hid_t f, const char* name, const Eigen::MatrixXf& m) {
+template <typename M>
+void WriteMatrix(hid_t f, const char* name, const M& m, hid_t file_type, hid_t mem_type) {
   hsize_t dims[2] = {static_cast<hsize_t>(m.cols()),
                      static_cast<hsize_t>(m.rows())};  // row-major: one row per column
   H space{Must(H5Screate_simple(2, dims, nullptr), "a dataspace"), H5Sclose};
   H dcpl{Layout(2, dims), H5Pclose};
-  H d{Must(H5Dcreate2(f, name, H5T_IEEE_F32LE, space.id, H5P_DEFAULT, dcpl.id, H5P_DEFAULT),
+  H d{Must(H5Dcreate2(f, name, file_type, space.id, H5P_DEFAULT, dcpl.id, H5P_DEFAULT),
            std::string("dataset ") + name),
       H5Dclose};
   if (m.size() > 0)
-    Must(H5Dwrite(d.id, H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, m.data()),
+    Must(H5Dwrite(d.id, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, m.data()),
          std::string("dataset ") + name);
+}
+void Mat(hid_t f, const char* name, const Eigen::MatrixXf& m) {
+  WriteMatrix(f, name, m, H5T_IEEE_F32LE, H5T_NATIVE_FLOAT);
+}
+void MatD(hid_t f, const char* name, const Eigen::MatrixXd& m) {
+  WriteMatrix(f, name, m, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE);
 }
 void VecD(hid_t f, const char* name, const std::vector<double>& v) {
   hsize_t n = v.size();
@@ -118,17 +125,6 @@ void Ints(hid_t f, const char* name, const std::vector<T>& v, hid_t file_type, h
       H5Dclose};
   if (n > 0)
     Must(H5Dwrite(d.id, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()),
-         std::string("dataset ") + name);
-}
-void MatD(hid_t f, const char* name, const Eigen::MatrixXd& m) {
-  hsize_t dims[2] = {static_cast<hsize_t>(m.cols()), static_cast<hsize_t>(m.rows())};
-  H space{Must(H5Screate_simple(2, dims, nullptr), "a dataspace"), H5Sclose};
-  H dcpl{Layout(2, dims), H5Pclose};
-  H d{Must(H5Dcreate2(f, name, H5T_IEEE_F64LE, space.id, H5P_DEFAULT, dcpl.id, H5P_DEFAULT),
-           std::string("dataset ") + name),
-      H5Dclose};
-  if (m.size() > 0)
-    Must(H5Dwrite(d.id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, m.data()),
          std::string("dataset ") + name);
 }
 template <typename T>
@@ -188,8 +184,10 @@ void ReadVec(const std::string& path, hid_t f, const char* name, Eigen::VectorXf
   if (!v->allFinite()) Fail(path, std::string("'") + name + "' has NaN or infinite values");
 }
 
-void ReadMat(const std::string& path, hid_t f, const char* name, int rows, int cols,
-             Eigen::MatrixXf* m) {
+// rows < 0: the file's.
+template <typename M>
+void ReadMatrix(const std::string& path, hid_t f, const char* name, int rows, int cols,
+                hid_t mem_type, M* m) {
   if (H5Lexists(f, name, H5P_DEFAULT) <= 0)
     Fail(path, std::string("missing dataset '") + name + "'");
   H d{H5Dopen2(f, name, H5P_DEFAULT), H5Dclose};
@@ -198,14 +196,21 @@ void ReadMat(const std::string& path, hid_t f, const char* name, int rows, int c
   if (H5Sget_simple_extent_ndims(space.id) != 2)
     Fail(path, std::string("'") + name + "' is not 2-D");
   H5Sget_simple_extent_dims(space.id, dims, nullptr);
-  if (rows < 0) rows = static_cast<int>(dims[1]);  // the file's
+  if (rows < 0) rows = static_cast<int>(dims[1]);
   if (dims[0] != static_cast<hsize_t>(cols) || dims[1] != static_cast<hsize_t>(rows))
     Fail(path, std::string("'") + name + "' has the wrong shape");
   m->resize(rows, cols);
-  if (m->size() > 0 &&
-      H5Dread(d.id, H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, m->data()) < 0)
+  if (m->size() > 0 && H5Dread(d.id, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, m->data()) < 0)
     Fail(path, std::string("dataset '") + name +
                    "' cannot be read (a checksum mismatch: the file is corrupt)");
+}
+void ReadMat(const std::string& path, hid_t f, const char* name, int rows, int cols,
+             Eigen::MatrixXf* m) {
+  ReadMatrix(path, f, name, rows, cols, H5T_NATIVE_FLOAT, m);
+}
+void ReadMatD(const std::string& path, hid_t f, const char* name, int rows, int cols,
+              Eigen::MatrixXd* m) {
+  ReadMatrix(path, f, name, rows, cols, H5T_NATIVE_DOUBLE, m);
 }
 void ReadVecD(const std::string& path, hid_t f, const char* name, std::vector<double>* v) {
   if (H5Lexists(f, name, H5P_DEFAULT) <= 0)
@@ -240,26 +245,6 @@ void ReadInts(const std::string& path, hid_t f, const char* name, size_t expecte
     Fail(path, std::string("dataset '") + name +
                    "' cannot be read (a checksum mismatch: the file is corrupt)");
 }
-void ReadMatD(const std::string& path, hid_t f, const char* name, int rows, int cols,
-              Eigen::MatrixXd* m) {
-  if (H5Lexists(f, name, H5P_DEFAULT) <= 0)
-    Fail(path, std::string("missing dataset '") + name + "'");
-  H d{H5Dopen2(f, name, H5P_DEFAULT), H5Dclose};
-  H space{H5Dget_space(d.id), H5Sclose};
-  hsize_t dims[2] = {0, 0};
-  if (H5Sget_simple_extent_ndims(space.id) != 2)
-    Fail(path, std::string("'") + name + "' is not 2-D");
-  H5Sget_simple_extent_dims(space.id, dims, nullptr);
-  if (rows < 0) rows = static_cast<int>(dims[1]);  // the file's
-  if (dims[0] != static_cast<hsize_t>(cols) || dims[1] != static_cast<hsize_t>(rows))
-    Fail(path, std::string("'") + name + "' has the wrong shape");
-  m->resize(rows, cols);
-  if (m->size() > 0 &&
-      H5Dread(d.id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, m->data()) < 0)
-    Fail(path, std::string("dataset '") + name +
-                   "' cannot be read (a checksum mismatch: the file is corrupt)");
-}
-
 hid_t Open(const std::string& path) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   std::error_code ec;

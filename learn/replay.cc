@@ -31,6 +31,38 @@ int SumTree::Find(double mass) const {
   return std::min(k - leaves_, capacity_ - 1);
 }
 
+namespace {
+
+// One draw of sample k of n: a slot (stratified over the total priority,
+// or uniform) and its importance weight before normalisation (1 when
+// uniform); *max_w keeps the largest.
+int Draw(const SumTree& tree, bool prioritized, int size, std::mt19937_64& rng,
+         std::uniform_real_distribution<double>& u, int k, int n, double beta, double* w,
+         double* max_w) {
+  if (!prioritized) {
+    *w = 1.0;
+    return static_cast<int>(rng() % static_cast<uint64_t>(size));
+  }
+  const double total = tree.Total();
+  const double mass = (k + u(rng)) * total / n;
+  const int i = tree.Find(std::min(mass, total * (1 - 1e-12)));
+  const double p = tree.Get(i) / total;
+  *w = std::pow(size * p, -beta);
+  *max_w = std::max(*max_w, *w);
+  return i;
+}
+
+void SetPriorities(SumTree* tree, double alpha, double* max_priority, const std::vector<int>& slots,
+                   const Eigen::VectorXf& td, int offset, int n) {
+  for (int k = 0; k < n; ++k) {
+    double p = std::fabs(td[offset + k]) + 1e-3;
+    *max_priority = std::max(*max_priority, p);
+    tree->Set(slots[offset + k], std::pow(p, alpha));
+  }
+}
+
+}  // namespace
+
 void Batch::Resize(int o, int a, int n) {
   obs.resize(o, n);
   next_obs.resize(o, n);
@@ -70,19 +102,8 @@ void ReplayBuffer::Sample(std::mt19937_64& rng, int n, int offset, double beta, 
   std::uniform_real_distribution<double> u(0.0, 1.0);
   double max_w = 0;
   for (int k = 0; k < n; ++k) {
-    int i;
-    double w = 1.0;
-    if (prioritized_) {
-      // Stratified: one draw per equal slice of the total priority.
-      double total = tree_.Total();
-      double mass = (k + u(rng)) * total / n;
-      i = tree_.Find(std::min(mass, total * (1 - 1e-12)));
-      double p = tree_.Get(i) / total;
-      w = std::pow(size_ * p, -beta);
-      max_w = std::max(max_w, w);
-    } else {
-      i = static_cast<int>(rng() % static_cast<uint64_t>(size_));
-    }
+    double w;
+    const int i = Draw(tree_, prioritized_, size_, rng, u, k, n, beta, &w, &max_w);
     int c = offset + k;
     b->obs.col(c) = obs.col(i);
     b->next_obs.col(c) = next_obs.col(i);
@@ -109,12 +130,7 @@ void ReplayBuffer::Restore(int size, int head, const std::vector<double>& leaf,
 
 void ReplayBuffer::UpdatePriorities(const std::vector<int>& slots, const Eigen::VectorXf& td,
                                     int offset, int n) {
-  if (!prioritized_) return;
-  for (int k = 0; k < n; ++k) {
-    double p = std::fabs(td[offset + k]) + 1e-3;
-    max_priority_ = std::max(max_priority_, p);
-    tree_.Set(slots[offset + k], std::pow(p, alpha_));
-  }
+  if (prioritized_) SetPriorities(&tree_, alpha_, &max_priority_, slots, td, offset, n);
 }
 
 CounterfactualBuffer::CounterfactualBuffer(int capacity, const ProductModel& m, int a, int n_step,
@@ -194,18 +210,8 @@ void CounterfactualBuffer::Sample(std::mt19937_64& rng, int n, int offset, doubl
   if (picks_.size() < static_cast<size_t>(n)) picks_.resize(static_cast<size_t>(n));
   double max_w = 0;
   for (int k = 0; k < n; ++k) {
-    int i;
-    double w = 1.0;
-    if (prioritized_) {
-      double total = tree_.Total();
-      double mass = (k + u(rng)) * total / n;
-      i = tree_.Find(std::min(mass, total * (1 - 1e-12)));
-      double p = tree_.Get(i) / total;
-      w = std::pow(size_ * p, -beta);
-      max_w = std::max(max_w, w);
-    } else {
-      i = static_cast<int>(rng() % static_cast<uint64_t>(size_));
-    }
+    double w;
+    const int i = Draw(tree_, prioritized_, size_, rng, u, k, n, beta, &w, &max_w);
     const int q = own ? own_q[static_cast<size_t>(i)] : model_.active[rng() % na];
     picks_[static_cast<size_t>(k)] = {i, q, w};
     __builtin_prefetch(obs.col(i).data());
@@ -251,12 +257,7 @@ void CounterfactualBuffer::Restore(int size, int head, const std::vector<double>
 
 void CounterfactualBuffer::UpdatePriorities(const std::vector<int>& slots,
                                             const Eigen::VectorXf& td, int offset, int n) {
-  if (!prioritized_) return;
-  for (int k = 0; k < n; ++k) {
-    double p = std::fabs(td[offset + k]) + 1e-3;
-    max_priority_ = std::max(max_priority_, p);
-    tree_.Set(slots[offset + k], std::pow(p, alpha_));
-  }
+  if (prioritized_) SetPriorities(&tree_, alpha_, &max_priority_, slots, td, offset, n);
 }
 
 }  // namespace agrl::learn

@@ -800,6 +800,16 @@ void RunExperiment(const ExperimentArgs& args) {
              "expected to converge in it; `agrl experiment --preset full` gives them their "
              "whole budget.\n\n";
   }
+  {
+    bool shaped = false;
+    for (const std::string& m : methods)
+      shaped = shaped || std::string(Method(m).reward) == "shaped";
+    if (shaped)
+      rep << "The shaped-reward baseline gets everything its run's preset gives ours (exploration, "
+             "warm-up, observation normalisation, n-step returns, the table penalty, the budget) "
+             "except counterfactual experience, which needs an automaton state; each run's "
+             "`config.yaml` lists what it had.\n\n";
+  }
   rep << "## Learning curves (the paper's Figure 5)\n\n![learning "
          "curves](figures/learning_curves.png)\n\n"
       << "Robustness of the task formula over "
