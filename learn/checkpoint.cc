@@ -104,19 +104,9 @@ void Mat(hid_t f, const char* name, const Eigen::MatrixXf& m) {
 void MatD(hid_t f, const char* name, const Eigen::MatrixXd& m) {
   WriteMatrix(f, name, m, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE);
 }
-void VecD(hid_t f, const char* name, const std::vector<double>& v) {
-  hsize_t n = v.size();
-  H space{Must(H5Screate_simple(1, &n, nullptr), "a dataspace"), H5Sclose};
-  H dcpl{Layout(1, &n), H5Pclose};
-  H d{Must(H5Dcreate2(f, name, H5T_IEEE_F64LE, space.id, H5P_DEFAULT, dcpl.id, H5P_DEFAULT),
-           std::string("dataset ") + name),
-      H5Dclose};
-  if (n > 0)
-    Must(H5Dwrite(d.id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()),
-         std::string("dataset ") + name);
-}
+// A 1-D dataset of any element type.
 template <typename T>
-void Ints(hid_t f, const char* name, const std::vector<T>& v, hid_t file_type, hid_t mem_type) {
+void Values(hid_t f, const char* name, const std::vector<T>& v, hid_t file_type, hid_t mem_type) {
   hsize_t n = v.size();
   H space{Must(H5Screate_simple(1, &n, nullptr), "a dataspace"), H5Sclose};
   H dcpl{Layout(1, &n), H5Pclose};
@@ -126,6 +116,9 @@ void Ints(hid_t f, const char* name, const std::vector<T>& v, hid_t file_type, h
   if (n > 0)
     Must(H5Dwrite(d.id, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()),
          std::string("dataset ") + name);
+}
+void VecD(hid_t f, const char* name, const std::vector<double>& v) {
+  Values(f, name, v, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE);
 }
 template <typename T>
 std::string RngText(const T& rng) {
@@ -360,9 +353,9 @@ void SaveCheckpoint(const std::string& path, const Agent& a, const CheckpointMet
       Num(g.id, "crm", t->crm ? 1 : 0);
       if (t->crm) {
         MatD(g.id, "atom_rho", t->atom_rho);
-        Ints(g.id, "letters", t->letters, H5T_STD_U64LE, H5T_NATIVE_UINT64);
-        Ints(g.id, "own_q", t->own_q, H5T_STD_I32LE, H5T_NATIVE_INT32);
-        Ints(g.id, "flags", t->flags, H5T_STD_U8LE, H5T_NATIVE_UINT8);
+        Values(g.id, "letters", t->letters, H5T_STD_U64LE, H5T_NATIVE_UINT64);
+        Values(g.id, "own_q", t->own_q, H5T_STD_I32LE, H5T_NATIVE_INT32);
+        Values(g.id, "flags", t->flags, H5T_STD_U8LE, H5T_NATIVE_UINT8);
       }
     }
     Must(H5Fflush(fid, H5F_SCOPE_GLOBAL), "the file (flushing)");

@@ -31,37 +31,56 @@ int SumTree::Find(double mass) const {
   return std::min(k - leaves_, capacity_ - 1);
 }
 
-namespace {
+RingSlots::RingSlots(int capacity, bool prioritized, double alpha)
+    : capacity_(capacity),
+      prioritized_(prioritized),
+      alpha_(alpha),
+      tree_(prioritized ? capacity : 1) {}
 
-// One draw of sample k of n: a slot (stratified over the total priority,
-// or uniform) and its importance weight before normalisation (1 when
-// uniform); *max_w keeps the largest.
-int Draw(const SumTree& tree, bool prioritized, int size, std::mt19937_64& rng,
-         std::uniform_real_distribution<double>& u, int k, int n, double beta, double* w,
-         double* max_w) {
-  if (!prioritized) {
+int RingSlots::Advance() {
+  const int i = head_;
+  if (prioritized_) tree_.Set(i, std::pow(max_priority_, alpha_));  // new samples: the top priority
+  head_ = (head_ + 1) % capacity_;
+  size_ = std::min(size_ + 1, capacity_);
+  return i;
+}
+
+int RingSlots::Draw(std::mt19937_64& rng, std::uniform_real_distribution<double>& u, int k, int n,
+                    double beta, double* w, double* max_w) const {
+  AGRL_CHECK(size_ > 0, "sampling an empty buffer");
+  if (!prioritized_) {
     *w = 1.0;
-    return static_cast<int>(rng() % static_cast<uint64_t>(size));
+    return static_cast<int>(rng() % static_cast<uint64_t>(size_));
   }
-  const double total = tree.Total();
+  // Stratified: one draw per equal slice of the total priority.
+  const double total = tree_.Total();
   const double mass = (k + u(rng)) * total / n;
-  const int i = tree.Find(std::min(mass, total * (1 - 1e-12)));
-  const double p = tree.Get(i) / total;
-  *w = std::pow(size * p, -beta);
+  const int i = tree_.Find(std::min(mass, total * (1 - 1e-12)));
+  const double p = tree_.Get(i) / total;
+  *w = std::pow(size_ * p, -beta);
   *max_w = std::max(*max_w, *w);
   return i;
 }
 
-void SetPriorities(SumTree* tree, double alpha, double* max_priority, const std::vector<int>& slots,
-                   const Eigen::VectorXf& td, int offset, int n) {
+void RingSlots::UpdatePriorities(const std::vector<int>& slots, const Eigen::VectorXf& td,
+                                 int offset, int n) {
+  if (!prioritized_) return;
   for (int k = 0; k < n; ++k) {
     double p = std::fabs(td[offset + k]) + 1e-3;
-    *max_priority = std::max(*max_priority, p);
-    tree->Set(slots[offset + k], std::pow(p, alpha));
+    max_priority_ = std::max(max_priority_, p);
+    tree_.Set(slots[offset + k], std::pow(p, alpha_));
   }
 }
 
-}  // namespace
+void RingSlots::Restore(int size, int head, const std::vector<double>& leaf, double max_priority) {
+  AGRL_CHECK(size >= 0 && size <= capacity_ && head >= 0 && head < capacity_,
+             "replay restore: bad fill level");
+  size_ = size;
+  head_ = head;
+  max_priority_ = max_priority;
+  if (prioritized_)
+    for (int i = 0; i < size; ++i) tree_.Set(i, leaf[static_cast<size_t>(i)]);
+}
 
 void Batch::Resize(int o, int a, int n) {
   obs.resize(o, n);
@@ -75,35 +94,28 @@ void Batch::Resize(int o, int a, int n) {
 }
 
 ReplayBuffer::ReplayBuffer(int capacity, int o, int a, bool prioritized, double alpha)
-    : obs(o, capacity),
+    : RingSlots(capacity, prioritized, alpha),
+      obs(o, capacity),
       next_obs(o, capacity),
       actions(a, capacity),
       rewards(capacity),
-      discount(capacity),
-      capacity_(capacity),
-      prioritized_(prioritized),
-      alpha_(alpha),
-      tree_(prioritized ? capacity : 1) {}
+      discount(capacity) {}
 
 void ReplayBuffer::Add(const float* o, const float* a, float r, const float* o2, float d) {
-  int i = head_;
+  const int i = Advance();
   obs.col(i) = Eigen::Map<const Eigen::VectorXf>(o, obs.rows());
   next_obs.col(i) = Eigen::Map<const Eigen::VectorXf>(o2, obs.rows());
   actions.col(i) = Eigen::Map<const Eigen::VectorXf>(a, actions.rows());
   rewards[i] = r;
   discount[i] = d;
-  if (prioritized_) tree_.Set(i, std::pow(max_priority_, alpha_));  // new samples: the top priority
-  head_ = (head_ + 1) % capacity_;
-  size_ = std::min(size_ + 1, capacity_);
 }
 
 void ReplayBuffer::Sample(std::mt19937_64& rng, int n, int offset, double beta, Batch* b) const {
-  AGRL_CHECK(size_ > 0, "sampling an empty buffer");
   std::uniform_real_distribution<double> u(0.0, 1.0);
   double max_w = 0;
   for (int k = 0; k < n; ++k) {
     double w;
-    const int i = Draw(tree_, prioritized_, size_, rng, u, k, n, beta, &w, &max_w);
+    const int i = Draw(rng, u, k, n, beta, &w, &max_w);
     int c = offset + k;
     b->obs.col(c) = obs.col(i);
     b->next_obs.col(c) = next_obs.col(i);
@@ -113,42 +125,23 @@ void ReplayBuffer::Sample(std::mt19937_64& rng, int n, int offset, double beta, 
     b->weights[c] = static_cast<float>(w);
     b->indices[c] = i;
   }
-  if (prioritized_ && max_w > 0)
+  if (prioritized() && max_w > 0)
     for (int k = 0; k < n; ++k) b->weights[offset + k] /= static_cast<float>(max_w);
-}
-
-void ReplayBuffer::Restore(int size, int head, const std::vector<double>& leaf,
-                           double max_priority) {
-  AGRL_CHECK(size >= 0 && size <= capacity_ && head >= 0 && head < capacity_,
-             "replay restore: bad fill level");
-  size_ = size;
-  head_ = head;
-  max_priority_ = max_priority;
-  if (prioritized_)
-    for (int i = 0; i < size; ++i) tree_.Set(i, leaf[static_cast<size_t>(i)]);
-}
-
-void ReplayBuffer::UpdatePriorities(const std::vector<int>& slots, const Eigen::VectorXf& td,
-                                    int offset, int n) {
-  if (prioritized_) SetPriorities(&tree_, alpha_, &max_priority_, slots, td, offset, n);
 }
 
 CounterfactualBuffer::CounterfactualBuffer(int capacity, const ProductModel& m, int a, int n_step,
                                            float gamma, bool prioritized, double alpha)
-    : obs(m.env_obs_size, capacity),
+    : RingSlots(capacity, prioritized, alpha),
+      obs(m.env_obs_size, capacity),
       next_obs(m.env_obs_size, capacity),
       actions(a, capacity),
       atom_rho(static_cast<int>(m.automaton->atoms().size()) + 1, capacity),
       letters(static_cast<size_t>(capacity)),
       own_q(static_cast<size_t>(capacity)),
       flags(static_cast<size_t>(capacity)),
-      capacity_(capacity),
       n_step_(std::max(1, n_step)),
       gamma_(gamma),
-      model_(m),
-      prioritized_(prioritized),
-      alpha_(alpha),
-      tree_(prioritized ? capacity : 1) {
+      model_(m) {
   AGRL_CHECK(!m.active.empty(), "counterfactual experience: the automaton has no active state");
 }
 
@@ -160,7 +153,7 @@ size_t CounterfactualBuffer::BytesPerRow(int o, int a, int atoms) {
 
 void CounterfactualBuffer::Add(const float* o, const float* a, const float* o2, const StepLabel& l,
                                int q, bool episode_end) {
-  const int i = head_;
+  const int i = Advance();
   obs.col(i) = Eigen::Map<const Eigen::VectorXf>(o, obs.rows());
   next_obs.col(i) = Eigen::Map<const Eigen::VectorXf>(o2, obs.rows());
   actions.col(i) = Eigen::Map<const Eigen::VectorXf>(a, actions.rows());
@@ -169,9 +162,6 @@ void CounterfactualBuffer::Add(const float* o, const float* a, const float* o2, 
   own_q[static_cast<size_t>(i)] = q;
   flags[static_cast<size_t>(i)] =
       static_cast<uint8_t>((l.world_terminated ? 1 : 0) | (episode_end ? 2 : 0));
-  if (prioritized_) tree_.Set(i, std::pow(max_priority_, alpha_));
-  head_ = (head_ + 1) % capacity_;
-  size_ = std::min(size_ + 1, capacity_);
 }
 
 void CounterfactualBuffer::Transition(int row, int q, float* reward, float* discount, int* next_q,
@@ -191,7 +181,7 @@ void CounterfactualBuffer::Transition(int row, int q, float* reward, float* disc
       break;
     }
     if ((flags[jj] & 2) != 0 || k + 1 == n_step_) break;
-    j = (j + 1) % capacity_;
+    j = (j + 1) % capacity();
   }
   *reward = static_cast<float>(ret);
   *discount = static_cast<float>(g);
@@ -201,7 +191,6 @@ void CounterfactualBuffer::Transition(int row, int q, float* reward, float* disc
 
 void CounterfactualBuffer::Sample(std::mt19937_64& rng, int n, int offset, double beta, Batch* b,
                                   bool own) const {
-  AGRL_CHECK(size_ > 0, "sampling an empty buffer");
   std::uniform_real_distribution<double> u(0.0, 1.0);
   const int no = static_cast<int>(obs.rows()), nq = model_.automaton->num_states();
   const uint64_t na = model_.active.size();
@@ -211,7 +200,7 @@ void CounterfactualBuffer::Sample(std::mt19937_64& rng, int n, int offset, doubl
   double max_w = 0;
   for (int k = 0; k < n; ++k) {
     double w;
-    const int i = Draw(tree_, prioritized_, size_, rng, u, k, n, beta, &w, &max_w);
+    const int i = Draw(rng, u, k, n, beta, &w, &max_w);
     const int q = own ? own_q[static_cast<size_t>(i)] : model_.active[rng() % na];
     picks_[static_cast<size_t>(k)] = {i, q, w};
     __builtin_prefetch(obs.col(i).data());
@@ -240,24 +229,8 @@ void CounterfactualBuffer::Sample(std::mt19937_64& rng, int n, int offset, doubl
     b->indices[c] = i;
     b->bc_mask[c] = q == own_q[static_cast<size_t>(i)] ? 1.0f : 0.0f;
   }
-  if (prioritized_ && max_w > 0)
+  if (prioritized() && max_w > 0)
     for (int k = 0; k < n; ++k) b->weights[offset + k] /= static_cast<float>(max_w);
-}
-
-void CounterfactualBuffer::Restore(int size, int head, const std::vector<double>& leaf,
-                                   double max_priority) {
-  AGRL_CHECK(size >= 0 && size <= capacity_ && head >= 0 && head < capacity_,
-             "replay restore: bad fill level");
-  size_ = size;
-  head_ = head;
-  max_priority_ = max_priority;
-  if (prioritized_)
-    for (int i = 0; i < size; ++i) tree_.Set(i, leaf[static_cast<size_t>(i)]);
-}
-
-void CounterfactualBuffer::UpdatePriorities(const std::vector<int>& slots,
-                                            const Eigen::VectorXf& td, int offset, int n) {
-  if (prioritized_) SetPriorities(&tree_, alpha_, &max_priority_, slots, td, offset, n);
 }
 
 }  // namespace agrl::learn

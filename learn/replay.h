@@ -39,34 +39,50 @@ struct Batch {
   void Resize(int obs_size, int action_size, int n);
 };
 
-class ReplayBuffer {
+/// What both replay buffers keep besides their data: a ring's fill level
+/// and write head and, when prioritized, a sum tree over the slots'
+/// priorities (new slots at the highest priority seen).
+class RingSlots {
  public:
-  ReplayBuffer(int capacity, int obs_size, int action_size, bool prioritized, double alpha = 0.6);
-  void Add(const float* obs, const float* action, float reward, const float* next_obs,
-           float discount);
+  RingSlots(int capacity, bool prioritized, double alpha);
   int size() const { return size_; }
   int capacity() const { return capacity_; }
-  /// Writes n samples into columns [offset, offset + n) of `batch`.
-  void Sample(std::mt19937_64& rng, int n, int offset, double beta, Batch* batch) const;
+  bool prioritized() const { return prioritized_; }
+  double priority(int i) const { return tree_.Get(i); }
+  int head() const { return head_; }
+  double max_priority() const { return max_priority_; }
   /// New priorities from |TD error| of the sampled slots.
   void UpdatePriorities(const std::vector<int>& slots, const Eigen::VectorXf& td, int offset,
                         int n);
-  bool prioritized() const { return prioritized_; }
-  double priority(int i) const { return tree_.Get(i); }
-  // The stored data, for checkpoints.
-  Eigen::MatrixXf obs, next_obs, actions;
-  Eigen::VectorXf rewards, discount;
-  int head() const { return head_; }
-  double max_priority() const { return max_priority_; }
   /// Checkpoints: puts back the fill level, write head and priorities
   /// (the data columns are restored directly).
   void Restore(int size, int head, const std::vector<double>& leaf_priorities, double max_priority);
+
+ protected:
+  /// The slot to write next (given the top priority); moves the head on.
+  int Advance();
+  /// Sample k of n: a slot (stratified over the total priority, or
+  /// uniform) and its importance weight before normalisation.
+  int Draw(std::mt19937_64& rng, std::uniform_real_distribution<double>& u, int k, int n,
+           double beta, double* w, double* max_w) const;
 
  private:
   int capacity_, size_ = 0, head_ = 0;
   bool prioritized_;
   double alpha_, max_priority_ = 1.0;
   SumTree tree_;
+};
+
+class ReplayBuffer : public RingSlots {
+ public:
+  ReplayBuffer(int capacity, int obs_size, int action_size, bool prioritized, double alpha = 0.6);
+  void Add(const float* obs, const float* action, float reward, const float* next_obs,
+           float discount);
+  /// Writes n samples into columns [offset, offset + n) of `batch`.
+  void Sample(std::mt19937_64& rng, int n, int offset, double beta, Batch* batch) const;
+  // The stored data, for checkpoints.
+  Eigen::MatrixXf obs, next_obs, actions;
+  Eigen::VectorXf rewards, discount;
 };
 
 /// Counterfactual experience (after reward machines' CRM, Toro Icarte et
@@ -77,7 +93,7 @@ class ReplayBuffer {
 /// ProductReward(q, q', rho(s')). n-step returns walk the following rows of
 /// the episode with the automaton run from q. The rows do not depend on the
 /// automaton's size: its states cost nothing per step.
-class CounterfactualBuffer {
+class CounterfactualBuffer : public RingSlots {
  public:
   CounterfactualBuffer(int capacity, const ProductModel& model, int action_size, int n_step,
                        float gamma, bool prioritized, double alpha = 0.6);
@@ -86,8 +102,6 @@ class CounterfactualBuffer {
   /// `episode_end`: the last step of its episode.
   void Add(const float* obs, const float* action, const float* next_obs, const StepLabel& label,
            int q, bool episode_end);
-  int size() const { return size_; }
-  int capacity() const { return capacity_; }
   /// Writes n samples into columns [offset, offset + n) of `batch`, each a
   /// uniformly drawn (row, q); `own_q`: each row with the state it was
   /// taken in (behaviour cloning). Sets bc_mask (1 where q is the row's own).
@@ -97,10 +111,6 @@ class CounterfactualBuffer {
   /// besides the outputs).
   void Transition(int row, int q, float* reward, float* discount, int* next_q,
                   int* bootstrap_row) const;
-  void UpdatePriorities(const std::vector<int>& slots, const Eigen::VectorXf& td, int offset,
-                        int n);
-  bool prioritized() const { return prioritized_; }
-  double priority(int i) const { return tree_.Get(i); }
   /// Bytes stored per row.
   static size_t BytesPerRow(int env_obs_size, int action_size, int num_atoms);
   // The stored data, for checkpoints.
@@ -109,17 +119,11 @@ class CounterfactualBuffer {
   std::vector<uint64_t> letters;
   std::vector<int32_t> own_q;
   std::vector<uint8_t> flags;  ///< bit 0: the world terminated; bit 1: the episode's last row
-  int head() const { return head_; }
-  double max_priority() const { return max_priority_; }
-  void Restore(int size, int head, const std::vector<double>& leaf_priorities, double max_priority);
 
  private:
-  int capacity_, size_ = 0, head_ = 0, n_step_;
+  int n_step_;
   float gamma_;
   ProductModel model_;
-  bool prioritized_;
-  double alpha_, max_priority_ = 1.0;
-  SumTree tree_;
   struct Pick {
     int row, q;
     double weight;

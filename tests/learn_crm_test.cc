@@ -211,35 +211,8 @@ TEST(Counterfactual, ResumeIsBitExact) {
     c.normalize_obs = true;
     c.noise_theta = 0.2;
     c.agent.critic_warmup = 0;
-    Reach1DTwo e1, e2, e3;
-    auto m1 = MakeProductMdp(e1, a), m2 = MakeProductMdp(e2, a), m3 = MakeProductMdp(e3, a);
-    Trainer straight(*m1, phi, c, {});
-    std::vector<double> rho1, rho2;
-    straight.Run([&](const ProgressRow& r) { rho1.push_back(r.eval.robustness_mean); });
-    Trainer first(*m2, phi, c, {});
-    first.Run([&](const ProgressRow& r) { rho2.push_back(r.eval.robustness_mean); },
-              [&] { return first.env_steps() >= 1400; });
-    ASSERT_LT(first.env_steps(), c.total_steps);
-    CheckpointMeta meta;
-    meta.formula = phi.ToString();
-    meta.obs_size = m2->observation_size();
-    meta.action_size = 1;
-    TrainerSnapshot snap = first.Snapshot();
-    SaveCheckpoint(dir + "/crm.h5", first.agent(), meta, &snap);
-    Trainer second(*m3, phi, c, {});
-    TrainerSnapshot loaded;
-    CheckpointMeta got;
-    LoadCheckpoint(dir + "/crm.h5", &second.agent(), &got);
-    LoadTrainerSnapshot(dir + "/crm.h5", &loaded);
-    EXPECT_TRUE(loaded.crm);
-    second.Restore(loaded);
-    second.Run([&](const ProgressRow& r) { rho2.push_back(r.eval.robustness_mean); });
-    EXPECT_EQ(second.env_steps(), straight.env_steps());
-    EXPECT_EQ(second.agent().updates(), straight.agent().updates());
-    EXPECT_TRUE(second.agent().actor.params() == straight.agent().actor.params());
-    EXPECT_TRUE(second.agent().critic2.params() == straight.agent().critic2.params());
-    EXPECT_TRUE(second.agent().norm.mean() == straight.agent().norm.mean());
-    EXPECT_EQ(rho1, rho2);
+    test::ExpectResumeIsBitExact(
+        phi, a, c, [] { return std::make_unique<Reach1DTwo>(); }, 1400, dir + "/crm.h5");
   }
   std::filesystem::remove(dir + "/crm.h5");
 }

@@ -376,37 +376,9 @@ TEST(Trainer, ResumeIsBitExact) {
     c.warmup_steps = 300;
     c.prioritized = prioritized;
     c.n_step = 3;
-    Reach1D e1, e2, e3;
-    auto m1 = MakeProductMdp(e1, a), m2 = MakeProductMdp(e2, a), m3 = MakeProductMdp(e3, a);
-    Trainer straight(*m1, phi, c, {});
-    std::vector<double> rho1, rho2;
-    straight.Run([&](const ProgressRow& r) { rho1.push_back(r.eval.robustness_mean); });
-    Trainer first(*m2, phi, c, {});
-    first.Run([&](const ProgressRow& r) { rho2.push_back(r.eval.robustness_mean); },
-              [&] { return first.env_steps() >= 1400; });
-    ASSERT_LT(first.env_steps(), c.total_steps);
-    CheckpointMeta meta;
-    meta.formula = "F red";
-    meta.obs_size = m2->observation_size();
-    meta.action_size = 1;
-    TrainerSnapshot snap = first.Snapshot();
-    SaveCheckpoint(dir + "/resume.h5", first.agent(), meta, &snap);
-    Trainer second(*m3, phi, c, {});
-    TrainerSnapshot loaded;
-    loaded.obs.resize(m3->observation_size(), 0);
-    loaded.next_obs.resize(m3->observation_size(), 0);
-    loaded.actions.resize(1, 0);
-    CheckpointMeta got;
-    LoadCheckpoint(dir + "/resume.h5", &second.agent(), &got);
-    LoadTrainerSnapshot(dir + "/resume.h5", &loaded);
-    second.Restore(loaded);
-    second.Run([&](const ProgressRow& r) { rho2.push_back(r.eval.robustness_mean); });
-    EXPECT_EQ(second.env_steps(), straight.env_steps());
-    EXPECT_EQ(second.agent().updates(), straight.agent().updates());
-    EXPECT_TRUE(second.agent().actor.params() == straight.agent().actor.params())
-        << "prioritized " << prioritized;
-    EXPECT_TRUE(second.agent().critic2.params() == straight.agent().critic2.params());
-    EXPECT_EQ(rho1, rho2);
+    SCOPED_TRACE(prioritized ? "prioritized" : "uniform");
+    test::ExpectResumeIsBitExact(
+        phi, a, c, [] { return std::make_unique<Reach1D>(); }, 1400, dir + "/resume.h5");
   }
   // A policy-only checkpoint cannot be resumed; a missing file is an error.
   Agent ag(2, 1, AgentConfig{}, 0);

@@ -3,12 +3,16 @@
 // features.
 
 #include <cmath>
+#include <functional>
+#include <memory>
 #include <random>
 #include <string>
 #include <vector>
 
+#include "fsa/automaton.h"
 #include "fsa/formula.h"
 #include "learn/env.h"
+#include "learn/trainer.h"
 
 namespace agrl::learn::test {
 
@@ -33,6 +37,14 @@ class Reach1D : public Env {
   int t_ = 0;
   std::vector<std::string> names_ = {"dist_red"};
 };
+
+/// Trains on three fresh copies of E's product: straight through, and
+/// stopped at `stop_at` env steps, saved to the HDF5 checkpoint `path`,
+/// loaded into a third trainer and continued; expects the two to end bit
+/// for bit alike (counters, networks, evaluations, the normaliser).
+void ExpectResumeIsBitExact(const fsa::Formula& phi, const fsa::Automaton& a, const TrainConfig& c,
+                            const std::function<std::unique_ptr<Env>()>& make_env,
+                            long long stop_at, const std::string& path);
 
 /// Reach1D with a second region: green at x = -1 (dist_green = |x + 1|).
 class Reach1DTwo : public Reach1D {
