@@ -205,23 +205,12 @@ void ReadMatD(const std::string& path, hid_t f, const char* name, int rows, int 
               Eigen::MatrixXd* m) {
   ReadMatrix(path, f, name, rows, cols, H5T_NATIVE_DOUBLE, m);
 }
-void ReadVecD(const std::string& path, hid_t f, const char* name, std::vector<double>* v) {
-  if (H5Lexists(f, name, H5P_DEFAULT) <= 0)
-    Fail(path, std::string("missing dataset '") + name + "'");
-  H d{H5Dopen2(f, name, H5P_DEFAULT), H5Dclose};
-  H space{H5Dget_space(d.id), H5Sclose};
-  hsize_t got = 0;
-  H5Sget_simple_extent_dims(space.id, &got, nullptr);
-  const size_t n = got;
-  v->resize(n);
-  if (n > 0 && H5Dread(d.id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v->data()) < 0)
-    Fail(path, std::string("dataset '") + name +
-                   "' cannot be read (a checksum mismatch: the file is corrupt)");
-}
-
+// A 1-D dataset of any element type; `expected` values, or any number
+// when it is kAnyLength.
+constexpr size_t kAnyLength = static_cast<size_t>(-1);
 template <typename T>
-void ReadInts(const std::string& path, hid_t f, const char* name, size_t expected, hid_t mem_type,
-              std::vector<T>* v) {
+void ReadValues(const std::string& path, hid_t f, const char* name, size_t expected, hid_t mem_type,
+                std::vector<T>* v) {
   if (H5Lexists(f, name, H5P_DEFAULT) <= 0)
     Fail(path, std::string("missing dataset '") + name + "'");
   H d{H5Dopen2(f, name, H5P_DEFAULT), H5Dclose};
@@ -230,14 +219,19 @@ void ReadInts(const std::string& path, hid_t f, const char* name, size_t expecte
   if (H5Sget_simple_extent_ndims(space.id) != 1)
     Fail(path, std::string("'") + name + "' is not 1-D");
   H5Sget_simple_extent_dims(space.id, &got, nullptr);
-  if (got != expected)
+  if (expected != kAnyLength && got != expected)
     Fail(path, std::string("'") + name + "' has " + std::to_string(got) + " values, expected " +
                    std::to_string(expected));
-  v->resize(expected);
-  if (expected > 0 && H5Dread(d.id, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, v->data()) < 0)
+  const size_t n = got;
+  v->resize(n);
+  if (n > 0 && H5Dread(d.id, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, v->data()) < 0)
     Fail(path, std::string("dataset '") + name +
                    "' cannot be read (a checksum mismatch: the file is corrupt)");
 }
+void ReadVecD(const std::string& path, hid_t f, const char* name, std::vector<double>* v) {
+  ReadValues(path, f, name, kAnyLength, H5T_NATIVE_DOUBLE, v);
+}
+
 hid_t Open(const std::string& path) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   std::error_code ec;
@@ -460,9 +454,9 @@ void LoadTrainerSnapshot(const std::string& path, TrainerSnapshot* t) {
     Fail(path, "'priorities' does not match the replay size");
   if (t->crm) {
     ReadMatD(path, g.id, "atom_rho", -1, n, &t->atom_rho);
-    ReadInts(path, g.id, "letters", static_cast<size_t>(n), H5T_NATIVE_UINT64, &t->letters);
-    ReadInts(path, g.id, "own_q", static_cast<size_t>(n), H5T_NATIVE_INT32, &t->own_q);
-    ReadInts(path, g.id, "flags", static_cast<size_t>(n), H5T_NATIVE_UINT8, &t->flags);
+    ReadValues(path, g.id, "letters", static_cast<size_t>(n), H5T_NATIVE_UINT64, &t->letters);
+    ReadValues(path, g.id, "own_q", static_cast<size_t>(n), H5T_NATIVE_INT32, &t->own_q);
+    ReadValues(path, g.id, "flags", static_cast<size_t>(n), H5T_NATIVE_UINT8, &t->flags);
   }
 }
 

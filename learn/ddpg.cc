@@ -80,11 +80,8 @@ void ObsNorm::Apply(const float* x, float* out, int size) const {
 }
 
 void ObsNorm::ApplyColumns(Eigen::MatrixXf* m) const {
-  const int d = dims();
-  if (d == 0) return;
-  for (int c = 0; c < m->cols(); ++c)
-    for (int i = 0; i < d; ++i)
-      (*m)(i, c) = std::clamp(((*m)(i, c) - shift_[i]) * scale_[i], -5.0f, 5.0f);
+  if (dims() == 0) return;
+  for (int c = 0; c < m->cols(); ++c) Apply(m->col(c).data(), m->col(c).data(), dims());
 }
 
 void ObsNorm::Restore(double count, const Eigen::VectorXd& mean, const Eigen::VectorXd& m2) {
@@ -213,9 +210,13 @@ Losses Agent::Update(Batch& b, int num_demo, Eigen::VectorXf* td) {
 float Agent::CloneStep(const Batch& d) {
   FlushDenormals();
   const int n = static_cast<int>(d.obs.cols());
-  clone_obs_ = d.obs;
-  norm.ApplyColumns(&clone_obs_);
-  const Eigen::MatrixXf& a = actor.Forward(clone_obs_);
+  const Eigen::MatrixXf* in = &d.obs;
+  if (norm.dims() > 0) {  // the batch is const: a normalised copy
+    clone_obs_ = d.obs;
+    norm.ApplyColumns(&clone_obs_);
+    in = &clone_obs_;
+  }
+  const Eigen::MatrixXf& a = actor.Forward(*in);
   diff_.resize(a.rows(), n);
   diff_.noalias() = a - d.actions;
   const float loss = diff_.squaredNorm() / static_cast<float>(n);

@@ -53,7 +53,8 @@ class ObsNorm {
   explicit ObsNorm(int dims = 0);
   int dims() const { return static_cast<int>(mean_.size()); }
   void Update(const float* x);
-  /// out[i] = normalised x[i] for i < dims, x[i] for dims <= i < size.
+  /// out[i] = normalised x[i] for i < dims, x[i] for dims <= i < size
+  /// (out may be x).
   void Apply(const float* x, float* out, int size) const;
   /// Normalises the first dims rows of every column in place.
   void ApplyColumns(Eigen::MatrixXf* m) const;

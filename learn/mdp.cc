@@ -18,18 +18,17 @@ class Tracker {
         features_(env.feature_names().size()),
         rho_(a.atoms().size() + 1) {}
 
-  // Reads the env's current state: updates rho and returns its letter.
+  // Reads the env's current state: updates rho and the letter, returns it.
   uint64_t Read(const Env& env) {
     env.Features(features_.data());
-    uint64_t letter = 0;
-    atoms_.Evaluate(features_.data(), rho_.data(), &letter);
-    return letter;
+    letter_ = 0;
+    atoms_.Evaluate(features_.data(), rho_.data(), &letter_);
+    return letter_;
   }
   const std::vector<double>& rho() const { return rho_; }
   const std::vector<double>& features() const { return features_; }
   const fsa::Automaton& automaton() const { return a_; }
   uint64_t letter() const { return letter_; }
-  void set_letter(uint64_t l) { letter_ = l; }
 
  private:
   const fsa::Automaton& a_;
@@ -72,7 +71,6 @@ class ProductMdp final : public Mdp {
   Transition Step(const double* action) override {
     EnvStep s = env_.Step(action);
     uint64_t letter = tracker_.Read(env_);
-    tracker_.set_letter(letter);
     world_terminated_ = s.terminated;
     Transition t;
     int next = hold_ >= 0 ? hold_ : a_.Step(q_, letter);

@@ -246,7 +246,7 @@ void Trainer::Explore(int episodes) {
       }
       for (size_t k = 0; k < act_.size(); ++k) act_env_[k] = act_[k] * mdp_.action_limit();
       const int q_before = mdp_.q();
-      prev_obs_ = obs_;
+      if (crm_replay_) prev_obs_ = obs_;  // the row needs s as well as s'
       Transition tr = mdp_.Step(act_env_.data());
       ++env_steps_;
       mdp_.Observe(o.data());

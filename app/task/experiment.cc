@@ -311,12 +311,12 @@ long long RunSteps(const Preset& p, const PaperRow& m) {
   return -1;
 }
 
-// The ablations' overrides, as the --config file agrl train gets.
+// The ablations' overrides: the --config file agrl train gets (empty: none).
 fs::path MethodConfig(const fs::path& run_dir, const PaperRow& m) {
-  if (!m.crm_off) return {};
-  const fs::path path = run_dir / "method.yaml";
-  WriteFileAtomic(path.string(), "crm: false\n");
-  return path;
+  return m.crm_off ? run_dir / "method.yaml" : fs::path();
+}
+void WriteMethodConfig(const fs::path& path) {
+  if (!path.empty()) WriteFileAtomic(path.string(), "crm: false\n");
 }
 
 TaskEntry TaskOf(const std::string& t) {
@@ -367,6 +367,7 @@ pid_t StartRun(const RunSpec& r, const Preset& p) {
     args.push_back(std::to_string(RunSteps(p, m)));
   }
   const fs::path method_config = MethodConfig(r.dir, m);
+  WriteMethodConfig(method_config);
   if (!method_config.empty()) {
     args.push_back("--config");
     args.push_back(method_config.string());
@@ -482,7 +483,7 @@ void CheckRecordedRuns(const std::vector<RunSpec>& runs, const std::vector<TaskE
     q.demos = m.demos;
     q.shaped = std::string(m.reward) == "shaped";
     q.steps = RunSteps(p, m);
-    q.config = MethodConfig(r.dir, m).string();
+    q.config = MethodConfig(r.dir, m).string();  // written when the run started
     RunConfig rc = ResolveRunConfig(e.task, *e.automaton, q);
     RunIdentity id;
     id.task_path = r.task_path;
