@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "sim/jog.h"
+
 namespace agrl::sim {
 namespace {
 
@@ -32,7 +34,8 @@ double PassHeight(const World& world, const std::vector<int>& avoid, const Eigen
     double top = c.z() + (r.shape == RegionShape::kBox ? 0.5 * r.size.z() : r.radius);
     Eigen::Vector2d a = p.head<2>(), b = goal.head<2>(), x = c.head<2>();
     Eigen::Vector2d ab = b - a;
-    double t = ab.squaredNorm() > 1e-12 ? std::clamp((x - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+    double t =
+        ab.squaredNorm() > 1e-12 ? std::clamp((x - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
     if ((a + t * ab - x).norm() < reach + clearance) need = std::max(need, top + clearance);
   }
   return need;
@@ -69,24 +72,8 @@ Trajectory Demonstrate(World& world, uint64_t seed, RegionChooser& chooser,
   // Per-visit time so that three visits take about mean_duration (the last
   // ends on arrival, before its descent and dwell are over: 2.4, measured).
   const double visit_time = c.mean_duration / 2.4 * speed;
-  const RobotModel* model = world.model();
-  Eigen::MatrixXd J(3, na), Jh(3, na), JJ(6, na), Jfull;
-  std::vector<Eigen::Isometry3d> poses;
-  std::vector<double> config;
+  TipJog jog(world, c.damping, c.gain);
   std::vector<int> avoid;
-  // The hand: the tip link's parent. When a fixed joint holds the tip, the
-  // demonstrator keeps the hand `lever` metres straight above the tip.
-  int tip = -1, hand = -1;
-  double lever = 0;
-  if (model != nullptr) {
-    tip = world.tip_link();
-    Jfull.resize(3, model->num_dofs);
-    int pj = model->links[tip].parent_joint;
-    if (pj >= 0 && model->joints[pj].type == JointType::kFixed) {
-      hand = model->joints[pj].parent;
-      lever = (model->joints[pj].origin * world.tip_offset()).norm();
-    }
-  }
   Eigen::Vector3d noise = Eigen::Vector3d::Zero();
   std::normal_distribution<double> gauss(0, 1);
 
@@ -118,7 +105,10 @@ Trajectory Demonstrate(World& world, uint64_t seed, RegionChooser& chooser,
       if (pass > 0) {  // straight up first, then over what is in the way
         Eigen::Vector3d up = p;
         up.z() = lift;
-        plan = {{p, up, 0.25 * travel}, {up, above, 0.45 * travel}, {above, goal, 0.3 * travel}, {goal, goal, c.dwell}};
+        plan = {{p, up, 0.25 * travel},
+                {up, above, 0.45 * travel},
+                {above, goal, 0.3 * travel},
+                {goal, goal, c.dwell}};
       }
       t_plan = 0;
       plan_length = 0;
@@ -139,14 +129,16 @@ Trajectory Demonstrate(World& world, uint64_t seed, RegionChooser& chooser,
     }
     t_plan = std::min(t_plan + dt, plan_length);
     // Smooth noise: an Ornstein-Uhlenbeck velocity perturbation.
-    for (int k = 0; k < 3; ++k) noise[k] += -noise[k] * dt * 2.0 + c.noise * std::sqrt(dt) * 2.0 * gauss(rng);
+    for (int k = 0; k < 3; ++k)
+      noise[k] += -noise[k] * dt * 2.0 + c.noise * std::sqrt(dt) * 2.0 * gauss(rng);
     Eigen::Vector3d v;
     if (c.feedback) {
       // Aim at the hover point, lifted by up to travel_height while far from
       // it horizontally; saturate the speed.
       Eigen::Vector3d p = world.gripper(), goal = Goal(world, current, c);
       double horizontal = (goal - p).head<2>().norm();
-      Eigen::Vector3d aim = goal + Eigen::Vector3d(0, 0, std::min(c.travel_height, 0.5 * horizontal));
+      Eigen::Vector3d aim =
+          goal + Eigen::Vector3d(0, 0, std::min(c.travel_height, 0.5 * horizontal));
       chooser.Avoid(&avoid);
       if (!avoid.empty()) {
         // Over what is in the way: aim above it, and climb before moving on
@@ -169,48 +161,7 @@ Trajectory Demonstrate(World& world, uint64_t seed, RegionChooser& chooser,
       v = ref_v + c.gain * (ref - world.gripper()) + noise;
     }
 
-    if (model == nullptr) {
-      for (int k = 0; k < na; ++k) act[k] = v[k];
-    } else {
-      // Damped least squares on the actuated joints' columns of [tip; its
-      // hand]: move the tip by v and keep the hand above it (the gripper
-      // pointing down) when the tip hangs from the hand by a fixed joint;
-      // the tip alone otherwise.
-      world.Configuration(&config);
-      const std::vector<int>& dofs = world.actuated_dofs();
-      ForwardKinematics(*model, config.data(), world.base(), &poses);
-      Eigen::Vector3d ptip = world.tip_offset().isZero(0) ? poses[tip].translation()
-                                                          : Eigen::Vector3d(poses[tip] * world.tip_offset());
-      PointJacobian(*model, poses, tip, ptip, Jfull);
-      for (int k = 0; k < na; ++k) J.col(k) = Jfull.col(dofs[static_cast<size_t>(k)]);
-      Eigen::VectorXd qd;
-      const Eigen::Map<const Eigen::VectorXd> home(world.home().data(), na);
-      Eigen::VectorXd q(na);
-      for (int k = 0; k < na; ++k) q[k] = config[static_cast<size_t>(dofs[static_cast<size_t>(k)])];
-      if (lever > 0) {
-        Eigen::Vector3d phand = poses[hand].translation();
-        PointJacobian(*model, poses, hand, phand, Jfull);
-        for (int k = 0; k < na; ++k) Jh.col(k) = Jfull.col(dofs[static_cast<size_t>(k)]);
-        Eigen::Vector3d up_err = (ptip + Eigen::Vector3d(0, 0, lever)) - phand;
-        Eigen::VectorXd e(6);
-        e.head<3>() = v;
-        e.tail<3>() = v + c.gain * up_err;
-        JJ << J, Jh;
-        Eigen::MatrixXd G = JJ * JJ.transpose() + c.damping * c.damping * Eigen::MatrixXd::Identity(6, 6);
-        qd = JJ.transpose() * G.ldlt().solve(e);
-        // Null space: drift towards the home posture, away from the limits.
-        Eigen::MatrixXd N = Eigen::MatrixXd::Identity(na, na) - JJ.transpose() * G.ldlt().solve(JJ);
-        qd += N.lazyProduct(0.5 * (home - q));  // coefficient by coefficient: the rounding the paper's runs had
-      } else {
-        Eigen::MatrixXd G = J * J.transpose() + c.damping * c.damping * Eigen::MatrixXd::Identity(3, 3);
-        qd = J.transpose() * G.ldlt().solve(v);
-        Eigen::MatrixXd N = Eigen::MatrixXd::Identity(na, na) - J.transpose() * G.ldlt().solve(J);
-        qd += N * (0.5 * (home - q));
-      }
-      for (int k = 0; k < na; ++k) act[k] = qd[k];
-    }
-    double lim = world.action_limit();
-    for (int k = 0; k < na; ++k) act[k] = std::clamp(act[k], -lim, lim);
+    jog.Action(world, v, act.data());
     A.push_back(act);
     StepResult r = world.Step(act.data());
     record_state();

@@ -15,6 +15,8 @@ add_library(agrl_task
   run_config.cc
   scene_file.cc
   task.cc
+  teleop.cc
+  terminal_view.cc
   worlds.cc
 )
 add_library(agrl::task ALIAS agrl_task)

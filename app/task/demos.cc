@@ -123,15 +123,7 @@ void RunImport(const std::string& csv, const std::string& task_path, const std::
     for (const auto& e : rows.names()) got += (got.empty() ? "" : ",") + e;
     throw InputError(csv + ":1: error: header is '" + got + "', expected '" + want + "'");
   }
-  sim::DemoFile file;
-  file.env = env;
-  file.formula = task.formula().ToString();
-  file.predicates = PredicatesJson(*task.predicates);
-  file.env_args = "{\"env_name\": \"agrl-" + env + "\", \"type\": 4, \"env_kwargs\": {\"scene\": " +
-                  fsa::JsonString(SceneYaml(world->scene())) + "}}";
-  file.obs_keys = ObsKeys(*world);
-  file.scene = SceneYaml(world->scene());
-  file.feature_names = world->feature_names();
+  sim::DemoFile file = NewDemoFile(task, *world);
   const int no = world->observation_size(), nf = static_cast<int>(world->feature_names().size());
   std::vector<double> obs(no), feat(nf);
   for (int start = 0; start < rows.num_steps();) {

@@ -236,9 +236,7 @@ int ProgressSteps(const fsa::Automaton& a) {
   return budget < 0 ? n : best;
 }
 
-sim::DemoFile GenerateDemos(const Task& task, sim::World& world, const fsa::Automaton& a,
-                            const DemoGeneration& g, int* dropped) {
-  AutomatonChooser chooser(a, world.scene(), world.feature_names(), g.order);
+sim::DemoFile NewDemoFile(const Task& task, const sim::World& world) {
   sim::DemoFile file;
   file.env = world.name();
   file.formula = task.formula().ToString();
@@ -251,6 +249,13 @@ sim::DemoFile GenerateDemos(const Task& task, sim::World& world, const fsa::Auto
                   ", \"scene\": " + fsa::JsonString(file.scene) + "}}";
   file.obs_keys = ObsKeys(world);
   file.feature_names = world.feature_names();
+  return file;
+}
+
+sim::DemoFile GenerateDemos(const Task& task, sim::World& world, const fsa::Automaton& a,
+                            const DemoGeneration& g, int* dropped) {
+  AutomatonChooser chooser(a, world.scene(), world.feature_names(), g.order);
+  sim::DemoFile file = NewDemoFile(task, world);
   int failed = 0, attempt = 0;
   for (; static_cast<int>(file.demos.size()) < g.n && attempt < g.max_attempts; ++attempt) {
     if (g.stop && g.stop())

@@ -135,6 +135,11 @@ struct DemoGeneration {
   std::function<bool()> stop;
 };
 
+/// A demonstration file of the task in `world` with no demonstrations yet:
+/// env, formula, predicates, the resolved scene (the robot file's hash
+/// included), robomimic's env_args, obs keys and features.
+sim::DemoFile NewDemoFile(const Task& task, const sim::World& world);
+
 /// Scripted demonstrations of the task in `world` (whose horizon does not
 /// stop them), each checked against the formula and annotated with the
 /// automaton's run; a file ready to write, with the resolved scene.

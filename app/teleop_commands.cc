@@ -1,0 +1,41 @@
+// agrl teleop: its options; the work is agrl::task's (app/task/teleop.h).
+
+#include <CLI/CLI.hpp>
+#include <memory>
+
+#include "app/cli_checks.h"
+#include "app/commands.h"
+#include "app/task/teleop.h"
+
+namespace agrl::app {
+
+void RegisterTeleopCommands(CLI::App* app) {
+  auto t = std::make_shared<TeleopArgs>();
+  CLI::App* cmd = app->add_subcommand(
+      "teleop",
+      "Record demonstrations by driving the gripper from the keyboard, live in the terminal");
+  cmd->add_option("--task", t->task, "task file")->required();
+  cmd->add_option("--env", t->env, "arm or point (default: the task's)")
+      ->check(CLI::IsMember({"arm", "point"}));
+  cmd->add_option("--out", t->out, "demo file (.h5), written after every kept demonstration")
+      ->required();
+  cmd->add_flag("--append", t->append, "add to an existing demo file of the same task and scene");
+  cmd->add_option("--keys", t->keys,
+                  "replay a key log (STEP KEY per line) without a terminal; the log's seed, "
+                  "max steps and jog speed are used");
+  cmd->add_option("--seed", t->seed, "seed of the first scene (scene k: seed + k)")->check(Seed());
+  cmd->add_option("--max-steps", t->max_steps, "control steps per demonstration (600: 30 s)")
+      ->check(Count(1));
+  cmd->add_option("--jog", t->jog, "starting jog speed, m/s (+/- change it)")
+      ->check(CLI::Range(0.02, 1.0));
+  cmd->add_option("--speed", t->speed, "time factor: 0.5 is slow motion")
+      ->check(CLI::Range(0.05, 4.0));
+  auto* view =
+      cmd->add_option("--view", t->view, "auto, kitty, sixel, iterm, symbols, symbols-256 or none");
+  cmd->callback([t, view] {
+    t->view_given = view->count() > 0;
+    RunTeleop(*t);
+  });
+}
+
+}  // namespace agrl::app
