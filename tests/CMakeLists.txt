@@ -1,4 +1,4 @@
-add_library(agrl_test_support STATIC support/brute_force.cc support/run.cc)
+add_library(agrl_test_support STATIC support/brute_force.cc support/run.cc support/pty.cc)
 target_include_directories(agrl_test_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(agrl_test_support PUBLIC agrl::fsa)
 agrl_target_warnings(agrl_test_support)
@@ -138,3 +138,17 @@ add_test(NAME app.input_fuzz_driver
 set_tests_properties(fsa.parse_fuzz_driver architecture.include_rule
                      architecture.include_rule_catches_violations app.input_fuzz_driver
                      PROPERTIES LABELS fast)
+
+# A stand-in for a person at agrl teleop: writes key logs (examples/teleop/).
+add_executable(teleop_person app/teleop_person.cc)
+target_link_libraries(teleop_person PRIVATE agrl_app_lib)
+agrl_target_warnings(teleop_person)
+
+agrl_add_test(terminal_test
+  SOURCES media/terminal_test.cc
+  LIBS agrl_test_support agrl::media)
+
+agrl_add_test(teleop_test
+  SOURCES app/teleop_test.cc
+  LIBS agrl_test_support agrl::sim)
+add_dependencies(teleop_test agrl)
