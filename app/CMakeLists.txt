@@ -10,7 +10,7 @@ add_library(agrl_app_lib
   sim_commands.cc
   train_commands.cc
   experiment_commands.cc
-  teleop_commands.cc
+  interactive_commands.cc
 )
 target_include_directories(agrl_app_lib PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(agrl_app_lib PUBLIC agrl::task agrl::fsa agrl::sim agrl::media agrl::learn PRIVATE yaml-cpp)

@@ -20,8 +20,8 @@ void RegisterMediaCommands(CLI::App* app);
 /// `agrl train`, `agrl eval`.
 void RegisterLearnCommands(CLI::App* app);
 
-/// `agrl teleop`.
-void RegisterTeleopCommands(CLI::App* app);
+/// `agrl teleop`, `agrl watch`.
+void RegisterInteractiveCommands(CLI::App* app);
 
 /// `agrl experiment`, `agrl plot`.
 void RegisterExperimentCommands(CLI::App* app);

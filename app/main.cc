@@ -16,7 +16,7 @@ int main(int argc, char** argv) {
   agrl::app::RegisterSimCommands(&app);
   agrl::app::RegisterMediaCommands(&app);
   agrl::app::RegisterLearnCommands(&app);
-  agrl::app::RegisterTeleopCommands(&app);
+  agrl::app::RegisterInteractiveCommands(&app);
   agrl::app::RegisterExperimentCommands(&app);
   try {
     app.parse(argc, argv);

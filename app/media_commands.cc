@@ -7,6 +7,7 @@
 #include "app/cli_checks.h"
 #include "app/commands.h"
 #include "app/media_support.h"
+#include "app/task/io.h"
 
 namespace agrl::app {
 
@@ -18,7 +19,7 @@ void AddRecorderFlags(CLI::App* cmd, RecorderFlags* flags) {
 
 void RegisterMediaCommands(CLI::App* app) {
   struct ReplayArgs {
-    std::string file, out;
+    std::string file, out, view;
     int demo = 0;
     bool all = false;
     RecorderFlags flags;
@@ -28,9 +29,20 @@ void RegisterMediaCommands(CLI::App* app) {
   replay->add_option("demos", r->file, "demo file (.h5)")->required();
   auto* demo_opt = replay->add_option("--demo", r->demo, "which demonstration (0-based)");
   replay->add_flag("--all", r->all, "every demonstration, one after another")->excludes(demo_opt);
-  replay->add_option("--out", r->out, "output .mp4")->required();
+  auto* out = replay->add_option("--out", r->out, "output .mp4");
+  replay
+      ->add_option("--view", r->view,
+                   "play in the terminal instead: terminal (detected), kitty, sixel, iterm, "
+                   "symbols or symbols-256")
+      ->excludes(out);
   AddRecorderFlags(replay, &r->flags);
-  replay->callback([r] { RunReplay(r->file, r->demo, r->all, r->out, r->flags); });
+  replay->callback([r] {
+    if (!r->view.empty())
+      return RunReplayTerminal(r->file, r->demo, r->view == "terminal" ? "auto" : r->view);
+    if (r->out.empty())
+      throw InputError("error: replay: --out FILE.mp4 or --view terminal is required");
+    RunReplay(r->file, r->demo, r->all, r->out, r->flags);
+  });
 
   auto f = std::make_shared<ReplayArgs>();
   CLI::App* strip = app->add_subcommand(

@@ -63,6 +63,9 @@ void RegisterLearnCommands(CLI::App* app) {
   ev->add_option("--video-episode", e->video_episode, "the episode --video records")
       ->check(Count(0));
   ev->add_flag("--json", e->json, "print JSON");
+  ev->add_option("--view", e->view,
+                 "watch the episodes live in the terminal: terminal (detected), kitty, sixel, "
+                 "iterm, symbols or symbols-256");
   ev->callback([e] { RunEval(*e); });
 }
 

@@ -30,12 +30,12 @@ void ParseSize(const std::string& text, int* width, int* height);
 /// What the overlay shows for one step.
 struct StepInfo {
   int step = 0;
-  int q = 0;                  ///< automaton state after reading this state
-  int from = -1, to = -1;     ///< the edge just taken (from == to for a self-loop; -1 none)
-  double reward = 0;          ///< r = rho(s, D_q_prev): the FSA reward
-  double robustness = 0;      ///< rho(phi, 0, t): robustness so far
+  int q = 0;                     ///< automaton state after reading this state
+  int from = -1, to = -1;        ///< the edge just taken (from == to for a self-loop; -1 none)
+  double reward = 0;             ///< r = rho(s, D_q_prev): the FSA reward
+  double robustness = 0;         ///< rho(phi, 0, t): robustness so far
   std::vector<double> atom_rho;  ///< each atom's robustness at this state
-  std::string caption;        ///< e.g. "demo 3 of 50"
+  std::string caption;           ///< e.g. "demo 3 of 50"
 };
 
 struct RecorderOptions {
@@ -51,7 +51,8 @@ struct RecorderOptions {
 class Recorder {
  public:
   /// MediaError for a bad camera or size; render::RenderError without a context.
-  Recorder(const sim::World& world, const fsa::Automaton& automaton, const RecorderOptions& options);
+  Recorder(const sim::World& world, const fsa::Automaton& automaton,
+           const RecorderOptions& options);
   ~Recorder();
 
   /// Starts a video; fails before any rendering when `path` cannot be written.
@@ -88,6 +89,9 @@ render::Image AutomatonImage(const fsa::Automaton& a, int width, int height, int
 void WritePng(const std::string& path, const render::Image& image);
 /// Reads a PNG (tests); empty image when it cannot.
 render::Image ReadPng(const std::string& path);
+
+/// The last frame of a video (RGB); an empty image when it cannot be read.
+render::Image LastVideoFrame(const std::string& path);
 
 /// Moves the moov atom of an MP4 before its mdat so browsers can stream it;
 /// rewrites the chunk offsets. No-op when it is already first.

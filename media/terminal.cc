@@ -290,9 +290,7 @@ void OnResize(int) { g_resized = true; }
 
 Terminal::Terminal() {
   if (!isatty(STDIN_FILENO) || !isatty(STDOUT_FILENO))
-    throw MediaError(
-        "the terminal view needs a terminal on stdin and stdout (use --view none, or --keys FILE "
-        "to replay a key log without one)");
+    throw MediaError("the terminal view needs a terminal on stdin and stdout");
   if (tcgetattr(STDIN_FILENO, &g_saved) != 0)
     throw MediaError(std::string("cannot read the terminal's settings: ") + std::strerror(errno));
   InstallInterruptHandler();  // SIGINT, SIGTERM, SIGHUP: the loops stop, the destructor restores
@@ -400,7 +398,7 @@ std::string Sparkline(const std::vector<double>& values, int width) {
       out += " ";
       continue;
     }
-    int k = hi > lo ? static_cast<int>(std::lround((values[i] - lo) / (hi - lo) * 7.0)) : 3;
+    int k = hi > lo ? static_cast<int>(std::lround((values[i] - lo) / (hi - lo) * 7.0)) : 0;
     out += kBars[std::clamp(k, 0, 7)];
   }
   return out;

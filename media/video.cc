@@ -8,6 +8,7 @@
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
 #include <sstream>
 #include <vector>
 
@@ -96,6 +97,23 @@ void InstallInterruptHandler() {
 }
 
 bool Interrupted() { return g_interrupted.load(); }
+
+render::Image LastVideoFrame(const std::string& path) {
+  render::Image out;
+  cv::VideoCapture cap(path, cv::CAP_FFMPEG);
+  if (!cap.isOpened()) return out;
+  const double n = cap.get(cv::CAP_PROP_FRAME_COUNT);
+  if (n > 1) cap.set(cv::CAP_PROP_POS_FRAMES, n - 1);
+  cv::Mat frame, last;
+  while (cap.read(frame)) last = frame.clone();  // from the seek point to the end
+  if (last.empty() || last.type() != CV_8UC3) return out;
+  out.width = last.cols;
+  out.height = last.rows;
+  out.rgb.resize(static_cast<size_t>(out.width) * out.height * 3);
+  cv::Mat rgb(out.height, out.width, CV_8UC3, out.rgb.data());
+  cv::cvtColor(last, rgb, cv::COLOR_BGR2RGB);
+  return out;
+}
 
 void FastStart(const std::string& path) {
   std::ifstream in(path, std::ios::binary);

@@ -43,7 +43,8 @@ WorldScene::WorldScene(render::Renderer* renderer, const sim::World& world) {
   // The table (top at z = 0, as in sim), its legs and the floor.
   const sim::TableSpec& t = world.scene().table;
   int top = renderer->AddMesh(ToRender(sim::MakeBox({t.size.x(), t.size.y(), 0.04})));
-  fixed_.push_back(Part{top, -1, Eigen::Isometry3d(Eigen::Translation3d(t.center.x(), t.center.y(), -0.02)),
+  fixed_.push_back(Part{top, -1,
+                        Eigen::Isometry3d(Eigen::Translation3d(t.center.x(), t.center.y(), -0.02)),
                         Mat(0.50f, 0.36f, 0.23f, 0.06f, 12)});
   int leg = renderer->AddMesh(ToRender(sim::MakeBox({0.05, 0.05, 0.71})));
   const double lx = t.size.x() / 2 - 0.05, ly = t.size.y() / 2 - 0.05;
@@ -52,21 +53,35 @@ WorldScene::WorldScene(render::Renderer* renderer, const sim::World& world) {
       fixed_.push_back(Part{leg, -1, Eigen::Isometry3d(Eigen::Translation3d(x, y, -0.395)),
                             Mat(0.25f, 0.2f, 0.16f)});
   int floor = renderer->AddMesh(ToRender(sim::MakeBox({8, 8, 0.02})));
-  fixed_.push_back(Part{floor, -1, Eigen::Isometry3d(Eigen::Translation3d(t.center.x() - 0.25, t.center.y() - 0.1, -0.76)),
-                        Mat(0.55f, 0.56f, 0.58f, 0.02f, 8)});
+  fixed_.push_back(
+      Part{floor, -1,
+           Eigen::Isometry3d(Eigen::Translation3d(t.center.x() - 0.25, t.center.y() - 0.1, -0.76)),
+           Mat(0.55f, 0.56f, 0.58f, 0.02f, 8)});
   // The regions: a disk lies flat on the table; a target sphere or box is
   // drawn as an outline (the gripper enters it and stays visible); an
   // obstacle is solid, with a dark frame along its edges.
   int disk_mesh = -1, sphere_mesh = -1, cube_mesh = -1;
-  auto disk = [&] { return disk_mesh >= 0 ? disk_mesh : disk_mesh = renderer->AddMesh(ToRender(sim::MakeCylinder(1.0, 1.0, 64))); };
-  auto sphere = [&] { return sphere_mesh >= 0 ? sphere_mesh : sphere_mesh = renderer->AddMesh(ToRender(sim::MakeSphere(1.0, 24, 48))); };
-  auto cube = [&] { return cube_mesh >= 0 ? cube_mesh : cube_mesh = renderer->AddMesh(ToRender(sim::MakeBox({1, 1, 1}))); };
+  auto disk = [&] {
+    return disk_mesh >= 0
+               ? disk_mesh
+               : disk_mesh = renderer->AddMesh(ToRender(sim::MakeCylinder(1.0, 1.0, 64)));
+  };
+  auto sphere = [&] {
+    return sphere_mesh >= 0
+               ? sphere_mesh
+               : sphere_mesh = renderer->AddMesh(ToRender(sim::MakeSphere(1.0, 24, 48)));
+  };
+  auto cube = [&] {
+    return cube_mesh >= 0 ? cube_mesh
+                          : cube_mesh = renderer->AddMesh(ToRender(sim::MakeBox({1, 1, 1})));
+  };
   const std::vector<sim::RegionSpec>& rs = world.scene().regions;
   for (size_t i = 0; i < rs.size(); ++i) {
     const sim::RegionSpec& r = rs[i];
     const int ri = static_cast<int>(i);
     const render::Material m = Mat(r.color.x(), r.color.y(), r.color.z(), 0.1f, 16);
-    const render::Material frame = Mat(r.color.x() * 0.25f, r.color.y() * 0.25f, r.color.z() * 0.25f, 0.1f, 16);
+    const render::Material frame =
+        Mat(r.color.x() * 0.25f, r.color.y() * 0.25f, r.color.z() * 0.25f, 0.1f, 16);
     const float bar = 0.006f;
     auto box_edges = [&](const Eigen::Vector3d& size, const render::Material& mat) {
       for (int axis = 0; axis < 3; ++axis)
@@ -78,23 +93,29 @@ WorldScene::WorldScene(render::Renderer* renderer, const sim::World& world) {
             at[v] = b * size[v] / 2;
             Eigen::Vector3f sc = Eigen::Vector3f::Constant(bar);
             sc[axis] = static_cast<float>(size[axis]) + bar;
-            regions_.push_back(RegionPart{cube(), ri, Eigen::Isometry3d(Eigen::Translation3d(at)), sc, mat, false});
+            regions_.push_back(RegionPart{cube(), ri, Eigen::Isometry3d(Eigen::Translation3d(at)),
+                                          sc, mat, false});
           }
     };
     switch (r.shape) {
       case sim::RegionShape::kDisk:
-        regions_.push_back(RegionPart{disk(), ri, Eigen::Isometry3d(Eigen::Translation3d(0, 0, 0.002)),
-                                      Eigen::Vector3f(static_cast<float>(r.radius), static_cast<float>(r.radius), 0.004f),
-                                      r.role == sim::RegionRole::kObstacle ? frame : m, false});
-        if (r.role == sim::RegionRole::kObstacle)  // a dark disk with the colour inside: a warning ring
-          regions_.push_back(RegionPart{disk(), ri, Eigen::Isometry3d(Eigen::Translation3d(0, 0, 0.003)),
-                                        Eigen::Vector3f(static_cast<float>(0.7 * r.radius), static_cast<float>(0.7 * r.radius), 0.004f),
+        regions_.push_back(RegionPart{
+            disk(), ri, Eigen::Isometry3d(Eigen::Translation3d(0, 0, 0.002)),
+            Eigen::Vector3f(static_cast<float>(r.radius), static_cast<float>(r.radius), 0.004f),
+            r.role == sim::RegionRole::kObstacle ? frame : m, false});
+        if (r.role ==
+            sim::RegionRole::kObstacle)  // a dark disk with the colour inside: a warning ring
+          regions_.push_back(RegionPart{disk(), ri,
+                                        Eigen::Isometry3d(Eigen::Translation3d(0, 0, 0.003)),
+                                        Eigen::Vector3f(static_cast<float>(0.7 * r.radius),
+                                                        static_cast<float>(0.7 * r.radius), 0.004f),
                                         m, false});
         break;
       case sim::RegionShape::kSphere:
         if (r.role == sim::RegionRole::kObstacle) {
           regions_.push_back(RegionPart{sphere(), ri, Eigen::Isometry3d::Identity(),
-                                        Eigen::Vector3f::Constant(static_cast<float>(r.radius)), m, true});
+                                        Eigen::Vector3f::Constant(static_cast<float>(r.radius)), m,
+                                        true});
         } else {
           // Three great circles of small beads, and a small core.
           for (int axis = 0; axis < 3; ++axis)
@@ -103,16 +124,19 @@ WorldScene::WorldScene(render::Renderer* renderer, const sim::World& world) {
               Eigen::Vector3d at = Eigen::Vector3d::Zero();
               at[(axis + 1) % 3] = r.radius * std::cos(a);
               at[(axis + 2) % 3] = r.radius * std::sin(a);
-              regions_.push_back(RegionPart{sphere(), ri, Eigen::Isometry3d(Eigen::Translation3d(at)),
+              regions_.push_back(RegionPart{sphere(), ri,
+                                            Eigen::Isometry3d(Eigen::Translation3d(at)),
                                             Eigen::Vector3f::Constant(bar), m, false});
             }
-          regions_.push_back(RegionPart{sphere(), ri, Eigen::Isometry3d::Identity(),
-                                        Eigen::Vector3f::Constant(static_cast<float>(0.15 * r.radius)), m, false});
+          regions_.push_back(
+              RegionPart{sphere(), ri, Eigen::Isometry3d::Identity(),
+                         Eigen::Vector3f::Constant(static_cast<float>(0.15 * r.radius)), m, false});
         }
         break;
       case sim::RegionShape::kBox:
         if (r.role == sim::RegionRole::kObstacle) {
-          regions_.push_back(RegionPart{cube(), ri, Eigen::Isometry3d::Identity(), r.size.cast<float>(), m, true});
+          regions_.push_back(
+              RegionPart{cube(), ri, Eigen::Isometry3d::Identity(), r.size.cast<float>(), m, true});
           box_edges(r.size + Eigen::Vector3d::Constant(0.004), frame);
         } else {
           box_edges(r.size, m);
@@ -144,7 +168,8 @@ void WorldScene::Fill(const sim::SceneState& s, render::Scene* scene) const {
   for (const RegionPart& p : regions_) {
     render::Instance in;
     in.mesh = p.mesh;
-    in.pose = (Eigen::Translation3d(s.regions[static_cast<size_t>(p.region)]) * p.local).cast<float>();
+    in.pose =
+        (Eigen::Translation3d(s.regions[static_cast<size_t>(p.region)]) * p.local).cast<float>();
     in.scale = p.scale;
     in.material = p.material;
     in.casts_shadow = p.casts_shadow;

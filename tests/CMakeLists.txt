@@ -152,3 +152,8 @@ agrl_add_test(teleop_test
   SOURCES app/teleop_test.cc
   LIBS agrl_test_support agrl::sim)
 add_dependencies(teleop_test agrl)
+
+agrl_add_test(watch_test
+  SOURCES app/watch_test.cc
+  LIBS agrl_test_support)
+add_dependencies(watch_test agrl)

@@ -17,6 +17,7 @@ add_library(agrl_task
   task.cc
   teleop.cc
   terminal_view.cc
+  watch.cc
   worlds.cc
 )
 add_library(agrl::task ALIAS agrl_task)

@@ -33,6 +33,13 @@ std::vector<media::StepInfo> AnnotateEpisode(const fsa::Automaton& a, fsa::Formu
   return out;
 }
 
+Eigen::MatrixXd RowsMatrix(const std::vector<std::vector<double>>& rows, int cols) {
+  Eigen::MatrixXd m(static_cast<int>(rows.size()), cols);
+  for (size_t i = 0; i < rows.size(); ++i)
+    for (int k = 0; k < cols; ++k) m(static_cast<int>(i), k) = rows[i][static_cast<size_t>(k)];
+  return m;
+}
+
 void WriteAutomatonPng(const fsa::Automaton& a, const std::string& path) {
   CheckWritable(path);
   try {

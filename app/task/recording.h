@@ -18,6 +18,9 @@ std::vector<media::StepInfo> AnnotateEpisode(const fsa::Automaton& a, fsa::Formu
                                              const std::vector<std::string>& names,
                                              const Eigen::MatrixXd& features);
 
+/// Rows of equal length as a matrix (features or states per step).
+Eigen::MatrixXd RowsMatrix(const std::vector<std::vector<double>>& rows, int cols);
+
 /// The automaton picture (`agrl fsa --png`, a run's automaton.png).
 void WriteAutomatonPng(const fsa::Automaton& a, const std::string& path);
 
@@ -33,6 +36,10 @@ struct RecorderFlags {
 /// `agrl replay`: demonstrations (one, or all) as an annotated video.
 void RunReplay(const std::string& path, int demo, bool all, const std::string& out,
                const RecorderFlags& flags);
+
+/// `agrl replay --view`: demonstrations played in the terminal at their
+/// recorded rate, from `demo` on, with pause, step and seek keys.
+void RunReplayTerminal(const std::string& path, int demo, const std::string& view);
 
 /// `agrl filmstrip`: the frames where a demonstration's automaton changes state.
 void RunFilmstrip(const std::string& path, int demo, const std::string& out,

@@ -61,12 +61,7 @@ std::string Fixed(double v, int digits) {
 }
 
 Eigen::MatrixXd ToMatrix(const std::vector<std::vector<double>>& rows) {
-  Eigen::MatrixXd m(static_cast<int>(rows.size()),
-                    rows.empty() ? 0 : static_cast<int>(rows[0].size()));
-  for (size_t i = 0; i < rows.size(); ++i)
-    for (size_t j = 0; j < rows[i].size(); ++j)
-      m(static_cast<int>(i), static_cast<int>(j)) = rows[i][j];
-  return m;
+  return RowsMatrix(rows, rows.empty() ? 0 : static_cast<int>(rows[0].size()));
 }
 
 }  // namespace
@@ -410,7 +405,9 @@ void RunTeleop(const TeleopArgs& a) {
       if (screen) screen->Draw(session.world(), session.Info(), StatusLines(session));
     }
   } else {
-    media::Terminal terminal;
+    std::unique_ptr<media::Terminal> term =
+        OpenTerminal("teleop", "--keys FILE replays a key log without one");
+    media::Terminal& terminal = *term;
     TerminalView screen(view, &terminal, *tw.world, automaton);
     const double period = tw.world->control_period() / std::max(a.speed, 1e-3);
     using Clock = std::chrono::steady_clock;

@@ -4,6 +4,8 @@
 #include <cstdlib>
 #include <iostream>
 
+#include "app/task/io.h"
+
 namespace agrl::app {
 
 media::TermSize ScreenSize(const media::Terminal* terminal) {
@@ -14,6 +16,14 @@ media::TermSize ScreenSize(const media::Terminal* terminal) {
   if (const char* c = std::getenv("COLUMNS")) s.cols = std::max(20, std::atoi(c));
   if (const char* l = std::getenv("LINES")) s.rows = std::max(8, std::atoi(l));
   return s;
+}
+
+std::unique_ptr<media::Terminal> OpenTerminal(const std::string& what, const std::string& hint) {
+  try {
+    return std::make_unique<media::Terminal>();
+  } catch (const media::MediaError& e) {
+    throw InputError("error: " + what + ": " + e.what() + (hint.empty() ? "" : "; " + hint));
+  }
 }
 
 std::string FitColumns(const std::string& text, int cols) {

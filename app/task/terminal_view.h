@@ -51,6 +51,10 @@ class TerminalView {
   std::chrono::steady_clock::time_point last_;
 };
 
+/// The controlling terminal in raw mode; InputError "error: <what>: the
+/// terminal view needs a terminal ...; <hint>" without one.
+std::unique_ptr<media::Terminal> OpenTerminal(const std::string& what, const std::string& hint);
+
 /// The terminal's size: the terminal's, else $COLUMNS x $LINES, else 120 x 40.
 media::TermSize ScreenSize(const media::Terminal* terminal);
 

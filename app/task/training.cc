@@ -9,6 +9,7 @@
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -27,12 +28,14 @@
 #include "app/task/run_config.h"
 #include "app/task/scene_file.h"
 #include "app/task/task.h"
+#include "app/task/terminal_view.h"
 #include "app/task/worlds.h"
 #include "app/task/yaml_file.h"
 #include "fsa/export.h"
 #include "learn/checkpoint.h"
 #include "learn/trainer.h"
 #include "media/media.h"
+#include "media/terminal.h"
 
 namespace agrl::app {
 namespace {
@@ -157,11 +160,9 @@ void RecordEpisode(Setup& s, const learn::Agent& agent, uint64_t seed, const std
                     rows.push_back(f);
                     states.push_back(s.world->SaveState());
                   });
-  Eigen::MatrixXd m(static_cast<int>(rows.size()), static_cast<int>(f.size()));
-  for (size_t i = 0; i < rows.size(); ++i)
-    for (size_t k = 0; k < f.size(); ++k) m(static_cast<int>(i), static_cast<int>(k)) = rows[i][k];
   std::vector<media::StepInfo> info =
-      AnnotateEpisode(*s.automaton, s.task.formula(), s.world->feature_names(), m);
+      AnnotateEpisode(*s.automaton, s.task.formula(), s.world->feature_names(),
+                      RowsMatrix(rows, static_cast<int>(f.size())));
   for (size_t t = 0; t < states.size(); ++t) {
     s.world->RestoreState(states[t]);
     info[t].caption = caption;
@@ -448,7 +449,10 @@ void RunEval(const EvalArgs& a) {
                      ": expected less than --episodes (" + std::to_string(a.episodes) + ")");
   std::vector<std::string> names;
   learn::EvalResult r =
-      EvaluateRunDir(a.run, a.episodes, a.seed, a.hold_q, a.video, "", a.video_episode, &names);
+      EvaluateRunDir(a.run, a.episodes, a.seed, a.hold_q, a.video, "", a.video_episode, &names,
+                     a.view.empty()         ? ""
+                     : a.view == "terminal" ? "auto"
+                                            : a.view);
   // The failed episodes: where the automaton stopped and why.
   struct Failure {
     int episode, steps;
@@ -488,8 +492,16 @@ void RunEval(const EvalArgs& a) {
 }
 
 std::vector<learn::ProgressRow> ReadProgressCsv(const std::string& path, long long env_steps) {
-  std::ifstream in(path);
-  if (!in) throw InputError("error: cannot read " + path);
+  std::ifstream file(path);
+  if (!file) throw InputError("error: cannot read " + path);
+  std::stringstream text;
+  text << file.rdbuf();
+  return ParseProgressCsv(text.str(), path, env_steps);
+}
+
+std::vector<learn::ProgressRow> ParseProgressCsv(const std::string& text, const std::string& path,
+                                                 long long env_steps) {
+  std::istringstream in(text);
   std::vector<learn::ProgressRow> rows;
   std::string line;
   std::getline(in, line);
@@ -527,7 +539,7 @@ std::vector<learn::ProgressRow> ReadProgressCsv(const std::string& path, long lo
 learn::EvalResult EvaluateRunDir(const std::string& run_dir, int episodes, uint64_t seed,
                                  const std::string& hold_q, const std::string& video,
                                  const std::string& filmstrip, int video_episode,
-                                 std::vector<std::string>* state_names) {
+                                 std::vector<std::string>* state_names, const std::string& view) {
   fs::path run(run_dir);
   std::string cfg_path = (run / "config.yaml").string();
   YAML::Node cfg;
@@ -566,8 +578,85 @@ learn::EvalResult EvaluateRunDir(const std::string& run_dir, int episodes, uint6
       if (st.name == hold_q) hold = st.id;
     if (hold < 0) throw InputError("error: --hold-q " + hold_q + ": no such automaton state");
   }
-  learn::EvalResult r =
-      learn::Evaluate(*s->mdp, agent, s->task.formula(), episodes, 700000 + seed, hold);
+  learn::EvalResult r;
+  if (view.empty()) {
+    r = learn::Evaluate(*s->mdp, agent, s->task.formula(), episodes, 700000 + seed, hold);
+  } else {
+    media::TermView mode;
+    try {
+      mode = media::ParseView(view, media::ProcessEnvironment());
+    } catch (const media::MediaError& e) {
+      throw InputError(std::string("error: ") + e.what());
+    }
+    auto terminal = OpenTerminal("eval --view", "without --view it prints the results only");
+    auto screen = std::make_unique<TerminalView>(mode, terminal.get(), *s->world, *s->automaton);
+    using Clock = std::chrono::steady_clock;
+    const auto period = std::chrono::duration_cast<Clock::duration>(
+        std::chrono::duration<double>(s->world->control_period()));
+    auto deadline = Clock::now();
+    std::vector<std::vector<double>> rows;
+    std::vector<double> f(s->world->feature_names().size());
+    int shown_episode = -1, successes = 0;
+    bool paused = false, skip = false;
+    const std::string name = fs::path(run_dir).filename().string();
+    r = learn::Evaluate(
+        *s->mdp, agent, s->task.formula(), episodes, 700000 + seed, hold,
+        [&](int episode, int step, const learn::Mdp&) {
+          if (!terminal) return;  // q: the rest without the view
+          if (episode != shown_episode) {
+            if (shown_episode >= 0 && !rows.empty()) {
+              successes += Satisfies(s->task.formula(), s->world->feature_names(),
+                                     RowsMatrix(rows, static_cast<int>(f.size())));
+            }
+            rows.clear();
+            shown_episode = episode;
+            skip = false;
+          }
+          s->world->Features(f.data());
+          rows.push_back(f);
+          if (skip) return;
+          media::StepInfo info =
+              AnnotateEpisode(*s->automaton, s->task.formula(), s->world->feature_names(),
+                              RowsMatrix(rows, static_cast<int>(f.size())))
+                  .back();
+          info.caption = "evaluation of " + name + "   episode " + std::to_string(episode + 1) +
+                         " of " + std::to_string(episodes);
+          const auto& st = s->automaton->states()[static_cast<size_t>(info.q)];
+          screen->Draw(*s->world, info,
+                       {"episode " + std::to_string(episode + 1) + " of " +
+                            std::to_string(episodes) + "   step " + std::to_string(step) + "   " +
+                            st.name + "   satisfied so far " + std::to_string(successes) + " of " +
+                            std::to_string(episode) + (paused ? "   paused" : ""),
+                        "D_q: " + s->automaton->GuardText(st.reward_guard),
+                        "space pause  n next episode  q stop watching (the evaluation goes on)"});
+          deadline = std::max(deadline + period, Clock::now() - period);
+          for (;;) {
+            int wait = paused
+                           ? 200
+                           : static_cast<int>(std::chrono::duration_cast<std::chrono::milliseconds>(
+                                                  deadline - Clock::now())
+                                                  .count());
+            for (const auto& k : terminal->ReadKeys(std::max(0, wait))) {
+              if (k == "q" || k == "ctrl-c" || k == "escape") {
+                screen.reset();
+                terminal.reset();  // restored; the evaluation finishes unwatched
+                return;
+              }
+              if (k == "space") paused = !paused;
+              if (k == "n") skip = true, paused = false;
+            }
+            if (media::Interrupted()) {
+              screen.reset();
+              terminal.reset();
+              return;
+            }
+            if (skip || (!paused && Clock::now() >= deadline)) break;
+          }
+        });
+    screen.reset();
+    terminal.reset();
+    if (media::Interrupted()) throw InputError("interrupted");
+  }
   if (!video.empty() || !filmstrip.empty()) {
     if (!video.empty()) CheckWritable(video);
     if (!filmstrip.empty()) CheckWritable(filmstrip);

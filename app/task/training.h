@@ -28,6 +28,7 @@ void RunTrain(const TrainArgs& a);
 /// The options of `agrl eval`.
 struct EvalArgs {
   std::string run, hold_q, video;
+  std::string view;  ///< watch the episodes in the terminal (a --view value)
   int episodes = 10, video_episode = 0;
   uint64_t seed = 0;
   bool json = false;
@@ -45,14 +46,20 @@ inline constexpr const char* kProgressHeader =
 /// A run's progress.csv: the rows up to `env_steps` (all: LLONG_MAX).
 /// InputError naming the file and line when it is not one agrl wrote.
 std::vector<learn::ProgressRow> ReadProgressCsv(const std::string& path, long long env_steps);
+/// The same from the file's text (`path` names it in errors).
+std::vector<learn::ProgressRow> ParseProgressCsv(const std::string& text, const std::string& path,
+                                                 long long env_steps);
 
 /// Evaluates the final policy of a run directory (config.yaml and
 /// checkpoints/final.h5) over `episodes` seeded episodes from q0 (or with the
 /// automaton held in `hold_q`); records episode 0 as a video and/or a
-/// filmstrip when the paths are not empty. Throws InputError.
+/// filmstrip when the paths are not empty; with `view` (a --view value),
+/// shows the episodes live in the terminal at the control rate (the
+/// results are the same). Throws InputError.
 learn::EvalResult EvaluateRunDir(const std::string& run_dir, int episodes, uint64_t seed,
                                  const std::string& hold_q = "", const std::string& video = "",
                                  const std::string& filmstrip = "", int video_episode = 0,
-                                 std::vector<std::string>* state_names = nullptr);
+                                 std::vector<std::string>* state_names = nullptr,
+                                 const std::string& view = "");
 
 }  // namespace agrl::app

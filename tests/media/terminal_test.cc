@@ -219,7 +219,7 @@ TEST(Keys, DecodedByName) {
 TEST(Sparkline, ScalesToTheRangeAndKeepsTheLastValues) {
   EXPECT_EQ(Sparkline({0, 1, 2, 3, 4, 5, 6, 7}, 8), "▁▂▃▄▅▆▇█");
   EXPECT_EQ(Sparkline({100, 0, 7}, 2), "▁█");
-  EXPECT_EQ(Sparkline({1, NAN, 1}, 3), "▄ ▄");
+  EXPECT_EQ(Sparkline({1, NAN, 1}, 3), "▁ ▁");  // flat: the baseline
   EXPECT_EQ(Sparkline({}, 5), "");
 }
 

@@ -1,4 +1,5 @@
-// agrl teleop: its options; the work is agrl::task's (app/task/teleop.h).
+// agrl teleop and agrl watch: their options; the work is agrl::task's
+// (app/task/teleop.h, app/task/watch.h).
 
 #include <CLI/CLI.hpp>
 #include <memory>
@@ -6,10 +7,11 @@
 #include "app/cli_checks.h"
 #include "app/commands.h"
 #include "app/task/teleop.h"
+#include "app/task/watch.h"
 
 namespace agrl::app {
 
-void RegisterTeleopCommands(CLI::App* app) {
+void RegisterInteractiveCommands(CLI::App* app) {
   auto t = std::make_shared<TeleopArgs>();
   CLI::App* cmd = app->add_subcommand(
       "teleop",
@@ -36,6 +38,18 @@ void RegisterTeleopCommands(CLI::App* app) {
     t->view_given = view->count() > 0;
     RunTeleop(*t);
   });
+
+  auto w = std::make_shared<WatchArgs>();
+  CLI::App* watch = app->add_subcommand(
+      "watch", "A live dashboard of a training run or an experiment in the terminal (read-only)");
+  watch->add_option("dir", w->dir, "run directory or experiment directory")->required();
+  watch->add_option("--view", w->view,
+                    "how the latest evaluation frame is drawn: auto, kitty, sixel, iterm, "
+                    "symbols, symbols-256 or none");
+  watch->add_flag("--once", w->once, "print one screen to stdout and exit (no terminal needed)");
+  watch->add_option("--interval", w->interval, "seconds between looks at progress.csv")
+      ->check(CLI::Range(0.05, 60.0));
+  watch->callback([w] { RunWatch(*w); });
 }
 
 }  // namespace agrl::app
