@@ -1,7 +1,9 @@
 // Frames per second of the recording pipeline at 640x480 and 1280x720:
 // render only (shadows, 4x MSAA), render + overlay, render + overlay +
-// H.264 encode. For one core: LP_NUM_THREADS=1 build/bench/media_bench
-// (llvmpipe otherwise rasterises on every core).
+// H.264 encode; and of the live terminal views (render + overlay + chafa
+// encoding per view mode, at the sizes agrl teleop uses). For one core:
+// LP_NUM_THREADS=1 build/bench/media_bench (llvmpipe otherwise rasterises
+// on every core; chafa is set to one thread).
 
 #include <benchmark/benchmark.h>
 #include <unistd.h>
@@ -10,6 +12,7 @@
 #include "app/task/task.h"
 #include "app/task/worlds.h"
 #include "media/media.h"
+#include "media/terminal.h"
 
 namespace {
 
@@ -74,6 +77,51 @@ BENCHMARK(BM_RenderOverlay)
 BENCHMARK(BM_RenderOverlayEncode)
     ->Args({480, 1024})
     ->Args({720, 1024})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// The live view: the frame the terminal view renders (1 sample, 1024
+// shadow map, as TerminalView lays it out) and its encoding for the
+// terminal. Args: view mode, frame width (height = width / 2), cells.
+void BM_TerminalView(benchmark::State& state) {
+  Fixture f;
+  const auto view = static_cast<media::TermView>(state.range(0));
+  media::RecorderOptions o;
+  o.width = static_cast<int>(state.range(1));
+  o.height = o.width / 2;
+  o.samples = 1;
+  o.shadow_map = 1024;
+  const int cols = static_cast<int>(state.range(2)), rows = static_cast<int>(state.range(3));
+  media::Recorder rec(*f.world, f.automaton, o);
+  media::TerminalImage encoder(view);
+  media::StepInfo info;
+  info.atom_rho = {-0.3, -0.2, -0.1};
+  std::vector<double> a = {0.3, -0.2, 0.4, 0.2, -0.3, 0.5, 0.6};
+  f.world->Reset(1);
+  int t = 0;
+  size_t bytes = 0;
+  for (auto _ : state) {
+    if (f.world->Step(a.data()).done()) f.world->Reset(++t);
+    info.step = f.world->step_count();
+    render::Image frame = rec.Compose(*f.world, info);
+    bytes += encoder.Encode(frame, cols, rows, 10, 20).size();
+  }
+  state.SetLabel(media::ViewName(view));
+  state.counters["fps"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["KB/frame"] =
+      static_cast<double>(bytes) / 1024.0 / static_cast<double>(state.iterations());
+}
+// Symbols at 120 x 40 cells (a 480 x 240 frame, as TerminalView renders
+// for 120 columns); sixel, kitty and iTerm2 at 640 x 320 (64 x 16 cells of
+// 10 x 20 px) and with a 640 x 480 world view (960 x 480, 96 x 24 cells).
+BENCHMARK(BM_TerminalView)
+    ->Args({static_cast<int>(media::TermView::kSymbolsTrue), 480, 120, 36})
+    ->Args({static_cast<int>(media::TermView::kSymbols256), 480, 120, 36})
+    ->Args({static_cast<int>(media::TermView::kSixel), 640, 64, 16})
+    ->Args({static_cast<int>(media::TermView::kSixel), 960, 96, 24})
+    ->Args({static_cast<int>(media::TermView::kKitty), 960, 96, 24})
+    ->Args({static_cast<int>(media::TermView::kIterm), 960, 96, 24})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

@@ -13,6 +13,9 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "media/media.h"
 
@@ -96,6 +99,47 @@ TermView ParseView(const std::string& name, const std::vector<std::string>& env)
 // ---------------------------------------------------------------------------
 // Frames
 
+namespace {
+
+std::string Base64(const std::vector<uchar>& in) {
+  static const char* k = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((in.size() + 2) / 3 * 4);
+  size_t i = 0;
+  for (; i + 2 < in.size(); i += 3) {
+    const uint32_t v = (in[i] << 16) | (in[i + 1] << 8) | in[i + 2];
+    out += k[v >> 18];
+    out += k[(v >> 12) & 63];
+    out += k[(v >> 6) & 63];
+    out += k[v & 63];
+  }
+  if (i < in.size()) {
+    const uint32_t v = (in[i] << 16) | (i + 1 < in.size() ? in[i + 1] << 8 : 0);
+    out += k[v >> 18];
+    out += k[(v >> 12) & 63];
+    out += i + 1 < in.size() ? k[(v >> 6) & 63] : '=';
+    out += '=';
+  }
+  return out;
+}
+
+// The frame as a compressed file: PNG for kitty (which reads no JPEG),
+// JPEG for iTerm2. Raw pixels, as chafa sends them, are 2.4 MB a frame at
+// 960 x 480 in base64: too much for an SSH link at 20 frames/s.
+std::vector<uchar> Compressed(const render::Image& image, bool png) {
+  cv::Mat rgb(image.height, image.width, CV_8UC3, const_cast<uint8_t*>(image.rgb.data()));
+  cv::Mat bgr;
+  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+  std::vector<uchar> out;
+  if (png)
+    cv::imencode(".png", bgr, out, {cv::IMWRITE_PNG_COMPRESSION, 1});
+  else
+    cv::imencode(".jpg", bgr, out, {cv::IMWRITE_JPEG_QUALITY, 85});
+  return out;
+}
+
+}  // namespace
+
 struct TerminalImage::Impl {
   ChafaTermInfo* info = nullptr;
   ChafaSymbolMap* symbols = nullptr;
@@ -163,6 +207,27 @@ const std::string& TerminalImage::Encode(const render::Image& image, int cols, i
                              FALSE);
   w = std::max(1, std::min(w, cols));
   h = std::max(1, std::min(h, rows));
+  last_cols_ = w;
+  last_rows_ = h;
+  if (view_ == TermView::kKitty) {
+    // Transmit and display a PNG scaled into w x h cells, in chunks of
+    // 4096 base64 bytes (the protocol's limit).
+    const std::string data = Base64(Compressed(image, true));
+    for (size_t at = 0; at < data.size() || at == 0; at += 4096) {
+      const bool more = at + 4096 < data.size();
+      out_ += "\x1b_G";
+      if (at == 0) out_ += "a=T,f=100,q=2,c=" + std::to_string(w) + ",r=" + std::to_string(h) + ",";
+      out_ += std::string("m=") + (more ? "1" : "0") + ";" + data.substr(at, 4096) + "\x1b\\";
+    }
+    return out_;
+  }
+  if (view_ == TermView::kIterm) {
+    const std::vector<uchar> jpeg = Compressed(image, false);
+    out_ = "\x1b]1337;File=inline=1;size=" + std::to_string(jpeg.size()) +
+           ";width=" + std::to_string(w) + ";height=" + std::to_string(h) +
+           ";preserveAspectRatio=1:" + Base64(jpeg) + "\a";
+    return out_;
+  }
   Impl& m = *impl_;
   if (m.canvas == nullptr || w != m.cols || h != m.rows || cell_width != m.cell_w ||
       cell_height != m.cell_h) {
@@ -189,8 +254,6 @@ const std::string& TerminalImage::Encode(const render::Image& image, int cols, i
   GString* s = chafa_canvas_print(m.canvas, m.info);
   out_.assign(s->str, s->len);
   g_string_free(s, TRUE);
-  last_cols_ = w;
-  last_rows_ = h;
   return out_;
 }
 

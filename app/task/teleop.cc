@@ -311,11 +311,14 @@ std::string ModeText(TeleopSession::Mode m) {
 
 std::vector<std::string> StatusLines(const TeleopSession& s) {
   media::StepInfo info = s.Info();
-  const auto& st = s.world().scene();
-  (void)st;
+  const Eigen::Vector3d& d = s.jog_direction();
+  std::string dir = "stop";
+  for (int k = 0; k < 3; ++k)
+    if (d[k] != 0) dir = std::string(d[k] > 0 ? "+" : "-") + "xyz"[k];
   std::string l1 = ModeText(s.mode()) + "   step " + std::to_string(s.recorded_steps()) + "   q " +
                    std::to_string(info.q) + "   robustness " + Fixed(info.robustness, 3) +
-                   "   kept " + std::to_string(s.file().demos.size());
+                   "   jog " + dir + " " + Fixed(s.jog_speed(), 2) + " m/s   kept " +
+                   std::to_string(s.file().demos.size());
   return {l1, s.message(), kHelp};
 }
 

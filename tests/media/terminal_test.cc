@@ -72,25 +72,37 @@ TEST(TerminalImage, KittyIsAGraphicsCommandWithTheImageSize) {
                           semi == std::string::npos ? "" : body.substr(semi + 1));
     i = end + 2;
   }
-  ASSERT_GE(commands.size(), 2u);
+  ASSERT_GE(commands.size(), 1u);
   const std::string keys = commands[0].first;
   EXPECT_TRUE(std::regex_match(keys, std::regex("[a-zA-Z]=[0-9A-Za-z]+(,[a-zA-Z]=[0-9A-Za-z]+)*")))
       << keys;
-  EXPECT_NE(keys.find("a=T"), std::string::npos) << keys;  // transmit and display
-  std::smatch fmt, size, cells;
-  ASSERT_TRUE(std::regex_search(keys, fmt, std::regex("f=(24|32)"))) << keys;
-  ASSERT_TRUE(std::regex_search(keys, size, std::regex("s=([0-9]+),v=([0-9]+)"))) << keys;
+  EXPECT_NE(keys.find("a=T"), std::string::npos) << keys;    // transmit and display
+  EXPECT_NE(keys.find("f=100"), std::string::npos) << keys;  // a PNG
+  std::smatch cells;
   ASSERT_TRUE(std::regex_search(keys, cells, std::regex("c=([0-9]+),r=([0-9]+)"))) << keys;
   EXPECT_EQ(std::stoi(cells[1]), t.last_cols());
   EXPECT_EQ(std::stoi(cells[2]), t.last_rows());
-  const int w = std::stoi(size[1]), h = std::stoi(size[2]);
-  std::string decoded;
-  for (size_t k = 1; k < commands.size(); ++k) {
-    EXPECT_EQ(commands[k].first, k + 1 < commands.size() ? "m=1" : "m=0") << k;
-    decoded += Base64Decode(commands[k].second);  // each chunk is padded on its own
+  EXPECT_EQ(t.last_cols(), 40);
+  EXPECT_EQ(t.last_rows(), 10);  // 2:1 pixels in 8 x 16 cells: 40 x 10
+  // Chunks of at most 4096 base64 bytes, m=1 but for the last; together a PNG
+  // of the image's size.
+  std::string payload;
+  for (size_t k = 0; k < commands.size(); ++k) {
+    EXPECT_NE(commands[k].first.find(k + 1 < commands.size() ? "m=1" : "m=0"), std::string::npos)
+        << k;
+    EXPECT_LE(commands[k].second.size(), 4096u);
+    payload += commands[k].second;
   }
-  const size_t bpp = fmt[1] == "32" ? 4 : 3;
-  EXPECT_EQ(decoded.size(), static_cast<size_t>(w) * h * bpp);
+  const std::string png = Base64Decode(payload);
+  ASSERT_GE(png.size(), 24u);
+  EXPECT_EQ(png.compare(0, 8, "\x89PNG\r\n\x1a\n"), 0);
+  auto be32 = [&](size_t at) {
+    return (static_cast<uint8_t>(png[at]) << 24) | (static_cast<uint8_t>(png[at + 1]) << 16) |
+           (static_cast<uint8_t>(png[at + 2]) << 8) | static_cast<uint8_t>(png[at + 3]);
+  };
+  EXPECT_EQ(png.compare(12, 4, "IHDR"), 0);
+  EXPECT_EQ(be32(16), 320);  // width
+  EXPECT_EQ(be32(20), 160);  // height
 }
 
 TEST(TerminalImage, SixelHasItsIntroducerRasterAttributesAndTerminator) {
@@ -129,11 +141,10 @@ TEST(TerminalImage, ItermIsAnInlineFileOfAnImage) {
   const std::string args = s.substr(intro.size(), colon - intro.size());
   const std::string file = Base64Decode(s.substr(colon + 1, end - colon - 1));
   ASSERT_GE(file.size(), 8u);
-  // An image file format iTerm2 reads: TIFF, PNG or BMP.
-  const bool tiff = file.compare(0, 4, "II*\0", 4) == 0 || file.compare(0, 4, "MM\0*", 4) == 0;
-  const bool png = file.compare(0, 8, "\x89PNG\r\n\x1a\n") == 0;
-  const bool bmp = file.compare(0, 2, "BM") == 0;
-  EXPECT_TRUE(tiff || png || bmp) << "payload starts with " << file.substr(0, 4);
+  // A JPEG file (SOI, then its size as the size= argument says).
+  EXPECT_EQ(file.compare(0, 3, "\xff\xd8\xff"), 0) << "payload starts with " << file.substr(0, 4);
+  EXPECT_NE(args.find("size=" + std::to_string(file.size())), std::string::npos) << args;
+  EXPECT_NE(args.find("width=40;height=10"), std::string::npos) << args;
 }
 
 TEST(TerminalImage, SymbolsAreRowsOfColouredCells) {
