@@ -20,3 +20,24 @@ target_include_directories(learn_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(learn_bench PRIVATE AGRL_BENCH_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(learn_bench PRIVATE agrl::learn benchmark::benchmark)
 agrl_target_warnings(learn_bench)
+
+# MuJoCo's renderer beside ours, when libmujoco-dev is there (deps.sh bench).
+find_library(MUJOCO_LIBRARY mujoco)
+find_path(MUJOCO_INCLUDE mujoco/mujoco.h)
+if(MUJOCO_LIBRARY AND MUJOCO_INCLUDE)
+  pkg_check_modules(OSMESA_BENCH REQUIRED IMPORTED_TARGET osmesa)
+  add_executable(mujoco_bench mujoco_bench.cc)
+  target_include_directories(mujoco_bench PRIVATE ${MUJOCO_INCLUDE})
+  target_compile_definitions(mujoco_bench PRIVATE AGRL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_libraries(mujoco_bench PRIVATE ${MUJOCO_LIBRARY} PkgConfig::OSMESA_BENCH benchmark::benchmark)
+  agrl_target_warnings(mujoco_bench)
+endif()
+
+# Key press to frame in agrl teleop, through a pseudo-terminal.
+add_executable(teleop_latency teleop_latency.cc)
+target_include_directories(teleop_latency PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(teleop_latency PRIVATE AGRL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           AGRL_BINARY="$<TARGET_FILE:agrl>")
+target_link_libraries(teleop_latency PRIVATE agrl_test_support)
+add_dependencies(teleop_latency agrl)
+agrl_target_warnings(teleop_latency)

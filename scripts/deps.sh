@@ -29,7 +29,7 @@ packages=(
 )
 for extra in "$@"; do
   case "$extra" in
-    bench) packages+=(mona python3-torch libopenblas0-pthread) ;;  # MONA and PyTorch beside us
+    bench) packages+=(mona python3-torch libopenblas0-pthread libmujoco-dev) ;;  # MONA, PyTorch and MuJoCo beside us
     fuzz) packages+=(clang libclang-rt-14-dev) ;;
     *) echo "deps.sh: unknown group '$extra' (expected: bench, fuzz)" >&2; exit 2 ;;
   esac

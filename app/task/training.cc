@@ -308,6 +308,19 @@ void RunTrain(const TrainArgs& a) {
           ": error: the demonstrations were recorded in another scene (their features or "
           "observations are not this world's): generate them for this task");
     demos = DemoTransitions(*s, f);
+    // Longer than an episode: every transition is used (the observation
+    // holds no time, so a step after the horizon is as good a lesson as one
+    // before), but the policy learns their pace.
+    int longer = 0, longest = 0;
+    for (const auto& d : f.demos) {
+      longer += d.length() > s->world->horizon();
+      longest = std::max(longest, d.length());
+    }
+    if (longer > 0)
+      std::cerr << path << ": " << longer << " of " << f.demos.size()
+                << " demonstrations are longer than the horizon (" << s->world->horizon()
+                << " steps; the longest " << longest
+                << "): all their transitions are used, and the policy learns their pace\n";
   }
   // The resolved configuration and the automaton, beside the results.
   const std::string scene_yaml = SceneYaml(s->task.scene);
