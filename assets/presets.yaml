@@ -54,6 +54,7 @@ fast:
     absorbing: false
     progress_bonus: 0
     num_demos: 50
+    few_demos_below: 50
     demo_speed: 0.5
     demo_gain: 8
     demo_lift: 0.12
@@ -120,6 +121,27 @@ fast:
     warmup_steps: 10000
     eval_every: 25000
     failure_penalty: 5
+  # Few demonstrations (a person's ten, from agrl teleop): with the arm's
+  # settings above, made for 200 generated ones, 10 key-log demonstrations
+  # of task 1 (examples/teleop/task1_arm.keys, 103-185 steps each) give 0 %
+  # at 150k steps and 30 % at 600k (seed 0; 10 generated ones: 10-20 %).
+  # The exploration of the runs without demonstrations, with the cloning
+  # weight decaying from 0.8 to 0.1 over 100k updates: 90 % at 300k.
+  arm_few_demos:
+    total_steps: 600000
+    eval_every: 25000
+    crm: true
+    noise_theta: 0.15
+    exploration_noise: 0.3
+    target_noise: 0.2
+    critic_warmup: 0
+    normalize_obs: true
+    warmup_steps: 10000
+    n_step: 3
+    progress_bonus: 2
+    failure_penalty: 5
+    bc_lambda_end: 0.1
+    bc_decay_updates: 100000
 
 # The paper's loop: 5 episodes, then 10 updates; DDPG; prioritized replay;
 # the cloning weight from 0.8 to 0.1 over 30k updates; 1M env steps.

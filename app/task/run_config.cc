@@ -161,6 +161,8 @@ std::vector<Def> MakeDefs() {
   // The generated demonstrations.
   add("num_demos", "demonstrations generated for the run", AtLeast(1),
       [](C& c) { return &c.num_demos; });
+  add("few_demos_below", "fewer demonstrations than this get the few-demos sections (0: never)",
+      AtLeast(0), [](C& c) { return &c.few_demos_below; });
   add("demo_speed", "m/s: their cruise speed", Positive(),
       [](C& c) { return &c.demo.cruise_speed; });
   add("demo_gain", "1/s: slowing within demo_speed / demo_gain of a region", Positive(),
@@ -311,9 +313,13 @@ struct PresetTable {
   std::vector<std::string> names;
 };
 
-const char* const kSections[] = {
-    "all",         "point",          "arm",       "demos",       "no_demos",
-    "point_demos", "point_no_demos", "arm_demos", "arm_no_demos"};
+const char* const kSections[] = {"all",         "point",          "arm",
+                                 "demos",       "no_demos",       "few_demos",
+                                 "point_demos", "point_no_demos", "point_few_demos",
+                                 "arm_demos",   "arm_no_demos",   "arm_few_demos"};
+const char* const kSectionList =
+    "all, point, arm, demos, no_demos, few_demos, point_demos, point_no_demos, point_few_demos, "
+    "arm_demos, arm_no_demos, arm_few_demos";
 
 PresetTable LoadPresets(const std::string& path_arg) {
   PresetTable t;
@@ -326,20 +332,17 @@ PresetTable LoadPresets(const std::string& path_arg) {
     const std::string name = p.first.Scalar();
     t.names.push_back(name);
     if (!p.second.IsMap())
-      throw InputError(
-          YamlWhere(t.path, p.second.Mark()) + ": error: preset '" + name +
-          "': expected a mapping of section: options (sections: all, point, arm, demos, "
-          "no_demos, point_demos, point_no_demos, arm_demos, arm_no_demos)");
+      throw InputError(YamlWhere(t.path, p.second.Mark()) + ": error: preset '" + name +
+                       "': expected a mapping of section: options (sections: " + kSectionList +
+                       ")");
     for (const auto& s : p.second) {
       const std::string section = s.first.Scalar();
       bool known = false;
       for (const char* k : kSections) known = known || section == k;
       if (!known)
-        throw InputError(
-            YamlWhere(t.path, s.first.Mark()) + ": error: preset '" + name +
-            "': unknown section '" + fsa::EscapeControlCharacters(section) +
-            "' (expected all, point, arm, demos, no_demos, point_demos, point_no_demos, "
-            "arm_demos or arm_no_demos)");
+        throw InputError(YamlWhere(t.path, s.first.Mark()) + ": error: preset '" + name +
+                         "': unknown section '" + fsa::EscapeControlCharacters(section) +
+                         "' (expected one of " + kSectionList + ")");
       RunConfig scratch;  // every value checked, used or not
       ApplyConfig(s.second, t.path, &scratch);
     }
@@ -361,7 +364,9 @@ RunConfig Resolve(const PresetTable& t, const std::string& name, PresetCase whic
   RunConfig c;
   c.train.preset = name;
   const std::string kind = which.arm ? "arm" : "point", demos = which.demos ? "demos" : "no_demos";
-  for (const std::string& section : {std::string("all"), kind, demos, kind + "_" + demos})
+  std::vector<std::string> sections = {"all", kind, demos, kind + "_" + demos};
+  if (which.demos && which.few) sections.insert(sections.end(), {"few_demos", kind + "_few_demos"});
+  for (const std::string& section : sections)
     if (p[section]) ApplyConfig(p[section], t.path, &c);
   return c;
 }
@@ -376,30 +381,37 @@ std::vector<std::string> PresetNames(const std::string& path) { return LoadPrese
 
 std::string ShowPreset(const std::string& name, const std::string& path) {
   PresetTable t = LoadPresets(path);
-  const PresetCase cases[] = {{false, true}, {false, false}, {true, true}, {true, false}};
+  const PresetCase cases[] = {{false, true, false}, {false, true, true}, {false, false, false},
+                              {true, true, false},  {true, true, true},  {true, false, false}};
   std::vector<RunConfig> cs;
   for (const PresetCase& k : cases) cs.push_back(Resolve(t, name, k));
   size_t w = 0;
   for (const ConfigKey& k : ConfigKeys()) w = std::max(w, k.name.size());
   std::ostringstream o;
-  o << "preset " << name << " (" << t.path << "): every option, per robot kind, with and without\n"
-    << "demonstrations; --config and --steps override them\n\n";
-  auto row = [&](const std::string& k, const std::string& a, const std::string& b,
-                 const std::string& c, const std::string& d, const std::string& help) {
-    o << std::left << std::setw(static_cast<int>(w) + 2) << k << std::setw(11) << a << std::setw(11)
-      << b << std::setw(11) << c << std::setw(11) << d << help << "\n";
+  o << "preset " << name << " (" << t.path << "): every option, per robot kind, with\n"
+    << "demonstrations, with few of them (fewer than few_demos_below) and without;\n"
+    << "--config and --steps override them\n\n";
+  auto row = [&](const std::string& k, const std::vector<std::string>& v, const std::string& help) {
+    o << std::left << std::setw(static_cast<int>(w) + 2) << k;
+    for (const std::string& x : v) o << std::setw(11) << x;
+    o << help << "\n";
   };
-  row("", "point", "point", "arm", "arm", "");
-  row("option", "demos", "no demos", "demos", "no demos", "meaning");
-  for (const ConfigKey& k : ConfigKeys())
-    row(k.name, ConfigValue(cs[0], k.name), ConfigValue(cs[1], k.name), ConfigValue(cs[2], k.name),
-        ConfigValue(cs[3], k.name), k.help + " (" + k.expected + ")");
+  row("", {"point", "point", "point", "arm", "arm", "arm"}, "");
+  row("option", {"demos", "few demos", "no demos", "demos", "few demos", "no demos"}, "meaning");
+  for (const ConfigKey& k : ConfigKeys()) {
+    std::vector<std::string> v;
+    for (const RunConfig& c : cs) v.push_back(ConfigValue(c, k.name));
+    row(k.name, v, k.help + " (" + k.expected + ")");
+  }
   return o.str();
 }
 
-RunConfig ResolveRunConfig(const Task& task, const fsa::Automaton& automaton, const RunRequest& r) {
-  RunConfig rc = ResolvePreset(
-      r.preset, PresetCase{task.scene.robot.type != sim::RobotSpec::Type::kPoint, r.demos});
+namespace {
+
+// The preset for one case, then the visits scaling, --steps, --num-demos
+// and --config.
+RunConfig ResolveCase(const fsa::Automaton& automaton, const RunRequest& r, PresetCase which) {
+  RunConfig rc = ResolvePreset(r.preset, which);
   if (rc.scale_steps_with_visits) {
     // Arm, four disks in order (seed 1, 50 trials): 150k steps 84 %, 200k
     // 80 %, 300k 94 %: each visit beyond two gets the budget once more.
@@ -427,6 +439,21 @@ RunConfig ResolveRunConfig(const Task& task, const fsa::Automaton& automaton, co
                  {"formula", "the formula is the task file's"},
                  {"scene", "the scene is the task file's"},
                  {"predicates", "the predicates are the task file's"}});
+  }
+  return rc;
+}
+
+}  // namespace
+
+RunConfig ResolveRunConfig(const Task& task, const fsa::Automaton& automaton, const RunRequest& r) {
+  PresetCase which{task.scene.robot.type != sim::RobotSpec::Type::kPoint, r.demos, false};
+  RunConfig rc = ResolveCase(automaton, r, which);
+  // Few demonstrations (a person's, say ten) show the way less well than
+  // the hundreds a demonstrator makes: the preset's few-demos sections.
+  const int count = r.demo_count >= 0 ? r.demo_count : rc.num_demos;
+  if (r.demos && count < rc.few_demos_below) {
+    which.few = true;
+    rc = ResolveCase(automaton, r, which);
   }
   // The shaped baseline has no automaton state to replay counterfactually;
   // everything else (exploration, normalisation, budget) it shares.

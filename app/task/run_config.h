@@ -25,6 +25,9 @@ struct RunConfig {
   sim::DemonstratorConfig demo;  ///< the generated demonstrations (state feedback)
   std::string demo_order = "fixed";
   int num_demos = 50;
+  /// Fewer demonstrations than this (a --demos file's, or num_demos
+  /// generated) add the preset's few-demos sections (0: never).
+  int few_demos_below = 0;
   /// total_steps is for tasks of up to three visits; each visit beyond two
   /// adds the budget once more (resolved before config.yaml is written).
   bool scale_steps_with_visits = false;
@@ -61,6 +64,7 @@ std::string ConfigLines(const RunConfig& c);
 struct PresetCase {
   bool arm = true;
   bool demos = true;
+  bool few = false;  ///< fewer demonstrations than few_demos_below (with demos only)
 };
 
 /// The preset table: assets/presets.yaml unless `path` is given. A preset's
@@ -83,6 +87,7 @@ struct RunRequest {
   bool shaped = false;   ///< the shaped baseline: no product, so no counterfactual experience
   long long steps = -1;  ///< --steps (-1: the preset's)
   int num_demos = 0;     ///< --num-demos (0: the preset's)
+  int demo_count = -1;   ///< the --demos file's demonstrations (-1: generated, num_demos)
   std::string config;    ///< --config file (empty: none)
 };
 

@@ -222,7 +222,21 @@ void RunTrain(const TrainArgs& a) {
   request.steps = a.steps;
   request.num_demos = a.n_demos;
   request.config = a.config;
+  if (!a.no_demos && !a.demos.empty()) {
+    try {
+      request.demo_count = static_cast<int>(sim::ReadDemoFile(a.demos).demos.size());
+    } catch (const sim::DemoFileError& e) {
+      throw InputError(e.what());
+    }
+  }
   RunConfig rc = ResolveRunConfig(s->task, *s->automaton, request);
+  if (!a.no_demos) {
+    const int count = request.demo_count >= 0 ? request.demo_count : rc.num_demos;
+    if (count < rc.few_demos_below)
+      std::cerr << count << " demonstrations, fewer than few_demos_below (" << rc.few_demos_below
+                << "): the preset's settings for few demonstrations (--show-preset " << a.preset
+                << ", column 'few demos')\n";
+  }
   learn::TrainConfig c = rc.train;
   c.seed = a.seed;
   const int n_demos = rc.num_demos;

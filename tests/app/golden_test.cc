@@ -127,7 +127,10 @@ TEST(Golden, PaperTrainingRuns) {
   std::string tmp = testing::TempDir();
   {
     std::ofstream cfg(tmp + "/short.yaml");
-    cfg << "bc_updates: 300\ncritic_warmup: 200\neval_every: 1000\neval_episodes: 2\n";
+    // few_demos_below 0: the settings of many demonstrations (the quick
+    // experiment's 200), with only a few generated to keep the test short.
+    cfg << "bc_updates: 300\ncritic_warmup: 200\neval_every: 1000\neval_episodes: "
+           "2\nfew_demos_below: 0\n";
   }
   RunResult arm =
       Agrl({"train", "--task", Src("assets/tasks/task1.yaml"), "--seed", "4", "--steps", "1500",

@@ -14,7 +14,8 @@ namespace agrl::app {
 namespace {
 
 std::vector<PresetCase> Cases() {
-  return {{false, true}, {false, false}, {true, true}, {true, false}};
+  return {{false, true, false}, {false, true, true}, {false, false, false},
+          {true, true, false},  {true, true, true},  {true, false, false}};
 }
 
 // What config.yaml prints, --config applies: printing a resolved preset and
@@ -75,6 +76,46 @@ TEST(Presets, NoDemonstrationRunsExplore) {
     }
 }
 
+// Few demonstrations on the arm (a person's ten) explore as the runs
+// without them do and let the cloning weight decay; many (the quick
+// experiment's 200) keep the arm's values; the point world has no
+// few-demos section.
+TEST(Presets, FewDemonstrations) {
+  RunConfig many = ResolvePreset("fast", {true, true, false});
+  RunConfig few = ResolvePreset("fast", {true, true, true});
+  EXPECT_EQ(many.few_demos_below, 50);
+  EXPECT_FALSE(many.train.crm);
+  EXPECT_EQ(many.train.total_steps, 150000);
+  EXPECT_TRUE(few.train.crm);
+  EXPECT_TRUE(few.train.normalize_obs);
+  EXPECT_EQ(few.train.total_steps, 600000);
+  EXPECT_EQ(few.train.agent.critic_warmup, 0);
+  EXPECT_LE(few.train.agent.target_noise, few.train.exploration_noise);
+  EXPECT_FLOAT_EQ(few.train.agent.bc_lambda_end, 0.1f);
+  EXPECT_EQ(ConfigLines(ResolvePreset("fast", {false, true, true})),
+            ConfigLines(ResolvePreset("fast", {false, true, false})));
+  EXPECT_EQ(ResolvePreset("paper", {true, true, false}).few_demos_below, 0);  // the paper's loop
+
+  // A run from a file of 10 demonstrations says so and records the values.
+  const std::string dir = testing::TempDir();
+  ASSERT_EQ(testing::Agrl({"demos", "generate", "--task", testing::Src("assets/tasks/task1.yaml"),
+                           "--n", "10", "--out", dir + "/ten.h5"})
+                .exit_code,
+            0);
+  std::ofstream(dir + "/short.yaml") << "bc_updates: 10\nwarmup_steps: 50\neval_episodes: 1\n";
+  testing::RunResult r = testing::Agrl({"train", "--task", testing::Src("assets/tasks/task1.yaml"),
+                                        "--demos", dir + "/ten.h5", "--steps", "200", "--config",
+                                        dir + "/short.yaml", "--out", dir + "/run"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("10 demonstrations, fewer than few_demos_below (50): the preset's settings "
+                       "for few demonstrations"),
+            std::string::npos)
+      << r.err;
+  const std::string cfg = testing::Slurp(dir + "/run/config.yaml");
+  EXPECT_NE(cfg.find("\ncrm: true\n"), std::string::npos) << cfg;
+  EXPECT_NE(cfg.find("\nfew_demos_below: 50\n"), std::string::npos) << cfg;
+}
+
 TEST(Presets, ShowPresetPrintsEveryKeyInEveryCase) {
   testing::RunResult r = testing::Agrl({"train", "--show-preset", "fast"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -84,11 +125,11 @@ TEST(Presets, ShowPresetPrintsEveryKeyInEveryCase) {
     bool found = false;
     while (std::getline(in, line)) {
       std::istringstream w(line);
-      std::string key, v[4];
-      w >> key >> v[0] >> v[1] >> v[2] >> v[3];
+      std::string key, v[6];
+      w >> key >> v[0] >> v[1] >> v[2] >> v[3] >> v[4] >> v[5];
       if (key != k.name) continue;
       found = true;
-      for (int i = 0; i < 4; ++i) EXPECT_FALSE(v[i].empty()) << line;
+      for (int i = 0; i < 6; ++i) EXPECT_FALSE(v[i].empty()) << line;
       EXPECT_NE(line.find(k.help), std::string::npos) << line;
     }
     EXPECT_TRUE(found) << k.name;
@@ -108,7 +149,7 @@ TEST(Presets, BadTablesAreRefusedWhereTheyAreWrong) {
       {"fast:\n  all:\n    total_step: 5\n",
        ":3:5: error: unknown option 'total_step' (expected one of: total_steps,"},
       {"fast:\n  arms:\n    n_step: 5\n",
-       ":2:3: error: preset 'fast': unknown section 'arms' (expected all,"},
+       ":2:3: error: preset 'fast': unknown section 'arms' (expected one of all,"},
       {"fast:\n  arm:\n    n_step: 0\n",
        ":3:13: error: n_step: expected an integer, at least 1, got '0'"},
       {"fast:\n  arm:\n    prioritized: maybe\n",

@@ -154,7 +154,7 @@ TEST(TeleopPty, KeysInFramesOutResizeAndRestore) {
   EXPECT_NE(p.output().find("\x1b[?1049h"), std::string::npos);  // the alternate screen
   EXPECT_NE(p.output().find("\x1b[38;5;"), std::string::npos);   // coloured cells
   EXPECT_TRUE(!Canonical(p.Settings()));                         // raw while it runs
-  p.Type("w");
+  p.Type("r");  // up: away from every disk, however long it runs
   ASSERT_TRUE(p.WaitFor("recording   step", 10)) << p.output().substr(p.output().size() - 500);
   p.Drain(0.3);
   p.Type("\r");
@@ -207,7 +207,7 @@ TEST(TeleopPty, KillDashNineKeepsTheLastKeptDemonstration) {
   const std::string dir = testing::TempDir(), out = dir + "/k.h5";
   testing::PtyProcess p(TeleopArgs(out, "none"), 80, 24, {"TERM=xterm-256color"});
   ASSERT_TRUE(p.WaitFor("ready", 20));
-  p.Type("d");
+  p.Type("r");
   p.Drain(0.4);
   p.Type("\r");
   ASSERT_TRUE(p.WaitFor("Enter keeps it anyway", 10));
