@@ -423,14 +423,22 @@ void RunTeleop(const TeleopArgs& a) {
         int wait = static_cast<int>(
             std::chrono::duration_cast<std::chrono::milliseconds>(deadline - now).count());
         std::vector<media::Key> keys = terminal.ReadKeys(std::max(0, wait));
+        bool pressed = false;
         for (const auto& k : keys) {
           if (!IsTeleopKey(k)) continue;
           log << step << " " << k << "\n";
           log.flush();
+          pressed = true;
           if (session.Key(k)) write_file();
           if (session.quit()) break;
         }
         if (session.quit() || media::Interrupted() || Clock::now() >= deadline) break;
+        // Show a key's effect at once when a frame fits before the next
+        // step (the world has not moved: the status and the overlay have).
+        const auto frame_time = std::chrono::duration_cast<Clock::duration>(
+            std::chrono::duration<double, std::milli>(screen.draw_ms()));
+        if (pressed && Clock::now() + frame_time < deadline)
+          screen.Draw(session.world(), session.Info(), StatusLines(session));
       }
       if (session.quit() || media::Interrupted()) break;
       session.Tick();

@@ -88,6 +88,7 @@ bool TerminalView::ShouldCatchUp() const {
 
 void TerminalView::Draw(const sim::World& world, const media::StepInfo& info,
                         const std::vector<std::string>& lines) {
+  const auto start = std::chrono::steady_clock::now();
   media::TermSize now = ScreenSize(terminal_);
   std::string out;
   if (!laid_out_ || now.cols != size_.cols || now.rows != size_.rows ||
@@ -114,6 +115,8 @@ void TerminalView::Draw(const sim::World& world, const media::StepInfo& info,
   }
   ++frames_;
   last_ = std::chrono::steady_clock::now();
+  const double ms = std::chrono::duration<double, std::milli>(last_ - start).count();
+  draw_ms_ = frames_ == 1 ? ms : 0.8 * draw_ms_ + 0.2 * ms;
 }
 
 }  // namespace agrl::app

@@ -33,6 +33,8 @@ class TerminalView {
   /// True when no frame was drawn for 250 ms (draw even if late).
   bool ShouldCatchUp() const;
   long frames() const { return frames_; }
+  /// How long a Draw takes (ms, a running mean; 0 before the first).
+  double draw_ms() const { return draw_ms_; }
   long skipped() const { return skipped_; }
 
  private:
@@ -48,6 +50,7 @@ class TerminalView {
   std::unique_ptr<media::Recorder> recorder_;
   media::TerminalImage encoder_;
   long frames_ = 0, skipped_ = 0;
+  double draw_ms_ = 0;
   std::chrono::steady_clock::time_point last_;
 };
 

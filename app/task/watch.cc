@@ -235,7 +235,7 @@ std::vector<std::string> RunLines(const RunStatus& r, int cols) {
   return out;
 }
 
-std::vector<std::string> ExperimentLines(const std::vector<RunStatus>& runs, int cols) {
+std::vector<std::string> ExperimentLines(const std::vector<RunStatus>& runs) {
   std::vector<std::string> out;
   long long steps = 0, total = 0;
   double rate = 0;
@@ -277,7 +277,6 @@ std::vector<std::string> ExperimentLines(const std::vector<RunStatus>& runs, int
     }
     out.push_back(line);
   }
-  (void)cols;
   return out;
 }
 
@@ -308,7 +307,7 @@ void RunWatch(const WatchArgs& a) {
     std::string video;
     if (experiment) {
       std::vector<RunStatus> runs = ReadExperimentStatus(a.dir);
-      lines = ExperimentLines(runs, size.cols);
+      lines = ExperimentLines(runs);
       // The most advanced running run (else the last with progress) in detail.
       const RunStatus* focus = nullptr;
       for (const auto& r : runs)

@@ -34,9 +34,9 @@ RunStatus ReadRunStatus(const std::string& dir);
 /// is not an experiment.
 std::vector<RunStatus> ReadExperimentStatus(const std::string& dir);
 
-/// The dashboard's text lines for a run or an experiment, `cols` wide.
+/// The dashboard's text lines for a run (its bar and sparklines fit `cols`) or an experiment.
 std::vector<std::string> RunLines(const RunStatus& run, int cols);
-std::vector<std::string> ExperimentLines(const std::vector<RunStatus>& runs, int cols);
+std::vector<std::string> ExperimentLines(const std::vector<RunStatus>& runs);
 
 struct WatchArgs {
   std::string dir;
