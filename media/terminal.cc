@@ -311,6 +311,8 @@ void KeyDecoder::Feed(const char* bytes, size_t n, std::vector<Key>* keys) {
       keys->push_back("ctrl-c");
     else if (c == 0x04)
       keys->push_back("ctrl-d");
+    else if (c == 0x1a)
+      keys->push_back("ctrl-z");
     else if (c > 0x20 && c < 0x7f)
       keys->push_back(std::string(1, static_cast<char>(c)));
     ++i;  // other control bytes and UTF-8 are no keys of ours
@@ -328,10 +330,11 @@ void KeyDecoder::Flush(std::vector<Key>* keys) {
 
 namespace {
 
-struct termios g_saved;
+struct termios g_saved, g_raw_settings;
 std::atomic<bool> g_raw{false};
 std::atomic<bool> g_resized{false};
 const char kLeave[] = "\x1b[0m\x1b[?25h\x1b[?1049l";
+const char kEnter[] = "\x1b[?1049h\x1b[?25l\x1b[2J";
 
 void RestoreNow() {
   if (g_raw.exchange(false)) {
@@ -349,6 +352,32 @@ void OnCrash(int sig) {
 
 void OnResize(int) { g_resized = true; }
 
+// Ctrl-Z or SIGTSTP: the terminal as it was while stopped; raw again, and
+// the screen redrawn (as after a resize), once continued.
+void OnStop(int) {
+  const int saved_errno = errno;
+  const bool was_raw = g_raw.load();
+  RestoreNow();
+  signal(SIGTSTP, SIG_DFL);
+  sigset_t tstp;  // blocked while its handler runs: unblocked, it stops us now
+  sigemptyset(&tstp);
+  sigaddset(&tstp, SIGTSTP);
+  sigprocmask(SIG_UNBLOCK, &tstp, nullptr);
+  raise(SIGTSTP);  // stops here until SIGCONT
+  struct sigaction again;
+  std::memset(&again, 0, sizeof again);
+  again.sa_handler = OnStop;
+  sigaction(SIGTSTP, &again, nullptr);
+  if (was_raw) {
+    tcsetattr(STDIN_FILENO, TCSAFLUSH, &g_raw_settings);
+    ssize_t ignored = write(STDOUT_FILENO, kEnter, sizeof kEnter - 1);
+    (void)ignored;
+    g_raw = true;
+  }
+  g_resized = true;
+  errno = saved_errno;
+}
+
 }  // namespace
 
 Terminal::Terminal() {
@@ -365,15 +394,20 @@ Terminal::Terminal() {
   std::memset(&winch, 0, sizeof winch);
   winch.sa_handler = OnResize;
   sigaction(SIGWINCH, &winch, nullptr);
+  struct sigaction stop;
+  std::memset(&stop, 0, sizeof stop);
+  stop.sa_handler = OnStop;
+  sigaction(SIGTSTP, &stop, nullptr);
   struct termios raw = g_saved;
   raw.c_lflag &= ~static_cast<tcflag_t>(ICANON | ECHO | ISIG | IEXTEN);
   raw.c_iflag &= ~static_cast<tcflag_t>(IXON | ICRNL | INLCR | ISTRIP | BRKINT);
   raw.c_cc[VMIN] = 0;
   raw.c_cc[VTIME] = 0;
+  g_raw_settings = raw;
   if (tcsetattr(STDIN_FILENO, TCSAFLUSH, &raw) != 0)
     throw MediaError(std::string("cannot put the terminal in raw mode: ") + std::strerror(errno));
   g_raw = true;
-  Write("\x1b[?1049h\x1b[?25l\x1b[2J");  // the alternate screen, no cursor
+  Write(kEnter);  // the alternate screen, no cursor
 }
 
 Terminal::~Terminal() { Restore(); }
@@ -383,6 +417,7 @@ void Terminal::Restore() {
   restored_ = true;
   RestoreNow();
   signal(SIGWINCH, SIG_DFL);
+  signal(SIGTSTP, SIG_DFL);
   for (int sig : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT}) signal(sig, SIG_DFL);
 }
 
@@ -423,6 +458,8 @@ std::vector<Key> Terminal::ReadKeys(int timeout_ms) {
   }
   return keys;
 }
+
+void Terminal::Suspend() { raise(SIGTSTP); }
 
 void Terminal::Write(const std::string& text) {
   size_t done = 0;

@@ -68,7 +68,7 @@ class TerminalImage {
 
 /// A key press by name: a printable character as itself ("w", "q", "["),
 /// and "space", "enter", "backspace", "plus", "minus", "tab", "escape",
-/// "up", "down", "left", "right", "ctrl-c", "ctrl-d". Empty: none.
+/// "up", "down", "left", "right", "ctrl-c", "ctrl-d", "ctrl-z". Empty: none.
 using Key = std::string;
 
 /// Splits bytes read from a terminal into key names; a lone ESC at the end
@@ -105,6 +105,10 @@ class Terminal {
   /// The keys pressed within `timeout_ms` (returns at the first bytes, or
   /// early on a signal).
   std::vector<Key> ReadKeys(int timeout_ms);
+  /// Stops the process as Ctrl-Z does in a shell (the terminal restored
+  /// meanwhile, raw again and TakeResize() true once continued). SIGTSTP
+  /// from outside does the same.
+  void Suspend();
   /// Writes all of `text` to the terminal.
   void Write(const std::string& text);
   /// Puts the terminal back as it was (the destructor calls it).

@@ -25,7 +25,6 @@ packages=(
   ffmpeg               # tests: ffprobe checks the videos
   gnuplot-nox          # app: agrl experiment / plot figures (pngcairo, svg)
   libchafa-dev libglib2.0-dev  # media: frames in the terminal (chafa.pc needs glib-2.0.pc)
-  tmux                 # tests: the terminal views driven as a person types
 )
 for extra in "$@"; do
   case "$extra" in

@@ -425,6 +425,11 @@ void RunTeleop(const TeleopArgs& a) {
         std::vector<media::Key> keys = terminal.ReadKeys(std::max(0, wait));
         bool pressed = false;
         for (const auto& k : keys) {
+          if (k == "ctrl-z") {
+            terminal.Suspend();  // back at the shell until fg; the robot waits
+            deadline = Clock::now();
+            continue;
+          }
           if (!IsTeleopKey(k)) continue;
           log << step << " " << k << "\n";
           log.flush();
@@ -444,6 +449,9 @@ void RunTeleop(const TeleopArgs& a) {
       session.Tick();
       deadline +=
           std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period));
+      // Stopped (SIGTSTP) or starved for half a second: go on from now
+      // rather than run the missed steps back to back.
+      if (Clock::now() - deadline > std::chrono::milliseconds(500)) deadline = Clock::now();
       if (Clock::now() < deadline || screen.frames() == 0 || terminal.TakeResize() ||
           screen.ShouldCatchUp())
         screen.Draw(session.world(), session.Info(), StatusLines(session));

@@ -201,6 +201,39 @@ TEST(TeleopPty, SignalsRestoreTheTerminal) {
   }
 }
 
+// Ctrl-Z in a shell with job control: the shell gets its terminal back
+// (cooked) while the robot waits; `fg` makes it raw again and redrawn.
+TEST(TeleopPty, CtrlZAndFg) {
+  const std::string dir = testing::TempDir();
+  testing::PtyProcess sh({"/bin/bash", "--norc", "--noprofile", "-i"}, 80, 24,
+                         {"TERM=xterm-256color", "PS1=$ "});
+  ASSERT_TRUE(sh.WaitFor("$ ", 10));
+  std::string cmd;
+  for (const std::string& a : TeleopArgs(dir + "/z.h5", "none")) cmd += a + " ";
+  sh.Type(cmd + "\r");
+  ASSERT_TRUE(sh.WaitFor("ready: a motion key starts recording", 20)) << sh.output();
+  EXPECT_FALSE(Canonical(sh.Settings()));
+  size_t before = sh.output().size();
+  sh.Type("\x1a");  // Ctrl-Z: a byte in raw mode; teleop stops itself
+  ASSERT_TRUE(sh.WaitFor("Stopped", 10, before)) << sh.output().substr(before);
+  EXPECT_NE(sh.output().find("\x1b[?1049l", before), std::string::npos);  // the screen back
+  before = sh.output().size();
+  sh.Type("stty -a\r");  // what a command run from the shell now gets
+  ASSERT_TRUE(sh.WaitFor("icanon", 10, before));
+  EXPECT_NE(sh.output().find(" icanon", before), std::string::npos) << sh.output().substr(before);
+  EXPECT_EQ(sh.output().find("-icanon", before), std::string::npos) << sh.output().substr(before);
+  before = sh.output().size();
+  sh.Type("fg\r");
+  ASSERT_TRUE(sh.WaitFor("ready: a motion key starts recording", 10, before))
+      << sh.output().substr(before);
+  EXPECT_FALSE(Canonical(sh.Settings()));
+  before = sh.output().size();
+  sh.Type("q");
+  ASSERT_TRUE(sh.WaitFor("kept no demonstrations", 10, before)) << sh.output().substr(before);
+  sh.Type("exit\r");
+  EXPECT_EQ(sh.Wait(), 0);
+}
+
 // kill -9 while recording the second demonstration: the first is intact
 // and nothing half-written is left beside it.
 TEST(TeleopPty, KillDashNineKeepsTheLastKeptDemonstration) {
