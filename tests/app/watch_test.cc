@@ -31,7 +31,7 @@ std::vector<std::string> TrainArgs(const std::string& dir, const std::string& co
           "--env",
           "point",
           "--steps",
-          "12000",
+          "4000",
           "--num-demos",
           "10",
           "--config",
@@ -50,7 +50,7 @@ std::string Listing(const std::string& dir) {
 
 long long StepsShown(const std::string& screen) {
   std::smatch m;
-  if (!std::regex_search(screen, m, std::regex("\\] +[0-9]+%  ([0-9,]+) / 12,000 env steps")))
+  if (!std::regex_search(screen, m, std::regex("\\] +[0-9]+%  ([0-9,]+) / 4,000 env steps")))
     return -1;
   std::string digits;
   for (char c : std::string(m[1]))
@@ -60,7 +60,7 @@ long long StepsShown(const std::string& screen) {
 
 TEST(Watch, FollowsARunBeingWritten) {
   const std::string dir = testing::TempDir(), run = dir + "/run";
-  std::ofstream(dir + "/c.yaml") << "eval_every: 1000\n";
+  std::ofstream(dir + "/c.yaml") << "eval_every: 500\n";
   testing::Background train(TrainArgs(run, dir + "/c.yaml"));
   // While it trains: running, with a growing step count.
   long long first = -1, later = -1;
@@ -95,7 +95,7 @@ TEST(Watch, FollowsARunBeingWritten) {
   std::smatch m;
   ASSERT_TRUE(std::regex_search(w.out, m, std::regex("success     ((▁|▂|▃|▄|▅|▆|▇|█)+)  best")))
       << w.out;
-  EXPECT_EQ(std::string(m[1]).size() / 3, 13u);  // 13 evaluations: 0, 1000, ..., 12000
+  EXPECT_EQ(std::string(m[1]).size() / 3, 9u);  // 9 evaluations: 0, 500, ..., 4000
   EXPECT_NE(w.out.find("frame       " + run + "/videos/final.mp4"), std::string::npos) << w.out;
   EXPECT_NE(w.out.find("\x1b[38;5;"), std::string::npos);  // the frame, in symbols
   EXPECT_EQ(Listing(run), before);                         // read-only
@@ -109,7 +109,7 @@ TEST(Watch, FollowsARunBeingWritten) {
   EXPECT_NE(w.out.find("experiment: 2 runs   1 done, 0 running, 1 queued"), std::string::npos)
       << w.out;
   EXPECT_TRUE(
-      std::regex_search(w.out, std::regex("task1-ours-seed0 +done +1[0-9],[0-9]{3} / 12,000")))
+      std::regex_search(w.out, std::regex("task1-ours-seed0 +done +4,[0-9]{3} / 4,000")))
       << w.out;
   EXPECT_TRUE(std::regex_search(w.out, std::regex("task1-shaped-seed0 +queued"))) << w.out;
 }
@@ -129,7 +129,7 @@ TEST(Watch, BadDirectoriesAreNamed) {
 // Interactive: it redraws as progress.csv grows, q quits, the terminal is restored.
 TEST(WatchPty, RefreshesAndQuits) {
   const std::string dir = testing::TempDir(), run = dir + "/run";
-  std::ofstream(dir + "/c.yaml") << "eval_every: 1000\n";
+  std::ofstream(dir + "/c.yaml") << "eval_every: 500\n";
   testing::Background train(TrainArgs(run, dir + "/c.yaml"));
   for (int i = 0; i < 400 && !fs::exists(run + "/progress.csv"); ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
