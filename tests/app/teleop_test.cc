@@ -164,11 +164,13 @@ TEST(TeleopPty, KeysInFramesOutResizeAndRestore) {
   const size_t before = p.output().size();
   p.Resize(60, 20);
   ASSERT_TRUE(p.WaitFor("\x1b[2J", 10, before));  // cleared and drawn anew
+  // From the clearing on (a frame begun before the resize may still end at
+  // the old width), no text line is wider than 60 columns: the help line is cut.
+  const size_t cleared = p.output().find("\x1b[2J", before);
   p.Drain(0.5);
-  // After the resize, no text line is wider than 60 columns: the help line is cut.
   const std::string help = "w/s x  a/d y  r/f z  space stop  +/- speed  Enter keep  Backspace";
-  EXPECT_NE(p.output().find(help.substr(0, 60) + "\x1b[K", before), std::string::npos);
-  EXPECT_EQ(p.output().find(help.substr(0, 61), before), std::string::npos);
+  EXPECT_NE(p.output().find(help.substr(0, 60) + "\x1b[K", cleared), std::string::npos);
+  EXPECT_EQ(p.output().find(help.substr(0, 61), cleared), std::string::npos);
   p.Type("q");
   EXPECT_EQ(p.Wait(), 0) << p.output().substr(p.output().size() - 300);
   EXPECT_NE(p.output().find("\x1b[?25h\x1b[?1049l"),
