@@ -108,8 +108,7 @@ TEST(Watch, FollowsARunBeingWritten) {
   ASSERT_EQ(w.exit_code, 0) << w.err;
   EXPECT_NE(w.out.find("experiment: 2 runs   1 done, 0 running, 1 queued"), std::string::npos)
       << w.out;
-  EXPECT_TRUE(
-      std::regex_search(w.out, std::regex("task1-ours-seed0 +done +4,[0-9]{3} / 4,000")))
+  EXPECT_TRUE(std::regex_search(w.out, std::regex("task1-ours-seed0 +done +4,[0-9]{3} / 4,000")))
       << w.out;
   EXPECT_TRUE(std::regex_search(w.out, std::regex("task1-shaped-seed0 +queued"))) << w.out;
 }
