@@ -309,8 +309,8 @@ std::string ModeText(TeleopSession::Mode m) {
   return "";
 }
 
-std::vector<std::string> StatusLines(const TeleopSession& s) {
-  media::StepInfo info = s.Info();
+// The text under the frame; `info` is s.Info(), computed once per frame.
+std::vector<std::string> StatusLines(const TeleopSession& s, const media::StepInfo& info) {
   const Eigen::Vector3d& d = s.jog_direction();
   std::string dir = "stop";
   for (int k = 0; k < 3; ++k)
@@ -405,7 +405,10 @@ void RunTeleop(const TeleopArgs& a) {
         if (session.Key(events[next++].key)) write_file();
       if (session.quit()) break;
       session.Tick();
-      if (screen) screen->Draw(session.world(), session.Info(), StatusLines(session));
+      if (screen) {
+        const media::StepInfo info = session.Info();
+        screen->Draw(session.world(), info, StatusLines(session, info));
+      }
     }
   } else {
     std::unique_ptr<media::Terminal> term =
@@ -442,8 +445,10 @@ void RunTeleop(const TeleopArgs& a) {
         // step (the world has not moved: the status and the overlay have).
         const auto frame_time = std::chrono::duration_cast<Clock::duration>(
             std::chrono::duration<double, std::milli>(screen.draw_ms()));
-        if (pressed && Clock::now() + frame_time < deadline)
-          screen.Draw(session.world(), session.Info(), StatusLines(session));
+        if (pressed && Clock::now() + frame_time < deadline) {
+          const media::StepInfo info = session.Info();
+          screen.Draw(session.world(), info, StatusLines(session, info));
+        }
       }
       if (session.quit() || media::Interrupted()) break;
       session.Tick();
@@ -453,9 +458,10 @@ void RunTeleop(const TeleopArgs& a) {
       // rather than run the missed steps back to back.
       if (Clock::now() - deadline > std::chrono::milliseconds(500)) deadline = Clock::now();
       if (Clock::now() < deadline || screen.frames() == 0 || terminal.TakeResize() ||
-          screen.ShouldCatchUp())
-        screen.Draw(session.world(), session.Info(), StatusLines(session));
-      else
+          screen.ShouldCatchUp()) {
+        const media::StepInfo info = session.Info();
+        screen.Draw(session.world(), info, StatusLines(session, info));
+      } else
         screen.Skip();
     }
     terminal.Restore();
