@@ -33,7 +33,22 @@ void RegisterExperimentCommands(CLI::App* app) {
   e->add_option("--episodes", a->episodes, "evaluation trials per final policy (default 50)")
       ->check(Count(1));
   e->add_option("--out", a->out, "experiment directory")->required();
-  e->add_flag("--resume", a->resume, "continue: skip finished runs and evaluations");
+  e->add_flag("--resume", a->resume,
+              "continue: skip finished runs and evaluations (options not given: those the "
+              "experiment was made with); on an experiment submitted to Slurm, without "
+              "--launcher: the state of its runs");
+  e->add_option("--launcher", a->launcher,
+                "local (default: --jobs runs at a time here) or slurm (a job array of the runs "
+                "and an aggregate job after it, submitted with sbatch)")
+      ->check(CLI::IsMember({"local", "slurm"}));
+  e->add_option("--sbatch-args", a->sbatch_args,
+                "slurm: more sbatch options for both jobs, e.g. \"--partition=long "
+                "--time=4:00:00 --account=proj\" (after agrl's defaults: one CPU per run, a "
+                "time limit from the run's budget)");
+  e->add_flag("--dry-run", a->dry_run, "slurm: write and print the scripts, submit nothing");
+  e->add_flag("--aggregate", a->aggregate,
+              "train nothing: evaluate, plot and report the runs that finished, list the others "
+              "(what the Slurm aggregate job runs)");
   e->callback([a] { RunExperiment(*a); });
 
   auto runs = std::make_shared<std::vector<std::string>>();

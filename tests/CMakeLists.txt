@@ -84,6 +84,18 @@ else()
 endif()
 add_dependencies(golden_test agrl)
 
+agrl_add_test(slurm_launcher_test
+  SOURCES app/slurm_test.cc
+  LIBS agrl_test_support agrl_app_lib)
+add_dependencies(slurm_launcher_test agrl)
+
+# Against a real one-node Slurm on localhost (slurm-wlm, munge; root).
+add_test(NAME slurm.one_node_cluster
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/slurm/slurm_test.sh $<TARGET_FILE:agrl>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(slurm.one_node_cluster PROPERTIES LABELS slurm SKIP_RETURN_CODE 77
+                     TIMEOUT 900)
+
 agrl_add_test(signal_test
   SOURCES app/signal_test.cc
   LIBS agrl_test_support

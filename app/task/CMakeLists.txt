@@ -14,6 +14,7 @@ add_library(agrl_task
   training.cc
   run_config.cc
   scene_file.cc
+  slurm.cc
   task.cc
   teleop.cc
   terminal_view.cc

@@ -29,6 +29,7 @@
 #include "app/task/io.h"
 #include "app/task/run_config.h"
 #include "app/task/scene_file.h"
+#include "app/task/slurm.h"
 #include "app/task/task.h"
 #include "app/task/training.h"
 #include "app/task/worlds.h"
@@ -347,6 +348,26 @@ bool Resumable(const RunSpec& r) {
   return fs::exists(r.dir / "config.yaml") && fs::exists(r.dir / "checkpoints" / "last.h5");
 }
 
+// `agrl train` for `r`, after the command name and without --out and
+// --resume: what both launchers run.
+std::vector<std::string> TrainCommand(const RunSpec& r, const Preset& p) {
+  const PaperRow& m = Method(r.method);
+  std::vector<std::string> args = {"--task",   r.task_path,   "--env",  p.env,
+                                   "--preset", p.train_preset, "--reward", m.reward,
+                                   "--seed",   std::to_string(r.seed)};
+  if (!m.demos) args.push_back("--no-demos");
+  if (RunSteps(p, m) > 0) {
+    args.push_back("--steps");
+    args.push_back(std::to_string(RunSteps(p, m)));
+  }
+  const fs::path method_config = MethodConfig(r.dir, m);
+  if (!method_config.empty()) {
+    args.push_back("--config");
+    args.push_back(method_config.string());
+  }
+  return args;
+}
+
 // Starts `agrl train` for `r` with its output in train.log (appended to when
 // resuming); returns the pid.
 pid_t StartRun(const RunSpec& r, const Preset& p) {
@@ -355,23 +376,12 @@ pid_t StartRun(const RunSpec& r, const Preset& p) {
   // (agrl train refuses a directory that holds a run without --resume).
   if (!resume) fs::remove_all(r.dir);
   fs::create_directories(r.dir);
-  const PaperRow& m = Method(r.method);
-  std::vector<std::string> args = {"agrl",     "train",       "--task",   r.task_path,
-                                   "--env",    p.env,         "--preset", p.train_preset,
-                                   "--reward", m.reward,      "--seed",   std::to_string(r.seed),
-                                   "--out",    r.dir.string()};
-  if (!m.demos) args.push_back("--no-demos");
+  WriteMethodConfig(MethodConfig(r.dir, Method(r.method)));
+  std::vector<std::string> args = {"agrl", "train"};
+  for (std::string& w : TrainCommand(r, p)) args.push_back(std::move(w));
+  args.push_back("--out");
+  args.push_back(r.dir.string());
   if (resume) args.push_back("--resume");
-  if (RunSteps(p, m) > 0) {
-    args.push_back("--steps");
-    args.push_back(std::to_string(RunSteps(p, m)));
-  }
-  const fs::path method_config = MethodConfig(r.dir, m);
-  WriteMethodConfig(method_config);
-  if (!method_config.empty()) {
-    args.push_back("--config");
-    args.push_back(method_config.string());
-  }
   std::string log = (r.dir / "train.log").string();
   std::cout.flush();
   pid_t pid = fork();
@@ -380,7 +390,7 @@ pid_t StartRun(const RunSpec& r, const Preset& p) {
     FILE* f = std::freopen(log.c_str(), resume ? "a" : "w", stdout);
     if (f == nullptr || dup2(fileno(stdout), 2) < 0) _exit(127);
     std::vector<char*> argv;
-    for (auto& s : args) argv.push_back(s.data());
+    for (auto& w : args) argv.push_back(w.data());
     argv.push_back(nullptr);
     execv("/proc/self/exe", argv.data());
     _exit(127);
@@ -550,32 +560,82 @@ std::string Fixed(double v, int digits = 1) {
   return b;
 }
 
-}  // namespace
+// A YAML double-quoted scalar.
+std::string YamlQuote(const std::string& s) {
+  std::string o = "\"";
+  for (char c : s) o += c == '"' || c == '\\' ? std::string("\\") + c : std::string(1, c);
+  return o + "\"";
+}
 
-void RunExperiment(const ExperimentArgs& args) {
-  ExperimentArgs a = args;  // the preset fills what is unset
+// --- the plan ----------------------------------------------------------------
+
+// An experiment's runs, with every input checked.
+struct Plan {
+  Preset p;
+  std::vector<TaskEntry> entries;
+  std::vector<int> tasks;
+  std::vector<std::string> methods;
+  std::vector<RunSpec> runs;
+  fs::path out;  ///< absolute
+};
+
+// The options of an experiment that --resume may leave out: those it was
+// made with, from DIR/experiment.yaml; else the defaults.
+ExperimentArgs WithRecordedOptions(const ExperimentArgs& args) {
+  ExperimentArgs a = args;
+  const fs::path file = fs::path(a.out) / "experiment.yaml";
+  if (a.resume && fs::exists(file)) {
+    YAML::Node y;
+    try {
+      y = YAML::LoadFile(file.string());
+    } catch (const YAML::Exception& e) {
+      throw InputError(file.string() + ": error: " + e.what());
+    }
+    auto text = [&](std::string* v, const char* key) {
+      if (v->empty() && y[key]) *v = y[key].as<std::string>();
+    };
+    auto number = [&](auto* v, const char* key) {
+      using T = std::remove_pointer_t<decltype(v)>;
+      if (*v == 0 && y[key]) *v = y[key].as<T>();
+    };
+    text(&a.preset, "preset");
+    text(&a.tasks, "tasks");
+    text(&a.methods, "methods");
+    text(&a.env, "env");
+    number(&a.seeds, "seeds");
+    number(&a.steps, "steps");
+    number(&a.episodes, "episodes");
+  }
+  if (a.preset.empty()) a.preset = "quick";
+  if (a.tasks.empty()) a.tasks = "1,2";
+  if (a.episodes == 0) a.episodes = 50;
+  return a;
+}
+
+Plan MakePlan(const ExperimentArgs& a) {
   if (a.preset != "quick" && a.preset != "full" && a.preset != "paper")
     throw InputError("error: --preset " + a.preset + ": expected quick, full or paper");
-  Preset p = ExperimentPreset(a.preset);
+  Plan plan;
+  Preset& p = plan.p;
+  p = ExperimentPreset(a.preset);
   if (!a.env.empty()) p.env = a.env;
   if (!a.methods.empty()) p.methods = a.methods;
   if (a.seeds > 0) p.seeds = a.seeds;
   if (a.steps > 0) p.steps = a.steps;
   if (a.jobs < 1) throw InputError("error: --jobs must be at least 1");
-  RequireGnuplot();
   // Every input checked before anything is created on disk.
-  std::vector<TaskEntry> entries;
-  std::vector<int> tasks;
+  std::vector<TaskEntry>& entries = plan.entries;
   for (const std::string& t : SplitList(a.tasks)) {
     TaskEntry e = TaskOf(t);
     for (const TaskEntry& o : entries)
       if (o.key == e.key || o.path == e.path)
         throw InputError("error: --tasks: '" + t + "' is listed twice (as " + o.key + ")");
-    tasks.push_back(static_cast<int>(entries.size()));
+    plan.tasks.push_back(static_cast<int>(entries.size()));
     entries.push_back(e);
   }
-  std::vector<std::string> methods = SplitList(p.methods);
-  if (tasks.empty() || methods.empty())
+  std::vector<std::string>& methods = plan.methods;
+  methods = SplitList(p.methods);
+  if (plan.tasks.empty() || methods.empty())
     throw InputError("error: --tasks and --methods must not be empty");
   for (size_t i = 0; i < methods.size(); ++i) {
     Method(methods[i]);
@@ -583,56 +643,408 @@ void RunExperiment(const ExperimentArgs& args) {
       if (methods[k] == methods[i])
         throw InputError("error: --methods: '" + methods[i] + "' is listed twice");
   }
-  fs::path out(a.out);
+  plan.out = fs::absolute(a.out).lexically_normal();
+  for (int t : plan.tasks)
+    for (const std::string& m : methods)
+      for (int seed = 0; seed < p.seeds; ++seed) {
+        RunSpec r;
+        r.task = t;
+        r.task_path = entries[static_cast<size_t>(t)].path;
+        r.method = m;
+        r.seed = seed;
+        r.name = entries[static_cast<size_t>(t)].key + "-" + m + "-seed" + std::to_string(seed);
+        r.dir = plan.out / "runs" / r.name;
+        plan.runs.push_back(r);
+      }
+  return plan;
+}
+
+// --tasks as it would be given from anywhere: 1 and 2, or absolute paths.
+std::string TasksOption(const Plan& plan) {
+  std::string tasks;
+  for (const TaskEntry& e : plan.entries)
+    tasks += (tasks.empty() ? "" : ",") + (e.paper > 0 ? std::to_string(e.paper) : e.path);
+  return tasks;
+}
+
+// Creates the experiment's directories (refusing one that holds runs unless
+// resuming) and records its options for --resume.
+void PrepareOut(const Plan& plan, const ExperimentArgs& a) {
+  const fs::path& out = plan.out;
   if (!a.resume && fs::exists(out / "runs") && !fs::is_empty(out / "runs"))
     throw InputError("error: " + a.out +
                      " already holds runs: pass --resume to continue it, or choose a new --out");
   std::error_code ec;
   for (const char* d : {"runs", "figures", "videos"}) fs::create_directories(out / d, ec);
   if (ec || access(out.c_str(), W_OK) != 0)
-    throw InputError("error: cannot create " + a.out + ": " + ec.message());
+    throw InputError("error: cannot create " + a.out + ": " +
+                     (ec ? ec.message() : std::string("not writable")));
+  std::ostringstream y;
+  y << "# agrl experiment's options: --resume reads those it is not given\npreset: " << a.preset
+    << "\ntasks: " << YamlQuote(TasksOption(plan)) << "\nmethods: " << YamlQuote(plan.p.methods)
+    << "\nenv: " << plan.p.env << "\nseeds: " << plan.p.seeds << "\nsteps: " << a.steps
+    << "\nepisodes: " << a.episodes << "\n";
+  WriteFileAtomic((out / "experiment.yaml").string(), y.str());
+}
 
-  std::vector<RunSpec> runs;
-  for (int t : tasks)
-    for (const std::string& m : methods)
-      for (int s = 0; s < p.seeds; ++s) {
-        RunSpec r;
-        r.task = t;
-        r.task_path = entries[t].path;
-        r.method = m;
-        r.seed = s;
-        r.name = entries[t].key + "-" + m + "-seed" + std::to_string(s);
-        r.dir = out / "runs" / r.name;
-        runs.push_back(r);
-      }
-  if (a.resume) CheckRecordedRuns(runs, entries, p);
+// --- Slurm -----------------------------------------------------------------
+
+struct Submission {
+  std::string runs, aggregate;
+  std::vector<int> indices;
+};
+
+fs::path SubmissionsFile(const Plan& plan) { return plan.out / "slurm" / "submitted.yaml"; }
+
+std::vector<Submission> ReadSubmissions(const Plan& plan) {
+  std::vector<Submission> subs;
+  const fs::path file = SubmissionsFile(plan);
+  if (!fs::exists(file)) return subs;
+  try {
+    for (const YAML::Node& n : YAML::LoadFile(file.string())["submissions"]) {
+      Submission s;
+      s.runs = n["runs"].as<std::string>("");
+      s.aggregate = n["aggregate"].as<std::string>("");
+      if (n["indices"])
+        for (const YAML::Node& i : n["indices"]) s.indices.push_back(i.as<int>());
+      subs.push_back(s);
+    }
+  } catch (const YAML::Exception& e) {
+    throw InputError(file.string() + ": error: " + e.what());
+  }
+  return subs;
+}
+
+void WriteSubmissions(const Plan& plan, const std::vector<Submission>& subs) {
+  std::ostringstream y;
+  y << "# the Slurm jobs of this experiment, oldest first\nsubmissions:\n";
+  for (const Submission& s : subs) {
+    y << "  - runs: \"" << s.runs << "\"\n    aggregate: \"" << s.aggregate
+      << "\"\n    indices: [";
+    for (size_t i = 0; i < s.indices.size(); ++i) y << (i ? ", " : "") << s.indices[i];
+    y << "]\n";
+  }
+  WriteFileAtomic(SubmissionsFile(plan).string(), y.str());
+}
+
+// Where each run stands: done, failed, or what the queue says of its latest
+// array task; "" when the queue holds nothing of it.
+struct RunState {
+  std::string state, detail;
+  bool active = false;  ///< in the queue (pending, running, requeued, ...)
+};
+
+std::vector<RunState> RunStates(const Plan& plan, const std::vector<Submission>& subs,
+                                std::string* queue_error) {
+  std::vector<RunState> states(plan.runs.size());
+  std::map<int, std::string> latest;  // index -> array job id of its latest submission
+  for (const Submission& s : subs)
+    for (int i : s.indices) latest[i] = s.runs;
+  std::map<std::string, std::map<int, std::string>> queued;
+  for (const auto& [i, id] : latest)
+    if (!queued.count(id)) queued[id] = QueueStates(id, queue_error);
+  for (size_t i = 0; i < plan.runs.size(); ++i) {
+    const RunSpec& r = plan.runs[i];
+    RunState& st = states[i];
+    auto it = latest.find(static_cast<int>(i));
+    std::string q;
+    if (it != latest.end()) {
+      const auto& m = queued[it->second];
+      if (auto k = m.find(static_cast<int>(i)); k != m.end()) q = k->second;
+    }
+    if (fs::exists(r.dir / "done")) {
+      st.state = "done";
+    } else if (!q.empty()) {
+      st.active = true;
+      st.state = q == "PENDING" ? "queued" : q == "RUNNING" ? "running" : q;
+      for (char& c : st.state) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+      st.detail = "job " + it->second + "_" + std::to_string(i);
+    } else if (fs::exists(r.dir / "failed")) {
+      st.state = "failed";
+      YAML::Node f = YAML::LoadFile((r.dir / "failed").string());
+      st.detail = "exit " + f["exit_code"].as<std::string>("?") + ", see " +
+                  (r.dir / "train.log").string();
+    } else if (Resumable(r)) {
+      st.state = "stopped";
+      st.detail = "at a checkpoint; --resume continues it";
+    } else {
+      st.state = it == latest.end() ? "not submitted" : "not started";
+    }
+    if (st.state != "done" && st.state != "not submitted" && st.state != "not started" &&
+        fs::exists(r.dir / "progress.csv")) {
+      auto rows = ReadProgressCsv((r.dir / "progress.csv").string(),
+                                  std::numeric_limits<long long>::max());
+      if (!rows.empty())
+        st.detail = std::to_string(rows.back().env_steps) + " env steps" +
+                    (st.detail.empty() ? "" : "; " + st.detail);
+    }
+  }
+  return states;
+}
+
+// `agrl experiment --resume` on an experiment submitted to Slurm: where every
+// run and the aggregate stand.
+void PrintStatus(const Plan& plan, const std::vector<Submission>& subs) {
+  std::string queue_error;
+  std::vector<RunState> states = RunStates(plan, subs, &queue_error);
+  std::map<std::string, int> count;
+  size_t width = 3;
+  for (const RunSpec& r : plan.runs) width = std::max(width, r.name.size());
+  std::cout << plan.out.string() << ": " << plan.runs.size() << " runs, submitted to Slurm ("
+            << subs.size() << (subs.size() == 1 ? " submission" : " submissions") << "; array "
+            << subs.back().runs << ", aggregate " << subs.back().aggregate << ")\n";
+  for (size_t i = 0; i < plan.runs.size(); ++i) {
+    ++count[states[i].state];
+    std::cout << "  " << plan.runs[i].name << std::string(width + 2 - plan.runs[i].name.size(), ' ')
+              << states[i].state
+              << (states[i].detail.empty() ? "" : std::string(14 - std::min<size_t>(13, states[i].state.size()), ' ') + states[i].detail)
+              << "\n";
+  }
+  std::string agg = QueueState(subs.back().aggregate, &queue_error);
+  for (char& c : agg) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const bool report = fs::exists(plan.out / "report.md");
+  std::cout << "  aggregate" << std::string(width + 2 - std::min<size_t>(width + 1, 9), ' ')
+            << (!agg.empty() ? (agg == "pending" ? "queued" : agg) : report ? "done" : "not in the queue")
+            << (report ? "        " + (plan.out / "report.md").string() : "") << "\n";
+  std::string summary;
+  for (const auto& [state, n] : count) summary += (summary.empty() ? "" : ", ") + std::to_string(n) + " " + state;
+  std::cout << summary << "\n";
+  if (!queue_error.empty()) std::cout << "(the queue could not be asked: " << queue_error << ")\n";
+  if (count["failed"] + count["stopped"] + count["not started"] > 0)
+    std::cout << "resubmit the runs that are not done and not queued: agrl experiment --out "
+              << plan.out.string() << " --resume --launcher slurm\n";
+}
+
+// The wall time of one run, from its budget: generous, for a time limit.
+double EstimatedMinutes(const Plan& plan, const RunSpec& r) {
+  static std::map<std::pair<int, std::string>, long long> budgets;
+  auto key = std::make_pair(r.task, r.method);
+  auto it = budgets.find(key);
+  if (it == budgets.end()) {
+    const PaperRow& m = Method(r.method);
+    Task task = LoadTask(r.task_path, plan.p.env);
+    fsa::Automaton automaton = fsa::Automaton::Build(task.formula());
+    RunRequest q;
+    q.preset = plan.p.train_preset;
+    q.demos = m.demos;
+    q.shaped = std::string(m.reward) == "shaped";
+    q.steps = RunSteps(plan.p, m);
+    it = budgets.emplace(key, ResolveRunConfig(task, automaton, q).train.total_steps).first;
+  }
+  // About 1.5 ms per env step on the arm and 0.3 ms on the point world
+  // (updates included, one core of this project's machine), doubled, plus
+  // a quarter of an hour for the demonstrations, evaluations and videos.
+  const double ms = plan.p.env == "point" ? 0.6 : 3.0;
+  return 15 + static_cast<double>(it->second) * ms / 60000.0;
+}
+
+// On a login node: writes DIR/slurm/{runs,aggregate}.sbatch and submits
+// them (the aggregate after the array), unless --dry-run.
+void SubmitToSlurm(const Plan& plan, const ExperimentArgs& a) {
+  const fs::path dir = plan.out / "slurm";
+  std::vector<Submission> subs = ReadSubmissions(plan);
+  SlurmJob job;
+  job.sbatch_lines = ParseSbatchArgs(a.sbatch_args);
+  std::error_code ec;
+  job.agrl = fs::canonical("/proc/self/exe", ec).string();
+  if (ec) throw InputError("error: --launcher slurm: cannot resolve agrl's own path: " + ec.message());
+  job.out = plan.out.string();
+  for (const char* local : {"/tmp/", "/var/tmp/", "/dev/shm/", "/run/"})
+    for (const std::string& path : {job.out + "/", job.agrl})
+      if (path.rfind(local, 0) == 0)
+        std::cerr << "warning: " << path.substr(0, path.size() - (path == job.agrl ? 0 : 1))
+                  << " is under " << local
+                  << ", which on most clusters is each machine's own: the compute nodes must see "
+                     "the same path\n";
+  for (const RunSpec& r : plan.runs) {
+    SlurmRun s;
+    s.name = r.name;
+    s.dir = r.dir.string();
+    s.train_args = TrainCommand(r, plan.p);
+    s.minutes = EstimatedMinutes(plan, r);
+    job.runs.push_back(s);
+  }
+  job.aggregate_args = {"experiment", "--preset",  a.preset,
+                        "--tasks",    TasksOption(plan),       "--methods",
+                        plan.p.methods, "--env",   plan.p.env,
+                        "--seeds",    std::to_string(plan.p.seeds), "--episodes",
+                        std::to_string(a.episodes)};
+  if (a.steps > 0) {
+    job.aggregate_args.push_back("--steps");
+    job.aggregate_args.push_back(std::to_string(a.steps));
+  }
+  for (const char* w : {"--out", "", "--resume", "--aggregate"})
+    job.aggregate_args.push_back(*w ? w : job.out);
+  job.aggregate_minutes = 10 + 0.2 * static_cast<double>(plan.runs.size()) *
+                                   (1 + static_cast<double>(a.episodes) / 50);
+
+  // The runs to submit: all, or (resuming) those neither done nor in the queue.
+  std::vector<int> indices;
+  std::string queue_error;
+  std::vector<RunState> states = RunStates(plan, subs, &queue_error);
+  if (!queue_error.empty() && !subs.empty())
+    throw InputError("error: --resume --launcher slurm: cannot tell which runs are still in the "
+                     "queue (" + queue_error + ")");
+  for (size_t i = 0; i < plan.runs.size(); ++i)
+    if (states[i].state != "done" && !states[i].active) indices.push_back(static_cast<int>(i));
+  for (const RunSpec& r : plan.runs) {
+    fs::create_directories(r.dir, ec);
+    WriteMethodConfig(MethodConfig(r.dir, Method(r.method)));
+  }
+  fs::create_directories(dir / "logs", ec);
+  if (ec) throw InputError("error: cannot create " + (dir / "logs").string() + ": " + ec.message());
+  const fs::path runs_script = dir / "runs.sbatch", agg_script = dir / "aggregate.sbatch";
+  if (!indices.empty()) WriteFileAtomic(runs_script.string(), RunsScript(job, indices));
+  WriteFileAtomic(agg_script.string(), AggregateScript(job));
+  std::string waits;
+  for (const RunState& st : states)
+    if (st.active) waits = st.detail.substr(st.detail.find("job ") + 4);
+  if (a.dry_run) {
+    std::cout << "# --dry-run: nothing submitted. " << runs_script.string() << ":\n\n"
+              << (indices.empty() ? std::string("(no runs to submit)\n") : ReadFile(runs_script.string()))
+              << "\n# " << agg_script.string() << ":\n\n" << ReadFile(agg_script.string())
+              << "\n# would be submitted as:\n";
+    if (!indices.empty()) std::cout << "sbatch --parsable " << runs_script.string() << "\n";
+    std::cout << "sbatch --parsable" << (indices.empty() ? "" : " --dependency=afterok:<the runs' job id>")
+              << " " << agg_script.string() << "\n";
+    return;
+  }
+  Submission s;
+  s.indices = indices;
+  if (!indices.empty()) s.runs = Sbatch(runs_script.string());
+  std::vector<std::string> dep;
+  std::string after = s.runs.empty() ? waits : s.runs;
+  if (!after.empty()) dep.push_back("--dependency=afterok:" + after);
+  try {
+    s.aggregate = Sbatch(agg_script.string(), dep);
+  } catch (...) {
+    subs.push_back(s);  // the array is in the queue: keep its id
+    WriteSubmissions(plan, subs);
+    throw;
+  }
+  subs.push_back(s);
+  WriteSubmissions(plan, subs);
+  std::cout << "agrl experiment --launcher slurm: " << plan.runs.size() << " runs in "
+            << plan.out.string() << "\n";
+  if (!s.runs.empty())
+    std::cout << "  submitted job array " << s.runs << " (" << indices.size() << " runs: "
+              << (dir / "runs.sbatch").string() << ")\n";
+  else
+    std::cout << "  every run is done or in the queue: no runs submitted\n";
+  std::cout << "  submitted job " << s.aggregate << " (the aggregate"
+            << (after.empty() ? "" : ", after " + after) << ": " << agg_script.string() << ")\n"
+            << "  logs: " << (dir / "logs").string() << "/\n"
+            << "  progress: agrl experiment --out " << plan.out.string() << " --resume\n";
+}
+
+void Aggregate(const Plan& plan, const ExperimentArgs& a,
+               std::chrono::steady_clock::time_point t0);
+
+}  // namespace
+
+void RunExperiment(const ExperimentArgs& args) {
+  ExperimentArgs a = WithRecordedOptions(args);
+  if (a.launcher != "" && a.launcher != "local" && a.launcher != "slurm")
+    throw InputError("error: --launcher " + a.launcher + ": expected local or slurm");
+  if (!a.sbatch_args.empty() && a.launcher != "slurm")
+    throw InputError("error: --sbatch-args needs --launcher slurm");
+  if (a.dry_run && a.launcher != "slurm")
+    throw InputError("error: --dry-run needs --launcher slurm");
+  Plan plan = MakePlan(a);
+  if (a.resume) CheckRecordedRuns(plan.runs, plan.entries, plan.p);
+  const std::vector<Submission> subs = ReadSubmissions(plan);
+  if (a.launcher.empty() && a.resume && !subs.empty() && !a.aggregate) {
+    PrintStatus(plan, subs);
+    return;
+  }
+  if (a.launcher == "slurm") {
+    ParseSbatchArgs(a.sbatch_args);  // bad input refused before anything is written
+    if (!a.dry_run && FindProgram("sbatch").empty()) Sbatch("");
+    PrepareOut(plan, a);
+    SubmitToSlurm(plan, a);
+    return;
+  }
+  RequireGnuplot();
+  if (!subs.empty() && !a.aggregate) {
+    std::string queue_error;
+    std::vector<RunState> states = RunStates(plan, subs, &queue_error);
+    for (size_t i = 0; i < states.size(); ++i)
+      if (states[i].active)
+        throw InputError("error: " + plan.runs[i].name + " is " + states[i].state + " in Slurm (" +
+                         states[i].detail + "): wait for it, or scancel it, before running "
+                         "the experiment here");
+  }
+  PrepareOut(plan, a);
   auto t0 = std::chrono::steady_clock::now();
-  media::InstallInterruptHandler();
-  std::cout << "agrl experiment --preset " << a.preset << ": " << runs.size() << " runs on the "
-            << p.env << " world (" << tasks.size() << " tasks x " << methods.size() << " methods x "
-            << p.seeds << " seeds, "
-            << (p.steps > 0 ? std::to_string(p.steps) : std::string("the default"))
-            << " env steps each"
-            << (p.steps == 0 && p.no_demo_steps > 0
-                    ? ", " + std::to_string(p.no_demo_steps) + " without demonstrations"
-                    : std::string())
-            << ", " << a.jobs << " at a time)\n";
-  RunAll(runs, p, a);
+  if (!a.aggregate) {
+    media::InstallInterruptHandler();
+    std::cout << "agrl experiment --preset " << a.preset << ": " << plan.runs.size()
+              << " runs on the " << plan.p.env << " world (" << plan.tasks.size() << " tasks x "
+              << plan.methods.size() << " methods x " << plan.p.seeds << " seeds, "
+              << (plan.p.steps > 0 ? std::to_string(plan.p.steps) : std::string("the default"))
+              << " env steps each"
+              << (plan.p.steps == 0 && plan.p.no_demo_steps > 0
+                      ? ", " + std::to_string(plan.p.no_demo_steps) + " without demonstrations"
+                      : std::string())
+              << ", " << a.jobs << " at a time)\n";
+    RunAll(plan.runs, plan.p, a);
+  }
+  Aggregate(plan, a, t0);
+}
 
+namespace {
+
+void Aggregate(const Plan& plan, const ExperimentArgs& a,
+               std::chrono::steady_clock::time_point t0) {
+  const std::vector<RunSpec>& runs = plan.runs;
+  const std::vector<int>& tasks = plan.tasks;
+  const std::vector<TaskEntry>& entries = plan.entries;
+  const std::vector<std::string>& methods = plan.methods;
+  const Preset& p = plan.p;
+  const fs::path& out = plan.out;
   // Final policies: `episodes` seeded trials each from random configurations.
+  // Runs that did not finish (failed, stopped, never started) are left out
+  // and listed.
   std::cout << "evaluating the final policies (" << a.episodes << " trials each)\n";
   std::map<std::pair<int, std::string>, std::vector<RunResult>> results;
   std::map<std::pair<int, std::string>, std::vector<Curve>> curves;
+  std::map<std::pair<int, std::string>, std::vector<int>> seeds_of;
+  std::vector<const RunResult*> by_run(runs.size(), nullptr);
+  std::vector<std::string> unfinished;  // "name: why"
   for (const RunSpec& r : runs) {
+    if (!Finished(r) || !fs::exists(r.dir / "checkpoints" / "final.h5")) {
+      std::string why = "did not finish";
+      if (fs::exists(r.dir / "failed")) {
+        YAML::Node f = YAML::LoadFile((r.dir / "failed").string());
+        why = "failed (exit " + f["exit_code"].as<std::string>("?") + " in Slurm job " +
+              f["job"].as<std::string>("?") + ")";
+      } else if (!fs::exists(r.dir / "config.yaml")) {
+        why = "never started";
+      } else if (Resumable(r)) {
+        why = "stopped at a checkpoint";
+      }
+      unfinished.push_back(r.name + ": " + why + "; log: runs/" + r.name + "/train.log");
+      continue;
+    }
     results[{r.task, r.method}].push_back(EvaluateRun(r, a.episodes));
     curves[{r.task, r.method}].push_back(ReadProgress((r.dir / "progress.csv").string()));
+    seeds_of[{r.task, r.method}].push_back(r.seed);
   }
+  for (const RunSpec& r : runs) {
+    const auto& seeds = seeds_of[{r.task, r.method}];
+    for (size_t k = 0; k < seeds.size(); ++k)
+      if (seeds[k] == r.seed) by_run[static_cast<size_t>(&r - runs.data())] = &results[{r.task, r.method}][k];
+  }
+  if (by_run.size() == unfinished.size())
+    throw InputError("error: no run of " + out.string() + " has finished:\n  " + unfinished[0] +
+                     (unfinished.size() > 1 ? "\n  (and " + std::to_string(unfinished.size() - 1) + " more)" : ""));
 
   // Figures.
   std::vector<Series> series;
   for (int t : tasks)
     for (const std::string& m : methods)
-      series.push_back({entries[t].label, Method(m).label, Pool(curves[{t, m}])});
+      if (!curves[{t, m}].empty())
+        series.push_back({entries[t].label, Method(m).label, Pool(curves[{t, m}])});
   PlotLearningCurves(out / "figures" / "learning_curves", series);
   PlotLearningCurves(out / "figures" / "success_curves", series, /*success=*/true);
 
@@ -665,7 +1077,7 @@ void RunExperiment(const ExperimentArgs& args) {
         for (size_t i = c.steps.size(); i-- > 0 && c.success[i] >= 0.9;) h = c.steps[i];
         if (f >= 0) first.push_back(f);
         if (h >= 0) holds.push_back(h);
-        conv_csv << entries[t].key << "," << m << "," << k << "," << (f >= 0 ? Fixed(f, 0) : "")
+        conv_csv << entries[t].key << "," << m << "," << seeds_of[{t, m}][k] << "," << (f >= 0 ? Fixed(f, 0) : "")
                  << "," << (h >= 0 ? Fixed(h, 0) : "") << "\n";
       }
       auto cell = [&](const std::vector<double>& v) {
@@ -693,6 +1105,10 @@ void RunExperiment(const ExperimentArgs& args) {
       csv << Method(m).label;
       for (int t : tasks) {
         const auto& rs = results[{t, m}];
+        if (rs.empty()) {  // no run of it finished
+          csv << ",NaN,NaN";
+          continue;
+        }
         double mean = 0, sq = 0;
         for (const auto& r : rs)
           mean += r.eval.success_rate, sq += r.eval.success_rate * r.eval.success_rate;
@@ -708,6 +1124,7 @@ void RunExperiment(const ExperimentArgs& args) {
           "(final policy)'\n"
        << "set grid ytics\nset key top right\nset xtics rotate by 20 right nomirror\nset bmargin "
           "7\nset rmargin 3\n";
+    if (!unfinished.empty()) gp << "set datafile missing 'NaN'\n";
     gp << "plot ";
     const char* colors[] = {"#d62728", "#1f77b4", "#2ca02c", "#9467bd"};
     for (size_t k = 0; k < tasks.size(); ++k) {
@@ -747,11 +1164,23 @@ void RunExperiment(const ExperimentArgs& args) {
       // The paper's Table 1 has its two tasks only.
       const int pt = entries[t].paper;
       double paper = pt == 1 ? row.task1 : pt == 2 ? row.task2 : -1;
+      const std::string seeds =
+          rs.size() == static_cast<size_t>(p.seeds)
+              ? ""
+              : " (" + std::to_string(rs.size()) + "/" + std::to_string(p.seeds) + " seeds)";
+      if (rs.empty()) {
+        csv << ",,";
+        if (paper >= 0) csv << paper;
+        csv << ",";
+        md << " — | " << (paper >= 0 ? Fixed(paper) : std::string("—")) << " | no run finished |";
+        continue;
+      }
       csv << "," << steps << ",";
       if (paper >= 0) csv << paper;
       csv << "," << succ;
-      md << " " << Fixed(steps) << " | " << (paper >= 0 ? Fixed(paper) : std::string("—")) << " | "
-         << Fixed(100 * succ, 0) << " % |";
+      md << " " << Fixed(steps) << seeds << " | "
+         << (paper >= 0 ? Fixed(paper) : std::string("—")) << " | " << Fixed(100 * succ, 0)
+         << " % |";
     }
     csv << "\n";
     md << "\n";
@@ -762,14 +1191,17 @@ void RunExperiment(const ExperimentArgs& args) {
   WriteFileAtomic((out / "table_steps.csv").string(), csv.str());
   WriteFileAtomic((out / "table_steps.md").string(), md.str());
 
-  // Videos: seed 0 of each (task, method); a filmstrip per task of its first method.
+  // Videos: seed 0 (or the lowest that finished) of each (task, method); a
+  // filmstrip per task of its first method.
   std::cout << "recording the evaluation videos\n";
   std::vector<std::string> videos;
   for (int t : tasks)
     for (size_t k = 0; k < methods.size(); ++k) {
       const RunSpec* r = nullptr;
-      for (const RunSpec& x : runs)
-        if (x.task == t && x.method == methods[k] && x.seed == 0) r = &x;
+      for (const RunSpec& x : runs)  // the lowest seed that finished
+        if (x.task == t && x.method == methods[k] && by_run[static_cast<size_t>(&x - runs.data())] &&
+            (r == nullptr || x.seed < r->seed))
+          r = &x;
       if (r == nullptr) continue;
       const std::string stem = entries[t].key + "-" + methods[k];
       fs::path video = out / "videos" / (stem + ".mp4");
@@ -790,6 +1222,12 @@ void RunExperiment(const ExperimentArgs& args) {
       << (p.steps > 0 ? std::to_string(p.steps) : std::string("agrl train's default number of"))
       << " env steps per run (train preset `" << p.train_preset
       << "`). Wall time of this invocation: " << static_cast<int>(wall) << " s.\n\n";
+  if (!unfinished.empty()) {
+    rep << "**" << unfinished.size() << " of the " << runs.size()
+        << " runs did not finish**; everything below covers the others:\n\n";
+    for (const std::string& u : unfinished) rep << "- " << u << "\n";
+    rep << "\n";
+  }
   if (p.steps == 0 && p.no_demo_steps > 0) {
     bool cut = false;
     for (const std::string& m : methods) cut = cut || !Method(m).demos;
@@ -823,7 +1261,12 @@ void RunExperiment(const ExperimentArgs& args) {
       << "\n## Runs\n\n| Run | success | steps (successes) | robustness | wall time "
          "|\n|---|---:|---:|---:|---:|\n";
   for (const RunSpec& r : runs) {
-    const RunResult& res = results[{r.task, r.method}][static_cast<size_t>(r.seed)];
+    const RunResult* found = by_run[static_cast<size_t>(&r - runs.data())];
+    if (found == nullptr) {
+      rep << "| " << r.name << " | did not finish | — | — | — |\n";
+      continue;
+    }
+    const RunResult& res = *found;
     rep << "| " << r.name << " | " << Fixed(100 * res.eval.success_rate, 0) << " % | "
         << Fixed(res.eval.steps_to_finish_mean) << " | " << Fixed(res.eval.robustness_mean, 3)
         << " ± " << Fixed(res.eval.robustness_std, 3) << " | " << static_cast<int>(res.wall_seconds)
@@ -835,9 +1278,15 @@ void RunExperiment(const ExperimentArgs& args) {
     if (fs::exists(out / "videos" / (entries[t].key + "_filmstrip.png")))
       rep << "\n![" << entries[t].label << " filmstrip](videos/" << entries[t].key
           << "_filmstrip.png)\n";
+  const RunSpec* first = &runs[0];
+  for (const RunSpec& r : runs)
+    if (by_run[static_cast<size_t>(&r - runs.data())]) {
+      first = &r;
+      break;
+    }
   rep << "\n## Configuration\n\nEach run's resolved configuration is `runs/<run>/config.yaml`; "
-         "seed 0's:\n\n```yaml\n"
-      << ReadFile((runs[0].dir / "config.yaml").string()) << "```\n";
+      << first->name << "'s:\n\n```yaml\n"
+      << ReadFile((first->dir / "config.yaml").string()) << "```\n";
   WriteFileAtomic((out / "report.md").string(), rep.str());
   std::cout << "\nwrote " << (out / "report.md").string() << "\n      "
             << (out / "figures").string()
@@ -846,7 +1295,16 @@ void RunExperiment(const ExperimentArgs& args) {
             << (out / "videos").string() << "/ (" << videos.size()
             << " evaluation videos, filmstrips)\n\n"
             << md.str();
+  if (!unfinished.empty()) {
+    std::string list;
+    for (const std::string& u : unfinished) list += "\n  " + u;
+    throw InputError("error: " + std::to_string(unfinished.size()) + " of the " +
+                     std::to_string(runs.size()) +
+                     " runs did not finish; the report covers the others:" + list);
+  }
 }
+
+}  // namespace
 
 // --- agrl plot -------------------------------------------------------------
 
