@@ -24,6 +24,10 @@ include(AgrlSanitize)
 include(AgrlArch)
 include(AgrlLibrary)
 
+# __FILE__ (internal checks) and debug info name files relative to the
+# source tree, so that the installed files hold no path of the build machine.
+add_compile_options(-ffile-prefix-map=${PROJECT_SOURCE_DIR}/=)
+
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
@@ -47,6 +51,12 @@ add_subdirectory(render)
 add_subdirectory(media)
 add_subdirectory(learn)
 add_subdirectory(app)
+
+# The data directory of the build tree: build/share/agrl is the source's
+# assets/, found like an installed one (../share/agrl beside bin/agrl).
+file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/share)
+file(CREATE_LINK ${PROJECT_SOURCE_DIR}/assets ${CMAKE_BINARY_DIR}/share/agrl SYMBOLIC)
+include(AgrlInstall)
 
 if(AGRL_BUILD_TESTS)
   enable_testing()

@@ -14,13 +14,17 @@ add_library(agrl_app_lib
 )
 target_include_directories(agrl_app_lib PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(agrl_app_lib PUBLIC agrl::task agrl::fsa agrl::sim agrl::media agrl::learn PRIVATE yaml-cpp)
-target_compile_definitions(agrl_app_lib PRIVATE AGRL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(TARGET CLI11::CLI11)
   target_link_libraries(agrl_app_lib PUBLIC CLI11::CLI11)
 endif()
 agrl_target_warnings(agrl_app_lib)
 
-add_executable(agrl main.cc)
+add_executable(agrl main.cc cpu_check.cc)
+# The check runs before anything else, so it is compiled for any x86-64.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  set_source_files_properties(cpu_check.cc PROPERTIES COMPILE_OPTIONS "-march=x86-64"
+                              COMPILE_DEFINITIONS "$<$<BOOL:${AGRL_MARCH}>:AGRL_MARCH=\"${AGRL_MARCH}\">")
+endif()
 if(AGRL_SANITIZE)
   target_sources(agrl PRIVATE ${PROJECT_SOURCE_DIR}/tests/support/lsan_suppressions.cc)
 endif()

@@ -20,7 +20,7 @@ using namespace agrl;
 
 struct Fixture {
   std::unique_ptr<sim::World> world = app::MakeWorld("arm", 100);
-  app::Task task = app::LoadTask(app::AssetPath("assets/tasks/task1.yaml"), world->feature_names());
+  app::Task task = app::LoadTask(app::DataPath("tasks/task1.yaml"), world->feature_names());
   fsa::Automaton automaton = fsa::Automaton::Build(task.formula());
 };
 

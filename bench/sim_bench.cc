@@ -18,7 +18,7 @@ using namespace agrl;
 
 std::unique_ptr<sim::World> Arm(int iterations) {
   sim::SceneSpec c = sim::PaperScene(sim::RobotSpec::Type::kUrdf,
-                                     app::AssetPath("assets/robots/baxter_arm/baxter_arm.urdf"));
+                                     app::DataPath("robots/baxter_arm/baxter_arm.urdf"));
   c.robot.solver_iterations = iterations;
   return sim::MakeWorld(c);
 }
@@ -53,15 +53,15 @@ BENCHMARK(BM_PointStep)->Threads(2)->UseRealTime();
 // Worlds from scene files: the paper's, the second arm's, ten regions; and
 // the point robot among the ten.
 void BM_SceneStep(benchmark::State& state, const char* scene, bool point) {
-  sim::SceneSpec s = app::LoadSceneFile(app::AssetPath(scene));
+  sim::SceneSpec s = app::LoadSceneFile(app::DataPath(scene));
   if (point) s = app::WithEnv(s, "point");
   auto w = sim::MakeWorld(s);
   Steps(state, *w);
 }
-BENCHMARK_CAPTURE(BM_SceneStep, paper_arm, "assets/scenes/paper.yaml", false);
-BENCHMARK_CAPTURE(BM_SceneStep, ur5, "assets/scenes/ur5.yaml", false);
-BENCHMARK_CAPTURE(BM_SceneStep, ten_disks_arm, "assets/scenes/ten_disks.yaml", false);
-BENCHMARK_CAPTURE(BM_SceneStep, ten_disks_point, "assets/scenes/ten_disks.yaml", true);
+BENCHMARK_CAPTURE(BM_SceneStep, paper_arm, "scenes/paper.yaml", false);
+BENCHMARK_CAPTURE(BM_SceneStep, ur5, "scenes/ur5.yaml", false);
+BENCHMARK_CAPTURE(BM_SceneStep, ten_disks_arm, "scenes/ten_disks.yaml", false);
+BENCHMARK_CAPTURE(BM_SceneStep, ten_disks_point, "scenes/ten_disks.yaml", true);
 
 void BM_Reset(benchmark::State& state, bool arm) {
   auto w = arm ? Arm(10) : app::MakeWorld("point", 100);
@@ -73,7 +73,7 @@ BENCHMARK_CAPTURE(BM_Reset, point, false)->Unit(benchmark::kMicrosecond);
 
 void BM_Demonstration(benchmark::State& state, const char* env) {
   auto w = app::MakeWorld(env, 100000);
-  app::Task task = app::LoadTask(app::AssetPath("assets/tasks/task1.yaml"), w->feature_names());
+  app::Task task = app::LoadTask(app::DataPath("tasks/task1.yaml"), w->feature_names());
   fsa::Automaton a = fsa::Automaton::Build(task.formula());
   app::AutomatonChooser chooser(a, w->scene(), w->feature_names());
   uint64_t s = 0;

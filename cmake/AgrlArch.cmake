@@ -63,3 +63,9 @@ else()
   message(STATUS "agrl: instruction set: the compiler's default (AGRL_ARCH=${AGRL_ARCH})")
 endif()
 set(AGRL_MARCH "${_agrl_march}")
+# What a consumer of the installed libraries must compile with (base's
+# INTERFACE options, cmake/AgrlInstall.cmake).
+set(AGRL_ABI_FLAGS -ffp-contract=off)
+if(_agrl_march)
+  list(APPEND AGRL_ABI_FLAGS -march=${_agrl_march})
+endif()

@@ -26,6 +26,7 @@ packages=(
   gnuplot-nox          # app: agrl experiment / plot figures (pngcairo, svg)
   libchafa-dev libglib2.0-dev  # media: frames in the terminal (chafa.pc needs glib-2.0.pc)
   slurm-wlm munge      # tests: agrl experiment --launcher slurm on a one-node cluster
+  dpkg-dev             # tests: cpack -G DEB (dpkg-shlibdeps)
 )
 for extra in "$@"; do
   case "$extra" in

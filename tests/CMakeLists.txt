@@ -89,6 +89,12 @@ agrl_add_test(slurm_launcher_test
   LIBS agrl_test_support agrl_app_lib)
 add_dependencies(slurm_launcher_test agrl)
 
+# Installed, moved, with the trees hidden; the consumer project; the .deb.
+add_test(NAME install.relocated_package
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/install/install_test.sh ${CMAKE_BINARY_DIR}
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(install.relocated_package PROPERTIES LABELS install TIMEOUT 900)
+
 # Against a real one-node Slurm on localhost (slurm-wlm, munge; root).
 add_test(NAME slurm.one_node_cluster
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/slurm/slurm_test.sh $<TARGET_FILE:agrl>

@@ -22,7 +22,8 @@ add_library(agrl_task
   worlds.cc
 )
 add_library(agrl::task ALIAS agrl_task)
-target_include_directories(agrl_task PUBLIC ${PROJECT_SOURCE_DIR})
+set_target_properties(agrl_task PROPERTIES EXPORT_NAME task)
+target_include_directories(agrl_task PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                                            $<INSTALL_INTERFACE:include/agrl>)
 target_link_libraries(agrl_task PUBLIC agrl::fsa agrl::sim agrl::learn agrl::media yaml-cpp)
-target_compile_definitions(agrl_task PRIVATE AGRL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 agrl_target_warnings(agrl_task)

@@ -325,7 +325,7 @@ TaskEntry TaskOf(const std::string& t) {
   if (t == "1" || t == "2") {
     e.key = "task" + t;
     e.label = "Task " + t;
-    e.path = fs::absolute(AssetPath("assets/tasks/task" + t + ".yaml")).lexically_normal().string();
+    e.path = fs::absolute(DataPath("tasks/task" + t + ".yaml")).lexically_normal().string();
     e.paper = t == "1" ? 1 : 2;
     return e;
   }

@@ -323,7 +323,7 @@ const char* const kSectionList =
 
 PresetTable LoadPresets(const std::string& path_arg) {
   PresetTable t;
-  t.path = path_arg.empty() ? AssetPath("assets/presets.yaml") : path_arg;
+  t.path = path_arg.empty() ? DataPath("presets.yaml") : path_arg;
   t.root = ReadYaml(t.path);
   if (!t.root.IsMap())
     throw InputError(YamlWhere(t.path, t.root.Mark()) +

@@ -248,7 +248,7 @@ sim::RegionSpec ParseRegion(const Reader& in, const YAML::Node& n, const sim::Sc
 
 }  // namespace
 
-std::string PaperArmUrdf() { return AssetPath("assets/robots/baxter_arm/baxter_arm.urdf"); }
+std::string PaperArmUrdf() { return DataPath("robots/baxter_arm/baxter_arm.urdf"); }
 
 sim::SceneSpec ParseScene(const YAML::Node& node, const std::string& file,
                           const std::string& base_dir) {

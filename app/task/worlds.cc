@@ -5,6 +5,8 @@
 #include "app/task/worlds.h"
 
 #include <algorithm>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <limits>
@@ -17,11 +19,13 @@
 
 namespace agrl::app {
 
+namespace fs = std::filesystem;
+
 std::unique_ptr<sim::World> MakeWorld(const std::string& env, int horizon) {
   sim::SceneSpec scene =
       env == "point" ? sim::PaperScene(sim::RobotSpec::Type::kPoint)
                      : sim::PaperScene(sim::RobotSpec::Type::kUrdf,
-                                       AssetPath("assets/robots/baxter_arm/baxter_arm.urdf"));
+                                       DataPath("robots/baxter_arm/baxter_arm.urdf"));
   scene.horizon = horizon;
   return WorldOf(scene);
 }
@@ -36,12 +40,32 @@ std::unique_ptr<sim::World> WorldOf(const sim::SceneSpec& scene) {
   }
 }
 
-std::string AssetPath(const std::string& relative) {
-  // Relative to the working directory, else to the source tree agrl was built from.
-  std::ifstream probe(relative);
-  if (probe) return relative;
-  return std::string(AGRL_SOURCE_DIR) + "/" + relative;
+std::string DataDir() {
+  // Installed: <prefix>/bin/agrl and <prefix>/share/agrl. In the build tree
+  // build/share/agrl links to the source's assets/, and every executable
+  // there (agrl, the tests, the benchmarks) is one level below build/.
+  std::error_code ec;
+  const fs::path exe = fs::canonical("/proc/self/exe", ec);
+  if (!ec) {
+    const fs::path beside = (exe.parent_path().parent_path() / "share" / "agrl").lexically_normal();
+    if (fs::is_regular_file(beside / "presets.yaml", ec)) return beside.string();
+  }
+  const char* env = std::getenv("AGRL_DATA_DIR");
+  if (env != nullptr && *env != '\0') {
+    if (!fs::is_regular_file(fs::path(env) / "presets.yaml", ec))
+      throw InputError("error: AGRL_DATA_DIR=" + std::string(env) +
+                       " is not agrl's data directory (expected presets.yaml, robots/, scenes/ "
+                       "and tasks/ in it)");
+    return fs::absolute(env).lexically_normal().string();
+  }
+  throw InputError("error: agrl's data directory was not found: not at " +
+                   (ec ? std::string("../share/agrl beside the executable")
+                       : (exe.parent_path().parent_path() / "share" / "agrl").string()) +
+                   ", and AGRL_DATA_DIR is not set; reinstall agrl, or set AGRL_DATA_DIR to the "
+                   "directory that holds presets.yaml, robots/, scenes/ and tasks/");
 }
+
+std::string DataPath(const std::string& relative) { return DataDir() + "/" + relative; }
 
 std::vector<sim::ObsKey> ObsKeys(const sim::World& w) {
   std::vector<sim::ObsKey> keys;

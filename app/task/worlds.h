@@ -27,8 +27,12 @@ namespace agrl::app {
 std::unique_ptr<sim::World> MakeWorld(const std::string& env, int horizon);
 /// The world of a scene; InputError naming the scene when it cannot be built.
 std::unique_ptr<sim::World> WorldOf(const sim::SceneSpec& scene);
-/// A file under assets/: relative to the working directory, else to the source tree.
-std::string AssetPath(const std::string& relative);
+/// agrl's data directory (presets.yaml, robots/, scenes/, tasks/):
+/// ../share/agrl beside the executable, else $AGRL_DATA_DIR. InputError
+/// saying where it looked when neither holds it.
+std::string DataDir();
+/// A file in the data directory, e.g. DataPath("tasks/task1.yaml").
+std::string DataPath(const std::string& relative);
 /// The observation groups of a world (robomimic obs keys).
 std::vector<sim::ObsKey> ObsKeys(const sim::World& world);
 

@@ -1,0 +1,80 @@
+# cmake --install: bin/agrl, share/agrl (presets, robots, scenes, tasks),
+# the libraries with their public headers under include/agrl, and a CMake
+# package (find_package(agrl): agrl::fsa, agrl::sim, agrl::render,
+# agrl::media, agrl::learn, agrl::task, agrl::base). CPack makes .deb
+# packages of it: agrl (the program and its data) and agrl-dev (libraries,
+# headers, the CMake package).
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+set(AGRL_LIBRARIES agrl_base agrl_fsa agrl_sim agrl_render agrl_media agrl_learn agrl_task)
+
+install(TARGETS agrl RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT agrl)
+install(FILES ${PROJECT_SOURCE_DIR}/assets/presets.yaml DESTINATION ${CMAKE_INSTALL_DATADIR}/agrl
+        COMPONENT agrl)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/assets/robots ${PROJECT_SOURCE_DIR}/assets/scenes
+                  ${PROJECT_SOURCE_DIR}/assets/tasks
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/agrl COMPONENT agrl)
+install(FILES ${PROJECT_SOURCE_DIR}/README.md DESTINATION ${CMAKE_INSTALL_DOCDIR} COMPONENT agrl)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/docs
+        COMPONENT agrl FILES_MATCHING PATTERN "*.md" PATTERN "*.png")
+
+install(TARGETS ${AGRL_LIBRARIES} EXPORT agrlTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT dev
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT dev)
+foreach(dir base fsa sim render media learn app/task)
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/${dir}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/agrl/${dir}
+          COMPONENT dev FILES_MATCHING PATTERN "*.h" PATTERN "internal" EXCLUDE)
+endforeach()
+# app/task's headers include app/task/*.h only; media's public header needs
+# none of media/internal.
+
+set(AGRL_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/agrl)
+install(EXPORT agrlTargets NAMESPACE agrl:: DESTINATION ${AGRL_CMAKE_DIR} COMPONENT dev)
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/agrlConfig.cmake.in
+                              ${CMAKE_BINARY_DIR}/agrlConfig.cmake INSTALL_DESTINATION ${AGRL_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/agrlConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/agrlConfig.cmake ${CMAKE_BINARY_DIR}/agrlConfigVersion.cmake
+        DESTINATION ${AGRL_CMAKE_DIR} COMPONENT dev)
+
+# --- .deb (cpack -G DEB in the build directory) ------------------------------
+if(AGRL_MARCH)
+  set(AGRL_ISA "${AGRL_MARCH}")
+else()
+  set(AGRL_ISA "x86-64 (the compiler's default, SSE2)")
+endif()
+set(CPACK_PACKAGE_NAME agrl)
+set(CPACK_PACKAGE_VENDOR "agrl")
+set(CPACK_PACKAGE_CONTACT "agrl developers <agrl@localhost>")
+set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "Automata-guided reinforcement learning from demonstrations")
+set(CPACK_GENERATOR DEB)
+set(CPACK_DEB_COMPONENT_INSTALL ON)
+set(CPACK_COMPONENTS_ALL agrl dev)
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_ENABLE_COMPONENT_DEPENDS ON)
+set(CPACK_DEBIAN_AGRL_PACKAGE_NAME agrl)
+set(CPACK_DEBIAN_DEV_PACKAGE_NAME agrl-dev)
+string(CONCAT CPACK_COMPONENT_AGRL_DESCRIPTION
+    "Automata-guided reinforcement learning from demonstrations\n"
+    "Temporal-logic tasks become finite automata that reward a reinforcement-learning agent;\n"
+    "agrl trains it from demonstrations and renders every evaluation offscreen.\n"
+    "Built for the instruction set ${AGRL_ISA}.")
+string(CONCAT CPACK_COMPONENT_DEV_DESCRIPTION
+    "agrl's libraries, headers and CMake package (find_package(agrl))\n"
+    "Static libraries built for ${AGRL_ISA}; the CMake targets carry the matching\n"
+    "-march and -ffp-contract=off to every consumer.")
+set(CPACK_COMPONENT_DEV_DEPENDS agrl)
+# The program's shared libraries, from dpkg-shlibdeps; what it runs besides.
+set(CPACK_DEBIAN_AGRL_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_AGRL_PACKAGE_DEPENDS "fonts-dejavu-core, gnuplot-nox")
+set(CPACK_DEBIAN_AGRL_PACKAGE_SUGGESTS "slurm-client, ffmpeg")
+# A consumer links the static libraries: the development packages they need.
+string(CONCAT CPACK_DEBIAN_DEV_PACKAGE_DEPENDS
+    "cmake, pkg-config, libeigen3-dev, libbullet-dev, liburdfdom-dev, libassimp-dev, "
+    "libhdf5-dev, libosmesa6-dev, libopencv-dev, libopencv-contrib-dev, libgraphviz-dev, "
+    "libchafa-dev, libglib2.0-dev, libyaml-cpp-dev")
+include(CPack)

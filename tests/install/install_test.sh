@@ -1,0 +1,100 @@
+#!/usr/bin/env bash
+# agrl installed: `cmake --install` into a temporary prefix, which is then
+# moved; no installed file may name this machine's source or build tree; the
+# installed agrl runs an experiment from another directory with the source
+# and build trees hidden (a mount namespace puts an empty tmpfs over them);
+# AGRL_DATA_DIR is the fallback for a binary without ../share/agrl; the
+# consumer project (tests/consumer) builds against the package with
+# find_package(agrl) and runs; `cpack -G DEB` makes agrl and agrl-dev with
+# their Debian dependencies, and the program unpacked from the .deb runs too.
+#
+#   tests/install/install_test.sh BUILD_DIR SOURCE_DIR
+set -euo pipefail
+build=$(realpath "$1")
+src=$(realpath "$2")
+work=$(mktemp -d /tmp/agrl-install-test.XXXXXX)
+trap 'rm -rf "$work"' EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+case "$work/" in "$src"/* | "$build"/*) fail "$work is inside the trees it must hide" ;; esac
+
+# Runs "$@" in $work/elsewhere with the source and build trees out of sight
+# (where a mount namespace may be made: root; else they stay visible and
+# only the path check below speaks for relocation).
+hidden() {
+  mkdir -p "$work/elsewhere"
+  if [ -z "${hide_checked:-}" ]; then
+    hide_checked=1
+    if unshare --mount true 2>/dev/null; then can_hide=1; else can_hide=0; fi
+    [ "$can_hide" = 1 ] || echo "note: cannot make a mount namespace here; the trees stay visible"
+  fi
+  if [ "$can_hide" = 1 ]; then
+    # The build tree first: it may be inside the source tree.
+    unshare --mount bash -c 'mount -t tmpfs none "$2" && mount -t tmpfs none "$1" &&
+      [ -z "$(ls -A "$1")" ] && cd "$3" && shift 3 && "$@"' _ "$src" "$build" \
+      "$work/elsewhere" env -u AGRL_DATA_DIR -u AGRL_SOURCE_DIR "$@"
+  else
+    (cd "$work/elsewhere" && env -u AGRL_DATA_DIR -u AGRL_SOURCE_DIR "$@")
+  fi
+}
+small=(experiment --env point --tasks 1 --methods ours --seeds 1 --steps 3000 --episodes 5)
+
+# --- 1. Install, check, move.
+cmake --install "$build" --prefix "$work/prefix" > "$work/install.log"
+for f in bin/agrl share/agrl/presets.yaml share/agrl/tasks/task1.yaml \
+         share/agrl/robots/baxter_arm/baxter_arm.urdf include/agrl/fsa/automaton.h \
+         include/agrl/sim/world.h lib/cmake/agrl/agrlConfig.cmake lib/libagrl_fsa.a; do
+  [ -e "$work/prefix/$f" ] || fail "not installed: $f"
+done
+[ ! -e "$work/prefix/include/agrl/fsa/internal" ] || fail "internal headers were installed"
+if grep -rlF -e "$src" -e "$build" "$work/prefix"; then
+  fail "the installed files above name $src or $build"
+fi
+mv "$work/prefix" "$work/moved"
+
+# --- 2. The installed program, moved, with the trees hidden.
+hidden "$work/moved/bin/agrl" "${small[@]}" --out quick > "$work/run.log" 2>&1 ||
+  { cat "$work/run.log"; fail "the installed agrl experiment"; }
+[ -f "$work/elsewhere/quick/report.md" ] || fail "no report.md from the installed agrl"
+grep -q "share/agrl/tasks/task1.yaml" "$work/elsewhere/quick/runs/task1-ours-seed0/config.yaml" ||
+  fail "the run's task is not the installed one"
+
+# --- 3. AGRL_DATA_DIR, for a binary without ../share/agrl beside it.
+mkdir -p "$work/lonely/bin"
+cp "$work/moved/bin/agrl" "$work/lonely/bin/agrl"
+if hidden "$work/lonely/bin/agrl" train --show-preset fast > "$work/lonely.log" 2>&1; then
+  fail "a binary without its data directory ran"
+fi
+grep -q "AGRL_DATA_DIR" "$work/lonely.log" || { cat "$work/lonely.log"; fail "no hint of AGRL_DATA_DIR"; }
+hidden env AGRL_DATA_DIR="$work/moved/share/agrl" "$work/lonely/bin/agrl" train --show-preset fast \
+  > "$work/lonely.log" 2>&1 || { cat "$work/lonely.log"; fail "AGRL_DATA_DIR was not used"; }
+
+# --- 4. The consumer project, against the moved package.
+cmake -S "$src/tests/consumer" -B "$work/consumer" -DCMAKE_PREFIX_PATH="$work/moved" \
+  -DCMAKE_BUILD_TYPE=Release > "$work/consumer.log" 2>&1 ||
+  { cat "$work/consumer.log"; fail "configuring the consumer"; }
+cmake --build "$work/consumer" -j2 >> "$work/consumer.log" 2>&1 ||
+  { cat "$work/consumer.log"; fail "building the consumer"; }
+flags=$(cat "$work/consumer/CMakeFiles/consumer.dir/flags.make")
+for f in $(sed -n 's/^set(agrl_ISA_FLAGS "\(.*\)")$/\1/p' "$work/moved/lib/cmake/agrl/agrlConfig.cmake" | tr ';' ' '); do
+  grep -q -- "$f" <<< "$flags" || fail "the consumer was not compiled with $f"
+done
+hidden "$work/consumer/consumer" || fail "the consumer"
+
+# --- 5. The .deb packages.
+cpack --config "$build/CPackConfig.cmake" -B "$work/deb" > "$work/cpack.log" 2>&1 ||
+  { cat "$work/cpack.log"; fail "cpack"; }
+deb=$(ls "$work"/deb/agrl_*.deb)
+dev=$(ls "$work"/deb/agrl-dev_*.deb)
+depends=$(dpkg-deb -f "$deb" Depends)
+echo "agrl Depends: $depends"
+for p in libbullet libopencv libosmesa6 libhdf5 fonts-dejavu-core gnuplot-nox; do
+  grep -q "$p" <<< "$depends" || fail "$deb does not depend on $p"
+done
+grep -q "agrl (= " <<< "$(dpkg-deb -f "$dev" Depends)" || fail "agrl-dev does not depend on agrl"
+dev_files=$(dpkg-deb -c "$dev")
+grep -q "cmake/agrl/agrlConfig.cmake" <<< "$dev_files" || fail "agrl-dev lacks the CMake package"
+dpkg-deb -x "$deb" "$work/root"
+hidden "$work/root/usr/bin/agrl" "${small[@]}" --out from-deb > "$work/deb-run.log" 2>&1 ||
+  { cat "$work/deb-run.log"; fail "agrl from the .deb"; }
+[ -f "$work/elsewhere/from-deb/report.md" ] || fail "no report.md from the .deb's agrl"
+echo "PASS"
