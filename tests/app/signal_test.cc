@@ -68,10 +68,14 @@ int VideoFrames(const fs::path& p) {
   return std::stoi(r.out);
 }
 
-const int kSignals[] = {SIGINT, SIGTERM, SIGHUP};
+// SIGUSR1: what a Slurm job asks for before its time limit (--signal).
+const int kSignals[] = {SIGINT, SIGTERM, SIGHUP, SIGUSR1};
 
 std::string Name(int sig) {
-  return sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "SIGHUP";
+  return sig == SIGINT    ? "SIGINT"
+         : sig == SIGTERM ? "SIGTERM"
+         : sig == SIGHUP  ? "SIGHUP"
+                          : "SIGUSR1";
 }
 
 TEST(Signals, DuringTrainTheRunCheckpoints) {
