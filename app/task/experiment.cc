@@ -352,8 +352,8 @@ bool Resumable(const RunSpec& r) {
 // --resume: what both launchers run.
 std::vector<std::string> TrainCommand(const RunSpec& r, const Preset& p) {
   const PaperRow& m = Method(r.method);
-  std::vector<std::string> args = {"--task",   r.task_path,   "--env",  p.env,
-                                   "--preset", p.train_preset, "--reward", m.reward,
+  std::vector<std::string> args = {"--task",   r.task_path,           "--env",    p.env,
+                                   "--preset", p.train_preset,        "--reward", m.reward,
                                    "--seed",   std::to_string(r.seed)};
   if (!m.demos) args.push_back("--no-demos");
   if (RunSteps(p, m) > 0) {
@@ -585,26 +585,28 @@ ExperimentArgs WithRecordedOptions(const ExperimentArgs& args) {
   ExperimentArgs a = args;
   const fs::path file = fs::path(a.out) / "experiment.yaml";
   if (a.resume && fs::exists(file)) {
-    YAML::Node y;
     try {
-      y = YAML::LoadFile(file.string());
+      YAML::Node y = YAML::LoadFile(file.string());
+      auto text = [&](std::string* v, const char* key) {
+        if (v->empty() && y[key]) *v = y[key].as<std::string>();
+      };
+      auto number = [&](auto* v, const char* key) {
+        using T = std::remove_pointer_t<decltype(v)>;
+        if (*v == 0 && y[key]) *v = y[key].as<T>();
+      };
+      text(&a.preset, "preset");
+      text(&a.tasks, "tasks");
+      text(&a.methods, "methods");
+      text(&a.env, "env");
+      number(&a.seeds, "seeds");
+      number(&a.steps, "steps");
+      number(&a.episodes, "episodes");
     } catch (const YAML::Exception& e) {
-      throw InputError(file.string() + ": error: " + e.what());
+      throw InputError(file.string() + ":" + std::to_string(e.mark.line + 1) + ":" +
+                       std::to_string(e.mark.column + 1) + ": error: " + e.msg +
+                       " (the options this experiment was made with; pass them on the command "
+                       "line instead)");
     }
-    auto text = [&](std::string* v, const char* key) {
-      if (v->empty() && y[key]) *v = y[key].as<std::string>();
-    };
-    auto number = [&](auto* v, const char* key) {
-      using T = std::remove_pointer_t<decltype(v)>;
-      if (*v == 0 && y[key]) *v = y[key].as<T>();
-    };
-    text(&a.preset, "preset");
-    text(&a.tasks, "tasks");
-    text(&a.methods, "methods");
-    text(&a.env, "env");
-    number(&a.seeds, "seeds");
-    number(&a.steps, "steps");
-    number(&a.episodes, "episodes");
   }
   if (a.preset.empty()) a.preset = "quick";
   if (a.tasks.empty()) a.tasks = "1,2";
@@ -719,12 +721,22 @@ void WriteSubmissions(const Plan& plan, const std::vector<Submission>& subs) {
   std::ostringstream y;
   y << "# the Slurm jobs of this experiment, oldest first\nsubmissions:\n";
   for (const Submission& s : subs) {
-    y << "  - runs: \"" << s.runs << "\"\n    aggregate: \"" << s.aggregate
-      << "\"\n    indices: [";
+    y << "  - runs: \"" << s.runs << "\"\n    aggregate: \"" << s.aggregate << "\"\n    indices: [";
     for (size_t i = 0; i < s.indices.size(); ++i) y << (i ? ", " : "") << s.indices[i];
     y << "]\n";
   }
   WriteFileAtomic(SubmissionsFile(plan).string(), y.str());
+}
+
+// What DIR/failed (written by runs.sbatch) says: "exit N in Slurm job J".
+std::string FailureOf(const RunSpec& r) {
+  try {
+    YAML::Node f = YAML::LoadFile((r.dir / "failed").string());
+    return "exit " + f["exit_code"].as<std::string>("?") + " in Slurm job " +
+           f["job"].as<std::string>("?");
+  } catch (const YAML::Exception&) {
+    return "an unreadable " + (r.dir / "failed").string();
+  }
 }
 
 // Where each run stands: done, failed, or what the queue says of its latest
@@ -761,9 +773,7 @@ std::vector<RunState> RunStates(const Plan& plan, const std::vector<Submission>&
       st.detail = "job " + it->second + "_" + std::to_string(i);
     } else if (fs::exists(r.dir / "failed")) {
       st.state = "failed";
-      YAML::Node f = YAML::LoadFile((r.dir / "failed").string());
-      st.detail = "exit " + f["exit_code"].as<std::string>("?") + ", see " +
-                  (r.dir / "train.log").string();
+      st.detail = FailureOf(r) + ", see " + (r.dir / "train.log").string();
     } else if (Resumable(r)) {
       st.state = "stopped";
       st.detail = "at a checkpoint; --resume continues it";
@@ -772,8 +782,8 @@ std::vector<RunState> RunStates(const Plan& plan, const std::vector<Submission>&
     }
     if (st.state != "done" && st.state != "not submitted" && st.state != "not started" &&
         fs::exists(r.dir / "progress.csv")) {
-      auto rows = ReadProgressCsv((r.dir / "progress.csv").string(),
-                                  std::numeric_limits<long long>::max());
+      auto rows =
+          ReadProgressCsv((r.dir / "progress.csv").string(), std::numeric_limits<long long>::max());
       if (!rows.empty())
         st.detail = std::to_string(rows.back().env_steps) + " env steps" +
                     (st.detail.empty() ? "" : "; " + st.detail);
@@ -787,37 +797,43 @@ std::vector<RunState> RunStates(const Plan& plan, const std::vector<Submission>&
 void PrintStatus(const Plan& plan, const std::vector<Submission>& subs) {
   std::string queue_error;
   std::vector<RunState> states = RunStates(plan, subs, &queue_error);
-  std::map<std::string, int> count;
-  size_t width = 3;
+  size_t width = std::string("aggregate").size();
   for (const RunSpec& r : plan.runs) width = std::max(width, r.name.size());
+  auto line = [&](const std::string& name, const std::string& state, const std::string& detail) {
+    std::string l = "  " + name + std::string(width + 2 - name.size(), ' ') + state;
+    if (!detail.empty()) l += std::string(state.size() < 13 ? 14 - state.size() : 1, ' ') + detail;
+    std::cout << l << "\n";
+  };
   std::cout << plan.out.string() << ": " << plan.runs.size() << " runs, submitted to Slurm ("
             << subs.size() << (subs.size() == 1 ? " submission" : " submissions") << "; array "
-            << subs.back().runs << ", aggregate " << subs.back().aggregate << ")\n";
+            << (subs.back().runs.empty() ? std::string("none") : subs.back().runs) << ", aggregate "
+            << subs.back().aggregate << ")\n";
+  std::map<std::string, int> count;
   for (size_t i = 0; i < plan.runs.size(); ++i) {
     ++count[states[i].state];
-    std::cout << "  " << plan.runs[i].name << std::string(width + 2 - plan.runs[i].name.size(), ' ')
-              << states[i].state
-              << (states[i].detail.empty() ? "" : std::string(14 - std::min<size_t>(13, states[i].state.size()), ' ') + states[i].detail)
-              << "\n";
+    line(plan.runs[i].name, states[i].state, states[i].detail);
   }
   std::string agg = QueueState(subs.back().aggregate, &queue_error);
   for (char& c : agg) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   const bool report = fs::exists(plan.out / "report.md");
-  std::cout << "  aggregate" << std::string(width + 2 - std::min<size_t>(width + 1, 9), ' ')
-            << (!agg.empty() ? (agg == "pending" ? "queued" : agg) : report ? "done" : "not in the queue")
-            << (report ? "        " + (plan.out / "report.md").string() : "") << "\n";
+  if (agg == "pending") agg = "queued";
+  if (agg.empty()) agg = report ? "done" : "not in the queue";
+  line("aggregate", agg, report ? (plan.out / "report.md").string() : "");
   std::string summary;
-  for (const auto& [state, n] : count) summary += (summary.empty() ? "" : ", ") + std::to_string(n) + " " + state;
+  for (const auto& [state, n] : count)
+    summary += (summary.empty() ? "" : ", ") + std::to_string(n) + " " + state;
   std::cout << summary << "\n";
   if (!queue_error.empty()) std::cout << "(the queue could not be asked: " << queue_error << ")\n";
   if (count["failed"] + count["stopped"] + count["not started"] > 0)
-    std::cout << "resubmit the runs that are not done and not queued: agrl experiment --out "
+    std::cout << "resubmit the runs that are neither done nor queued: agrl experiment --out "
               << plan.out.string() << " --resume --launcher slurm\n";
 }
 
 // The wall time of one run, from its budget: generous, for a time limit.
-double EstimatedMinutes(const Plan& plan, const RunSpec& r) {
-  static std::map<std::pair<int, std::string>, long long> budgets;
+// `cache`: the resolved budget per (task, method).
+double EstimatedMinutes(const Plan& plan, const RunSpec& r,
+                        std::map<std::pair<int, std::string>, long long>* cache) {
+  auto& budgets = *cache;
   auto key = std::make_pair(r.task, r.method);
   auto it = budgets.find(key);
   if (it == budgets.end()) {
@@ -847,7 +863,8 @@ void SubmitToSlurm(const Plan& plan, const ExperimentArgs& a) {
   job.sbatch_lines = ParseSbatchArgs(a.sbatch_args);
   std::error_code ec;
   job.agrl = fs::canonical("/proc/self/exe", ec).string();
-  if (ec) throw InputError("error: --launcher slurm: cannot resolve agrl's own path: " + ec.message());
+  if (ec)
+    throw InputError("error: --launcher slurm: cannot resolve agrl's own path: " + ec.message());
   job.out = plan.out.string();
   for (const char* local : {"/tmp/", "/var/tmp/", "/dev/shm/", "/run/"})
     for (const std::string& path : {job.out + "/", job.agrl})
@@ -856,18 +873,27 @@ void SubmitToSlurm(const Plan& plan, const ExperimentArgs& a) {
                   << " is under " << local
                   << ", which on most clusters is each machine's own: the compute nodes must see "
                      "the same path\n";
+  std::map<std::pair<int, std::string>, long long> budgets;
   for (const RunSpec& r : plan.runs) {
     SlurmRun s;
     s.name = r.name;
     s.dir = r.dir.string();
     s.train_args = TrainCommand(r, plan.p);
-    s.minutes = EstimatedMinutes(plan, r);
+    s.minutes = EstimatedMinutes(plan, r, &budgets);
     job.runs.push_back(s);
   }
-  job.aggregate_args = {"experiment", "--preset",  a.preset,
-                        "--tasks",    TasksOption(plan),       "--methods",
-                        plan.p.methods, "--env",   plan.p.env,
-                        "--seeds",    std::to_string(plan.p.seeds), "--episodes",
+  job.aggregate_args = {"experiment",
+                        "--preset",
+                        a.preset,
+                        "--tasks",
+                        TasksOption(plan),
+                        "--methods",
+                        plan.p.methods,
+                        "--env",
+                        plan.p.env,
+                        "--seeds",
+                        std::to_string(plan.p.seeds),
+                        "--episodes",
                         std::to_string(a.episodes)};
   if (a.steps > 0) {
     job.aggregate_args.push_back("--steps");
@@ -875,16 +901,18 @@ void SubmitToSlurm(const Plan& plan, const ExperimentArgs& a) {
   }
   for (const char* w : {"--out", "", "--resume", "--aggregate"})
     job.aggregate_args.push_back(*w ? w : job.out);
-  job.aggregate_minutes = 10 + 0.2 * static_cast<double>(plan.runs.size()) *
-                                   (1 + static_cast<double>(a.episodes) / 50);
+  job.aggregate_minutes =
+      10 + 0.2 * static_cast<double>(plan.runs.size()) * (1 + static_cast<double>(a.episodes) / 50);
 
   // The runs to submit: all, or (resuming) those neither done nor in the queue.
   std::vector<int> indices;
   std::string queue_error;
   std::vector<RunState> states = RunStates(plan, subs, &queue_error);
   if (!queue_error.empty() && !subs.empty())
-    throw InputError("error: --resume --launcher slurm: cannot tell which runs are still in the "
-                     "queue (" + queue_error + ")");
+    throw InputError(
+        "error: --resume --launcher slurm: cannot tell which runs are still in the "
+        "queue (" +
+        queue_error + ")");
   for (size_t i = 0; i < plan.runs.size(); ++i)
     if (states[i].state != "done" && !states[i].active) indices.push_back(static_cast<int>(i));
   for (const RunSpec& r : plan.runs) {
@@ -901,12 +929,14 @@ void SubmitToSlurm(const Plan& plan, const ExperimentArgs& a) {
     if (st.active) waits = st.detail.substr(st.detail.find("job ") + 4);
   if (a.dry_run) {
     std::cout << "# --dry-run: nothing submitted. " << runs_script.string() << ":\n\n"
-              << (indices.empty() ? std::string("(no runs to submit)\n") : ReadFile(runs_script.string()))
-              << "\n# " << agg_script.string() << ":\n\n" << ReadFile(agg_script.string())
-              << "\n# would be submitted as:\n";
+              << (indices.empty() ? std::string("(no runs to submit)\n")
+                                  : ReadFile(runs_script.string()))
+              << "\n# " << agg_script.string() << ":\n\n"
+              << ReadFile(agg_script.string()) << "\n# would be submitted as:\n";
     if (!indices.empty()) std::cout << "sbatch --parsable " << runs_script.string() << "\n";
-    std::cout << "sbatch --parsable" << (indices.empty() ? "" : " --dependency=afterok:<the runs' job id>")
-              << " " << agg_script.string() << "\n";
+    std::cout << "sbatch --parsable"
+              << (indices.empty() ? "" : " --dependency=afterok:<the runs' job id>") << " "
+              << agg_script.string() << "\n";
     return;
   }
   Submission s;
@@ -927,8 +957,8 @@ void SubmitToSlurm(const Plan& plan, const ExperimentArgs& a) {
   std::cout << "agrl experiment --launcher slurm: " << plan.runs.size() << " runs in "
             << plan.out.string() << "\n";
   if (!s.runs.empty())
-    std::cout << "  submitted job array " << s.runs << " (" << indices.size() << " runs: "
-              << (dir / "runs.sbatch").string() << ")\n";
+    std::cout << "  submitted job array " << s.runs << " (" << indices.size()
+              << " runs: " << (dir / "runs.sbatch").string() << ")\n";
   else
     std::cout << "  every run is done or in the queue: no runs submitted\n";
   std::cout << "  submitted job " << s.aggregate << " (the aggregate"
@@ -937,8 +967,7 @@ void SubmitToSlurm(const Plan& plan, const ExperimentArgs& a) {
             << "  progress: agrl experiment --out " << plan.out.string() << " --resume\n";
 }
 
-void Aggregate(const Plan& plan, const ExperimentArgs& a,
-               std::chrono::steady_clock::time_point t0);
+void Aggregate(const Plan& plan, const ExperimentArgs& a, std::chrono::steady_clock::time_point t0);
 
 }  // namespace
 
@@ -971,7 +1000,8 @@ void RunExperiment(const ExperimentArgs& args) {
     for (size_t i = 0; i < states.size(); ++i)
       if (states[i].active)
         throw InputError("error: " + plan.runs[i].name + " is " + states[i].state + " in Slurm (" +
-                         states[i].detail + "): wait for it, or scancel it, before running "
+                         states[i].detail +
+                         "): wait for it, or scancel it, before running "
                          "the experiment here");
   }
   PrepareOut(plan, a);
@@ -1015,9 +1045,7 @@ void Aggregate(const Plan& plan, const ExperimentArgs& a,
     if (!Finished(r) || !fs::exists(r.dir / "checkpoints" / "final.h5")) {
       std::string why = "did not finish";
       if (fs::exists(r.dir / "failed")) {
-        YAML::Node f = YAML::LoadFile((r.dir / "failed").string());
-        why = "failed (exit " + f["exit_code"].as<std::string>("?") + " in Slurm job " +
-              f["job"].as<std::string>("?") + ")";
+        why = "failed (" + FailureOf(r) + ")";
       } else if (!fs::exists(r.dir / "config.yaml")) {
         why = "never started";
       } else if (Resumable(r)) {
@@ -1033,11 +1061,14 @@ void Aggregate(const Plan& plan, const ExperimentArgs& a,
   for (const RunSpec& r : runs) {
     const auto& seeds = seeds_of[{r.task, r.method}];
     for (size_t k = 0; k < seeds.size(); ++k)
-      if (seeds[k] == r.seed) by_run[static_cast<size_t>(&r - runs.data())] = &results[{r.task, r.method}][k];
+      if (seeds[k] == r.seed)
+        by_run[static_cast<size_t>(&r - runs.data())] = &results[{r.task, r.method}][k];
   }
   if (by_run.size() == unfinished.size())
     throw InputError("error: no run of " + out.string() + " has finished:\n  " + unfinished[0] +
-                     (unfinished.size() > 1 ? "\n  (and " + std::to_string(unfinished.size() - 1) + " more)" : ""));
+                     (unfinished.size() > 1
+                          ? "\n  (and " + std::to_string(unfinished.size() - 1) + " more)"
+                          : ""));
 
   // Figures.
   std::vector<Series> series;
@@ -1077,8 +1108,8 @@ void Aggregate(const Plan& plan, const ExperimentArgs& a,
         for (size_t i = c.steps.size(); i-- > 0 && c.success[i] >= 0.9;) h = c.steps[i];
         if (f >= 0) first.push_back(f);
         if (h >= 0) holds.push_back(h);
-        conv_csv << entries[t].key << "," << m << "," << seeds_of[{t, m}][k] << "," << (f >= 0 ? Fixed(f, 0) : "")
-                 << "," << (h >= 0 ? Fixed(h, 0) : "") << "\n";
+        conv_csv << entries[t].key << "," << m << "," << seeds_of[{t, m}][k] << ","
+                 << (f >= 0 ? Fixed(f, 0) : "") << "," << (h >= 0 ? Fixed(h, 0) : "") << "\n";
       }
       auto cell = [&](const std::vector<double>& v) {
         const std::string of =
@@ -1178,9 +1209,8 @@ void Aggregate(const Plan& plan, const ExperimentArgs& a,
       csv << "," << steps << ",";
       if (paper >= 0) csv << paper;
       csv << "," << succ;
-      md << " " << Fixed(steps) << seeds << " | "
-         << (paper >= 0 ? Fixed(paper) : std::string("—")) << " | " << Fixed(100 * succ, 0)
-         << " % |";
+      md << " " << Fixed(steps) << seeds << " | " << (paper >= 0 ? Fixed(paper) : std::string("—"))
+         << " | " << Fixed(100 * succ, 0) << " % |";
     }
     csv << "\n";
     md << "\n";
@@ -1199,8 +1229,8 @@ void Aggregate(const Plan& plan, const ExperimentArgs& a,
     for (size_t k = 0; k < methods.size(); ++k) {
       const RunSpec* r = nullptr;
       for (const RunSpec& x : runs)  // the lowest seed that finished
-        if (x.task == t && x.method == methods[k] && by_run[static_cast<size_t>(&x - runs.data())] &&
-            (r == nullptr || x.seed < r->seed))
+        if (x.task == t && x.method == methods[k] &&
+            by_run[static_cast<size_t>(&x - runs.data())] && (r == nullptr || x.seed < r->seed))
           r = &x;
       if (r == nullptr) continue;
       const std::string stem = entries[t].key + "-" + methods[k];

@@ -21,8 +21,8 @@ namespace {
 std::string ShellWord(const std::string& s) {
   bool plain = !s.empty();
   for (char c : s)
-    if (!(std::isalnum(static_cast<unsigned char>(c)) || std::string("/._-+=:,@%").find(c) !=
-                                                             std::string::npos))
+    if (!(std::isalnum(static_cast<unsigned char>(c)) ||
+          std::string("/._-+=:,@%").find(c) != std::string::npos))
       plain = false;
   if (plain) return s;
   std::string o = "'";
@@ -70,8 +70,9 @@ std::string ArraySpec(const std::vector<int>& indices) {
 std::string Header(const std::string& name, double minutes, const std::string& log,
                    const SlurmJob& job) {
   std::ostringstream o;
-  o << "#SBATCH --job-name=" << name << "\n#SBATCH --cpus-per-task=1\n#SBATCH --time="
-    << SlurmTime(minutes) << "\n#SBATCH --open-mode=append\n#SBATCH --output="
+  o << "#SBATCH --job-name=" << name
+    << "\n#SBATCH --cpus-per-task=1\n#SBATCH --time=" << SlurmTime(minutes)
+    << "\n#SBATCH --open-mode=append\n#SBATCH --output="
     << ShellWord(job.out + "/slurm/logs/" + log) << "\n";
   return o.str();
 }
@@ -138,9 +139,9 @@ std::string RunsScript(const SlurmJob& job, const std::vector<int>& indices) {
        "# attempt resumes bit for bit. A run that fails leaves DIR/failed and the\n"
        "# task ends with status 0, so that the aggregate (afterok on this array)\n"
        "# still runs and reports it.\n"
-    << Header("agrl-runs", minutes, "runs-%A_%a.out", job) << "#SBATCH --array="
-    << ArraySpec(indices) << "\n#SBATCH --requeue\n#SBATCH --signal=B:USR1@" << job.signal_seconds
-    << "\n"
+    << Header("agrl-runs", minutes, "runs-%A_%a.out", job)
+    << "#SBATCH --array=" << ArraySpec(indices) << "\n#SBATCH --requeue\n#SBATCH --signal=B:USR1@"
+    << job.signal_seconds << "\n"
     << UserLines(job)
     << "set -u\n"
        "AGRL="
@@ -257,8 +258,8 @@ std::map<int, std::string> QueueStates(const std::string& array_id, std::string*
     return states;
   }
   std::string out;
-  int rc = Capture({"squeue", "--noheader", "--array", "--jobs", array_id, "--format", "%K %T"},
-                   &out);
+  int rc =
+      Capture({"squeue", "--noheader", "--array", "--jobs", array_id, "--format", "%K %T"}, &out);
   if (rc != 0) {
     // A job that has left the controller's memory is "invalid": not an error.
     if (out.find("Invalid job id") == std::string::npos) *error = "squeue: " + Trim(out);

@@ -22,10 +22,10 @@ namespace agrl::app {
 namespace fs = std::filesystem;
 
 std::unique_ptr<sim::World> MakeWorld(const std::string& env, int horizon) {
-  sim::SceneSpec scene =
-      env == "point" ? sim::PaperScene(sim::RobotSpec::Type::kPoint)
-                     : sim::PaperScene(sim::RobotSpec::Type::kUrdf,
-                                       DataPath("robots/baxter_arm/baxter_arm.urdf"));
+  sim::SceneSpec scene = env == "point"
+                             ? sim::PaperScene(sim::RobotSpec::Type::kPoint)
+                             : sim::PaperScene(sim::RobotSpec::Type::kUrdf,
+                                               DataPath("robots/baxter_arm/baxter_arm.urdf"));
   scene.horizon = horizon;
   return WorldOf(scene);
 }

@@ -32,9 +32,12 @@ class SlurmLauncher : public ::testing::Test {
   void SetUp() override { dir_ = fs::weakly_canonical(TempDir()).string(); }
   void TearDown() override { fs::remove_all(dir_); }
   std::vector<std::string> Experiment(const std::string& out) {
-    return {"experiment", "--launcher", "slurm", "--env",  "point",   "--tasks",
-            "1",          "--methods",  "ours,ours-no-crm", "--seeds", "2",       "--steps",
-            "3000",       "--episodes", "5",     "--out",   out};
+    return {"experiment", "--launcher", "slurm",
+            "--env",      "point",      "--tasks",
+            "1",          "--methods",  "ours,ours-no-crm",
+            "--seeds",    "2",          "--steps",
+            "3000",       "--episodes", "5",
+            "--out",      out};
   }
   std::string dir_;
 };
