@@ -7,6 +7,7 @@
 add_library(agrl_task
   demos.cc
   experiment.cc
+  experiment_slurm.cc
   formulas.cc
   io.cc
   playback.cc

@@ -1,0 +1,107 @@
+#pragma once
+// Inside `agrl experiment` (app/task/experiment.cc, experiment_slurm.cc):
+// an experiment's plan (its tasks, methods and runs), and the Slurm
+// launcher's records of it. Not installed.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "app/task/experiment.h"
+
+namespace agrl::app::experiment {
+
+namespace fs = std::filesystem;
+
+// The paper's Table 1 (average steps to finish; failures count as the horizon).
+struct PaperRow {
+  const char* method;
+  const char* label;
+  double task1, task2;
+  const char* reward;
+  bool demos;
+  bool crm_off = false;  ///< the preset's counterfactual experience turned off (an ablation)
+};
+/// The method named `name`; InputError listing the methods when unknown.
+const PaperRow& Method(const std::string& name);
+
+// A task of the experiment: the paper's 1 or 2, or a task file.
+struct TaskEntry {
+  std::string key;    ///< run names and table columns: task1, task2, or the file's stem
+  std::string label;  ///< figures and tables: "Task 1", or the file's stem
+  std::string path;   ///< absolute
+  int paper = 0;      ///< 1 or 2: the paper's task (its Table 1 column); 0: none
+};
+
+struct RunSpec {
+  int task = 0;  ///< index into the experiment's tasks
+  std::string task_path, method, name;
+  int seed = 0;
+  fs::path dir;
+};
+
+struct Preset {
+  std::string env, train_preset, methods;
+  int seeds;
+  long long steps;          ///< every run's budget (0: agrl train's for the env and demos)
+  long long no_demo_steps;  ///< when > 0 (and steps is 0): the budget of runs without demos
+};
+
+/// A run's budget (--steps): -1 for agrl train's default.
+long long RunSteps(const Preset& p, const PaperRow& m);
+/// The ablations' --config file (DIR/method.yaml), empty for the others.
+fs::path MethodConfig(const fs::path& run_dir, const PaperRow& m);
+/// Writes it (`crm: false`); nothing for an empty path.
+void WriteMethodConfig(const fs::path& path);
+/// DIR/done exists: the run finished.
+bool Finished(const RunSpec& r);
+/// A run that was started and stopped at a checkpoint: --resume continues it.
+bool Resumable(const RunSpec& r);
+/// `agrl train` for `r`, after the command name and without --out and
+/// --resume: what both launchers run.
+std::vector<std::string> TrainCommand(const RunSpec& r, const Preset& p);
+
+// An experiment's runs, with every input checked.
+struct Plan {
+  Preset p;
+  std::vector<TaskEntry> entries;
+  std::vector<int> tasks;
+  std::vector<std::string> methods;
+  std::vector<RunSpec> runs;
+  fs::path out;  ///< absolute
+};
+
+/// --tasks as it would be given from anywhere: 1 and 2, or absolute paths.
+std::string TasksOption(const Plan& plan);
+
+// --- the Slurm launcher (experiment_slurm.cc) ---------------------------------
+
+/// One `agrl experiment --launcher slurm` submission (DIR/slurm/submitted.yaml).
+struct Submission {
+  std::string runs, aggregate;
+  std::vector<int> indices;
+};
+
+/// The submissions of the experiment, oldest first (none when not submitted).
+std::vector<Submission> ReadSubmissions(const Plan& plan);
+
+// Where each run stands: done, failed, or what the queue says of its latest
+// array task; "" when the queue holds nothing of it.
+struct RunState {
+  std::string state, detail;
+  bool active = false;  ///< in the queue (pending, running, requeued, ...)
+};
+
+/// Every run's state; `queue_error` says why squeue could not be asked.
+std::vector<RunState> RunStates(const Plan& plan, const std::vector<Submission>& subs,
+                                std::string* queue_error);
+/// What DIR/failed (written by runs.sbatch) says: "exit N in Slurm job J".
+std::string FailureOf(const RunSpec& r);
+/// `agrl experiment --resume` on a submitted experiment: where every run
+/// and the aggregate stand.
+void PrintStatus(const Plan& plan, const std::vector<Submission>& subs);
+/// Writes DIR/slurm/{runs,aggregate}.sbatch and submits them (the
+/// aggregate after the array), unless --dry-run.
+void SubmitToSlurm(const Plan& plan, const ExperimentArgs& a);
+
+}  // namespace agrl::app::experiment
