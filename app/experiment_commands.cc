@@ -16,7 +16,8 @@ void RegisterExperimentCommands(CLI::App* app) {
                                     "The paper's comparison: runs, figures, table, videos, report");
   e->add_option(
        "--preset", a->preset,
-       "quick (the fast preset, 4 methods, 2 seeds, runs without demonstrations cut to 150k "
+       "quick (the default: the fast preset, 4 methods, 2 seeds, runs without demonstrations "
+       "cut to 150k "
        "steps), full (the fast preset's whole budgets, 4 methods and the 2 CRM ablations, 3 "
        "seeds) or paper (the paper's loop, 1M steps, 1 seed)")
       ->check(CLI::IsMember({"quick", "full", "paper"}));

@@ -48,7 +48,6 @@ set(CPACK_PACKAGE_NAME agrl)
 set(CPACK_PACKAGE_VENDOR "agrl")
 set(CPACK_PACKAGE_CONTACT "agrl developers <agrl@localhost>")
 set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
-set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "Automata-guided reinforcement learning from demonstrations")
 set(CPACK_GENERATOR DEB)
 set(CPACK_DEB_COMPONENT_INSTALL ON)
 set(CPACK_COMPONENTS_ALL agrl dev)
@@ -58,15 +57,18 @@ set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_ENABLE_COMPONENT_DEPENDS ON)
 set(CPACK_DEBIAN_AGRL_PACKAGE_NAME agrl)
 set(CPACK_DEBIAN_DEV_PACKAGE_NAME agrl-dev)
-string(CONCAT CPACK_COMPONENT_AGRL_DESCRIPTION
+# Debian's Description: a synopsis line, then the long text (the component
+# descriptions alone would repeat the package summary as their first line).
+string(CONCAT CPACK_DEBIAN_AGRL_DESCRIPTION
     "Automata-guided reinforcement learning from demonstrations\n"
-    "Temporal-logic tasks become finite automata that reward a reinforcement-learning agent;\n"
-    "agrl trains it from demonstrations and renders every evaluation offscreen.\n"
+    "Temporal-logic tasks become finite automata that reward a reinforcement-learning\n"
+    "agent; agrl trains it from demonstrations and renders every evaluation offscreen.\n"
     "Built for the instruction set ${AGRL_ISA}.")
-string(CONCAT CPACK_COMPONENT_DEV_DESCRIPTION
-    "agrl's libraries, headers and CMake package (find_package(agrl))\n"
-    "Static libraries built for ${AGRL_ISA}; the CMake targets carry the matching\n"
-    "-march and -ffp-contract=off to every consumer.")
+string(CONCAT CPACK_DEBIAN_DEV_DESCRIPTION
+    "agrl's libraries, headers and CMake package\n"
+    "find_package(agrl) gives agrl::fsa, agrl::sim, agrl::render, agrl::media,\n"
+    "agrl::learn and agrl::task: static libraries built for ${AGRL_ISA}, whose\n"
+    "targets carry the matching -march and -ffp-contract=off to every consumer.")
 set(CPACK_COMPONENT_DEV_DEPENDS agrl)
 # The program's shared libraries, from dpkg-shlibdeps; what it runs besides.
 set(CPACK_DEBIAN_AGRL_PACKAGE_SHLIBDEPS ON)

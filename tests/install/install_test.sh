@@ -91,6 +91,10 @@ for p in libbullet libopencv libosmesa6 libhdf5 fonts-dejavu-core gnuplot-nox; d
   grep -q "$p" <<< "$depends" || fail "$deb does not depend on $p"
 done
 grep -q "agrl (= " <<< "$(dpkg-deb -f "$dev" Depends)" || fail "agrl-dev does not depend on agrl"
+desc=$(dpkg-deb -f "$deb" Description)
+grep -q "Built for the instruction set" <<< "$desc" || fail "the Description does not state the level"
+[ "$(sed -n 1p <<< "$desc")" != "$(sed -n '2s/^ //p' <<< "$desc")" ] ||
+  fail "the Description repeats its synopsis"
 dev_files=$(dpkg-deb -c "$dev")
 grep -q "cmake/agrl/agrlConfig.cmake" <<< "$dev_files" || fail "agrl-dev lacks the CMake package"
 dpkg-deb -x "$deb" "$work/root"
