@@ -68,10 +68,13 @@ wait_for 60 "seed 0 to stop and requeue itself" \
   grep -q "stopped by SIGTERM at a checkpoint; requeueing" "exp/slurm/logs/runs-${array}_0.out"
 grep -q "interrupted at" "$run0/train.log" || fail "agrl train did not report the interruption"
 [ ! -f "$run0/done" ] || fail "seed 0 finished before the signal reached it"
-# Slurm holds a requeued job back for two minutes; the test needs no pause.
+# Slurm holds a requeued job back for two minutes; the test waits 15 s
+# only. Not less: slurmd refuses a job whose credential is from the same
+# moment as the revocation of its previous attempt's ("Job credential
+# revoked"), and the task then fails.
 wait_for 30 "the requeued task to be pending" \
   bash -c "[ \"\$(squeue --noheader --array --jobs ${array}_0 --format %T)\" = PENDING ]"
-scontrol update JobId="${array}_0" StartTime=now
+scontrol update JobId="${array}_0" StartTime=now+15
 "$agrl" experiment --out exp --resume > status.txt 2>&1 || { cat status.txt; fail "status"; }
 cat status.txt
 grep -q "task1-ours-seed0" status.txt || fail "the status does not list seed 0"
