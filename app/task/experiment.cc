@@ -669,7 +669,7 @@ void RunExperiment(const ExperimentArgs& args) {
   }
   if (a.launcher == "slurm") {
     ParseSbatchArgs(a.sbatch_args);  // bad input refused before anything is written
-    if (!a.dry_run && FindProgram("sbatch").empty()) Sbatch("");
+    if (!a.dry_run) RequireSbatch();
     PrepareOut(plan, a);
     SubmitToSlurm(plan, a);
     return;
@@ -720,7 +720,11 @@ void Aggregate(const Plan& plan, const ExperimentArgs& a,
   std::map<std::pair<int, std::string>, std::vector<RunResult>> results;
   std::map<std::pair<int, std::string>, std::vector<Curve>> curves;
   std::map<std::pair<int, std::string>, std::vector<int>> seeds_of;
-  std::vector<const RunResult*> by_run(runs.size(), nullptr);
+  // Each run's place in results[{task, method}] (-1: it did not finish).
+  std::vector<int> slot(runs.size(), -1);
+  auto finished = [&](const RunSpec& r) {
+    return slot[static_cast<size_t>(&r - runs.data())] >= 0;
+  };
   std::vector<std::string> unfinished;  // "name: why"
   for (const RunSpec& r : runs) {
     if (!Finished(r) || !fs::exists(r.dir / "checkpoints" / "final.h5")) {
@@ -735,17 +739,13 @@ void Aggregate(const Plan& plan, const ExperimentArgs& a,
       unfinished.push_back(r.name + ": " + why + "; log: runs/" + r.name + "/train.log");
       continue;
     }
+    slot[static_cast<size_t>(&r - runs.data())] =
+        static_cast<int>(results[{r.task, r.method}].size());
     results[{r.task, r.method}].push_back(EvaluateRun(r, a.episodes));
     curves[{r.task, r.method}].push_back(ReadProgress((r.dir / "progress.csv").string()));
     seeds_of[{r.task, r.method}].push_back(r.seed);
   }
-  for (const RunSpec& r : runs) {
-    const auto& seeds = seeds_of[{r.task, r.method}];
-    for (size_t k = 0; k < seeds.size(); ++k)
-      if (seeds[k] == r.seed)
-        by_run[static_cast<size_t>(&r - runs.data())] = &results[{r.task, r.method}][k];
-  }
-  if (by_run.size() == unfinished.size())
+  if (runs.size() == unfinished.size())
     throw InputError("error: no run of " + out.string() + " has finished:\n  " + unfinished[0] +
                      (unfinished.size() > 1
                           ? "\n  (and " + std::to_string(unfinished.size() - 1) + " more)"
@@ -910,8 +910,8 @@ void Aggregate(const Plan& plan, const ExperimentArgs& a,
     for (size_t k = 0; k < methods.size(); ++k) {
       const RunSpec* r = nullptr;
       for (const RunSpec& x : runs)  // the lowest seed that finished
-        if (x.task == t && x.method == methods[k] &&
-            by_run[static_cast<size_t>(&x - runs.data())] && (r == nullptr || x.seed < r->seed))
+        if (x.task == t && x.method == methods[k] && finished(x) &&
+            (r == nullptr || x.seed < r->seed))
           r = &x;
       if (r == nullptr) continue;
       const std::string stem = entries[t].key + "-" + methods[k];
@@ -972,12 +972,12 @@ void Aggregate(const Plan& plan, const ExperimentArgs& a,
       << "\n## Runs\n\n| Run | success | steps (successes) | robustness | wall time "
          "|\n|---|---:|---:|---:|---:|\n";
   for (const RunSpec& r : runs) {
-    const RunResult* found = by_run[static_cast<size_t>(&r - runs.data())];
-    if (found == nullptr) {
+    if (!finished(r)) {
       rep << "| " << r.name << " | did not finish | — | — | — |\n";
       continue;
     }
-    const RunResult& res = *found;
+    const RunResult& res = results[{
+        r.task, r.method}][static_cast<size_t>(slot[static_cast<size_t>(&r - runs.data())])];
     rep << "| " << r.name << " | " << Fixed(100 * res.eval.success_rate, 0) << " % | "
         << Fixed(res.eval.steps_to_finish_mean) << " | " << Fixed(res.eval.robustness_mean, 3)
         << " ± " << Fixed(res.eval.robustness_std, 3) << " | " << static_cast<int>(res.wall_seconds)
@@ -991,7 +991,7 @@ void Aggregate(const Plan& plan, const ExperimentArgs& a,
           << "_filmstrip.png)\n";
   const RunSpec* first = &runs[0];
   for (const RunSpec& r : runs)
-    if (by_run[static_cast<size_t>(&r - runs.data())]) {
+    if (finished(r)) {
       first = &r;
       break;
     }

@@ -95,7 +95,8 @@ std::vector<RunState> RunStates(const Plan& plan, const std::vector<Submission>&
       st.active = true;
       st.state = q == "PENDING" ? "queued" : q == "RUNNING" ? "running" : q;
       for (char& c : st.state) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-      st.detail = "job " + it->second + "_" + std::to_string(i);
+      st.job = it->second + "_" + std::to_string(i);
+      st.detail = "job " + st.job;
     } else if (fs::exists(r.dir / "failed")) {
       st.state = "failed";
       st.detail = FailureOf(r) + ", see " + (r.dir / "train.log").string();
@@ -253,9 +254,11 @@ void SubmitToSlurm(const Plan& plan, const ExperimentArgs& a) {
   const fs::path runs_script = dir / "runs.sbatch", agg_script = dir / "aggregate.sbatch";
   if (!indices.empty()) WriteFileAtomic(runs_script.string(), RunsScript(job, indices));
   WriteFileAtomic(agg_script.string(), AggregateScript(job));
+  // The aggregate waits for the new array and for every run still queued
+  // from an earlier submission.
   std::string waits;
   for (const RunState& st : states)
-    if (st.active) waits = st.detail.substr(st.detail.find("job ") + 4);
+    if (st.active) waits += ":" + st.job;
   if (a.dry_run) {
     std::cout << "# --dry-run: nothing submitted. " << runs_script.string() << ":\n\n"
               << (indices.empty() ? std::string("(no runs to submit)\n")
@@ -272,7 +275,8 @@ void SubmitToSlurm(const Plan& plan, const ExperimentArgs& a) {
   s.indices = indices;
   if (!indices.empty()) s.runs = Sbatch(runs_script.string());
   std::vector<std::string> dep;
-  std::string after = s.runs.empty() ? waits : s.runs;
+  const std::string after =
+      (s.runs.empty() ? waits.substr(std::min<size_t>(1, waits.size())) : s.runs + waits);
   if (!after.empty()) dep.push_back("--dependency=afterok:" + after);
   try {
     s.aggregate = Sbatch(agg_script.string(), dep);

@@ -231,12 +231,16 @@ std::string FindProgram(const std::string& program) {
   return "";
 }
 
-std::string Sbatch(const std::string& script, const std::vector<std::string>& extra) {
+void RequireSbatch() {
   if (FindProgram("sbatch").empty())
     throw InputError(
         "error: --launcher slurm: 'sbatch' is not on PATH; run this on a Slurm login node, or "
         "install Slurm's client commands (Debian package slurm-client); --dry-run writes the "
         "scripts without submitting them");
+}
+
+std::string Sbatch(const std::string& script, const std::vector<std::string>& extra) {
+  RequireSbatch();
   std::vector<std::string> words = {"sbatch", "--parsable"};
   words.insert(words.end(), extra.begin(), extra.end());
   words.push_back(script);
@@ -251,21 +255,30 @@ std::string Sbatch(const std::string& script, const std::vector<std::string>& ex
   return id;
 }
 
-std::map<int, std::string> QueueStates(const std::string& array_id, std::string* error) {
-  std::map<int, std::string> states;
+namespace {
+
+// `squeue --noheader ARGS...`: its output, or "" with `error` set when it
+// cannot be asked. A job that has left the controller's memory is
+// "invalid": not an error, only nothing in the queue.
+std::string Squeue(std::vector<std::string> args, std::string* error) {
   if (FindProgram("squeue").empty()) {
     *error = "squeue is not on PATH (Debian package slurm-client)";
-    return states;
+    return "";
   }
+  args.insert(args.begin(), {"squeue", "--noheader"});
   std::string out;
-  int rc =
-      Capture({"squeue", "--noheader", "--array", "--jobs", array_id, "--format", "%K %T"}, &out);
-  if (rc != 0) {
-    // A job that has left the controller's memory is "invalid": not an error.
+  if (Capture(args, &out) != 0) {
     if (out.find("Invalid job id") == std::string::npos) *error = "squeue: " + Trim(out);
-    return states;
+    return "";
   }
-  std::istringstream in(out);
+  return out;
+}
+
+}  // namespace
+
+std::map<int, std::string> QueueStates(const std::string& array_id, std::string* error) {
+  std::map<int, std::string> states;
+  std::istringstream in(Squeue({"--array", "--jobs", array_id, "--format", "%K %T"}, error));
   std::string index, state;
   while (in >> index >> state) {
     char* end = nullptr;
@@ -276,17 +289,7 @@ std::map<int, std::string> QueueStates(const std::string& array_id, std::string*
 }
 
 std::string QueueState(const std::string& job_id, std::string* error) {
-  if (FindProgram("squeue").empty()) {
-    *error = "squeue is not on PATH (Debian package slurm-client)";
-    return "";
-  }
-  std::string out;
-  int rc = Capture({"squeue", "--noheader", "--jobs", job_id, "--format", "%T"}, &out);
-  if (rc != 0) {
-    if (out.find("Invalid job id") == std::string::npos) *error = "squeue: " + Trim(out);
-    return "";
-  }
-  return Trim(out);
+  return Trim(Squeue({"--jobs", job_id, "--format", "%T"}, error));
 }
 
 }  // namespace agrl::app

@@ -44,9 +44,11 @@ std::string RunsScript(const SlurmJob& job, const std::vector<int>& indices);
 /// aggregate.sbatch.
 std::string AggregateScript(const SlurmJob& job);
 
-/// `sbatch --parsable [extra...] SCRIPT`: the job id. InputError naming
-/// Debian's slurm-client when sbatch is missing, and sbatch's own message
-/// when it refuses.
+/// InputError naming Debian's slurm-client when sbatch is not on PATH.
+void RequireSbatch();
+
+/// `sbatch --parsable [extra...] SCRIPT`: the job id. RequireSbatch's
+/// error when it is missing, and sbatch's own message when it refuses.
 std::string Sbatch(const std::string& script, const std::vector<std::string>& extra = {});
 
 /// The path of `program` on PATH, or "" (a name with a slash: itself if it

@@ -127,4 +127,21 @@ wait_for 300 "the resubmitted run to leave the queue" queue_empty
 "$agrl" experiment --out bad --resume > status3.txt 2>&1 || { cat status3.txt; fail "status"; }
 grep -q "^2 done$" status3.txt || { cat status3.txt; fail "not 2 done after the resubmission"; }
 ! grep -q "did not finish" bad/report.md || fail "the new report still lists the failure"
+
+# --- 6. Resubmitted while runs are still queued: nothing is submitted twice,
+# and the new aggregate waits for every queued run.
+"$agrl" experiment --launcher slurm "${options[@]}" --sbatch-args "--hold" --out held \
+  > submit4.txt 2>&1 || { cat submit4.txt; fail "the held submission"; }
+array4=$(sed -n 's/.*submitted job array \([0-9]*\).*/\1/p' submit4.txt)
+"$agrl" experiment --out held --resume --launcher slurm > submit5.txt 2>&1 ||
+  { cat submit5.txt; fail "the resubmission of queued runs"; }
+cat submit5.txt
+grep -q "no runs submitted" submit5.txt || fail "queued runs were submitted again"
+aggregate5=$(sed -n 's/.*submitted job \([0-9]*\) (the aggregate.*/\1/p' submit5.txt)
+dependency=$(scontrol show job "$aggregate5" | grep -o "Dependency=[^ ]*")
+echo "$dependency"
+for k in 0 1; do
+  grep -q "${array4}_$k" <<< "$dependency" || fail "the new aggregate does not wait for ${array4}_$k"
+done
+scancel "$array4" "$aggregate5" $(sed -n 's/.*submitted job \([0-9]*\) (the aggregate.*/\1/p' submit4.txt)
 echo "PASS"

@@ -90,6 +90,7 @@ std::vector<Submission> ReadSubmissions(const Plan& plan);
 struct RunState {
   std::string state, detail;
   bool active = false;  ///< in the queue (pending, running, requeued, ...)
+  std::string job;      ///< active: its array task, ARRAY_INDEX
 };
 
 /// Every run's state; `queue_error` says why squeue could not be asked.
