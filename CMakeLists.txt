@@ -15,6 +15,7 @@ endif()
 option(AGRL_WERROR "Treat compiler warnings as errors" OFF)
 option(AGRL_BUILD_TESTS "Build the tests" ON)
 option(AGRL_BUILD_BENCH "Build the benchmarks" ON)
+option(AGRL_PYTHON "Build the Python module (pybind11, NumPy)" ON)
 option(AGRL_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 set(AGRL_SANITIZE "" CACHE STRING "Sanitizers, e.g. address,undefined")
 
@@ -27,6 +28,14 @@ include(AgrlLibrary)
 # __FILE__ (internal checks) and debug info name files relative to the
 # source tree, so that the installed files hold no path of the build machine.
 add_compile_options(-ffile-prefix-map=${PROJECT_SOURCE_DIR}/=)
+
+# Position-independent code everywhere, so that the Python module (a shared
+# object) can link the same static libraries as the CLI. Without semantic
+# interposition the compiler still inlines the libraries' own functions.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-fno-semantic-interposition)
+endif()
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -51,6 +60,9 @@ add_subdirectory(render)
 add_subdirectory(media)
 add_subdirectory(learn)
 add_subdirectory(app)
+if(AGRL_PYTHON)
+  add_subdirectory(python)
+endif()
 
 # The data directory of the build tree: build/share/agrl is the source's
 # assets/, found like an installed one (../share/agrl beside bin/agrl).

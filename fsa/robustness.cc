@@ -138,7 +138,13 @@ class ExprEval {
       case ExprKind::kFeature: {
         auto it = columns.find(e.name());
         AGRL_CHECK(it != columns.end(), "feature not bound (caller must CheckFeatures first)");
-        return {trace_->values().col(it->second).data() + offset_, 0, false};
+        const double* col = trace_->column(it->second);
+        const Eigen::Index stride = trace_->row_stride();
+        if (stride == 1) return {col + offset_, 0, false};
+        // A strided view (a row-major array): gather the rows evaluated.
+        double* buf = Scratch();
+        for (size_t i = 0; i < n_; ++i) buf[i] = col[static_cast<Eigen::Index>(offset_ + i) * stride];
+        return {buf, 0, false};
       }
       default:
         break;

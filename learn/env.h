@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <memory>
 #include <random>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -136,6 +137,41 @@ bool ProductTerminal(const fsa::Automaton& automaton, int next, bool world_termi
 /// cycle a return holds at most one positive step per state of the longest
 /// path, then the success bonus; otherwise rho_max / (1 - gamma) + bonuses.
 double ProductValueBound(const fsa::Automaton& automaton, const ProductOptions& options);
+
+/// The product's bookkeeping over a caller's own states, given as feature
+/// vectors (the Python ProductWrapper around a user's environment): the
+/// automaton state, the reward and the end of each step, and the
+/// counterfactual transitions of every other automaton state. No
+/// allocation after construction.
+class ProductRun {
+ public:
+  /// Features named `feature_names`; the atoms' features must be among them.
+  ProductRun(const fsa::Automaton& automaton, const std::vector<std::string>& feature_names,
+             const ProductOptions& options = {});
+  /// A new episode at the state `features`: q0 after reading it.
+  int Reset(const double* features);
+  /// One step to the state `features` (the world's own termination in
+  /// `world_terminated`): reward rho(s', D_q) with the options' bonuses.
+  Transition Step(const double* features, bool world_terminated = false);
+  int q() const { return q_; }
+  /// Each atom's robustness at the last state read.
+  std::span<const double> atom_rho() const { return {rho_.data(), rho_.size() - 1}; }
+  uint64_t letter() const { return letter_; }
+  /// The non-final, non-trap states: those counterfactual transitions start from.
+  const std::vector<int>& active() const { return model_.active; }
+  /// For each active() state q (index k): where the last state read takes
+  /// it, its reward and whether that ends the episode. Call after Step().
+  void Counterfactual(int* next, double* reward, uint8_t* terminal) const;
+  const ProductModel& model() const { return model_; }
+
+ private:
+  ProductModel model_;
+  fsa::AtomEvaluator atoms_;
+  std::vector<double> rho_;  // one slot more than the atoms (AtomEvaluator's layout)
+  uint64_t letter_ = 0;
+  bool world_terminated_ = false;
+  int q_ = 0;
+};
 
 /// (s, q): observation = env observation ++ one-hot(q); r_t = rho(s_{t+1}, D_{q_t}).
 std::unique_ptr<Mdp> MakeProductMdp(Env& env, const fsa::Automaton& automaton,

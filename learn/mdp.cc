@@ -253,6 +253,46 @@ double ShapedReward(unsigned b, const std::vector<double>& dist, bool ordered, d
   return best;
 }
 
+ProductRun::ProductRun(const fsa::Automaton& a, const std::vector<std::string>& feature_names,
+                       const ProductOptions& o)
+    : atoms_(a.atoms(), feature_names), rho_(a.atoms().size() + 1) {
+  model_.automaton = &a;
+  model_.options = o;
+  for (const auto& s : a.states())
+    if (!s.accepting && !s.trap) model_.active.push_back(s.id);
+}
+
+int ProductRun::Reset(const double* features) {
+  atoms_.Evaluate(features, rho_.data(), &letter_);
+  world_terminated_ = false;
+  q_ = model_.automaton->Step(model_.automaton->initial(), letter_);
+  return q_;
+}
+
+Transition ProductRun::Step(const double* features, bool world_terminated) {
+  const fsa::Automaton& a = *model_.automaton;
+  atoms_.Evaluate(features, rho_.data(), &letter_);
+  world_terminated_ = world_terminated;
+  const int next = a.Step(q_, letter_);
+  Transition t;
+  t.reward = ProductReward(a, model_.options, q_, next, rho_.data(), world_terminated);
+  q_ = next;
+  t.success = q_ == a.final_state();
+  t.terminal = ProductTerminal(a, q_, world_terminated);
+  t.done = t.terminal;
+  return t;
+}
+
+void ProductRun::Counterfactual(int* next, double* reward, uint8_t* terminal) const {
+  const fsa::Automaton& a = *model_.automaton;
+  for (size_t k = 0; k < model_.active.size(); ++k) {
+    const int q = model_.active[k];
+    next[k] = a.Step(q, letter_);
+    reward[k] = ProductReward(a, model_.options, q, next[k], rho_.data(), world_terminated_);
+    terminal[k] = ProductTerminal(a, next[k], world_terminated_) ? 1 : 0;
+  }
+}
+
 std::unique_ptr<Mdp> MakeProductMdp(Env& env, const fsa::Automaton& a, const ProductOptions& o) {
   return std::make_unique<ProductMdp>(env, a, o);
 }

@@ -27,6 +27,7 @@ packages=(
   libchafa-dev libglib2.0-dev  # media: frames in the terminal (chafa.pc needs glib-2.0.pc)
   slurm-wlm munge      # tests: agrl experiment --launcher slurm on a one-node cluster
   dpkg-dev             # tests: cpack -G DEB (dpkg-shlibdeps)
+  pybind11-dev python3-dev python3-numpy  # python: the agrl module and its tests
 )
 for extra in "$@"; do
   case "$extra" in

@@ -17,6 +17,7 @@ add_library(agrl_task
   scene_file.cc
   slurm.cc
   task.cc
+  task_env.cc
   teleop.cc
   terminal_view.cc
   watch.cc

@@ -563,10 +563,7 @@ std::vector<learn::ProgressRow> ParseProgressCsv(const std::string& text, const 
   return rows;
 }
 
-learn::EvalResult EvaluateRunDir(const std::string& run_dir, int episodes, uint64_t seed,
-                                 const std::string& hold_q, const std::string& video,
-                                 const std::string& filmstrip, int video_episode,
-                                 std::vector<std::string>* state_names, const std::string& view) {
+RunFiles ReadRunFiles(const std::string& run_dir) {
   fs::path run(run_dir);
   std::string cfg_path = (run / "config.yaml").string();
   YAML::Node cfg;
@@ -575,7 +572,15 @@ learn::EvalResult EvaluateRunDir(const std::string& run_dir, int episodes, uint6
   } catch (const YAML::Exception&) {
     throw InputError("error: " + run_dir + " is not a run directory (no readable config.yaml)");
   }
-  std::unique_ptr<sim::SceneSpec> recorded;
+  RunFiles out;
+  try {
+    out.task = cfg["task"].as<std::string>();
+    out.env = cfg["env"].as<std::string>();
+    out.reward = cfg["reward"].as<std::string>();
+  } catch (const YAML::Exception&) {
+    throw InputError(cfg_path + ": error: expected the keys task, env and reward (a config.yaml "
+                     "that agrl train wrote)");
+  }
   if (fs::exists(run / "scene.yaml")) {
     std::string text = ReadFile((run / "scene.yaml").string());
     YAML::Node node;
@@ -584,21 +589,37 @@ learn::EvalResult EvaluateRunDir(const std::string& run_dir, int episodes, uint6
     } catch (const YAML::Exception& e) {
       throw InputError((run / "scene.yaml").string() + ": error: " + e.msg);
     }
-    recorded =
-        std::make_unique<sim::SceneSpec>(ParseScene(node, (run / "scene.yaml").string(), "/"));
+    out.scene =
+        std::make_shared<sim::SceneSpec>(ParseScene(node, (run / "scene.yaml").string(), "/"));
   }
-  auto s = MakeSetup(cfg["task"].as<std::string>(), cfg["env"].as<std::string>(),
-                     cfg["reward"].as<std::string>(), recorded.get());
+  return out;
+}
+
+std::unique_ptr<learn::Agent> LoadRunAgent(const std::string& run_dir, fsa::Formula formula,
+                                           int obs_size, int action_size) {
   learn::AgentConfig ac;
-  learn::Agent agent(s->mdp->observation_size(), s->mdp->action_size(), ac, 0);
+  auto agent = std::make_unique<learn::Agent>(obs_size, action_size, ac, 0);
   learn::CheckpointMeta meta;
   try {
-    learn::LoadCheckpoint((run / "checkpoints" / "final.h5").string(), &agent, &meta, true);
+    learn::LoadCheckpoint((fs::path(run_dir) / "checkpoints" / "final.h5").string(), agent.get(),
+                          &meta, true);
   } catch (const learn::CheckpointError& e) {
     throw InputError(e.what());
   }
-  if (meta.formula != s->task.formula().ToString() || meta.obs_size != s->mdp->observation_size())
+  if (meta.formula != formula.ToString() || meta.obs_size != obs_size)
     throw InputError("error: the checkpoint was trained on " + meta.formula + ", not this task");
+  return agent;
+}
+
+learn::EvalResult EvaluateRunDir(const std::string& run_dir, int episodes, uint64_t seed,
+                                 const std::string& hold_q, const std::string& video,
+                                 const std::string& filmstrip, int video_episode,
+                                 std::vector<std::string>* state_names, const std::string& view) {
+  const RunFiles files = ReadRunFiles(run_dir);
+  auto s = MakeSetup(files.task, files.env, files.reward, files.scene.get());
+  std::unique_ptr<learn::Agent> agent_ptr = LoadRunAgent(
+      run_dir, s->task.formula(), s->mdp->observation_size(), s->mdp->action_size());
+  const learn::Agent& agent = *agent_ptr;
   int hold = -1;
   if (!hold_q.empty()) {
     for (const auto& st : s->automaton->states())

@@ -3,10 +3,14 @@
 // `agrl experiment` and `agrl plot` read from run directories.
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "fsa/formula.h"
+#include "learn/ddpg.h"
 #include "learn/trainer.h"
+#include "sim/scene.h"
 
 namespace agrl::app {
 
@@ -49,6 +53,21 @@ std::vector<learn::ProgressRow> ReadProgressCsv(const std::string& path, long lo
 /// The same from the file's text (`path` names it in errors).
 std::vector<learn::ProgressRow> ParseProgressCsv(const std::string& text, const std::string& path,
                                                  long long env_steps);
+
+/// What a run directory says it was trained on: config.yaml's task file,
+/// env and reward, and the world it recorded (scene.yaml; null in runs
+/// from before scenes). InputError when it is not a run directory.
+struct RunFiles {
+  std::string task, env, reward;
+  std::shared_ptr<const sim::SceneSpec> scene;
+};
+RunFiles ReadRunFiles(const std::string& run_dir);
+
+/// The final policy of a run (checkpoints/final.h5, with its observation
+/// normaliser), checked against the task's formula and the observation
+/// size (InputError otherwise).
+std::unique_ptr<learn::Agent> LoadRunAgent(const std::string& run_dir, fsa::Formula formula,
+                                           int obs_size, int action_size);
 
 /// Evaluates the final policy of a run directory (config.yaml and
 /// checkpoints/final.h5) over `episodes` seeded episodes from q0 (or with the

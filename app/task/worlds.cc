@@ -40,7 +40,24 @@ std::unique_ptr<sim::World> WorldOf(const sim::SceneSpec& scene) {
   }
 }
 
+namespace {
+std::string& DataDirOverride() {
+  static std::string dir;
+  return dir;
+}
+}  // namespace
+
+void SetDataDir(const std::string& dir) {
+  std::error_code ec;
+  if (!fs::is_regular_file(fs::path(dir) / "presets.yaml", ec))
+    throw InputError("error: " + dir +
+                     " is not agrl's data directory (expected presets.yaml, robots/, scenes/ and "
+                     "tasks/ in it)");
+  DataDirOverride() = fs::absolute(dir).lexically_normal().string();
+}
+
 std::string DataDir() {
+  if (!DataDirOverride().empty()) return DataDirOverride();
   // Installed: <prefix>/bin/agrl and <prefix>/share/agrl. In the build tree
   // build/share/agrl links to the source's assets/, and every executable
   // there (agrl, the tests, the benchmarks) is one level below build/.

@@ -27,10 +27,14 @@ namespace agrl::app {
 std::unique_ptr<sim::World> MakeWorld(const std::string& env, int horizon);
 /// The world of a scene; InputError naming the scene when it cannot be built.
 std::unique_ptr<sim::World> WorldOf(const sim::SceneSpec& scene);
-/// agrl's data directory (presets.yaml, robots/, scenes/, tasks/):
-/// ../share/agrl beside the executable, else $AGRL_DATA_DIR. InputError
+/// agrl's data directory (presets.yaml, robots/, scenes/, tasks/): the
+/// one SetDataDir() set, else ../share/agrl beside the executable, else
+/// $AGRL_DATA_DIR. InputError
 /// saying where it looked when neither holds it.
 std::string DataDir();
+/// Makes DataDir() return `dir` (checked like AGRL_DATA_DIR): for a host
+/// that is not agrl's executable, such as the Python module.
+void SetDataDir(const std::string& dir);
 /// A file in the data directory, e.g. DataPath("tasks/task1.yaml").
 std::string DataPath(const std::string& relative);
 /// The observation groups of a world (robomimic obs keys).

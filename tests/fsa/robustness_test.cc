@@ -145,7 +145,7 @@ TEST(Robustness, DifferentialAgainstDefinitionsAndAutomaton) {
           << phi.ToString() << " on a trace of " << n << " states";
       // Every prefix too: the automaton tracks satisfaction state by state.
       for (int j = 0; j < n; ++j) {
-        bool prefix_sat = testing::BruteSatisfied(phi, Trace(world.features, tr.values().topRows(j + 1)));
+        bool prefix_sat = testing::BruteSatisfied(phi, tr.Prefix(j + 1));
         ASSERT_EQ(run[j] == a.final_state(), prefix_sat) << phi.ToString() << " prefix " << j;
       }
     }

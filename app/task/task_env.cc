@@ -1,0 +1,281 @@
+#include "app/task/task_env.h"
+
+#include <algorithm>
+#include <cmath>
+#include <condition_variable>
+#include <exception>
+#include <mutex>
+#include <thread>
+
+#include "app/task/io.h"
+#include "app/task/task.h"
+#include "app/task/worlds.h"
+#include "fsa/robustness.h"
+
+namespace agrl::app {
+
+struct TaskEnv::Impl {
+  Task task;
+  std::unique_ptr<sim::World> world;
+  std::unique_ptr<WorldEnv> env;
+  std::unique_ptr<fsa::Automaton> automaton;
+  std::unique_ptr<learn::Mdp> mdp;
+  std::unique_ptr<fsa::AtomEvaluator> atoms;
+  std::unique_ptr<fsa::RobustnessEvaluator> robustness;
+  media::RecorderOptions render_options;
+  std::unique_ptr<media::Recorder> recorder;
+  render::Image frame;
+  std::vector<double> features, rho, history;  // history: (horizon + 1) x features, row-major
+  int nf = 0, steps = 0, q = 0, previous_q = 0;
+  double last_reward = 0;
+  bool reset = false, done = false;
+
+  void ReadState() {
+    world->Features(features.data());
+    uint64_t letter = 0;
+    atoms->Evaluate(features.data(), rho.data(), &letter);
+    std::copy(features.begin(), features.end(),
+              history.begin() + static_cast<std::ptrdiff_t>(steps) * nf);
+  }
+};
+
+TaskEnv::TaskEnv(const std::string& task_path, const TaskEnvOptions& o)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  TaskWorld tw = LoadTaskWorld(task_path, o.env, o.horizon);
+  m.task = std::move(tw.task);
+  m.world = std::move(tw.world);
+  if (o.scene != nullptr) {
+    m.task.scene = *o.scene;
+    m.task.scene.horizon = m.task.horizon;
+    m.world = WorldOf(m.task.scene);
+    CheckTaskFeatures(m.task, m.world->feature_names());
+  }
+  if (o.reward != "fsa" && o.reward != "shaped")
+    throw InputError("error: reward '" + o.reward + "': expected fsa or shaped");
+  m.env = std::make_unique<WorldEnv>(m.world.get());
+  m.automaton = std::make_unique<fsa::Automaton>(fsa::Automaton::Build(m.task.formula()));
+  if (o.reward == "shaped") {
+    m.mdp = learn::MakeShapedMdp(*m.env, *m.automaton, m.task.shaped_regions,
+                                 m.task.shaped_ordered, m.task.epsilon, o.product.gamma,
+                                 o.product.failure_penalty);
+  } else {
+    m.mdp = learn::MakeProductMdp(*m.env, *m.automaton, o.product);
+  }
+  m.atoms = std::make_unique<fsa::AtomEvaluator>(m.automaton->atoms(), m.world->feature_names());
+  m.robustness =
+      std::make_unique<fsa::RobustnessEvaluator>(m.task.formula(), m.world->feature_names());
+  m.render_options = o.render;
+  m.nf = static_cast<int>(m.world->feature_names().size());
+  m.features.resize(static_cast<size_t>(m.nf));
+  m.rho.resize(m.automaton->atoms().size() + 1);
+  m.history.resize(static_cast<size_t>(m.world->horizon() + 1) * static_cast<size_t>(m.nf));
+}
+
+TaskEnv::~TaskEnv() = default;
+TaskEnv::TaskEnv(TaskEnv&&) noexcept = default;
+
+int TaskEnv::observation_size() const { return impl_->mdp->observation_size(); }
+int TaskEnv::action_size() const { return impl_->mdp->action_size(); }
+double TaskEnv::action_limit() const { return impl_->mdp->action_limit(); }
+int TaskEnv::horizon() const { return impl_->world->horizon(); }
+
+void TaskEnv::Reset(uint64_t seed) {
+  Impl& m = *impl_;
+  m.mdp->Reset(seed, false);
+  m.steps = 0;
+  m.q = m.previous_q = m.mdp->q();
+  m.last_reward = 0;
+  m.reset = true;
+  m.done = false;
+  m.ReadState();
+}
+
+TaskEnvStep TaskEnv::Step(const double* action) {
+  Impl& m = *impl_;
+  if (!m.reset) throw EnvUsageError("step() before reset(): call reset() first");
+  if (m.done) throw EnvUsageError("step() after the episode ended: call reset() first");
+  for (int i = 0; i < action_size(); ++i)
+    if (!std::isfinite(action[i]))
+      throw EnvUsageError("action[" + std::to_string(i) + "] is " + std::to_string(action[i]) +
+                          ": expected a finite number");
+  learn::Transition t = m.mdp->Step(action);
+  ++m.steps;
+  m.previous_q = m.q;
+  m.q = m.mdp->q();
+  m.last_reward = t.reward;
+  m.done = t.done;
+  m.ReadState();
+  TaskEnvStep out;
+  out.reward = t.reward;
+  out.success = t.success;
+  out.terminated = t.terminal;
+  out.truncated = t.done && !t.terminal;
+  return out;
+}
+
+void TaskEnv::Observe(double* observation) const { impl_->mdp->Observe(observation); }
+bool TaskEnv::done() const { return impl_->done; }
+int TaskEnv::steps() const { return impl_->steps; }
+int TaskEnv::q() const { return impl_->q; }
+int TaskEnv::previous_q() const { return impl_->previous_q; }
+std::span<const double> TaskEnv::atom_rho() const {
+  return {impl_->rho.data(), impl_->automaton->atoms().size()};
+}
+std::span<const double> TaskEnv::features() const { return impl_->features; }
+const std::vector<std::string>& TaskEnv::feature_names() const {
+  return impl_->world->feature_names();
+}
+
+double TaskEnv::robustness_so_far() {
+  Impl& m = *impl_;
+  if (!m.reset) throw EnvUsageError("robustness before reset(): call reset() first");
+  fsa::Trace prefix =
+      fsa::Trace::View(m.world->feature_names(), m.history.data(), m.steps + 1, m.nf, 1);
+  return m.robustness->Robustness(prefix);
+}
+
+const Task& TaskEnv::task() const { return impl_->task; }
+const fsa::Automaton& TaskEnv::automaton() const { return *impl_->automaton; }
+const sim::World& TaskEnv::world() const { return *impl_->world; }
+
+const render::Image& TaskEnv::Render(bool overlay) {
+  Impl& m = *impl_;
+  if (!m.reset) throw EnvUsageError("render() before reset(): call reset() first");
+  if (!m.recorder) m.recorder = std::make_unique<media::Recorder>(*m.world, *m.automaton, m.render_options);
+  if (!overlay) {
+    m.frame = m.recorder->View(*m.world);
+    return m.frame;
+  }
+  media::StepInfo info;
+  info.step = m.steps;
+  info.q = m.q;
+  if (m.steps > 0) info.from = m.previous_q, info.to = m.q;
+  info.reward = m.last_reward;
+  info.robustness = robustness_so_far();
+  info.atom_rho.assign(m.rho.begin(), m.rho.begin() + static_cast<std::ptrdiff_t>(
+                                                         m.automaton->atoms().size()));
+  m.frame = m.recorder->Compose(*m.world, info);
+  return m.frame;
+}
+
+// The vector: a pool of threads that wait for a generation number to change,
+// each stepping the environments i with i % threads == its index (the
+// caller's thread is index 0).
+struct VectorTaskEnv::Impl {
+  std::vector<TaskEnv> envs;
+  std::vector<std::mt19937_64> seeds;  // each environment's sequence of episode seeds
+  std::vector<std::thread> workers;
+  std::mutex mu;
+  std::condition_variable wake, finished;
+  long long generation = 0;
+  int pending = 0;
+  bool quit = false;
+  const double* actions = nullptr;
+  Batch out{};
+  std::vector<std::exception_ptr> errors;
+  int obs = 0, act = 0, threads = 1;
+
+  void Work(int w) {
+    const int n = static_cast<int>(envs.size());
+    for (int i = w; i < n; i += threads) {
+      TaskEnv& e = envs[static_cast<size_t>(i)];
+      double* o = out.observations + static_cast<std::ptrdiff_t>(i) * obs;
+      TaskEnvStep s = e.Step(actions + static_cast<std::ptrdiff_t>(i) * act);
+      out.rewards[i] = s.reward;
+      out.terminated[i] = s.terminated;
+      out.truncated[i] = s.truncated;
+      out.success[i] = s.success;
+      out.q[i] = e.q();
+      if (e.done()) {
+        e.Observe(out.final_observations + static_cast<std::ptrdiff_t>(i) * obs);
+        e.Reset(seeds[static_cast<size_t>(i)]());
+      }
+      e.Observe(o);
+    }
+  }
+
+  void Loop(int w) {
+    long long seen = 0;
+    for (;;) {
+      {
+        std::unique_lock<std::mutex> lock(mu);
+        wake.wait(lock, [&] { return quit || generation != seen; });
+        if (quit) return;
+        seen = generation;
+      }
+      try {
+        Work(w);
+      } catch (...) {
+        errors[static_cast<size_t>(w)] = std::current_exception();
+      }
+      std::lock_guard<std::mutex> lock(mu);
+      if (--pending == 0) finished.notify_one();
+    }
+  }
+};
+
+VectorTaskEnv::VectorTaskEnv(const std::string& task_path, int n, int threads,
+                             const TaskEnvOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+  if (n < 1) throw InputError("error: a vector of " + std::to_string(n) + " environments: expected at least 1");
+  if (threads < 1) throw InputError("error: " + std::to_string(threads) + " threads: expected at least 1");
+  Impl& m = *impl_;
+  m.threads = std::min(threads, n);
+  for (int i = 0; i < n; ++i) m.envs.emplace_back(task_path, options);
+  m.seeds.resize(static_cast<size_t>(n));
+  m.obs = m.envs[0].observation_size();
+  m.act = m.envs[0].action_size();
+  m.errors.resize(static_cast<size_t>(m.threads));
+  for (int w = 1; w < m.threads; ++w) m.workers.emplace_back([this, w] { impl_->Loop(w); });
+}
+
+VectorTaskEnv::~VectorTaskEnv() {
+  {
+    std::lock_guard<std::mutex> lock(impl_->mu);
+    impl_->quit = true;
+  }
+  impl_->wake.notify_all();
+  for (std::thread& t : impl_->workers) t.join();
+}
+
+int VectorTaskEnv::size() const { return static_cast<int>(impl_->envs.size()); }
+int VectorTaskEnv::threads() const { return impl_->threads; }
+int VectorTaskEnv::observation_size() const { return impl_->obs; }
+int VectorTaskEnv::action_size() const { return impl_->act; }
+const TaskEnv& VectorTaskEnv::env(int i) const { return impl_->envs.at(static_cast<size_t>(i)); }
+
+void VectorTaskEnv::Reset(uint64_t seed, double* observations) {
+  Impl& m = *impl_;
+  for (size_t i = 0; i < m.envs.size(); ++i) {
+    m.seeds[i].seed(seed + i);
+    m.envs[i].Reset(seed + i);
+    m.envs[i].Observe(observations + static_cast<std::ptrdiff_t>(i) * m.obs);
+  }
+}
+
+void VectorTaskEnv::Step(const double* actions, const Batch& out) {
+  Impl& m = *impl_;
+  {
+    std::lock_guard<std::mutex> lock(m.mu);
+    m.actions = actions;
+    m.out = out;
+    std::fill(m.errors.begin(), m.errors.end(), nullptr);
+    m.pending = m.threads;
+    ++m.generation;
+  }
+  m.wake.notify_all();
+  try {
+    m.Work(0);
+  } catch (...) {
+    m.errors[0] = std::current_exception();
+  }
+  {
+    std::unique_lock<std::mutex> lock(m.mu);
+    if (--m.pending > 0) m.finished.wait(lock, [&] { return m.pending == 0; });
+  }
+  for (const std::exception_ptr& e : m.errors)
+    if (e) std::rethrow_exception(e);
+}
+
+}  // namespace agrl::app
