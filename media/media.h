@@ -5,6 +5,7 @@
 // Frames are render::Image (RGB, top-down); no OpenCV type in this header.
 
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -67,6 +68,10 @@ class Recorder {
 
   /// The annotated frame without writing video.
   render::Image Compose(const sim::World& world, const StepInfo& info);
+  /// The same with the reward chart drawn from `rewards` (the episode's so
+  /// far), not from the frames composed before.
+  render::Image Compose(const sim::World& world, const StepInfo& info,
+                        std::span<const double> rewards);
   /// The world view alone (view size).
   render::Image View(const sim::World& world);
   /// The automaton picture alone, `q` filled (-1: none).

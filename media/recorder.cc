@@ -286,6 +286,14 @@ render::Image Recorder::Compose(const sim::World& world, const StepInfo& info) {
   return out;
 }
 
+render::Image Recorder::Compose(const sim::World& world, const StepInfo& info,
+                               std::span<const double> rewards) {
+  impl_->rewards.assign(rewards.begin(), rewards.end());
+  render::Image out;
+  impl_->Compose(world, info, &out);
+  return out;
+}
+
 render::Image Recorder::View(const sim::World& world) {
   impl_->RenderView(world);
   return impl_->view;

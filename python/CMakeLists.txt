@@ -6,6 +6,13 @@
 # Debian's python3 (/usr/bin/python3) is the one with python3-numpy; another
 # python3 earlier on PATH (pyenv, a venv) is not used unless
 # Python3_EXECUTABLE names it.
+if(AGRL_SANITIZE)
+  # Python itself is not built with the sanitizers, so it cannot load a module
+  # that is; the sanitizer build tests the C++ that the module wraps.
+  message(STATUS "agrl: the Python module is not built with AGRL_SANITIZE")
+  set(AGRL_PYTHON_BUILT OFF PARENT_SCOPE)
+  return()
+endif()
 if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(Python3_EXECUTABLE /usr/bin/python3)
 endif()
@@ -31,9 +38,16 @@ agrl_target_warnings(agrl_python)
 # The package's Python files, and where each copy finds agrl's data
 # directory relative to itself.
 set(AGRL_PYTHON_FILES __init__.py env.py spaces.py wrappers.py)
+set(_copies)
 foreach(f ${AGRL_PYTHON_FILES})
-  configure_file(agrl/${f} ${CMAKE_BINARY_DIR}/python/agrl/${f} COPYONLY)
+  add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/python/agrl/${f}
+                     COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/agrl/${f}
+                             ${CMAKE_BINARY_DIR}/python/agrl/${f}
+                     DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/agrl/${f} VERBATIM)
+  list(APPEND _copies ${CMAKE_BINARY_DIR}/python/agrl/${f})
 endforeach()
+add_custom_target(agrl_python_files ALL DEPENDS ${_copies})
+add_dependencies(agrl_python agrl_python_files)
 set(AGRL_DATA_RELATIVE ../../share/agrl)
 configure_file(agrl/_paths.py.in ${CMAKE_BINARY_DIR}/python/agrl/_paths.py @ONLY)
 

@@ -63,7 +63,14 @@ std::shared_ptr<PyFormula> Parse(const std::string& text, const py::object& pred
   f->predicates = std::make_shared<agrl::fsa::PredicateTable>();
   agrl::fsa::ParseOptions opts;
   if (!predicates.is_none()) {
+    if (!py::isinstance<py::dict>(predicates))
+      throw py::type_error("predicates: expected a dict {name: definition}, e.g. {'red': "
+                           "'dist_red < 0.05'}");
     for (auto item : py::cast<py::dict>(predicates)) {
+      if (!py::isinstance<py::str>(item.first) || !py::isinstance<py::str>(item.second))
+        throw py::type_error("predicates: expected text names and definitions, got " +
+                             py::cast<std::string>(py::repr(item.first)) + ": " +
+                             py::cast<std::string>(py::repr(item.second)));
       const std::string name = py::cast<std::string>(item.first);
       const std::string def = py::cast<std::string>(item.second);
       std::vector<agrl::fsa::Diagnostic> d =
@@ -270,7 +277,7 @@ PYBIND11_MODULE(_agrl, m) {
   g_formula_error = PyErr_NewException("agrl.FormulaError", PyExc_ValueError, nullptr);
   m.attr("Error") = py::handle(g_error);
   m.attr("FormulaError") = py::handle(g_formula_error);
-  static py::exception<agrl::app::EnvUsageError> usage(m, "UsageError", PyExc_RuntimeError);
+  py::register_exception<agrl::app::EnvUsageError>(m, "UsageError", PyExc_RuntimeError);
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
@@ -590,13 +597,17 @@ PYBIND11_MODULE(_agrl, m) {
       .def_property_readonly("action_size", [](const PyVectorEnv& v) { return v.vec->action_size(); })
       .def_property_readonly("action_limit", [](const PyVectorEnv& v) { return v.vec->env(0).action_limit(); })
       .def("reset",
-           [](PyVectorEnv& v, uint64_t seed) {
+           [](PyVectorEnv& v, const std::vector<uint64_t>& seeds) {
+             if (static_cast<int>(seeds.size()) != v.vec->size())
+               throw py::value_error("seed: expected " + std::to_string(v.vec->size()) +
+                                     " seeds (one per environment), got " +
+                                     std::to_string(seeds.size()));
              py::array_t<double> obs({v.vec->size(), v.vec->observation_size()});
              double* o = obs.mutable_data();
              {
                py::gil_scoped_release release;
                std::lock_guard<std::mutex> lock(v.mu);
-               v.vec->Reset(seed, o);
+               v.vec->Reset(seeds.data(), o);
              }
              return obs;
            })

@@ -175,3 +175,25 @@ agrl_add_test(watch_test
   SOURCES app/watch_test.cc
   LIBS agrl_test_support)
 add_dependencies(watch_test agrl)
+
+# The Python module: unittest files run by Debian's python3 from the build
+# tree, against the CLI beside it; and the examples that CI runs.
+if(AGRL_PYTHON_BUILT)
+  set(_py_env "PYTHONPATH=${CMAKE_BINARY_DIR}/python" "AGRL_BIN=$<TARGET_FILE:agrl>"
+              "AGRL_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  foreach(t language env vector wrapper data)
+    add_test(NAME python.${t}
+             COMMAND ${AGRL_PYTHON_EXECUTABLE} -m unittest -v test_${t}
+             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/tests/python)
+    set_tests_properties(python.${t} PROPERTIES LABELS python ENVIRONMENT "${_py_env}"
+                         TIMEOUT 600)
+  endforeach()
+  add_test(NAME python.example_random_rollout
+           COMMAND ${AGRL_PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/random_rollout.py
+                   --task task2 --seed 3)
+  add_test(NAME python.example_cem_point
+           COMMAND ${AGRL_PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/cem_point.py
+                   --check)
+  set_tests_properties(python.example_random_rollout python.example_cem_point PROPERTIES
+                       LABELS python ENVIRONMENT "${_py_env}" TIMEOUT 300)
+endif()

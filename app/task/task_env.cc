@@ -26,6 +26,7 @@ struct TaskEnv::Impl {
   std::unique_ptr<media::Recorder> recorder;
   render::Image frame;
   std::vector<double> features, rho, history;  // history: (horizon + 1) x features, row-major
+  std::vector<double> rewards;                 // the episode's, for the overlay's chart
   int nf = 0, steps = 0, q = 0, previous_q = 0;
   double last_reward = 0;
   bool reset = false, done = false;
@@ -70,6 +71,7 @@ TaskEnv::TaskEnv(const std::string& task_path, const TaskEnvOptions& o)
   m.features.resize(static_cast<size_t>(m.nf));
   m.rho.resize(m.automaton->atoms().size() + 1);
   m.history.resize(static_cast<size_t>(m.world->horizon() + 1) * static_cast<size_t>(m.nf));
+  m.rewards.reserve(static_cast<size_t>(m.world->horizon()));
 }
 
 TaskEnv::~TaskEnv() = default;
@@ -86,6 +88,7 @@ void TaskEnv::Reset(uint64_t seed) {
   m.steps = 0;
   m.q = m.previous_q = m.mdp->q();
   m.last_reward = 0;
+  m.rewards.clear();
   m.reset = true;
   m.done = false;
   m.ReadState();
@@ -104,6 +107,7 @@ TaskEnvStep TaskEnv::Step(const double* action) {
   m.previous_q = m.q;
   m.q = m.mdp->q();
   m.last_reward = t.reward;
+  m.rewards.push_back(t.reward);
   m.done = t.done;
   m.ReadState();
   TaskEnvStep out;
@@ -155,7 +159,7 @@ const render::Image& TaskEnv::Render(bool overlay) {
   info.robustness = robustness_so_far();
   info.atom_rho.assign(m.rho.begin(), m.rho.begin() + static_cast<std::ptrdiff_t>(
                                                          m.automaton->atoms().size()));
-  m.frame = m.recorder->Compose(*m.world, info);
+  m.frame = m.recorder->Compose(*m.world, info, m.rewards);
   return m.frame;
 }
 
@@ -245,11 +249,11 @@ int VectorTaskEnv::observation_size() const { return impl_->obs; }
 int VectorTaskEnv::action_size() const { return impl_->act; }
 const TaskEnv& VectorTaskEnv::env(int i) const { return impl_->envs.at(static_cast<size_t>(i)); }
 
-void VectorTaskEnv::Reset(uint64_t seed, double* observations) {
+void VectorTaskEnv::Reset(const uint64_t* seeds, double* observations) {
   Impl& m = *impl_;
   for (size_t i = 0; i < m.envs.size(); ++i) {
-    m.seeds[i].seed(seed + i);
-    m.envs[i].Reset(seed + i);
+    m.seeds[i].seed(seeds[i]);
+    m.envs[i].Reset(seeds[i]);
     m.envs[i].Observe(observations + static_cast<std::ptrdiff_t>(i) * m.obs);
   }
 }

@@ -113,8 +113,9 @@ class VectorTaskEnv {
   int action_size() const;
   const TaskEnv& env(int i) const;
 
-  /// Resets environment i with seed + i; writes the observations (n x obs).
-  void Reset(uint64_t seed, double* observations);
+  /// Resets environment i with seeds[i] (which also seeds the sequence its
+  /// later episodes take); writes the observations (n x obs).
+  void Reset(const uint64_t* seeds, double* observations);
   /// Batched outputs of Step(), row-major, one row per environment.
   struct Batch {
     double* observations;        ///< n x observation_size

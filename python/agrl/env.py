@@ -203,10 +203,24 @@ class VectorEnv:
         self._seeds = _Seeds()
 
     def reset(self, *, seed=None, options=None):
-        """Resets environment i with seed + i; returns (observations, info)."""
+        """Resets every environment; returns (observations, info). seed: an
+        int s (environment i starts from s + i, as in Gymnasium), a list of
+        one seed per environment, or None (the next of the sequence the
+        last seed started)."""
         if options:
             raise ValueError(f"reset(options={options!r}): agrl's envs take no options")
-        return self._core.reset(self._seeds.next(seed)), {}
+        if seed is not None and not isinstance(seed, (int, np.integer)):
+            seeds = [int(s) for s in seed]
+            if any(s < 0 for s in seeds):
+                raise ValueError(f"seed {seeds}: expected non-negative integers")
+            if len(seeds) != self.num_envs:
+                raise ValueError(f"seed: expected {self.num_envs} seeds (one per environment), "
+                                 f"got {len(seeds)}")
+            self._seeds.next(seeds[0])
+        else:
+            base = self._seeds.next(seed)
+            seeds = [base + i for i in range(self.num_envs)]
+        return self._core.reset(seeds), {}
 
     def step(self, actions):
         """actions: (num_envs, action size). Returns (observations, rewards,
