@@ -8,6 +8,7 @@
 
 #include "app/task/scene_file.h"
 #include "app/task/task.h"
+#include "app/task/task_env.h"
 #include "app/task/worlds.h"
 #include "sim/demonstrator.h"
 #include "sim/world.h"
@@ -83,6 +84,34 @@ void BM_Demonstration(benchmark::State& state, const char* env) {
 }
 BENCHMARK_CAPTURE(BM_Demonstration, arm, "arm")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Demonstration, point, "point")->Unit(benchmark::kMillisecond);
+
+// A task's env as the Python module steps it (app::TaskEnv): the world, the
+// product's reward and observation, and, with `info`, the robustness so far
+// that env.step's info reports. python/bench/python_bench.py sets these
+// beside the same loop through Python.
+void BM_TaskEnvStep(benchmark::State& state, const char* env, bool info) {
+  app::TaskEnvOptions o;
+  o.env = env;
+  app::TaskEnv e(app::DataPath("tasks/task1.yaml"), o);
+  std::mt19937_64 rng(1);
+  std::uniform_real_distribution<double> u(-e.action_limit(), e.action_limit());
+  std::vector<double> a(static_cast<size_t>(e.action_size())), obs(e.observation_size());
+  uint64_t episode = 0;
+  e.Reset(episode);
+  double sink = 0;
+  for (auto _ : state) {
+    for (double& x : a) x = u(rng);
+    app::TaskEnvStep s = e.Step(a.data());
+    e.Observe(obs.data());
+    if (info) sink += e.robustness_so_far() + e.atom_rho()[0];
+    if (s.terminated || s.truncated) e.Reset(++episode);
+  }
+  benchmark::DoNotOptimize(sink);
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK_CAPTURE(BM_TaskEnvStep, arm, "arm", false);
+BENCHMARK_CAPTURE(BM_TaskEnvStep, arm_info, "arm", true);
+BENCHMARK_CAPTURE(BM_TaskEnvStep, point_info, "point", true);
 
 }  // namespace
 

@@ -141,9 +141,12 @@ class ExprEval {
         const double* col = trace_->column(it->second);
         const Eigen::Index stride = trace_->row_stride();
         if (stride == 1) return {col + offset_, 0, false};
-        // A strided view (a row-major array): gather the rows evaluated.
+        // A strided view (a row-major array): the chunk's rows of this
+        // feature, gathered (the chunk is cache-sized, so the next feature's
+        // gather reads the same rows from cache).
         double* buf = Scratch();
-        for (size_t i = 0; i < n_; ++i) buf[i] = col[static_cast<Eigen::Index>(offset_ + i) * stride];
+        for (size_t i = 0; i < n_; ++i)
+          buf[i] = col[static_cast<Eigen::Index>(offset_ + i) * stride];
         return {buf, 0, false};
       }
       default:

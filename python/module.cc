@@ -55,6 +55,28 @@ struct PyFormula {
   std::shared_ptr<agrl::fsa::PredicateTable> predicates;
   agrl::fsa::ParseResult parsed;
   agrl::fsa::Formula formula() const { return parsed.formula; }
+
+  // The last evaluator (its buffers are what costs, about 2 ms to build),
+  // reused while the features and rho_max stay the same; one evaluation at
+  // a time (the GIL is released while it runs).
+  std::mutex mu;
+  std::vector<std::string> names;
+  double rho_max = 0;
+  std::unique_ptr<agrl::fsa::RobustnessEvaluator> evaluator;
+
+  // Locks mu (held by the caller's `lock`) and returns the evaluator.
+  agrl::fsa::RobustnessEvaluator& Evaluator(const std::vector<std::string>& features,
+                                            double rho, std::unique_lock<std::mutex>* lock) {
+    *lock = std::unique_lock<std::mutex>(mu);
+    if (!evaluator || names != features || !(rho_max == rho)) {
+      agrl::fsa::RobustnessOptions o;
+      o.rho_max = rho;
+      evaluator = std::make_unique<agrl::fsa::RobustnessEvaluator>(formula(), features, o);
+      names = features;
+      rho_max = rho;
+    }
+    return *evaluator;
+  }
 };
 
 std::shared_ptr<PyFormula> Parse(const std::string& text, const py::object& predicates) {
@@ -404,11 +426,9 @@ PYBIND11_MODULE(_agrl, m) {
         CheckEvaluable(*f, feature_names);
         py::array hold;
         agrl::fsa::Trace t = TraceOf(trace, feature_names, &hold);
-        agrl::fsa::RobustnessOptions o;
-        o.rho_max = rho_max;
-        agrl::fsa::RobustnessEvaluator e(f->formula(), feature_names, o);
         py::gil_scoped_release release;
-        return e.Robustness(t);
+        std::unique_lock<std::mutex> lock;
+        return f->Evaluator(feature_names, rho_max, &lock).Robustness(t);
       },
       py::arg("formula"), py::arg("trace"), py::arg("feature_names"),
       py::arg("rho_max") = std::numeric_limits<double>::infinity(),
@@ -422,9 +442,10 @@ PYBIND11_MODULE(_agrl, m) {
         CheckEvaluable(*f, feature_names);
         py::array hold;
         agrl::fsa::Trace t = TraceOf(trace, feature_names, &hold);
-        agrl::fsa::RobustnessEvaluator e(f->formula(), feature_names);
         py::gil_scoped_release release;
-        return e.Satisfied(t);
+        std::unique_lock<std::mutex> lock;
+        return f->Evaluator(feature_names, std::numeric_limits<double>::infinity(), &lock)
+            .Satisfied(t);
       },
       py::arg("formula"), py::arg("trace"), py::arg("feature_names"),
       "Whether the trace satisfies the formula (Boolean semantics)");

@@ -113,6 +113,10 @@ agrl_add_test(preset_test
   LIBS agrl_test_support agrl_app_lib yaml-cpp)
 add_dependencies(preset_test agrl)
 
+agrl_add_test(task_env_test
+  SOURCES app/task_env_test.cc
+  LIBS agrl_test_support agrl_app_lib)
+
 agrl_add_test(scene_test
   SOURCES app/scene_test.cc
   LIBS agrl_test_support agrl_app_lib yaml-cpp)

@@ -1,0 +1,125 @@
+#!/usr/bin/env python3
+"""The Python module's overhead, measured beside the C++ it wraps in the
+same run: env.step on the arm against sim_bench's BM_TaskEnvStep,
+VectorEnv with 1 and 2 threads, and agrl.robustness on a 10^6-step trace
+against fsa_bench's BM_Robustness.
+
+    PYTHONPATH=build/python python3 bench/python_bench.py [--build build]
+"""
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import time
+
+import numpy as np
+
+import agrl
+
+TASK1_PREDICATES = {"red": "dist_red < 0.05", "green": "dist_green < 0.05",
+                    "blue": "dist_blue < 0.05"}
+
+
+def google_benchmark(binary, pattern):
+    """{name: real time in seconds} of a Google Benchmark binary's matches."""
+    with tempfile.NamedTemporaryFile(suffix=".json") as f:
+        subprocess.run([binary, f"--benchmark_filter={pattern}", f"--benchmark_out={f.name}",
+                        "--benchmark_out_format=json", "--benchmark_repetitions=3",
+                        "--benchmark_report_aggregates_only=true"],
+                       capture_output=True, text=True, check=True)
+        out = f.read().decode()
+    scale = {"ns": 1e-9, "us": 1e-6, "ms": 1e-3, "s": 1.0}
+    times = {}
+    for b in json.loads(out)["benchmarks"]:
+        if b.get("aggregate_name") == "median":
+            times[b["run_name"]] = b["real_time"] * scale[b["time_unit"]]
+    return times
+
+
+def best_of(fn, repeat):
+    best = float("inf")
+    for _ in range(repeat):
+        t = time.perf_counter()
+        fn()
+        best = min(best, time.perf_counter() - t)
+    return best
+
+
+def env_step_seconds(task, env_name, steps):
+    env = agrl.make(task, env=env_name)
+    rng = np.random.default_rng(1)
+    actions = rng.uniform(-1, 1, size=(steps, env.action_space.shape[0]))
+
+    def loop():
+        env.reset(seed=0)
+        episode = 0
+        for a in actions:
+            _, _, terminated, truncated, _ = env.step(a)
+            if terminated or truncated:
+                episode += 1
+                env.reset(seed=episode)
+
+    return best_of(loop, 3) / steps
+
+
+def vector_steps_per_second(task, n, threads, steps):
+    v = agrl.VectorEnv(task, n, threads=threads)
+    rng = np.random.default_rng(2)
+    actions = rng.uniform(-1, 1, size=(steps, n, v.single_action_space.shape[0]))
+
+    def loop():
+        v.reset(seed=0)
+        for a in actions:
+            v.step(a)
+
+    return n * steps / best_of(loop, 3)
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--build", default=os.path.join(os.path.dirname(__file__), "..", "build"))
+    p.add_argument("--steps", type=int, default=3000)
+    args = p.parse_args()
+    task = agrl.task_path("task1")
+
+    cpp = google_benchmark(os.path.join(args.build, "bench", "sim_bench"), "TaskEnvStep")
+    cpp.update(google_benchmark(os.path.join(args.build, "bench", "fsa_bench"),
+                                "BM_Robustness/task1/1000000$"))
+
+    print("env.step, one thread (Python: agrl.make(...).step; C++: sim_bench BM_TaskEnvStep)")
+    for env_name in ("arm", "point"):
+        py = env_step_seconds(task, env_name, args.steps if env_name == "arm" else 20 * args.steps)
+        c_info = cpp[f"BM_TaskEnvStep/{env_name}_info"]
+        line = f"  {env_name:5s} Python {py * 1e6:8.2f} us  C++ {c_info * 1e6:8.2f} us"
+        line += f"  overhead {py * 1e6 - c_info * 1e6:6.2f} us = {100 * (py / c_info - 1):5.1f} %"
+        if env_name == "arm":
+            line += f" of the C++ step (with its info's robustness so far; without: " \
+                    f"{cpp['BM_TaskEnvStep/arm'] * 1e6:.2f} us)"
+        print(line)
+
+    print("VectorEnv, 8 arms, steps/s")
+    one = vector_steps_per_second(task, 8, 1, 300)
+    two = vector_steps_per_second(task, 8, 2, 300)
+    print(f"  1 thread {one:8.0f}  2 threads {two:8.0f}  speed-up {two / one:.2f}x "
+          f"({os.cpu_count()} CPUs)")
+
+    print("agrl.robustness, F (red & F (green & F blue)), 10^6 steps x 3 features")
+    rng = np.random.default_rng(3)
+    trace = rng.uniform(0, 1, size=(1_000_000, 3))
+    names = ["dist_red", "dist_green", "dist_blue"]
+    phi = agrl.parse("F (red & F (green & F blue))", TASK1_PREDICATES)
+    c = cpp["BM_Robustness/task1/1000000"]
+    for label, t in (("C order (rows contiguous)", trace),
+                     ("Fortran order (columns contiguous)", np.asfortranarray(trace))):
+        agrl.robustness(phi, t, names)
+        s = best_of(lambda: agrl.robustness(phi, t, names), 5)
+        print(f"  {label:36s} {1e-6 / s * 1e6:6.1f} M steps/s = {100 * c / s:5.1f} % of C++ "
+              f"({1e-6 / c * 1e6:.1f} M steps/s)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
