@@ -51,6 +51,9 @@ set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
 set(CPACK_GENERATOR DEB)
 set(CPACK_DEB_COMPONENT_INSTALL ON)
 set(CPACK_COMPONENTS_ALL agrl dev)
+if(AGRL_PYTHON_BUILT)
+  list(APPEND CPACK_COMPONENTS_ALL python)
+endif()
 set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
@@ -70,6 +73,20 @@ string(CONCAT CPACK_DEBIAN_DEV_DESCRIPTION
     "agrl::learn and agrl::task: static libraries built for ${AGRL_ISA}, whose\n"
     "targets carry the matching -march and -ffp-contract=off to every consumer.")
 set(CPACK_COMPONENT_DEV_DEPENDS agrl)
+# python3-agrl: the module, beside agrl's data directory (package agrl).
+set(CPACK_DEBIAN_PYTHON_PACKAGE_NAME python3-agrl)
+set(CPACK_DEBIAN_PYTHON_PACKAGE_SECTION python)
+string(CONCAT CPACK_DEBIAN_PYTHON_DESCRIPTION
+    "agrl's task language, worlds and policies from Python
+"
+    "import agrl: parse, Automaton, robustness and run on NumPy traces; agrl.make gives
+"
+    "agrl's worlds with Gymnasium's API, VectorEnv steps them in C++ threads;
+"
+    "ProductWrapper, load_demos and Policy. Built for the instruction set ${AGRL_ISA}.")
+set(CPACK_COMPONENT_PYTHON_DEPENDS agrl)
+set(CPACK_DEBIAN_PYTHON_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PYTHON_PACKAGE_DEPENDS "python3 (>= 3.11), python3 (<< 3.12), python3-numpy")
 # The program's shared libraries, from dpkg-shlibdeps; what it runs besides.
 set(CPACK_DEBIAN_AGRL_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_AGRL_PACKAGE_DEPENDS "fonts-dejavu-core, gnuplot-nox")

@@ -6,7 +6,9 @@
 # AGRL_DATA_DIR is the fallback for a binary without ../share/agrl; the
 # consumer project (tests/consumer) builds against the package with
 # find_package(agrl) and runs; `cpack -G DEB` makes agrl and agrl-dev with
-# their Debian dependencies, and the program unpacked from the .deb runs too.
+# their Debian dependencies, and the program unpacked from the .deb runs too;
+# the Python module, installed and moved, imports, steps and evaluates a run
+# with the data directory beside it; python3-agrl packages it.
 #
 #   tests/install/install_test.sh BUILD_DIR SOURCE_DIR
 set -euo pipefail
@@ -49,6 +51,9 @@ done
 if grep -rlF -e "$src" -e "$build" "$work/prefix"; then
   fail "the installed files above name $src or $build"
 fi
+pydir=$(cd "$work/prefix" && ls -d lib/python3*/dist-packages/agrl 2>/dev/null | head -1)
+[ -n "$pydir" ] && [ -e "$work/prefix/$pydir/__init__.py" ] || fail "the Python package was not installed"
+ls "$work/prefix/$pydir"/_agrl*.so > /dev/null || fail "the Python module was not installed"
 mv "$work/prefix" "$work/moved"
 
 # --- 2. The installed program, moved, with the trees hidden.
@@ -57,6 +62,26 @@ hidden "$work/moved/bin/agrl" "${small[@]}" --out quick > "$work/run.log" 2>&1 |
 [ -f "$work/elsewhere/quick/report.md" ] || fail "no report.md from the installed agrl"
 grep -q "share/agrl/tasks/task1.yaml" "$work/elsewhere/quick/runs/task1-ours-seed0/config.yaml" ||
   fail "the run's task is not the installed one"
+
+# The installed Python module, moved, with the trees hidden: it finds the
+# data directory beside itself and trains nothing, but steps and evaluates.
+cat > "$work/use_module.py" <<'PY'
+import sys
+import numpy as np
+import agrl
+assert agrl.__file__.startswith(sys.argv[1]), agrl.__file__
+env = agrl.make("task1", render_mode="rgb_array", width=320, height=160)
+obs, info = env.reset(seed=0)
+obs, reward, terminated, truncated, info = env.step(np.zeros(7))
+assert env.render().shape == (160, 320, 3)
+policy = agrl.Policy(sys.argv[2])
+print("module ok", agrl.data_dir(), policy.evaluate(episodes=2)["episodes"])
+PY
+hidden env PYTHONPATH="$work/moved/$(dirname "$pydir")" /usr/bin/python3 "$work/use_module.py" \
+  "$work/moved" "$work/elsewhere/quick/runs/task1-ours-seed0" > "$work/module.log" 2>&1 ||
+  { cat "$work/module.log"; fail "the installed Python module"; }
+grep -q "module ok $work/moved/share/agrl 2" "$work/module.log" ||
+  { cat "$work/module.log"; fail "the module did not use the installed data directory"; }
 
 # --- 3. AGRL_DATA_DIR, for a binary without ../share/agrl beside it.
 mkdir -p "$work/lonely/bin"
@@ -97,7 +122,19 @@ grep -q "Built for the instruction set" <<< "$desc" || fail "the Description doe
   fail "the Description repeats its synopsis"
 dev_files=$(dpkg-deb -c "$dev")
 grep -q "cmake/agrl/agrlConfig.cmake" <<< "$dev_files" || fail "agrl-dev lacks the CMake package"
+py=$(ls "$work"/deb/python3-agrl_*.deb)
+pydeps=$(dpkg-deb -f "$py" Depends)
+for p in "agrl (= " python3-numpy; do
+  grep -qF "$p" <<< "$pydeps" || fail "python3-agrl does not depend on $p ($pydeps)"
+done
+py_files=$(dpkg-deb -c "$py")
+grep -q "usr/lib/python3.*/dist-packages/agrl/_agrl" <<< "$py_files" ||
+  fail "python3-agrl lacks the module"
 dpkg-deb -x "$deb" "$work/root"
+dpkg-deb -x "$py" "$work/root"
+hidden env PYTHONPATH="$(ls -d "$work"/root/usr/lib/python3*/dist-packages)" /usr/bin/python3 -c \
+  'import agrl, sys; d = agrl.data_dir(); print(d); sys.exit(0 if d.endswith("/root/usr/share/agrl") else 1)' \
+  > "$work/deb-module.log" 2>&1 || { cat "$work/deb-module.log"; fail "the module from the .deb"; }
 hidden "$work/root/usr/bin/agrl" "${small[@]}" --out from-deb > "$work/deb-run.log" 2>&1 ||
   { cat "$work/deb-run.log"; fail "agrl from the .deb"; }
 [ -f "$work/elsewhere/from-deb/report.md" ] || fail "no report.md from the .deb's agrl"
