@@ -85,26 +85,42 @@ def main():
     args = p.parse_args()
     task = agrl.task_path("task1")
 
-    cpp = google_benchmark(os.path.join(args.build, "bench", "sim_bench"), "TaskEnvStep")
-    cpp.update(google_benchmark(os.path.join(args.build, "bench", "fsa_bench"),
-                                "BM_Robustness/task1/1000000$"))
+    # The arm's step time drifts by +-15 % between runs on a shared machine,
+    # more than the overhead measured, so each figure is the median of three
+    # rounds that alternate C++ and Python; the overhead (Python minus C++)
+    # is measured on the point world, whose step is almost free, and stated
+    # as a share of the arm's C++ step.
+    sim_bench = os.path.join(args.build, "bench", "sim_bench")
+    rounds = {"cpp_arm": [], "cpp_arm_bare": [], "cpp_point": [], "py_arm": [], "py_point": []}
+    for _ in range(3):
+        c = google_benchmark(sim_bench, "TaskEnvStep")
+        rounds["cpp_arm"].append(c["BM_TaskEnvStep/arm_info"])
+        rounds["cpp_arm_bare"].append(c["BM_TaskEnvStep/arm"])
+        rounds["cpp_point"].append(c["BM_TaskEnvStep/point_info"])
+        rounds["py_arm"].append(env_step_seconds(task, "arm", args.steps))
+        rounds["py_point"].append(env_step_seconds(task, "point", 20 * args.steps))
+    med = {k: float(np.median(v)) * 1e6 for k, v in rounds.items()}
+    overhead = med["py_point"] - med["cpp_point"]
+    print("env.step, one thread, medians of 3 rounds (Python: agrl.make(...).step with info; "
+          "C++: sim_bench BM_TaskEnvStep, the same step, observation and info)")
+    print(f"  point  Python {med['py_point']:8.2f} us  C++ {med['cpp_point']:8.2f} us  "
+          f"Python's overhead {overhead:.2f} us a step")
+    print(f"  arm    Python {med['py_arm']:8.2f} us  C++ {med['cpp_arm']:8.2f} us "
+          f"(without the info's robustness so far {med['cpp_arm_bare']:.2f} us)")
+    print(f"  the overhead is {100 * overhead / med['cpp_arm']:.1f} % of the arm's C++ step "
+          f"(directly, arm Python over C++: {100 * (med['py_arm'] / med['cpp_arm'] - 1):+.1f} %)")
+    cpp = google_benchmark(os.path.join(args.build, "bench", "fsa_bench"),
+                           "BM_Robustness/task1/1000000$")
 
-    print("env.step, one thread (Python: agrl.make(...).step; C++: sim_bench BM_TaskEnvStep)")
-    for env_name in ("arm", "point"):
-        py = env_step_seconds(task, env_name, args.steps if env_name == "arm" else 20 * args.steps)
-        c_info = cpp[f"BM_TaskEnvStep/{env_name}_info"]
-        line = f"  {env_name:5s} Python {py * 1e6:8.2f} us  C++ {c_info * 1e6:8.2f} us"
-        line += f"  overhead {py * 1e6 - c_info * 1e6:6.2f} us = {100 * (py / c_info - 1):5.1f} %"
-        if env_name == "arm":
-            line += f" of the C++ step (with its info's robustness so far; without: " \
-                    f"{cpp['BM_TaskEnvStep/arm'] * 1e6:.2f} us)"
-        print(line)
-
-    print("VectorEnv, 8 arms, steps/s")
-    one = vector_steps_per_second(task, 8, 1, 300)
-    two = vector_steps_per_second(task, 8, 2, 300)
-    print(f"  1 thread {one:8.0f}  2 threads {two:8.0f}  speed-up {two / one:.2f}x "
-          f"({os.cpu_count()} CPUs)")
+    print("VectorEnv, 8 arms, steps/s, medians of 3 rounds")
+    ratios, ones, twos = [], [], []
+    for _ in range(3):  # alternating, medians (see above)
+        ones.append(vector_steps_per_second(task, 8, 1, 300))
+        twos.append(vector_steps_per_second(task, 8, 2, 300))
+        ratios.append(twos[-1] / ones[-1])
+    print(f"  1 thread {np.median(ones):8.0f}  2 threads {np.median(twos):8.0f}  speed-up "
+          f"{np.median(ratios):.2f}x (rounds: {', '.join(f'{r:.2f}' for r in ratios)}; "
+          f"{os.cpu_count()} CPUs)")
 
     print("agrl.robustness, F (red & F (green & F blue)), 10^6 steps x 3 features")
     rng = np.random.default_rng(3)
