@@ -44,8 +44,9 @@ struct Flat {
 
   int Add(Formula f) {
     if (f.kind() == Kind::kPredicate) {
-      AGRL_CHECK(!f.definition().is_null(),
-                 "robustness needs every predicate defined (a free atom has no meaning on a trace)");
+      AGRL_CHECK(
+          !f.definition().is_null(),
+          "robustness needs every predicate defined (a free atom has no meaning on a trace)");
       return Add(f.definition());
     }
     if (auto it = index.find(f.id()); it != index.end()) return it->second;
@@ -175,21 +176,31 @@ class ExprEval {
 
   static double Apply(ExprKind kind, const Ref* a, size_t k, size_t i) {
     switch (kind) {
-      case ExprKind::kNeg: return -a[0].at(i);
-      case ExprKind::kAdd: return a[0].at(i) + a[1].at(i);
-      case ExprKind::kSub: return a[0].at(i) - a[1].at(i);
-      case ExprKind::kMul: return a[0].at(i) * a[1].at(i);
-      case ExprKind::kDiv: return a[0].at(i) / a[1].at(i);
-      case ExprKind::kAbs: return std::fabs(a[0].at(i));
-      case ExprKind::kSqrt: return std::sqrt(a[0].at(i));
-      case ExprKind::kMin: return std::fmin(a[0].at(i), a[1].at(i));
-      case ExprKind::kMax: return std::fmax(a[0].at(i), a[1].at(i));
+      case ExprKind::kNeg:
+        return -a[0].at(i);
+      case ExprKind::kAdd:
+        return a[0].at(i) + a[1].at(i);
+      case ExprKind::kSub:
+        return a[0].at(i) - a[1].at(i);
+      case ExprKind::kMul:
+        return a[0].at(i) * a[1].at(i);
+      case ExprKind::kDiv:
+        return a[0].at(i) / a[1].at(i);
+      case ExprKind::kAbs:
+        return std::fabs(a[0].at(i));
+      case ExprKind::kSqrt:
+        return std::sqrt(a[0].at(i));
+      case ExprKind::kMin:
+        return std::fmin(a[0].at(i), a[1].at(i));
+      case ExprKind::kMax:
+        return std::fmax(a[0].at(i), a[1].at(i));
       case ExprKind::kNorm: {
         double s = 0;
         for (size_t j = 0; j < k; ++j) s += a[j].at(i) * a[j].at(i);
         return std::sqrt(s);
       }
-      default: return 0;
+      default:
+        return 0;
     }
   }
 
@@ -201,11 +212,15 @@ class ExprEval {
     const size_t len = n_;
     // e1 < e2: rho = e2 - e1; e1 > e2: rho = e1 - e2.
     if (l.is_const && !r.is_const) {
-      if (less) for (size_t i = 0; i < len; ++i) out[i] = r.p[i] - l.c;
-      else for (size_t i = 0; i < len; ++i) out[i] = l.c - r.p[i];
+      if (less)
+        for (size_t i = 0; i < len; ++i) out[i] = r.p[i] - l.c;
+      else
+        for (size_t i = 0; i < len; ++i) out[i] = l.c - r.p[i];
     } else if (!l.is_const && r.is_const) {
-      if (less) for (size_t i = 0; i < len; ++i) out[i] = r.c - l.p[i];
-      else for (size_t i = 0; i < len; ++i) out[i] = l.p[i] - r.c;
+      if (less)
+        for (size_t i = 0; i < len; ++i) out[i] = r.c - l.p[i];
+      else
+        for (size_t i = 0; i < len; ++i) out[i] = l.p[i] - r.c;
     } else {
       for (size_t i = 0; i < len; ++i) out[i] = less ? r.at(i) - l.at(i) : l.at(i) - r.at(i);
     }
@@ -511,8 +526,8 @@ class Engine {
   // p T q, p a state formula: out[i] = max_k min(q_k, max_{m in [i,k)} p_m),
   // with the empty max (k = i) equal to bot.
   void ThenPass(const V* p, const V* q, int j, V* out) {
-    V u = S::kMaxId;      // max over k in (i, j] of min(q_k, max_{m in [i,k)} p_m)
-    V qmax = S::kMaxId;   // max over k in (i, j] of q_k
+    V u = S::kMaxId;     // max over k in (i, j] of min(q_k, max_{m in [i,k)} p_m)
+    V qmax = S::kMaxId;  // max over k in (i, j] of q_k
     out[j] = S::Min(q[j], sem_.bot);
     qmax = q[j];
     for (int i = j - 1; i >= 0; --i) {
@@ -674,10 +689,26 @@ namespace {
 
 // A state formula or expression compiled to a flat stack program.
 enum class Op : uint8_t {
-  kConst, kFeature, kNeg, kAdd, kSub, kMul, kDiv, kAbs, kSqrt, kMin, kMax, kNorm,
-  kCmpLess, kCmpGreater,  // rho of a comparison from its two operands
-  kBoolConst, kBoolCmp,    // Boolean channel: see below
-  kNot, kAnd, kOr, kImplies,
+  kConst,
+  kFeature,
+  kNeg,
+  kAdd,
+  kSub,
+  kMul,
+  kDiv,
+  kAbs,
+  kSqrt,
+  kMin,
+  kMax,
+  kNorm,
+  kCmpLess,
+  kCmpGreater,  // rho of a comparison from its two operands
+  kBoolConst,
+  kBoolCmp,  // Boolean channel: see below
+  kNot,
+  kAnd,
+  kOr,
+  kImplies,
 };
 
 struct Instr {
@@ -780,17 +811,45 @@ struct AtomEvaluator::Impl {
     size_t sp = 0;
     for (const Instr& in : prog) {
       switch (in.op) {
-        case Op::kConst: s[sp++] = in.value; break;
-        case Op::kFeature: s[sp++] = x[in.arg]; break;
-        case Op::kNeg: s[sp - 1] = -s[sp - 1]; break;
-        case Op::kAdd: s[sp - 2] += s[sp - 1]; --sp; break;
-        case Op::kSub: s[sp - 2] -= s[sp - 1]; --sp; break;
-        case Op::kMul: s[sp - 2] *= s[sp - 1]; --sp; break;
-        case Op::kDiv: s[sp - 2] /= s[sp - 1]; --sp; break;
-        case Op::kAbs: s[sp - 1] = std::fabs(s[sp - 1]); break;
-        case Op::kSqrt: s[sp - 1] = std::sqrt(s[sp - 1]); break;
-        case Op::kMin: s[sp - 2] = std::fmin(s[sp - 2], s[sp - 1]); --sp; break;
-        case Op::kMax: s[sp - 2] = std::fmax(s[sp - 2], s[sp - 1]); --sp; break;
+        case Op::kConst:
+          s[sp++] = in.value;
+          break;
+        case Op::kFeature:
+          s[sp++] = x[in.arg];
+          break;
+        case Op::kNeg:
+          s[sp - 1] = -s[sp - 1];
+          break;
+        case Op::kAdd:
+          s[sp - 2] += s[sp - 1];
+          --sp;
+          break;
+        case Op::kSub:
+          s[sp - 2] -= s[sp - 1];
+          --sp;
+          break;
+        case Op::kMul:
+          s[sp - 2] *= s[sp - 1];
+          --sp;
+          break;
+        case Op::kDiv:
+          s[sp - 2] /= s[sp - 1];
+          --sp;
+          break;
+        case Op::kAbs:
+          s[sp - 1] = std::fabs(s[sp - 1]);
+          break;
+        case Op::kSqrt:
+          s[sp - 1] = std::sqrt(s[sp - 1]);
+          break;
+        case Op::kMin:
+          s[sp - 2] = std::fmin(s[sp - 2], s[sp - 1]);
+          --sp;
+          break;
+        case Op::kMax:
+          s[sp - 2] = std::fmax(s[sp - 2], s[sp - 1]);
+          --sp;
+          break;
         case Op::kNorm: {
           double acc = 0;
           for (int k = 0; k < in.arg; ++k) acc += s[sp - 1 - k] * s[sp - 1 - k];
@@ -810,7 +869,8 @@ struct AtomEvaluator::Impl {
           s[sp] = in.arg ? kInf : -kInf;
           b[sp++] = static_cast<uint8_t>(in.arg);
           break;
-        case Op::kBoolCmp: break;
+        case Op::kBoolCmp:
+          break;
         case Op::kNot:
           s[sp - 1] = -s[sp - 1];
           b[sp - 1] ^= 1;

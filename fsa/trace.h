@@ -73,9 +73,7 @@ class Trace {
   const double* column(int feature) const { return data_ + feature * col_stride_; }
   Eigen::Index row_stride() const { return row_stride_; }
   /// The first `steps` steps (a view of this trace's values).
-  Trace Prefix(int steps) const {
-    return View(names_, data_, steps, row_stride_, col_stride_);
-  }
+  Trace Prefix(int steps) const { return View(names_, data_, steps, row_stride_, col_stride_); }
   /// Column index of a feature, or -1.
   int FeatureIndex(std::string_view name) const {
     for (size_t i = 0; i < names_.size(); ++i)

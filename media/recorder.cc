@@ -287,7 +287,7 @@ render::Image Recorder::Compose(const sim::World& world, const StepInfo& info) {
 }
 
 render::Image Recorder::Compose(const sim::World& world, const StepInfo& info,
-                               std::span<const double> rewards) {
+                                std::span<const double> rewards) {
   impl_->rewards.assign(rewards.begin(), rewards.end());
   render::Image out;
   impl_->Compose(world, info, &out);

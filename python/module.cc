@@ -65,8 +65,8 @@ struct PyFormula {
   std::unique_ptr<agrl::fsa::RobustnessEvaluator> evaluator;
 
   // Locks mu (held by the caller's `lock`) and returns the evaluator.
-  agrl::fsa::RobustnessEvaluator& Evaluator(const std::vector<std::string>& features,
-                                            double rho, std::unique_lock<std::mutex>* lock) {
+  agrl::fsa::RobustnessEvaluator& Evaluator(const std::vector<std::string>& features, double rho,
+                                            std::unique_lock<std::mutex>* lock) {
     *lock = std::unique_lock<std::mutex>(mu);
     if (!evaluator || names != features || !(rho_max == rho)) {
       agrl::fsa::RobustnessOptions o;
@@ -86,8 +86,9 @@ std::shared_ptr<PyFormula> Parse(const std::string& text, const py::object& pred
   agrl::fsa::ParseOptions opts;
   if (!predicates.is_none()) {
     if (!py::isinstance<py::dict>(predicates))
-      throw py::type_error("predicates: expected a dict {name: definition}, e.g. {'red': "
-                           "'dist_red < 0.05'}");
+      throw py::type_error(
+          "predicates: expected a dict {name: definition}, e.g. {'red': "
+          "'dist_red < 0.05'}");
     for (auto item : py::cast<py::dict>(predicates)) {
       if (!py::isinstance<py::str>(item.first) || !py::isinstance<py::str>(item.second))
         throw py::type_error("predicates: expected text names and definitions, got " +
@@ -164,15 +165,14 @@ void CheckEvaluable(const PyFormula& f, const std::vector<std::string>& names) {
                                   "' has no definition: parse the formula with predicates={'" +
                                   atom.name() + "': 'dist_" + atom.name() + " < 0.05', ...}",
                               1, 1);
-  std::vector<agrl::fsa::Diagnostic> missing =
-      agrl::fsa::CheckFeatures(f.parsed.features, names);
+  std::vector<agrl::fsa::Diagnostic> missing = agrl::fsa::CheckFeatures(f.parsed.features, names);
   if (!missing.empty()) {
     agrl::fsa::Source src;
     src.text = f.text;
     std::string msg = agrl::fsa::FormatDiagnostics(src, missing);
     if (!msg.empty() && msg.back() == '\n') msg.pop_back();
-    throw FormulaParseError(msg + "\n(the features are feature_names)",
-                            missing[0].location.line, missing[0].location.column);
+    throw FormulaParseError(msg + "\n(the features are feature_names)", missing[0].location.line,
+                            missing[0].location.column);
   }
 }
 
@@ -251,9 +251,9 @@ struct PyEnv {
   }
 };
 
-agrl::app::TaskEnvOptions EnvOptions(const std::string& reward, const std::string& env,
-                                     int horizon, int width, int height,
-                                     const std::string& camera, const py::dict& product) {
+agrl::app::TaskEnvOptions EnvOptions(const std::string& reward, const std::string& env, int horizon,
+                                     int width, int height, const std::string& camera,
+                                     const py::dict& product) {
   agrl::app::TaskEnvOptions o;
   o.reward = reward;
   o.env = env;
@@ -263,12 +263,18 @@ agrl::app::TaskEnvOptions EnvOptions(const std::string& reward, const std::strin
   o.render.camera = camera;
   for (auto item : product) {
     const std::string k = py::cast<std::string>(item.first);
-    if (k == "rho_max") o.product.rho_max = py::cast<double>(item.second);
-    else if (k == "success_bonus") o.product.success_bonus = py::cast<double>(item.second);
-    else if (k == "failure_penalty") o.product.failure_penalty = py::cast<double>(item.second);
-    else if (k == "progress_bonus") o.product.progress_bonus = py::cast<double>(item.second);
-    else if (k == "gamma") o.product.gamma = py::cast<double>(item.second);
-    else if (k == "absorbing") o.product.absorbing = py::cast<bool>(item.second);
+    if (k == "rho_max")
+      o.product.rho_max = py::cast<double>(item.second);
+    else if (k == "success_bonus")
+      o.product.success_bonus = py::cast<double>(item.second);
+    else if (k == "failure_penalty")
+      o.product.failure_penalty = py::cast<double>(item.second);
+    else if (k == "progress_bonus")
+      o.product.progress_bonus = py::cast<double>(item.second);
+    else if (k == "gamma")
+      o.product.gamma = py::cast<double>(item.second);
+    else if (k == "absorbing")
+      o.product.absorbing = py::cast<bool>(item.second);
     else
       throw py::type_error("unknown product option '" + k +
                            "' (expected rho_max, success_bonus, failure_penalty, progress_bonus, "
@@ -323,18 +329,18 @@ PYBIND11_MODULE(_agrl, m) {
       .def("__str__", [](const PyFormula& f) { return f.formula().ToString(); })
       .def("__repr__",
            [](const PyFormula& f) { return "agrl.Formula('" + f.formula().ToString() + "')"; })
-      .def("__eq__", [](const PyFormula& a, const PyFormula& b) { return a.formula() == b.formula(); })
+      .def("__eq__",
+           [](const PyFormula& a, const PyFormula& b) { return a.formula() == b.formula(); })
       .def("__hash__", [](const PyFormula& f) { return f.formula().id(); })
       .def_property_readonly("text", [](const PyFormula& f) { return f.text; })
-      .def_property_readonly("atoms",
-                             [](const PyFormula& f) {
-                               std::vector<std::string> names;
-                               for (agrl::fsa::Formula a : f.formula().Atoms())
-                                 names.push_back(a.kind() == agrl::fsa::Kind::kPredicate
-                                                     ? a.name()
-                                                     : a.ToString());
-                               return names;
-                             })
+      .def_property_readonly(
+          "atoms",
+          [](const PyFormula& f) {
+            std::vector<std::string> names;
+            for (agrl::fsa::Formula a : f.formula().Atoms())
+              names.push_back(a.kind() == agrl::fsa::Kind::kPredicate ? a.name() : a.ToString());
+            return names;
+          })
       .def_property_readonly("features",
                              [](const PyFormula& f) {
                                std::vector<std::string> names;
@@ -376,7 +382,8 @@ PYBIND11_MODULE(_agrl, m) {
                                for (const auto& s : a.automaton.states()) names.push_back(s.name);
                                return names;
                              })
-      .def_property_readonly("num_states", [](const PyAutomaton& a) { return a.automaton.num_states(); })
+      .def_property_readonly("num_states",
+                             [](const PyAutomaton& a) { return a.automaton.num_states(); })
       .def_property_readonly("initial", [](const PyAutomaton& a) { return a.automaton.initial(); })
       .def_property_readonly("final",
                              [](const PyAutomaton& a) -> py::object {
@@ -388,33 +395,38 @@ PYBIND11_MODULE(_agrl, m) {
                                int t = a.automaton.trap_state();
                                return t < 0 ? py::object(py::none()) : py::object(py::int_(t));
                              })
-      .def_property_readonly("edges",
-                             [](const PyAutomaton& a) {
-                               py::list out;
-                               for (const auto& e : a.automaton.edges())
-                                 out.append(py::make_tuple(e.from, e.to, a.automaton.GuardText(e.guard)));
-                               return out;
-                             })
-      .def("state_name", [](const PyAutomaton& a, int q) {
-             if (q < 0 || q >= a.automaton.num_states()) throw py::index_error("no state " + std::to_string(q));
-             return a.automaton.states()[static_cast<size_t>(q)].name;
-           })
-      .def("reward_guard",
+      .def_property_readonly(
+          "edges",
+          [](const PyAutomaton& a) {
+            py::list out;
+            for (const auto& e : a.automaton.edges())
+              out.append(py::make_tuple(e.from, e.to, a.automaton.GuardText(e.guard)));
+            return out;
+          })
+      .def("state_name",
            [](const PyAutomaton& a, int q) {
              if (q < 0 || q >= a.automaton.num_states())
                throw py::index_error("no state " + std::to_string(q));
-             return a.automaton.GuardText(a.automaton.states()[static_cast<size_t>(q)].reward_guard);
-           },
-           py::arg("q"), "D_q: the guard whose robustness is the reward in state q")
-      .def("step",
-           [](const PyAutomaton& a, int q, const py::object& atoms) {
-             if (q < 0 || q >= a.automaton.num_states())
-               throw py::index_error("no state " + std::to_string(q));
-             return a.automaton.Step(q, LetterOf(a.automaton, atoms));
-           },
-           py::arg("q"), py::arg("atoms"),
-           "delta(q, letter): atoms as {name: bool}, a sequence of bools in atom order, or a "
-           "bit mask")
+             return a.automaton.states()[static_cast<size_t>(q)].name;
+           })
+      .def(
+          "reward_guard",
+          [](const PyAutomaton& a, int q) {
+            if (q < 0 || q >= a.automaton.num_states())
+              throw py::index_error("no state " + std::to_string(q));
+            return a.automaton.GuardText(a.automaton.states()[static_cast<size_t>(q)].reward_guard);
+          },
+          py::arg("q"), "D_q: the guard whose robustness is the reward in state q")
+      .def(
+          "step",
+          [](const PyAutomaton& a, int q, const py::object& atoms) {
+            if (q < 0 || q >= a.automaton.num_states())
+              throw py::index_error("no state " + std::to_string(q));
+            return a.automaton.Step(q, LetterOf(a.automaton, atoms));
+          },
+          py::arg("q"), py::arg("atoms"),
+          "delta(q, letter): atoms as {name: bool}, a sequence of bools in atom order, or a "
+          "bit mask")
       .def("to_dot", [](const PyAutomaton& a) { return agrl::fsa::ToDot(a.automaton); })
       .def("to_json", [](const PyAutomaton& a) { return agrl::fsa::ToJson(a.automaton); });
 
@@ -452,7 +464,8 @@ PYBIND11_MODULE(_agrl, m) {
 
   m.def(
       "run",
-      [](const PyAutomaton& a, const py::object& trace, const std::vector<std::string>& feature_names) {
+      [](const PyAutomaton& a, const py::object& trace,
+         const std::vector<std::string>& feature_names) {
         CheckEvaluable(*a.formula, feature_names);
         py::array hold;
         agrl::fsa::Trace t = TraceOf(trace, feature_names, &hold);
@@ -554,10 +567,10 @@ PYBIND11_MODULE(_agrl, m) {
              e->obs.resize(static_cast<size_t>(e->env->observation_size()));
              return e;
            }),
-           py::arg("task"), py::arg("reward"), py::arg("env"), py::arg("horizon"),
-           py::arg("width"), py::arg("height"), py::arg("camera"), py::arg("product"),
-           py::arg("run_dir"))
-      .def_property_readonly("observation_size", [](const PyEnv& e) { return e.env->observation_size(); })
+           py::arg("task"), py::arg("reward"), py::arg("env"), py::arg("horizon"), py::arg("width"),
+           py::arg("height"), py::arg("camera"), py::arg("product"), py::arg("run_dir"))
+      .def_property_readonly("observation_size",
+                             [](const PyEnv& e) { return e.env->observation_size(); })
       .def_property_readonly("action_size", [](const PyEnv& e) { return e.env->action_size(); })
       .def_property_readonly("action_limit", [](const PyEnv& e) { return e.env->action_limit(); })
       .def_property_readonly("horizon", [](const PyEnv& e) { return e.env->horizon(); })
@@ -572,8 +585,10 @@ PYBIND11_MODULE(_agrl, m) {
                              })
       .def_property_readonly("task_path", [](const PyEnv& e) { return e.env->task().path; })
       .def_property_readonly("world", [](const PyEnv& e) { return e.env->world().name(); })
-      .def_property_readonly("formula", [](const PyEnv& e) { return e.env->task().formula().ToString(); })
-      .def_property_readonly("formula_text", [](const PyEnv& e) { return e.env->task().formula_text; })
+      .def_property_readonly("formula",
+                             [](const PyEnv& e) { return e.env->task().formula().ToString(); })
+      .def_property_readonly("formula_text",
+                             [](const PyEnv& e) { return e.env->task().formula_text; })
       .def_property_readonly("predicates",
                              [](const PyEnv& e) {
                                return py::module_::import("json").attr("loads")(
@@ -614,9 +629,12 @@ PYBIND11_MODULE(_agrl, m) {
            py::arg("horizon"), py::arg("product"))
       .def_property_readonly("num_envs", [](const PyVectorEnv& v) { return v.vec->size(); })
       .def_property_readonly("threads", [](const PyVectorEnv& v) { return v.vec->threads(); })
-      .def_property_readonly("observation_size", [](const PyVectorEnv& v) { return v.vec->observation_size(); })
-      .def_property_readonly("action_size", [](const PyVectorEnv& v) { return v.vec->action_size(); })
-      .def_property_readonly("action_limit", [](const PyVectorEnv& v) { return v.vec->env(0).action_limit(); })
+      .def_property_readonly("observation_size",
+                             [](const PyVectorEnv& v) { return v.vec->observation_size(); })
+      .def_property_readonly("action_size",
+                             [](const PyVectorEnv& v) { return v.vec->action_size(); })
+      .def_property_readonly("action_limit",
+                             [](const PyVectorEnv& v) { return v.vec->env(0).action_limit(); })
       .def("reset",
            [](PyVectorEnv& v, const std::vector<uint64_t>& seeds) {
              if (static_cast<int>(seeds.size()) != v.vec->size())
@@ -677,8 +695,8 @@ PYBIND11_MODULE(_agrl, m) {
         p->obs_size = env.observation_size();
         p->action_size = env.action_size();
         p->limit = env.action_limit();
-        p->agent = agrl::app::LoadRunAgent(run_dir, env.task().formula(), p->obs_size,
-                                           p->action_size);
+        p->agent =
+            agrl::app::LoadRunAgent(run_dir, env.task().formula(), p->obs_size, p->action_size);
         p->in.resize(static_cast<size_t>(p->obs_size));
         p->out.resize(static_cast<size_t>(p->action_size));
         return p;

@@ -57,9 +57,8 @@ TaskEnv::TaskEnv(const std::string& task_path, const TaskEnvOptions& o)
   m.env = std::make_unique<WorldEnv>(m.world.get());
   m.automaton = std::make_unique<fsa::Automaton>(fsa::Automaton::Build(m.task.formula()));
   if (o.reward == "shaped") {
-    m.mdp = learn::MakeShapedMdp(*m.env, *m.automaton, m.task.shaped_regions,
-                                 m.task.shaped_ordered, m.task.epsilon, o.product.gamma,
-                                 o.product.failure_penalty);
+    m.mdp = learn::MakeShapedMdp(*m.env, *m.automaton, m.task.shaped_regions, m.task.shaped_ordered,
+                                 m.task.epsilon, o.product.gamma, o.product.failure_penalty);
   } else {
     m.mdp = learn::MakeProductMdp(*m.env, *m.automaton, o.product);
   }
@@ -146,7 +145,8 @@ const sim::World& TaskEnv::world() const { return *impl_->world; }
 const render::Image& TaskEnv::Render(bool overlay) {
   Impl& m = *impl_;
   if (!m.reset) throw EnvUsageError("render() before reset(): call reset() first");
-  if (!m.recorder) m.recorder = std::make_unique<media::Recorder>(*m.world, *m.automaton, m.render_options);
+  if (!m.recorder)
+    m.recorder = std::make_unique<media::Recorder>(*m.world, *m.automaton, m.render_options);
   if (!overlay) {
     m.frame = m.recorder->View(*m.world);
     return m.frame;
@@ -157,8 +157,8 @@ const render::Image& TaskEnv::Render(bool overlay) {
   if (m.steps > 0) info.from = m.previous_q, info.to = m.q;
   info.reward = m.last_reward;
   info.robustness = robustness_so_far();
-  info.atom_rho.assign(m.rho.begin(), m.rho.begin() + static_cast<std::ptrdiff_t>(
-                                                         m.automaton->atoms().size()));
+  info.atom_rho.assign(m.rho.begin(),
+                       m.rho.begin() + static_cast<std::ptrdiff_t>(m.automaton->atoms().size()));
   m.frame = m.recorder->Compose(*m.world, info, m.rewards);
   return m.frame;
 }
@@ -222,8 +222,11 @@ struct VectorTaskEnv::Impl {
 VectorTaskEnv::VectorTaskEnv(const std::string& task_path, int n, int threads,
                              const TaskEnvOptions& options)
     : impl_(std::make_unique<Impl>()) {
-  if (n < 1) throw InputError("error: a vector of " + std::to_string(n) + " environments: expected at least 1");
-  if (threads < 1) throw InputError("error: " + std::to_string(threads) + " threads: expected at least 1");
+  if (n < 1)
+    throw InputError("error: a vector of " + std::to_string(n) +
+                     " environments: expected at least 1");
+  if (threads < 1)
+    throw InputError("error: " + std::to_string(threads) + " threads: expected at least 1");
   Impl& m = *impl_;
   m.threads = std::min(threads, n);
   for (int i = 0; i < n; ++i) m.envs.emplace_back(task_path, options);

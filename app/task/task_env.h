@@ -73,8 +73,8 @@ class TaskEnv {
   void Observe(double* observation) const;
 
   bool done() const;
-  int steps() const;  ///< steps since the reset
-  int q() const;      ///< the automaton state after the current world state
+  int steps() const;       ///< steps since the reset
+  int q() const;           ///< the automaton state after the current world state
   int previous_q() const;  ///< before the last step (q() after a reset)
   /// Each atom's robustness at the current state (the automaton's atom order).
   std::span<const double> atom_rho() const;

@@ -578,7 +578,8 @@ RunFiles ReadRunFiles(const std::string& run_dir) {
     out.env = cfg["env"].as<std::string>();
     out.reward = cfg["reward"].as<std::string>();
   } catch (const YAML::Exception&) {
-    throw InputError(cfg_path + ": error: expected the keys task, env and reward (a config.yaml "
+    throw InputError(cfg_path +
+                     ": error: expected the keys task, env and reward (a config.yaml "
                      "that agrl train wrote)");
   }
   if (fs::exists(run / "scene.yaml")) {
@@ -617,8 +618,8 @@ learn::EvalResult EvaluateRunDir(const std::string& run_dir, int episodes, uint6
                                  std::vector<std::string>* state_names, const std::string& view) {
   const RunFiles files = ReadRunFiles(run_dir);
   auto s = MakeSetup(files.task, files.env, files.reward, files.scene.get());
-  std::unique_ptr<learn::Agent> agent_ptr = LoadRunAgent(
-      run_dir, s->task.formula(), s->mdp->observation_size(), s->mdp->action_size());
+  std::unique_ptr<learn::Agent> agent_ptr =
+      LoadRunAgent(run_dir, s->task.formula(), s->mdp->observation_size(), s->mdp->action_size());
   const learn::Agent& agent = *agent_ptr;
   int hold = -1;
   if (!hold_q.empty()) {

@@ -56,7 +56,8 @@ TEST(TaskEnv, RobustnessSoFarIsThePrefixRobustness) {
   Eigen::MatrixXd m(static_cast<Eigen::Index>(rows.size()),
                     static_cast<Eigen::Index>(env.feature_names().size()));
   for (size_t i = 0; i < rows.size(); ++i)
-    for (size_t k = 0; k < rows[i].size(); ++k) m(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(k)) = rows[i][k];
+    for (size_t k = 0; k < rows[i].size(); ++k)
+      m(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(k)) = rows[i][k];
   fsa::RobustnessEvaluator e(env.task().formula(), env.feature_names());
   EXPECT_EQ(env.robustness_so_far(), e.Robustness(fsa::Trace(env.feature_names(), m)));
 }
@@ -75,8 +76,8 @@ TEST(VectorTaskEnv, ThreadsGiveTheResultsOfEachEnvAlone) {
     std::vector<uint8_t> term(n), trunc(n), success(n);
     std::vector<int32_t> q(n);
     v.Reset(seeds.data(), obs.data());
-    VectorTaskEnv::Batch b{obs.data(),  rew.data(), term.data(),      trunc.data(),
-                           success.data(), q.data(), final_obs.data()};
+    VectorTaskEnv::Batch b{obs.data(),     rew.data(), term.data(),     trunc.data(),
+                           success.data(), q.data(),   final_obs.data()};
     for (int t = 0; t < steps; ++t) {
       v.Step(actions.data() + static_cast<ptrdiff_t>(t) * n * 7, b);
       all.insert(all.end(), obs.begin(), obs.end());

@@ -33,17 +33,17 @@ double Rho(const std::string& text, const Trace& tr, double rho_max = kInf) {
 
 TEST(Robustness, HandComputedValues) {
   Trace tr = OneFeature({3, 1, -2});
-  EXPECT_EQ(Rho("x < 0", tr), -3);                 // first state only
-  EXPECT_EQ(Rho("F x < 0", tr), 2);                // best state: the last (closed interval)
-  EXPECT_EQ(Rho("x > 0 U x < 0", tr), 1);          // k = 2: min(2, min(3, 1))
+  EXPECT_EQ(Rho("x < 0", tr), -3);         // first state only
+  EXPECT_EQ(Rho("F x < 0", tr), 2);        // best state: the last (closed interval)
+  EXPECT_EQ(Rho("x > 0 U x < 0", tr), 1);  // k = 2: min(2, min(3, 1))
   EXPECT_EQ(Rho("X x < 2", tr), 1);
-  EXPECT_EQ(Rho("X X X true", tr), -kInf);         // strong next past the end
+  EXPECT_EQ(Rho("X X X true", tr), -kInf);  // strong next past the end
   EXPECT_EQ(Rho("X X X true", tr, 1.0), -1.0);
   EXPECT_EQ(Rho("true", tr, 2.5), 2.5);
-  EXPECT_EQ(Rho("x < 10 T x < 0", tr), 2);         // some m < k with x < 10: yes
-  EXPECT_EQ(Rho("x < 0 T x < 0", tr), -1);         // the x < 0 state must come strictly first
+  EXPECT_EQ(Rho("x < 10 T x < 0", tr), 2);  // some m < k with x < 10: yes
+  EXPECT_EQ(Rho("x < 0 T x < 0", tr), -1);  // the x < 0 state must come strictly first
   EXPECT_EQ(Rho("x > 2 -> F x < -1", tr), 1);
-  EXPECT_EQ(Rho("norm(x, 4) - 5 < 0", tr), 0);     // sqrt(9 + 16) = 5
+  EXPECT_EQ(Rho("norm(x, 4) - 5 < 0", tr), 0);  // sqrt(9 + 16) = 5
 }
 
 TEST(Robustness, WindowedLeftOperandOfThen) {
