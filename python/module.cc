@@ -176,6 +176,20 @@ void CheckEvaluable(const PyFormula& f, const std::vector<std::string>& names) {
   }
 }
 
+// `fn(evaluator, trace)` on the formula's evaluator and a view of the
+// trace, with the GIL released (checked first: FormulaError, ValueError).
+template <class Fn>
+auto OnTrace(const py::object& formula, const py::object& trace,
+             const std::vector<std::string>& feature_names, double rho_max, Fn fn) {
+  std::shared_ptr<PyFormula> f = AsFormula(formula);
+  CheckEvaluable(*f, feature_names);
+  py::array hold;
+  agrl::fsa::Trace t = TraceOf(trace, feature_names, &hold);
+  py::gil_scoped_release release;
+  std::unique_lock<std::mutex> lock;
+  return fn(f->Evaluator(feature_names, rho_max, &lock), t);
+}
+
 py::array_t<double> Vector(const double* data, size_t n) {
   py::array_t<double> out(static_cast<py::ssize_t>(n));
   if (n > 0) std::memcpy(out.mutable_data(), data, n * sizeof(double));
@@ -434,13 +448,10 @@ PYBIND11_MODULE(_agrl, m) {
       "robustness",
       [](const py::object& formula, const py::object& trace,
          const std::vector<std::string>& feature_names, double rho_max) {
-        std::shared_ptr<PyFormula> f = AsFormula(formula);
-        CheckEvaluable(*f, feature_names);
-        py::array hold;
-        agrl::fsa::Trace t = TraceOf(trace, feature_names, &hold);
-        py::gil_scoped_release release;
-        std::unique_lock<std::mutex> lock;
-        return f->Evaluator(feature_names, rho_max, &lock).Robustness(t);
+        return OnTrace(formula, trace, feature_names, rho_max,
+                       [](agrl::fsa::RobustnessEvaluator& e, const agrl::fsa::Trace& t) {
+                         return e.Robustness(t);
+                       });
       },
       py::arg("formula"), py::arg("trace"), py::arg("feature_names"),
       py::arg("rho_max") = std::numeric_limits<double>::infinity(),
@@ -450,14 +461,10 @@ PYBIND11_MODULE(_agrl, m) {
       "satisfied",
       [](const py::object& formula, const py::object& trace,
          const std::vector<std::string>& feature_names) {
-        std::shared_ptr<PyFormula> f = AsFormula(formula);
-        CheckEvaluable(*f, feature_names);
-        py::array hold;
-        agrl::fsa::Trace t = TraceOf(trace, feature_names, &hold);
-        py::gil_scoped_release release;
-        std::unique_lock<std::mutex> lock;
-        return f->Evaluator(feature_names, std::numeric_limits<double>::infinity(), &lock)
-            .Satisfied(t);
+        return OnTrace(formula, trace, feature_names, std::numeric_limits<double>::infinity(),
+                       [](agrl::fsa::RobustnessEvaluator& e, const agrl::fsa::Trace& t) {
+                         return e.Satisfied(t);
+                       });
       },
       py::arg("formula"), py::arg("trace"), py::arg("feature_names"),
       "Whether the trace satisfies the formula (Boolean semantics)");
