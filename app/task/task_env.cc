@@ -119,6 +119,7 @@ TaskEnvStep TaskEnv::Step(const double* action) {
 
 void TaskEnv::Observe(double* observation) const { impl_->mdp->Observe(observation); }
 bool TaskEnv::done() const { return impl_->done; }
+bool TaskEnv::stepping() const { return impl_->reset && !impl_->done; }
 int TaskEnv::steps() const { return impl_->steps; }
 int TaskEnv::q() const { return impl_->q; }
 int TaskEnv::previous_q() const { return impl_->previous_q; }
@@ -263,6 +264,16 @@ void VectorTaskEnv::Reset(const uint64_t* seeds, double* observations) {
 
 void VectorTaskEnv::Step(const double* actions, const Batch& out) {
   Impl& m = *impl_;
+  // Misuse is refused before any environment moves, so that the batch
+  // stays whole.
+  if (!m.envs[0].stepping())
+    throw EnvUsageError("step() before reset(): call reset() first");
+  const size_t total = m.envs.size() * static_cast<size_t>(m.act);
+  for (size_t i = 0; i < total; ++i)
+    if (!std::isfinite(actions[i]))
+      throw EnvUsageError("actions[" + std::to_string(i / static_cast<size_t>(m.act)) + "][" +
+                          std::to_string(i % static_cast<size_t>(m.act)) + "] is " +
+                          std::to_string(actions[i]) + ": expected a finite number");
   {
     std::lock_guard<std::mutex> lock(m.mu);
     m.actions = actions;

@@ -73,6 +73,8 @@ class TaskEnv {
   void Observe(double* observation) const;
 
   bool done() const;
+  /// Reset and not done: Step() may be called.
+  bool stepping() const;
   int steps() const;       ///< steps since the reset
   int q() const;           ///< the automaton state after the current world state
   int previous_q() const;  ///< before the last step (q() after a reset)

@@ -87,8 +87,18 @@ class VectorTest(unittest.TestCase):
         v.reset(seed=0)
         with self.assertRaises(ValueError):
             v.step(np.zeros((3, 3)))
-        with self.assertRaises(agrl.UsageError):
-            v.step(np.full((2, 3), np.nan))
+        before, *_ = v.step(np.zeros((2, 3)))
+        bad = np.zeros((2, 3))
+        bad[1, 2] = np.nan
+        with self.assertRaises(agrl.UsageError) as c:
+            v.step(bad)
+        self.assertIn("actions[1][2]", str(c.exception))
+        # Nothing moved: the next step is the one the refused step would have been.
+        single = agrl.make(TASK1, env="point")
+        single.reset(seed=1)
+        single.step(np.zeros(3))
+        after, *_ = v.step(np.zeros((2, 3)))
+        np.testing.assert_array_equal(after[1], single.step(np.zeros(3))[0])
         with self.assertRaises(agrl.Error):
             agrl.VectorEnv(TASK1, 0)
         with self.assertRaises(agrl.Error):
