@@ -206,6 +206,7 @@ class ExprEval {
 
   // rho of a comparison over the range, into `out`.
   void Compare(const FNode& n, const std::unordered_map<std::string, int>& columns, double* out) {
+    if (trace_->row_stride() != 1 && StridedCompare(n, columns, out)) return;
     Ref l = Eval(n.lhs, columns);
     Ref r = Eval(n.rhs, columns);
     bool less = n.op == CompareOp::kLt || n.op == CompareOp::kLe;
@@ -227,6 +228,29 @@ class ExprEval {
   }
 
  private:
+  // A feature against a number on a strided view (a row-major array): rho
+  // read straight from the rows, without gathering the feature first.
+  bool StridedCompare(const FNode& n, const std::unordered_map<std::string, int>& columns,
+                      double* out) {
+    const bool feature_left =
+        n.lhs.kind() == ExprKind::kFeature && n.rhs.kind() == ExprKind::kNumber;
+    const bool feature_right =
+        n.rhs.kind() == ExprKind::kFeature && n.lhs.kind() == ExprKind::kNumber;
+    if (!feature_left && !feature_right) return false;
+    auto it = columns.find(feature_left ? n.lhs.name() : n.rhs.name());
+    AGRL_CHECK(it != columns.end(), "feature not bound (caller must CheckFeatures first)");
+    const Eigen::Index stride = trace_->row_stride();
+    const double* p = trace_->column(it->second) + static_cast<Eigen::Index>(offset_) * stride;
+    const double c = feature_left ? n.rhs.number() : n.lhs.number();
+    const bool less = n.op == CompareOp::kLt || n.op == CompareOp::kLe;
+    // e1 < e2: rho = e2 - e1; e1 > e2: rho = e1 - e2 (as Compare's own paths).
+    if (feature_left == less)
+      for (size_t i = 0; i < n_; ++i) out[i] = c - p[static_cast<Eigen::Index>(i) * stride];
+    else
+      for (size_t i = 0; i < n_; ++i) out[i] = p[static_cast<Eigen::Index>(i) * stride] - c;
+    return true;
+  }
+
   const Trace* trace_ = nullptr;
   size_t offset_ = 0, n_ = 0;
   Pool<double> pool_;
