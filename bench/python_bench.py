@@ -121,19 +121,36 @@ def main():
     print(f"  1 thread {np.median(ones):8.0f}  2 threads {np.median(twos):8.0f}  speed-up "
           f"{np.median(ratios):.2f}x (rounds: {', '.join(f'{r:.2f}' for r in ratios)}; "
           f"{os.cpu_count()} CPUs)")
+    bullet = google_benchmark(sim_bench, "BM_ArmStep/solver_iterations:10")
+    one_w = bullet["BM_ArmStep/solver_iterations:10"]
+    # Real time per iteration of all threads together: throughput is its inverse.
+    two_w = bullet["BM_ArmStep/solver_iterations:10/real_time/threads:2"]
+    print(f"  the machine's own scaling now: two Bullet arm worlds in two threads, no Python "
+          f"(sim_bench BM_ArmStep): {one_w / two_w:.2f}x")
 
-    print("agrl.robustness, F (red & F (green & F blue)), 10^6 steps x 3 features")
+    print("agrl.robustness, F (red & F (green & F blue)), 10^6 steps x 3 features, medians of 3 "
+          "rounds of C++ then Python")
     rng = np.random.default_rng(3)
     trace = rng.uniform(0, 1, size=(1_000_000, 3))
     names = ["dist_red", "dist_green", "dist_blue"]
     phi = agrl.parse("F (red & F (green & F blue))", TASK1_PREDICATES)
-    c = cpp["BM_Robustness/task1/1000000"]
-    for label, t in (("C order (rows contiguous)", trace),
-                     ("Fortran order (columns contiguous)", np.asfortranarray(trace))):
-        agrl.robustness(phi, t, names)
-        s = best_of(lambda: agrl.robustness(phi, t, names), 5)
-        print(f"  {label:36s} {1e-6 / s * 1e6:6.1f} M steps/s = {100 * c / s:5.1f} % of C++ "
-              f"({1e-6 / c * 1e6:.1f} M steps/s)")
+    layouts = (("C order (rows contiguous)", trace),
+               ("Fortran order (columns contiguous)", np.asfortranarray(trace)))
+    cpp_rounds, py_rounds = [], {label: [] for label, _ in layouts}
+    for _ in range(3):
+        cpp_rounds.append(google_benchmark(os.path.join(args.build, "bench", "fsa_bench"),
+                                           "BM_Robustness/task1/1000000$")
+                          ["BM_Robustness/task1/1000000"])
+        for label, t in layouts:
+            agrl.robustness(phi, t, names)
+            py_rounds[label].append(best_of(lambda: agrl.robustness(phi, t, names), 5))
+    c = float(np.median(cpp_rounds))
+    for label, _ in layouts:
+        ratios = [cpp / py for cpp, py in zip(cpp_rounds, py_rounds[label])]
+        s = float(np.median(py_rounds[label]))
+        print(f"  {label:36s} {1 / s:6.1f} M steps/s: {100 * float(np.median(ratios)):5.1f} % of "
+              f"C++ ({1 / c:.1f} M steps/s; rounds "
+              f"{', '.join(f'{100 * r:.0f} %' for r in ratios)})")
     return 0
 
 
