@@ -244,11 +244,34 @@ class ExprEval {
     const double c = feature_left ? n.rhs.number() : n.lhs.number();
     const bool less = n.op == CompareOp::kLt || n.op == CompareOp::kLe;
     // e1 < e2: rho = e2 - e1; e1 > e2: rho = e1 - e2 (as Compare's own paths).
-    if (feature_left == less)
-      for (size_t i = 0; i < n_; ++i) out[i] = c - p[static_cast<Eigen::Index>(i) * stride];
-    else
-      for (size_t i = 0; i < n_; ++i) out[i] = p[static_cast<Eigen::Index>(i) * stride] - c;
+    // A small constant stride (a row-major array of a few features) lets
+    // the compiler vectorise the strided loads.
+    const bool flip = feature_left == less;
+    switch (stride) {
+      case 2:
+        StridedRho<2>(p, c, flip, 2, out);
+        break;
+      case 3:
+        StridedRho<3>(p, c, flip, 3, out);
+        break;
+      case 4:
+        StridedRho<4>(p, c, flip, 4, out);
+        break;
+      default:
+        StridedRho<0>(p, c, flip, stride, out);
+        break;
+    }
     return true;
+  }
+
+  // out[i] = c - p[i * stride] (flip) or p[i * stride] - c; S > 0: stride is S.
+  template <int S>
+  void StridedRho(const double* p, double c, bool flip, Eigen::Index stride, double* out) const {
+    const Eigen::Index s = S > 0 ? S : stride;
+    if (flip)
+      for (size_t i = 0; i < n_; ++i) out[i] = c - p[static_cast<Eigen::Index>(i) * s];
+    else
+      for (size_t i = 0; i < n_; ++i) out[i] = p[static_cast<Eigen::Index>(i) * s] - c;
   }
 
   const Trace* trace_ = nullptr;

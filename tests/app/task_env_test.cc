@@ -122,6 +122,15 @@ TEST(TraceView, StridedViewsEvaluateAsTheOwnedTrace) {
   fsa::Trace view = fsa::Trace::View(names, rows.data(), n, 3, 1);
   EXPECT_EQ(e.Robustness(view), owned);
   EXPECT_EQ(e.Satisfied(view), sat);
+  // Row strides 2 to 6: the constant-stride kernels and the general one.
+  for (int stride = 2; stride <= 6; ++stride) {
+    std::vector<double> wide(static_cast<size_t>(n) * static_cast<size_t>(stride), -7.0);
+    for (int t = 0; t < n; ++t)
+      for (int k = 0; k < 2; ++k) wide[static_cast<size_t>(t * stride + k)] = m(t, k);
+    fsa::Trace w = fsa::Trace::View(names, wide.data(), n, stride, 1);
+    EXPECT_EQ(e.Robustness(w), owned) << stride;
+    EXPECT_EQ(e.Satisfied(w), sat) << stride;
+  }
   EXPECT_EQ(view.at(5, 1), m(5, 1));
   fsa::Trace copy = view;  // a copied view still views the same rows
   EXPECT_EQ(e.Robustness(copy), owned);
