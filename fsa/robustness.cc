@@ -244,8 +244,9 @@ class ExprEval {
     const double c = feature_left ? n.rhs.number() : n.lhs.number();
     const bool less = n.op == CompareOp::kLt || n.op == CompareOp::kLe;
     // e1 < e2: rho = e2 - e1; e1 > e2: rho = e1 - e2 (as Compare's own paths).
-    // A small constant stride (a row-major array of a few features) lets
-    // the compiler vectorise the strided loads.
+    // A small constant stride (a row-major array of a few features): with
+    // it a C-order trace of 3 features went from about 0.86 to 0.93-0.98
+    // of a Fortran-order trace's speed (task 1, 10^6 steps).
     const bool flip = feature_left == less;
     switch (stride) {
       case 2:
