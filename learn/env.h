@@ -132,6 +132,22 @@ double ProductReward(const fsa::Automaton& automaton, const ProductOptions& opti
 /// the world's termination).
 bool ProductTerminal(const fsa::Automaton& automaton, int next, bool world_terminated);
 
+/// One step of the product from q on a state whose letter and atom
+/// robustness are given: where it goes, its reward and whether it ends the
+/// episode. The counterfactual buffer and ProductRun share it.
+struct ProductOutcome {
+  int next = 0;
+  double reward = 0;
+  bool terminal = false;
+};
+inline ProductOutcome ProductTransition(const fsa::Automaton& automaton,
+                                        const ProductOptions& options, int q, uint64_t letter,
+                                        const double* atom_rho, bool world_terminated) {
+  const int next = automaton.Step(q, letter);
+  return {next, ProductReward(automaton, options, q, next, atom_rho, world_terminated),
+          ProductTerminal(automaton, next, world_terminated)};
+}
+
 /// An upper bound on the product's discounted return. Positive robustness
 /// of D_q means leaving q, so when the non-final, non-trap states form no
 /// cycle a return holds at most one positive step per state of the longest

@@ -270,26 +270,25 @@ int ProductRun::Reset(const double* features) {
 }
 
 Transition ProductRun::Step(const double* features, bool world_terminated) {
-  const fsa::Automaton& a = *model_.automaton;
   atoms_.Evaluate(features, rho_.data(), &letter_);
   world_terminated_ = world_terminated;
-  const int next = a.Step(q_, letter_);
+  const ProductOutcome o = ProductTransition(*model_.automaton, model_.options, q_, letter_,
+                                             rho_.data(), world_terminated);
+  q_ = o.next;
   Transition t;
-  t.reward = ProductReward(a, model_.options, q_, next, rho_.data(), world_terminated);
-  q_ = next;
-  t.success = q_ == a.final_state();
-  t.terminal = ProductTerminal(a, q_, world_terminated);
-  t.done = t.terminal;
+  t.reward = o.reward;
+  t.success = q_ == model_.automaton->final_state();
+  t.terminal = t.done = o.terminal;
   return t;
 }
 
 void ProductRun::Counterfactual(int* next, double* reward, uint8_t* terminal) const {
-  const fsa::Automaton& a = *model_.automaton;
   for (size_t k = 0; k < model_.active.size(); ++k) {
-    const int q = model_.active[k];
-    next[k] = a.Step(q, letter_);
-    reward[k] = ProductReward(a, model_.options, q, next[k], rho_.data(), world_terminated_);
-    terminal[k] = ProductTerminal(a, next[k], world_terminated_) ? 1 : 0;
+    const ProductOutcome o = ProductTransition(*model_.automaton, model_.options, model_.active[k],
+                                               letter_, rho_.data(), world_terminated_);
+    next[k] = o.next;
+    reward[k] = o.reward;
+    terminal[k] = o.terminal ? 1 : 0;
   }
 }
 

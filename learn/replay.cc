@@ -172,11 +172,12 @@ void CounterfactualBuffer::Transition(int row, int q, float* reward, float* disc
   for (int k = 0; k < n_step_; ++k) {
     const size_t jj = static_cast<size_t>(j);
     const bool world = (flags[jj] & 1) != 0;
-    const int next = a.Step(cur, letters[jj]);
-    ret += g * ProductReward(a, model_.options, cur, next, atom_rho.col(j).data(), world);
+    const ProductOutcome o =
+        ProductTransition(a, model_.options, cur, letters[jj], atom_rho.col(j).data(), world);
+    ret += g * o.reward;
     g *= gamma_;
-    cur = next;
-    if (ProductTerminal(a, next, world)) {
+    cur = o.next;
+    if (o.terminal) {
       g = 0;
       break;
     }

@@ -265,35 +265,38 @@ struct PyEnv {
   }
 };
 
-agrl::app::TaskEnvOptions EnvOptions(const std::string& reward, const std::string& env, int horizon,
-                                     int width, int height, const std::string& camera,
-                                     const py::dict& product) {
-  agrl::app::TaskEnvOptions o;
-  o.reward = reward;
-  o.env = env;
-  o.horizon = horizon;
-  o.render.width = width;
-  o.render.height = height;
-  o.render.camera = camera;
+// The product's options from a dict of the Python keywords.
+agrl::learn::ProductOptions ProductOptionsOf(const py::dict& product) {
+  agrl::learn::ProductOptions o;
   for (auto item : product) {
     const std::string k = py::cast<std::string>(item.first);
     if (k == "rho_max")
-      o.product.rho_max = py::cast<double>(item.second);
+      o.rho_max = py::cast<double>(item.second);
     else if (k == "success_bonus")
-      o.product.success_bonus = py::cast<double>(item.second);
+      o.success_bonus = py::cast<double>(item.second);
     else if (k == "failure_penalty")
-      o.product.failure_penalty = py::cast<double>(item.second);
+      o.failure_penalty = py::cast<double>(item.second);
     else if (k == "progress_bonus")
-      o.product.progress_bonus = py::cast<double>(item.second);
+      o.progress_bonus = py::cast<double>(item.second);
     else if (k == "gamma")
-      o.product.gamma = py::cast<double>(item.second);
+      o.gamma = py::cast<double>(item.second);
     else if (k == "absorbing")
-      o.product.absorbing = py::cast<bool>(item.second);
+      o.absorbing = py::cast<bool>(item.second);
     else
       throw py::type_error("unknown product option '" + k +
                            "' (expected rho_max, success_bonus, failure_penalty, progress_bonus, "
                            "gamma or absorbing)");
   }
+  return o;
+}
+
+agrl::app::TaskEnvOptions EnvOptions(const std::string& reward, const std::string& env, int horizon,
+                                     const py::dict& product) {
+  agrl::app::TaskEnvOptions o;
+  o.reward = reward;
+  o.env = env;
+  o.horizon = horizon;
+  o.product = ProductOptionsOf(product);
   return o;
 }
 
@@ -511,8 +514,8 @@ PYBIND11_MODULE(_agrl, m) {
         auto p = std::make_unique<PyProduct>();
         p->automaton = a;
         p->nf = names.size();
-        agrl::app::TaskEnvOptions o = EnvOptions("fsa", "", -1, 2, 2, "iso", options);
-        p->run = std::make_unique<agrl::learn::ProductRun>(a->automaton, names, o.product);
+        p->run = std::make_unique<agrl::learn::ProductRun>(a->automaton, names,
+                                                           ProductOptionsOf(options));
         return p;
       }))
       .def("reset",
@@ -536,20 +539,17 @@ PYBIND11_MODULE(_agrl, m) {
                              })
       .def_property_readonly("active", [](const PyProduct& p) { return p.run->active(); })
       .def("counterfactual", [](const PyProduct& p) {
-        const size_t k = p.run->active().size();
-        py::array_t<int32_t> next(static_cast<py::ssize_t>(k));
-        py::array_t<double> reward(static_cast<py::ssize_t>(k));
-        py::array_t<bool> terminal(static_cast<py::ssize_t>(k));
-        std::vector<int> n(k);
-        std::vector<uint8_t> t(k);
-        p.run->Counterfactual(n.data(), reward.mutable_data(), t.data());
-        for (size_t i = 0; i < k; ++i) {
-          next.mutable_at(static_cast<py::ssize_t>(i)) = n[i];
-          terminal.mutable_at(static_cast<py::ssize_t>(i)) = t[i] != 0;
-        }
-        py::array_t<int32_t> from(static_cast<py::ssize_t>(k));
-        for (size_t i = 0; i < k; ++i)
-          from.mutable_at(static_cast<py::ssize_t>(i)) = p.run->active()[i];
+        // Written straight into the arrays it returns (int is int32 here,
+        // and NumPy's bool one byte).
+        static_assert(sizeof(int) == sizeof(int32_t) && sizeof(bool) == sizeof(uint8_t));
+        const std::vector<int>& active = p.run->active();
+        const auto k = static_cast<py::ssize_t>(active.size());
+        py::array_t<int32_t> from(k), next(k);
+        py::array_t<double> reward(k);
+        py::array_t<bool> terminal(k);
+        std::copy(active.begin(), active.end(), from.mutable_data());
+        p.run->Counterfactual(next.mutable_data(), reward.mutable_data(),
+                              reinterpret_cast<uint8_t*>(terminal.mutable_data()));
         return py::make_tuple(from, next, reward, terminal);
       });
 
@@ -559,8 +559,10 @@ PYBIND11_MODULE(_agrl, m) {
                        int horizon, int width, int height, const std::string& camera,
                        const py::dict& product, const std::string& run_dir) {
              auto e = std::make_unique<PyEnv>();
-             agrl::app::TaskEnvOptions o =
-                 EnvOptions(reward, env, horizon, width, height, camera, product);
+             agrl::app::TaskEnvOptions o = EnvOptions(reward, env, horizon, product);
+             o.render.width = width;
+             o.render.height = height;
+             o.render.camera = camera;
              agrl::app::RunFiles files;
              std::string path = task;
              if (!run_dir.empty()) {
@@ -628,7 +630,7 @@ PYBIND11_MODULE(_agrl, m) {
       .def(py::init([](const std::string& task, int n, int threads, const std::string& reward,
                        const std::string& env, int horizon, const py::dict& product) {
              auto v = std::make_unique<PyVectorEnv>();
-             agrl::app::TaskEnvOptions o = EnvOptions(reward, env, horizon, 2, 2, "iso", product);
+             agrl::app::TaskEnvOptions o = EnvOptions(reward, env, horizon, product);
              v->vec = std::make_unique<agrl::app::VectorTaskEnv>(task, n, threads, o);
              return v;
            }),

@@ -14,6 +14,7 @@ add_library(agrl_task
   recording.cc
   training.cc
   run_config.cc
+  setup.cc
   scene_file.cc
   slurm.cc
   task.cc

@@ -15,11 +15,7 @@
 namespace agrl::app {
 
 struct TaskEnv::Impl {
-  Task task;
-  std::unique_ptr<sim::World> world;
-  std::unique_ptr<WorldEnv> env;
-  std::unique_ptr<fsa::Automaton> automaton;
-  std::unique_ptr<learn::Mdp> mdp;
+  std::unique_ptr<TaskSetup> s;
   std::unique_ptr<fsa::AtomEvaluator> atoms;
   std::unique_ptr<fsa::RobustnessEvaluator> robustness;
   media::RecorderOptions render_options;
@@ -32,7 +28,7 @@ struct TaskEnv::Impl {
   bool reset = false, done = false;
 
   void ReadState() {
-    world->Features(features.data());
+    s->world->Features(features.data());
     uint64_t letter = 0;
     atoms->Evaluate(features.data(), rho.data(), &letter);
     std::copy(features.begin(), features.end(),
@@ -43,49 +39,32 @@ struct TaskEnv::Impl {
 TaskEnv::TaskEnv(const std::string& task_path, const TaskEnvOptions& o)
     : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
-  TaskWorld tw = LoadTaskWorld(task_path, o.env, o.horizon);
-  m.task = std::move(tw.task);
-  m.world = std::move(tw.world);
-  if (o.scene != nullptr) {
-    m.task.scene = *o.scene;
-    m.task.scene.horizon = m.task.horizon;
-    m.world = WorldOf(m.task.scene);
-    CheckTaskFeatures(m.task, m.world->feature_names());
-  }
-  if (o.reward != "fsa" && o.reward != "shaped")
-    throw InputError("error: reward '" + o.reward + "': expected fsa or shaped");
-  m.env = std::make_unique<WorldEnv>(m.world.get());
-  m.automaton = std::make_unique<fsa::Automaton>(fsa::Automaton::Build(m.task.formula()));
-  if (o.reward == "shaped") {
-    m.mdp = learn::MakeShapedMdp(*m.env, *m.automaton, m.task.shaped_regions, m.task.shaped_ordered,
-                                 m.task.epsilon, o.product.gamma, o.product.failure_penalty);
-  } else {
-    m.mdp = learn::MakeProductMdp(*m.env, *m.automaton, o.product);
-  }
-  m.atoms = std::make_unique<fsa::AtomEvaluator>(m.automaton->atoms(), m.world->feature_names());
+  m.s = MakeTaskSetup(task_path, o);
+  const sim::World& world = *m.s->world;
+  m.atoms = std::make_unique<fsa::AtomEvaluator>(m.s->automaton->atoms(), world.feature_names());
   m.robustness =
-      std::make_unique<fsa::RobustnessEvaluator>(m.task.formula(), m.world->feature_names());
+      std::make_unique<fsa::RobustnessEvaluator>(m.s->task.formula(), world.feature_names());
   m.render_options = o.render;
-  m.nf = static_cast<int>(m.world->feature_names().size());
+  m.nf = static_cast<int>(world.feature_names().size());
   m.features.resize(static_cast<size_t>(m.nf));
-  m.rho.resize(m.automaton->atoms().size() + 1);
-  m.history.resize(static_cast<size_t>(m.world->horizon() + 1) * static_cast<size_t>(m.nf));
-  m.rewards.reserve(static_cast<size_t>(m.world->horizon()));
+  m.rho.resize(m.s->automaton->atoms().size() + 1);
+  m.history.resize(static_cast<size_t>(world.horizon() + 1) * static_cast<size_t>(m.nf));
+  m.rewards.reserve(static_cast<size_t>(world.horizon()));
 }
 
 TaskEnv::~TaskEnv() = default;
 TaskEnv::TaskEnv(TaskEnv&&) noexcept = default;
 
-int TaskEnv::observation_size() const { return impl_->mdp->observation_size(); }
-int TaskEnv::action_size() const { return impl_->mdp->action_size(); }
-double TaskEnv::action_limit() const { return impl_->mdp->action_limit(); }
-int TaskEnv::horizon() const { return impl_->world->horizon(); }
+int TaskEnv::observation_size() const { return impl_->s->mdp->observation_size(); }
+int TaskEnv::action_size() const { return impl_->s->mdp->action_size(); }
+double TaskEnv::action_limit() const { return impl_->s->mdp->action_limit(); }
+int TaskEnv::horizon() const { return impl_->s->world->horizon(); }
 
 void TaskEnv::Reset(uint64_t seed) {
   Impl& m = *impl_;
-  m.mdp->Reset(seed, false);
+  m.s->mdp->Reset(seed, false);
   m.steps = 0;
-  m.q = m.previous_q = m.mdp->q();
+  m.q = m.previous_q = m.s->mdp->q();
   m.last_reward = 0;
   m.rewards.clear();
   m.reset = true;
@@ -101,10 +80,10 @@ TaskEnvStep TaskEnv::Step(const double* action) {
     if (!std::isfinite(action[i]))
       throw EnvUsageError("action[" + std::to_string(i) + "] is " + std::to_string(action[i]) +
                           ": expected a finite number");
-  learn::Transition t = m.mdp->Step(action);
+  learn::Transition t = m.s->mdp->Step(action);
   ++m.steps;
   m.previous_q = m.q;
-  m.q = m.mdp->q();
+  m.q = m.s->mdp->q();
   m.last_reward = t.reward;
   m.rewards.push_back(t.reward);
   m.done = t.done;
@@ -117,39 +96,39 @@ TaskEnvStep TaskEnv::Step(const double* action) {
   return out;
 }
 
-void TaskEnv::Observe(double* observation) const { impl_->mdp->Observe(observation); }
+void TaskEnv::Observe(double* observation) const { impl_->s->mdp->Observe(observation); }
 bool TaskEnv::done() const { return impl_->done; }
 bool TaskEnv::stepping() const { return impl_->reset && !impl_->done; }
 int TaskEnv::steps() const { return impl_->steps; }
 int TaskEnv::q() const { return impl_->q; }
 int TaskEnv::previous_q() const { return impl_->previous_q; }
 std::span<const double> TaskEnv::atom_rho() const {
-  return {impl_->rho.data(), impl_->automaton->atoms().size()};
+  return {impl_->rho.data(), impl_->s->automaton->atoms().size()};
 }
 std::span<const double> TaskEnv::features() const { return impl_->features; }
 const std::vector<std::string>& TaskEnv::feature_names() const {
-  return impl_->world->feature_names();
+  return impl_->s->world->feature_names();
 }
 
 double TaskEnv::robustness_so_far() {
   Impl& m = *impl_;
   if (!m.reset) throw EnvUsageError("robustness before reset(): call reset() first");
   fsa::Trace prefix =
-      fsa::Trace::View(m.world->feature_names(), m.history.data(), m.steps + 1, m.nf, 1);
+      fsa::Trace::View(m.s->world->feature_names(), m.history.data(), m.steps + 1, m.nf, 1);
   return m.robustness->Robustness(prefix);
 }
 
-const Task& TaskEnv::task() const { return impl_->task; }
-const fsa::Automaton& TaskEnv::automaton() const { return *impl_->automaton; }
-const sim::World& TaskEnv::world() const { return *impl_->world; }
+const Task& TaskEnv::task() const { return impl_->s->task; }
+const fsa::Automaton& TaskEnv::automaton() const { return *impl_->s->automaton; }
+const sim::World& TaskEnv::world() const { return *impl_->s->world; }
 
 const render::Image& TaskEnv::Render(bool overlay) {
   Impl& m = *impl_;
   if (!m.reset) throw EnvUsageError("render() before reset(): call reset() first");
   if (!m.recorder)
-    m.recorder = std::make_unique<media::Recorder>(*m.world, *m.automaton, m.render_options);
+    m.recorder = std::make_unique<media::Recorder>(*m.s->world, *m.s->automaton, m.render_options);
   if (!overlay) {
-    m.frame = m.recorder->View(*m.world);
+    m.frame = m.recorder->View(*m.s->world);
     return m.frame;
   }
   media::StepInfo info;
@@ -159,8 +138,8 @@ const render::Image& TaskEnv::Render(bool overlay) {
   info.reward = m.last_reward;
   info.robustness = robustness_so_far();
   info.atom_rho.assign(m.rho.begin(),
-                       m.rho.begin() + static_cast<std::ptrdiff_t>(m.automaton->atoms().size()));
-  m.frame = m.recorder->Compose(*m.world, info, m.rewards);
+                       m.rho.begin() + static_cast<std::ptrdiff_t>(m.s->automaton->atoms().size()));
+  m.frame = m.recorder->Compose(*m.s->world, info, m.rewards);
   return m.frame;
 }
 
@@ -266,8 +245,7 @@ void VectorTaskEnv::Step(const double* actions, const Batch& out) {
   Impl& m = *impl_;
   // Misuse is refused before any environment moves, so that the batch
   // stays whole.
-  if (!m.envs[0].stepping())
-    throw EnvUsageError("step() before reset(): call reset() first");
+  if (!m.envs[0].stepping()) throw EnvUsageError("step() before reset(): call reset() first");
   const size_t total = m.envs.size() * static_cast<size_t>(m.act);
   for (size_t i = 0; i < total; ++i)
     if (!std::isfinite(actions[i]))

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "app/task/setup.h"
 #include "fsa/automaton.h"
 #include "learn/env.h"
 #include "media/media.h"
@@ -20,17 +21,10 @@
 
 namespace agrl::app {
 
-struct Task;
-
-struct TaskEnvOptions {
-  std::string env;             ///< "arm", "point" or empty: the task file's
-  std::string reward = "fsa";  ///< "fsa" (the product's) or "shaped" (the paper's baseline)
-  int horizon = -1;            ///< < 0: the task's
-  learn::ProductOptions product;
-  /// The world of a run, as it recorded it (scene.yaml), over the task
-  /// file's; null: the task file's.
-  const sim::SceneSpec* scene = nullptr;
-  media::RecorderOptions render;  ///< frame size and camera of Render()
+/// The task, world, reward and product options (SetupOptions), and the
+/// frame size and camera of Render().
+struct TaskEnvOptions : SetupOptions {
+  media::RecorderOptions render;
 };
 
 /// How one step ended.

@@ -27,6 +27,7 @@
 #include "app/task/recording.h"
 #include "app/task/run_config.h"
 #include "app/task/scene_file.h"
+#include "app/task/setup.h"
 #include "app/task/task.h"
 #include "app/task/terminal_view.h"
 #include "app/task/worlds.h"
@@ -42,42 +43,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Setup {
-  Task task;
-  std::unique_ptr<sim::World> world;
-  std::unique_ptr<WorldEnv> env;
-  std::unique_ptr<fsa::Automaton> automaton;
-  std::unique_ptr<learn::Mdp> mdp;
-  learn::ProductOptions product;
-  std::string env_name, reward;
-};
-
-std::unique_ptr<Setup> MakeSetup(const std::string& task_path, const std::string& env_flag,
-                                 const std::string& reward,
-                                 const sim::SceneSpec* recorded = nullptr) {
-  auto s = std::make_unique<Setup>();
-  TaskWorld tw = LoadTaskWorld(task_path, env_flag);
-  s->task = std::move(tw.task);
-  s->world = std::move(tw.world);
-  if (recorded != nullptr) {
-    // The world the run was trained in, whatever the task file says now.
-    s->task.scene = *recorded;
-    s->task.scene.horizon = s->task.horizon;
-    s->world = WorldOf(s->task.scene);
-    CheckTaskFeatures(s->task, s->world->feature_names());
-  }
-  s->env_name = s->task.env;
-  s->env = std::make_unique<WorldEnv>(s->world.get());
-  s->automaton = std::make_unique<fsa::Automaton>(fsa::Automaton::Build(s->task.formula()));
-  s->reward = reward;
-  if (reward == "shaped") {
-    s->mdp = learn::MakeShapedMdp(*s->env, *s->automaton, s->task.shaped_regions,
-                                  s->task.shaped_ordered, s->task.epsilon);
-  } else {
-    s->mdp = learn::MakeProductMdp(*s->env, *s->automaton, s->product);
-  }
-  return s;
-}
+using Setup = TaskSetup;
 
 // Demonstrations as transitions of the MDP. Ours: the Q-appended
 // demonstrations (learn). The baseline: (s, a/limit, r_phi, s') with the
@@ -211,7 +177,10 @@ void RunTrain(const TrainArgs& a) {
       throw InputError("error: --out " + a.out + " already holds a run (" + held +
                        "): pass --resume to continue it, or choose a new --out");
   }
-  auto s = MakeSetup(a.task, a.env, a.reward);
+  SetupOptions so;
+  so.env = a.env;
+  so.reward = a.reward;
+  auto s = MakeTaskSetup(a.task, so);
   // The options: the preset's values for this robot kind and demonstration
   // setting (assets/presets.yaml), then --steps and --num-demos, then
   // --config; each value checked where it is read.
@@ -244,13 +213,7 @@ void RunTrain(const TrainArgs& a) {
   const std::string demo_order = rc.demo_order;
   s->product = rc.product;
   s->product.gamma = c.agent.gamma;  // the agent's float discount
-  if (a.reward != "shaped") {
-    s->mdp = learn::MakeProductMdp(*s->env, *s->automaton, s->product);
-  } else {
-    s->mdp =
-        learn::MakeShapedMdp(*s->env, *s->automaton, s->task.shaped_regions, s->task.shaped_ordered,
-                             s->task.epsilon, rc.gamma, rc.product.failure_penalty);
-  }
+  s->mdp = MakeMdp(*s, rc.gamma);
   std::error_code ec;
   fs::create_directories(out / "checkpoints", ec);
   fs::create_directories(out / "videos", ec);
@@ -617,7 +580,11 @@ learn::EvalResult EvaluateRunDir(const std::string& run_dir, int episodes, uint6
                                  const std::string& filmstrip, int video_episode,
                                  std::vector<std::string>* state_names, const std::string& view) {
   const RunFiles files = ReadRunFiles(run_dir);
-  auto s = MakeSetup(files.task, files.env, files.reward, files.scene.get());
+  SetupOptions so;
+  so.env = files.env;
+  so.reward = files.reward;
+  so.scene = files.scene.get();
+  auto s = MakeTaskSetup(files.task, so);
   std::unique_ptr<learn::Agent> agent_ptr =
       LoadRunAgent(run_dir, s->task.formula(), s->mdp->observation_size(), s->mdp->action_size());
   const learn::Agent& agent = *agent_ptr;

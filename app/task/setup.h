@@ -1,0 +1,47 @@
+#pragma once
+// A task in its world as an MDP: the task file, the world (or the one a run
+// recorded), the automaton and the reward's MDP. What training, evaluation
+// and TaskEnv (the Python module's environments) build alike.
+
+#include <memory>
+#include <string>
+
+#include "app/task/task.h"
+#include "app/task/worlds.h"
+#include "fsa/automaton.h"
+#include "learn/env.h"
+#include "sim/scene.h"
+#include "sim/world.h"
+
+namespace agrl::app {
+
+struct TaskSetup {
+  Task task;
+  std::unique_ptr<sim::World> world;
+  std::unique_ptr<WorldEnv> env;
+  std::unique_ptr<fsa::Automaton> automaton;
+  std::unique_ptr<learn::Mdp> mdp;
+  learn::ProductOptions product;  ///< the product MDP's, and the shaped one's failure penalty
+  std::string env_name, reward;
+};
+
+struct SetupOptions {
+  std::string env;             ///< "arm", "point" or empty: the task file's
+  std::string reward = "fsa";  ///< "fsa" (the product) or "shaped" (the paper's baseline)
+  int horizon = -1;            ///< < 0: the task's
+  learn::ProductOptions product;
+  /// The world a run recorded (scene.yaml), over the task file's; null: the
+  /// task file's.
+  const sim::SceneSpec* scene = nullptr;
+};
+
+/// Loads the task, builds its world, automaton and MDP (InputError, located,
+/// for bad input; also for a reward other than fsa or shaped).
+std::unique_ptr<TaskSetup> MakeTaskSetup(const std::string& task_path, const SetupOptions& options);
+
+/// The MDP of `s.reward` over s's env: the product with s.product, or the
+/// shaped reward with discount `shaped_gamma` and s.product's failure
+/// penalty for the world's termination.
+std::unique_ptr<learn::Mdp> MakeMdp(const TaskSetup& s, double shaped_gamma);
+
+}  // namespace agrl::app
