@@ -36,6 +36,7 @@ fast:
     normalize_obs: false
     actor_lr: 0.0003
     critic_lr: 0.001
+    lr_end: 1
     gamma: 0.99
     tau: 0.02
     bc_lambda_start: 0.8
@@ -43,6 +44,7 @@ fast:
     bc_decay_updates: 30000
     critic_warmup: 1000
     normalize_q: true
+    q_filter: false
     action_l2: 0
     twin_critics: true
     target_noise: 0.2
@@ -171,6 +173,7 @@ paper:
     normalize_obs: false
     actor_lr: 0.0003
     critic_lr: 0.0003
+    lr_end: 1
     gamma: 0.99
     tau: 0.005
     bc_lambda_start: 0.8
@@ -178,6 +181,7 @@ paper:
     bc_decay_updates: 30000
     critic_warmup: 1000
     normalize_q: false
+    q_filter: false
     action_l2: 0
     twin_critics: false
     target_noise: 0.2

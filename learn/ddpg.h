@@ -30,6 +30,11 @@ struct AgentConfig {
   /// L2 penalty on the (normalised) actions in the actor loss, as in the
   /// DDPG of HER: keeps tanh out of saturation.
   float action_l2 = 0.0f;
+  /// The Q-filter of Nair et al. (2018): clone a demonstration's action only
+  /// where the critic values it above the policy's own, Q(s, a_demo) >
+  /// Q(s, pi(s)), so that the cloning term neither holds back a policy that
+  /// has outgrown the demonstrations nor lets one that drifts below them go.
+  bool q_filter = false;
   /// Critic targets are clipped to this (Trainer: the MDP's value_max()).
   float q_max = std::numeric_limits<float>::infinity();
   /// TD3 (Fujimoto et al. 2018) on top of DDPG: two critics and the smaller
@@ -111,7 +116,7 @@ class Agent {
   mutable Eigen::VectorXf act_in_;  // Act's normalised input
   int obs_size_, action_size_;
   Eigen::MatrixXf sa_, sa_next_, dq_, dx_, da_, smoothing_, a_next_, diff_, clone_obs_;
-  Eigen::VectorXf g_actor_, g_critic_, g_critic2_, y_, q_, q2_, q_pi_;
+  Eigen::VectorXf g_actor_, g_critic_, g_critic2_, y_, q_, q2_, q_pi_, q_demo_, bc_weight_;
 };
 
 }  // namespace agrl::learn

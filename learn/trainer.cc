@@ -285,6 +285,11 @@ void Trainer::UpdateRound(long long steps_collected) {
   double progress =
       static_cast<double>(env_steps_) / static_cast<double>(std::max<long long>(1, c_.total_steps));
   double beta = c_.per_beta_start + (1.0 - c_.per_beta_start) * std::min(1.0, progress);
+  if (c_.lr_end != 1.0) {  // a function of env_steps_ alone, so resume is exact
+    const float f = static_cast<float>(1.0 - (1.0 - c_.lr_end) * std::min(1.0, progress));
+    agent_.actor_opt.lr = f * c_.agent.actor_lr;
+    agent_.critic_opt.lr = agent_.critic2_opt.lr = f * c_.agent.critic_lr;
+  }
   for (long long u = 0; u < updates; ++u) {
     if (crm_replay_)
       crm_replay_->Sample(rng_, c_.batch_interaction, 0, beta, &batch_);

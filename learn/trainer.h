@@ -51,6 +51,9 @@ struct TrainConfig {
   /// n-step returns (1: the paper's one-step TD): R = sum_{k<n} gamma^k r,
   /// bootstrapped with gamma^n, for interaction and demonstration data.
   int n_step = 1;
+  /// The learning rates at the end of the run, as a fraction of their
+  /// start, reached linearly over total_steps (1: constant, the paper).
+  double lr_end = 1.0;
   uint64_t seed = 0;
   AgentConfig agent;
 };

@@ -359,6 +359,9 @@ TEST(Trainer, LearnsA1DReach) {
     EXPECT_NE(rows[i].losses.actor, 0.0f) << rows[i].env_steps;
   EXPECT_GE(last.success_rate, 0.9);
   EXPECT_LT(last.steps_to_finish_mean, 15);  // about 1.5 m at 0.2 per step: 7.5 steps on average
+  // lr_end 1: the learning rates stay where they started.
+  EXPECT_EQ(trainer.agent().actor_opt.lr, c.agent.actor_lr);
+  EXPECT_EQ(trainer.agent().critic_opt.lr, c.agent.critic_lr);
   EXPECT_GT(last.robustness_mean, 0.0);
 }
 
@@ -369,14 +372,16 @@ TEST(Trainer, ResumeIsBitExact) {
   fsa::Formula phi = Task("F red");
   fsa::Automaton a = fsa::Automaton::Build(phi);
   std::string dir = testing::TempDir();
-  for (bool prioritized : {false, true}) {
+  for (int k = 0; k < 3; ++k) {
+    const bool prioritized = k == 1;
     TrainConfig c = Preset("fast");
     c.total_steps = 3000;
     c.eval_every = 1000;
     c.warmup_steps = 300;
     c.prioritized = prioritized;
     c.n_step = 3;
-    SCOPED_TRACE(prioritized ? "prioritized" : "uniform");
+    if (k == 2) c.lr_end = 0.25;  // learning rates that decay with the env steps
+    SCOPED_TRACE(k == 2 ? "decaying learning rates" : prioritized ? "prioritized" : "uniform");
     test::ExpectResumeIsBitExact(
         phi, a, c, [] { return std::make_unique<Reach1D>(); }, 1400, dir + "/resume.h5");
   }
@@ -387,6 +392,25 @@ TEST(Trainer, ResumeIsBitExact) {
   TrainerSnapshot s;
   EXPECT_THROW(LoadTrainerSnapshot(dir + "/policy.h5", &s), CheckpointError);
   EXPECT_THROW(LoadTrainerSnapshot(dir + "/none.h5", &s), CheckpointError);
+}
+
+// lr_end: the learning rates fall linearly with the env steps, to the
+// fraction given at the last update.
+TEST(Trainer, LearningRatesDecayToLrEnd) {
+  fsa::Formula phi = Task("F red");
+  fsa::Automaton a = fsa::Automaton::Build(phi);
+  Reach1D env;
+  auto mdp = MakeProductMdp(env, a);
+  TrainConfig c = Preset("fast");
+  c.total_steps = 1500;
+  c.eval_every = 1500;
+  c.warmup_steps = 100;
+  c.lr_end = 0.25;
+  Trainer t(*mdp, phi, c, {});
+  t.Run({});
+  EXPECT_FLOAT_EQ(t.agent().actor_opt.lr, 0.25f * c.agent.actor_lr);
+  EXPECT_FLOAT_EQ(t.agent().critic_opt.lr, 0.25f * c.agent.critic_lr);
+  EXPECT_FLOAT_EQ(t.agent().critic2_opt.lr, 0.25f * c.agent.critic_lr);
 }
 
 // A NaN observation (a broken env) stops training with a message instead
@@ -446,6 +470,52 @@ TEST(Trainer, NaNInCloningStopsBeforeAnyCheckpoint) {
   m.formula = "F red";
   EXPECT_THROW(SaveCheckpoint(path, t.agent(), m), CheckpointError);
   EXPECT_FALSE(std::filesystem::exists(path));
+}
+
+// The Q-filter: with a frozen critic (lr 0) the cloning loss is taken over
+// exactly the demonstration columns whose own action the critic values above
+// the policy's, Q(s, a_demo) > Q(s, pi(s)); without it, over all of them.
+TEST(Agent, QFilterClonesOnlyWhereTheDemonstrationIsBetter) {
+  const int o = 6, act = 2, n = 16, demo = 8;
+  AgentConfig c;
+  c.critic_lr = 0;
+  c.critic_warmup = 0;
+  Batch batch;
+  batch.Resize(o, act, n);
+  batch.obs.setRandom();
+  batch.next_obs.setRandom();
+  batch.actions.setRandom();
+  batch.rewards.setRandom();
+  batch.discount.setConstant(0.99f);
+  batch.weights.setOnes();
+  Eigen::VectorXf td;
+  for (bool filter : {false, true}) {
+    c.q_filter = filter;
+    Agent a(o, act, c, 3);
+    const Eigen::MatrixXf pi = a.actor.Forward(batch.obs).rightCols(demo);
+    Eigen::MatrixXf sa(o + act, demo);
+    sa.topRows(o) = batch.obs.rightCols(demo);
+    sa.bottomRows(act) = batch.actions.rightCols(demo);
+    const Eigen::VectorXf q_demo = a.critic.Forward(sa).row(0).transpose();
+    sa.bottomRows(act) = pi;
+    const Eigen::VectorXf q_pi = a.critic.Forward(sa).row(0).transpose();
+    double sum = 0;
+    int kept = 0;
+    for (int k = 0; k < demo; ++k) {
+      if (filter && !(q_demo[k] > q_pi[k])) continue;
+      sum += (pi.col(k) - batch.actions.col(n - demo + k)).squaredNorm();
+      ++kept;
+    }
+    if (filter) {
+      ASSERT_GT(kept, 0);  // the batch tests both sides of the filter
+      ASSERT_LT(kept, demo);
+    }
+    Losses l = a.Update(batch, demo, &td);
+    ASSERT_TRUE(l.actor_step);
+    EXPECT_NEAR(l.bc, sum / kept, 1e-5) << "q_filter " << filter << ", " << kept << " kept";
+  }
+  // The filter leaves the batch's own mask alone.
+  EXPECT_EQ(batch.bc_mask, Eigen::VectorXf::Ones(n));
 }
 
 }  // namespace

@@ -125,6 +125,9 @@ std::vector<Def> MakeDefs() {
       [](C& c) { return &c.train.agent.actor_lr; });
   add("critic_lr", "Adam step size of the critic", Positive(),
       [](C& c) { return &c.train.agent.critic_lr; });
+  add("lr_end",
+      "learning rates at the end of the run, a fraction of their start (linear; 1: constant)",
+      Unit(), [](C& c) { return &c.train.lr_end; });
   add("gamma", "discount", Unit(true), [](C& c) { return &c.gamma; });
   add("tau", "soft target update rate", Unit(true), [](C& c) { return &c.train.agent.tau; });
   add("bc_lambda_start", "weight of the cloning term at the start of RL", Unit(),
@@ -137,6 +140,9 @@ std::vector<Def> MakeDefs() {
       [](C& c) { return &c.train.agent.critic_warmup; });
   add("normalize_q", "actor's Q term scaled by 1 / mean |Q| (TD3+BC)", Finite(),
       [](C& c) { return &c.train.agent.normalize_q; });
+  add("q_filter",
+      "clone a demonstration's action only where Q(s, a_demo) > Q(s, pi(s)) (Nair et al.)",
+      Finite(), [](C& c) { return &c.train.agent.q_filter; });
   add("action_l2", "L2 penalty on the actions in the actor loss", AtLeast(0),
       [](C& c) { return &c.train.agent.action_l2; });
   add("twin_critics", "TD3: two critics, the smaller target", Finite(),
