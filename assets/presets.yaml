@@ -55,7 +55,6 @@ fast:
     failure_penalty: 20
     absorbing: false
     progress_bonus: 0
-    potential: 0
     num_demos: 50
     few_demos_below: 50
     demo_speed: 0.5
@@ -193,7 +192,6 @@ paper:
     failure_penalty: 20
     absorbing: false
     progress_bonus: 0
-    potential: 0
     num_demos: 50
     demo_speed: 0.5
     demo_gain: 8

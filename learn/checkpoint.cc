@@ -347,7 +347,6 @@ void SaveCheckpoint(const std::string& path, const Agent& a, const CheckpointMet
       Num(g.id, "crm", t->crm ? 1 : 0);
       if (t->crm) {
         MatD(g.id, "atom_rho", t->atom_rho);
-        if (t->prev_atom_rho.cols() > 0) MatD(g.id, "prev_atom_rho", t->prev_atom_rho);
         Values(g.id, "letters", t->letters, H5T_STD_U64LE, H5T_NATIVE_UINT64);
         Values(g.id, "own_q", t->own_q, H5T_STD_I32LE, H5T_NATIVE_INT32);
         Values(g.id, "flags", t->flags, H5T_STD_U8LE, H5T_NATIVE_UINT8);
@@ -455,11 +454,6 @@ void LoadTrainerSnapshot(const std::string& path, TrainerSnapshot* t) {
     Fail(path, "'priorities' does not match the replay size");
   if (t->crm) {
     ReadMatD(path, g.id, "atom_rho", -1, n, &t->atom_rho);
-    if (H5Lexists(g.id, "prev_atom_rho", H5P_DEFAULT) > 0)
-      ReadMatD(path, g.id, "prev_atom_rho", static_cast<int>(t->atom_rho.rows()), n,
-               &t->prev_atom_rho);
-    else
-      t->prev_atom_rho.resize(t->atom_rho.rows(), 0);
     ReadValues(path, g.id, "letters", static_cast<size_t>(n), H5T_NATIVE_UINT64, &t->letters);
     ReadValues(path, g.id, "own_q", static_cast<size_t>(n), H5T_NATIVE_INT32, &t->own_q);
     ReadValues(path, g.id, "flags", static_cast<size_t>(n), H5T_NATIVE_UINT8, &t->flags);

@@ -40,7 +40,6 @@ struct TrainerSnapshot {
   /// rewards and discount are empty, and these hold the rest of each row.
   bool crm = false;
   Eigen::MatrixXd atom_rho;
-  Eigen::MatrixXd prev_atom_rho;  ///< with the potential-based reward only (else no columns)
   std::vector<uint64_t> letters;
   std::vector<int32_t> own_q;
   std::vector<uint8_t> flags;

@@ -99,15 +99,6 @@ struct ProductOptions {
   bool absorbing = false;
   /// Added when q moves to another non-trap state (0: the paper's reward).
   double progress_bonus = 0.0;
-  /// When > 0, the robustness part of the reward is potential-based (Ng et
-  /// al. 1999): potential * (gamma * rho(s', D_q') - rho(s, D_q)), with the
-  /// potential 0 after a terminal step, instead of the paper's rho(s', D_q).
-  /// Summed over an episode it telescopes to -potential * rho(s_0, D_q0),
-  /// so returns rank policies as the bonuses alone do: the negative
-  /// robustness of the automaton states after q no longer makes leaving q
-  /// look worse than waiting outside its region, while every step toward
-  /// D_q is still rewarded. 0: the paper's reward.
-  double potential = 0.0;
   double gamma = 0.99;
 };
 
@@ -124,8 +115,6 @@ struct StepLabel {
   uint64_t letter = 0;
   const double* atom_rho = nullptr;
   bool world_terminated = false;
-  /// The atom robustness of the state before (s): the potential-based reward reads it.
-  const double* prev_atom_rho = nullptr;
 };
 
 /// sum_{k >= 1} gamma^k * value: the tail of an absorbing state whose every
@@ -134,13 +123,10 @@ double AbsorbingTail(double value, double gamma);
 
 /// The product's reward for q -> next on a state whose atom robustness is
 /// `atom_rho` (AtomEvaluator layout): rho(s', D_q), plus the bonuses and
-/// absorbing tails of `options`; with options.potential, the potential-based
-/// form, which also reads `prev_atom_rho`, the robustness at s (otherwise
-/// unread, and may be null). `world_terminated`: the world ended the
+/// absorbing tails of `options`. `world_terminated`: the world ended the
 /// episode. The MDP and the demonstration buffer both use it.
 double ProductReward(const fsa::Automaton& automaton, const ProductOptions& options, int q,
-                     int next, const double* atom_rho, const double* prev_atom_rho,
-                     bool world_terminated);
+                     int next, const double* atom_rho, bool world_terminated);
 
 /// Whether the product's step q -> next ends the episode (qf, the trap, or
 /// the world's termination).
@@ -156,11 +142,9 @@ struct ProductOutcome {
 };
 inline ProductOutcome ProductTransition(const fsa::Automaton& automaton,
                                         const ProductOptions& options, int q, uint64_t letter,
-                                        const double* atom_rho, const double* prev_atom_rho,
-                                        bool world_terminated) {
+                                        const double* atom_rho, bool world_terminated) {
   const int next = automaton.Step(q, letter);
-  return {next,
-          ProductReward(automaton, options, q, next, atom_rho, prev_atom_rho, world_terminated),
+  return {next, ProductReward(automaton, options, q, next, atom_rho, world_terminated),
           ProductTerminal(automaton, next, world_terminated)};
 }
 
@@ -168,8 +152,6 @@ inline ProductOutcome ProductTransition(const fsa::Automaton& automaton,
 /// of D_q means leaving q, so when the non-final, non-trap states form no
 /// cycle a return holds at most one positive step per state of the longest
 /// path, then the success bonus; otherwise rho_max / (1 - gamma) + bonuses.
-/// Infinite with the potential-based reward (its return holds
-/// -potential * rho(s_0, D_q0)).
 double ProductValueBound(const fsa::Automaton& automaton, const ProductOptions& options);
 
 /// The product's bookkeeping over a caller's own states, given as feature
@@ -201,7 +183,7 @@ class ProductRun {
  private:
   ProductModel model_;
   fsa::AtomEvaluator atoms_;
-  std::vector<double> rho_, prev_rho_;  // one slot more than the atoms (AtomEvaluator's layout)
+  std::vector<double> rho_;  // one slot more than the atoms (AtomEvaluator's layout)
   uint64_t letter_ = 0;
   bool world_terminated_ = false;
   int q_ = 0;

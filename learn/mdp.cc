@@ -1,7 +1,6 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
-#include <limits>
 #include <stdexcept>
 
 #include "base/check.h"
@@ -41,7 +40,7 @@ class Tracker {
 class ProductMdp final : public Mdp {
  public:
   ProductMdp(Env& env, const fsa::Automaton& a, const ProductOptions& o)
-      : env_(env), a_(a), o_(o), tracker_(env, a), prev_rho_(a.atoms().size() + 1) {
+      : env_(env), a_(a), o_(o), tracker_(env, a) {
     for (const auto& s : a.states())
       if (!s.accepting && !s.trap) start_states_.push_back(s.id);
     model_.automaton = &a;
@@ -51,7 +50,7 @@ class ProductMdp final : public Mdp {
   }
   const ProductModel* product() const override { return &model_; }
   StepLabel label() const override {
-    return {tracker_.letter(), tracker_.rho().data(), world_terminated_, prev_rho_.data()};
+    return {tracker_.letter(), tracker_.rho().data(), world_terminated_};
   }
   int observation_size() const override { return env_.observation_size() + a_.num_states(); }
   int action_size() const override { return env_.action_size(); }
@@ -70,7 +69,6 @@ class ProductMdp final : public Mdp {
   }
 
   Transition Step(const double* action) override {
-    prev_rho_ = tracker_.rho();  // the same size: a copy, no allocation
     EnvStep s = env_.Step(action);
     uint64_t letter = tracker_.Read(env_);
     world_terminated_ = s.terminated;
@@ -79,8 +77,7 @@ class ProductMdp final : public Mdp {
     if (hold_ >= 0) {
       t.reward = a_.Reward(q_, tracker_.rho().data(), o_.rho_max);  // a skill: no terminal values
     } else {
-      t.reward =
-          ProductReward(a_, o_, q_, next, tracker_.rho().data(), prev_rho_.data(), s.terminated);
+      t.reward = ProductReward(a_, o_, q_, next, tracker_.rho().data(), s.terminated);
       q_ = next;
     }
     t.success = hold_ < 0 && q_ == a_.final_state();
@@ -102,7 +99,6 @@ class ProductMdp final : public Mdp {
   const fsa::Automaton& a_;
   ProductOptions o_;
   Tracker tracker_;
-  std::vector<double> prev_rho_;  // the atom robustness before the last step
   std::vector<int> start_states_;
   ProductModel model_;
   bool world_terminated_ = false;
@@ -197,9 +193,6 @@ bool ProductTerminal(const fsa::Automaton& a, int next, bool world_terminated) {
 }
 
 double ProductValueBound(const fsa::Automaton& a, const ProductOptions& o) {
-  // The potential-based reward's return holds -potential * rho(s_0, D_q0),
-  // which no bound on the robustness of `true` limits.
-  if (o.potential > 0) return std::numeric_limits<double>::infinity();
   const double step = o.rho_max + std::max(0.0, o.progress_bonus);
   const double tail =
       std::max(0.0, o.success_bonus) + (o.absorbing ? AbsorbingTail(o.rho_max, o.gamma) : 0.0);
@@ -234,16 +227,10 @@ double ProductValueBound(const fsa::Automaton& a, const ProductOptions& o) {
 }
 
 double ProductReward(const fsa::Automaton& a, const ProductOptions& o, int q, int next,
-                     const double* atom_rho, const double* prev_atom_rho, bool world_terminated) {
+                     const double* atom_rho, bool world_terminated) {
+  double r = a.Reward(q, atom_rho, o.rho_max);
   const bool success = next == a.final_state(),
              failure = next == a.trap_state() || (world_terminated && !success);
-  double r;
-  if (o.potential > 0) {
-    const double after = success || failure ? 0.0 : o.gamma * a.Reward(next, atom_rho, o.rho_max);
-    r = o.potential * (after - a.Reward(q, prev_atom_rho, o.rho_max));
-  } else {
-    r = a.Reward(q, atom_rho, o.rho_max);
-  }
   if (next != q && next != a.trap_state()) r += o.progress_bonus;
   if (success) r += o.success_bonus + (o.absorbing ? AbsorbingTail(o.rho_max, o.gamma) : 0.0);
   if (failure) r += -o.failure_penalty + (o.absorbing ? AbsorbingTail(-o.rho_max, o.gamma) : 0.0);
@@ -268,7 +255,7 @@ double ShapedReward(unsigned b, const std::vector<double>& dist, bool ordered, d
 
 ProductRun::ProductRun(const fsa::Automaton& a, const std::vector<std::string>& feature_names,
                        const ProductOptions& o)
-    : atoms_(a.atoms(), feature_names), rho_(a.atoms().size() + 1), prev_rho_(rho_.size()) {
+    : atoms_(a.atoms(), feature_names), rho_(a.atoms().size() + 1) {
   model_.automaton = &a;
   model_.options = o;
   for (const auto& s : a.states())
@@ -283,11 +270,10 @@ int ProductRun::Reset(const double* features) {
 }
 
 Transition ProductRun::Step(const double* features, bool world_terminated) {
-  prev_rho_ = rho_;
   atoms_.Evaluate(features, rho_.data(), &letter_);
   world_terminated_ = world_terminated;
   const ProductOutcome o = ProductTransition(*model_.automaton, model_.options, q_, letter_,
-                                             rho_.data(), prev_rho_.data(), world_terminated);
+                                             rho_.data(), world_terminated);
   q_ = o.next;
   Transition t;
   t.reward = o.reward;
@@ -298,9 +284,8 @@ Transition ProductRun::Step(const double* features, bool world_terminated) {
 
 void ProductRun::Counterfactual(int* next, double* reward, uint8_t* terminal) const {
   for (size_t k = 0; k < model_.active.size(); ++k) {
-    const ProductOutcome o =
-        ProductTransition(*model_.automaton, model_.options, model_.active[k], letter_, rho_.data(),
-                          prev_rho_.data(), world_terminated_);
+    const ProductOutcome o = ProductTransition(*model_.automaton, model_.options, model_.active[k],
+                                               letter_, rho_.data(), world_terminated_);
     next[k] = o.next;
     reward[k] = o.reward;
     terminal[k] = o.terminal ? 1 : 0;

@@ -136,7 +136,6 @@ CounterfactualBuffer::CounterfactualBuffer(int capacity, const ProductModel& m, 
       next_obs(m.env_obs_size, capacity),
       actions(a, capacity),
       atom_rho(static_cast<int>(m.automaton->atoms().size()) + 1, capacity),
-      prev_atom_rho(atom_rho.rows(), m.options.potential > 0 ? capacity : 0),
       letters(static_cast<size_t>(capacity)),
       own_q(static_cast<size_t>(capacity)),
       flags(static_cast<size_t>(capacity)),
@@ -146,10 +145,10 @@ CounterfactualBuffer::CounterfactualBuffer(int capacity, const ProductModel& m, 
   AGRL_CHECK(!m.active.empty(), "counterfactual experience: the automaton has no active state");
 }
 
-size_t CounterfactualBuffer::BytesPerRow(int o, int a, int atoms, bool potential) {
+size_t CounterfactualBuffer::BytesPerRow(int o, int a, int atoms) {
   return sizeof(float) * static_cast<size_t>(2 * o + a) +
-         sizeof(double) * static_cast<size_t>(atoms + 1) * (potential ? 2 : 1) + sizeof(uint64_t) +
-         sizeof(int32_t) + sizeof(uint8_t);
+         sizeof(double) * static_cast<size_t>(atoms + 1) + sizeof(uint64_t) + sizeof(int32_t) +
+         sizeof(uint8_t);
 }
 
 void CounterfactualBuffer::Add(const float* o, const float* a, const float* o2, const StepLabel& l,
@@ -159,11 +158,6 @@ void CounterfactualBuffer::Add(const float* o, const float* a, const float* o2, 
   next_obs.col(i) = Eigen::Map<const Eigen::VectorXf>(o2, obs.rows());
   actions.col(i) = Eigen::Map<const Eigen::VectorXf>(a, actions.rows());
   atom_rho.col(i) = Eigen::Map<const Eigen::VectorXd>(l.atom_rho, atom_rho.rows());
-  if (prev_atom_rho.cols() > 0) {
-    AGRL_CHECK(l.prev_atom_rho != nullptr,
-               "counterfactual experience: the potential-based reward needs the robustness at s");
-    prev_atom_rho.col(i) = Eigen::Map<const Eigen::VectorXd>(l.prev_atom_rho, atom_rho.rows());
-  }
   letters[static_cast<size_t>(i)] = l.letter;
   own_q[static_cast<size_t>(i)] = q;
   flags[static_cast<size_t>(i)] =
@@ -178,9 +172,8 @@ void CounterfactualBuffer::Transition(int row, int q, float* reward, float* disc
   for (int k = 0; k < n_step_; ++k) {
     const size_t jj = static_cast<size_t>(j);
     const bool world = (flags[jj] & 1) != 0;
-    const double* before = prev_atom_rho.cols() > 0 ? prev_atom_rho.col(j).data() : nullptr;
-    const ProductOutcome o = ProductTransition(a, model_.options, cur, letters[jj],
-                                               atom_rho.col(j).data(), before, world);
+    const ProductOutcome o =
+        ProductTransition(a, model_.options, cur, letters[jj], atom_rho.col(j).data(), world);
     ret += g * o.reward;
     g *= gamma_;
     cur = o.next;
@@ -215,7 +208,6 @@ void CounterfactualBuffer::Sample(std::mt19937_64& rng, int n, int offset, doubl
     __builtin_prefetch(next_obs.col(i).data());
     __builtin_prefetch(actions.col(i).data());
     __builtin_prefetch(atom_rho.col(i).data());
-    if (prev_atom_rho.cols() > 0) __builtin_prefetch(prev_atom_rho.col(i).data());
     __builtin_prefetch(&letters[static_cast<size_t>(i)]);
     __builtin_prefetch(&flags[static_cast<size_t>(i)]);
   }

@@ -112,13 +112,10 @@ class CounterfactualBuffer : public RingSlots {
   void Transition(int row, int q, float* reward, float* discount, int* next_q,
                   int* bootstrap_row) const;
   /// Bytes stored per row.
-  static size_t BytesPerRow(int env_obs_size, int action_size, int num_atoms,
-                            bool potential = false);
+  static size_t BytesPerRow(int env_obs_size, int action_size, int num_atoms);
   // The stored data, for checkpoints.
   Eigen::MatrixXf obs, next_obs, actions;
   Eigen::MatrixXd atom_rho;  ///< (atoms + 1) x capacity
-  /// The same at s, for the potential-based reward; no columns without it.
-  Eigen::MatrixXd prev_atom_rho;
   std::vector<uint64_t> letters;
   std::vector<int32_t> own_q;
   std::vector<uint8_t> flags;  ///< bit 0: the world terminated; bit 1: the episode's last row

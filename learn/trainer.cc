@@ -140,7 +140,7 @@ Trainer::Trainer(Mdp& mdp, fsa::Formula phi, const TrainConfig& c,
                  "counterfactual experience: a demonstration transition has no atom robustness");
       const bool end = d.terminal || i + 1 == demos.size() || demos[i + 1].obs != d.next_obs;
       crm_demos_->Add(d.obs.data(), d.action.data(), d.next_obs.data(),
-                      {d.letter, d.atom_rho.data(), false, d.prev_atom_rho.data()}, d.q, end);
+                      {d.letter, d.atom_rho.data(), false}, d.q, end);
     }
     demos.clear();
   }
@@ -354,13 +354,11 @@ std::vector<DemoTransition> QAppendedDemo(const fsa::Automaton& a, const Product
     tr.next_obs = state(t + 1);
     for (int j = 0; j < actions.cols(); ++j)
       tr.action.push_back(static_cast<float>(std::clamp(actions(t, j) / limit, -1.0, 1.0)));
-    tr.reward =
-        static_cast<float>(ProductReward(a, o, qt, qn, rhos[static_cast<size_t>(t + 1)].data(),
-                                         rhos[static_cast<size_t>(t)].data(), false));
+    tr.reward = static_cast<float>(
+        ProductReward(a, o, qt, qn, rhos[static_cast<size_t>(t + 1)].data(), false));
     tr.terminal = qn == a.final_state() || qn == a.trap_state();
     tr.letter = letters[static_cast<size_t>(t + 1)];
     tr.atom_rho = rhos[static_cast<size_t>(t + 1)];
-    tr.prev_atom_rho = rhos[static_cast<size_t>(t)];
     tr.q = qt;
     out.push_back(std::move(tr));
     if (out.back().terminal) break;
@@ -390,7 +388,6 @@ TrainerSnapshot Trainer::Snapshot(bool with_replay) const {
     s.next_obs = b.next_obs.leftCols(n);
     s.actions = b.actions.leftCols(n);
     s.atom_rho = b.atom_rho.leftCols(n);
-    s.prev_atom_rho = b.prev_atom_rho.leftCols(b.prev_atom_rho.cols() > 0 ? n : 0);
     s.letters.assign(b.letters.begin(), b.letters.begin() + n);
     s.own_q.assign(b.own_q.begin(), b.own_q.begin() + n);
     s.flags.assign(b.flags.begin(), b.flags.begin() + n);
@@ -429,14 +426,12 @@ void Trainer::Restore(const TrainerSnapshot& s) {
     AGRL_CHECK(
         n <= b.capacity() && s.obs.rows() == b.obs.rows() && s.actions.rows() == b.actions.rows() &&
             s.atom_rho.rows() == b.atom_rho.rows() && s.letters.size() == static_cast<size_t>(n) &&
-            s.own_q.size() == static_cast<size_t>(n) && s.flags.size() == static_cast<size_t>(n) &&
-            s.prev_atom_rho.cols() == (b.prev_atom_rho.cols() > 0 ? n : 0),
-        "the snapshot's replay does not fit this trainer (or was made with another reward)");
+            s.own_q.size() == static_cast<size_t>(n) && s.flags.size() == static_cast<size_t>(n),
+        "the snapshot's replay does not fit this trainer");
     b.obs.leftCols(n) = s.obs;
     b.next_obs.leftCols(n) = s.next_obs;
     b.actions.leftCols(n) = s.actions;
     b.atom_rho.leftCols(n) = s.atom_rho;
-    if (b.prev_atom_rho.cols() > 0) b.prev_atom_rho.leftCols(n) = s.prev_atom_rho;
     std::copy(s.letters.begin(), s.letters.end(), b.letters.begin());
     std::copy(s.own_q.begin(), s.own_q.end(), b.own_q.begin());
     std::copy(s.flags.begin(), s.flags.end(), b.flags.begin());

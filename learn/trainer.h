@@ -75,10 +75,9 @@ struct DemoTransition {
   float reward = 0;
   bool terminal = false;
   // What counterfactual experience needs: the letter and atom robustness
-  // of the next state (and of this one, for the potential-based reward),
-  // and the automaton state the step was taken in.
+  // of the next state, and the automaton state the step was taken in.
   uint64_t letter = 0;
-  std::vector<double> atom_rho, prev_atom_rho;
+  std::vector<double> atom_rho;
   int q = 0;
 };
 

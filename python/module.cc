@@ -278,8 +278,6 @@ agrl::learn::ProductOptions ProductOptionsOf(const py::dict& product) {
       o.failure_penalty = py::cast<double>(item.second);
     else if (k == "progress_bonus")
       o.progress_bonus = py::cast<double>(item.second);
-    else if (k == "potential")
-      o.potential = py::cast<double>(item.second);
     else if (k == "gamma")
       o.gamma = py::cast<double>(item.second);
     else if (k == "absorbing")
@@ -287,7 +285,7 @@ agrl::learn::ProductOptions ProductOptionsOf(const py::dict& product) {
     else
       throw py::type_error("unknown product option '" + k +
                            "' (expected rho_max, success_bonus, failure_penalty, progress_bonus, "
-                           "potential, gamma or absorbing)");
+                           "gamma or absorbing)");
   }
   return o;
 }

@@ -61,102 +61,96 @@ void Fill(CounterfactualBuffer* b, const Trace& t, bool world_end) {
   for (int i = 0; i < steps; ++i) {
     const float s = static_cast<float>(t.xs[i]), s2 = static_cast<float>(t.xs[i + 1]), a = 0.5f;
     const bool last = i + 1 == steps;
-    b->Add(&s, &a, &s2, {t.letters[i + 1], t.rho[i + 1].data(), last && world_end, t.rho[i].data()},
-           0, last);
+    b->Add(&s, &a, &s2, {t.letters[i + 1], t.rho[i + 1].data(), last && world_end}, 0, last);
   }
 }
 
 // Every stored step, taken in every non-final, non-trap q, is the product's
-// transition: q' = delta(q, L(s')), r = ProductReward(q, q', rho(s'),
-// rho(s)), the discount gamma or 0 at qf, the trap or the world's
-// termination; with the paper's reward and the potential-based one. n-step
+// transition: q' = delta(q, L(s')), r = ProductReward(q, q', rho(s')), the
+// discount gamma or 0 at qf, the trap or the world's termination. n-step
 // returns are the one-step transitions chained along the episode.
 TEST(Counterfactual, EveryStatesTransitionIsTheProducts) {
   // Three states (q0, q1, qf); then four with a trap.
-  for (const char* text : {"F (red & F green)", "!green U (red & F green)"})
-    for (double potential : {0.0, 3.0}) {
-      SCOPED_TRACE(std::string(text) + ", potential " + std::to_string(potential));
-      fsa::Automaton a = fsa::Automaton::Build(Task(text));
-      const float gamma = 0.9f;
-      ProductOptions o;
-      o.progress_bonus = 0.5;  // every term of the reward in play
-      o.potential = potential;
-      o.gamma = gamma;
-      const ProductModel m = Model(a, o);
-      // Through red, green, back; the world ends the episode at its last step.
-      const Trace t = Read(a, {0, 0.5, 1, 1.5, 2, 2.5, 2.0, 3.0});
-      const int steps = static_cast<int>(t.xs.size()) - 1;
-      CounterfactualBuffer one(32, m, 1, 1, gamma, false), three(32, m, 1, 3, gamma, false);
-      Fill(&one, t, true);
-      Fill(&three, t, true);
-      ASSERT_EQ(one.size(), steps);
-      int transitions = 0;
-      for (int i = 0; i < steps; ++i)
-        for (int q : m.active) {
-          const bool world = i + 1 == steps;
-          const int next = a.Step(q, t.letters[i + 1]);
-          const double r =
-              ProductReward(a, o, q, next, t.rho[i + 1].data(), t.rho[i].data(), world);
-          float got_r = 0, got_d = 0;
-          int got_q = -1, row = -1;
-          one.Transition(i, q, &got_r, &got_d, &got_q, &row);
-          EXPECT_EQ(got_q, next) << i << " q" << q;
-          EXPECT_EQ(row, i);
-          EXPECT_FLOAT_EQ(got_r, static_cast<float>(r)) << i << " q" << q;
-          EXPECT_EQ(got_d, ProductTerminal(a, next, world) ? 0.0f : gamma) << i << " q" << q;
-          // Three steps: the chain of one-step transitions.
-          double ret = 0, g = 1;
-          int cur = q, j = i;
-          for (int k = 0; k < 3; ++k) {
-            float rk, dk;
-            int qk, rowk;
-            one.Transition(j, cur, &rk, &dk, &qk, &rowk);
-            ret += g * rk;
-            g *= gamma;
-            cur = qk;
-            if (dk == 0) {
-              g = 0;
-              break;
-            }
-            if (k == 2 || j + 1 == steps) break;  // the bootstrap row is the last one read
-            ++j;
+  for (const char* text : {"F (red & F green)", "!green U (red & F green)"}) {
+    SCOPED_TRACE(text);
+    fsa::Automaton a = fsa::Automaton::Build(Task(text));
+    ProductOptions o;
+    o.progress_bonus = 0.5;  // every term of the reward in play
+    const ProductModel m = Model(a, o);
+    const float gamma = 0.9f;
+    // Through red, green, back; the world ends the episode at its last step.
+    const Trace t = Read(a, {0, 0.5, 1, 1.5, 2, 2.5, 2.0, 3.0});
+    const int steps = static_cast<int>(t.xs.size()) - 1;
+    CounterfactualBuffer one(32, m, 1, 1, gamma, false), three(32, m, 1, 3, gamma, false);
+    Fill(&one, t, true);
+    Fill(&three, t, true);
+    ASSERT_EQ(one.size(), steps);
+    int transitions = 0;
+    for (int i = 0; i < steps; ++i)
+      for (int q : m.active) {
+        const bool world = i + 1 == steps;
+        const int next = a.Step(q, t.letters[i + 1]);
+        const double r = ProductReward(a, o, q, next, t.rho[i + 1].data(), world);
+        float got_r = 0, got_d = 0;
+        int got_q = -1, row = -1;
+        one.Transition(i, q, &got_r, &got_d, &got_q, &row);
+        EXPECT_EQ(got_q, next) << i << " q" << q;
+        EXPECT_EQ(row, i);
+        EXPECT_FLOAT_EQ(got_r, static_cast<float>(r)) << i << " q" << q;
+        EXPECT_EQ(got_d, ProductTerminal(a, next, world) ? 0.0f : gamma) << i << " q" << q;
+        // Three steps: the chain of one-step transitions.
+        double ret = 0, g = 1;
+        int cur = q, j = i;
+        for (int k = 0; k < 3; ++k) {
+          float rk, dk;
+          int qk, rowk;
+          one.Transition(j, cur, &rk, &dk, &qk, &rowk);
+          ret += g * rk;
+          g *= gamma;
+          cur = qk;
+          if (dk == 0) {
+            g = 0;
+            break;
           }
-          three.Transition(i, q, &got_r, &got_d, &got_q, &row);
-          EXPECT_NEAR(got_r, ret, 1e-5) << i << " q" << q;
-          EXPECT_NEAR(got_d, g, 1e-6) << i << " q" << q;
-          EXPECT_EQ(got_q, cur);
-          EXPECT_EQ(row, j);
-          ++transitions;
+          if (k == 2 || j + 1 == steps) break;  // the bootstrap row is the last one read
+          ++j;
         }
-      EXPECT_EQ(transitions, steps * static_cast<int>(m.active.size()));
-      // Sampling writes these transitions: s ++ onehot(q), s' ++ onehot(q').
-      Batch b;
-      const int nq = a.num_states();
-      b.Resize(1 + nq, 1, 64);
-      std::mt19937_64 rng(5);
-      three.Sample(rng, 64, 0, 0.0, &b);
-      std::set<int> seen_q;
-      for (int c = 0; c < 64; ++c) {
-        const int i = b.indices[c];
-        int q = -1, q2 = -1;
-        for (int k = 0; k < nq; ++k) {
-          if (b.obs(1 + k, c) == 1.0f) q = k;
-          if (b.next_obs(1 + k, c) == 1.0f) q2 = k;
-        }
-        ASSERT_GE(q, 0);
-        seen_q.insert(q);
-        EXPECT_EQ(b.obs(0, c), static_cast<float>(t.xs[i]));
-        float r, d;
-        int next, row;
-        three.Transition(i, q, &r, &d, &next, &row);
-        EXPECT_EQ(q2, next);
-        EXPECT_EQ(b.rewards[c], r);
-        EXPECT_EQ(b.discount[c], d);
-        EXPECT_EQ(b.next_obs(0, c), static_cast<float>(t.xs[row + 1]));
-        EXPECT_EQ(b.bc_mask[c], q == 0 ? 1.0f : 0.0f);  // the rows were taken in q0
+        three.Transition(i, q, &got_r, &got_d, &got_q, &row);
+        EXPECT_NEAR(got_r, ret, 1e-5) << i << " q" << q;
+        EXPECT_NEAR(got_d, g, 1e-6) << i << " q" << q;
+        EXPECT_EQ(got_q, cur);
+        EXPECT_EQ(row, j);
+        ++transitions;
       }
-      EXPECT_EQ(seen_q.size(), m.active.size());  // every active state is drawn
+    EXPECT_EQ(transitions, steps * static_cast<int>(m.active.size()));
+    // Sampling writes these transitions: s ++ onehot(q), s' ++ onehot(q').
+    Batch b;
+    const int nq = a.num_states();
+    b.Resize(1 + nq, 1, 64);
+    std::mt19937_64 rng(5);
+    three.Sample(rng, 64, 0, 0.0, &b);
+    std::set<int> seen_q;
+    for (int c = 0; c < 64; ++c) {
+      const int i = b.indices[c];
+      int q = -1, q2 = -1;
+      for (int k = 0; k < nq; ++k) {
+        if (b.obs(1 + k, c) == 1.0f) q = k;
+        if (b.next_obs(1 + k, c) == 1.0f) q2 = k;
+      }
+      ASSERT_GE(q, 0);
+      seen_q.insert(q);
+      EXPECT_EQ(b.obs(0, c), static_cast<float>(t.xs[i]));
+      float r, d;
+      int next, row;
+      three.Transition(i, q, &r, &d, &next, &row);
+      EXPECT_EQ(q2, next);
+      EXPECT_EQ(b.rewards[c], r);
+      EXPECT_EQ(b.discount[c], d);
+      EXPECT_EQ(b.next_obs(0, c), static_cast<float>(t.xs[row + 1]));
+      EXPECT_EQ(b.bc_mask[c], q == 0 ? 1.0f : 0.0f);  // the rows were taken in q0
     }
+    EXPECT_EQ(seen_q.size(), m.active.size());  // every active state is drawn
+  }
 }
 
 // A row holds the step, not the automaton: its bytes do not depend on the
@@ -171,19 +165,14 @@ TEST(Counterfactual, MemoryPerStepDoesNotGrowWithTheAutomaton) {
   // s, s', a as float; 3 atom robustness values (2 atoms and true); the
   // letter, the row's own q, the flags.
   EXPECT_EQ(row, 3 * sizeof(float) + 3 * sizeof(double) + 8 + 4 + 1);
-  // The potential-based reward also keeps the robustness at s.
-  EXPECT_EQ(CounterfactualBuffer::BytesPerRow(1, 1, 2, true), row + 3 * sizeof(double));
-  for (bool potential : {false, true})
-    for (const fsa::Automaton* a : {&small, &large}) {
-      o.potential = potential ? 1.0 : 0.0;
-      CounterfactualBuffer b(1000, Model(*a, o), 1, 1, 0.99f, false);
-      const size_t bytes =
-          sizeof(float) * static_cast<size_t>(b.obs.size() + b.next_obs.size() + b.actions.size()) +
-          sizeof(double) * static_cast<size_t>(b.atom_rho.size() + b.prev_atom_rho.size()) +
-          b.letters.size() * 8 + b.own_q.size() * 4 + b.flags.size();
-      EXPECT_EQ(bytes, 1000 * CounterfactualBuffer::BytesPerRow(1, 1, 2, potential))
-          << a->num_states() << " states";
-    }
+  for (const fsa::Automaton* a : {&small, &large}) {
+    CounterfactualBuffer b(1000, Model(*a, o), 1, 1, 0.99f, false);
+    const size_t bytes =
+        sizeof(float) * static_cast<size_t>(b.obs.size() + b.next_obs.size() + b.actions.size()) +
+        sizeof(double) * static_cast<size_t>(b.atom_rho.size()) + b.letters.size() * 8 +
+        b.own_q.size() * 4 + b.flags.size();
+    EXPECT_EQ(bytes, 1000 * row) << a->num_states() << " states";
+  }
   // The trainer: one row per env step.
   fsa::Formula phi = Task("F (red & F green)");
   fsa::Automaton a = fsa::Automaton::Build(phi);
@@ -210,9 +199,8 @@ TEST(Counterfactual, ResumeIsBitExact) {
   fsa::Formula phi = Task("F (red & F green)");
   fsa::Automaton a = fsa::Automaton::Build(phi);
   const std::string dir = testing::TempDir();
-  for (int k = 0; k < 3; ++k) {
-    const bool prioritized = k == 1;
-    SCOPED_TRACE(k == 2 ? "potential-based reward" : prioritized ? "prioritized" : "uniform");
+  for (bool prioritized : {false, true}) {
+    SCOPED_TRACE(prioritized ? "prioritized" : "uniform");
     TrainConfig c = Preset("fast");
     c.total_steps = 3000;
     c.eval_every = 1000;
@@ -223,10 +211,8 @@ TEST(Counterfactual, ResumeIsBitExact) {
     c.normalize_obs = true;
     c.noise_theta = 0.2;
     c.agent.critic_warmup = 0;
-    ProductOptions o;
-    if (k == 2) o.potential = 5;  // the rows also hold the robustness at s
     test::ExpectResumeIsBitExact(
-        phi, a, c, [] { return std::make_unique<Reach1DTwo>(); }, 1400, dir + "/crm.h5", o);
+        phi, a, c, [] { return std::make_unique<Reach1DTwo>(); }, 1400, dir + "/crm.h5");
   }
   std::filesystem::remove(dir + "/crm.h5");
 }

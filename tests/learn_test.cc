@@ -5,7 +5,6 @@
 
 #include <cmath>
 #include <filesystem>
-#include <limits>
 #include <map>
 
 #include "fsa/parse.h"
@@ -214,48 +213,6 @@ TEST(ProductMdp, TerminalValues) {
   EXPECT_NEAR(AbsorbingTail(1.0, 0.99), 99.0, 1e-9);
   // The bound the critic's targets are clipped to holds for every step.
   EXPECT_GE(mdp->value_max(), 100.0 - 1e-9);
-}
-
-// The potential-based reward: each step is potential * (gamma rho(s', D_q')
-// - rho(s, D_q)) plus the bonuses, with the potential 0 after the terminal
-// step, so the discounted return telescopes to -potential * rho(s_0, D_q0)
-// plus the discounted bonuses.
-TEST(ProductMdp, PotentialBasedRewardTelescopes) {
-  fsa::Automaton a = fsa::Automaton::Build(Task("F (red & F green)"));
-  LineEnv env;
-  ProductOptions o;
-  o.potential = 2;
-  o.gamma = 0.9;
-  o.progress_bonus = 1;
-  o.success_bonus = 20;
-  auto mdp = MakeProductMdp(env, a, o);
-  mdp->Reset(0, false);
-  double step = 0.5;
-  // x: 0 -> 0.5 -> 1 (red: q1) -> 1.5 -> 2 (green: qf); rho(s, D_q) = 0.1 - distance.
-  const double want[] = {2 * (0.9 * -0.4 + 0.9), 2 * (0.9 * -0.9 + 0.4) + 1, 2 * (0.9 * -0.4 + 0.9),
-                         2 * (0 + 0.4) + 1 + 20};
-  double ret = 0, g = 1;
-  for (double w : want) {
-    Transition t = mdp->Step(&step);
-    EXPECT_NEAR(t.reward, w, 1e-12);
-    ret += g * t.reward;
-    g *= 0.9;
-  }
-  EXPECT_TRUE(mdp->q() == a.final_state());
-  EXPECT_NEAR(ret, -2 * (0.1 - 1) + 0.9 * 1 + 0.9 * 0.9 * 0.9 * 21, 1e-12);
-  // Its return has no bound the critic's targets could be clipped to.
-  EXPECT_EQ(mdp->value_max(), std::numeric_limits<double>::infinity());
-  // The demonstration buffer's transitions carry the same rewards.
-  Eigen::MatrixXd obs(5, 1), act(4, 1), feat(5, 2);
-  for (int t = 0; t < 5; ++t) {
-    obs(t, 0) = 0.5 * t;
-    feat(t, 0) = std::fabs(0.5 * t - 1);
-    feat(t, 1) = std::fabs(0.5 * t - 2);
-    if (t < 4) act(t, 0) = 0.5;
-  }
-  const auto demo = QAppendedDemo(a, o, {"dist_red", "dist_green"}, obs, act, feat, 1.0);
-  ASSERT_EQ(demo.size(), 4u);
-  for (size_t t = 0; t < 4; ++t) EXPECT_NEAR(demo[t].reward, want[t], 1e-6) << t;
 }
 
 // Q-appended demonstrations: q_t from the automaton run over the features,

@@ -164,10 +164,6 @@ std::vector<Def> MakeDefs() {
       [](C& c) { return &c.product.absorbing; });
   add("progress_bonus", "added when q moves to another non-trap state", Finite(),
       [](C& c) { return &c.product.progress_bonus; });
-  add("potential",
-      "> 0: potential-based robustness reward, potential * (gamma rho(s', D_q') - rho(s, D_q)); 0: "
-      "the paper's rho(s', D_q)",
-      AtLeast(0), [](C& c) { return &c.product.potential; });
   // The generated demonstrations.
   add("num_demos", "demonstrations generated for the run", AtLeast(1),
       [](C& c) { return &c.num_demos; });

@@ -9,8 +9,8 @@ import numpy as np
 from . import _agrl
 from .spaces import Box
 
-_PRODUCT_OPTIONS = ("rho_max", "success_bonus", "failure_penalty", "progress_bonus", "potential",
-                    "gamma", "absorbing")
+_PRODUCT_OPTIONS = ("rho_max", "success_bonus", "failure_penalty", "progress_bonus", "gamma",
+                    "absorbing")
 
 
 def task_path(task):
@@ -175,7 +175,7 @@ def make(task, reward="fsa", render_mode=None, **kwargs):
     render_mode: None or "rgb_array".
     Keywords: env ("arm" or "point": the task file's by default), horizon,
     width, height, camera (render), and the product's options rho_max,
-    success_bonus, failure_penalty, progress_bonus, potential, gamma, absorbing.
+    success_bonus, failure_penalty, progress_bonus, gamma, absorbing.
     """
     return Env(task, reward=reward, render_mode=render_mode, **kwargs)
 

@@ -36,11 +36,9 @@ EnvStep Reach1D::Step(const double* a) {
 
 void ExpectResumeIsBitExact(const fsa::Formula& phi, const fsa::Automaton& a, const TrainConfig& c,
                             const std::function<std::unique_ptr<Env>()>& make_env,
-                            long long stop_at, const std::string& path,
-                            const ProductOptions& product) {
+                            long long stop_at, const std::string& path) {
   std::unique_ptr<Env> e1 = make_env(), e2 = make_env(), e3 = make_env();
-  auto m1 = MakeProductMdp(*e1, a, product), m2 = MakeProductMdp(*e2, a, product),
-       m3 = MakeProductMdp(*e3, a, product);
+  auto m1 = MakeProductMdp(*e1, a), m2 = MakeProductMdp(*e2, a), m3 = MakeProductMdp(*e3, a);
   Trainer straight(*m1, phi, c, {});
   std::vector<double> rho1, rho2;
   straight.Run([&](const ProgressRow& r) { rho1.push_back(r.eval.robustness_mean); });

@@ -44,8 +44,7 @@ class Reach1D : public Env {
 /// for bit alike (counters, networks, evaluations, the normaliser).
 void ExpectResumeIsBitExact(const fsa::Formula& phi, const fsa::Automaton& a, const TrainConfig& c,
                             const std::function<std::unique_ptr<Env>()>& make_env,
-                            long long stop_at, const std::string& path,
-                            const ProductOptions& product = {});
+                            long long stop_at, const std::string& path);
 
 /// Reach1D with a second region: green at x = -1 (dist_green = |x + 1|).
 class Reach1DTwo : public Reach1D {
