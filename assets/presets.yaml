@@ -118,11 +118,23 @@ fast:
   # 60-70 %. Its failures hover 1-2 cm outside a disk, above the table:
   # with a table penalty of 5 instead of 20 the first 100 % comes at 325k.
   # Task 2 (bonus 2, penalty 20): 90-100 % from 500k.
+  # With these, 600k steps gave 90 %, 64 % and 80 % (task 1, seeds 0-2; 50
+  # trials). The failures stall 2-3 cm above the table, 3-7 cm beside the
+  # first disk, with the shoulder and elbow still: target smoothing of 0.2
+  # makes the twin critics' minimum wary of any move near the table. Task 1,
+  # final policies over 50 trials: target_noise 0.1 gives 90 % (seed 1) and
+  # 72 % (seed 2); 0.05 82 % (seed 1); one critic instead of two 34 % (seed
+  # 2); prioritized replay 76 % (seed 1); lr_end 0.1 76 % (seed 1); 128-row
+  # batches 90 % (seed 2, 10.5 minutes); a progress bonus of 10 with the table at
+  # 20, 82 % (seed 2). Two updates per env step with target_noise 0.1: 98 %
+  # (seed 2), in 8 minutes on one core.
   arm_no_demos:
-    total_steps: 600000   # 5-6 minutes on one core
+    total_steps: 600000
     warmup_steps: 10000
     eval_every: 25000
     failure_penalty: 5
+    target_noise: 0.1
+    updates_per_step: 2
   # Few demonstrations (a person's ten, from agrl teleop): with the arm's
   # settings above, made for 200 generated ones, 10 key-log demonstrations
   # of task 1 (examples/teleop/task1_arm.keys, 103-185 steps each) give 0 %
