@@ -213,3 +213,33 @@ paper:
   arm:
     demo_speed: 0.9
     demo_min_speed: 0.3
+  # The arm with demonstrations, the paper's algorithm kept (one critic,
+  # prioritized replay, the demonstration buffer, cloning first, then a
+  # cloning weight from 0.8 to 0.1): with the values above every method
+  # ends at 0 % in 1M steps. Task 1, seed 0, success of the 10-trial
+  # evaluations: one update per env step, a Q-normalised actor loss, 200
+  # demonstrations, 10k cloning and critic warm-up steps, 5-step returns,
+  # exploration 0.1 and the weight's decay over 300k updates: 100 % after
+  # cloning, then 50-90 %, 50 % over 50 trials at 300k; with Nair et al.'s
+  # Q-filter on the cloning term 30 %. With the exploration and reward of
+  # the runs without demonstrations as well (counterfactual experience, OU
+  # noise of 0.3, normalised observations, 3-step returns, a bonus of 2 per
+  # automaton step, a table penalty of 5): 80-100 %, 86 % over 50 trials
+  # at 300k; these values. At 1M steps: task 1, 92 % over 50 trials in
+  # 27.8 steps; task 2 falls from 90 % after cloning to 20-60 % (0.5-0.6
+  # at 800k): not yet the 90 % the fast preset reaches.
+  arm_demos:
+    updates_per_cycle: 0
+    updates_per_step: 1
+    normalize_q: true
+    num_demos: 200
+    bc_updates: 10000
+    critic_warmup: 10000
+    bc_decay_updates: 300000
+    crm: true
+    noise_theta: 0.15
+    exploration_noise: 0.3
+    normalize_obs: true
+    n_step: 3
+    progress_bonus: 2
+    failure_penalty: 5
