@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 
@@ -295,18 +296,25 @@ TEST(ShapedReward, ThePapersCases) {
   EXPECT_DOUBLE_EQ(ShapedReward(0b101, d, false, e), e - 0.03);  // b = 101: green
 }
 
+// A batch of random observations, actions and rewards (Eigen's setRandom:
+// the same every run), discount 0.99, unit weights.
+Batch RandomBatch(int obs_size, int action_size, int n) {
+  Batch b;
+  b.Resize(obs_size, action_size, n);
+  b.obs.setRandom();
+  b.next_obs.setRandom();
+  b.actions.setRandom();
+  b.rewards.setRandom();
+  b.discount.setConstant(0.99f);
+  b.weights.setOnes();
+  return b;
+}
+
 TEST(Checkpoint, RoundTripAndErrors) {
   std::string dir = testing::TempDir();
   AgentConfig c;
   Agent a(6, 2, c, 5), b(6, 2, c, 9);
-  Batch batch;
-  batch.Resize(6, 2, 8);
-  batch.obs.setRandom();
-  batch.next_obs.setRandom();
-  batch.actions.setRandom();
-  batch.rewards.setRandom();
-  batch.discount.setConstant(0.99f);
-  batch.weights.setOnes();
+  Batch batch = RandomBatch(6, 2, 8);
   Eigen::VectorXf td;
   for (int i = 0; i < 5; ++i) a.Update(batch, 4, &td);
   CheckpointMeta m;
@@ -477,17 +485,11 @@ TEST(Trainer, NaNInCloningStopsBeforeAnyCheckpoint) {
 // the policy's, Q(s, a_demo) > Q(s, pi(s)); without it, over all of them.
 TEST(Agent, QFilterClonesOnlyWhereTheDemonstrationIsBetter) {
   const int o = 6, act = 2, n = 16, demo = 8;
+  std::srand(7);  // the batch (Eigen's setRandom), whatever ran before
   AgentConfig c;
   c.critic_lr = 0;
   c.critic_warmup = 0;
-  Batch batch;
-  batch.Resize(o, act, n);
-  batch.obs.setRandom();
-  batch.next_obs.setRandom();
-  batch.actions.setRandom();
-  batch.rewards.setRandom();
-  batch.discount.setConstant(0.99f);
-  batch.weights.setOnes();
+  Batch batch = RandomBatch(o, act, n);
   Eigen::VectorXf td;
   for (bool filter : {false, true}) {
     c.q_filter = filter;
