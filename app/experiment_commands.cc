@@ -23,9 +23,10 @@ void RegisterExperimentCommands(CLI::App* app) {
       ->check(CLI::IsMember({"quick", "full", "paper"}));
   e->add_option("--tasks", a->tasks,
                 "comma-separated tasks: 1 (in order), 2 (any order) or task files");
-  e->add_option("--methods", a->methods,
-                "comma-separated: ours, ours-no-demo, shaped-demo, shaped-no-demo, ours-no-crm, "
-                "ours-no-demo-no-crm");
+  e->add_option(
+      "--methods", a->methods,
+      "comma-separated: ours, ours-no-demo, shaped-demo, shaped-no-demo, ours-crm, ours-no-crm, "
+      "ours-no-demo-no-crm");
   e->add_option("--seeds", a->seeds, "seeds per (task, method)")->check(Count(1));
   e->add_option("--jobs", a->jobs, "runs in parallel")->check(Count(1));
   e->add_option("--env", a->env, "arm or point (default: the preset's)")

@@ -46,15 +46,16 @@ constexpr PaperRow kMethods[] = {
     {"ours-no-demo", "Ours without demonstration", 35.7, 34.1, "fsa", false},
     {"shaped-demo", "Shaped reward with demonstration", 100, 93.2, "shaped", true},
     {"shaped-no-demo", "Shaped reward without demonstration", 99.6, 95.5, "shaped", false},
-    {"ours-no-crm", "Ours without CRM", -1, -1, "fsa", true, true},
-    {"ours-no-demo-no-crm", "Ours without demonstration or CRM", -1, -1, "fsa", false, true},
+    {"ours-crm", "Ours with CRM", -1, -1, "fsa", true, 1},
+    {"ours-no-crm", "Ours without CRM", -1, -1, "fsa", true, 0},
+    {"ours-no-demo-no-crm", "Ours without demonstration or CRM", -1, -1, "fsa", false, 0},
 };
 const PaperRow& Method(const std::string& name) {
   for (const PaperRow& m : kMethods)
     if (name == m.method) return m;
   throw InputError("error: --methods: unknown method '" + name +
-                   "' (expected ours, ours-no-demo, shaped-demo, shaped-no-demo, ours-no-crm or "
-                   "ours-no-demo-no-crm)");
+                   "' (expected ours, ours-no-demo, shaped-demo, shaped-no-demo, ours-crm, "
+                   "ours-no-crm or ours-no-demo-no-crm)");
 }
 
 std::vector<std::string> SplitList(const std::string& s) {
@@ -260,13 +261,13 @@ void PlotLearningCurves(const fs::path& stem, const std::vector<Series>& series,
 Preset ExperimentPreset(const std::string& name) {
   if (name == "paper")
     return {"arm", "paper", "ours,ours-no-demo,shaped-demo,shaped-no-demo", 1, 1000000, 0};
-  if (name == "full")
-    return {"arm",
-            "fast",
-            "ours,ours-no-demo,shaped-demo,shaped-no-demo,ours-no-crm,ours-no-demo-no-crm",
-            3,
-            0,
-            0};
+  if (name == "full") {
+    // The CRM ablations flip the preset's choice: on with demonstrations
+    // (ours has it off), off without them.
+    const char* methods =
+        "ours,ours-no-demo,shaped-demo,shaped-no-demo,ours-crm,ours-no-demo-no-crm";
+    return {"arm", "fast", methods, 3, 0, 0};
+  }
   // With demonstrations agrl train's budget (150k steps on the arm); the
   // runs without them are cut to the same 150k, short of their preset's
   // budget: 16 runs in ~12 min on 2 cores.
@@ -282,10 +283,10 @@ long long RunSteps(const Preset& p, const PaperRow& m) {
 
 // The ablations' overrides: the --config file agrl train gets (empty: none).
 fs::path MethodConfig(const fs::path& run_dir, const PaperRow& m) {
-  return m.crm_off ? run_dir / "method.yaml" : fs::path();
+  return m.crm >= 0 ? run_dir / "method.yaml" : fs::path();
 }
-void WriteMethodConfig(const fs::path& path) {
-  if (!path.empty()) WriteFileAtomic(path.string(), "crm: false\n");
+void WriteMethodConfig(const fs::path& path, const PaperRow& m) {
+  if (!path.empty()) WriteFileAtomic(path.string(), m.crm ? "crm: true\n" : "crm: false\n");
 }
 
 TaskEntry TaskOf(const std::string& t) {
@@ -344,7 +345,7 @@ pid_t StartRun(const RunSpec& r, const Preset& p) {
   // (agrl train refuses a directory that holds a run without --resume).
   if (!resume) fs::remove_all(r.dir);
   fs::create_directories(r.dir);
-  WriteMethodConfig(MethodConfig(r.dir, Method(r.method)));
+  WriteMethodConfig(MethodConfig(r.dir, Method(r.method)), Method(r.method));
   std::vector<std::string> args = {"agrl", "train"};
   for (std::string& w : TrainCommand(r, p)) args.push_back(std::move(w));
   args.push_back("--out");

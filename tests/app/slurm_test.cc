@@ -77,6 +77,20 @@ TEST_F(SlurmLauncher, ScriptsAreTheGoldenOnes) {
     EXPECT_EQ(agrl::testing::Run({"/bin/bash", "-n", out + "/slurm/" + name}).exit_code, 0) << name;
 }
 
+// The CRM ablations flip the preset's choice: ours-crm turns it on (ours,
+// with demonstrations, has it off), ours-no-demo-no-crm off; ours itself
+// gets no override.
+TEST_F(SlurmLauncher, TheCrmAblationsWriteTheirOverrides) {
+  const std::string out = dir_ + "/crm";
+  RunResult r = Agrl({"experiment", "--launcher", "slurm", "--env", "point", "--tasks", "1",
+                      "--methods", "ours,ours-crm,ours-no-demo-no-crm", "--seeds", "1", "--steps",
+                      "3000", "--out", out, "--dry-run"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(Slurp(out + "/runs/task1-ours-crm-seed0/method.yaml"), "crm: true\n");
+  EXPECT_EQ(Slurp(out + "/runs/task1-ours-no-demo-no-crm-seed0/method.yaml"), "crm: false\n");
+  EXPECT_FALSE(fs::exists(out + "/runs/task1-ours-seed0/method.yaml"));
+}
+
 TEST_F(SlurmLauncher, WithoutSbatchTheMessageNamesThePackage) {
   const std::string out = dir_ + "/exp";
   std::vector<std::string> args = Experiment(out);

@@ -20,7 +20,9 @@ struct PaperRow {
   double task1, task2;
   const char* reward;
   bool demos;
-  bool crm_off = false;  ///< the preset's counterfactual experience turned off (an ablation)
+  /// Counterfactual experience: -1 the preset's; 0 off, 1 on (the ablations:
+  /// the fast preset has it on without demonstrations and off with them).
+  int crm = -1;
 };
 /// The method named `name`; InputError listing the methods when unknown.
 const PaperRow& Method(const std::string& name);
