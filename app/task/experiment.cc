@@ -285,7 +285,8 @@ long long RunSteps(const Preset& p, const PaperRow& m) {
 fs::path MethodConfig(const fs::path& run_dir, const PaperRow& m) {
   return m.crm >= 0 ? run_dir / "method.yaml" : fs::path();
 }
-void WriteMethodConfig(const fs::path& path, const PaperRow& m) {
+void WriteMethodConfig(const fs::path& run_dir, const PaperRow& m) {
+  const fs::path path = MethodConfig(run_dir, m);
   if (!path.empty()) WriteFileAtomic(path.string(), m.crm ? "crm: true\n" : "crm: false\n");
 }
 
@@ -345,7 +346,7 @@ pid_t StartRun(const RunSpec& r, const Preset& p) {
   // (agrl train refuses a directory that holds a run without --resume).
   if (!resume) fs::remove_all(r.dir);
   fs::create_directories(r.dir);
-  WriteMethodConfig(MethodConfig(r.dir, Method(r.method)), Method(r.method));
+  WriteMethodConfig(r.dir, Method(r.method));
   std::vector<std::string> args = {"agrl", "train"};
   for (std::string& w : TrainCommand(r, p)) args.push_back(std::move(w));
   args.push_back("--out");

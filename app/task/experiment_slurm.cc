@@ -247,7 +247,7 @@ void SubmitToSlurm(const Plan& plan, const ExperimentArgs& a) {
     if (states[i].state != "done" && !states[i].active) indices.push_back(static_cast<int>(i));
   for (const RunSpec& r : plan.runs) {
     fs::create_directories(r.dir, ec);
-    WriteMethodConfig(MethodConfig(r.dir, Method(r.method)));
+    WriteMethodConfig(r.dir, Method(r.method));
   }
   fs::create_directories(dir / "logs", ec);
   if (ec) throw InputError("error: cannot create " + (dir / "logs").string() + ": " + ec.message());

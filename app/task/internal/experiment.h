@@ -53,8 +53,8 @@ struct Preset {
 long long RunSteps(const Preset& p, const PaperRow& m);
 /// The ablations' --config file (DIR/method.yaml), empty for the others.
 fs::path MethodConfig(const fs::path& run_dir, const PaperRow& m);
-/// Writes it (`crm: false`); nothing for an empty path.
-void WriteMethodConfig(const fs::path& path);
+/// Writes it (`crm: true` or `crm: false`) in run_dir; nothing for the methods without one.
+void WriteMethodConfig(const fs::path& run_dir, const PaperRow& m);
 /// DIR/done exists: the run finished.
 bool Finished(const RunSpec& r);
 /// A run that was started and stopped at a checkpoint: --resume continues it.
