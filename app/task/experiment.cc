@@ -269,10 +269,9 @@ Preset ExperimentPreset(const std::string& name) {
     return {"arm", "fast", methods, 3, 0, 0};
   }
   // With demonstrations agrl train's budget (150k steps on the arm); the
-  // runs without them, which make two updates per env step on the arm, are
-  // cut to 75k, far short of their preset's 600k: 16 runs within a quarter
-  // of an hour on 2 cores.
-  return {"arm", "fast", "ours,ours-no-demo,shaped-demo,shaped-no-demo", 2, 0, 75000};
+  // runs without them are cut to the same 150k, short of their preset's
+  // budget: 16 runs in ~12 min on 2 cores.
+  return {"arm", "fast", "ours,ours-no-demo,shaped-demo,shaped-no-demo", 2, 0, 150000};
 }
 
 // A run's --steps (-1: agrl train's default).
