@@ -127,14 +127,15 @@ fast:
   # 2); prioritized replay 76 % (seed 1); lr_end 0.1 76 % (seed 1); 128-row
   # batches 90 % (seed 2, 10.5 minutes); a progress bonus of 10 with the table at
   # 20, 82 % (seed 2). Two updates per env step with target_noise 0.1: 98 %
-  # (seed 2), in 8 minutes on one core.
+  # (seed 2), in 8 minutes on one core. Over 3 seeds and both tasks it did
+  # not hold: task 1 84, 48, 98 %, task 2 84, 86, 64 % (seeds 0-2), against
+  # these values' 90, 64, 80 % and 92, 86, 86 %, at 1.7 times the time; so
+  # these values stay.
   arm_no_demos:
-    total_steps: 600000
+    total_steps: 600000   # 5-6 minutes on one core
     warmup_steps: 10000
     eval_every: 25000
     failure_penalty: 5
-    target_noise: 0.1
-    updates_per_step: 2
   # Few demonstrations (a person's ten, from agrl teleop): with the arm's
   # settings above, made for 200 generated ones, 10 key-log demonstrations
   # of task 1 (examples/teleop/task1_arm.keys, 103-185 steps each) give 0 %
