@@ -178,7 +178,7 @@ Losses Agent::Update(Batch& b, int num_demo, Eigen::VectorXf* td) {
   // over the whole batch, as a batch of another width would resize the
   // network's buffers.
   const bool filter = config.q_filter && num_demo > 0;
-  if (filter) q_demo_ = critic.Forward(sa_).row(0).transpose();
+  if (filter) q_batch_ = critic.Forward(sa_).row(0).transpose();
   // Actor: -mean Q(s, pi(s)) / scale + lambda * BC on the demonstration columns.
   const Eigen::MatrixXf& a_pi = actor.Forward(b.obs);
   sa_.bottomRows(action_size_) = a_pi;
@@ -198,7 +198,7 @@ Losses Agent::Update(Batch& b, int num_demo, Eigen::VectorXf* td) {
     bc_weight_ = b.bc_mask.tail(num_demo);
     if (filter)
       for (int k = 0; k < num_demo; ++k)
-        if (!(q_demo_[n - num_demo + k] > q_pi_[n - num_demo + k])) bc_weight_[k] = 0.0f;
+        if (!(q_batch_[n - num_demo + k] > q_pi_[n - num_demo + k])) bc_weight_[k] = 0.0f;
     const float own = bc_weight_.sum();
     if (own > 0) {
       diff_ *= bc_weight_.asDiagonal();

@@ -116,7 +116,7 @@ class Agent {
   mutable Eigen::VectorXf act_in_;  // Act's normalised input
   int obs_size_, action_size_;
   Eigen::MatrixXf sa_, sa_next_, dq_, dx_, da_, smoothing_, a_next_, diff_, clone_obs_;
-  Eigen::VectorXf g_actor_, g_critic_, g_critic2_, y_, q_, q2_, q_pi_, q_demo_, bc_weight_;
+  Eigen::VectorXf g_actor_, g_critic_, g_critic2_, y_, q_, q2_, q_pi_, q_batch_, bc_weight_;
 };
 
 }  // namespace agrl::learn

@@ -21,6 +21,16 @@ const std::string& Dir() {
   static const std::string dir = [] {
     std::string tmpl = "/tmp/agrl_input_fuzz_XXXXXX";
     if (mkdtemp(tmpl.data()) == nullptr) std::abort();
+    // Removed at exit with the two files written into it.
+    static const pid_t owner = getpid();
+    static std::string removed;
+    removed = tmpl;
+    std::atexit([] {
+      if (getpid() != owner) return;
+      std::remove((removed + "/task.yaml").c_str());
+      std::remove((removed + "/trace.csv").c_str());
+      rmdir(removed.c_str());
+    });
     return tmpl;
   }();
   return dir;

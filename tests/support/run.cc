@@ -7,6 +7,7 @@
 #include <cerrno>
 #include <csignal>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -20,9 +21,38 @@ std::string Slurp(const std::string& path) {
   return ss.str();
 }
 
+namespace {
+
+// Every TempDir() of this process, removed with its contents at exit
+// (unless AGRL_KEEP_TEST_DIRS is set, to look into a failure). A child
+// that forked from a test and exits normally removes nothing: the owner's
+// pid is checked.
+struct TempDirs {
+  pid_t owner = getpid();
+  std::vector<std::string> dirs;
+};
+
+TempDirs& Registry() {
+  static TempDirs* r = [] {
+    auto* t = new TempDirs;
+    std::atexit([] {
+      TempDirs& d = Registry();
+      const char* keep = std::getenv("AGRL_KEEP_TEST_DIRS");
+      if (getpid() != d.owner || (keep != nullptr && *keep != '\0')) return;
+      std::error_code ec;
+      for (const std::string& dir : d.dirs) std::filesystem::remove_all(dir, ec);
+    });
+    return t;
+  }();
+  return *r;
+}
+
+}  // namespace
+
 std::string TempDir() {
   std::string tmpl = "/tmp/agrl_test_XXXXXX";
   if (mkdtemp(tmpl.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
+  Registry().dirs.push_back(tmpl);
   return tmpl;
 }
 
