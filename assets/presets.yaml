@@ -129,10 +129,17 @@ fast:
   # 20, 82 % (seed 2). Two updates per env step with target_noise 0.1: 98 %
   # (seed 2), in 8 minutes on one core. Over 3 seeds and both tasks it did
   # not hold: task 1 84, 48, 98 %, task 2 84, 86, 64 % (seeds 0-2), against
-  # these values' 90, 64, 80 % and 92, 86, 86 %, at 1.7 times the time; so
-  # these values stay.
+  # 600k steps at constant rates' 90, 64, 80 % and 92, 86, 86 %, at 1.7
+  # times the time.
+  # Those policies were still moving: their 10-trial evaluations swung
+  # between 50 % and 100 % from one to the next. The paper's 1M steps at
+  # constant rates: 96, 72, 78 % and 100, 98, 98 %; a table penalty of 2
+  # at 600k: 74, 96, 84 % (task 1). 1M steps with the learning rates
+  # decaying linearly to a tenth: 92, 98, 92 % and 98, 92, 100 %, 8-10
+  # minutes a run (two at a time); these values.
   arm_no_demos:
-    total_steps: 600000   # 5-6 minutes on one core
+    total_steps: 1000000   # 8-10 minutes on one core
+    lr_end: 0.1
     warmup_steps: 10000
     eval_every: 25000
     failure_penalty: 5

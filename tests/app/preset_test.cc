@@ -86,6 +86,11 @@ TEST(Presets, NoDemonstrationRunsExplore) {
       EXPECT_TRUE(c.train.normalize_obs);
       EXPECT_LE(c.train.total_steps, 1000000);  // the paper's budget
     }
+  // The arm's runs use the whole budget and settle: the learning rates
+  // decay to a tenth by its end (policies at constant rates kept moving).
+  RunConfig arm = ResolvePreset("fast", {true, false});
+  EXPECT_EQ(arm.train.total_steps, 1000000);
+  EXPECT_DOUBLE_EQ(arm.train.lr_end, 0.1);
 }
 
 // Few demonstrations on the arm (a person's ten) explore as the runs
