@@ -201,6 +201,32 @@ struct Series {
   Curve curve;
 };
 
+// gnuplot's xtics for env steps 0..max: at most 8 intervals of a round
+// step (1, 2 or 5 times a power of ten), labelled exactly (140k, 1.4M;
+// gnuplot's own '%.0s%c' prints 1.4M as 1M).
+std::string StepTics(double max) {
+  if (!(max > 0)) return "";
+  const double p = std::pow(10.0, std::floor(std::log10(max)) - 1);
+  double step = p;
+  for (double m : {1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0})
+    if (max / (step = m * p) <= 8) break;
+  auto label = [](double v) {
+    char b[32];
+    if (v >= 1e6)
+      std::snprintf(b, sizeof b, "%gM", v / 1e6);
+    else if (v >= 1e3)
+      std::snprintf(b, sizeof b, "%gk", v / 1e3);
+    else
+      std::snprintf(b, sizeof b, "%g", v);
+    return std::string(b);
+  };
+  std::string tics = "set xtics (";
+  for (int k = 0; k * step <= max * (1 + 1e-9); ++k)
+    tics += (k ? ", '" : "'") + label(k * step) + "' " +
+            std::to_string(static_cast<long long>(std::llround(k * step)));
+  return tics + ")\n";
+}
+
 // The paper's Figure 5: robustness mean +- std against env steps, one panel
 // per task, one line per method; or (`success`) the evaluations' success
 // rate, mean over seeds. Writes <stem>.csv, .gp, .png, .svg.
@@ -218,15 +244,17 @@ void PlotLearningCurves(const fs::path& stem, const std::vector<Series>& series,
   }
   WriteFileAtomic(stem.string() + ".csv", csv.str());
   const char* colors[] = {"#d62728", "#1f77b4", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b"};
+  double max_steps = 0;
+  for (const Series& s : series)
+    for (double x : s.curve.steps) max_steps = std::max(max_steps, x);
   std::ostringstream gp;
   const std::string data = stem.filename().string() + ".csv";
   gp << "set multiplot layout 1," << panels.size() << "\n"
      << "set xlabel 'env steps'\nset ylabel '"
      << (success ? "success rate (10-trial evaluations)" : "robustness of the task formula")
      << "'\nset grid\n"
-     << (success ? "set yrange [0:1.05]\n" : "")
-     << "set key bottom right\nset format x '%.0s%c'\nset style fill transparent solid 0.2 "
-        "noborder\n";
+     << (success ? "set yrange [0:1.05]\n" : "") << "set key bottom right\nset autoscale xfix\n"
+     << StepTics(max_steps) << "set style fill transparent solid 0.2 noborder\n";
   for (const std::string& panel : panels) {
     gp << "set title '" << GnuplotQuote(panel) << "'\nplot ";
     bool first = true;

@@ -192,6 +192,12 @@ TEST(Experiment, EndToEndOnThePointWorld) {
   }
   EXPECT_EQ(FirstLine(out / "figures/learning_curves.csv"),
             "panel,method,env_steps,robustness_mean,robustness_std,success_rate");
+  // The env-steps axis ends at the last evaluation (about 1.6k steps), its
+  // ticks round and labelled exactly.
+  const std::string gp = Slurp(out / "figures/learning_curves.gp");
+  EXPECT_NE(gp.find("set autoscale xfix\nset xtics ('0' 0, '500' 500, '1k' 1000, '1.5k' 1500)\n"),
+            std::string::npos)
+      << gp;
   EXPECT_EQ(FirstLine(out / "figures/success_rate.csv"),
             "method,task1_success_rate,task1_success_std,task2_success_rate,task2_success_std");
   EXPECT_EQ(FirstLine(out / "table_steps.csv"),
