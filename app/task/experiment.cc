@@ -253,7 +253,7 @@ void PlotLearningCurves(const fs::path& stem, const std::vector<Series>& series,
      << "set xlabel 'env steps'\nset ylabel '"
      << (success ? "success rate (10-trial evaluations)" : "robustness of the task formula")
      << "'\nset grid\n"
-     << (success ? "set yrange [0:1.05]\n" : "") << "set key bottom right\nset autoscale xfix\n"
+     << (success ? "set yrange [0:1.05]\n" : "") << "set key below\nset autoscale xfix\n"
      << StepTics(max_steps) << "set style fill transparent solid 0.2 noborder\n";
   for (const std::string& panel : panels) {
     gp << "set title '" << GnuplotQuote(panel) << "'\nplot ";
