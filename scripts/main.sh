@@ -7,7 +7,7 @@
 # starts over.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/build.sh
+TARGETS=agrl bash scripts/build.sh  # the tests and benchmarks are the test command's
 out=${OUT:-out}
 mkdir -p "$out"
 agrl=build/app/agrl

@@ -207,9 +207,15 @@ struct Series {
 std::string StepTics(double max) {
   if (!(max > 0)) return "";
   const double p = std::pow(10.0, std::floor(std::log10(max)) - 1);
-  double step = p;
-  for (double m : {1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0})
-    if (max / (step = m * p) <= 8) break;
+  // The smallest round step (1, 2 or 5 times a power of ten) that gives at
+  // most 8 intervals; max / p < 100, so 50 p always does.
+  double step = 50 * p;
+  for (double m : {1.0, 2.0, 5.0, 10.0, 20.0}) {
+    if (max / (m * p) <= 8) {
+      step = m * p;
+      break;
+    }
+  }
   auto label = [](double v) {
     char b[32];
     if (v >= 1e6)
