@@ -18,7 +18,8 @@ void RegisterExperimentCommands(CLI::App* app) {
        "--preset", a->preset,
        "quick (the default: the fast preset, 4 methods, 2 seeds, runs without demonstrations "
        "cut to 150k steps), full (the fast preset's whole budgets, 4 methods and the 2 CRM "
-       "ablations, 3 seeds) or paper (the paper's loop, 1M steps, 1 seed)")
+       "ablations, 3 seeds) or paper (the paper preset: 1M steps, the arm with demonstrations "
+       "150k; 1 seed)")
       ->check(CLI::IsMember({"quick", "full", "paper"}));
   e->add_option("--tasks", a->tasks,
                 "comma-separated tasks: 1 (in order), 2 (any order) or task files");

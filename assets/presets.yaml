@@ -223,31 +223,38 @@ paper:
     demo_min_speed: 0.3
   # The arm with demonstrations, the paper's algorithm kept (one critic,
   # prioritized replay, the demonstration buffer, cloning first, then a
-  # cloning weight from 0.8 to 0.1): with the values above every method
-  # ends at 0 % in 1M steps. Task 1, seed 0, success of the 10-trial
-  # evaluations: one update per env step, a Q-normalised actor loss, 200
-  # demonstrations, 10k cloning and critic warm-up steps, 5-step returns,
-  # exploration 0.1 and the weight's decay over 300k updates: 100 % after
-  # cloning, then 50-90 %, 50 % over 50 trials at 300k; with Nair et al.'s
-  # Q-filter on the cloning term 30 %. With the exploration and reward of
-  # the runs without demonstrations as well (counterfactual experience, OU
-  # noise of 0.3, normalised observations, 3-step returns, a bonus of 2 per
-  # automaton step, a table penalty of 5): 80-100 %, 86 % over 50 trials
-  # at 300k; these values. At 1M steps: task 1, 92 % over 50 trials in
-  # 27.8 steps; task 2 falls from 90 % after cloning to 20-60 % (0.5-0.6
-  # at 800k): not yet the 90 % the fast preset reaches.
+  # decaying cloning weight): with the values above every method ends at
+  # 0 % in 1M steps (20k updates, fewer than the weight's schedule). With
+  # one update per env step, a Q-normalised actor loss, 200 demonstrations,
+  # 10k cloning steps and critic-only updates, and the exploration and
+  # reward of the runs without demonstrations (counterfactual experience,
+  # OU noise of 0.3, normalised observations, 3-step returns, a bonus of 2
+  # per automaton step, a table penalty of 5), the weight decaying over
+  # 300k updates: task 1 92 % at 1M steps, task 2 90 % after cloning, then
+  # 20-60 % (seed 0, 10-trial evaluations); the weight ending at 0.4, policy
+  # updates every 2nd step, an actor learning rate of 1e-4, no
+  # counterfactual experience, tau 0.001 or target smoothing (0.1, 0.2) on
+  # the one critic: all 20-80 % from 100k to 400k steps (task 2, seed 0).
+  # The fast preset's arm settings instead (Gaussian exploration of 0.1,
+  # 5-step returns, the table at -20, tau 0.02, critic lr 1e-3, 150k steps;
+  # task 2, seed 0, 50 trials): one critic 98 %; with prioritized replay 92
+  # % (task 1 92 %); the weight from 0.8 to 0.1 over the paper's 30k
+  # updates 74 %, over 300k 98 %; to 0.4 over 150k (the run's length) 100
+  # %. That over 3 seeds: task 1 100, 92, 96 %, task 2 100, 96, 92 %; with
+  # the paper preset's tau 0.005 and critic lr 3e-4 96, 88, 94 % and 78,
+  # 96, 96 %. These values.
   arm_demos:
+    total_steps: 150000
+    eval_every: 10000
     updates_per_cycle: 0
     updates_per_step: 1
     normalize_q: true
     num_demos: 200
     bc_updates: 10000
     critic_warmup: 10000
-    bc_decay_updates: 300000
-    crm: true
-    noise_theta: 0.15
-    exploration_noise: 0.3
-    normalize_obs: true
-    n_step: 3
-    progress_bonus: 2
-    failure_penalty: 5
+    bc_lambda_end: 0.4
+    bc_decay_updates: 150000
+    exploration_noise: 0.1
+    n_step: 5
+    tau: 0.02
+    critic_lr: 0.001

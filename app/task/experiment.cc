@@ -294,7 +294,7 @@ void PlotLearningCurves(const fs::path& stem, const std::vector<Series>& series,
 
 Preset ExperimentPreset(const std::string& name) {
   if (name == "paper")
-    return {"arm", "paper", "ours,ours-no-demo,shaped-demo,shaped-no-demo", 1, 1000000, 0};
+    return {"arm", "paper", "ours,ours-no-demo,shaped-demo,shaped-no-demo", 1, 0, 0};
   if (name == "full") {
     // The CRM ablations flip the preset's choice: on with demonstrations
     // (ours has it off), off without them.

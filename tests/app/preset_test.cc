@@ -35,8 +35,8 @@ TEST(Presets, EveryPrintedValueReadsBack) {
 
 // The paper preset is the paper's loop on the point world; on the arm with
 // demonstrations it keeps the paper's algorithm (one critic, prioritized
-// replay, cloning, then a cloning weight from 0.8 to 0.1) with the measured
-// deviations. The fast preset's arm values are the ones measured on the arm.
+// replay, cloning, then a cloning weight that decays from 0.8) with the
+// measured deviations. The fast preset's arm values are the ones measured on the arm.
 TEST(Presets, ValuesOfTheTable) {
   RunConfig paper = ResolvePreset("paper", {false, true});
   EXPECT_EQ(paper.train.episodes_per_cycle, 5);
@@ -46,15 +46,17 @@ TEST(Presets, ValuesOfTheTable) {
   EXPECT_FALSE(paper.train.agent.twin_critics);
   EXPECT_EQ(paper.train.agent.bc_decay_updates, 30000);
   RunConfig paper_arm = ResolvePreset("paper", {true, true});
-  EXPECT_EQ(paper_arm.train.total_steps, 1000000);
+  EXPECT_EQ(paper_arm.train.total_steps, 150000);  // within the paper's 1M
   EXPECT_TRUE(paper_arm.train.prioritized);
   EXPECT_FALSE(paper_arm.train.agent.twin_critics);
   EXPECT_EQ(paper_arm.train.agent.policy_delay, 1);
   EXPECT_GT(paper_arm.train.bc_updates, 0);
   EXPECT_EQ(paper_arm.train.agent.bc_lambda_start, 0.8f);
-  EXPECT_EQ(paper_arm.train.agent.bc_lambda_end, 0.1f);
-  EXPECT_EQ(paper_arm.train.agent.bc_decay_updates, 300000);  // done within the 1M steps
+  EXPECT_EQ(paper_arm.train.agent.bc_lambda_end, 0.4f);
+  EXPECT_EQ(paper_arm.train.agent.bc_decay_updates, 150000);  // done within the run
   EXPECT_EQ(paper_arm.train.updates_per_step, 1.0);
+  EXPECT_LE(paper_arm.train.agent.bc_decay_updates, paper_arm.train.total_steps);
+  EXPECT_FALSE(paper_arm.train.crm);
   RunConfig arm = ResolvePreset("fast", {true, true}), point = ResolvePreset("fast", {false, true});
   EXPECT_EQ(arm.train.total_steps, 150000);
   EXPECT_EQ(arm.train.n_step, 5);
