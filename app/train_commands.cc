@@ -40,6 +40,12 @@ void RegisterLearnCommands(CLI::App* app) {
                    "env steps (default: the preset's total_steps, e.g. fast: 30,000 on the point "
                    "world, 150,000 on the arm, more for tasks of more than three visits)")
       ->check(Count(1));
+  train
+      ->add_option(
+          "--end-after", t->end_after,
+          "end the run, evaluated, after N env steps, with its whole budget's learning-rate "
+          "and replay schedules: the first N steps of the full run")
+      ->check(Count(1));
   train->add_option("--seed", t->seed, "seed")->check(Seed());
   train->add_option("--video-every", t->video_every,
                     "an evaluation video every N env steps (0: the final one only)");

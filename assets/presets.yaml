@@ -37,6 +37,7 @@ fast:
     actor_lr: 0.0003
     critic_lr: 0.001
     lr_end: 1
+    schedule_steps: 0      # 0: total_steps
     gamma: 0.99
     tau: 0.02
     bc_lambda_start: 0.8
@@ -202,6 +203,7 @@ paper:
     actor_lr: 0.0003
     critic_lr: 0.0003
     lr_end: 1
+    schedule_steps: 0      # 0: total_steps
     gamma: 0.99
     tau: 0.005
     bc_lambda_start: 0.8

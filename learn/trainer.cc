@@ -282,8 +282,8 @@ void Trainer::UpdateRound(long long steps_collected) {
       c_.updates_per_step > 0
           ? std::llround(c_.updates_per_step * static_cast<double>(steps_collected))
           : c_.updates_per_cycle;
-  double progress =
-      static_cast<double>(env_steps_) / static_cast<double>(std::max<long long>(1, c_.total_steps));
+  const long long span = c_.schedule_steps > 0 ? c_.schedule_steps : c_.total_steps;
+  double progress = static_cast<double>(env_steps_) / static_cast<double>(std::max(1LL, span));
   double beta = c_.per_beta_start + (1.0 - c_.per_beta_start) * std::min(1.0, progress);
   if (c_.lr_end != 1.0) {  // a function of env_steps_ alone, so resume is exact
     const float f = static_cast<float>(1.0 - (1.0 - c_.lr_end) * std::min(1.0, progress));

@@ -52,8 +52,13 @@ struct TrainConfig {
   /// bootstrapped with gamma^n, for interaction and demonstration data.
   int n_step = 1;
   /// The learning rates at the end of the run, as a fraction of their
-  /// start, reached linearly over total_steps (1: constant, the paper).
+  /// start, reached linearly over schedule_steps (1: constant, the paper).
   double lr_end = 1.0;
+  /// The env steps the schedules (lr_end, the prioritized replay's beta)
+  /// span; 0: total_steps. A run that ends before its budget (agrl train
+  /// --end-after) keeps its whole budget's schedules, so it is the first
+  /// part of the full run, not a compressed one.
+  long long schedule_steps = 0;
   uint64_t seed = 0;
   AgentConfig agent;
 };

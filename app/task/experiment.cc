@@ -308,11 +308,10 @@ Preset ExperimentPreset(const std::string& name) {
   return {"arm", "fast", "ours,ours-no-demo,shaped-demo,shaped-no-demo", 2, 0, 150000};
 }
 
-// A run's --steps (-1: agrl train's default).
-long long RunSteps(const Preset& p, const PaperRow& m) {
-  if (p.steps > 0) return p.steps;
-  if (!m.demos && p.no_demo_steps > 0) return p.no_demo_steps;
-  return -1;
+// A run's --steps (-1: agrl train's default) and --end-after (0: none).
+long long RunSteps(const Preset& p, const PaperRow&) { return p.steps > 0 ? p.steps : -1; }
+long long RunEndAfter(const Preset& p, const PaperRow& m) {
+  return p.steps == 0 && !m.demos ? p.no_demo_steps : 0;
 }
 
 // The ablations' overrides: the --config file agrl train gets (empty: none).
@@ -363,6 +362,10 @@ std::vector<std::string> TrainCommand(const RunSpec& r, const Preset& p) {
   if (RunSteps(p, m) > 0) {
     args.push_back("--steps");
     args.push_back(std::to_string(RunSteps(p, m)));
+  }
+  if (RunEndAfter(p, m) > 0) {
+    args.push_back("--end-after");
+    args.push_back(std::to_string(RunEndAfter(p, m)));
   }
   const fs::path method_config = MethodConfig(r.dir, m);
   if (!method_config.empty()) {
@@ -497,6 +500,7 @@ void CheckRecordedRuns(const std::vector<RunSpec>& runs, const std::vector<TaskE
     q.demos = m.demos;
     q.shaped = std::string(m.reward) == "shaped";
     q.steps = RunSteps(p, m);
+    q.end_after = RunEndAfter(p, m);
     q.config = MethodConfig(r.dir, m).string();  // written when the run started
     RunConfig rc = ResolveRunConfig(e.task, *e.automaton, q);
     RunIdentity id;
@@ -982,9 +986,11 @@ void Aggregate(const Plan& plan, const ExperimentArgs& a,
       rep << "**The runs without demonstrations are cut short:** " << p.no_demo_steps
           << " env steps, against their preset's budget (`agrl train --show-preset "
           << p.train_preset
-          << "`), so that this preset stays within a quarter of an hour. They are not "
-             "expected to converge in it; `agrl experiment --preset full` gives them their "
-             "whole budget.\n\n";
+          << "`), so that this preset stays within a quarter of an hour: the first "
+          << p.no_demo_steps
+          << " steps of their whole runs, with those runs' learning-rate and replay schedules "
+             "(`agrl train --end-after`). They are not expected to converge in it; `agrl "
+             "experiment --preset full` gives them their whole budget.\n\n";
   }
   {
     bool shaped = false;

@@ -173,6 +173,7 @@ double EstimatedMinutes(const Plan& plan, const RunSpec& r,
     q.demos = m.demos;
     q.shaped = std::string(m.reward) == "shaped";
     q.steps = RunSteps(plan.p, m);
+    q.end_after = RunEndAfter(plan.p, m);
     it = budgets.emplace(key, ResolveRunConfig(task, automaton, q).train.total_steps).first;
   }
   // About 1.5 ms per env step on the arm and 0.3 ms on the point world

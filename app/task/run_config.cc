@@ -128,6 +128,10 @@ std::vector<Def> MakeDefs() {
   add("lr_end",
       "learning rates at the end of the run, a fraction of their start (linear; 1: constant)",
       Unit(), [](C& c) { return &c.train.lr_end; });
+  add("schedule_steps",
+      "env steps the learning-rate and replay-beta schedules span (0: total_steps; agrl train "
+      "--end-after keeps the whole budget's)",
+      AtLeast(0), [](C& c) { return &c.train.schedule_steps; });
   add("gamma", "discount", Unit(true), [](C& c) { return &c.gamma; });
   add("tau", "soft target update rate", Unit(true), [](C& c) { return &c.train.agent.tau; });
   add("bc_lambda_start", "weight of the cloning term at the start of RL", Unit(),
@@ -445,6 +449,15 @@ RunConfig ResolveCase(const fsa::Automaton& automaton, const RunRequest& r, Pres
                  {"formula", "the formula is the task file's"},
                  {"scene", "the scene is the task file's"},
                  {"predicates", "the predicates are the task file's"}});
+  }
+  if (r.end_after != 0) {
+    if (r.end_after < 1)
+      throw InputError("error: --end-after " + std::to_string(r.end_after) +
+                       ": expected at least 1 env step");
+    // The first end_after steps of the whole run: its schedules keep their
+    // span.
+    if (rc.train.schedule_steps == 0) rc.train.schedule_steps = rc.train.total_steps;
+    rc.train.total_steps = std::min(rc.train.total_steps, r.end_after);
   }
   return rc;
 }

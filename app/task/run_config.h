@@ -86,6 +86,9 @@ struct RunRequest {
   bool demos = true;
   bool shaped = false;   ///< the shaped baseline: no product, so no counterfactual experience
   long long steps = -1;  ///< --steps (-1: the preset's)
+  /// --end-after: end the run after this many env steps, its schedules those
+  /// of its whole budget (0: at the budget).
+  long long end_after = 0;
   int num_demos = 0;     ///< --num-demos (0: the preset's)
   int demo_count = -1;   ///< the --demos file's demonstrations (-1: generated, num_demos)
   std::string config;    ///< --config file (empty: none)

@@ -189,6 +189,7 @@ void RunTrain(const TrainArgs& a) {
   request.demos = !a.no_demos;
   request.shaped = a.reward == "shaped";
   request.steps = a.steps;
+  request.end_after = a.end_after;
   request.num_demos = a.n_demos;
   request.config = a.config;
   if (!a.no_demos && !a.demos.empty()) {

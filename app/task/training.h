@@ -18,7 +18,7 @@ namespace agrl::app {
 struct TrainArgs {
   std::string task, env, preset = "fast", demos, reward = "fsa", out, config, show_preset;
   bool no_demos = false, resume = false;
-  long long steps = -1, video_every = 0, stop_after = 0;
+  long long steps = -1, end_after = 0, video_every = 0, stop_after = 0;
   uint64_t seed = 0;
   int n_demos = 0;  ///< 0: the preset's
 };

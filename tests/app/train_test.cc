@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "learn/checkpoint.h"
 #include "media/media.h"
 #include "tests/support/run.h"
 
@@ -164,6 +165,50 @@ TEST(Train, ResumeContinuesBitForBit) {
   EXPECT_NE(bad.err.find("bad.yaml:2:1: error: unknown option 'exploration_nosie'"),
             std::string::npos)
       << bad.err;
+  EXPECT_FALSE(fs::exists(tmp + "/bad"));
+}
+
+std::vector<float> Policy(const fs::path& checkpoint) {
+  learn::CheckpointMeta m = learn::ReadCheckpointMeta(checkpoint.string());
+  learn::Agent agent(m.obs_size, m.action_size, learn::AgentConfig{}, 0);
+  learn::LoadCheckpoint(checkpoint.string(), &agent, &m, /*policy_only=*/true);
+  const Eigen::VectorXf& p = agent.actor.params();
+  return {p.data(), p.data() + p.size()};
+}
+
+// --end-after N ends a run, evaluated, after N steps with its whole
+// budget's schedules: its policy is the full run's at N (stopped there with
+// --stop-after), not that of a run whose budget is N, whose learning rates
+// and replay beta decay over the N steps.
+TEST(Train, EndAfterIsTheFirstPartOfTheFullRun) {
+  std::string tmp = testing::TempDir();
+  std::ofstream(tmp + "/decay.yaml") << "lr_end: 0.1\nprioritized: true\n";
+  auto run = [&](std::vector<std::string> extra, const std::string& out) {
+    std::vector<std::string> a = {"train",    "--task",           Src("assets/tasks/task1.yaml"),
+                                  "--env",    "point",            "--seed",
+                                  "5",        "--num-demos",      "10",
+                                  "--config", tmp + "/decay.yaml", "--out",
+                                  tmp + "/" + out};
+    a.insert(a.end(), extra.begin(), extra.end());
+    return Agrl(a);
+  };
+  RunResult ended = run({"--steps", "4000", "--end-after", "2000"}, "ended");
+  ASSERT_EQ(ended.exit_code, 0) << ended.err;
+  EXPECT_EQ(run({"--steps", "4000", "--stop-after", "2000"}, "stopped").exit_code, 2);
+  ASSERT_EQ(run({"--steps", "2000"}, "short").exit_code, 0);
+  const std::string config = Slurp(tmp + "/ended/config.yaml");
+  EXPECT_NE(config.find("\ntotal_steps: 2000\n"), std::string::npos) << config;
+  EXPECT_NE(config.find("\nschedule_steps: 4000\n"), std::string::npos) << config;
+  EXPECT_TRUE(fs::exists(tmp + "/ended/videos/final.mp4"));
+  const std::vector<float> full = Policy(tmp + "/stopped/checkpoints/last.h5");
+  EXPECT_EQ(Policy(tmp + "/ended/checkpoints/final.h5"), full);
+  EXPECT_NE(Policy(tmp + "/short/checkpoints/final.h5"), full);
+  // Resumed, the ended run is done; a bad value is named.
+  RunResult again = run({"--steps", "4000", "--end-after", "2000", "--resume"}, "ended");
+  EXPECT_EQ(again.exit_code, 0) << again.err;
+  RunResult bad = run({"--end-after", "0"}, "bad");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--end-after"), std::string::npos) << bad.err;
   EXPECT_FALSE(fs::exists(tmp + "/bad"));
 }
 

@@ -46,11 +46,15 @@ struct Preset {
   std::string env, train_preset, methods;
   int seeds;
   long long steps;          ///< every run's budget (0: agrl train's for the env and demos)
-  long long no_demo_steps;  ///< when > 0 (and steps is 0): the budget of runs without demos
+  /// When > 0 (and steps is 0): runs without demonstrations end after this
+  /// many env steps, the first part of their whole budget (--end-after).
+  long long no_demo_steps;
 };
 
 /// A run's budget (--steps): -1 for agrl train's default.
 long long RunSteps(const Preset& p, const PaperRow& m);
+/// Where a run ends short of its budget (--end-after): 0 for at its end.
+long long RunEndAfter(const Preset& p, const PaperRow& m);
 /// The ablations' --config file (DIR/method.yaml), empty for the others.
 fs::path MethodConfig(const fs::path& run_dir, const PaperRow& m);
 /// Writes it (`crm: true` or `crm: false`) in run_dir; nothing for the methods without one.
