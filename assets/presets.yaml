@@ -244,7 +244,8 @@ paper:
   # 20-60 % (seed 0, 10-trial evaluations); the weight ending at 0.4, policy
   # updates every 2nd step, an actor learning rate of 1e-4, no
   # counterfactual experience, tau 0.001 or target smoothing (0.1, 0.2) on
-  # the one critic: all 20-80 % from 100k to 400k steps (task 2, seed 0).
+  # the one critic (a build that applied it): all 20-80 % from 100k to 400k
+  # steps (task 2, seed 0).
   # The fast preset's arm settings instead (Gaussian exploration of 0.1,
   # 5-step returns, the table at -20, tau 0.02, critic lr 1e-3, 150k steps;
   # task 2, seed 0, 50 trials): one critic 98 %; with prioritized replay 92
