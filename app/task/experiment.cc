@@ -309,7 +309,7 @@ Preset ExperimentPreset(const std::string& name) {
 }
 
 // A run's --steps (-1: agrl train's default) and --end-after (0: none).
-long long RunSteps(const Preset& p, const PaperRow&) { return p.steps > 0 ? p.steps : -1; }
+long long RunSteps(const Preset& p) { return p.steps > 0 ? p.steps : -1; }
 long long RunEndAfter(const Preset& p, const PaperRow& m) {
   return p.steps == 0 && !m.demos ? p.no_demo_steps : 0;
 }
@@ -359,9 +359,9 @@ std::vector<std::string> TrainCommand(const RunSpec& r, const Preset& p) {
                                    "--preset", p.train_preset,        "--reward", m.reward,
                                    "--seed",   std::to_string(r.seed)};
   if (!m.demos) args.push_back("--no-demos");
-  if (RunSteps(p, m) > 0) {
+  if (RunSteps(p) > 0) {
     args.push_back("--steps");
-    args.push_back(std::to_string(RunSteps(p, m)));
+    args.push_back(std::to_string(RunSteps(p)));
   }
   if (RunEndAfter(p, m) > 0) {
     args.push_back("--end-after");
@@ -499,7 +499,7 @@ void CheckRecordedRuns(const std::vector<RunSpec>& runs, const std::vector<TaskE
     q.preset = p.train_preset;
     q.demos = m.demos;
     q.shaped = std::string(m.reward) == "shaped";
-    q.steps = RunSteps(p, m);
+    q.steps = RunSteps(p);
     q.end_after = RunEndAfter(p, m);
     q.config = MethodConfig(r.dir, m).string();  // written when the run started
     RunConfig rc = ResolveRunConfig(e.task, *e.automaton, q);

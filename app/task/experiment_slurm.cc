@@ -172,7 +172,7 @@ double EstimatedMinutes(const Plan& plan, const RunSpec& r,
     q.preset = plan.p.train_preset;
     q.demos = m.demos;
     q.shaped = std::string(m.reward) == "shaped";
-    q.steps = RunSteps(plan.p, m);
+    q.steps = RunSteps(plan.p);
     q.end_after = RunEndAfter(plan.p, m);
     it = budgets.emplace(key, ResolveRunConfig(task, automaton, q).train.total_steps).first;
   }

@@ -89,9 +89,9 @@ struct RunRequest {
   /// --end-after: end the run after this many env steps, its schedules those
   /// of its whole budget (0: at the budget).
   long long end_after = 0;
-  int num_demos = 0;     ///< --num-demos (0: the preset's)
-  int demo_count = -1;   ///< the --demos file's demonstrations (-1: generated, num_demos)
-  std::string config;    ///< --config file (empty: none)
+  int num_demos = 0;    ///< --num-demos (0: the preset's)
+  int demo_count = -1;  ///< the --demos file's demonstrations (-1: generated, num_demos)
+  std::string config;   ///< --config file (empty: none)
 };
 
 /// The run's options: the preset for the task's robot kind and the

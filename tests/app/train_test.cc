@@ -184,11 +184,10 @@ TEST(Train, EndAfterIsTheFirstPartOfTheFullRun) {
   std::string tmp = testing::TempDir();
   std::ofstream(tmp + "/decay.yaml") << "lr_end: 0.1\nprioritized: true\n";
   auto run = [&](std::vector<std::string> extra, const std::string& out) {
-    std::vector<std::string> a = {"train",    "--task",           Src("assets/tasks/task1.yaml"),
-                                  "--env",    "point",            "--seed",
-                                  "5",        "--num-demos",      "10",
-                                  "--config", tmp + "/decay.yaml", "--out",
-                                  tmp + "/" + out};
+    std::vector<std::string> a = {"train", "--task",      Src("assets/tasks/task1.yaml"),
+                                  "--env", "point",       "--seed",
+                                  "5",     "--num-demos", "10"};
+    a.insert(a.end(), {"--config", tmp + "/decay.yaml", "--out", tmp + "/" + out});
     a.insert(a.end(), extra.begin(), extra.end());
     return Agrl(a);
   };

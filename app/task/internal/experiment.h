@@ -45,14 +45,14 @@ struct RunSpec {
 struct Preset {
   std::string env, train_preset, methods;
   int seeds;
-  long long steps;          ///< every run's budget (0: agrl train's for the env and demos)
+  long long steps;  ///< every run's budget (0: agrl train's for the env and demos)
   /// When > 0 (and steps is 0): runs without demonstrations end after this
   /// many env steps, the first part of their whole budget (--end-after).
   long long no_demo_steps;
 };
 
 /// A run's budget (--steps): -1 for agrl train's default.
-long long RunSteps(const Preset& p, const PaperRow& m);
+long long RunSteps(const Preset& p);
 /// Where a run ends short of its budget (--end-after): 0 for at its end.
 long long RunEndAfter(const Preset& p, const PaperRow& m);
 /// The ablations' --config file (DIR/method.yaml), empty for the others.
