@@ -75,6 +75,8 @@ if(AGRL_BUILD_TESTS)
   include(AgrlTesting)
   add_subdirectory(tests)
 endif()
-if(AGRL_BUILD_BENCH)
+# Benchmarks measure the Release build; a sanitizer build's figures would
+# mean nothing, so it leaves them out (and CI's sanitizer step is faster).
+if(AGRL_BUILD_BENCH AND NOT AGRL_SANITIZE)
   add_subdirectory(bench)
 endif()

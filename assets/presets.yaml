@@ -111,14 +111,16 @@ fast:
     # steps (seeds 0 / 1), the failures stalled at a region's boundary; 0.3:
     # 100 / 98 % in 32.5 / 32.4; 0.45: 96 / 92 %.
     demo_min_speed: 0.3
-    # Seeds 0-2, 50 trials, steps with a failure as 100: 8 (slowing within
-    # 11 cm of the aim point): task 1 100, 98, 100 % (33.6), task 2 100,
-    # 96, 96 % (34.9); 11: 100, 98, 100 % (31.6), 94, 98, 100 % (33.8); 16:
-    # task 1 80, 80 % (seeds 0, 1), task 2 96, 100, 96 % (33.7). 11 is
-    # faster at the same success; every figure measured with generated arm
-    # demonstrations (the README's, docs/) is at 8, so 8 stays until they
-    # are measured again.
-    demo_gain: 8
+    # Seeds 0-2, 50 trials, steps with a failure as 100, without
+    # counterfactual experience: demo_gain 8 (slowing within 11 cm of the
+    # aim point): task 1 100, 98, 100 % (33.6), task 2 100, 96, 96 %
+    # (34.9); 11 (within 8 cm): 100, 98, 100 % (31.6), 94, 98, 100 %
+    # (33.8); 16: task 1 80, 80 % (seeds 0, 1), task 2 96, 100, 96 %
+    # (33.7). With counterfactual experience and 11: task 1 98, 100, 100 %
+    # (32.7), task 2 100, 100, 98 % (32.8); with it and 8: 98 % (34.9) and
+    # 99 % (34.0) over the 3 seeds. These values.
+    demo_gain: 11
+    crm: true
   # The arm without demonstrations, task 1, seed 0 (10-trial evaluations):
   # without the progress bonus the policy hovers a few cm above the first
   # disk (0 % at 300k steps, as with 256-sample batches, or exploration 0.2

@@ -6,6 +6,10 @@
 // changed once since (issue 12): the critic's targets are clipped to the
 // product's real value bound (23 on task 1, not 120), and the cloning
 // weight decays over actor updates only (the point world's preset decays it).
+// The arm's training hash changed again when its preset (with
+// demonstrations) turned on counterfactual experience and demo_gain 11;
+// with `crm: false` and `demo_gain: 8` in its config the run still gives
+// the hash before (d8275f8eb544091d).
 //
 // Floating-point results depend on the instruction set the build targets
 // (Eigen's kernels differ by SIMD width), so the hashes are per -march.
@@ -86,7 +90,7 @@ const std::map<std::string, std::string>& Golden() {
       {"x86-64-v4",
        {{"demos_arm_task1", "0c80c8c0011e81fa"},
         {"demos_point_task2", "ab051032bcbb222f"},
-        {"train_arm_task1", "d8275f8eb544091d"},
+        {"train_arm_task1", "0a61e6500fbf3158"},
         {"train_point_task2", "fa9b35027bb7bca7"}}},
   };
   static const std::map<std::string, std::string> none;

@@ -62,6 +62,9 @@ TEST(Presets, ValuesOfTheTable) {
   EXPECT_EQ(arm.train.n_step, 5);
   EXPECT_EQ(arm.num_demos, 200);
   EXPECT_EQ(arm.demo.cruise_speed, 0.9);
+  EXPECT_EQ(arm.demo.feedback_gain, 11);
+  EXPECT_TRUE(arm.train.crm);   // every step replayed in every automaton state
+  EXPECT_FALSE(point.train.crm);  // the point world keeps its measured values
   EXPECT_EQ(point.train.total_steps, 30000);
   EXPECT_EQ(point.train.exploration_noise, 0.4);
   EXPECT_EQ(point.train.agent.gamma, 0.99f);
@@ -103,9 +106,8 @@ TEST(Presets, FewDemonstrations) {
   RunConfig many = ResolvePreset("fast", {true, true, false});
   RunConfig few = ResolvePreset("fast", {true, true, true});
   EXPECT_EQ(many.few_demos_below, 50);
-  EXPECT_FALSE(many.train.crm);
+  EXPECT_FALSE(many.train.normalize_obs);
   EXPECT_EQ(many.train.total_steps, 150000);
-  EXPECT_TRUE(few.train.crm);
   EXPECT_TRUE(few.train.normalize_obs);
   EXPECT_EQ(few.train.total_steps, 600000);
   EXPECT_EQ(few.train.agent.critic_warmup, 0);
