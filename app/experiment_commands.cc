@@ -17,7 +17,7 @@ void RegisterExperimentCommands(CLI::App* app) {
   e->add_option(
        "--preset", a->preset,
        "quick (the default: the fast preset, 4 methods, 2 seeds, runs without demonstrations "
-       "cut to 150k steps), full (the fast preset's whole budgets, 4 methods and the 2 CRM "
+       "ended after the first 150k steps of their budget), full (the fast preset's whole budgets, 4 methods and the 2 CRM "
        "ablations, 3 seeds) or paper (the paper preset: 1M steps, the arm with demonstrations "
        "150k; 1 seed)")
       ->check(CLI::IsMember({"quick", "full", "paper"}));

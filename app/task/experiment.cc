@@ -296,10 +296,10 @@ Preset ExperimentPreset(const std::string& name) {
   if (name == "paper")
     return {"arm", "paper", "ours,ours-no-demo,shaped-demo,shaped-no-demo", 1, 0, 0};
   if (name == "full") {
-    // The CRM ablations flip the preset's choice: on with demonstrations
-    // (ours has it off), off without them.
+    // The CRM ablations flip the arm's choice, which is on with and without
+    // demonstrations.
     const char* methods =
-        "ours,ours-no-demo,shaped-demo,shaped-no-demo,ours-crm,ours-no-demo-no-crm";
+        "ours,ours-no-demo,shaped-demo,shaped-no-demo,ours-no-crm,ours-no-demo-no-crm";
     return {"arm", "fast", methods, 3, 0, 0};
   }
   // With demonstrations agrl train's budget (150k steps on the arm); the

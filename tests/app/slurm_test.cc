@@ -78,8 +78,8 @@ TEST_F(SlurmLauncher, ScriptsAreTheGoldenOnes) {
 }
 
 // The CRM ablations flip the preset's choice: ours-crm turns it on (ours,
-// with demonstrations, has it off), ours-no-demo-no-crm off; ours itself
-// gets no override.
+// with demonstrations on the point world, has it off), ours-no-demo-no-crm
+// off; ours itself gets no override.
 TEST_F(SlurmLauncher, TheCrmAblationsWriteTheirOverrides) {
   const std::string out = dir_ + "/crm";
   RunResult r = Agrl({"experiment", "--launcher", "slurm", "--env", "point", "--tasks", "1",
