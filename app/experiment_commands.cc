@@ -17,9 +17,9 @@ void RegisterExperimentCommands(CLI::App* app) {
   e->add_option(
        "--preset", a->preset,
        "quick (the default: the fast preset, 4 methods, 2 seeds, runs without demonstrations "
-       "ended after the first 150k steps of their budget), full (the fast preset's whole budgets, 4 methods and the 2 CRM "
-       "ablations, 3 seeds) or paper (the paper preset: 1M steps, the arm with demonstrations "
-       "150k; 1 seed)")
+       "ended after the first 150k steps of their budget), full (the fast preset's whole budgets, "
+       "4 methods and the 2 CRM ablations, 3 seeds) or paper (the paper preset: 1M steps, the "
+       "arm with demonstrations 150k; 1 seed)")
       ->check(CLI::IsMember({"quick", "full", "paper"}));
   e->add_option("--tasks", a->tasks,
                 "comma-separated tasks: 1 (in order), 2 (any order) or task files");

@@ -157,7 +157,9 @@ fast:
   # Few demonstrations (a person's ten, from agrl teleop): with the arm's
   # settings above, made for 200 generated ones, 10 key-log demonstrations
   # of task 1 (examples/teleop/task1_arm.keys, 103-185 steps each) give 0 %
-  # at 150k steps and 30 % at 600k (seed 0; 10 generated ones: 10-20 %).
+  # at 150k steps and 30 % at 600k (seed 0; 10 generated ones: 10-20 %;
+  # both before those settings had counterfactual experience and
+  # demo_gain 11).
   # The exploration of the runs without demonstrations, with the cloning
   # weight decaying from 0.8 to 0.1 over 100k updates: 90 % at 300k.
   arm_few_demos:
