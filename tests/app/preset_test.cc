@@ -63,7 +63,7 @@ TEST(Presets, ValuesOfTheTable) {
   EXPECT_EQ(arm.num_demos, 200);
   EXPECT_EQ(arm.demo.cruise_speed, 0.9);
   EXPECT_EQ(arm.demo.feedback_gain, 11);
-  EXPECT_TRUE(arm.train.crm);   // every step replayed in every automaton state
+  EXPECT_TRUE(arm.train.crm);     // every step replayed in every automaton state
   EXPECT_FALSE(point.train.crm);  // the point world keeps its measured values
   EXPECT_EQ(point.train.total_steps, 30000);
   EXPECT_EQ(point.train.exploration_noise, 0.4);
