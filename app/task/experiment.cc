@@ -292,20 +292,24 @@ void PlotLearningCurves(const fs::path& stem, const std::vector<Series>& series,
 
 // --- runs ------------------------------------------------------------------
 
-Preset ExperimentPreset(const std::string& name) {
+// `env`: --env (empty: the arm).
+Preset ExperimentPreset(const std::string& name, const std::string& env) {
+  const std::string world = env.empty() ? "arm" : env;
   if (name == "paper")
-    return {"arm", "paper", "ours,ours-no-demo,shaped-demo,shaped-no-demo", 1, 0, 0};
+    return {world, "paper", "ours,ours-no-demo,shaped-demo,shaped-no-demo", 1, 0, 0};
   if (name == "full") {
-    // The CRM ablations flip the arm's choice, which is on with and without
-    // demonstrations.
-    const char* methods =
-        "ours,ours-no-demo,shaped-demo,shaped-no-demo,ours-no-crm,ours-no-demo-no-crm";
-    return {"arm", "fast", methods, 3, 0, 0};
+    // The CRM ablation with demonstrations flips the train preset's choice
+    // for the world (ours-no-crm where it is on, ours-crm where it is off);
+    // ours-no-demo-no-crm turns it off without them.
+    const bool crm = ResolvePreset("fast", {world == "arm", true}).train.crm;
+    const std::string methods = std::string("ours,ours-no-demo,shaped-demo,shaped-no-demo,") +
+                                (crm ? "ours-no-crm" : "ours-crm") + ",ours-no-demo-no-crm";
+    return {world, "fast", methods, 3, 0, 0};
   }
   // With demonstrations agrl train's budget (150k steps on the arm); the
   // runs without them are cut to the same 150k, short of their preset's
   // budget: 16 runs in ~12 min on 2 cores.
-  return {"arm", "fast", "ours,ours-no-demo,shaped-demo,shaped-no-demo", 2, 0, 150000};
+  return {world, "fast", "ours,ours-no-demo,shaped-demo,shaped-no-demo", 2, 0, 150000};
 }
 
 // A run's --steps (-1: agrl train's default) and --end-after (0: none).
@@ -617,8 +621,7 @@ Plan MakePlan(const ExperimentArgs& a) {
     throw InputError("error: --preset " + a.preset + ": expected quick, full or paper");
   Plan plan;
   Preset& p = plan.p;
-  p = ExperimentPreset(a.preset);
-  if (!a.env.empty()) p.env = a.env;
+  p = ExperimentPreset(a.preset, a.env);
   if (!a.methods.empty()) p.methods = a.methods;
   if (a.seeds > 0) p.seeds = a.seeds;
   if (a.steps > 0) p.steps = a.steps;

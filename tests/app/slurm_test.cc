@@ -91,6 +91,24 @@ TEST_F(SlurmLauncher, TheCrmAblationsWriteTheirOverrides) {
   EXPECT_FALSE(fs::exists(out + "/runs/task1-ours-seed0/method.yaml"));
 }
 
+// --preset full's ablation with demonstrations flips the fast preset's own
+// choice for the world: on the arm (CRM on) ours-no-crm, on the point world
+// (CRM off) ours-crm.
+TEST_F(SlurmLauncher, TheFullPresetFlipsTheWorldsCrmChoice) {
+  for (const char* env : {"arm", "point"}) {
+    SCOPED_TRACE(env);
+    const std::string out = dir_ + "/full-" + env;
+    RunResult r =
+        Agrl({"experiment", "--preset", "full", "--launcher", "slurm", "--env", env, "--tasks", "1",
+              "--seeds", "1", "--steps", "3000", "--out", out, "--dry-run"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const bool arm = std::string(env) == "arm";
+    EXPECT_EQ(fs::exists(out + "/runs/task1-ours-no-crm-seed0"), arm);
+    EXPECT_EQ(fs::exists(out + "/runs/task1-ours-crm-seed0"), !arm);
+    EXPECT_TRUE(fs::exists(out + "/runs/task1-ours-no-demo-no-crm-seed0"));
+  }
+}
+
 TEST_F(SlurmLauncher, WithoutSbatchTheMessageNamesThePackage) {
   const std::string out = dir_ + "/exp";
   std::vector<std::string> args = Experiment(out);
