@@ -49,8 +49,11 @@ class ArmWorld final : public World {
     dt_ = 1.0 / config_.physics_hz;
     const int n = static_cast<int>(actuated_.size());
     for (int j = 0; j < n; ++j) obs_names_.push_back("j" + std::to_string(j));
-    for (const auto& r : scene_.regions)
+    obs_keys_.push_back({"joint_pos", n});
+    for (const auto& r : scene_.regions) {
       for (const char* a : {"_x", "_y", "_z"}) obs_names_.push_back(r.name + a);
+      obs_keys_.push_back({r.name + "_rel", 3});
+    }
     feature_names_ = SceneFeatureNames(scene_, n);
     centres_.assign(scene_.regions.size(), Eigen::Vector3d::Zero());
     q_ = home_full_;
@@ -66,6 +69,7 @@ class ArmWorld final : public World {
   int action_size() const override { return static_cast<int>(actuated_.size()); }
   double action_limit() const override { return config_.max_joint_velocity; }
   const std::vector<std::string>& observation_names() const override { return obs_names_; }
+  const std::vector<ObsKey>& observation_keys() const override { return obs_keys_; }
   const std::vector<std::string>& feature_names() const override { return feature_names_; }
   int step_count() const override { return step_; }
   int horizon() const override { return scene_.horizon; }
@@ -586,6 +590,7 @@ class ArmWorld final : public World {
   int substeps_ = 12;
   double dt_ = 1.0 / 240;
   std::vector<std::string> obs_names_, feature_names_;
+  std::vector<ObsKey> obs_keys_;
   std::unique_ptr<btDefaultCollisionConfiguration> collision_config_;
   std::unique_ptr<btCollisionDispatcher> dispatcher_;
   std::unique_ptr<btDbvtBroadphase> broadphase_;

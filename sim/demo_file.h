@@ -19,17 +19,14 @@
 #include <string>
 #include <vector>
 
+#include "sim/world.h"
+
 namespace agrl::sim {
 
 /// A demonstration file that cannot be used; the message names the file and place.
 class DemoFileError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
-};
-
-struct ObsKey {
-  std::string name;
-  int size = 0;
 };
 
 struct DemoRecord {
@@ -43,10 +40,10 @@ struct DemoRecord {
 };
 
 struct DemoFile {
-  std::string env;      ///< "arm" or "point"
-  std::string formula;  ///< the task formula
+  std::string env;                ///< "arm" or "point"
+  std::string formula;            ///< the task formula
   std::string predicates = "{}";  ///< JSON {"name": "definition"} of the formula's predicates
-  std::string env_args = "{}";  ///< JSON, robomimic's env_args
+  std::string env_args = "{}";    ///< JSON, robomimic's env_args
   /// The resolved scene as YAML (attribute agrl_scene; empty: the paper's,
   /// as files before scenes had none).
   std::string scene;

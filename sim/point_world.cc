@@ -14,8 +14,11 @@ class PointWorld final : public World {
  public:
   explicit PointWorld(const SceneSpec& scene) : scene_(scene), config_(scene.robot) {
     for (const char* a : {"gripper_x", "gripper_y", "gripper_z"}) obs_names_.push_back(a);
-    for (const auto& r : scene_.regions)
+    obs_keys_.push_back({"gripper_pos", 3});
+    for (const auto& r : scene_.regions) {
       for (const char* a : {"_x", "_y", "_z"}) obs_names_.push_back(r.name + a);
+      obs_keys_.push_back({r.name + "_rel", 3});
+    }
     feature_names_ = SceneFeatureNames(scene_, 0);
     centres_.assign(scene_.regions.size(), Eigen::Vector3d::Zero());
     Reset(0);
@@ -27,6 +30,7 @@ class PointWorld final : public World {
   int action_size() const override { return 3; }
   double action_limit() const override { return config_.max_speed; }
   const std::vector<std::string>& observation_names() const override { return obs_names_; }
+  const std::vector<ObsKey>& observation_keys() const override { return obs_keys_; }
   const std::vector<std::string>& feature_names() const override { return feature_names_; }
   int step_count() const override { return step_; }
   int horizon() const override { return scene_.horizon; }
@@ -41,7 +45,8 @@ class PointWorld final : public World {
       p_ = Eigen::Vector3d(ux(rng_), uy(rng_), uz(rng_));
       if (!internal::InsideObstacle(scene_, centres_.data(), p_)) break;
       if (attempt >= 100000)
-        throw SceneError(scene_.source + ": error: no start position of the point outside the obstacles");
+        throw SceneError(scene_.source +
+                         ": error: no start position of the point outside the obstacles");
     }
     step_ = 0;
   }
@@ -65,7 +70,9 @@ class PointWorld final : public World {
     for (size_t d = 0; d < centres_.size(); ++d)
       for (int c = 0; c < 3; ++c) obs[3 + 3 * d + c] = centres_[d][c] - p_[c];
   }
-  void Features(double* f) const override { internal::WriteRegionFeatures(scene_, p_, centres_.data(), f); }
+  void Features(double* f) const override {
+    internal::WriteRegionFeatures(scene_, p_, centres_.data(), f);
+  }
   Eigen::Vector3d gripper() const override { return p_; }
   Eigen::Vector3d region(int i) const override { return centres_[static_cast<size_t>(i)]; }
 
@@ -79,8 +86,9 @@ class PointWorld final : public World {
   void RestoreState(const std::vector<double>& s) override {
     const size_t expected = 3 + 3 * centres_.size() + 1;
     if (s.size() != expected)
-      throw SceneError(scene_.source + ": error: a state of the point world has " + std::to_string(expected) +
-                       " values (the point, " + std::to_string(centres_.size()) + " region centres, the step), got " +
+      throw SceneError(scene_.source + ": error: a state of the point world has " +
+                       std::to_string(expected) + " values (the point, " +
+                       std::to_string(centres_.size()) + " region centres, the step), got " +
                        std::to_string(s.size()) + ": recorded in another scene?");
     p_ = Eigen::Vector3d(s[0], s[1], s[2]);
     for (size_t d = 0; d < centres_.size(); ++d)
@@ -99,6 +107,7 @@ class PointWorld final : public World {
   SceneSpec scene_;
   RobotSpec config_;
   std::vector<std::string> obs_names_, feature_names_;
+  std::vector<ObsKey> obs_keys_;
   std::mt19937_64 rng_;
   std::vector<Eigen::Vector3d> centres_;
   Eigen::Vector3d p_ = Eigen::Vector3d::Zero();
@@ -107,7 +116,9 @@ class PointWorld final : public World {
 
 }  // namespace
 
-std::unique_ptr<World> MakePointWorld(const SceneSpec& scene) { return std::make_unique<PointWorld>(scene); }
+std::unique_ptr<World> MakePointWorld(const SceneSpec& scene) {
+  return std::make_unique<PointWorld>(scene);
+}
 
 std::unique_ptr<World> MakeWorld(const SceneSpec& scene) {
   if (scene.robot.type == RobotSpec::Type::kPoint) return MakePointWorld(scene);

@@ -24,6 +24,12 @@ struct StepResult {
   bool done() const { return terminated || truncated; }
 };
 
+/// One named block of the observation vector (robomimic's obs/<key>).
+struct ObsKey {
+  std::string name;
+  int size = 0;
+};
+
 /// Everything a renderer needs of one instant, as plain values.
 struct SceneState {
   std::vector<Eigen::Isometry3d> link_poses;  ///< per model link (empty for the point world)
@@ -44,6 +50,10 @@ class World {
   virtual double action_limit() const = 0;
   /// Names of the observation components, in order.
   virtual const std::vector<std::string>& observation_names() const = 0;
+  /// The same components as named blocks, in order (the robot's own state,
+  /// then <region>_rel for each region); their sizes add up to
+  /// observation_size(). Demonstration files store one dataset per block.
+  virtual const std::vector<ObsKey>& observation_keys() const = 0;
   /// Names of the features predicates may use (dist_red, red_x, ..., height).
   virtual const std::vector<std::string>& feature_names() const = 0;
 

@@ -84,17 +84,6 @@ std::string DataDir() {
 
 std::string DataPath(const std::string& relative) { return DataDir() + "/" + relative; }
 
-std::vector<sim::ObsKey> ObsKeys(const sim::World& w) {
-  std::vector<sim::ObsKey> keys;
-  if (w.name() == "arm") {
-    keys.push_back({"joint_pos", w.action_size()});
-  } else {
-    keys.push_back({"gripper_pos", 3});
-  }
-  for (const auto& r : w.scene().regions) keys.push_back({r.name + "_rel", 3});
-  return keys;
-}
-
 int RegionOfAtom(fsa::Formula atom, const sim::SceneSpec& scene) {
   // A predicate named after a region is about it; otherwise the region
   // whose features (dist_<name>, <name>_x|y|z) the definition uses, when
@@ -277,6 +266,21 @@ int ProgressSteps(const fsa::Automaton& a) {
   return budget < 0 ? n : best;
 }
 
+DemoGeneration TrainingDemoGeneration(const sim::DemonstratorConfig& dc, const std::string& order,
+                                      int n, uint64_t train_seed) {
+  DemoGeneration g;
+  g.n = n;
+  g.seed_base = 500000 + train_seed * 1000;
+  g.max_attempts = 3 * n;
+  g.require_all = false;
+  g.config = dc;
+  g.config.feedback = true;
+  g.order = order == "shortest" ? DiskOrder::kShortest
+            : order == "random" ? DiskOrder::kRandom
+                                : DiskOrder::kFixed;
+  return g;
+}
+
 sim::DemoFile NewDemoFile(const Task& task, const sim::World& world) {
   sim::DemoFile file;
   file.env = world.name();
@@ -288,7 +292,7 @@ sim::DemoFile NewDemoFile(const Task& task, const sim::World& world) {
                   ", \"control_hz\": " + std::to_string(world.scene().control_hz) +
                   ", \"horizon\": " + std::to_string(task.horizon) +
                   ", \"scene\": " + fsa::JsonString(file.scene) + "}}";
-  file.obs_keys = ObsKeys(world);
+  file.obs_keys = world.observation_keys();
   file.feature_names = world.feature_names();
   return file;
 }

@@ -37,8 +37,6 @@ std::string DataDir();
 void SetDataDir(const std::string& dir);
 /// A file in the data directory, e.g. DataPath("tasks/task1.yaml").
 std::string DataPath(const std::string& relative);
-/// The observation groups of a world (robomimic obs keys).
-std::vector<sim::ObsKey> ObsKeys(const sim::World& world);
 
 /// learn::Env over a sim world (which it does not own).
 class WorldEnv final : public learn::Env {
@@ -142,6 +140,14 @@ struct DemoGeneration {
   /// ("interrupted ..."), nothing returned (e.g. after SIGINT).
   std::function<bool()> stop;
 };
+
+/// The demonstrations `agrl train --seed train_seed` generates when it is
+/// given no --demos file: `n` in the state-feedback style `dc` (the run's
+/// demo_* options), seeded from the run's seed, keeping those that satisfy
+/// the task among 3 n tried. `agrl demos generate --preset` uses it too, so
+/// that the file it writes is the run's demos.h5.
+DemoGeneration TrainingDemoGeneration(const sim::DemonstratorConfig& dc, const std::string& order,
+                                      int n, uint64_t train_seed);
 
 /// A demonstration file of the task in `world` with no demonstrations yet:
 /// env, formula, predicates, the resolved scene (the robot file's hash

@@ -11,7 +11,8 @@ namespace agrl::sim {
 namespace {
 
 std::unique_ptr<World> Arm() {
-  return MakeWorld(PaperScene(RobotSpec::Type::kUrdf, testing::SourceDir() + "/assets/robots/baxter_arm/baxter_arm.urdf"));
+  return MakeWorld(PaperScene(RobotSpec::Type::kUrdf,
+                              testing::SourceDir() + "/assets/robots/baxter_arm/baxter_arm.urdf"));
 }
 std::unique_ptr<World> Point() { return MakeWorld(PaperScene(RobotSpec::Type::kPoint)); }
 
@@ -63,6 +64,34 @@ TEST(World, ObservationsAndFeatures) {
   }
   EXPECT_DOUBLE_EQ(f[22], g.z());
   EXPECT_EQ(Point()->observation_size(), 12);
+}
+
+// The observation's named blocks, as demonstration files store them: the
+// robot's own state first, then one block per region, covering every
+// component once.
+TEST(World, ObservationKeysCoverTheObservationInOrder) {
+  struct Want {
+    std::unique_ptr<World> world;
+    std::vector<std::pair<std::string, int>> keys;
+  };
+  Want wants[] = {
+      {Arm(), {{"joint_pos", 7}, {"red_rel", 3}, {"green_rel", 3}, {"blue_rel", 3}}},
+      {Point(), {{"gripper_pos", 3}, {"red_rel", 3}, {"green_rel", 3}, {"blue_rel", 3}}}};
+  for (const Want& want : wants) {
+    const World& w = *want.world;
+    const std::vector<ObsKey>& keys = w.observation_keys();
+    ASSERT_EQ(keys.size(), want.keys.size()) << w.name();
+    int total = 0;
+    for (size_t i = 0; i < keys.size(); ++i) {
+      EXPECT_EQ(keys[i].name, want.keys[i].first) << w.name();
+      EXPECT_EQ(keys[i].size, want.keys[i].second) << w.name() << " " << keys[i].name;
+      total += keys[i].size;
+    }
+    EXPECT_EQ(total, w.observation_size()) << w.name();
+    // A region's block starts where its first component is named.
+    const int red = keys[0].size;
+    EXPECT_EQ(w.observation_names()[red], "red_x") << w.name();
+  }
 }
 
 TEST(World, KinematicsMatchBulletsLinkPoses) {
