@@ -16,9 +16,20 @@ void RegisterSimCommands(CLI::App* app) {
   auto g = std::make_shared<GenerateArgs>();
   CLI::App* gen = demos->add_subcommand("generate", "Scripted demonstrations of a task (HDF5)");
   gen->add_option("--task", g->task, "task file (YAML)")->required();
-  gen->add_option("--n", g->n, "number of demonstrations to keep")->check(Count(1));
+  gen->add_option("--n", g->n,
+                  "number of demonstrations to keep (default 50, with --preset its num_demos)")
+      ->check(Count(1));
   gen->add_option("--out", g->out, "output .h5 file")->required();
-  gen->add_option("--seed", g->seed, "seed of the first demonstration")->check(Seed());
+  gen->add_option("--seed", g->seed,
+                  "seed of the first demonstration; with --preset the training run's seed")
+      ->check(Seed());
+  gen->add_option("--preset", g->preset,
+                  "the state-feedback demonstrations agrl train --preset NAME --seed S generates "
+                  "(its demos.h5: the preset's demo_* options and count); without it the paper's "
+                  "timed demonstrations of about 12 s");
+  gen->add_option("--config", g->config,
+                  "with --preset: the training run's --config file (its demo_* and num_demos keys "
+                  "matter)");
   gen->add_option("--env", g->env, "arm or point (default: the task's)")
       ->check(CLI::IsMember({"arm", "point"}));
   gen->callback([g] { RunGenerate(*g); });

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "app/task/io.h"
+#include "app/task/run_config.h"
 #include "app/task/scene_file.h"
 #include "app/task/task.h"
 #include "app/task/worlds.h"
@@ -32,9 +33,22 @@ void RunGenerate(const GenerateArgs& args) {
   std::unique_ptr<sim::World>& world = tw.world;
   fsa::Automaton a = fsa::Automaton::Build(task.formula());
   DemoGeneration g;
-  g.n = args.n;
-  g.seed_base = args.seed;
-  g.max_attempts = 2 * args.n + 10;
+  if (args.preset.empty()) {
+    if (!args.config.empty())
+      throw InputError("error: --config " + args.config +
+                       " chooses a training run's demonstrations: give --preset too");
+    g.n = args.n > 0 ? args.n : 50;
+    g.seed_base = args.seed;
+    g.max_attempts = 2 * g.n + 10;
+  } else {
+    // The run's options, resolved as `agrl train` resolves them.
+    RunRequest q;
+    q.preset = args.preset;
+    q.num_demos = args.n;
+    q.config = args.config;
+    RunConfig rc = ResolveRunConfig(task, a, q);
+    g = TrainingDemoGeneration(rc.demo, rc.demo_order, rc.num_demos, args.seed);
+  }
   int dropped = 0;
   media::InstallInterruptHandler();  // SIGINT, SIGTERM, SIGHUP: stop cleanly, write nothing
   g.stop = [] { return media::Interrupted(); };
@@ -48,8 +62,13 @@ void RunGenerate(const GenerateArgs& args) {
   for (const auto& d : file.demos) mean += d.length();
   mean /= static_cast<double>(file.demos.size());
   std::cout << "wrote " << file.demos.size() << " demonstrations of " << file.formula << " (" << env
-            << ", mean " << mean * world->control_period() << " s) to " << args.out << "\ndropped "
-            << dropped << " of " << file.demos.size() + dropped
+            << ", mean " << mean * world->control_period() << " s) to " << args.out << "\n";
+  if (!args.preset.empty())
+    std::cout << "state feedback, as agrl train --preset " << args.preset << " --seed " << args.seed
+              << (args.config.empty() ? "" : " --config " + args.config)
+              << (args.n > 0 ? " --num-demos " + std::to_string(args.n) : "")
+              << " generates them (its demos.h5)\n";
+  std::cout << "dropped " << dropped << " of " << file.demos.size() + dropped
             << " that did not satisfy the task\n";
 }
 

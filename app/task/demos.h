@@ -9,10 +9,16 @@ namespace agrl::app {
 
 /// `agrl demos generate`: scripted demonstrations of a task, each checked
 /// against its automaton, written atomically as a robomimic-style file.
+/// Without a preset, the paper's style (timed minimum-jerk plans of about
+/// 12 s, demonstration i seeded seed + i, every one required); with one,
+/// the state-feedback demonstrations `agrl train --preset P --seed S
+/// [--config F] [--num-demos N]` generates, exactly.
 struct GenerateArgs {
   std::string task, out, env;
-  int n = 50;
+  int n = 0;  ///< 0: 50, or the preset's num_demos
   uint64_t seed = 0;
+  std::string preset;  ///< empty: the paper's style
+  std::string config;  ///< with a preset: the run's --config file
 };
 void RunGenerate(const GenerateArgs& args);
 

@@ -255,17 +255,9 @@ void RunTrain(const TrainArgs& a) {
         // of the state (it starts every leg at rest): demonstrations for
         // training use the state-feedback style, at a speed that finishes
         // well inside the horizon.
-        DemoGeneration g;
+        DemoGeneration g = TrainingDemoGeneration(dc, demo_order, n_demos, a.seed);
         media::InstallInterruptHandler();
         g.stop = [] { return media::Interrupted(); };
-        g.n = n_demos;
-        g.seed_base = 500000 + a.seed * 1000;
-        g.max_attempts = 3 * n_demos;
-        g.require_all = false;
-        g.config = dc;
-        g.order = demo_order == "shortest" ? DiskOrder::kShortest
-                  : demo_order == "random" ? DiskOrder::kRandom
-                                           : DiskOrder::kFixed;
         sim::DemoFile f = GenerateDemos(s->task, *dw, *s->automaton, g);
         sim::WriteDemoFile(path, f);
       }

@@ -237,6 +237,56 @@ TEST_F(DemoCli, RolloutIsDeterministic) {
   EXPECT_EQ(r.exit_code, 2);
 }
 
+// `demos generate --preset` writes the demonstrations a training run
+// generates for itself (its demos.h5), value for value: the preset's
+// demo_* options and count, the run's seed and --config.
+TEST_F(DemoCli, GenerateWithAPresetWritesTheRunsDemonstrations) {
+  std::string task = Src("assets/tasks/task2.yaml");
+  std::string cfg = Write("short.yaml",
+                          "bc_updates: 20\ncritic_warmup: 0\neval_every: 1000\neval_episodes: "
+                          "1\nnum_demos: 4\ndemo_speed: 0.4\n");
+  RunResult run = Agrl({"train", "--task", task, "--env", "point", "--seed", "3", "--steps", "1000",
+                        "--config", cfg, "--out", dir_ + "/run"});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  RunResult gen = Agrl({"demos", "generate", "--task", task, "--env", "point", "--preset", "fast",
+                        "--seed", "3", "--config", cfg, "--out", dir_ + "/gen.h5"});
+  ASSERT_EQ(gen.exit_code, 0) << gen.err;
+  EXPECT_NE(gen.out.find("wrote 4 demonstrations"), std::string::npos) << gen.out;
+  EXPECT_NE(gen.out.find("as agrl train --preset fast --seed 3 --config " + cfg), std::string::npos)
+      << gen.out;
+  sim::DemoFile a = sim::ReadDemoFile(dir_ + "/run/demos.h5");
+  sim::DemoFile b = sim::ReadDemoFile(dir_ + "/gen.h5");
+  EXPECT_EQ(a.formula, b.formula);
+  EXPECT_EQ(a.env_args, b.env_args);
+  EXPECT_EQ(a.scene, b.scene);
+  EXPECT_EQ(a.feature_names, b.feature_names);
+  ASSERT_EQ(a.demos.size(), 4u);
+  ASSERT_EQ(b.demos.size(), a.demos.size());
+  for (size_t i = 0; i < a.demos.size(); ++i) {
+    EXPECT_EQ(a.demos[i].observations, b.demos[i].observations) << i;
+    EXPECT_EQ(a.demos[i].actions, b.demos[i].actions) << i;
+    EXPECT_EQ(a.demos[i].states, b.demos[i].states) << i;
+    EXPECT_EQ(a.demos[i].q, b.demos[i].q) << i;
+  }
+  // Another seed or speed: other demonstrations.
+  gen = Agrl({"demos", "generate", "--task", task, "--env", "point", "--preset", "fast", "--seed",
+              "3", "--n", "4", "--out", dir_ + "/fast.h5"});
+  ASSERT_EQ(gen.exit_code, 0) << gen.err;
+  EXPECT_NE(sim::ReadDemoFile(dir_ + "/fast.h5").demos[0].actions, a.demos[0].actions);
+  // The paper's style, 12 s timed plans, is another thing again; --config
+  // means nothing without a preset.
+  gen = Agrl({"demos", "generate", "--task", task, "--env", "point", "--seed", "3", "--n", "4",
+              "--config", cfg, "--out", dir_ + "/timed.h5"});
+  EXPECT_EQ(gen.exit_code, 2);
+  EXPECT_NE(gen.err.find("give --preset too"), std::string::npos) << gen.err;
+  EXPECT_FALSE(fs::exists(dir_ + "/timed.h5"));
+  gen = Agrl(
+      {"demos", "generate", "--task", task, "--preset", "fastest", "--out", dir_ + "/none.h5"});
+  EXPECT_EQ(gen.exit_code, 2);
+  EXPECT_NE(gen.err.find("fastest"), std::string::npos) << gen.err;
+  EXPECT_FALSE(fs::exists(dir_ + "/none.h5"));
+}
+
 TEST_F(DemoCli, TaskFileErrorsAreLocated) {
   std::string t = Write(
       "t.yaml", "env: arm\nformula: F (red & F purple)\npredicates:\n  red: \"dist_red < 0.05\"\n");
