@@ -420,9 +420,18 @@ void RunAll(const std::vector<RunSpec>& runs, const Preset& p, const ExperimentA
   }
   std::map<pid_t, const RunSpec*> running;
   std::map<pid_t, std::chrono::steady_clock::time_point> started;
-  size_t next = 0;
+  size_t next = 0, ended = 0;
   std::vector<std::string> failed;
   bool forwarded = false;
+  const auto begin = std::chrono::steady_clock::now();
+  // "3 of 36, 14 min in": how far the whole experiment is.
+  auto so_far = [&] {
+    const long long min =
+        std::chrono::duration_cast<std::chrono::minutes>(std::chrono::steady_clock::now() - begin)
+            .count();
+    return " (" + std::to_string(ended) + " of " + std::to_string(todo.size()) + ", " +
+           std::to_string(min) + " min in)";
+  };
   while (next < todo.size() || !running.empty()) {
     while (next < todo.size() && static_cast<int>(running.size()) < a.jobs &&
            !media::Interrupted()) {
@@ -452,9 +461,11 @@ void RunAll(const std::vector<RunSpec>& runs, const Preset& p, const ExperimentA
     double secs =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - started[pid]).count();
     running.erase(it);
+    ++ended;
     if (WIFEXITED(status) && WEXITSTATUS(status) == 0) {
       WriteFileAtomic((r->dir / "done").string(), "wall_seconds: " + std::to_string(secs) + "\n");
-      std::cout << "  " << r->name << ": done in " << static_cast<int>(secs) << " s\n";
+      std::cout << "  " << r->name << ": done in " << static_cast<int>(secs) << " s" << so_far()
+                << "\n";
     } else if (media::Interrupted() ||
                (WIFSIGNALED(status) && (WTERMSIG(status) == SIGINT || WTERMSIG(status) == SIGTERM ||
                                         WTERMSIG(status) == SIGHUP))) {
@@ -463,7 +474,8 @@ void RunAll(const std::vector<RunSpec>& runs, const Preset& p, const ExperimentA
                 << " s (its checkpoint continues it with --resume)\n";
     } else {
       failed.push_back(r->name);
-      std::cout << "  " << r->name << ": FAILED (see " << (r->dir / "train.log").string() << ")\n";
+      std::cout << "  " << r->name << ": FAILED (see " << (r->dir / "train.log").string() << ")"
+                << so_far() << "\n";
     }
   }
   if (media::Interrupted()) throw InputError("interrupted: rerun with --resume to continue");

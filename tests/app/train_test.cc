@@ -223,6 +223,9 @@ TEST(Experiment, EndToEndOnThePointWorld) {
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   const std::vector<std::string> runs = {"task1-ours-seed0", "task1-shaped-demo-seed0",
                                          "task2-ours-seed0", "task2-shaped-demo-seed0"};
+  // Each run that ends says how far the experiment is.
+  for (int k = 1; k <= 4; ++k)
+    EXPECT_NE(r.out.find(" s (" + std::to_string(k) + " of 4, "), std::string::npos) << k << r.out;
   for (const auto& run : runs) {
     EXPECT_TRUE(fs::exists(out / "runs" / run / "checkpoints/final.h5")) << run;
     EXPECT_TRUE(fs::exists(out / "runs" / run / "final_eval.yaml")) << run;
