@@ -26,6 +26,9 @@
 namespace agrl::app {
 
 void RunGenerate(const GenerateArgs& args) {
+  if (args.preset.empty() && !args.config.empty())
+    throw InputError("error: --config " + args.config +
+                     " chooses a training run's demonstrations: give --preset too");
   CheckWritable(args.out);
   TaskWorld tw = LoadTaskWorld(args.task, args.env, 100000);
   const Task& task = tw.task;
@@ -34,9 +37,6 @@ void RunGenerate(const GenerateArgs& args) {
   fsa::Automaton a = fsa::Automaton::Build(task.formula());
   DemoGeneration g;
   if (args.preset.empty()) {
-    if (!args.config.empty())
-      throw InputError("error: --config " + args.config +
-                       " chooses a training run's demonstrations: give --preset too");
     g.n = args.n > 0 ? args.n : 50;
     g.seed_base = args.seed;
     g.max_attempts = 2 * g.n + 10;

@@ -210,8 +210,6 @@ void RunTrain(const TrainArgs& a) {
   learn::TrainConfig c = rc.train;
   c.seed = a.seed;
   const int n_demos = rc.num_demos;
-  const sim::DemonstratorConfig dc = rc.demo;
-  const std::string demo_order = rc.demo_order;
   s->product = rc.product;
   s->product.gamma = c.agent.gamma;  // the agent's float discount
   s->mdp = MakeMdp(*s, rc.gamma);
@@ -255,7 +253,7 @@ void RunTrain(const TrainArgs& a) {
         // of the state (it starts every leg at rest): demonstrations for
         // training use the state-feedback style, at a speed that finishes
         // well inside the horizon.
-        DemoGeneration g = TrainingDemoGeneration(dc, demo_order, n_demos, a.seed);
+        DemoGeneration g = TrainingDemoGeneration(rc.demo, rc.demo_order, n_demos, a.seed);
         media::InstallInterruptHandler();
         g.stop = [] { return media::Interrupted(); };
         sim::DemoFile f = GenerateDemos(s->task, *dw, *s->automaton, g);

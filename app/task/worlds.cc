@@ -274,7 +274,6 @@ DemoGeneration TrainingDemoGeneration(const sim::DemonstratorConfig& dc, const s
   g.max_attempts = 3 * n;
   g.require_all = false;
   g.config = dc;
-  g.config.feedback = true;
   g.order = order == "shortest" ? DiskOrder::kShortest
             : order == "random" ? DiskOrder::kRandom
                                 : DiskOrder::kFixed;

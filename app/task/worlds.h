@@ -142,10 +142,11 @@ struct DemoGeneration {
 };
 
 /// The demonstrations `agrl train --seed train_seed` generates when it is
-/// given no --demos file: `n` in the state-feedback style `dc` (the run's
-/// demo_* options), seeded from the run's seed, keeping those that satisfy
-/// the task among 3 n tried. `agrl demos generate --preset` uses it too, so
-/// that the file it writes is the run's demos.h5.
+/// given no --demos file: `n` made with `dc` (a run's RunConfig::demo, in
+/// the state-feedback style, with its demo_* options), seeded from the
+/// run's seed, keeping those that satisfy the task among 3 n tried.
+/// `agrl demos generate --preset` uses it too, so that the file it writes
+/// is the run's demos.h5.
 DemoGeneration TrainingDemoGeneration(const sim::DemonstratorConfig& dc, const std::string& order,
                                       int n, uint64_t train_seed);
 
