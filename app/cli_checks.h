@@ -10,18 +10,20 @@
 
 namespace agrl::app {
 
-/// An integer count written as 1000 or 1e3; rewritten to digits for the
-/// option's integer parser.
-inline CLI::Validator Count(long long min) {
+/// An integer count from `min` to `max`, written as 1000 or 1e3; rewritten
+/// to digits for the option's integer parser. A value out of range says the
+/// range in plain figures.
+inline CLI::Validator Count(long long min, long long max = 2147483647) {
   return CLI::Validator(
-      [min](std::string& v) -> std::string {
+      [min, max](std::string& v) -> std::string {
         char* end = nullptr;
         double x = std::strtod(v.c_str(), &end);
-        if (v.empty() || *end != '\0' || !std::isfinite(x) || x != std::floor(x) ||
-            std::fabs(x) > 9e15)
-          return "expected an integer, got '" + v + "'";
-        if (x < static_cast<double>(min))
-          return "expected at least " + std::to_string(min) + ", got " + v;
+        const std::string range = std::to_string(min) + " to " + std::to_string(max);
+        if (v.empty() || *end != '\0' || std::isnan(x))
+          return "expected a whole number from " + range + ", got '" + v + "'";
+        if (x < static_cast<double>(min) || x > static_cast<double>(max))
+          return v + " is out of range: expected " + range;
+        if (x != std::floor(x)) return "expected a whole number from " + range + ", got " + v;
         v = std::to_string(static_cast<long long>(x));
         return "";
       },

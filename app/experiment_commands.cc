@@ -27,13 +27,14 @@ void RegisterExperimentCommands(CLI::App* app) {
       "--methods", a->methods,
       "comma-separated: ours, ours-no-demo, shaped-demo, shaped-no-demo, ours-crm, ours-no-crm, "
       "ours-no-demo-no-crm");
-  e->add_option("--seeds", a->seeds, "seeds per (task, method)")->check(Count(1));
-  e->add_option("--jobs", a->jobs, "runs in parallel")->check(Count(1));
+  e->add_option("--seeds", a->seeds, "seeds per (task, method)")->check(Count(1, 1000));
+  e->add_option("--jobs", a->jobs, "runs in parallel")->check(Count(1, 256));
   e->add_option("--env", a->env, "arm or point (default: the preset's)")
       ->check(CLI::IsMember({"arm", "point"}));
-  e->add_option("--steps", a->steps, "env steps per run (default: the preset's)")->check(Count(1));
+  e->add_option("--steps", a->steps, "env steps per run (default: the preset's)")
+      ->check(Count(1, 10000000000LL));
   e->add_option("--episodes", a->episodes, "evaluation trials per final policy (default 50)")
-      ->check(Count(1));
+      ->check(Count(1, 100000));
   e->add_option("--out", a->out, "experiment directory")->required();
   e->add_flag("--resume", a->resume,
               "continue: skip finished runs and evaluations (options not given: those the "

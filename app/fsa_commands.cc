@@ -24,7 +24,7 @@ void RegisterFsaCommands(CLI::App* app) {
   fsa_cmd
       ->add_option("--max-states", in->max_states,
                    "stop when the construction finds more states (default 10000)")
-      ->check(Count(1));
+      ->check(Count(1, 1000000));
   fsa_cmd->add_option("--dot", *dot, "also write the automaton as Graphviz DOT to this file");
   auto png = std::make_shared<std::string>();
   fsa_cmd->add_option("--png", *png, "also draw the automaton into this PNG");

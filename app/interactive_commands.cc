@@ -27,7 +27,7 @@ void RegisterInteractiveCommands(CLI::App* app) {
                   "max steps and jog speed are used");
   cmd->add_option("--seed", t->seed, "seed of the first scene (scene k: seed + k)")->check(Seed());
   cmd->add_option("--max-steps", t->max_steps, "control steps per demonstration (600: 30 s)")
-      ->check(Count(1));
+      ->check(Count(1, 100000));
   cmd->add_option("--jog", t->jog, "starting jog speed, m/s (+/- change it)")
       ->check(CLI::Range(0.02, 1.0));
   cmd->add_option("--speed", t->speed, "time factor: 0.5 is slow motion")

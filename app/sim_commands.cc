@@ -18,7 +18,7 @@ void RegisterSimCommands(CLI::App* app) {
   gen->add_option("--task", g->task, "task file (YAML)")->required();
   gen->add_option("--n", g->n,
                   "number of demonstrations to keep (default 50, with --preset its num_demos)")
-      ->check(Count(1));
+      ->check(Count(1, 100000));
   gen->add_option("--out", g->out, "output .h5 file")->required();
   gen->add_option("--seed", g->seed,
                   "seed of the first demonstration; with --preset the training run's seed")

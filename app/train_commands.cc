@@ -34,40 +34,41 @@ void RegisterLearnCommands(CLI::App* app) {
       ->add_option(
           "--num-demos", t->n_demos,
           "demonstrations to generate when --demos is not given (default: the preset's num_demos)")
-      ->check(Count(1));
+      ->check(Count(1, 100000));
   train
       ->add_option("--steps", t->steps,
                    "env steps (default: the preset's total_steps, e.g. fast: 30,000 on the point "
                    "world, 150,000 on the arm, more for tasks of more than three visits)")
-      ->check(Count(1));
+      ->check(Count(1, 10000000000LL));
   train
       ->add_option(
           "--end-after", t->end_after,
           "end the run, evaluated, after N env steps, with its whole budget's learning-rate "
           "and replay schedules: the first N steps of the full run")
-      ->check(Count(1));
+      ->check(Count(1, 10000000000LL));
   train->add_option("--seed", t->seed, "seed")->check(Seed());
   train->add_option("--video-every", t->video_every,
-                    "an evaluation video every N env steps (0: the final one only)");
+                    "an evaluation video every N env steps (0: the final one only)")
+      ->check(Count(0, 10000000000LL));
   train->add_option("--out", t->out, "run directory (required)");
   train->add_flag("--resume", t->resume,
                   "continue the run in --out from checkpoints/last.h5, bit for bit");
   train
       ->add_option("--stop-after", t->stop_after,
                    "stop as if interrupted after N env steps (then --resume)")
-      ->check(Count(1));
+      ->check(Count(1, 10000000000LL));
   train->callback([t] { RunTrain(*t); });
 
   auto e = std::make_shared<EvalArgs>();
   CLI::App* ev = app->add_subcommand("eval", "Evaluate a trained policy from q0 (or with q held)");
   ev->add_option("run", e->run, "run directory")->required();
-  ev->add_option("--episodes", e->episodes, "episodes")->check(Count(1));
+  ev->add_option("--episodes", e->episodes, "episodes")->check(Count(1, 100000));
   ev->add_option("--seed", e->seed, "seed")->check(Seed());
   ev->add_option("--hold-q", e->hold_q, "hold the automaton in this state (e.g. q1)");
   ev->add_option("--video", e->video,
                  "also record an episode (--video-episode, default 0) as a video");
   ev->add_option("--video-episode", e->video_episode, "the episode --video records")
-      ->check(Count(0));
+      ->check(Count(0, 99999));
   ev->add_flag("--json", e->json, "print JSON");
   ev->add_option("--view", e->view,
                  "watch the episodes live in the terminal: terminal (detected), kitty, sixel, "

@@ -6,6 +6,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -14,6 +15,8 @@
 #include <filesystem>
 #include <stdexcept>
 #include <string>
+
+#include "base/printable.h"
 
 namespace agrl::base {
 
@@ -39,9 +42,63 @@ inline void RemoveStaleTemporaries(const std::string& path) {
     if (j == i || j - i > 9) continue;
     const pid_t pid = static_cast<pid_t>(std::stol(name.substr(i, j - i)));
     if (pid == getpid() || ::kill(pid, 0) == 0 || errno != ESRCH) continue;
+    // Only regular files are temporaries of agrl's; a link is left alone
+    // (and refused when it is in the way).
+    if (!it->is_regular_file(ec) || it->is_symlink(ec)) continue;
     std::error_code rm;
     fs::remove(it->path(), rm);
   }
+}
+
+/// Creates the temporary `tmp` for writing, exclusively and without
+/// following a link: a planted link or file there is refused with a message
+/// naming it. A regular file of this process's own pid is a temporary that
+/// an earlier process with the same pid left behind (a kill -9): it is
+/// removed first. Returns the descriptor, or -1 with `*why` set.
+inline int CreateTemporary(const std::string& tmp, std::string* why) {
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+    if (fd >= 0) return fd;
+    const int err = errno;
+    struct stat st;
+    if (err == EEXIST && ::lstat(tmp.c_str(), &st) == 0) {
+      if (S_ISREG(st.st_mode) && attempt == 0 && st.st_uid == ::geteuid()) {
+        ::unlink(tmp.c_str());  // stale: our pid, an earlier process
+        continue;
+      }
+      *why = Printable(tmp) + " already exists and is " +
+             (S_ISLNK(st.st_mode) ? "a symbolic link" : "not a file of agrl's") +
+             " (agrl writes its temporaries itself and follows no link it did not make; "
+             "remove it)";
+      return -1;
+    }
+    *why = std::string(std::strerror(err)) + " (creating " + Printable(tmp) + ")";
+    return -1;
+  }
+  *why = Printable(tmp) + " keeps reappearing";
+  return -1;
+}
+
+/// Opens (creating it if needed) the lock file `path` for flock: never
+/// through a symbolic link, and only a regular file. Returns the descriptor,
+/// or -1 with `*why` set.
+inline int OpenLockFile(const std::string& path, std::string* why) {
+  const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0644);
+  if (fd < 0) {
+    const int err = errno;
+    *why = err == ELOOP ? Printable(path) +
+                              " is a symbolic link; agrl takes its lock only on a file it "
+                              "made (remove the link)"
+                        : "cannot create " + Printable(path) + ": " + std::strerror(err);
+    return -1;
+  }
+  struct stat st;
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    ::close(fd);
+    *why = Printable(path) + " is not a regular file; agrl takes its lock only on a file it made";
+    return -1;
+  }
+  return fd;
 }
 
 inline void WriteFileBytes(const std::string& path, const void* data, size_t size) {
@@ -49,16 +106,13 @@ inline void WriteFileBytes(const std::string& path, const void* data, size_t siz
   const std::string tmp = path + ".tmp." + std::to_string(getpid());
   auto fail = [&](const std::string& what, int err) {
     std::remove(tmp.c_str());
-    throw WriteError("cannot write " + path + ": " + std::strerror(err) +
+    throw WriteError("cannot write " + Printable(path) + ": " + std::strerror(err) +
                      (what.empty() ? "" : " (" + what + ")") +
                      "; the previous file, if any, is unchanged");
   };
-  int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) {
-    int err = errno;
-    throw WriteError("cannot write " + path + ": " + std::strerror(err) + " (creating " + tmp +
-                     ")");
-  }
+  std::string why;
+  const int fd = CreateTemporary(tmp, &why);
+  if (fd < 0) throw WriteError("cannot write " + Printable(path) + ": " + why);
   const char* p = static_cast<const char*>(data);
   size_t left = size;
   while (left > 0) {

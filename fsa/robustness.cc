@@ -725,8 +725,18 @@ bool RobustnessEvaluator::Satisfied(const Trace& trace) {
 }
 
 std::vector<double> RobustnessEvaluator::PrefixRobustness(const Trace& trace) {
-  impl_->Bind(trace);
   std::vector<double> out(static_cast<size_t>(trace.num_steps()));
+  if (impl_->stream_real) {
+    // Each prefix through the streaming evaluator, whose buffers are a
+    // fixed chunk per node: memory O(|phi|) beyond the trace whatever its
+    // length (the window table below would hold O(|phi| n^2) values).
+    impl_->Check(trace);
+    for (int t = 0; t < trace.num_steps(); ++t)
+      out[static_cast<size_t>(t)] =
+          impl_->stream_real->Run(trace.Prefix(t + 1), impl_->columns, &impl_->expr, nullptr);
+    return out;
+  }
+  impl_->Bind(trace);
   for (int t = 0; t < trace.num_steps(); ++t) out[t] = impl_->real.At(impl_->flat.root, t)[0];
   return out;
 }

@@ -50,7 +50,8 @@ class RobustnessEvaluator {
   /// (0, n) |= phi under the Boolean semantics.
   bool Satisfied(const Trace& trace);
   /// rho(phi, 0, t) for t = 0..n: the robustness of each prefix, "so far".
-  /// O(|phi| n^2).
+  /// O(|phi| n^2) time; memory O(|phi|) beyond the trace when every U/T left
+  /// operand is a state formula (each prefix streamed), else O(|phi| n^2).
   std::vector<double> PrefixRobustness(const Trace& trace);
 
  private:

@@ -13,6 +13,7 @@
 
 #include "base/atomic_file.h"
 #include "base/hdf5_image.h"
+#include "base/read_file.h"
 
 namespace agrl::learn {
 namespace {
@@ -234,8 +235,8 @@ void ReadVecD(const std::string& path, hid_t f, const char* name, std::vector<do
 
 hid_t Open(const std::string& path) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) Fail(path, "no such checkpoint");
+  if (const std::string why = base::RegularFileProblem(path); !why.empty())
+    throw CheckpointError("error: " + why + " (a checkpoint)");
   if (H5Fis_hdf5(path.c_str()) <= 0) Fail(path, "not an HDF5 file");
   hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (f < 0) Fail(path, "cannot open");

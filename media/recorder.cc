@@ -222,6 +222,17 @@ void Recorder::Begin(const std::string& path) {
   m.path = path;
   base::RemoveStaleTemporaries(path);
   m.tmp = path + ".tmp." + std::to_string(getpid()) + ".mp4";
+  {
+    // The encoder opens the temporary by name: it is made here first,
+    // exclusively and not through a link (a planted one is refused).
+    std::string why;
+    const int fd = base::CreateTemporary(m.tmp, &why);
+    if (fd < 0) {
+      m.tmp.clear();
+      throw MediaError("cannot write " + base::Printable(path) + ": " + why);
+    }
+    ::close(fd);
+  }
   errno = 0;
   m.writer.open(m.tmp, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('a', 'v', 'c', '1'), m.o.fps,
                 cv::Size(m.o.width, m.o.height), true);

@@ -140,13 +140,11 @@ void FastStart(const std::string& path) {
   out += moov_box;
   for (size_t i = static_cast<size_t>(mdat); i < top.size(); ++i)
     if (static_cast<int>(i) != moov) out += s.substr(top[i].start, top[i].size);
-  errno = 0;
-  std::ofstream o(path, std::ios::binary | std::ios::trunc);
-  o << out;
-  o.flush();
-  if (!o)
-    throw MediaError("cannot write " + path + ": " +
-                     (errno ? std::strerror(errno) : "write failed"));
+  try {
+    base::WriteFileBytes(path, out.data(), out.size());  // never through a link
+  } catch (const base::WriteError& e) {
+    throw MediaError(e.what());
+  }
 }
 
 void WritePng(const std::string& path, const render::Image& image) {

@@ -152,8 +152,45 @@ agrl::fsa::Trace TraceOf(const py::object& trace, const std::vector<std::string>
   const auto item = static_cast<py::ssize_t>(sizeof(double));
   if (a.strides(0) % item != 0 || a.strides(1) % item != 0)
     throw py::value_error("trace: strides that are not whole float64 elements");
-  return agrl::fsa::Trace::View(names, static_cast<const double*>(a.data()), a.shape(0),
-                                a.strides(0) / item, a.strides(1) / item);
+  const double* data = static_cast<const double*>(a.data());
+  const py::ssize_t rs = a.strides(0) / item, cs = a.strides(1) / item;
+  // NaN has no robustness (every comparison with it is false, so a NaN
+  // feature would read as the largest margin): refused, where it is.
+  for (py::ssize_t i = 0; i < a.shape(0); ++i)
+    for (py::ssize_t j = 0; j < a.shape(1); ++j)
+      if (std::isnan(data[i * rs + j * cs]))
+        throw py::value_error("trace: row " + std::to_string(i) + ", feature '" +
+                              names[static_cast<size_t>(j)] +
+                              "' is NaN; expected numbers (infinities are allowed)");
+  return agrl::fsa::Trace::View(names, data, a.shape(0), rs, cs);
+}
+
+// rho_max: the robustness of `true`, a positive number (infinity allowed
+// where `finite` is false).
+double RhoMax(const py::handle& value, bool finite) {
+  if (!py::isinstance<py::float_>(value) && !py::isinstance<py::int_>(value))
+    throw py::type_error("rho_max: expected a number, got " +
+                         py::cast<std::string>(py::repr(value)));
+  const double v = py::cast<double>(value);
+  if (!(v > 0) || (finite && !std::isfinite(v)))
+    throw py::value_error("rho_max: expected a positive" + std::string(finite ? " finite" : "") +
+                          " number (the robustness of 'true'), got " +
+                          py::cast<std::string>(py::repr(value)));
+  return v;
+}
+
+// A finite number option of the product.
+double FiniteOption(const std::string& key, const py::handle& value, double lo, double hi) {
+  if (!py::isinstance<py::float_>(value) && !py::isinstance<py::int_>(value))
+    throw py::type_error(key + ": expected a number, got " + py::cast<std::string>(py::repr(value)));
+  const double v = py::cast<double>(value);
+  if (!std::isfinite(v) || v < lo || v > hi) {
+    char range[96];
+    std::snprintf(range, sizeof range, "%g to %g", lo, hi);
+    throw py::value_error(key + ": expected a finite number from " + range + ", got " +
+                          py::cast<std::string>(py::repr(value)));
+  }
+  return v;
 }
 
 // The formula can be evaluated on these features: every predicate defined,
@@ -211,6 +248,10 @@ Array ActionArray(const py::object& action, int size) {
   if (a.size() != size)
     throw py::value_error("action: expected " + std::to_string(size) + " values, got " +
                           std::to_string(a.size()));
+  for (py::ssize_t i = 0; i < a.size(); ++i)
+    if (!std::isfinite(a.data()[i]))
+      throw py::value_error("action: value " + std::to_string(i) +
+                            " is not a finite number (NaN or infinite)");
   return a;
 }
 
@@ -271,15 +312,15 @@ agrl::learn::ProductOptions ProductOptionsOf(const py::dict& product) {
   for (auto item : product) {
     const std::string k = py::cast<std::string>(item.first);
     if (k == "rho_max")
-      o.rho_max = py::cast<double>(item.second);
+      o.rho_max = RhoMax(item.second, true);
     else if (k == "success_bonus")
-      o.success_bonus = py::cast<double>(item.second);
+      o.success_bonus = FiniteOption(k, item.second, -1e6, 1e6);
     else if (k == "failure_penalty")
-      o.failure_penalty = py::cast<double>(item.second);
+      o.failure_penalty = FiniteOption(k, item.second, -1e6, 1e6);
     else if (k == "progress_bonus")
-      o.progress_bonus = py::cast<double>(item.second);
+      o.progress_bonus = FiniteOption(k, item.second, -1e6, 1e6);
     else if (k == "gamma")
-      o.gamma = py::cast<double>(item.second);
+      o.gamma = FiniteOption(k, item.second, 0, 1);
     else if (k == "absorbing")
       o.absorbing = py::cast<bool>(item.second);
     else
@@ -450,14 +491,14 @@ PYBIND11_MODULE(_agrl, m) {
   m.def(
       "robustness",
       [](const py::object& formula, const py::object& trace,
-         const std::vector<std::string>& feature_names, double rho_max) {
-        return OnTrace(formula, trace, feature_names, rho_max,
+         const std::vector<std::string>& feature_names, const py::object& rho_max) {
+        return OnTrace(formula, trace, feature_names, RhoMax(rho_max, false),
                        [](agrl::fsa::RobustnessEvaluator& e, const agrl::fsa::Trace& t) {
                          return e.Robustness(t);
                        });
       },
       py::arg("formula"), py::arg("trace"), py::arg("feature_names"),
-      py::arg("rho_max") = std::numeric_limits<double>::infinity(),
+      py::arg("rho_max") = py::float_(std::numeric_limits<double>::infinity()),
       "rho(phi, 0, n) of a trace (a steps x features float64 array, read in place)");
 
   m.def(
@@ -666,6 +707,11 @@ PYBIND11_MODULE(_agrl, m) {
         if (a.ndim() != 2 || a.shape(0) != n || a.shape(1) != na)
           throw py::value_error("actions: expected shape (" + std::to_string(n) + ", " +
                                 std::to_string(na) + ")");
+        for (py::ssize_t i = 0; i < a.size(); ++i)
+          if (!std::isfinite(a.data()[i]))
+            throw py::value_error("actions: environment " + std::to_string(i / na) + ", value " +
+                                  std::to_string(i % na) +
+                                  " is not a finite number (NaN or infinite)");
         py::array_t<double> obs({n, no}), rew(n), final_obs({n, no});
         py::array_t<bool> term(n), trunc(n), success(n);
         py::array_t<int32_t> q(n);

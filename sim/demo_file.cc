@@ -12,6 +12,7 @@
 
 #include "base/atomic_file.h"
 #include "base/hdf5_image.h"
+#include "base/read_file.h"
 
 namespace agrl::sim {
 namespace {
@@ -331,9 +332,8 @@ std::vector<ObsKey> ParseObsKeys(const std::string& s, const std::string& path) 
 
 DemoFile ReadDemoFile(const std::string& path) {
   Quiet();
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec))
-    throw DemoFileError(path + ": error: no such file");
+  if (const std::string why = base::RegularFileProblem(path); !why.empty())
+    throw DemoFileError("error: " + why + " (a demo file)");
   if (H5Fis_hdf5(path.c_str()) <= 0) throw DemoFileError(path + ": error: not an HDF5 file");
   Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
   if (!file.ok()) throw DemoFileError(path + ": error: cannot open");

@@ -3,6 +3,7 @@
 #include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
+#include <sys/stat.h>
 #include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
 
@@ -15,6 +16,9 @@
 #include <map>
 #include <mutex>
 #include <sstream>
+
+#include "base/printable.h"
+#include "base/read_file.h"
 
 namespace agrl::sim {
 
@@ -121,8 +125,22 @@ double Joint::Position(const std::vector<Joint>& joints, const double* q) const 
 }
 
 TriangleMesh LoadMesh(const std::string& path, const Eigen::Vector3d& scale, Eigen::Vector4f* color) {
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) throw ModelError(path + ": error: mesh file not found");
+  {
+    // The real reason a mesh cannot be read: missing, a directory, a loop
+    // of links, a FIFO or a device, or larger than a mesh should be.
+    struct stat st;
+    if (::stat(path.c_str(), &st) != 0)
+      throw ModelError("error: cannot read the mesh " + base::Printable(path) + ": " +
+                       base::OpenReason(errno));
+    if (!S_ISREG(st.st_mode))
+      throw ModelError("error: cannot read the mesh " + base::Printable(path) + ": " +
+                       (S_ISDIR(st.st_mode) ? "it is a directory" : "it is not a regular file") +
+                       ", expected a mesh file (STL, OBJ, DAE, glTF)");
+    constexpr long long kMaxMeshBytes = 1LL << 28;
+    if (st.st_size > kMaxMeshBytes)
+      throw ModelError("error: cannot read the mesh " + base::Printable(path) +
+                       ": it is larger than agrl reads (256 MiB)");
+  }
   Assimp::Importer importer;
   const aiScene* scene =
       importer.ReadFile(path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
@@ -144,6 +162,9 @@ TriangleMesh LoadMesh(const std::string& path, const Eigen::Vector3d& scale, Eig
     uint32_t base = static_cast<uint32_t>(m.positions.size());
     for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
       const aiVector3D& p = mesh->mVertices[v];
+      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+        throw ModelError(path + ": error: vertex " + std::to_string(v) + " of mesh " +
+                         std::to_string(k) + " is not finite (NaN or infinite coordinates)");
       Eigen::Vector3f pu = up(p.x, p.y, p.z);
       m.positions.push_back(Eigen::Vector3f(static_cast<float>(pu.x() * scale.x()),
                                             static_cast<float>(pu.y() * scale.y()),
@@ -195,9 +216,12 @@ namespace {
 class CaptureHandler : public console_bridge::OutputHandler {
  public:
   void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
-    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR) last_error = text;
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR) {
+      if (first_error.empty()) first_error = text;
+      last_error = text;
+    }
   }
-  std::string last_error;
+  std::string first_error, last_error;
 };
 
 Eigen::Isometry3d ToIso(const urdf::Pose& p) {
@@ -215,6 +239,15 @@ std::string ResolveMesh(const std::string& urdf_path, const std::string& filenam
   const std::string file = "file://";
   if (filename.rfind(package, 0) == 0) {
     std::string rest = filename.substr(package.size());
+    // package://NAME/PATH names a file inside a package directory: a path
+    // that climbs out of it (.. past its top) or is absolute is refused.
+    const fs::path lexical = fs::path(rest).lexically_normal();
+    if (rest.empty() || fs::path(rest).is_absolute() || lexical.empty() ||
+        *lexical.begin() == "..")
+      throw ModelError(urdf_path + ": error: link '" + base::Printable(link) + "': mesh '" +
+                       base::Printable(filename) +
+                       "' climbs out of its package directory (package://PACKAGE/PATH names a "
+                       "file inside a package path)");
     for (const auto& dir : options.package_paths) {
       fs::path candidate = fs::path(dir) / rest;
       std::error_code ec;
@@ -278,21 +311,24 @@ Shape MakeShape(const urdf::GeometrySharedPtr& g, const urdf::Pose& origin, cons
 }  // namespace
 
 RobotModel LoadUrdf(const std::string& path, const LoadOptions& options) {
-  std::ifstream in(path);
-  if (!in) throw ModelError(path + ": error: cannot read the URDF file");
-  std::stringstream ss;
-  ss << in.rdbuf();
+  std::string text;
+  if (std::string why = base::ReadRegularFile(path, &text); !why.empty())
+    throw ModelError("error: " + why + " (the URDF file)");
   urdf::ModelInterfaceSharedPtr urdf;
   {
     static std::mutex mu;  // console_bridge's handler is global
     std::lock_guard<std::mutex> lock(mu);
     CaptureHandler handler;
     console_bridge::useOutputHandler(&handler);
-    urdf = urdf::parseURDF(ss.str());
+    urdf = urdf::parseURDF(text);
     console_bridge::restorePreviousOutputHandler();
     if (!urdf)
       throw ModelError(path + ": error: not a valid URDF" +
                        (handler.last_error.empty() ? std::string() : ": " + handler.last_error));
+    // urdfdom reports some bad values (a mass "nan", a malformed inertia)
+    // as errors yet returns a model without them: refused here.
+    if (!handler.first_error.empty())
+      throw ModelError(path + ": error: not a valid URDF: " + handler.first_error);
   }
   RobotModel model;
   model.name = urdf->getName();
@@ -303,6 +339,17 @@ RobotModel LoadUrdf(const std::string& path, const LoadOptions& options) {
     Link link;
     link.name = l->name;
     if (l->inertial) {
+      const urdf::Inertial& in = *l->inertial;
+      if (!std::isfinite(in.mass) || in.mass < 0)
+        throw ModelError(path + ": error: link '" + base::Printable(l->name) + "': mass " +
+                         std::to_string(in.mass) + " is not a finite number >= 0 (kg)");
+      for (double v : {in.ixx, in.ixy, in.ixz, in.iyy, in.iyz, in.izz})
+        if (!std::isfinite(v))
+          throw ModelError(path + ": error: link '" + base::Printable(l->name) +
+                           "': its inertia has a value that is not a finite number");
+      if (in.ixx < 0 || in.iyy < 0 || in.izz < 0)
+        throw ModelError(path + ": error: link '" + base::Printable(l->name) +
+                         "': its inertia's diagonal (ixx, iyy, izz) must be >= 0");
       link.mass = l->inertial->mass;
       link.com = ToIso(l->inertial->origin).translation();
       Eigen::Matrix3d I;

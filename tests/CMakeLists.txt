@@ -175,6 +175,18 @@ agrl_add_test(teleop_test
   LIBS agrl_test_support agrl::sim)
 add_dependencies(teleop_test agrl)
 
+# Security and faults: hostile names, planted links, unbounded inputs.
+agrl_add_test(security_test
+  SOURCES app/security_test.cc
+  LIBS agrl_test_support agrl_app_lib yaml-cpp)
+add_dependencies(security_test agrl)
+
+agrl_add_test(run_integrity_test
+  SOURCES app/run_integrity_test.cc
+  LIBS agrl_test_support agrl_app_lib yaml-cpp
+  LABELS slow)
+add_dependencies(run_integrity_test agrl)
+
 agrl_add_test(watch_test
   SOURCES app/watch_test.cc
   LIBS agrl_test_support)
@@ -185,7 +197,7 @@ add_dependencies(watch_test agrl)
 if(AGRL_PYTHON_BUILT)
   set(_py_env "PYTHONPATH=${CMAKE_BINARY_DIR}/python" "AGRL_BIN=$<TARGET_FILE:agrl>"
               "AGRL_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
-  foreach(t language env vector wrapper data)
+  foreach(t language env vector wrapper data hostile)
     add_test(NAME python.${t}
              COMMAND ${AGRL_PYTHON_EXECUTABLE} -m unittest -v test_${t}
              WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/tests/python)

@@ -11,6 +11,7 @@ add_library(agrl_task
   formulas.cc
   io.cc
   playback.cc
+  process.cc
   recording.cc
   training.cc
   run_config.cc

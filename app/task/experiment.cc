@@ -6,6 +6,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/statvfs.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -28,12 +29,16 @@
 
 #include "app/task/internal/experiment.h"
 #include "app/task/io.h"
+#include "app/task/process.h"
 #include "app/task/run_config.h"
 #include "app/task/scene_file.h"
 #include "app/task/slurm.h"
 #include "app/task/task.h"
 #include "app/task/training.h"
 #include "app/task/worlds.h"
+#include "app/task/yaml_file.h"
+#include "base/atomic_file.h"
+#include "base/printable.h"
 #include "fsa/export.h"
 #include "media/media.h"
 
@@ -114,7 +119,10 @@ Curve Pool(const std::vector<Curve>& runs) {
 // --- gnuplot ---------------------------------------------------------------
 
 void RequireGnuplot() {
-  if (std::system("gnuplot --version > /dev/null 2>&1") != 0)
+  ProcessSpec spec;
+  spec.argv = {"gnuplot", "--version"};
+  spec.quiet = true;
+  if (!RunProcess(spec).ok())
     throw InputError(
         "error: gnuplot is not installed; the figures need it (Debian: apt-get install "
         "gnuplot-nox)");
@@ -148,32 +156,83 @@ std::string FigureProblem(const std::string& path, const std::string& ext) {
   return "gnuplot wrote an incomplete file (" + std::to_string(bytes.size()) + " bytes)";
 }
 
+std::string GnuplotString(std::string_view s) {
+  // Single-quoted gnuplot strings have no escapes, and neither backquote nor
+  // macro substitution happens inside them; control characters (a newline
+  // would end the command) are written as their visible escapes. A quote
+  // cannot be written inside one reliably (gnuplot 5.4 misreads '' after
+  // another quote), so a string with quotes is a concatenation of
+  // single-quoted pieces and "'" (a double-quoted string of one quote, in
+  // which nothing else can be substituted).
+  const std::string text = base::Printable(s, 4096);
+  if (text.find('\'') == std::string::npos) return "'" + text + "'";
+  std::string o = "(";
+  size_t start = 0;
+  while (true) {
+    const size_t q = text.find('\'', start);
+    o += "'" + text.substr(start, q == std::string::npos ? std::string::npos : q - start) + "'";
+    if (q == std::string::npos) break;
+    o += ".\"'\".";
+    start = q + 1;
+  }
+  return o + ")";
+}
+
+std::string CsvField(std::string_view s) {
+  // The figures' data files are split at commas by gnuplot, which knows no
+  // CSV quoting: a comma or a control character in a name is shown as an
+  // escape, the same in the data and in the script that selects it.
+  std::string o;
+  for (char c : base::Printable(s, 4096)) o += c == ',' ? std::string("\\x2c") : std::string(1, c);
+  return o;
+}
+
 // Runs `script` (written beside the figure as <stem>.gp) for the png and svg
 // terminals; each output is written to a temporary name and renamed.
+// gnuplot is started with an argument vector in the figure's directory: no
+// shell sees a name, and every name in the script is a GnuplotString.
 void Gnuplot(const fs::path& stem, const std::string& body, const std::string& size) {
   const std::string name = stem.filename().string(), gp = stem.string() + ".gp";
-  WriteFileAtomic(gp, "# Regenerate with: gnuplot " + name + ".gp  (or -e \"term='svg'; out='" +
-                          name +
-                          ".svg'\")\n"
-                          "if (!exists(\"term\")) term = 'pngcairo'\n"
-                          "if (!exists(\"out\")) out = '" +
-                          name +
-                          ".png'\n"
-                          "set terminal @term size " +
-                          size +
-                          " font 'DejaVu Sans,11'\n"
-                          "set output out\nset datafile separator ','\n" +
-                          body);
+  WriteFileAtomic(gp,
+                  "# Regenerate in this directory with: gnuplot FILE.gp, or for SVG:\n"
+                  "#   gnuplot -e \"term='svg'; out='FIGURE.svg'\" FILE.gp\n"
+                  "if (!exists(\"term\")) term = 'pngcairo'\n"
+                  "if (!exists(\"out\")) out = " +
+                      GnuplotString(name + ".png") +
+                      "\n"
+                      "set terminal @term size " +
+                      size +
+                      " font 'DejaVu Sans,11' noenhanced\n"
+                      "set output out\nset datafile separator ','\n" +
+                      body);
   const fs::path dir = stem.parent_path().empty() ? fs::path(".") : stem.parent_path();
   for (const char* ext : {"png", "svg"}) {
     const std::string term = std::string(ext) == "png" ? "pngcairo" : "svg";
-    const std::string tmp = name + ".tmp." + ext, log = name + ".gnuplot.log";
-    const std::string cmd = "cd '" + dir.string() + "' && gnuplot -e \"term='" + term + "'; out='" +
-                            tmp + "'\" '" + name + ".gp' 2> '" + log + "'";
-    if (std::system(cmd.c_str()) != 0) {
+    const std::string final_name = name + "." + ext;
+    base::RemoveStaleTemporaries((dir / final_name).string());
+    const std::string tmp = final_name + ".tmp." + std::to_string(getpid()),
+                      log = name + ".gnuplot.log";
+    // gnuplot opens its output by name: the temporary is made here first,
+    // exclusively and not through a link, so gnuplot writes into agrl's own
+    // file (a link planted at the name is refused).
+    {
+      std::string why;
+      const int fd = base::CreateTemporary((dir / tmp).string(), &why);
+      if (fd < 0)
+        throw InputError("error: cannot write " + base::Printable((dir / final_name).string()) +
+                         ": " + why);
+      close(fd);
+    }
+    ProcessSpec spec;
+    spec.argv = {"gnuplot", "-e", "term='" + term + "'; out=" + GnuplotString(tmp), name + ".gp"};
+    spec.cwd = dir.string();
+    spec.stderr_path = (dir / log).string();
+    spec.quiet = true;
+    const ProcessResult run = RunProcess(spec);
+    if (!run.ok()) {
       fs::remove(dir / tmp);
-      throw InputError("error: gnuplot failed on " + gp +
-                       " (its messages: " + (dir / log).string() + ")");
+      throw InputError("error: gnuplot failed on " + base::Printable(gp) + " (" + run.error +
+                       "; its messages: " + base::Printable((dir / log).string()) + ")");
     }
     // gnuplot exits 0 even when its output could not be written (a full
     // disk leaves a truncated PNG): the figure must be whole before it
@@ -182,18 +241,12 @@ void Gnuplot(const fs::path& stem, const std::string& body, const std::string& s
     if (!why.empty()) {
       fs::remove(dir / tmp);
       fs::remove(dir / log);
-      throw InputError("error: cannot write " + (dir / (name + "." + ext)).string() + ": " + why +
-                       "; the previous figure, if any, is unchanged");
+      throw InputError("error: cannot write " + base::Printable((dir / (name + "." + ext)).string()) +
+                       ": " + why + "; the previous figure, if any, is unchanged");
     }
-    fs::rename(dir / tmp, dir / (name + "." + ext));
+    fs::rename(dir / tmp, dir / final_name);
     fs::remove(dir / log);
   }
-}
-
-std::string GnuplotQuote(const std::string& s) {
-  std::string o;
-  for (char c : s) o += c == '\'' ? std::string("''") : std::string(1, c);
-  return o;
 }
 
 struct Series {
@@ -245,7 +298,7 @@ void PlotLearningCurves(const fs::path& stem, const std::vector<Series>& series,
     if (std::find(panels.begin(), panels.end(), s.panel) == panels.end()) panels.push_back(s.panel);
     if (std::find(labels.begin(), labels.end(), s.label) == labels.end()) labels.push_back(s.label);
     for (size_t k = 0; k < s.curve.steps.size(); ++k)
-      csv << s.panel << "," << s.label << "," << s.curve.steps[k] << "," << s.curve.rho_mean[k]
+      csv << CsvField(s.panel) << "," << CsvField(s.label) << "," << s.curve.steps[k] << "," << s.curve.rho_mean[k]
           << "," << s.curve.rho_std[k] << "," << s.curve.success[k] << "\n";
   }
   WriteFileAtomic(stem.string() + ".csv", csv.str());
@@ -254,7 +307,7 @@ void PlotLearningCurves(const fs::path& stem, const std::vector<Series>& series,
   for (const Series& s : series)
     for (double x : s.curve.steps) max_steps = std::max(max_steps, x);
   std::ostringstream gp;
-  const std::string data = stem.filename().string() + ".csv";
+  const std::string data = GnuplotString(stem.filename().string() + ".csv");
   gp << "set multiplot layout 1," << panels.size() << "\n"
      << "set xlabel 'env steps'\nset ylabel '"
      << (success ? "success rate (10-trial evaluations)" : "robustness of the task formula")
@@ -262,27 +315,27 @@ void PlotLearningCurves(const fs::path& stem, const std::vector<Series>& series,
      << (success ? "set yrange [0:1.05]\n" : "") << "set key below\nset autoscale xfix\n"
      << StepTics(max_steps) << "set style fill transparent solid 0.2 noborder\n";
   for (const std::string& panel : panels) {
-    gp << "set title '" << GnuplotQuote(panel) << "'\nplot ";
+    gp << "set title " << GnuplotString(panel) << "\nplot ";
     bool first = true;
     for (size_t m = 0; m < labels.size(); ++m) {
       bool has = false;
       for (const Series& s : series) has |= s.panel == panel && s.label == labels[m];
       if (!has) continue;
-      const std::string sel = "(strcol(1) eq '" + GnuplotQuote(panel) + "' && strcol(2) eq '" +
-                              GnuplotQuote(labels[m]) + "')";
+      const std::string sel = "(strcol(1) eq " + GnuplotString(CsvField(panel)) +
+                              " && strcol(2) eq " + GnuplotString(CsvField(labels[m])) + ")";
       const char* color = colors[m % 6];
       if (!first) gp << ", \\\n     ";
       first = false;
       if (success) {
-        gp << "'" << data << "' skip 1 using 3:(" << sel
-           << " ? $6 : NaN) with linespoints lw 2 pt 7 ps 0.5 lc rgb '" << color << "' title '"
-           << GnuplotQuote(labels[m]) << "'";
+        gp << data << " skip 1 using 3:(" << sel
+           << " ? $6 : NaN) with linespoints lw 2 pt 7 ps 0.5 lc rgb '" << color << "' title "
+           << GnuplotString(labels[m]);
         continue;
       }
-      gp << "'" << data << "' skip 1 using 3:(" << sel << " ? $4-$5 : NaN):(" << sel
-         << " ? $4+$5 : NaN) with filledcurves lc rgb '" << color << "' notitle, \\\n     '" << data
-         << "' skip 1 using 3:(" << sel << " ? $4 : NaN) with linespoints lw 2 pt 7 ps 0.5 lc rgb '"
-         << color << "' title '" << GnuplotQuote(labels[m]) << "'";
+      gp << data << " skip 1 using 3:(" << sel << " ? $4-$5 : NaN):(" << sel
+         << " ? $4+$5 : NaN) with filledcurves lc rgb '" << color << "' notitle, \\\n     " << data
+         << " skip 1 using 3:(" << sel << " ? $4 : NaN) with linespoints lw 2 pt 7 ps 0.5 lc rgb '"
+         << color << "' title " << GnuplotString(labels[m]);
     }
     gp << ", \\\n     " << (success ? "0.9" : "0") << " with lines dt 2 lc rgb '#555555' notitle\n";
   }
@@ -382,6 +435,13 @@ std::vector<std::string> TrainCommand(const RunSpec& r, const Preset& p) {
 // Starts `agrl train` for `r` with its output in train.log (appended to when
 // resuming); returns the pid.
 pid_t StartRun(const RunSpec& r, const Preset& p) {
+  RefuseLink(r.dir.string());
+  // A live writer (an orphan of an experiment that was killed, or a train
+  // started by hand) keeps its run: nothing of it is touched.
+  if (const std::string holder = LockHolder((r.dir / ".lock").string()); !holder.empty())
+    throw InputError("error: " + base::Printable(r.dir.string()) +
+                     " is being written by another agrl process (pid " + holder +
+                     "); wait for it or stop it, then --resume again");
   const bool resume = Resumable(r);
   // A run killed before its first checkpoint starts again from nothing
   // (agrl train refuses a directory that holds a run without --resume).
@@ -393,16 +453,22 @@ pid_t StartRun(const RunSpec& r, const Preset& p) {
   args.push_back("--out");
   args.push_back(r.dir.string());
   if (resume) args.push_back("--resume");
-  std::string log = (r.dir / "train.log").string();
+  const std::string log = (r.dir / "train.log").string();
+  std::vector<char*> argv;
+  for (auto& w : args) argv.push_back(w.data());
+  argv.push_back(nullptr);
+  const int log_flags = O_WRONLY | O_CREAT | O_NOFOLLOW | O_CLOEXEC | (resume ? O_APPEND : O_TRUNC);
+  const pid_t parent = getpid();
   std::cout.flush();
   pid_t pid = fork();
   if (pid < 0) throw std::runtime_error("fork failed");
   if (pid == 0) {
-    FILE* f = std::freopen(log.c_str(), resume ? "a" : "w", stdout);
-    if (f == nullptr || dup2(fileno(stdout), 2) < 0) _exit(127);
-    std::vector<char*> argv;
-    for (auto& w : args) argv.push_back(w.data());
-    argv.push_back(nullptr);
+    // Only async-signal-safe calls here. The trainer dies with the
+    // experiment: a kill -9 of it sends each trainer SIGTERM, on which it
+    // checkpoints and stops (and --resume continues it).
+    if (prctl(PR_SET_PDEATHSIG, SIGTERM) != 0 || getppid() != parent) _exit(127);
+    const int fd = open(log.c_str(), log_flags, 0644);
+    if (fd < 0 || dup2(fd, 1) < 0 || dup2(fd, 2) < 0) _exit(127);
     execv("/proc/self/exe", argv.data());
     _exit(127);
   }
@@ -418,6 +484,13 @@ void RunAll(const std::vector<RunSpec>& runs, const Preset& p, const ExperimentA
     }
     todo.push_back(&r);
   }
+  // A run that another process writes (an orphan of a killed experiment, a
+  // train started by hand) is refused before any run starts.
+  for (const RunSpec* r : todo)
+    if (const std::string holder = LockHolder((r->dir / ".lock").string()); !holder.empty())
+      throw InputError("error: " + base::Printable(r->dir.string()) +
+                       " is being written by another agrl process (pid " + holder +
+                       "); wait for it or stop it, then --resume again");
   std::map<pid_t, const RunSpec*> running;
   std::map<pid_t, std::chrono::steady_clock::time_point> started;
   size_t next = 0, ended = 0;
@@ -474,8 +547,9 @@ void RunAll(const std::vector<RunSpec>& runs, const Preset& p, const ExperimentA
                 << " s (its checkpoint continues it with --resume)\n";
     } else {
       failed.push_back(r->name);
-      std::cout << "  " << r->name << ": FAILED (see " << (r->dir / "train.log").string() << ")"
-                << so_far() << "\n";
+      std::cout << "  " << base::Printable(r->name) << ": FAILED, " << DescribeWaitStatus(status)
+                << " (see " << base::Printable((r->dir / "train.log").string()) << ")" << so_far()
+                << "\n";
     }
   }
   if (media::Interrupted()) throw InputError("interrupted: rerun with --resume to continue");
@@ -553,10 +627,10 @@ struct RunResult {
 RunResult EvaluateRun(const RunSpec& r, int episodes) {
   const fs::path cache = r.dir / "final_eval.yaml";
   RunResult out;
-  YAML::Node done = YAML::LoadFile((r.dir / "done").string());
+  YAML::Node done = ReadYaml((r.dir / "done").string());
   out.wall_seconds = done["wall_seconds"] ? done["wall_seconds"].as<double>() : 0;
   if (fs::exists(cache)) {
-    YAML::Node y = YAML::LoadFile(cache.string());
+    YAML::Node y = ReadYaml(cache.string());
     if (y["episodes"] && y["episodes"].as<int>() == episodes) {
       out.eval.episodes = episodes;
       out.eval.success_rate = y["success_rate"].as<double>();
@@ -584,12 +658,7 @@ std::string Fixed(double v, int digits = 1) {
   return b;
 }
 
-// A YAML double-quoted scalar.
-std::string YamlQuote(const std::string& s) {
-  std::string o = "\"";
-  for (char c : s) o += c == '"' || c == '\\' ? std::string("\\") + c : std::string(1, c);
-  return o + "\"";
-}
+
 
 // --- the plan ----------------------------------------------------------------
 
@@ -600,7 +669,7 @@ ExperimentArgs WithRecordedOptions(const ExperimentArgs& args) {
   const fs::path file = fs::path(a.out) / "experiment.yaml";
   if (a.resume && fs::exists(file)) {
     try {
-      YAML::Node y = YAML::LoadFile(file.string());
+      YAML::Node y = ReadYaml(file.string());
       auto text = [&](std::string* v, const char* key) {
         if (v->empty() && y[key]) *v = y[key].as<std::string>();
       };
@@ -640,7 +709,11 @@ Plan MakePlan(const ExperimentArgs& a) {
   if (a.jobs < 1) throw InputError("error: --jobs must be at least 1");
   // Every input checked before anything is created on disk.
   std::vector<TaskEntry>& entries = plan.entries;
+  // Names end up in scripts, YAML, logs and figures: a control character
+  // in one is refused before anything is read or made.
+  RefuseControlCharacters(a.out, "--out");
   for (const std::string& t : SplitList(a.tasks)) {
+    RefuseControlCharacters(t, "--tasks");
     TaskEntry e = TaskOf(t);
     for (const TaskEntry& o : entries)
       if (o.key == e.key || o.path == e.path)
@@ -686,6 +759,16 @@ std::string TasksOption(const Plan& plan) {
 // resuming) and records its options for --resume.
 void PrepareOut(const Plan& plan, const ExperimentArgs& a) {
   const fs::path& out = plan.out;
+  RefuseLink(out.string());
+  std::error_code exists_ec;
+  // An experiment writes report.md, figures/ and videos/ at its top: a
+  // directory of the user's that is not an experiment is never written into.
+  if (fs::is_directory(out, exists_ec) && !fs::is_empty(out, exists_ec) &&
+      !fs::exists(out / "experiment.yaml", exists_ec))
+    throw InputError("error: --out " + base::Printable(a.out) +
+                     " is a directory that holds other files and is not an agrl experiment (it "
+                     "has no experiment.yaml); choose a new or empty directory");
+  for (const char* d : {"runs", "figures", "videos", "slurm"}) RefuseLink((out / d).string());
   if (!a.resume && fs::exists(out / "runs") && !fs::is_empty(out / "runs"))
     throw InputError("error: " + a.out +
                      " already holds runs: pass --resume to continue it, or choose a new --out");
@@ -696,7 +779,7 @@ void PrepareOut(const Plan& plan, const ExperimentArgs& a) {
                      (ec ? ec.message() : std::string("not writable")));
   std::ostringstream y;
   y << "# agrl experiment's options: --resume reads those it is not given\npreset: " << a.preset
-    << "\ntasks: " << YamlQuote(TasksOption(plan)) << "\nmethods: " << YamlQuote(plan.p.methods)
+    << "\ntasks: " << YamlScalar(TasksOption(plan)) << "\nmethods: " << YamlScalar(plan.p.methods)
     << "\nenv: " << plan.p.env << "\nseeds: " << plan.p.seeds << "\nsteps: " << a.steps
     << "\nepisodes: " << a.episodes << "\n";
   WriteFileAtomic((out / "experiment.yaml").string(), y.str());
@@ -897,7 +980,8 @@ void Aggregate(const Plan& plan, const ExperimentArgs& a,
     for (size_t k = 0; k < tasks.size(); ++k) {
       if (k) gp << ", \\\n     ";
       gp << "'success_rate.csv' skip 1 using " << 2 + 2 * k << ":" << 3 + 2 * k
-         << (k == 0 ? ":xtic(1)" : "") << " title '" << entries[tasks[k]].label << "' lc rgb '"
+         << (k == 0 ? ":xtic(1)" : "") << " title " << GnuplotString(entries[tasks[k]].label)
+         << " lc rgb '"
          << colors[k % 4] << "'";
     }
     gp << "\n";
@@ -1082,13 +1166,14 @@ void RunPlot(const std::vector<std::string>& run_dirs, const std::string& out) {
   fs::path o(out);
   if (o.extension() != ".png" && o.extension() != ".svg")
     throw InputError("error: --out " + out + ": expected a .png or .svg file");
+  RefuseControlCharacters(out, "--out");
   CheckWritable(out);
   std::map<std::pair<std::string, std::string>, std::vector<Curve>> groups;
   std::vector<std::pair<std::string, std::string>> order;
   for (const std::string& d : run_dirs) {
     YAML::Node cfg;
     try {
-      cfg = YAML::LoadFile((fs::path(d) / "config.yaml").string());
+      cfg = ReadYaml((fs::path(d) / "config.yaml").string());
     } catch (const YAML::Exception&) {
       throw InputError("error: " + d + " is not a run directory (no readable config.yaml)");
     }

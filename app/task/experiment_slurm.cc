@@ -12,6 +12,7 @@
 
 #include "app/task/internal/experiment.h"
 #include "app/task/io.h"
+#include "app/task/yaml_file.h"
 #include "app/task/run_config.h"
 #include "app/task/slurm.h"
 #include "app/task/task.h"
@@ -31,7 +32,7 @@ std::vector<Submission> ReadSubmissions(const Plan& plan) {
   const fs::path file = SubmissionsFile(plan);
   if (!fs::exists(file)) return subs;
   try {
-    for (const YAML::Node& n : YAML::LoadFile(file.string())["submissions"]) {
+    for (const YAML::Node& n : ReadYaml(file.string())["submissions"]) {
       Submission s;
       s.runs = n["runs"].as<std::string>("");
       s.aggregate = n["aggregate"].as<std::string>("");
@@ -63,10 +64,12 @@ void WriteSubmissions(const Plan& plan, const std::vector<Submission>& subs) {
 // What DIR/failed (written by runs.sbatch) says: "exit N in Slurm job J".
 std::string FailureOf(const RunSpec& r) {
   try {
-    YAML::Node f = YAML::LoadFile((r.dir / "failed").string());
+    YAML::Node f = ReadYaml((r.dir / "failed").string());
     return "exit " + f["exit_code"].as<std::string>("?") + " in Slurm job " +
            f["job"].as<std::string>("?");
   } catch (const YAML::Exception&) {
+    return "an unreadable " + (r.dir / "failed").string();
+  } catch (const InputError&) {
     return "an unreadable " + (r.dir / "failed").string();
   }
 }

@@ -1,5 +1,8 @@
 #include "app/task/io.h"
 
+#include <sys/file.h>
+#include <sys/stat.h>
+#include <fcntl.h>
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
@@ -14,22 +17,94 @@
 
 #include "app/task/yaml_file.h"
 #include "base/atomic_file.h"
+#include "base/printable.h"
+#include "base/read_file.h"
 
 namespace agrl::app {
 
-std::string ReadFile(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw InputError("cannot read " + path + ": it is a directory, expected a file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError("cannot read " + path + ": " + std::strerror(errno));
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+std::string ReadFile(const std::string& path, size_t max_bytes) {
+  std::string text;
+  const std::string why = base::ReadRegularFile(path, &text, max_bytes);
+  if (!why.empty()) throw InputError(why);
+  return text;
+}
+
+void TakeOutputLock(const std::string& lock_path, const std::string& what) {
+  std::string why;
+  const int fd = base::OpenLockFile(lock_path, &why);
+  if (fd < 0) throw InputError("error: " + why);
+  if (flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    char pid[32] = "";
+    ssize_t n = pread(fd, pid, sizeof pid - 1, 0);
+    pid[n > 0 ? n : 0] = '\0';
+    close(fd);
+    throw InputError("error: another agrl process" +
+                     std::string(pid[0] ? " (pid " + base::Printable(pid) + ")" : "") +
+                     " is writing " + base::Printable(what) + "; wait for it or stop it first");
+  }
+  std::string me = std::to_string(getpid());
+  if (ftruncate(fd, 0) != 0 || pwrite(fd, me.data(), me.size(), 0) < 0) {
+    // The pid is for the message only; the lock is what matters.
+  }
+  // fd stays open (and locked) for the life of the process.
+}
+
+std::string LockHolder(const std::string& lock_path) {
+  const int fd = open(lock_path.c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC | O_NONBLOCK);
+  if (fd < 0) return "";
+  std::string holder;
+  if (flock(fd, LOCK_SH | LOCK_NB) != 0 && errno == EWOULDBLOCK) {
+    char pid[32] = "";
+    ssize_t n = pread(fd, pid, sizeof pid - 1, 0);
+    pid[n > 0 ? n : 0] = '\0';
+    holder = pid[0] ? base::Printable(pid) : "?";
+  }
+  close(fd);  // releases the shared lock taken to look
+  return holder;
+}
+
+void RefuseLink(const std::string& path) {
+  struct stat st;
+  if (lstat(path.c_str(), &st) == 0 && S_ISLNK(st.st_mode))
+    throw InputError("error: " + base::Printable(path) +
+                     " is a symbolic link; agrl writes only into files and directories it "
+                     "made and follows no link it did not (remove the link)");
+}
+
+void RefuseControlCharacters(const std::string& path, const std::string& what) {
+  if (base::HasControl(path))
+    throw InputError("error: " + what + " \"" + base::Printable(path) +
+                     "\": the name holds a control character (shown escaped); agrl writes "
+                     "names into scripts, logs and YAML, so give one without newlines, tabs or "
+                     "escapes");
+}
+
+std::string YamlScalar(const std::string& s) {
+  YAML::Emitter plain;
+  plain << s;
+  const std::string text = plain.c_str();
+  // Plain (or the emitter's own quoting) when it is one line that reads back
+  // as `s`; otherwise double-quoted, where yaml-cpp escapes what is not
+  // printable.
+  bool same = false;
+  if (text.find('\n') == std::string::npos && !base::HasControl(s)) {
+    try {
+      const YAML::Node back = YAML::Load(text);
+      same = back.IsScalar() && back.Scalar() == s;
+    } catch (const YAML::Exception&) {
+      same = false;
+    }
+  }
+  if (same) return text;
+  YAML::Emitter quoted;
+  quoted.SetOutputCharset(YAML::EscapeNonAscii);
+  quoted << YAML::DoubleQuoted << s;
+  return quoted.c_str();
 }
 
 void CheckWritable(const std::string& path) {
   namespace fs = std::filesystem;
+  RefuseControlCharacters(path, "the output");
   fs::path dir = fs::path(path).parent_path();
   if (dir.empty()) dir = ".";
   std::error_code ec;
@@ -68,13 +143,52 @@ std::string_view Trim(std::string_view s) {
 
 std::string YamlWhere(const std::string& path, const YAML::Mark& m) { return Where(path, m); }
 
+namespace {
+
+// Duplicate keys anywhere in `n`: an error naming both places.
+void RefuseDuplicateKeys(const std::string& path, const YAML::Node& n, int depth = 0) {
+  if (depth > 200)
+    throw InputError(Where(path, n.Mark()) + ": error: nested more than 200 levels deep");
+  if (n.IsSequence()) {
+    for (const YAML::Node& e : n) RefuseDuplicateKeys(path, e, depth + 1);
+    return;
+  }
+  if (!n.IsMap()) return;
+  std::vector<std::pair<std::string, YAML::Mark>> seen;
+  for (const auto& kv : n) {
+    if (kv.first.IsScalar()) {
+      const std::string& key = kv.first.Scalar();
+      for (const auto& [k, mark] : seen)
+        if (k == key)
+          throw InputError(Where(path, kv.first.Mark()) + ": error: duplicate key '" +
+                           base::Printable(key) + "' (first at line " +
+                           std::to_string(mark.line + 1) + ", column " +
+                           std::to_string(mark.column + 1) +
+                           "); each key may appear once in a mapping");
+      seen.emplace_back(key, kv.first.Mark());
+    }
+    RefuseDuplicateKeys(path, kv.second, depth + 1);
+  }
+}
+
+}  // namespace
+
 YAML::Node ReadYaml(const std::string& path) {
   std::string text = ReadFile(path);  // a missing file or a directory, named as such
+  std::vector<YAML::Node> docs;
   try {
-    return YAML::Load(text);
+    docs = YAML::LoadAll(text);
   } catch (const YAML::ParserException& e) {
     throw InputError(Where(path, e.mark) + ": error: " + e.msg);
   }
+  if (docs.empty()) return YAML::Node();
+  if (docs.size() > 1)
+    throw InputError(Where(path, docs[1].Mark()) +
+                     ": error: a second YAML document; an agrl file holds one (the first begins "
+                     "at line " +
+                     std::to_string(docs[0].Mark().line + 1) + ")");
+  RefuseDuplicateKeys(path, docs[0]);
+  return docs[0];
 }
 
 void LoadPredicates(const std::string& path, fsa::PredicateTable* table) {

@@ -14,16 +14,54 @@ namespace agrl::app {
 /// the command prints it and exits with status 2.
 class InputError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  /// A NUL byte in the message (from a file's text) is shown as \0: the
+  /// message is printed through what(), which a NUL would cut.
+  explicit InputError(const std::string& message) : std::runtime_error(WithoutNul(message)) {}
+  explicit InputError(const char* message) : std::runtime_error(message) {}
+
+ private:
+  static std::string WithoutNul(const std::string& m) {
+    if (m.find('\0') == std::string::npos) return m;
+    std::string o;
+    for (char c : m) o += c == '\0' ? std::string("\\0") : std::string(1, c);
+    return o;
+  }
 };
 
-/// The whole file; InputError when it cannot be read.
-std::string ReadFile(const std::string& path);
+/// The whole file; InputError when it cannot be read. Only a regular file
+/// of at most `max_bytes` is read (base::ReadRegularFile): a FIFO or a
+/// device is refused, and the message names the real reason.
+std::string ReadFile(const std::string& path, size_t max_bytes = size_t{64} << 20);
+
+/// Takes the one-writer lock of an output (a run directory's .lock, a demo
+/// file's DEMO.lock): an flock on a regular file agrl made, held until the
+/// process exits. InputError naming `what` and the holder's pid when
+/// another process holds it, or when the lock is a planted link.
+void TakeOutputLock(const std::string& lock_path, const std::string& what);
+
+/// The pid (as text; "?" when unknown) of the live process that holds the
+/// lock at `lock_path`, or "" when nobody holds it (or there is none).
+std::string LockHolder(const std::string& lock_path);
+
+/// InputError when `path` is a symbolic link: agrl writes into directories
+/// and files it made, never through a link someone planted.
+void RefuseLink(const std::string& path);
+
+/// InputError when the name `path` given as `what` (an option such as
+/// "--out") holds a control character (newline, CR, tab, ESC, ...): such a
+/// name cannot be written into the scripts and line-based files agrl makes.
+void RefuseControlCharacters(const std::string& path, const std::string& what);
 
 /// Writes `content` to a temporary file beside `path` and renames it over
 /// `path`, so `path` is never half-written. InputError when the directory
 /// cannot be written.
 void WriteFileAtomic(const std::string& path, const std::string& content);
+
+/// `s` as one YAML scalar on one line, made by yaml-cpp's emitter: plain
+/// when that reads back as the same string, else double-quoted with every
+/// control character escaped. Every string agrl writes into a YAML file
+/// passes through it (a path such as "my task #1.yaml" stays a path).
+std::string YamlScalar(const std::string& s);
 
 /// Fails early (before any work) when `path` could not be created.
 void CheckWritable(const std::string& path);

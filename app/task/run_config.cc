@@ -11,6 +11,7 @@
 #include <variant>
 
 #include "app/task/io.h"
+#include "app/task/scene_file.h"
 #include "app/task/worlds.h"
 #include "app/task/yaml_file.h"
 #include "fsa/parse.h"
@@ -34,6 +35,7 @@ struct Def {
 };
 
 Range AtLeast(double lo) { return Range{lo, INFINITY, false, false}; }
+Range Between(double lo, double hi) { return Range{lo, hi, false, false}; }
 Range Positive() { return Range{0, INFINITY, true, false}; }
 Range Unit(bool lo_open = false) { return Range{0, 1, lo_open, false}; }
 Range Finite() { return Range{}; }
@@ -56,6 +58,7 @@ std::string Expected(const Def& d, const Ref& r) {
     o << v;
     return o.str();
   };
+  if (integer && std::isfinite(g.hi)) return "an integer from " + num(g.lo) + " to " + num(g.hi);
   if (integer) return "an integer, at least " + num(g.lo);
   if (std::isinf(g.lo) && std::isinf(g.hi)) return "a finite number";
   if (std::isinf(g.hi))
@@ -75,7 +78,8 @@ std::vector<Def> MakeDefs() {
   };
   using C = RunConfig;
   // The schedule.
-  add("total_steps", "env steps of the run", AtLeast(1), [](C& c) { return &c.train.total_steps; });
+  add("total_steps", "env steps of the run", Between(1, 1e10),
+      [](C& c) { return &c.train.total_steps; });
   add("scale_steps_with_visits",
       "total_steps is for up to three visits; each visit beyond two adds it once more", Finite(),
       [](C& c) { return &c.scale_steps_with_visits; });
@@ -169,7 +173,7 @@ std::vector<Def> MakeDefs() {
   add("progress_bonus", "added when q moves to another non-trap state", Finite(),
       [](C& c) { return &c.product.progress_bonus; });
   // The generated demonstrations.
-  add("num_demos", "demonstrations generated for the run", AtLeast(1),
+  add("num_demos", "demonstrations generated for the run", Between(1, 100000),
       [](C& c) { return &c.num_demos; });
   add("few_demos_below", "fewer demonstrations than this get the few-demos sections (0: never)",
       AtLeast(0), [](C& c) { return &c.few_demos_below; });
@@ -482,8 +486,9 @@ RunConfig ResolveRunConfig(const Task& task, const fsa::Automaton& automaton, co
 
 std::string ConfigYaml(const RunIdentity& id, const RunConfig& c) {
   std::ostringstream o;
-  o << "task: " << id.task_path << "\nenv: " << id.env << "\nreward: " << id.reward
-    << "\npreset: " << id.preset << "\nseed: " << id.seed << "\ndemos: " << id.demos
+  o << "task: " << YamlScalar(id.task_path) << "\nenv: " << YamlScalar(id.env)
+    << "\nreward: " << YamlScalar(id.reward) << "\npreset: " << YamlScalar(id.preset)
+    << "\nseed: " << id.seed << "\ndemos: " << YamlScalar(id.demos)
     << "\ndemo_transitions: " << id.demo_transitions << "\nhidden: [100, 100, 100]\n"
     << ConfigLines(c) << "formula: \"" << id.formula << "\"\npredicates: " << id.predicates
     << "\nscene: " << id.scene_hash << "\n";
@@ -522,7 +527,8 @@ std::vector<std::string> ConfigDifferences(const std::string& saved, const std::
 }
 
 std::string SceneHash(const std::string& yaml) {
-  std::string body = yaml.substr(yaml.find('\n') + 1);
+  // Where the scene's files are is not part of it (their hashes are).
+  std::string body = SceneIdentity(yaml.substr(yaml.find('\n') + 1));
   uint64_t h = 1469598103934665603ULL;
   for (unsigned char ch : body) h = (h ^ ch) * 1099511628211ULL;
   char b[24];

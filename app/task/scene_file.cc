@@ -5,11 +5,14 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <set>
+#include <sstream>
 
 #include "app/task/io.h"
 #include "app/task/worlds.h"
 #include "app/task/yaml_file.h"
+#include "base/printable.h"
 
 namespace agrl::app {
 namespace {
@@ -37,7 +40,8 @@ class Reader {
       if (std::find(keys.begin(), keys.end(), k) == keys.end()) {
         std::string list;
         for (const auto& v : keys) list += (list.empty() ? "" : ", ") + v;
-        Fail(kv.first, "unknown key '" + k + "' in " + what + " (expected one of: " + list + ")");
+        Fail(kv.first, "unknown key '" + base::Printable(k, 60) + "' in " + what +
+                           " (expected one of: " + list + ")");
       }
     }
   }
@@ -48,8 +52,9 @@ class Reader {
     char* end = nullptr;
     double v = std::strtod(s.c_str(), &end);
     if (s.empty() || end != s.c_str() + s.size())
-      Fail(n, key + ": expected a number, got '" + s + "'");
-    if (!std::isfinite(v)) Fail(n, key + ": expected a finite number, got '" + s + "'");
+      Fail(n, key + ": expected a number, got '" + base::Printable(s) + "'");
+    if (!std::isfinite(v))
+      Fail(n, key + ": expected a finite number, got '" + base::Printable(s) + "'");
     return v;
   }
   double Positive(const YAML::Node& n, const std::string& key) const {
@@ -62,11 +67,30 @@ class Reader {
     if (v < 0) Fail(n, key + ": expected a number >= 0, got " + n.Scalar());
     return v;
   }
-  int Integer(const YAML::Node& n, const std::string& key, int lo) const {
+  int Integer(const YAML::Node& n, const std::string& key, int lo, int hi = 1000000000) const {
     double v = Number(n, key);
-    if (v != std::floor(v) || v < lo || v > 1e9)
-      Fail(n, key + ": expected an integer >= " + std::to_string(lo) + ", got " + n.Scalar());
+    if (v != std::floor(v))
+      Fail(n, key + ": expected a whole number from " + std::to_string(lo) + " to " +
+                  std::to_string(hi) + ", got " + base::Printable(n.Scalar()));
+    if (v < lo || v > hi)
+      Fail(n, key + ": " + base::Printable(n.Scalar()) + " is out of range: expected " +
+                  std::to_string(lo) + " to " + std::to_string(hi));
     return static_cast<int>(v);
+  }
+  // A number in (lo, hi] (`open_lo`) or [lo, hi], `unit` after the figures.
+  double Between(const YAML::Node& n, const std::string& key, double lo, double hi,
+                 const std::string& unit, bool open_lo = true) const {
+    double v = Number(n, key);
+    if ((open_lo ? !(v > lo) : !(v >= lo)) || v > hi)
+      Fail(n, key + ": " + base::Printable(n.Scalar()) + " is out of range: expected " +
+                  (open_lo ? "more than " : "") + Figure(lo) + (open_lo ? " and up to " : " to ") +
+                  Figure(hi) + (unit.empty() ? "" : " " + unit));
+    return v;
+  }
+  static std::string Figure(double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%g", v);
+    return b;
   }
   bool Bool(const YAML::Node& n, const std::string& key) const {
     if (n.IsScalar()) {
@@ -77,6 +101,8 @@ class Reader {
   }
   std::string String(const YAML::Node& n, const std::string& key) const {
     if (!n.IsScalar() || n.Scalar().empty()) Fail(n, key + ": expected a string");
+    if (n.Scalar().find('\0') != std::string::npos)
+      Fail(n, key + ": '" + base::Printable(n.Scalar(), 60) + "' holds a NUL byte");
     return n.Scalar();
   }
   std::vector<double> Numbers(const YAML::Node& n, const std::string& key, size_t lo,
@@ -166,7 +192,7 @@ sim::RegionSpec ParseRegion(const Reader& in, const YAML::Node& n, const sim::Sc
       "false", "gripper", "height", "eventually", "always", "until", "next"};
   if (!IsIdentifier(r.name))
     in.Fail(n["name"],
-            "name: '" + r.name +
+            "name: '" + base::Printable(r.name, 60) +
                 "' is not a plain name (letters, digits and _, not starting with a digit)");
   if (reserved.count(r.name) || (r.name.size() > 1 && r.name[0] == 'j' &&
                                  r.name.find_first_not_of("0123456789", 1) == std::string::npos))
@@ -311,7 +337,8 @@ sim::SceneSpec ParseScene(const YAML::Node& node, const std::string& file,
       if (r["terminate_at_table"])
         rb.terminate_at_table = in.Bool(r["terminate_at_table"], "robot.terminate_at_table");
       if (r["min_start_height"])
-        rb.min_start_height = in.NonNegative(r["min_start_height"], "robot.min_start_height");
+        rb.min_start_height =
+            in.Between(r["min_start_height"], "robot.min_start_height", 0, 100, "m", false);
     } else if (type == "urdf") {
       for (const auto& k : point_keys)
         if (r[k]) in.Fail(r[k], "robot." + k + ": only the point robot has " + k);
@@ -350,16 +377,22 @@ sim::SceneSpec ParseScene(const YAML::Node& node, const std::string& file,
         in.Fail(r["home"], "robot.home: " + std::to_string(rb.home.size()) + " values for " +
                                std::to_string(rb.joints.size()) + " joints");
       if (r["start_spread"])
-        rb.start_spread = in.NonNegative(r["start_spread"], "robot.start_spread");
+        rb.start_spread =
+            in.Between(r["start_spread"], "robot.start_spread", 0, 10, "rad", false);
       if (r["min_start_height"])
-        rb.min_start_height = in.NonNegative(r["min_start_height"], "robot.min_start_height");
+        rb.min_start_height =
+            in.Between(r["min_start_height"], "robot.min_start_height", 0, 100, "m", false);
       if (r["max_joint_velocity"])
-        rb.max_joint_velocity = in.Positive(r["max_joint_velocity"], "robot.max_joint_velocity");
-      if (r["physics_hz"]) rb.physics_hz = in.Positive(r["physics_hz"], "robot.physics_hz");
+        rb.max_joint_velocity =
+            in.Between(r["max_joint_velocity"], "robot.max_joint_velocity", 0, 100, "rad/s");
+      if (r["physics_hz"])
+        rb.physics_hz = in.Between(r["physics_hz"], "robot.physics_hz", 1, 10000, "Hz", false);
       if (r["solver_iterations"])
-        rb.solver_iterations = in.Integer(r["solver_iterations"], "robot.solver_iterations", 1);
+        rb.solver_iterations =
+            in.Integer(r["solver_iterations"], "robot.solver_iterations", 1, 1000);
       if (r["motor_max_impulse"])
-        rb.motor_max_impulse = in.Positive(r["motor_max_impulse"], "robot.motor_max_impulse");
+        rb.motor_max_impulse =
+            in.Between(r["motor_max_impulse"], "robot.motor_max_impulse", 0, 1e6, "N s");
     } else {
       in.Fail(r["type"], "robot.type: expected urdf or point, got '" + type + "'");
     }
@@ -378,7 +411,13 @@ sim::SceneSpec ParseScene(const YAML::Node& node, const std::string& file,
   }
   if (node["min_separation"])
     s.min_separation = in.NonNegative(node["min_separation"], "min_separation");
-  if (node["control_hz"]) s.control_hz = in.Positive(node["control_hz"], "control_hz");
+  if (node["control_hz"])
+    s.control_hz = in.Between(node["control_hz"], "control_hz", 1, 1000, "Hz", false);
+  if (s.robot.type != sim::RobotSpec::Type::kPoint && s.robot.physics_hz < s.control_hz)
+    in.Fail(node["control_hz"] ? node["control_hz"] : node,
+            "control_hz " + Reader::Figure(s.control_hz) + " is above robot.physics_hz " +
+                Reader::Figure(s.robot.physics_hz) +
+                ": the physics must step at least once per control step");
   if (node["table_margin"]) s.table_margin = in.NonNegative(node["table_margin"], "table_margin");
   const YAML::Node& regions = node["regions"];
   if (!regions || !regions.IsSequence() || regions.size() == 0)
@@ -387,6 +426,24 @@ sim::SceneSpec ParseScene(const YAML::Node& node, const std::string& file,
   if (regions.size() > 48)
     in.Fail(regions, "regions: at most 48 regions (got " + std::to_string(regions.size()) + ")");
   for (const auto& r : regions) s.regions.push_back(ParseRegion(in, r, s));
+  // Every feature name once: regions "dist_p" and "p_x" would both make
+  // dist_p_x, a region "gripper" would make the gripper's own gripper_x.
+  {
+    std::map<std::string, std::string> made;  // feature -> what makes it
+    for (const char* n : {"gripper_x", "gripper_y", "gripper_z", "height"}) made[n] = "the world";
+    for (size_t i = 0; i < s.regions.size(); ++i) {
+      const std::string& name = s.regions[i].name;
+      const std::string who = "region '" + base::Printable(name) + "'";
+      for (const std::string& f : {"dist_" + name, name + "_x", name + "_y", name + "_z"}) {
+        auto [it, fresh] = made.emplace(f, who);
+        if (!fresh)
+          in.Fail(regions[i], who + " makes the feature '" + base::Printable(f) + "', which " +
+                                  it->second +
+                                  " makes too; rename one of them (each region gives dist_NAME "
+                                  "and NAME_x, NAME_y, NAME_z)");
+      }
+    }
+  }
   // The point robot must be able to reach every region.
   if (s.robot.type == sim::RobotSpec::Type::kPoint) {
     for (size_t i = 0; i < s.regions.size(); ++i) {
@@ -416,6 +473,19 @@ std::string FileHash(const std::string& path) {
   return b;
 }
 
+std::string SceneIdentity(const std::string& scene_yaml) {
+  std::istringstream in(scene_yaml);
+  std::string out;
+  for (std::string line; std::getline(in, line);) {
+    const size_t b = line.find_first_not_of(' ');
+    if (b != std::string::npos &&
+        (line.compare(b, 6, "urdf: ") == 0 || line.compare(b, 15, "package_paths: ") == 0))
+      continue;
+    out += line + "\n";
+  }
+  return out;
+}
+
 std::string SceneYaml(const sim::SceneSpec& s) {
   auto num = [](double v) {
     char b[40];
@@ -428,12 +498,24 @@ std::string SceneYaml(const sim::SceneSpec& s) {
     return o + "]";
   };
   auto quote = [](const std::string& t) {
+    // YAML double-quoted; a control character as its \xNN escape.
     std::string o = "\"";
-    for (char c : t) o += c == '"' || c == '\\' ? std::string("\\") + c : std::string(1, c);
+    for (char c : t) {
+      const unsigned char u = static_cast<unsigned char>(c);
+      if (c == '"' || c == '\\') {
+        o += std::string("\\") + c;
+      } else if (u < 0x20 || u == 0x7f) {
+        char esc[8];
+        std::snprintf(esc, sizeof esc, "\\x%02x", u);
+        o += esc;
+      } else {
+        o += c;
+      }
+    }
     return o + "\"";
   };
   const sim::RobotSpec& r = s.robot;
-  std::string o = "# resolved scene of " + s.source + "\nrobot:\n";
+  std::string o = "# resolved scene of " + base::Printable(s.source) + "\nrobot:\n";
   if (r.type == sim::RobotSpec::Type::kPoint) {
     o += "  type: point\n  max_speed: " + num(r.max_speed) +
          "\n  bounds: {x: " + list({r.lower.x(), r.upper.x()}) +

@@ -1,8 +1,54 @@
 #include "app/task/setup.h"
 
+#include <yaml-cpp/yaml.h>
+
+#include <iostream>
+
 #include "app/task/io.h"
+#include "app/task/task.h"
+#include "base/printable.h"
 
 namespace agrl::app {
+
+namespace {
+
+// The run's recorded formula and predicates in place of the task file's,
+// when the file has changed since (a note on stderr says what differs).
+void UseRecordedTask(Task* task, const SetupOptions& o) {
+  const std::string now_formula = task->formula().ToString();
+  const std::string now_predicates = PredicatesJson(*task->predicates);
+  if (now_formula == o.formula && (o.predicates_json.empty() || now_predicates == o.predicates_json))
+    return;
+  auto table = std::make_unique<fsa::PredicateTable>();
+  if (!o.predicates_json.empty()) {
+    YAML::Node defs;
+    try {
+      defs = YAML::Load(o.predicates_json);
+    } catch (const YAML::Exception& e) {
+      throw InputError(base::Printable(o.recorded_in) + ": error: its predicates are not readable (" +
+                       e.msg + ")");
+    }
+    if (!defs.IsMap())
+      throw InputError(base::Printable(o.recorded_in) +
+                       ": error: its predicates are not a mapping of names to definitions");
+    for (const auto& kv : defs) {
+      const std::string name = kv.first.Scalar();
+      std::vector<fsa::Diagnostic> d = table->Define(
+          name, fsa::Source{o.recorded_in + " (recorded predicate " + name + ")", kv.second.Scalar()});
+      if (!d.empty()) throw InputError(fsa::FormatDiagnostics(fsa::Source{}, d));
+    }
+  }
+  fsa::ParseResult parsed = ParseWithPredicates(o.formula, *table, o.recorded_in + " (formula)");
+  std::cerr << "note: " << base::Printable(task->path) << " has changed since the run was made ("
+            << (now_formula != o.formula ? "its formula" : "its predicates")
+            << " now differ); using the run's own, recorded in " << base::Printable(o.recorded_in)
+            << "\n";
+  task->predicates = std::move(table);
+  task->parsed = std::move(parsed);
+  task->formula_text = o.formula;
+}
+
+}  // namespace
 
 std::unique_ptr<TaskSetup> MakeTaskSetup(const std::string& task_path, const SetupOptions& o) {
   if (o.reward != "fsa" && o.reward != "shaped")
@@ -18,6 +64,7 @@ std::unique_ptr<TaskSetup> MakeTaskSetup(const std::string& task_path, const Set
     s->world = WorldOf(s->task.scene);
     CheckTaskFeatures(s->task, s->world->feature_names());
   }
+  if (!o.formula.empty()) UseRecordedTask(&s->task, o);
   s->env_name = s->task.env;
   s->env = std::make_unique<WorldEnv>(s->world.get());
   s->automaton = std::make_unique<fsa::Automaton>(fsa::Automaton::Build(s->task.formula()));

@@ -33,6 +33,12 @@ struct SetupOptions {
   /// The world a run recorded (scene.yaml), over the task file's; null: the
   /// task file's.
   const sim::SceneSpec* scene = nullptr;
+  /// The formula (canonical text) and predicates (JSON {name: definition})
+  /// a run recorded in its config.yaml, over the task file's: when the file
+  /// now says otherwise, the recorded ones are used and a note says so.
+  /// Empty: the task file's.
+  std::string formula, predicates_json;
+  std::string recorded_in;  ///< the file they come from, for the note
 };
 
 /// Loads the task, builds its world, automaton and MDP (InputError, located,

@@ -10,9 +10,12 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <sstream>
 
 #include "app/task/io.h"
+#include "app/task/process.h"
+#include "base/printable.h"
 
 namespace agrl::app {
 namespace {
@@ -36,17 +39,19 @@ std::string ShellLine(const std::vector<std::string>& words) {
   return o;
 }
 
-// Runs `words` with stdout and stderr captured together; the exit status.
+// Runs `words` (no shell: an argument vector) with stdout and stderr
+// captured together; the exit status, -1 when it did not start or was
+// killed (`output` then says how).
 int Capture(const std::vector<std::string>& words, std::string* output) {
-  std::string cmd = ShellLine(words) + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  if (p == nullptr) return -1;
-  char buf[4096];
-  size_t n;
-  output->clear();
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) output->append(buf, n);
-  int status = pclose(p);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  ProcessSpec spec;
+  spec.argv = words;
+  spec.capture = true;
+  const ProcessResult r = RunProcess(spec, output);
+  if (!r.started || r.signal != 0) {
+    *output += (output->empty() ? "" : "\n") + r.error;
+    return -1;
+  }
+  return r.exit_code;
 }
 
 std::string Trim(const std::string& s) {
@@ -86,11 +91,75 @@ std::string UserLines(const SlurmJob& job) {
 
 }  // namespace
 
+namespace {
+
+// sbatch's long options (Slurm 22.05), for resolving an abbreviation the
+// way sbatch's getopt_long does: an exact name, or a prefix of exactly one.
+constexpr const char* kSbatchLong[] = {
+    "account", "acctg-freq", "array", "batch", "bb", "bbf", "begin", "chdir",
+    "cluster-constraint", "clusters", "comment", "constraint", "container", "contiguous",
+    "core-spec", "cores-per-socket", "cpu-freq", "cpus-per-gpu", "cpus-per-task", "deadline",
+    "delay-boot", "dependency", "distribution", "error", "exclude", "exclusive", "export",
+    "export-file", "extra-node-info", "get-user-env", "gid", "gpu-bind", "gpu-freq", "gpus",
+    "gpus-per-node", "gpus-per-socket", "gpus-per-task", "gres", "gres-flags", "help", "hint",
+    "hold", "ignore-pbs", "input", "job-name", "kill-on-invalid-dep", "licenses", "mail-type",
+    "mail-user", "mcs-label", "mem", "mem-bind", "mem-per-cpu", "mem-per-gpu", "mincpus",
+    "network", "nice", "no-kill", "no-requeue", "nodefile", "nodelist", "nodes",
+    "ntasks", "ntasks-per-core", "ntasks-per-gpu", "ntasks-per-node", "ntasks-per-socket",
+    "open-mode", "output", "overcommit", "oversubscribe", "parsable", "partition", "power",
+    "prefer", "priority", "profile", "propagate", "qos", "quiet", "reboot", "requeue",
+    "reservation", "signal", "sockets-per-node", "spread-job", "switches", "test-only",
+    "thread-spec", "threads-per-core", "time", "time-min", "tmp", "uid", "usage",
+    "use-min-nodes", "verbose", "version", "wait", "wait-all-nodes", "wckey", "wrap"};
+// Its short options that take a value (attached, -a0-3, or the next word),
+// and those that take none (and may be grouped, -Qv).
+constexpr const char* kSbatchShortWithValue = "ABbcCdDeFGiJLmMnNopqStwx";
+constexpr const char* kSbatchShortFlags = "hHkOQsuvVW";
+// What agrl's scripts set themselves, and why a user may not.
+struct Reserved {
+  const char* name;
+  char short_name;
+};
+constexpr Reserved kReserved[] = {{"array", 'a'},    {"dependency", 'd'}, {"output", 'o'},
+                                  {"open-mode", 0},  {"requeue", 0},      {"no-requeue", 0},
+                                  {"signal", 0},     {"wrap", 0},         {"parsable", 0}};
+
+[[noreturn]] void ReservedOption(const std::string& word, const std::string& as) {
+  throw InputError("error: --sbatch-args: '" + base::Printable(word) + "' is sbatch's --" + as +
+                   ", which is agrl's to set (the runs' array, the aggregate's dependency, the "
+                   "logs under the experiment's slurm/logs, the signal before the time limit "
+                   "and requeueing)");
+}
+
+// The long option `name` (without --) as sbatch resolves it: itself, the
+// one option it abbreviates, or "" for an option this list does not know
+// (passed on for sbatch to judge). InputError when it is ambiguous.
+std::string ResolveLong(const std::string& word, const std::string& name) {
+  std::vector<std::string> matches;
+  for (const char* o : kSbatchLong) {
+    if (name == o) return o;
+    if (std::string(o).compare(0, name.size(), name) == 0) matches.push_back(o);
+  }
+  if (matches.size() == 1) return matches[0];
+  if (matches.size() > 1) {
+    std::string list;
+    for (const std::string& m : matches) list += (list.empty() ? "--" : ", --") + m;
+    throw InputError("error: --sbatch-args: '" + base::Printable(word) +
+                     "' is ambiguous: sbatch reads it as any of " + list +
+                     "; write the option's whole name");
+  }
+  return "";
+}
+
+}  // namespace
+
 std::vector<std::string> ParseSbatchArgs(const std::string& args) {
   for (char c : args)
-    if (c == '"' || c == '\'' || c == '\\' || c == '\n' || c == '`' || c == '$' || c == ';')
+    if (c == '"' || c == '\'' || c == '\\' || c == '`' || c == '$' || c == ';' ||
+        base::HasControl(std::string_view(&c, 1)))
       throw InputError(
-          "error: --sbatch-args \"" + args + "\": '" + std::string(1, c) +
+          "error: --sbatch-args \"" + base::Printable(args) + "\": '" +
+          base::Printable(std::string(1, c)) +
           "' is not allowed: the options become #SBATCH lines, which sbatch splits at spaces "
           "without a shell; give each option as --name=value without quotes, e.g. "
           "--sbatch-args \"--partition=long --time=4:00:00 --account=proj\"");
@@ -101,7 +170,8 @@ std::vector<std::string> ParseSbatchArgs(const std::string& args) {
     if (w[0] == '-') {
       lines.push_back(w);
     } else if (lines.empty()) {
-      throw InputError("error: --sbatch-args \"" + args + "\": '" + w +
+      throw InputError("error: --sbatch-args \"" + base::Printable(args) + "\": '" +
+                       base::Printable(w) +
                        "' comes before any option; expected options of sbatch, e.g. "
                        "--partition=long");
     } else {
@@ -109,12 +179,24 @@ std::vector<std::string> ParseSbatchArgs(const std::string& args) {
     }
   }
   for (const std::string& l : lines) {
-    const std::string name = l.substr(0, l.find_first_of("= "));
-    for (const char* ours : {"--array", "-a", "--dependency", "-d", "--output", "-o"})
-      if (name == ours)
-        throw InputError("error: --sbatch-args: '" + l +
-                         "' is agrl's to set (the runs' array, the aggregate's dependency and "
-                         "the logs under the experiment's slurm/logs)");
+    const std::string word = l.substr(0, l.find(' '));
+    if (word.size() > 2 && word[1] == '-') {
+      const std::string name = word.substr(2, word.find('=') - 2);
+      const std::string resolved = ResolveLong(word, name);
+      for (const Reserved& r : kReserved)
+        if (resolved == r.name) ReservedOption(word, r.name);
+      continue;
+    }
+    if (word == "-" || word == "--") continue;  // sbatch's own error
+    // A group of short options: flags, then at most one that takes a value
+    // (the rest of the word, or the next one).
+    for (size_t i = 1; i < word.size(); ++i) {
+      const char c = word[i];
+      for (const Reserved& r : kReserved)
+        if (r.short_name != 0 && c == r.short_name) ReservedOption(word, r.name);
+      if (std::strchr(kSbatchShortWithValue, c) != nullptr) break;
+      if (std::strchr(kSbatchShortFlags, c) == nullptr) break;  // unknown: sbatch judges it
+    }
   }
   return lines;
 }
@@ -196,7 +278,7 @@ std::string RunsScript(const SlurmJob& job, const std::vector<int>& indices) {
        "case \"$SLURM_ARRAY_TASK_ID\" in\n";
   for (int i : indices) {
     const SlurmRun& r = job.runs[static_cast<size_t>(i)];
-    o << "  " << i << ")  # " << r.name << "\n    run " << ShellWord(r.dir) << " "
+    o << "  " << i << ")  # " << base::Printable(r.name) << "\n    run " << ShellWord(r.dir) << " "
       << ShellLine(r.train_args) << " ;;\n";
   }
   o << "  *) echo \"agrl-runs: no run for array index $SLURM_ARRAY_TASK_ID\" >&2; exit 1 ;;\n"

@@ -9,6 +9,7 @@
 #include "app/task/scene_file.h"
 #include "app/task/worlds.h"
 #include "app/task/yaml_file.h"
+#include "base/printable.h"
 #include "fsa/export.h"
 #include "fsa/robustness.h"
 
@@ -56,7 +57,8 @@ Task LoadTask(const std::string& path, const std::string& env_override) {
           k == "robot" || k == "regions" || k == "table" || k == "urdf" || k == "obstacles"
               ? " (a scene's key: put it under scene:, or in a scene file that scene: names)"
               : "";
-      throw InputError(Where(path, kv.first.Mark()) + ": error: unknown key '" + k +
+      throw InputError(Where(path, kv.first.Mark()) + ": error: unknown key '" +
+                       base::Printable(k, 60) +
                        "' (expected one of: " + list + ")" + hint);
     }
   }

@@ -202,11 +202,11 @@ struct VectorTaskEnv::Impl {
 VectorTaskEnv::VectorTaskEnv(const std::string& task_path, int n, int threads,
                              const TaskEnvOptions& options)
     : impl_(std::make_unique<Impl>()) {
-  if (n < 1)
+  if (n < 1 || n > 4096)
     throw InputError("error: a vector of " + std::to_string(n) +
-                     " environments: expected at least 1");
-  if (threads < 1)
-    throw InputError("error: " + std::to_string(threads) + " threads: expected at least 1");
+                     " environments: expected 1 to 4096");
+  if (threads < 1 || threads > 256)
+    throw InputError("error: " + std::to_string(threads) + " threads: expected 1 to 256");
   Impl& m = *impl_;
   m.threads = std::min(threads, n);
   for (int i = 0; i < n; ++i) m.envs.emplace_back(task_path, options);

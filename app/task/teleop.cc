@@ -4,9 +4,15 @@
 
 #include "app/task/teleop.h"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <charconv>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -19,6 +25,7 @@
 #include "app/task/scene_file.h"
 #include "app/task/terminal_view.h"
 #include "app/task/worlds.h"
+#include "base/printable.h"
 #include "fsa/robustness.h"
 #include "media/terminal.h"
 
@@ -71,50 +78,77 @@ bool IsTeleopKey(const std::string& key) {
   return std::find(k.begin(), k.end(), key) != k.end();
 }
 
+namespace {
+
+// A whole number of the key log in [lo, hi]; InputError at `where` saying the
+// range in plain figures otherwise.
+unsigned long long KeyLogNumber(const std::string& where, const std::string& what,
+                                const std::string& text, unsigned long long lo,
+                                unsigned long long hi) {
+  unsigned long long v = 0;
+  const char* end = text.data() + text.size();
+  auto [ptr, ec] = std::from_chars(text.data(), end, v);
+  const std::string range = std::to_string(lo) + " to " + std::to_string(hi);
+  if (text.empty() || ptr != end) {
+    char* dend = nullptr;
+    const double d = std::strtod(text.c_str(), &dend);
+    const bool number = !text.empty() && dend == text.c_str() + text.size() && !std::isnan(d);
+    throw InputError(where + what + " '" + base::Printable(text) + "' " +
+                     (number && d == std::floor(d) ? "is out of range" : "is not a whole number") +
+                     ": expected " + range);
+  }
+  if (ec == std::errc::result_out_of_range || v < lo || v > hi)
+    throw InputError(where + what + " " + base::Printable(text) + " is out of range: expected " +
+                     range);
+  return v;
+}
+
+}  // namespace
+
 std::vector<KeyEvent> ReadKeyLog(const std::string& path, KeyLogHeader* header) {
-  std::ifstream in(path);
-  if (!in) throw InputError("error: cannot read the key log " + path);
+  std::string text;
+  try {
+    text = ReadFile(path);
+  } catch (const InputError& e) {
+    throw InputError(std::string("error: ") + e.what() + " (the key log)");
+  }
+  std::istringstream in(text);
   std::vector<KeyEvent> events;
   std::string line;
   for (int n = 1; std::getline(in, line); ++n) {
-    const std::string where = path + ":" + std::to_string(n) + ": error: ";
+    const std::string where = base::Printable(path) + ":" + std::to_string(n) + ": error: ";
     size_t start = line.find_first_not_of(" \t\r");
     if (start == std::string::npos) continue;
     if (line[start] == '#') {
       std::istringstream ss(line.substr(start + 1));
       std::string name, value;
       ss >> name >> value;
-      try {
-        if (name == "seed")
-          header->seed = std::stoull(value);
-        else if (name == "max-steps")
-          header->max_steps = std::stoi(value);
-        else if (name == "jog")
-          header->jog = std::stod(value);
-      } catch (const std::exception&) {
-        throw InputError(where + "'# " + name + " " + value + "' is not a number");
+      if (name == "seed") {
+        header->seed = KeyLogNumber(where, "# seed", value, 0, ~0ULL);
+      } else if (name == "max-steps") {
+        header->max_steps = static_cast<int>(
+            KeyLogNumber(where, "# max-steps", value, 1, static_cast<unsigned long long>(kMaxTeleopSteps)));
+      } else if (name == "jog") {
+        char* end = nullptr;
+        const double jog = std::strtod(value.c_str(), &end);
+        if (value.empty() || end != value.c_str() + value.size() || !(jog >= 0.02 && jog <= 1.0))
+          throw InputError(where + "# jog '" + base::Printable(value) +
+                           "': expected a jog speed from 0.02 to 1 (m/s)");
+        header->jog = jog;
       }
       continue;
     }
     std::istringstream ss(line);
     std::string step_text, key, extra;
     ss >> step_text >> key >> extra;
-    long step = -1;
-    size_t used = 0;
-    try {
-      step = std::stol(step_text, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != step_text.size() || step < 0)
-      throw InputError(where + "'" + step_text +
-                       "' is not a control step; expected 'STEP KEY', e.g. '37 w'");
+    const long step = static_cast<long>(
+        KeyLogNumber(where, "the control step", step_text, 0, static_cast<unsigned long long>(kMaxKeyLogStep)));
     if (key.empty() || !extra.empty())
-      throw InputError(where + "expected 'STEP KEY', e.g. '37 w', got '" + line + "'");
+      throw InputError(where + "expected 'STEP KEY', e.g. '37 w', got '" + base::Printable(line) + "'");
     if (!IsTeleopKey(key)) {
       std::string list;
       for (const auto& k : TeleopKeys()) list += (list.empty() ? "" : ", ") + k;
-      throw InputError(where + "'" + key + "' is not a teleop key; expected one of " + list);
+      throw InputError(where + "'" + base::Printable(key, 40) + "' is not a teleop key; expected one of " + list);
     }
     if (!events.empty() && step < events.back().step)
       throw InputError(where + "step " + std::to_string(step) + " comes after step " +
@@ -128,11 +162,16 @@ std::string KeyLogPathFor(const std::string& out) {
   namespace fs = std::filesystem;
   fs::path p(out);
   fs::path stem = p.parent_path() / p.stem();
+  // A name nothing holds, not even a dangling link.
+  auto taken = [](const std::string& name) {
+    std::error_code ec;
+    return fs::exists(fs::symlink_status(name, ec));
+  };
   std::string first = stem.string() + ".keys";
-  if (!fs::exists(first)) return first;
+  if (!taken(first)) return first;
   for (int k = 2;; ++k) {
     std::string next = stem.string() + "-" + std::to_string(k) + ".keys";
-    if (!fs::exists(next)) return next;
+    if (!taken(next)) return next;
   }
 }
 
@@ -342,7 +381,11 @@ sim::DemoFile OpenOutput(const TeleopArgs& a, const Task& task, const sim::World
   if (old.formula != fresh.formula)
     throw InputError("error: --append: " + a.out + " holds demonstrations of '" + old.formula +
                      "', this task is '" + fresh.formula + "'");
-  if (old.env != fresh.env || old.scene != fresh.scene)
+  if (old.predicates != fresh.predicates)
+    throw InputError("error: --append: " + base::Printable(a.out) +
+                     " holds demonstrations of other predicates (" + old.predicates +
+                     "); this task's are " + fresh.predicates);
+  if (old.env != fresh.env || SceneIdentity(old.scene) != SceneIdentity(fresh.scene))
     throw InputError("error: --append: " + a.out +
                      " was recorded in another scene or with another robot (its recorded scene, "
                      "robot file hash included, differs from this task's)");
@@ -358,6 +401,9 @@ void RunTeleop(const TeleopArgs& a) {
   if (replay) events = ReadKeyLog(a.keys, &header);  // the log's seed, max steps and jog
   if (header.max_steps < 1) throw InputError("error: --max-steps must be at least 1");
   CheckWritable(a.out);
+  // One writer per demo file: a second teleop (or --append) on the same
+  // --out is refused while this one runs.
+  TakeOutputLock(a.out + ".lock", a.out);
   TaskWorld tw = LoadTaskWorld(a.task, a.env, 100000);
   fsa::Automaton automaton = fsa::Automaton::Build(tw.task.formula());
   sim::DemoFile file = OpenOutput(a, tw.task, *tw.world);
@@ -374,11 +420,17 @@ void RunTeleop(const TeleopArgs& a) {
   std::ofstream log;
   if (!replay) {
     log_path = KeyLogPathFor(a.out);
-    log.open(log_path);
-    if (!log) throw InputError("error: cannot write the key log " + log_path);
+    // Created by agrl, exclusively and not through a link, then appended to.
+    const int fd = open(log_path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+    if (fd < 0)
+      throw InputError("error: cannot write the key log " + base::Printable(log_path) + ": " +
+                       std::strerror(errno));
+    close(fd);
+    log.open(log_path, std::ios::app);
+    if (!log) throw InputError("error: cannot write the key log " + base::Printable(log_path));
     log << "# agrl teleop key log: one line per key press, 'STEP KEY' (the control step it "
            "came before)\n# task "
-        << a.task << "\n# out " << a.out << "\n# seed " << header.seed << "\n# max-steps "
+        << base::Printable(a.task) << "\n# out " << base::Printable(a.out) << "\n# seed " << header.seed << "\n# max-steps "
         << header.max_steps << "\n# jog " << header.jog << "\n";
     log.flush();
   }

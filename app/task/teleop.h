@@ -27,6 +27,13 @@ struct KeyEvent {
 };
 
 /// The header values a key log records (# name value).
+/// The most control steps of one demonstration (--max-steps, # max-steps):
+/// 100000, 83 minutes at 20 Hz.
+inline constexpr int kMaxTeleopSteps = 100000;
+/// The latest control step a key log may name: 10^7 (almost six days of a
+/// session at 20 Hz); a later one is refused rather than stepped towards.
+inline constexpr long kMaxKeyLogStep = 10000000;
+
 struct KeyLogHeader {
   uint64_t seed = 0;
   int max_steps = 600;

@@ -59,6 +59,8 @@ std::vector<learn::ProgressRow> ParseProgressCsv(const std::string& text, const 
 /// from before scenes). InputError when it is not a run directory.
 struct RunFiles {
   std::string task, env, reward;
+  std::string formula, predicates_json;  ///< as recorded in config.yaml ("" when not)
+  std::string config_path;
   std::shared_ptr<const sim::SceneSpec> scene;
 };
 RunFiles ReadRunFiles(const std::string& run_dir);

@@ -4,7 +4,10 @@
 
 #include "app/task/watch.h"
 
+#include <fcntl.h>
 #include <signal.h>
+#include <sys/stat.h>
+#include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -12,6 +15,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -20,6 +24,8 @@
 #include "app/task/io.h"
 #include "app/task/terminal_view.h"
 #include "app/task/training.h"
+#include "app/task/yaml_file.h"
+#include "base/printable.h"
 #include "media/media.h"
 #include "media/terminal.h"
 
@@ -64,9 +70,16 @@ std::string Bar(double fraction, int width) {
 // The process that holds the run's lock, from the pid agrl train wrote
 // into .lock (reading it takes no lock: a watch never stops a train).
 bool WriterAlive(const fs::path& dir) {
-  std::ifstream in(dir / ".lock");
-  long pid = 0;
-  if (!(in >> pid) || pid <= 0) return false;
+  // Not through a link, never blocking (a FIFO planted there is no lock).
+  const int fd = open((dir / ".lock").c_str(), O_RDONLY | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) return false;
+  char text[32] = "";
+  struct stat st;
+  const ssize_t n = fstat(fd, &st) == 0 && S_ISREG(st.st_mode) ? pread(fd, text, 31, 0) : -1;
+  close(fd);
+  text[n > 0 ? n : 0] = '\0';
+  const long pid = std::strtol(text, nullptr, 10);
+  if (pid <= 0) return false;
   if (kill(static_cast<pid_t>(pid), 0) != 0 && errno != EPERM) return false;
   // The pid must still be an agrl (pids are reused).
   std::ifstream cmd("/proc/" + std::to_string(pid) + "/cmdline");
@@ -106,21 +119,25 @@ RunStatus ReadRunStatus(const std::string& dir_text) {
   const fs::path dir(dir_text);
   RunStatus r;
   r.dir = dir_text;
-  r.name = dir.filename().empty() ? dir.parent_path().filename().string() : dir.filename().string();
+  // Shown on a terminal: control characters as escapes, a long name cut.
+  r.name = base::Printable(
+      dir.filename().empty() ? dir.parent_path().filename().string() : dir.filename().string(), 60);
   std::error_code ec;
   if (!fs::is_directory(dir, ec))
-    throw InputError("error: " + dir_text +
+    throw InputError("error: " + base::Printable(dir_text) +
                      " is not a directory (expected a run or an experiment)");
   const fs::path cfg = dir / "config.yaml";
   if (fs::exists(cfg)) {
     try {
-      YAML::Node c = YAML::LoadFile(cfg.string());
+      YAML::Node c = ReadYaml(cfg.string());
       if (c["total_steps"]) r.total_steps = c["total_steps"].as<long long>();
       if (c["formula"]) r.formula = c["formula"].as<std::string>();
       if (c["env"]) r.env = c["env"].as<std::string>();
       if (c["preset"]) r.preset = c["preset"].as<std::string>();
     } catch (const YAML::Exception&) {
       // Being written (it is replaced atomically, so rarely): next look.
+    } catch (const InputError&) {
+      // Not a regular file, or unreadable: the run shows without it.
     }
   }
   if (fs::exists(dir / "progress.csv")) {
@@ -283,7 +300,8 @@ std::vector<std::string> ExperimentLines(const std::vector<RunStatus>& runs) {
 void RunWatch(const WatchArgs& a) {
   std::error_code ec;
   if (!fs::is_directory(a.dir, ec))
-    throw InputError("error: " + a.dir + " is not a directory (expected a run or an experiment)");
+    throw InputError("error: " + base::Printable(a.dir) +
+                     " is not a directory (expected a run or an experiment)");
   const bool experiment = !ReadExperimentStatus(a.dir).empty();
   if (!experiment && !fs::exists(fs::path(a.dir) / "config.yaml") &&
       !fs::exists(fs::path(a.dir) / "progress.csv"))

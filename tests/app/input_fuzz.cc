@@ -1,5 +1,5 @@
 // Fuzz target for the files a user writes: task files with inline scenes
-// (YAML) and trace CSVs. Any input is either read or refused with an
+// (YAML), scene files, teleop key logs and trace CSVs. Any input is either read or refused with an
 // InputError whose message names the file; anything else (a YAML exception
 // that escapes, std::out_of_range, a crash) is a bug.
 
@@ -13,7 +13,9 @@
 #include <string>
 
 #include "app/task/io.h"
+#include "app/task/scene_file.h"
 #include "app/task/task.h"
+#include "app/task/teleop.h"
 
 namespace {
 
@@ -29,6 +31,8 @@ const std::string& Dir() {
       if (getpid() != owner) return;
       std::remove((removed + "/task.yaml").c_str());
       std::remove((removed + "/trace.csv").c_str());
+      std::remove((removed + "/scene.yaml").c_str());
+      std::remove((removed + "/log.keys").c_str());
       rmdir(removed.c_str());
     });
     return tmpl;
@@ -55,9 +59,15 @@ void Refused(const std::string& path, F read) {
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   const std::string task = Dir() + "/task.yaml", csv = Dir() + "/trace.csv";
-  { std::ofstream(task, std::ios::binary | std::ios::trunc) << text; }
-  { std::ofstream(csv, std::ios::binary | std::ios::trunc) << text; }
+  const std::string scene = Dir() + "/scene.yaml", keys = Dir() + "/log.keys";
+  for (const std::string* f : {&task, &csv, &scene, &keys})
+    std::ofstream(*f, std::ios::binary | std::ios::trunc) << text;
   Refused(task, [&] { agrl::app::LoadTask(task); });
   Refused(csv, [&] { agrl::app::LoadTraceCsv(csv); });
+  Refused(scene, [&] { agrl::app::LoadSceneFile(scene); });
+  Refused(keys, [&] {
+    agrl::app::KeyLogHeader header;
+    agrl::app::ReadKeyLog(keys, &header);
+  });
   return 0;
 }

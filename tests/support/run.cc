@@ -125,7 +125,8 @@ bool Background::WaitForStderr(const std::string& text, double seconds) {
 
 std::string AgrlBinary() {
   const char* b = std::getenv("AGRL_BINARY");
-  return b != nullptr ? b : "build/app/agrl";
+  // Absolute: a test may run it from another working directory.
+  return std::filesystem::absolute(b != nullptr ? b : "build/app/agrl").string();
 }
 
 std::string SourceDir() {
@@ -139,5 +140,13 @@ RunResult Agrl(std::vector<std::string> args) {
 }
 
 std::string Src(const std::string& relative) { return SourceDir() + "/" + relative; }
+
+void CopyTask1(const std::string& dest) {
+  std::string text = Slurp(Src("assets/tasks/task1.yaml"));
+  const std::string rel = "../scenes/";
+  if (size_t at = text.find(rel); at != std::string::npos)
+    text.replace(at, rel.size(), std::filesystem::absolute(Src("assets/scenes")).string() + "/");
+  std::ofstream(dest, std::ios::binary | std::ios::trunc) << text;
+}
 
 }  // namespace agrl::testing

@@ -52,5 +52,8 @@ std::string TempDir();
 RunResult Agrl(std::vector<std::string> args);
 /// A path in the source tree.
 std::string Src(const std::string& relative);
+/// The paper's task 1 (assets/tasks/task1.yaml) copied to `dest`, its scene
+/// named by an absolute path so that the copy works from anywhere.
+void CopyTask1(const std::string& dest);
 
 }  // namespace agrl::testing

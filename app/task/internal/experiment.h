@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "app/task/experiment.h"
@@ -24,6 +25,16 @@ struct PaperRow {
   /// the fast preset has it on without demonstrations and off with them).
   int crm = -1;
 };
+/// `s` as a gnuplot string expression: single-quoted (no backquote or
+/// macro substitution inside), or with quotes a parenthesized concatenation
+/// of single-quoted pieces and "'"; control characters as visible escapes
+/// (base::Printable). Every text agrl writes
+/// into a gnuplot script (titles, labels, file names) passes through it.
+std::string GnuplotString(std::string_view s);
+/// `s` as a field of the figures' data files: commas and control
+/// characters escaped, as gnuplot splits at every comma.
+std::string CsvField(std::string_view s);
+
 /// The method named `name`; InputError listing the methods when unknown.
 const PaperRow& Method(const std::string& name);
 

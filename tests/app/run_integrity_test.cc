@@ -1,0 +1,173 @@
+// A run is what it says, and its trainers die with their experiment:
+// hostile names through train, eval and plot; a task path with " #" in
+// config.yaml; a checkpoint copied from another seed's run; an edited task
+// file after training; an experiment killed with SIGKILL and resumed while a
+// writer holds a run. Point-world runs of a few hundred steps.
+
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/file.h>
+#include <unistd.h>
+#include <yaml-cpp/yaml.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "app/task/io.h"
+#include "tests/support/run.h"
+
+namespace agrl {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::Agrl;
+using testing::RunResult;
+using testing::Src;
+
+void Write(const fs::path& p, const std::string& text) {
+  std::ofstream(p, std::ios::binary | std::ios::trunc) << text;
+}
+std::string Slurp(const fs::path& p) { return testing::Slurp(p.string()); }
+
+bool Pwned(const fs::path& dir) {
+  std::error_code ec;
+  for (fs::recursive_directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec))
+    if (it->path().filename() == "PWNED") return true;
+  return false;
+}
+
+RunResult AgrlIn(const fs::path& dir, std::vector<std::string> args) {
+  args.insert(args.begin(), {"env", "-C", dir.string(), testing::AgrlBinary()});
+  return testing::Run(args);
+}
+
+
+// A short point-world run: 600 env steps, no videos during training.
+std::vector<std::string> Train(const std::string& task, const fs::path& out, int seed = 0) {
+  return {"train", "--task",        task, "--env", "point",      "--steps",
+          "600",   "--video-every", "0",  "--seed", std::to_string(seed), "--out",
+          out.string()};
+}
+
+// Names with quotes, $(...), backquotes, ;, #, a leading -, non-ASCII and
+// gnuplot's system(): a run trained from a task file of that name, and a
+// figure plotted to a file of that name. Control characters are refused for
+// outputs (they cannot be written into the scripts, logs and YAML).
+TEST(HostileNames, TrainEvalAndPlotTakeThemAsNames) {
+  const fs::path dir = testing::TempDir();
+  const std::vector<std::string> names = {"a b", "q'uote", "$(touch PWNED)", "`touch PWNED`",
+                                          "x;touch PWNED", "hash #1", "-leading",
+                                          "n\xc3\xa9", "q'.system('touch PWNED').'"};
+  for (const std::string& name : names) {
+    const fs::path sub = dir / ("case" + std::to_string(&name - names.data()));
+    fs::create_directories(sub);
+    const fs::path task = sub / (name + ".yaml");
+    testing::CopyTask1(task.string());
+    const fs::path run = sub / ("run " + name);
+    RunResult r = AgrlIn(sub, Train(task.string(), run));
+    ASSERT_EQ(r.exit_code, 0) << name << ": " << r.err;
+    // config.yaml reads back as the path it was given.
+    EXPECT_EQ(YAML::LoadFile((run / "config.yaml").string())["task"].as<std::string>(),
+              task.string());
+    RunResult e = AgrlIn(sub, {"eval", run.string(), "--episodes", "2", "--json"});
+    EXPECT_EQ(e.exit_code, 0) << name << ": " << e.err;
+    const fs::path fig = sub / (name + ".png");
+    RunResult p = AgrlIn(sub, {"plot", run.string(), "--out", fig.string()});
+    EXPECT_EQ(p.exit_code, 0) << name << ": " << p.err;
+    EXPECT_TRUE(fs::exists(fig)) << name;
+    EXPECT_TRUE(fs::exists(fig.parent_path() / (fig.stem().string() + ".svg"))) << name;
+    EXPECT_FALSE(Pwned(dir)) << name;
+  }
+  for (const std::string& name : {std::string("new\nline"), std::string("tab\tx"),
+                                 std::string("esc\x1b[2J")}) {
+    RunResult p = AgrlIn(dir, {"plot", (dir / "case0" / "run a b").string(), "--out",
+                               (dir / (name + ".png")).string()});
+    EXPECT_EQ(p.exit_code, 2) << p.err;
+    EXPECT_NE(p.err.find("control character"), std::string::npos) << p.err;
+    RunResult t = AgrlIn(dir, Train(Src("assets/tasks/task1.yaml"), dir / name));
+    EXPECT_EQ(t.exit_code, 2) << t.err;
+    EXPECT_FALSE(fs::exists(dir / name));
+  }
+  EXPECT_FALSE(Pwned(dir));
+}
+
+// eval uses the run's recorded formula and predicates and says so when the
+// task file has changed since.
+TEST(RunIntegrity, EvalUsesTheRecordedTaskWhenTheFileChanged) {
+  const fs::path dir = testing::TempDir();
+  const fs::path task = dir / "task.yaml";
+  testing::CopyTask1(task.string());
+  const fs::path run = dir / "run";
+  ASSERT_EQ(Agrl(Train(task.string(), run)).exit_code, 0);
+  RunResult before = Agrl({"eval", run.string(), "--episodes", "5", "--json"});
+  ASSERT_EQ(before.exit_code, 0) << before.err;
+  Write(task, Slurp(task) + "\npredicates: {red: \"dist_red < -5\"}\n");
+  RunResult after = Agrl({"eval", run.string(), "--episodes", "5", "--json"});
+  ASSERT_EQ(after.exit_code, 0) << after.err;
+  EXPECT_EQ(after.out, before.out);
+  EXPECT_NE(after.err.find("has changed since the run was made"), std::string::npos) << after.err;
+  EXPECT_NE(after.err.find("config.yaml"), std::string::npos) << after.err;
+}
+
+// A checkpoint resumes only the run that wrote it.
+TEST(RunIntegrity, ACheckpointFromAnotherSeedIsRefused) {
+  const fs::path dir = testing::TempDir();
+  const std::string task = Src("assets/tasks/task1.yaml");
+  for (int seed : {0, 1}) {
+    std::vector<std::string> args = Train(task, dir / ("s" + std::to_string(seed)), seed);
+    args.insert(args.end(), {"--stop-after", "300"});
+    RunResult r = Agrl(args);
+    ASSERT_TRUE(fs::exists(dir / ("s" + std::to_string(seed)) / "checkpoints" / "last.h5"))
+        << r.err;
+  }
+  fs::copy_file(dir / "s1" / "checkpoints" / "last.h5", dir / "s0" / "checkpoints" / "last.h5",
+                fs::copy_options::overwrite_existing);
+  std::vector<std::string> resume = Train(task, dir / "s0", 0);
+  resume.push_back("--resume");
+  RunResult r = Agrl(resume);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("the checkpoint was written by another run"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("seed: 1, now 0"), std::string::npos) << r.err;
+}
+
+// kill -9 of an experiment: its trainer gets SIGTERM, checkpoints and ends
+// (no orphan); a --resume while a writer holds a run leaves that run alone.
+TEST(RunIntegrity, TrainersDieWithTheirExperimentAndResumeRespectsALiveWriter) {
+  const fs::path dir = testing::TempDir();
+  const fs::path exp = dir / "exp";
+  const std::vector<std::string> args = {
+      testing::AgrlBinary(), "experiment", "--env", "point", "--tasks", "1", "--methods",
+      "ours-no-demo", "--seeds", "1", "--steps", "200000", "--jobs", "1", "--out", exp.string()};
+  const fs::path lock = exp / "runs" / "task1-ours-no-demo-seed0" / ".lock";
+  {
+    testing::Background experiment(args);
+    // Until the trainer holds its run's lock (bounded: 600 s).
+    for (int i = 0; i < 6000 && app::LockHolder(lock.string()).empty(); ++i) usleep(100000);
+    ASSERT_FALSE(app::LockHolder(lock.string()).empty()) << "the trainer never started";
+    experiment.Signal(SIGKILL);
+    experiment.Wait();
+  }
+  // The trainer follows (bounded: 600 s): the lock is free again.
+  for (int i = 0; i < 6000 && !app::LockHolder(lock.string()).empty(); ++i) usleep(100000);
+  EXPECT_TRUE(app::LockHolder(lock.string()).empty()) << "the trainer outlived its experiment";
+  // A writer holds the run: --resume refuses to touch it.
+  const int fd = open(lock.c_str(), O_RDWR);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(flock(fd, LOCK_EX | LOCK_NB), 0);
+  const std::string before = Slurp(lock.parent_path() / "config.yaml");
+  std::vector<std::string> resume(args.begin() + 1, args.end());
+  resume.push_back("--resume");
+  RunResult r = Agrl(resume);
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE((r.out + r.err).find("is being written by another agrl process"), std::string::npos)
+      << r.out << r.err;
+  EXPECT_EQ(Slurp(lock.parent_path() / "config.yaml"), before);
+  EXPECT_TRUE(fs::exists(lock.parent_path() / "checkpoints" / "last.h5"));
+  close(fd);
+}
+
+}  // namespace
+}  // namespace agrl
