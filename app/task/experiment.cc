@@ -198,7 +198,7 @@ void Gnuplot(const fs::path& stem, const std::string& body, const std::string& s
                   "#   gnuplot -e \"term='svg'; out='FIGURE.svg'\" FILE.gp\n"
                   "if (!exists(\"term\")) term = 'pngcairo'\n"
                   "if (!exists(\"out\")) out = " +
-                      GnuplotString(name + ".png") +
+                      GnuplotString("./" + name + ".png") +
                       "\n"
                       "set terminal @term size " +
                       size +
@@ -224,7 +224,12 @@ void Gnuplot(const fs::path& stem, const std::string& body, const std::string& s
       close(fd);
     }
     ProcessSpec spec;
-    spec.argv = {"gnuplot", "-e", "term='" + term + "'; out=" + GnuplotString(tmp), name + ".gp"};
+    // "./": a script name that begins with - would be read as an option.
+    // "./" before output and script: gnuplot pipes an output that begins
+    // with | to a command, and reads a script name that begins with - as an
+    // option.
+    spec.argv = {"gnuplot", "-e", "term='" + term + "'; out=" + GnuplotString("./" + tmp),
+                 "./" + name + ".gp"};
     spec.cwd = dir.string();
     spec.stderr_path = (dir / log).string();
     spec.quiet = true;
@@ -307,7 +312,9 @@ void PlotLearningCurves(const fs::path& stem, const std::vector<Series>& series,
   for (const Series& s : series)
     for (double x : s.curve.steps) max_steps = std::max(max_steps, x);
   std::ostringstream gp;
-  const std::string data = GnuplotString(stem.filename().string() + ".csv");
+  // "./": a name that begins with $ would be read as a datablock, one that
+  // begins with < as a command to run.
+  const std::string data = GnuplotString("./" + stem.filename().string() + ".csv");
   gp << "set multiplot layout 1," << panels.size() << "\n"
      << "set xlabel 'env steps'\nset ylabel '"
      << (success ? "success rate (10-trial evaluations)" : "robustness of the task formula")

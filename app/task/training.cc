@@ -165,6 +165,7 @@ void RunTrain(const TrainArgs& a) {
   }
   if (a.task.empty()) throw InputError("error: train: --task is required");
   if (a.out.empty()) throw InputError("error: train: --out is required");
+  RefuseControlCharacters(a.out, "--out");
   fs::path out(a.out);
   std::error_code fec;
   if (fs::exists(out, fec) && !fs::is_directory(out, fec))

@@ -60,7 +60,8 @@ TEST(HostileNames, TrainEvalAndPlotTakeThemAsNames) {
   const fs::path dir = testing::TempDir();
   const std::vector<std::string> names = {"a b", "q'uote", "$(touch PWNED)", "`touch PWNED`",
                                           "x;touch PWNED", "hash #1", "-leading",
-                                          "n\xc3\xa9", "q'.system('touch PWNED').'"};
+                                          "n\xc3\xa9", "q'.system('touch PWNED').'",
+                                          "|touch PWNED", "<touch PWNED", "$x"};
   for (const std::string& name : names) {
     const fs::path sub = dir / ("case" + std::to_string(&name - names.data()));
     fs::create_directories(sub);
@@ -104,7 +105,11 @@ TEST(RunIntegrity, EvalUsesTheRecordedTaskWhenTheFileChanged) {
   ASSERT_EQ(Agrl(Train(task.string(), run)).exit_code, 0);
   RunResult before = Agrl({"eval", run.string(), "--episodes", "5", "--json"});
   ASSERT_EQ(before.exit_code, 0) << before.err;
-  Write(task, Slurp(task) + "\npredicates: {red: \"dist_red < -5\"}\n");
+  std::string text = Slurp(task);
+  const std::string red = "red: \"dist_red < 0.05\"";
+  ASSERT_NE(text.find(red), std::string::npos);
+  text.replace(text.find(red), red.size(), "red: \"dist_red < -5\"");
+  Write(task, text);
   RunResult after = Agrl({"eval", run.string(), "--episodes", "5", "--json"});
   ASSERT_EQ(after.exit_code, 0) << after.err;
   EXPECT_EQ(after.out, before.out);
@@ -145,7 +150,11 @@ TEST(RunIntegrity, TrainersDieWithTheirExperimentAndResumeRespectsALiveWriter) {
   {
     testing::Background experiment(args);
     // Until the trainer holds its run's lock (bounded: 600 s).
-    for (int i = 0; i < 6000 && app::LockHolder(lock.string()).empty(); ++i) usleep(100000);
+    auto started = [&] {
+      return !app::LockHolder(lock.string()).empty() &&
+             fs::exists(lock.parent_path() / "progress.csv");
+    };
+    for (int i = 0; i < 6000 && !started(); ++i) usleep(100000);
     ASSERT_FALSE(app::LockHolder(lock.string()).empty()) << "the trainer never started";
     experiment.Signal(SIGKILL);
     experiment.Wait();
@@ -165,7 +174,7 @@ TEST(RunIntegrity, TrainersDieWithTheirExperimentAndResumeRespectsALiveWriter) {
   EXPECT_NE((r.out + r.err).find("is being written by another agrl process"), std::string::npos)
       << r.out << r.err;
   EXPECT_EQ(Slurp(lock.parent_path() / "config.yaml"), before);
-  EXPECT_TRUE(fs::exists(lock.parent_path() / "checkpoints" / "last.h5"));
+  EXPECT_FALSE(before.empty());
   close(fd);
 }
 

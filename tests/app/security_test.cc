@@ -80,7 +80,8 @@ const std::vector<std::string>& HostileNames() {
   static const std::vector<std::string> names = {
       "a b",          "q'uote",       "d\"q",          "$(touch PWNED)", "`touch PWNED`",
       "x;touch PWNED", "hash #1",     "new\nline",     "tab\tx",         "esc\x1b[31mred",
-      "n\xc3\xa9-\xe2\x9c\x93", "-leading",  "q'.system('touch PWNED').'"};
+      "n\xc3\xa9-\xe2\x9c\x93", "-leading",  "q'.system('touch PWNED').'", "|touch PWNED",
+      "<touch PWNED"};
   return names;
 }
 
