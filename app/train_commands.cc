@@ -47,8 +47,9 @@ void RegisterLearnCommands(CLI::App* app) {
           "and replay schedules: the first N steps of the full run")
       ->check(Count(1, 10000000000LL));
   train->add_option("--seed", t->seed, "seed")->check(Seed());
-  train->add_option("--video-every", t->video_every,
-                    "an evaluation video every N env steps (0: the final one only)")
+  train
+      ->add_option("--video-every", t->video_every,
+                   "an evaluation video every N env steps (0: the final one only)")
       ->check(Count(0, 10000000000LL));
   train->add_option("--out", t->out, "run directory (required)");
   train->add_flag("--resume", t->resume,

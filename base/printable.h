@@ -20,14 +20,15 @@ inline size_t Utf8Length(std::string_view s) {
   const auto cont = [&](size_t i) { return i < s.size() && (b(i) & 0xC0) == 0x80; };
   const unsigned char c = b(0);
   if (c < 0x80) return (c >= 0x20 && c != 0x7f) ? 1 : 0;
-  if (c >= 0xC2 && c <= 0xDF && cont(1)) return c == 0xC2 && b(1) < 0xA0 ? 0 : 2;  // C1: U+0080-009F
+  if (c >= 0xC2 && c <= 0xDF && cont(1))
+    return c == 0xC2 && b(1) < 0xA0 ? 0 : 2;  // C1: U+0080-009F
   if (c >= 0xE0 && c <= 0xEF && cont(1) && cont(2)) {
     if (c == 0xE0 && b(1) < 0xA0) return 0;   // overlong
     if (c == 0xED && b(1) >= 0xA0) return 0;  // surrogates
     return 3;
   }
   if (c >= 0xF0 && c <= 0xF4 && cont(1) && cont(2) && cont(3)) {
-    if (c == 0xF0 && b(1) < 0x90) return 0;  // overlong
+    if (c == 0xF0 && b(1) < 0x90) return 0;   // overlong
     if (c == 0xF4 && b(1) >= 0x90) return 0;  // above U+10FFFF
     return 4;
   }

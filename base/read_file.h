@@ -22,42 +22,32 @@ inline constexpr size_t kMaxInputBytes = size_t{64} << 20;
 
 /// "16 MiB", "512 KiB", "900 bytes".
 inline std::string ByteSize(size_t n) {
-  if (n >= (size_t{1} << 20) && n % (size_t{1} << 20) == 0)
-    return std::to_string(n >> 20) + " MiB";
+  if (n >= (size_t{1} << 20) && n % (size_t{1} << 20) == 0) return std::to_string(n >> 20) + " MiB";
   if (n >= 1024 && n % 1024 == 0) return std::to_string(n >> 10) + " KiB";
   return std::to_string(n) + " bytes";
 }
 
-/// What an errno from opening a file for reading means, in words.
+/// What an errno from opening a file for reading means, in words: the OS's
+/// own (ENOENT, ELOOP and EACCES read differently), a directory said as such.
 inline std::string OpenReason(int err) {
-  switch (err) {
-    case ENOENT:
-      return "it does not exist";
-    case ELOOP:
-      return "it is a loop of symbolic links (or too many of them)";
-    case EISDIR:
-      return "it is a directory, expected a file";
-    case ENOTDIR:
-      return "a part of the path is not a directory";
-    case EACCES:
-      return "permission denied";
-    case ENAMETOOLONG:
-      return "the name is too long";
-    default:
-      return std::strerror(err);
-  }
+  if (err == EISDIR) return "it is a directory, expected a file";
+  return std::strerror(err);
 }
 
 /// Why `path` cannot be opened as an input file ("" when it is a regular
-/// file): for readers that open a file themselves (HDF5), so that a FIFO
-/// never blocks them and a device is never read.
-inline std::string RegularFileProblem(const std::string& path) {
+/// file), without the path: for readers that open a file themselves (HDF5,
+/// assimp), so that a FIFO never blocks them and a device is never read.
+/// `*err` (if given) receives the errno, or 0 when the file is there but not
+/// a regular one.
+inline std::string RegularFileProblem(const std::string& path, int* err = nullptr) {
   struct stat st;
-  if (::stat(path.c_str(), &st) != 0)
-    return "cannot read " + Printable(path) + ": " + OpenReason(errno);
-  if (S_ISDIR(st.st_mode)) return "cannot read " + Printable(path) + ": it is a directory, expected a file";
-  if (!S_ISREG(st.st_mode))
-    return "cannot read " + Printable(path) + ": it is not a regular file (a FIFO, device or socket)";
+  if (err) *err = 0;
+  if (::stat(path.c_str(), &st) != 0) {
+    if (err) *err = errno;
+    return OpenReason(errno);
+  }
+  if (S_ISDIR(st.st_mode)) return "it is a directory, expected a file";
+  if (!S_ISREG(st.st_mode)) return "it is not a regular file (a FIFO, a device or a socket)";
   return "";
 }
 
@@ -82,6 +72,7 @@ inline std::string ReadRegularFile(const std::string& path, std::string* out,
   }
   if (!S_ISREG(st.st_mode)) {
     ::close(fd);
+    if (S_ISDIR(st.st_mode)) return name + "it is a directory, expected a file";
     const char* kind = S_ISDIR(st.st_mode)    ? "a directory"
                        : S_ISFIFO(st.st_mode) ? "a FIFO (named pipe)"
                        : S_ISCHR(st.st_mode)  ? "a character device"

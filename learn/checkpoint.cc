@@ -235,8 +235,9 @@ void ReadVecD(const std::string& path, hid_t f, const char* name, std::vector<do
 
 hid_t Open(const std::string& path) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  if (const std::string why = base::RegularFileProblem(path); !why.empty())
-    throw CheckpointError("error: " + why + " (a checkpoint)");
+  int err = 0;
+  if (const std::string why = base::RegularFileProblem(path, &err); !why.empty())
+    Fail(path, err == ENOENT ? std::string("no such checkpoint") : "cannot read it: " + why);
   if (H5Fis_hdf5(path.c_str()) <= 0) Fail(path, "not an HDF5 file");
   hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (f < 0) Fail(path, "cannot open");

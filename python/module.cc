@@ -182,7 +182,8 @@ double RhoMax(const py::handle& value, bool finite) {
 // A finite number option of the product.
 double FiniteOption(const std::string& key, const py::handle& value, double lo, double hi) {
   if (!py::isinstance<py::float_>(value) && !py::isinstance<py::int_>(value))
-    throw py::type_error(key + ": expected a number, got " + py::cast<std::string>(py::repr(value)));
+    throw py::type_error(key + ": expected a number, got " +
+                         py::cast<std::string>(py::repr(value)));
   const double v = py::cast<double>(value);
   if (!std::isfinite(v) || v < lo || v > hi) {
     char range[96];
@@ -248,10 +249,6 @@ Array ActionArray(const py::object& action, int size) {
   if (a.size() != size)
     throw py::value_error("action: expected " + std::to_string(size) + " values, got " +
                           std::to_string(a.size()));
-  for (py::ssize_t i = 0; i < a.size(); ++i)
-    if (!std::isfinite(a.data()[i]))
-      throw py::value_error("action: value " + std::to_string(i) +
-                            " is not a finite number (NaN or infinite)");
   return a;
 }
 
@@ -707,11 +704,6 @@ PYBIND11_MODULE(_agrl, m) {
         if (a.ndim() != 2 || a.shape(0) != n || a.shape(1) != na)
           throw py::value_error("actions: expected shape (" + std::to_string(n) + ", " +
                                 std::to_string(na) + ")");
-        for (py::ssize_t i = 0; i < a.size(); ++i)
-          if (!std::isfinite(a.data()[i]))
-            throw py::value_error("actions: environment " + std::to_string(i / na) + ", value " +
-                                  std::to_string(i % na) +
-                                  " is not a finite number (NaN or infinite)");
         py::array_t<double> obs({n, no}), rew(n), final_obs({n, no});
         py::array_t<bool> term(n), trunc(n), success(n);
         py::array_t<int32_t> q(n);

@@ -332,8 +332,10 @@ std::vector<ObsKey> ParseObsKeys(const std::string& s, const std::string& path) 
 
 DemoFile ReadDemoFile(const std::string& path) {
   Quiet();
-  if (const std::string why = base::RegularFileProblem(path); !why.empty())
-    throw DemoFileError("error: " + why + " (a demo file)");
+  int err = 0;
+  if (const std::string why = base::RegularFileProblem(path, &err); !why.empty())
+    throw DemoFileError(base::Printable(path) + ": error: " +
+                        (err == ENOENT ? std::string("no such file") : "cannot read it: " + why));
   if (H5Fis_hdf5(path.c_str()) <= 0) throw DemoFileError(path + ": error: not an HDF5 file");
   Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
   if (!file.ok()) throw DemoFileError(path + ": error: cannot open");

@@ -3,11 +3,11 @@
 #include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
-#include <sys/stat.h>
 #include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
 
 #include <cctype>
+#include <cerrno>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -128,18 +128,16 @@ TriangleMesh LoadMesh(const std::string& path, const Eigen::Vector3d& scale, Eig
   {
     // The real reason a mesh cannot be read: missing, a directory, a loop
     // of links, a FIFO or a device, or larger than a mesh should be.
-    struct stat st;
-    if (::stat(path.c_str(), &st) != 0)
-      throw ModelError("error: cannot read the mesh " + base::Printable(path) + ": " +
-                       base::OpenReason(errno));
-    if (!S_ISREG(st.st_mode))
-      throw ModelError("error: cannot read the mesh " + base::Printable(path) + ": " +
-                       (S_ISDIR(st.st_mode) ? "it is a directory" : "it is not a regular file") +
-                       ", expected a mesh file (STL, OBJ, DAE, glTF)");
-    constexpr long long kMaxMeshBytes = 1LL << 28;
-    if (st.st_size > kMaxMeshBytes)
-      throw ModelError("error: cannot read the mesh " + base::Printable(path) +
-                       ": it is larger than agrl reads (256 MiB)");
+    int err = 0;
+    const std::string why = base::RegularFileProblem(path, &err);
+    if (err == ENOENT) throw ModelError(path + ": error: mesh file not found");
+    if (!why.empty())
+      throw ModelError(path + ": error: cannot read the mesh: " + why +
+                       " (expected a mesh file: STL, OBJ, DAE, glTF)");
+    std::error_code ec;
+    if (fs::file_size(path, ec) > (uintmax_t{1} << 28))
+      throw ModelError(path + ": error: cannot read the mesh: it is larger than agrl reads "
+                              "(256 MiB)");
   }
   Assimp::Importer importer;
   const aiScene* scene =
@@ -312,8 +310,11 @@ Shape MakeShape(const urdf::GeometrySharedPtr& g, const urdf::Pose& origin, cons
 
 RobotModel LoadUrdf(const std::string& path, const LoadOptions& options) {
   std::string text;
+  if (int err = 0; !base::RegularFileProblem(path, &err).empty())
+    throw ModelError(path + ": error: cannot read the URDF file" +
+                     (err == ENOENT ? std::string() : ": " + base::RegularFileProblem(path)));
   if (std::string why = base::ReadRegularFile(path, &text); !why.empty())
-    throw ModelError("error: " + why + " (the URDF file)");
+    throw ModelError(path + ": error: " + why);
   urdf::ModelInterfaceSharedPtr urdf;
   {
     static std::mutex mu;  // console_bridge's handler is global

@@ -246,8 +246,9 @@ void Gnuplot(const fs::path& stem, const std::string& body, const std::string& s
     if (!why.empty()) {
       fs::remove(dir / tmp);
       fs::remove(dir / log);
-      throw InputError("error: cannot write " + base::Printable((dir / (name + "." + ext)).string()) +
-                       ": " + why + "; the previous figure, if any, is unchanged");
+      throw InputError("error: cannot write " +
+                       base::Printable((dir / (name + "." + ext)).string()) + ": " + why +
+                       "; the previous figure, if any, is unchanged");
     }
     fs::rename(dir / tmp, dir / final_name);
     fs::remove(dir / log);
@@ -303,8 +304,8 @@ void PlotLearningCurves(const fs::path& stem, const std::vector<Series>& series,
     if (std::find(panels.begin(), panels.end(), s.panel) == panels.end()) panels.push_back(s.panel);
     if (std::find(labels.begin(), labels.end(), s.label) == labels.end()) labels.push_back(s.label);
     for (size_t k = 0; k < s.curve.steps.size(); ++k)
-      csv << CsvField(s.panel) << "," << CsvField(s.label) << "," << s.curve.steps[k] << "," << s.curve.rho_mean[k]
-          << "," << s.curve.rho_std[k] << "," << s.curve.success[k] << "\n";
+      csv << CsvField(s.panel) << "," << CsvField(s.label) << "," << s.curve.steps[k] << ","
+          << s.curve.rho_mean[k] << "," << s.curve.rho_std[k] << "," << s.curve.success[k] << "\n";
   }
   WriteFileAtomic(stem.string() + ".csv", csv.str());
   const char* colors[] = {"#d62728", "#1f77b4", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b"};
@@ -665,8 +666,6 @@ std::string Fixed(double v, int digits = 1) {
   return b;
 }
 
-
-
 // --- the plan ----------------------------------------------------------------
 
 // The options of an experiment that --resume may leave out: those it was
@@ -988,8 +987,7 @@ void Aggregate(const Plan& plan, const ExperimentArgs& a,
       if (k) gp << ", \\\n     ";
       gp << "'success_rate.csv' skip 1 using " << 2 + 2 * k << ":" << 3 + 2 * k
          << (k == 0 ? ":xtic(1)" : "") << " title " << GnuplotString(entries[tasks[k]].label)
-         << " lc rgb '"
-         << colors[k % 4] << "'";
+         << " lc rgb '" << colors[k % 4] << "'";
     }
     gp << "\n";
     Gnuplot(out / "figures" / "success_rate", gp.str(), "760,420");
@@ -1181,8 +1179,9 @@ void RunPlot(const std::vector<std::string>& run_dirs, const std::string& out) {
     YAML::Node cfg;
     try {
       cfg = ReadYaml((fs::path(d) / "config.yaml").string());
-    } catch (const YAML::Exception&) {
-      throw InputError("error: " + d + " is not a run directory (no readable config.yaml)");
+    } catch (const InputError& e) {
+      throw InputError("error: " + base::Printable(d) +
+                       " is not a run directory (no readable config.yaml: " + e.what() + ")");
     }
     std::string task = fs::path(cfg["task"].as<std::string>()).stem().string();
     bool demos = cfg["demo_transitions"] && cfg["demo_transitions"].as<long long>() > 0;

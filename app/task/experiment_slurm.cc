@@ -12,11 +12,11 @@
 
 #include "app/task/internal/experiment.h"
 #include "app/task/io.h"
-#include "app/task/yaml_file.h"
 #include "app/task/run_config.h"
 #include "app/task/slurm.h"
 #include "app/task/task.h"
 #include "app/task/training.h"
+#include "app/task/yaml_file.h"
 #include "fsa/automaton.h"
 
 namespace agrl::app::experiment {

@@ -1,8 +1,8 @@
 #include "app/task/io.h"
 
+#include <fcntl.h>
 #include <sys/file.h>
 #include <sys/stat.h>
-#include <fcntl.h>
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
@@ -160,11 +160,10 @@ void RefuseDuplicateKeys(const std::string& path, const YAML::Node& n, int depth
       const std::string& key = kv.first.Scalar();
       for (const auto& [k, mark] : seen)
         if (k == key)
-          throw InputError(Where(path, kv.first.Mark()) + ": error: duplicate key '" +
-                           base::Printable(key) + "' (first at line " +
-                           std::to_string(mark.line + 1) + ", column " +
-                           std::to_string(mark.column + 1) +
-                           "); each key may appear once in a mapping");
+          throw InputError(
+              Where(path, kv.first.Mark()) + ": error: duplicate key '" + base::Printable(key) +
+              "' (first at line " + std::to_string(mark.line + 1) + ", column " +
+              std::to_string(mark.column + 1) + "); each key may appear once in a mapping");
       seen.emplace_back(key, kv.first.Mark());
     }
     RefuseDuplicateKeys(path, kv.second, depth + 1);

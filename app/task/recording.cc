@@ -5,13 +5,14 @@
 
 namespace agrl::app {
 
-std::vector<media::StepInfo> AnnotateEpisode(const fsa::Automaton& a, fsa::Formula phi,
-                                             const std::vector<std::string>& names,
-                                             const Eigen::MatrixXd& features) {
+namespace {
+
+// The automaton over the episode; `each(t, info)` for every step with the
+// robustness so far left at 0 (the caller fills it).
+template <class Each>
+void RunEpisode(const fsa::Automaton& a, const std::vector<std::string>& names,
+                const Eigen::MatrixXd& features, Each each) {
   fsa::AtomEvaluator atoms(a.atoms(), names);
-  fsa::RobustnessEvaluator rob(phi, names);
-  std::vector<double> prefix = rob.PrefixRobustness(fsa::Trace(names, features));
-  std::vector<media::StepInfo> out;
   std::vector<double> row(static_cast<size_t>(features.cols())), rho(a.atoms().size() + 1);
   int q = a.initial();
   for (int t = 0; t < features.rows(); ++t) {
@@ -26,11 +27,35 @@ std::vector<media::StepInfo> AnnotateEpisode(const fsa::Automaton& a, fsa::Formu
     s.to = t > 0 ? next : -1;
     q = next;
     s.q = q;
-    s.robustness = prefix[t];
     s.atom_rho.assign(rho.begin(), rho.begin() + static_cast<long>(a.atoms().size()));
-    out.push_back(std::move(s));
+    each(t, std::move(s));
   }
+}
+
+}  // namespace
+
+std::vector<media::StepInfo> AnnotateEpisode(const fsa::Automaton& a, fsa::Formula phi,
+                                             const std::vector<std::string>& names,
+                                             const Eigen::MatrixXd& features) {
+  fsa::RobustnessEvaluator rob(phi, names);
+  std::vector<double> prefix = rob.PrefixRobustness(fsa::Trace(names, features));
+  std::vector<media::StepInfo> out;
+  out.reserve(static_cast<size_t>(features.rows()));
+  RunEpisode(a, names, features, [&](int t, media::StepInfo s) {
+    s.robustness = prefix[static_cast<size_t>(t)];
+    out.push_back(std::move(s));
+  });
   return out;
+}
+
+media::StepInfo AnnotateLastStep(const fsa::Automaton& a, fsa::Formula phi,
+                                 const std::vector<std::string>& names,
+                                 const Eigen::MatrixXd& features) {
+  media::StepInfo last;
+  RunEpisode(a, names, features, [&](int, media::StepInfo s) { last = std::move(s); });
+  fsa::RobustnessEvaluator rob(phi, names);
+  last.robustness = rob.Robustness(fsa::Trace(names, features));
+  return last;
 }
 
 Eigen::MatrixXd RowsMatrix(const std::vector<std::vector<double>>& rows, int cols) {

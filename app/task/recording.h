@@ -18,6 +18,13 @@ std::vector<media::StepInfo> AnnotateEpisode(const fsa::Automaton& a, fsa::Formu
                                              const std::vector<std::string>& names,
                                              const Eigen::MatrixXd& features);
 
+/// AnnotateEpisode's last entry alone: the automaton run over every step and
+/// one pass of the robustness over the whole trace, O(|phi| n) time and
+/// memory linear in n (what a live view needs each frame).
+media::StepInfo AnnotateLastStep(const fsa::Automaton& a, fsa::Formula phi,
+                                 const std::vector<std::string>& names,
+                                 const Eigen::MatrixXd& features);
+
 /// Rows of equal length as a matrix (features or states per step).
 Eigen::MatrixXd RowsMatrix(const std::vector<std::vector<double>>& rows, int cols);
 

@@ -58,7 +58,11 @@ std::string Expected(const Def& d, const Ref& r) {
     o << v;
     return o.str();
   };
-  if (integer && std::isfinite(g.hi)) return "an integer from " + num(g.lo) + " to " + num(g.hi);
+  if (integer && std::isfinite(g.hi)) {
+    char b[64];
+    std::snprintf(b, sizeof b, "an integer from %.0f to %.0f", g.lo, g.hi);
+    return b;
+  }
   if (integer) return "an integer, at least " + num(g.lo);
   if (std::isinf(g.lo) && std::isinf(g.hi)) return "a finite number";
   if (std::isinf(g.hi))

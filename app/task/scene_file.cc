@@ -377,8 +377,7 @@ sim::SceneSpec ParseScene(const YAML::Node& node, const std::string& file,
         in.Fail(r["home"], "robot.home: " + std::to_string(rb.home.size()) + " values for " +
                                std::to_string(rb.joints.size()) + " joints");
       if (r["start_spread"])
-        rb.start_spread =
-            in.Between(r["start_spread"], "robot.start_spread", 0, 10, "rad", false);
+        rb.start_spread = in.Between(r["start_spread"], "robot.start_spread", 0, 10, "rad", false);
       if (r["min_start_height"])
         rb.min_start_height =
             in.Between(r["min_start_height"], "robot.min_start_height", 0, 100, "m", false);
@@ -479,7 +478,8 @@ std::string SceneIdentity(const std::string& scene_yaml) {
   for (std::string line; std::getline(in, line);) {
     const size_t b = line.find_first_not_of(' ');
     if (b != std::string::npos &&
-        (line.compare(b, 6, "urdf: ") == 0 || line.compare(b, 15, "package_paths: ") == 0))
+        (line.compare(b, 6, "urdf: ") == 0 || line.compare(b, 15, "package_paths: ") == 0 ||
+         line.compare(b, 20, "# resolved scene of ") == 0))
       continue;
     out += line + "\n";
   }

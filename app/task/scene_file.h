@@ -29,8 +29,8 @@ sim::SceneSpec LoadSceneFile(const std::string& path);
 /// run directories. ParseScene reads it back and checks the hash.
 std::string SceneYaml(const sim::SceneSpec& scene);
 /// A recorded scene (SceneYaml's text) without the lines that hold where
-/// its files are (robot.urdf, robot.package_paths); their content stays in
-/// robot.urdf_hash. Two scenes of byte-identical files in different places
+/// its files are (its source comment, robot.urdf, robot.package_paths);
+/// their content stays in robot.urdf_hash. Two scenes of byte-identical files in different places
 /// have the same identity.
 std::string SceneIdentity(const std::string& scene_yaml);
 /// FNV-1a 64 of a file's bytes, as 16 hex digits.

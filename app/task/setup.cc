@@ -17,7 +17,8 @@ namespace {
 void UseRecordedTask(Task* task, const SetupOptions& o) {
   const std::string now_formula = task->formula().ToString();
   const std::string now_predicates = PredicatesJson(*task->predicates);
-  if (now_formula == o.formula && (o.predicates_json.empty() || now_predicates == o.predicates_json))
+  if (now_formula == o.formula &&
+      (o.predicates_json.empty() || now_predicates == o.predicates_json))
     return;
   auto table = std::make_unique<fsa::PredicateTable>();
   if (!o.predicates_json.empty()) {
@@ -25,8 +26,8 @@ void UseRecordedTask(Task* task, const SetupOptions& o) {
     try {
       defs = YAML::Load(o.predicates_json);
     } catch (const YAML::Exception& e) {
-      throw InputError(base::Printable(o.recorded_in) + ": error: its predicates are not readable (" +
-                       e.msg + ")");
+      throw InputError(base::Printable(o.recorded_in) +
+                       ": error: its predicates are not readable (" + e.msg + ")");
     }
     if (!defs.IsMap())
       throw InputError(base::Printable(o.recorded_in) +
@@ -34,7 +35,8 @@ void UseRecordedTask(Task* task, const SetupOptions& o) {
     for (const auto& kv : defs) {
       const std::string name = kv.first.Scalar();
       std::vector<fsa::Diagnostic> d = table->Define(
-          name, fsa::Source{o.recorded_in + " (recorded predicate " + name + ")", kv.second.Scalar()});
+          name,
+          fsa::Source{o.recorded_in + " (recorded predicate " + name + ")", kv.second.Scalar()});
       if (!d.empty()) throw InputError(fsa::FormatDiagnostics(fsa::Source{}, d));
     }
   }

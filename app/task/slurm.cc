@@ -2,7 +2,6 @@
 
 #include "app/task/slurm.h"
 
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -12,6 +11,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <sstream>
+#include <string_view>
 
 #include "app/task/io.h"
 #include "app/task/process.h"
@@ -89,28 +89,21 @@ std::string UserLines(const SlurmJob& job) {
   return o;
 }
 
-}  // namespace
-
-namespace {
-
 // sbatch's long options (Slurm 22.05), for resolving an abbreviation the
 // way sbatch's getopt_long does: an exact name, or a prefix of exactly one.
-constexpr const char* kSbatchLong[] = {
-    "account", "acctg-freq", "array", "batch", "bb", "bbf", "begin", "chdir",
-    "cluster-constraint", "clusters", "comment", "constraint", "container", "contiguous",
-    "core-spec", "cores-per-socket", "cpu-freq", "cpus-per-gpu", "cpus-per-task", "deadline",
-    "delay-boot", "dependency", "distribution", "error", "exclude", "exclusive", "export",
-    "export-file", "extra-node-info", "get-user-env", "gid", "gpu-bind", "gpu-freq", "gpus",
-    "gpus-per-node", "gpus-per-socket", "gpus-per-task", "gres", "gres-flags", "help", "hint",
-    "hold", "ignore-pbs", "input", "job-name", "kill-on-invalid-dep", "licenses", "mail-type",
-    "mail-user", "mcs-label", "mem", "mem-bind", "mem-per-cpu", "mem-per-gpu", "mincpus",
-    "network", "nice", "no-kill", "no-requeue", "nodefile", "nodelist", "nodes",
-    "ntasks", "ntasks-per-core", "ntasks-per-gpu", "ntasks-per-node", "ntasks-per-socket",
-    "open-mode", "output", "overcommit", "oversubscribe", "parsable", "partition", "power",
-    "prefer", "priority", "profile", "propagate", "qos", "quiet", "reboot", "requeue",
-    "reservation", "signal", "sockets-per-node", "spread-job", "switches", "test-only",
-    "thread-spec", "threads-per-core", "time", "time-min", "tmp", "uid", "usage",
-    "use-min-nodes", "verbose", "version", "wait", "wait-all-nodes", "wckey", "wrap"};
+constexpr std::string_view kSbatchLong =
+    "account acctg-freq array batch bb bbf begin chdir cluster-constraint clusters comment "
+    "constraint container contiguous core-spec cores-per-socket cpu-freq cpus-per-gpu "
+    "cpus-per-task deadline delay-boot dependency distribution error exclude exclusive "
+    "export export-file extra-node-info get-user-env gid gpu-bind gpu-freq gpus "
+    "gpus-per-node gpus-per-socket gpus-per-task gres gres-flags help hint hold ignore-pbs "
+    "input job-name kill-on-invalid-dep licenses mail-type mail-user mcs-label mem mem-bind "
+    "mem-per-cpu mem-per-gpu mincpus network nice no-kill no-requeue nodefile nodelist nodes "
+    "ntasks ntasks-per-core ntasks-per-gpu ntasks-per-node ntasks-per-socket open-mode "
+    "output overcommit oversubscribe parsable partition power prefer priority profile "
+    "propagate qos quiet reboot requeue reservation signal sockets-per-node spread-job "
+    "switches test-only thread-spec threads-per-core time time-min tmp uid usage "
+    "use-min-nodes verbose version wait wait-all-nodes wckey wrap ";
 // Its short options that take a value (attached, -a0-3, or the next word),
 // and those that take none (and may be grouped, -Qv).
 constexpr const char* kSbatchShortWithValue = "ABbcCdDeFGiJLmMnNopqStwx";
@@ -120,9 +113,9 @@ struct Reserved {
   const char* name;
   char short_name;
 };
-constexpr Reserved kReserved[] = {{"array", 'a'},    {"dependency", 'd'}, {"output", 'o'},
-                                  {"open-mode", 0},  {"requeue", 0},      {"no-requeue", 0},
-                                  {"signal", 0},     {"wrap", 0},         {"parsable", 0}};
+constexpr Reserved kReserved[] = {{"array", 'a'},   {"dependency", 'd'}, {"output", 'o'},
+                                  {"open-mode", 0}, {"requeue", 0},      {"no-requeue", 0},
+                                  {"signal", 0},    {"wrap", 0},         {"parsable", 0}};
 
 [[noreturn]] void ReservedOption(const std::string& word, const std::string& as) {
   throw InputError("error: --sbatch-args: '" + base::Printable(word) + "' is sbatch's --" + as +
@@ -136,9 +129,10 @@ constexpr Reserved kReserved[] = {{"array", 'a'},    {"dependency", 'd'}, {"outp
 // (passed on for sbatch to judge). InputError when it is ambiguous.
 std::string ResolveLong(const std::string& word, const std::string& name) {
   std::vector<std::string> matches;
-  for (const char* o : kSbatchLong) {
+  std::istringstream all{std::string(kSbatchLong)};
+  for (std::string o; all >> o;) {
     if (name == o) return o;
-    if (std::string(o).compare(0, name.size(), name) == 0) matches.push_back(o);
+    if (o.compare(0, name.size(), name) == 0) matches.push_back(o);
   }
   if (matches.size() == 1) return matches[0];
   if (matches.size() > 1) {

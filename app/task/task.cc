@@ -58,8 +58,7 @@ Task LoadTask(const std::string& path, const std::string& env_override) {
               ? " (a scene's key: put it under scene:, or in a scene file that scene: names)"
               : "";
       throw InputError(Where(path, kv.first.Mark()) + ": error: unknown key '" +
-                       base::Printable(k, 60) +
-                       "' (expected one of: " + list + ")" + hint);
+                       base::Printable(k, 60) + "' (expected one of: " + list + ")" + hint);
     }
   }
   if (root["predicates"]) LoadPredicates(path, t.predicates.get());

@@ -11,9 +11,9 @@
 #include <charconv>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -80,6 +80,16 @@ bool IsTeleopKey(const std::string& key) {
 
 namespace {
 
+// What is not a number at all: a header value ('# seed many' is not a
+// number) or a step (the line's form is said).
+[[noreturn]] unsigned long long NotANumber(const std::string& where, const std::string& what,
+                                           const std::string& text) {
+  if (what.rfind("# ", 0) == 0)
+    throw InputError(where + "'" + what + " " + base::Printable(text, 60) + "' is not a number");
+  throw InputError(where + "'" + base::Printable(text, 60) +
+                   "' is not a control step; expected 'STEP KEY', e.g. '37 w'");
+}
+
 // A whole number of the key log in [lo, hi]; InputError at `where` saying the
 // range in plain figures otherwise.
 unsigned long long KeyLogNumber(const std::string& where, const std::string& what,
@@ -93,8 +103,9 @@ unsigned long long KeyLogNumber(const std::string& where, const std::string& wha
     char* dend = nullptr;
     const double d = std::strtod(text.c_str(), &dend);
     const bool number = !text.empty() && dend == text.c_str() + text.size() && !std::isnan(d);
+    if (!number) return NotANumber(where, what, text);
     throw InputError(where + what + " '" + base::Printable(text) + "' " +
-                     (number && d == std::floor(d) ? "is out of range" : "is not a whole number") +
+                     (d == std::floor(d) ? "is out of range" : "is not a whole number") +
                      ": expected " + range);
   }
   if (ec == std::errc::result_out_of_range || v < lo || v > hi)
@@ -126,8 +137,8 @@ std::vector<KeyEvent> ReadKeyLog(const std::string& path, KeyLogHeader* header) 
       if (name == "seed") {
         header->seed = KeyLogNumber(where, "# seed", value, 0, ~0ULL);
       } else if (name == "max-steps") {
-        header->max_steps = static_cast<int>(
-            KeyLogNumber(where, "# max-steps", value, 1, static_cast<unsigned long long>(kMaxTeleopSteps)));
+        header->max_steps = static_cast<int>(KeyLogNumber(
+            where, "# max-steps", value, 1, static_cast<unsigned long long>(kMaxTeleopSteps)));
       } else if (name == "jog") {
         char* end = nullptr;
         const double jog = std::strtod(value.c_str(), &end);
@@ -141,14 +152,16 @@ std::vector<KeyEvent> ReadKeyLog(const std::string& path, KeyLogHeader* header) 
     std::istringstream ss(line);
     std::string step_text, key, extra;
     ss >> step_text >> key >> extra;
-    const long step = static_cast<long>(
-        KeyLogNumber(where, "the control step", step_text, 0, static_cast<unsigned long long>(kMaxKeyLogStep)));
+    const long step = static_cast<long>(KeyLogNumber(
+        where, "the control step", step_text, 0, static_cast<unsigned long long>(kMaxKeyLogStep)));
     if (key.empty() || !extra.empty())
-      throw InputError(where + "expected 'STEP KEY', e.g. '37 w', got '" + base::Printable(line) + "'");
+      throw InputError(where + "expected 'STEP KEY', e.g. '37 w', got '" + base::Printable(line) +
+                       "'");
     if (!IsTeleopKey(key)) {
       std::string list;
       for (const auto& k : TeleopKeys()) list += (list.empty() ? "" : ", ") + k;
-      throw InputError(where + "'" + base::Printable(key, 40) + "' is not a teleop key; expected one of " + list);
+      throw InputError(where + "'" + base::Printable(key, 40) +
+                       "' is not a teleop key; expected one of " + list);
     }
     if (!events.empty() && step < events.back().step)
       throw InputError(where + "step " + std::to_string(step) + " comes after step " +
@@ -216,9 +229,7 @@ void TeleopSession::Record() {
 
 std::string TeleopSession::Verdict() const {
   Eigen::MatrixXd feats = ToMatrix(features_);
-  std::vector<media::StepInfo> run =
-      AnnotateEpisode(automaton_, task_.formula(), world_.feature_names(), feats);
-  const int q = run.back().q;
+  const int q = AnnotateLastStep(automaton_, task_.formula(), world_.feature_names(), feats).q;
   const auto& s = automaton_.states()[static_cast<size_t>(q)];
   if (Satisfies(task_.formula(), world_.feature_names(), feats))
     return "satisfied (" + s.name + " after " + std::to_string(recorded_steps()) + " steps)";
@@ -316,9 +327,10 @@ void TeleopSession::Tick() {
 }
 
 media::StepInfo TeleopSession::Info() const {
-  std::vector<media::StepInfo> run =
-      AnnotateEpisode(automaton_, task_.formula(), world_.feature_names(), ToMatrix(features_));
-  media::StepInfo info = run.back();
+  // Each frame: the last step only, O(n) (the whole prefix table would be
+  // O(n^2) per frame).
+  media::StepInfo info =
+      AnnotateLastStep(automaton_, task_.formula(), world_.feature_names(), ToMatrix(features_));
   const bool rec = mode_ == Mode::kRecording;
   info.caption = std::string(rec ? "\xe2\x97\x8f REC  " : "") + "teleop   scene " +
                  std::to_string(scene_) + "   kept " + std::to_string(file_.demos.size()) +
@@ -421,7 +433,8 @@ void RunTeleop(const TeleopArgs& a) {
   if (!replay) {
     log_path = KeyLogPathFor(a.out);
     // Created by agrl, exclusively and not through a link, then appended to.
-    const int fd = open(log_path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+    const int fd =
+        open(log_path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
     if (fd < 0)
       throw InputError("error: cannot write the key log " + base::Printable(log_path) + ": " +
                        std::strerror(errno));
@@ -430,8 +443,8 @@ void RunTeleop(const TeleopArgs& a) {
     if (!log) throw InputError("error: cannot write the key log " + base::Printable(log_path));
     log << "# agrl teleop key log: one line per key press, 'STEP KEY' (the control step it "
            "came before)\n# task "
-        << base::Printable(a.task) << "\n# out " << base::Printable(a.out) << "\n# seed " << header.seed << "\n# max-steps "
-        << header.max_steps << "\n# jog " << header.jog << "\n";
+        << base::Printable(a.task) << "\n# out " << base::Printable(a.out) << "\n# seed "
+        << header.seed << "\n# max-steps " << header.max_steps << "\n# jog " << header.jog << "\n";
     log.flush();
   }
   auto write_file = [&] {

@@ -521,8 +521,9 @@ RunFiles ReadRunFiles(const std::string& run_dir) {
   YAML::Node cfg;
   try {
     cfg = ReadYaml(cfg_path);
-  } catch (const YAML::Exception&) {
-    throw InputError("error: " + run_dir + " is not a run directory (no readable config.yaml)");
+  } catch (const InputError& e) {
+    throw InputError("error: " + base::Printable(run_dir) +
+                     " is not a run directory (no readable config.yaml: " + e.what() + ")");
   }
   RunFiles out;
   out.config_path = cfg_path;
@@ -626,9 +627,8 @@ learn::EvalResult EvaluateRunDir(const std::string& run_dir, int episodes, uint6
           rows.push_back(f);
           if (skip) return;
           media::StepInfo info =
-              AnnotateEpisode(*s->automaton, s->task.formula(), s->world->feature_names(),
-                              RowsMatrix(rows, static_cast<int>(f.size())))
-                  .back();
+              AnnotateLastStep(*s->automaton, s->task.formula(), s->world->feature_names(),
+                               RowsMatrix(rows, static_cast<int>(f.size())));
           info.caption = "evaluation of " + name + "   episode " + std::to_string(episode + 1) +
                          " of " + std::to_string(episodes);
           const auto& st = s->automaton->states()[static_cast<size_t>(info.q)];

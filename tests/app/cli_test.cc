@@ -210,9 +210,9 @@ TEST(CliMessages, RefusalsNameTheValueAndWhatWasExpected) {
   };
   const std::vector<Case> cases = {
       {{"train", "--task", task, "--steps", "-5", "--out", dir + "/r"},
-       "--steps: expected at least 1, got -5"},
+       "--steps: -5 is out of range: expected 1 to 10000000000"},
       {{"train", "--task", task, "--steps", "abc", "--out", dir + "/r"},
-       "--steps: expected an integer, got 'abc'"},
+       "--steps: expected a whole number from 1 to 10000000000, got 'abc'"},
       {{"train", "--task", task, "--seed", "-1", "--out", dir + "/r"},
        "--seed: expected a seed: an integer from 0 to 18446744073709551615, got '-1'"},
       {{"train", "--task", task, "--seed", "18446744073709551616", "--out", dir + "/r"},
@@ -242,7 +242,7 @@ TEST(CliMessages, RefusalsNameTheValueAndWhatWasExpected) {
         agrl({"train", "--task", task, "--config", dir + "/c.yaml", "--out", dir + "/r"});
     EXPECT_EQ(
         r.err,
-        dir + "/c.yaml:1:14: error: total_steps: expected an integer, at least 1, got '-5'\n");
+        dir + "/c.yaml:1:14: error: total_steps: expected an integer from 1 to 10000000000, got '-5'\n");
     std::ofstream(dir + "/g.yaml") << "gamma: 2\n";
     r = agrl({"train", "--task", task, "--config", dir + "/g.yaml", "--out", dir + "/r"});
     EXPECT_EQ(r.err, dir + "/g.yaml:1:8: error: gamma: expected a number in (0, 1], got '2'\n");
@@ -254,7 +254,7 @@ TEST(CliMessages, RefusalsNameTheValueAndWhatWasExpected) {
     r = agrl({"train", "--task", task, "--config", dir + "/f.yaml", "--out", dir + "/r"});
     EXPECT_EQ(
         r.err,
-        dir + "/f.yaml:1:14: error: total_steps: expected an integer, at least 1, got '1.5e3x'\n");
+        dir + "/f.yaml:1:14: error: total_steps: expected an integer from 1 to 10000000000, got '1.5e3x'\n");
   }
   // A UTF-8 byte order mark is not part of a trace's first feature name.
   {

@@ -44,11 +44,20 @@ RunResult AgrlIn(const fs::path& dir, std::vector<std::string> args) {
   return testing::Run(args);
 }
 
-
 // A short point-world run: 600 env steps, no videos during training.
 std::vector<std::string> Train(const std::string& task, const fs::path& out, int seed = 0) {
-  return {"train", "--task",        task, "--env", "point",      "--steps",
-          "600",   "--video-every", "0",  "--seed", std::to_string(seed), "--out",
+  return {"train",
+          "--task",
+          task,
+          "--env",
+          "point",
+          "--steps",
+          "600",
+          "--video-every",
+          "0",
+          "--seed",
+          std::to_string(seed),
+          "--out",
           out.string()};
 }
 
@@ -58,10 +67,11 @@ std::vector<std::string> Train(const std::string& task, const fs::path& out, int
 // outputs (they cannot be written into the scripts, logs and YAML).
 TEST(HostileNames, TrainEvalAndPlotTakeThemAsNames) {
   const fs::path dir = testing::TempDir();
-  const std::vector<std::string> names = {"a b", "q'uote", "$(touch PWNED)", "`touch PWNED`",
-                                          "x;touch PWNED", "hash #1", "-leading",
-                                          "n\xc3\xa9", "q'.system('touch PWNED').'",
-                                          "|touch PWNED", "<touch PWNED", "$x"};
+  const std::vector<std::string> names = {
+      "a b",           "q'uote",        "$(touch PWNED)",
+      "`touch PWNED`", "x;touch PWNED", "hash #1",
+      "-leading",      "n\xc3\xa9",     "q'.system('touch PWNED').'",
+      "|touch PWNED",  "<touch PWNED",  "$x"};
   for (const std::string& name : names) {
     const fs::path sub = dir / ("case" + std::to_string(&name - names.data()));
     fs::create_directories(sub);
@@ -82,8 +92,8 @@ TEST(HostileNames, TrainEvalAndPlotTakeThemAsNames) {
     EXPECT_TRUE(fs::exists(fig.parent_path() / (fig.stem().string() + ".svg"))) << name;
     EXPECT_FALSE(Pwned(dir)) << name;
   }
-  for (const std::string& name : {std::string("new\nline"), std::string("tab\tx"),
-                                 std::string("esc\x1b[2J")}) {
+  for (const std::string& name :
+       {std::string("new\nline"), std::string("tab\tx"), std::string("esc\x1b[2J")}) {
     RunResult p = AgrlIn(dir, {"plot", (dir / "case0" / "run a b").string(), "--out",
                                (dir / (name + ".png")).string()});
     EXPECT_EQ(p.exit_code, 2) << p.err;
@@ -143,9 +153,22 @@ TEST(RunIntegrity, ACheckpointFromAnotherSeedIsRefused) {
 TEST(RunIntegrity, TrainersDieWithTheirExperimentAndResumeRespectsALiveWriter) {
   const fs::path dir = testing::TempDir();
   const fs::path exp = dir / "exp";
-  const std::vector<std::string> args = {
-      testing::AgrlBinary(), "experiment", "--env", "point", "--tasks", "1", "--methods",
-      "ours-no-demo", "--seeds", "1", "--steps", "200000", "--jobs", "1", "--out", exp.string()};
+  const std::vector<std::string> args = {testing::AgrlBinary(),
+                                         "experiment",
+                                         "--env",
+                                         "point",
+                                         "--tasks",
+                                         "1",
+                                         "--methods",
+                                         "ours-no-demo",
+                                         "--seeds",
+                                         "1",
+                                         "--steps",
+                                         "200000",
+                                         "--jobs",
+                                         "1",
+                                         "--out",
+                                         exp.string()};
   const fs::path lock = exp / "runs" / "task1-ours-no-demo-seed0" / ".lock";
   {
     testing::Background experiment(args);

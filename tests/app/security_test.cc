@@ -8,11 +8,13 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/file.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -23,11 +25,15 @@
 #include "app/task/internal/experiment.h"
 #include "app/task/io.h"
 #include "app/task/process.h"
+#include "app/task/recording.h"
 #include "app/task/slurm.h"
 #include "app/task/teleop.h"
 #include "base/atomic_file.h"
 #include "base/printable.h"
 #include "base/read_file.h"
+#include "fsa/automaton.h"
+#include "fsa/parse.h"
+#include "fsa/robustness.h"
 #include "tests/support/run.h"
 
 namespace agrl {
@@ -51,7 +57,9 @@ class Canary {
     fs::create_directories(dir);
     Write(path_, kText);
   }
-  bool Untouched() const { return fs::is_regular_file(fs::symlink_status(path_)) && Slurp(path_) == kText; }
+  bool Untouched() const {
+    return fs::is_regular_file(fs::symlink_status(path_)) && Slurp(path_) == kText;
+  }
   const fs::path& path() const { return path_; }
 
  private:
@@ -77,14 +85,23 @@ RunResult AgrlIn(const fs::path& dir, std::vector<std::string> args) {
 // Names with every character that means something to a shell, gnuplot,
 // YAML, a terminal or a line-based file.
 const std::vector<std::string>& HostileNames() {
-  static const std::vector<std::string> names = {
-      "a b",          "q'uote",       "d\"q",          "$(touch PWNED)", "`touch PWNED`",
-      "x;touch PWNED", "hash #1",     "new\nline",     "tab\tx",         "esc\x1b[31mred",
-      "n\xc3\xa9-\xe2\x9c\x93", "-leading",  "q'.system('touch PWNED').'", "|touch PWNED",
-      "<touch PWNED"};
+  static const std::vector<std::string> names = {"a b",
+                                                 "q'uote",
+                                                 "d\"q",
+                                                 "$(touch PWNED)",
+                                                 "`touch PWNED`",
+                                                 "x;touch PWNED",
+                                                 "hash #1",
+                                                 "new\nline",
+                                                 "tab\tx",
+                                                 "esc\x1b[31mred",
+                                                 "n\xc3\xa9-\xe2\x9c\x93",
+                                                 "-leading",
+                                                 "q'.system('touch PWNED').'",
+                                                 "|touch PWNED",
+                                                 "<touch PWNED"};
   return names;
 }
-
 
 // --- one quoting function for gnuplot -----------------------------------
 
@@ -98,7 +115,8 @@ TEST(Gnuplot, EveryStringStaysAString) {
                         "'.system('touch PWNED').'", "\"; system(\"touch PWNED\"); \""})
     strings.push_back(s);
   std::string script = "set print '-'\n";
-  for (const std::string& s : strings) script += "print " + app::experiment::GnuplotString(s) + "\n";
+  for (const std::string& s : strings)
+    script += "print " + app::experiment::GnuplotString(s) + "\n";
   Write(dir / "t.gp", script);
   app::ProcessSpec spec;
   spec.argv = {"gnuplot", "t.gp"};
@@ -157,10 +175,10 @@ TEST(Process, SaysWhyAProgramDidNotRunOrHowItEnded) {
 
 TEST(Slurm, SbatchArgsAreReadAsSbatchReadsThem) {
   // Abbreviations sbatch accepts, and short options with attached values.
-  for (const char* bad : {"--arr=0-99", "--ar=1", "-a0-99", "-a 0-3", "--dep=afterok:1",
-                          "--depend afterok:1", "-d afterany:3", "-o/tmp/x.out", "--out=/tmp/x",
-                          "--outp=/tmp/x", "--sig=USR1@60", "--requ", "--no-req", "-Qa0-3",
-                          "--open=truncate", "--wra=ls", "--parsable"}) {
+  for (const char* bad :
+       {"--arr=0-99", "--ar=1", "-a0-99", "-a 0-3", "--dep=afterok:1", "--depend afterok:1",
+        "-d afterany:3", "-o/tmp/x.out", "--out=/tmp/x", "--outp=/tmp/x", "--sig=USR1@60", "--requ",
+        "--no-req", "-Qa0-3", "--open=truncate", "--wra=ls", "--parsable"}) {
     try {
       app::ParseSbatchArgs(bad);
       ADD_FAILURE() << bad << " was accepted";
@@ -191,12 +209,13 @@ TEST(Slurm, ControlCharactersInNamesAreRefusedBeforeAnythingIsWritten) {
   fs::create_directories(dir / "tasks");
   const fs::path task = dir / "tasks" / "t\nx.yaml";
   testing::CopyTask1(task.string());
-  for (const auto& [out, tasks] : std::vector<std::pair<std::string, std::string>>{
-           {(dir / "exp\nrm -rf x").string(), "1"},
-           {(dir / "exp\rcr").string(), "1"},
-           {(dir / "ok").string(), task.string()}}) {
-    RunResult r = AgrlIn(dir, {"experiment", "--launcher", "slurm", "--dry-run", "--env", "point",
-                               "--tasks", tasks, "--methods", "ours", "--seeds", "1", "--out", out});
+  for (const auto& [out, tasks] :
+       std::vector<std::pair<std::string, std::string>>{{(dir / "exp\nrm -rf x").string(), "1"},
+                                                        {(dir / "exp\rcr").string(), "1"},
+                                                        {(dir / "ok").string(), task.string()}}) {
+    RunResult r =
+        AgrlIn(dir, {"experiment", "--launcher", "slurm", "--dry-run", "--env", "point", "--tasks",
+                     tasks, "--methods", "ours", "--seeds", "1", "--out", out});
     EXPECT_EQ(r.exit_code, 2) << r.err;
     EXPECT_NE(r.err.find("control character"), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(fs::symlink_status(out)));
@@ -213,9 +232,9 @@ TEST(Slurm, QuotedNamesStayQuotedInTheScripts) {
   const fs::path task = dir / "q'$(touch PWNED)`touch PWNED` #1.yaml";
   testing::CopyTask1(task.string());
   const fs::path out = dir / "out '$(touch PWNED)` #x";
-  RunResult r = AgrlIn(dir, {"experiment", "--launcher", "slurm", "--dry-run", "--env", "point",
-                             "--tasks", task.string(), "--methods", "ours", "--seeds", "1",
-                             "--out", out.string()});
+  RunResult r =
+      AgrlIn(dir, {"experiment", "--launcher", "slurm", "--dry-run", "--env", "point", "--tasks",
+                   task.string(), "--methods", "ours", "--seeds", "1", "--out", out.string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   for (const char* script : {"runs.sbatch", "aggregate.sbatch"}) {
     const fs::path p = out / "slurm" / script;
@@ -243,11 +262,11 @@ TEST(Inputs, OnlyARegularFileIsReadAndTheReasonIsTheRealOne) {
   ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
   EXPECT_NE(base::ReadRegularFile(fifo, &text).find("FIFO"), std::string::npos);  // no hang
   EXPECT_NE(base::ReadRegularFile(dir.string(), &text).find("directory"), std::string::npos);
-  EXPECT_NE(base::ReadRegularFile((dir / "none").string(), &text).find("does not exist"),
+  EXPECT_NE(base::ReadRegularFile((dir / "none").string(), &text).find("No such file"),
             std::string::npos);
   fs::create_symlink(dir / "loop_b", dir / "loop_a");
   fs::create_symlink(dir / "loop_a", dir / "loop_b");
-  EXPECT_NE(base::ReadRegularFile((dir / "loop_a").string(), &text).find("loop of symbolic links"),
+  EXPECT_NE(base::ReadRegularFile((dir / "loop_a").string(), &text).find("Too many levels of symbolic links"),
             std::string::npos);
   Write(dir / "big", std::string(5000, 'x'));
   const std::string why = base::ReadRegularFile((dir / "big").string(), &text, 4096);
@@ -310,8 +329,8 @@ TEST(Inputs, SceneNumbersHaveRanges) {
   for (const auto& [scene, expected] : cases) {
     Write(dir / "s.yaml", scene);
     Write(dir / "t.yaml", "scene: s.yaml\nformula: F red\n");
-    RunResult r = Agrl({"render", "--task", (dir / "t.yaml").string(), "--out",
-                        (dir / "f.png").string()});
+    RunResult r =
+        Agrl({"render", "--task", (dir / "t.yaml").string(), "--out", (dir / "f.png").string()});
     EXPECT_EQ(r.exit_code, 2) << scene;
     EXPECT_NE(r.err.find(expected), std::string::npos) << scene << "\n" << r.err;
     EXPECT_FALSE(fs::exists(dir / "f.png"));
@@ -323,8 +342,9 @@ TEST(Inputs, UrdfMassesAndMeshesAreChecked) {
   auto urdf = [&](const std::string& mass, const std::string& mesh) {
     return "<robot name='r'><link name='base'/><link name='l1'><inertial><mass value='" + mass +
            "'/><inertia ixx='0.01' iyy='0.01' izz='0.01' ixy='0' ixz='0' iyz='0'/></inertial>" +
-           (mesh.empty() ? ""
-                         : "<visual><geometry><mesh filename='" + mesh + "'/></geometry></visual>") +
+           (mesh.empty()
+                ? ""
+                : "<visual><geometry><mesh filename='" + mesh + "'/></geometry></visual>") +
            "</link><link name='tip'/><joint name='j' type='revolute'><parent link='base'/>"
            "<child link='l1'/><axis xyz='0 0 1'/><limit lower='-1' upper='1' effort='1' "
            "velocity='1'/></joint><joint name='t' type='fixed'><parent link='l1'/><child "
@@ -343,8 +363,8 @@ TEST(Inputs, UrdfMassesAndMeshesAreChecked) {
           "table: {size: [1, 1], center: [0, 0]}\n"
           "regions:\n  - {name: red, shape: disk, radius: 0.05, at: [0.2, 0.0]}\n");
     Write(dir / "t.yaml", "scene: s.yaml\nformula: F red\n");
-    RunResult r = Agrl({"render", "--task", (dir / "t.yaml").string(), "--out",
-                        (dir / "f.png").string()});
+    RunResult r =
+        Agrl({"render", "--task", (dir / "t.yaml").string(), "--out", (dir / "f.png").string()});
     EXPECT_EQ(r.exit_code, 2) << text;
     EXPECT_NE(r.err.find(expected), std::string::npos) << text << "\n" << r.err;
   }
@@ -353,8 +373,10 @@ TEST(Inputs, UrdfMassesAndMeshesAreChecked) {
 TEST(Inputs, KeyLogNumbersHaveRanges) {
   const fs::path dir = testing::TempDir();
   const std::vector<std::pair<std::string, std::string>> cases = {
-      {"9000000000000000000 w\n", "the control step 9000000000000000000 is out of range: expected 0 to 10000000"},
-      {"# max-steps 2000000000\n0 w\n", "# max-steps 2000000000 is out of range: expected 1 to 100000"},
+      {"9000000000000000000 w\n",
+       "the control step 9000000000000000000 is out of range: expected 0 to 10000000"},
+      {"# max-steps 2000000000\n0 w\n",
+       "# max-steps 2000000000 is out of range: expected 1 to 100000"},
       {"# jog nan\n0 w\n", "expected a jog speed from 0.02 to 1"},
       {"# seed -5\n0 w\n", "# seed '-5' is out of range"},
       {"1e20 w\n", "'1e20' is out of range"},
@@ -392,8 +414,8 @@ TEST(Inputs, CommandLineCountsSayTheirRange) {
 TEST(Inputs, StrictYamlNamesBothPlaces) {
   const fs::path dir = testing::TempDir();
   Write(dir / "t.yaml", "formula: F red\nenv: point\nformula: F green\n");
-  RunResult r = Agrl({"render", "--task", (dir / "t.yaml").string(), "--out",
-                      (dir / "f.png").string()});
+  RunResult r =
+      Agrl({"render", "--task", (dir / "t.yaml").string(), "--out", (dir / "f.png").string()});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("t.yaml:3:1: error: duplicate key 'formula' (first at line 1, column 1)"),
             std::string::npos)
@@ -451,8 +473,8 @@ TEST(Links, PlantedLinksInARunAndAnExperimentAreNeverFollowed) {
     fs::create_directories(run);
     fs::create_symlink(planted[0] == '.' ? canary.path() : canary.path().parent_path(),
                        run / planted);
-    RunResult r = Agrl({"train", "--task", task, "--env", "point", "--steps", "500", "--out",
-                        run.string()});
+    RunResult r =
+        Agrl({"train", "--task", task, "--env", "point", "--steps", "500", "--out", run.string()});
     EXPECT_EQ(r.exit_code, 2) << planted << ": " << r.err;
     EXPECT_NE(r.err.find("symbolic link"), std::string::npos) << planted << ": " << r.err;
   }
@@ -484,8 +506,8 @@ TEST(OneWriter, TeleopRefusesAnOutputAnotherProcessWrites) {
   ASSERT_EQ(write(fd, "4242", 4), 4);
   Write(dir / "log.keys", "0 w\n3 space\n4 enter\n5 q\n");
   for (bool append : {false, true}) {
-    std::vector<std::string> args = {"teleop", "--task", Src("assets/tasks/task1.yaml"), "--env",
-                                     "point", "--keys", (dir / "log.keys").string(), "--out",
+    std::vector<std::string> args = {"teleop",    "--task", Src("assets/tasks/task1.yaml"), "--env",
+                                     "point",     "--keys", (dir / "log.keys").string(),    "--out",
                                      out.string()};
     if (append) args.push_back("--append");
     RunResult r = Agrl(args);
@@ -494,6 +516,51 @@ TEST(OneWriter, TeleopRefusesAnOutputAnotherProcessWrites) {
   }
   close(fd);
   EXPECT_FALSE(fs::exists(out));
+}
+
+// --append: a byte-identical copy of the task and scene elsewhere is the
+// same task; edited predicates are not.
+TEST(OneWriter, AppendJudgesTheTaskByContentNotByPlace) {
+  const fs::path dir = testing::TempDir();
+  for (const char* copy : {"a", "b", "c"}) {
+    fs::create_directories(dir / copy / "tasks");
+    fs::create_directories(dir / copy / "scenes");
+    fs::create_directories(dir / copy / "robots");
+    fs::copy_file(Src("assets/tasks/task1.yaml"), dir / copy / "tasks" / "task1.yaml");
+    fs::copy_file(Src("assets/scenes/paper.yaml"), dir / copy / "scenes" / "paper.yaml");
+    fs::copy(Src("assets/robots/baxter_arm"), dir / copy / "robots" / "baxter_arm",
+             fs::copy_options::recursive);
+  }
+  {
+    const fs::path t = dir / "c" / "tasks" / "task1.yaml";
+    std::string text = Slurp(t);
+    const std::string red = "red: \"dist_red < 0.05\"";
+    text.replace(text.find(red), red.size(), "red: \"dist_red < 0.06\"");
+    Write(t, text);
+  }
+  // Keys that keep one demonstration, satisfied or not (Enter twice).
+  Write(dir / "log.keys", "# seed 4\n0 w\n10 enter\n10 enter\n11 q\n");
+  auto teleop = [&](const char* copy, bool append) {
+    std::vector<std::string> args = {"teleop",
+                                     "--task",
+                                     (dir / copy / "tasks" / "task1.yaml").string(),
+                                     "--env",
+                                     "point",
+                                     "--keys",
+                                     (dir / "log.keys").string(),
+                                     "--out",
+                                     (dir / "demos.h5").string()};
+    if (append) args.push_back("--append");
+    return Agrl(args);
+  };
+  RunResult first = teleop("a", false);
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  ASSERT_TRUE(fs::exists(dir / "demos.h5")) << first.out << first.err;
+  RunResult moved = teleop("b", true);
+  EXPECT_EQ(moved.exit_code, 0) << moved.err;
+  RunResult edited = teleop("c", true);
+  EXPECT_EQ(edited.exit_code, 2) << edited.err;
+  EXPECT_NE(edited.err.find("other predicates"), std::string::npos) << edited.err;
 }
 
 // An experiment's --out that holds someone else's files is not written into.
@@ -506,6 +573,45 @@ TEST(OneWriter, AnExperimentRefusesADirectoryThatIsNotAnExperiment) {
   EXPECT_NE(r.err.find("is not an agrl experiment"), std::string::npos) << r.err;
   EXPECT_EQ(Slurp(dir / "report.md"), "my own notes\n");
   EXPECT_FALSE(fs::exists(dir / "runs"));
+}
+
+// --- memory linear in an episode's length ---------------------------------------
+
+long MaxRssKb() {
+  struct rusage u;
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_maxrss;
+}
+
+// Annotating a 5,000-step episode (what replay, filmstrips and videos do)
+// takes memory linear in its length: the window table it used to build held
+// |phi| n^2 doubles (1.6 GB here; 4 GB at 10,000 steps).
+TEST(Memory, AnnotatingALongEpisodeIsLinearInItsLength) {
+  fsa::ParseResult parsed = fsa::Parse("F (a > 0 & F (b > 0 & F (c > 0)))");
+  ASSERT_TRUE(parsed.ok());
+  const fsa::Automaton automaton = fsa::Automaton::Build(parsed.formula);
+  const std::vector<std::string> names = {"a", "b", "c"};
+  const int n = 5000;
+  Eigen::MatrixXd features(n, 3);
+  for (int t = 0; t < n; ++t)
+    for (int k = 0; k < 3; ++k) features(t, k) = std::sin(0.001 * t * (k + 1) + k) - 0.9;
+  const long before = MaxRssKb();
+  const std::vector<media::StepInfo> run =
+      app::AnnotateEpisode(automaton, parsed.formula, names, features);
+  const long grown_mb = (MaxRssKb() - before) / 1024;
+  EXPECT_LT(grown_mb, 300) << "annotating " << n << " steps took " << grown_mb << " MB more";
+  ASSERT_EQ(run.size(), static_cast<size_t>(n));
+  // Each step's robustness so far is that of its prefix, and the live
+  // views' last step is the episode's.
+  fsa::RobustnessEvaluator rob(parsed.formula, names);
+  for (int t : {0, 1, 777, n / 2, n - 1})
+    EXPECT_EQ(run[static_cast<size_t>(t)].robustness,
+              rob.Robustness(fsa::Trace(names, Eigen::MatrixXd(features.topRows(t + 1)))))
+        << t;
+  const media::StepInfo last = app::AnnotateLastStep(automaton, parsed.formula, names, features);
+  EXPECT_EQ(last.q, run.back().q);
+  EXPECT_EQ(last.robustness, run.back().robustness);
+  EXPECT_EQ(last.atom_rho, run.back().atom_rho);
 }
 
 // --- printing names -------------------------------------------------------------

@@ -258,7 +258,8 @@ TEST(TeleopPty, KillDashNineKeepsTheLastKeptDemonstration) {
   EXPECT_EQ(f.demos.size(), 1u);
   for (const auto& e : fs::directory_iterator(dir)) {
     const std::string name = e.path().filename().string();
-    EXPECT_TRUE(name == "k.h5" || name == "k.keys") << name;
+    // The demo file, its key log and its one-writer lock (k.h5.lock).
+    EXPECT_TRUE(name == "k.h5" || name == "k.keys" || name == "k.h5.lock") << name;
   }
 }
 
