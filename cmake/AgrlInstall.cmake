@@ -15,7 +15,22 @@ install(FILES ${PROJECT_SOURCE_DIR}/assets/presets.yaml DESTINATION ${CMAKE_INST
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/assets/robots ${PROJECT_SOURCE_DIR}/assets/scenes
                   ${PROJECT_SOURCE_DIR}/assets/tasks
         DESTINATION ${CMAKE_INSTALL_DATADIR}/agrl COMPONENT agrl)
-install(FILES ${PROJECT_SOURCE_DIR}/README.md DESTINATION ${CMAKE_INSTALL_DOCDIR} COMPONENT agrl)
+install(FILES ${PROJECT_SOURCE_DIR}/README.md ${PROJECT_SOURCE_DIR}/LICENSE
+        DESTINATION ${CMAKE_INSTALL_DOCDIR} COMPONENT agrl)
+# Debian's place for a package's license: /usr/share/doc/PACKAGE/copyright,
+# one for each of the three packages.
+configure_file(${PROJECT_SOURCE_DIR}/cmake/copyright.in ${CMAKE_BINARY_DIR}/copyright @ONLY)
+set(_agrl_packages agrl:agrl agrl-dev:dev)
+if(AGRL_PYTHON_BUILT)
+  list(APPEND _agrl_packages python3-agrl:python)
+endif()
+foreach(pkg ${_agrl_packages})
+  string(REPLACE ":" ";" pair ${pkg})
+  list(GET pair 0 package)
+  list(GET pair 1 component)
+  install(FILES ${CMAKE_BINARY_DIR}/copyright
+          DESTINATION ${CMAKE_INSTALL_DATAROOTDIR}/doc/${package} COMPONENT ${component})
+endforeach()
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/docs
         COMPONENT agrl FILES_MATCHING PATTERN "*.md" PATTERN "*.png")
 
@@ -48,6 +63,7 @@ set(CPACK_PACKAGE_NAME agrl)
 set(CPACK_PACKAGE_VENDOR "agrl")
 set(CPACK_PACKAGE_CONTACT "agrl developers <agrl@localhost>")
 set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
+set(CPACK_RESOURCE_FILE_LICENSE ${PROJECT_SOURCE_DIR}/LICENSE)
 set(CPACK_GENERATOR DEB)
 set(CPACK_DEB_COMPONENT_INSTALL ON)
 set(CPACK_COMPONENTS_ALL agrl dev)

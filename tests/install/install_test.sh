@@ -122,12 +122,21 @@ grep -q "Built for the instruction set" <<< "$desc" || fail "the Description doe
   fail "the Description repeats its synopsis"
 dev_files=$(dpkg-deb -c "$dev")
 grep -q "cmake/agrl/agrlConfig.cmake" <<< "$dev_files" || fail "agrl-dev lacks the CMake package"
+# The license, where Debian keeps it, in each package.
+for pkg in "$deb" "$dev"; do
+  name=$(dpkg-deb -f "$pkg" Package)
+  dpkg-deb -c "$pkg" | grep -q "/usr/share/doc/$name/copyright\$" ||
+    fail "$pkg has no /usr/share/doc/$name/copyright"
+done
+dpkg-deb -c "$deb" | grep -q "/usr/share/doc/agrl/LICENSE\$" || fail "$deb has no LICENSE"
 py=$(ls "$work"/deb/python3-agrl_*.deb)
 pydeps=$(dpkg-deb -f "$py" Depends)
 for p in "agrl (= " python3-numpy; do
   grep -qF "$p" <<< "$pydeps" || fail "python3-agrl does not depend on $p ($pydeps)"
 done
 py_files=$(dpkg-deb -c "$py")
+grep -q "/usr/share/doc/python3-agrl/copyright\$" <<< "$py_files" ||
+  fail "python3-agrl has no /usr/share/doc/python3-agrl/copyright"
 grep -q "usr/lib/python3.*/dist-packages/agrl/_agrl" <<< "$py_files" ||
   fail "python3-agrl lacks the module"
 dpkg-deb -x "$deb" "$work/root"
