@@ -37,7 +37,7 @@ agrl_target_warnings(agrl_python)
 
 # The package's Python files, and where each copy finds agrl's data
 # directory relative to itself.
-set(AGRL_PYTHON_FILES __init__.py env.py spaces.py wrappers.py)
+set(AGRL_PYTHON_FILES __init__.py _messages.py env.py spaces.py wrappers.py)
 set(_copies)
 foreach(f ${AGRL_PYTHON_FILES})
   add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/python/agrl/${f}

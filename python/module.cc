@@ -122,6 +122,11 @@ std::shared_ptr<PyFormula> Parse(const std::string& text, const py::object& pred
 
 std::shared_ptr<PyFormula> AsFormula(const py::object& f) {
   if (py::isinstance<py::str>(f)) return Parse(py::cast<std::string>(f), py::none());
+  if (!py::isinstance<PyFormula>(f))
+    throw py::type_error(
+        "formula: expected an agrl.Formula (from agrl.parse) or the text of one, "
+        "got " +
+        py::cast<std::string>(py::str(py::type::of(f).attr("__name__"))));
   return py::cast<std::shared_ptr<PyFormula>>(f);
 }
 

@@ -109,11 +109,14 @@ void CheckWritable(const std::string& path) {
   if (dir.empty()) dir = ".";
   std::error_code ec;
   if (fs::is_directory(path, ec))
-    throw InputError("cannot write " + path + ": it is a directory, expected a file name");
+    throw InputError("cannot write " + base::Printable(path) +
+                     ": it is a directory, expected a file name");
   if (!fs::is_directory(dir, ec))
-    throw InputError("cannot write " + path + ": directory " + dir.string() + " does not exist");
+    throw InputError("cannot write " + base::Printable(path) + ": directory " + dir.string() +
+                     " does not exist");
   if (access(dir.c_str(), W_OK) != 0)
-    throw InputError("cannot write " + path + ": directory " + dir.string() + " is not writable");
+    throw InputError("cannot write " + base::Printable(path) + ": directory " + dir.string() +
+                     " is not writable");
 }
 
 void WriteFileAtomic(const std::string& path, const std::string& content) {
@@ -127,8 +130,11 @@ void WriteFileAtomic(const std::string& path, const std::string& content) {
 
 namespace {
 
+// FILE:LINE:COL, the file's name printable (a hostile name cannot forge a
+// line of the message).
 std::string Where(const std::string& path, const YAML::Mark& m) {
-  return path + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1);
+  return base::Printable(path) + ":" + std::to_string(m.line + 1) + ":" +
+         std::to_string(m.column + 1);
 }
 
 std::string_view Trim(std::string_view s) {
@@ -217,7 +223,7 @@ void LoadPredicates(const std::string& path, fsa::PredicateTable* table) {
       throw InputError(Where(path, value.Mark()) + ": error: predicate '" + key.Scalar() +
                        "' must be a comparison written as a string, e.g. \"dist_red < 0.05\"");
     fsa::Source src;
-    src.name = path;
+    src.name = base::Printable(path);
     src.text = value.Scalar();
     src.base_line = value.Mark().line + 1;
     src.base_column = value.Mark().column + 1;
@@ -266,18 +272,20 @@ fsa::Trace LoadTraceCsv(const std::string& path) {
       for (size_t i = 0; i < fields.size(); ++i) {
         std::string_view f = fields[i];
         if (f.empty())
-          throw InputError(path + ":" + std::to_string(lineno) + ": error: header field " +
-                           std::to_string(i + 1) + " is empty; expected a feature name");
+          throw InputError(base::Printable(path) + ":" + std::to_string(lineno) +
+                           ": error: header field " + std::to_string(i + 1) +
+                           " is empty; expected a feature name");
         for (const auto& n : names)
           if (n == f)
-            throw InputError(path + ":" + std::to_string(lineno) + ": error: feature '" +
-                             std::string(f) + "' appears twice in the header");
+            throw InputError(base::Printable(path) + ":" + std::to_string(lineno) +
+                             ": error: feature '" + base::Printable(f, 60) +
+                             "' appears twice in the header");
         names.emplace_back(f);
       }
       continue;
     }
     if (fields.size() != names.size())
-      throw InputError(path + ":" + std::to_string(lineno) + ": error: expected " +
+      throw InputError(base::Printable(path) + ":" + std::to_string(lineno) + ": error: expected " +
                        std::to_string(names.size()) + " fields (one per header name), found " +
                        std::to_string(fields.size()));
     std::vector<double> row(fields.size());
@@ -286,17 +294,19 @@ fsa::Trace LoadTraceCsv(const std::string& path) {
       double v = 0;
       auto [ptr, ec] = std::from_chars(f.data(), f.data() + f.size(), v);
       if (f.empty() || ec != std::errc() || ptr != f.data() + f.size() || std::isnan(v))
-        throw InputError(path + ":" + std::to_string(lineno) + ": error: field " +
-                         std::to_string(i + 1) + " ('" + names[i] + "') is '" + std::string(f) +
-                         "', expected a number");
+        throw InputError(base::Printable(path) + ":" + std::to_string(lineno) + ": error: field " +
+                         std::to_string(i + 1) + " ('" + base::Printable(names[i], 60) + "') is '" +
+                         base::Printable(f, 60) + "', expected a number");
       row[i] = v;
     }
     rows.push_back(std::move(row));
   }
   if (names.empty())
-    throw InputError(path + ": error: the file is empty; expected a header line of feature names");
+    throw InputError(base::Printable(path) +
+                     ": error: the file is empty; expected a header line of feature names");
   if (rows.empty())
-    throw InputError(path + ": error: no data rows; a trace has at least one state");
+    throw InputError(base::Printable(path) +
+                     ": error: no data rows; a trace has at least one state");
   Eigen::MatrixXd values(static_cast<Eigen::Index>(rows.size()),
                          static_cast<Eigen::Index>(names.size()));
   for (size_t t = 0; t < rows.size(); ++t)

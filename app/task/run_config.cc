@@ -1,5 +1,7 @@
 #include "app/task/run_config.h"
 
+#include <yaml-cpp/yaml.h>
+
 #include <climits>
 #include <cmath>
 #include <cstdio>
@@ -489,14 +491,35 @@ RunConfig ResolveRunConfig(const Task& task, const fsa::Automaton& automaton, co
 }
 
 std::string ConfigYaml(const RunIdentity& id, const RunConfig& c) {
-  std::ostringstream o;
-  o << "task: " << YamlScalar(id.task_path) << "\nenv: " << YamlScalar(id.env)
-    << "\nreward: " << YamlScalar(id.reward) << "\npreset: " << YamlScalar(id.preset)
-    << "\nseed: " << id.seed << "\ndemos: " << YamlScalar(id.demos)
-    << "\ndemo_transitions: " << id.demo_transitions << "\nhidden: [100, 100, 100]\n"
-    << ConfigLines(c) << "formula: \"" << id.formula << "\"\npredicates: " << id.predicates
-    << "\nscene: " << id.scene_hash << "\n";
-  return o.str();
+  // Made by yaml-cpp's emitter, one key a line (ConfigDifferences compares
+  // lines): every string is a scalar the emitter quotes as it needs, so a
+  // task path such as "my task #1.yaml" reads back as itself.
+  YAML::Emitter e;
+  e << YAML::BeginMap;
+  auto line = [&](const char* key, const std::string& value) {
+    e << YAML::Key << key << YAML::Value << value;
+  };
+  line("task", id.task_path);
+  line("env", id.env);
+  line("reward", id.reward);
+  line("preset", id.preset);
+  e << YAML::Key << "seed" << YAML::Value << id.seed;
+  line("demos", id.demos);
+  e << YAML::Key << "demo_transitions" << YAML::Value << id.demo_transitions;
+  e << YAML::Key << "hidden" << YAML::Value << YAML::Flow << std::vector<int>{100, 100, 100};
+  for (const Def& d : Defs())
+    e << YAML::Key << d.key.name << YAML::Value << Format(d.ref(const_cast<RunConfig&>(c)));
+  e << YAML::Key << "formula" << YAML::Value << YAML::DoubleQuoted << id.formula;
+  // The predicates as a flow mapping of double-quoted strings (JSON's form).
+  e << YAML::Key << "predicates" << YAML::Value << YAML::Flow << YAML::BeginMap;
+  if (!id.predicates.empty())
+    for (const auto& kv : YAML::Load(id.predicates))
+      e << YAML::Key << YAML::DoubleQuoted << kv.first.Scalar() << YAML::Value << YAML::DoubleQuoted
+        << kv.second.Scalar();
+  e << YAML::EndMap;
+  line("scene", id.scene_hash);
+  e << YAML::EndMap;
+  return std::string(e.c_str()) + "\n";
 }
 
 std::vector<std::string> ConfigDifferences(const std::string& saved, const std::string& now,

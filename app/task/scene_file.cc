@@ -24,7 +24,7 @@ class Reader {
   explicit Reader(std::string file) : file_(std::move(file)) {}
 
   std::string Where(const YAML::Node& n) const {
-    return file_ + ":" + std::to_string(n.Mark().line + 1) + ":" +
+    return base::Printable(file_) + ":" + std::to_string(n.Mark().line + 1) + ":" +
            std::to_string(n.Mark().column + 1);
   }
   [[noreturn]] void Fail(const YAML::Node& n, const std::string& what) const {

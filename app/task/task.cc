@@ -16,9 +16,7 @@
 namespace agrl::app {
 
 namespace {
-std::string Where(const std::string& path, const YAML::Mark& m) {
-  return path + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1);
-}
+std::string Where(const std::string& path, const YAML::Mark& m) { return YamlWhere(path, m); }
 }  // namespace
 
 fsa::ParseResult ParseWithPredicates(const std::string& text, const fsa::PredicateTable& preds,

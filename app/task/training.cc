@@ -527,11 +527,14 @@ RunFiles ReadRunFiles(const std::string& run_dir) {
   }
   RunFiles out;
   out.config_path = cfg_path;
-  {
-    // The predicates line is JSON as PredicatesJson wrote it: kept as text.
-    std::istringstream lines(ReadFile(cfg_path));
-    for (std::string line; std::getline(lines, line);)
-      if (line.rfind("predicates: ", 0) == 0) out.predicates_json = line.substr(12);
+  // The recorded predicates, as PredicatesJson writes a task's.
+  if (const YAML::Node p = cfg["predicates"]; p && p.IsMap()) {
+    out.predicates_json = "{";
+    for (const auto& kv : p)
+      out.predicates_json += (out.predicates_json.size() > 1 ? ", " : "") +
+                             fsa::JsonString(kv.first.Scalar()) + ": " +
+                             fsa::JsonString(kv.second.Scalar());
+    out.predicates_json += "}";
   }
   try {
     if (cfg["formula"]) out.formula = cfg["formula"].as<std::string>();

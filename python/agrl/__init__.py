@@ -18,7 +18,15 @@ if not _os.environ.get("AGRL_DATA_DIR"):
 else:
     _agrl._set_data_dir(_os.environ["AGRL_DATA_DIR"])
 
-from ._agrl import (Automaton, Error, Formula, FormulaError, UsageError, data_dir, load_demos,
+# A call with arguments of the wrong type says which one, in agrl's words
+# (not pybind11's list of C++ signatures).
+from . import _messages
+
+_messages.plain_type_errors(
+    _agrl, ["parse", "robustness", "run", "satisfied", "load_demos"],
+    [_agrl.Automaton, _agrl._Env, _agrl._Policy, _agrl._Product, _agrl._VectorEnv])
+
+from ._agrl import (Automaton, Error, Formula, FormulaError, UsageError, data_dir, load_demos,  # noqa: E402
                     parse, robustness, run, satisfied)
 from .env import Env, Policy, VectorEnv, make, task_path
 from .spaces import Box

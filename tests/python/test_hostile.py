@@ -43,6 +43,9 @@ CASES = [
     ("agrl.parse('x' * 100000 + ' &')", "FormulaError"),
     ("agrl.Automaton(F).step(99, [True, False, False])", "ValueError IndexError"),
     ("agrl.Automaton(F).step(0, [True])", "ValueError"),
+    ("agrl.Automaton(F).step('x', [True])", "TypeError"),
+    ("agrl.Automaton(3)", "TypeError"),
+    ("agrl.load_demos(5)", "TypeError"),
     ("agrl.make(TASK1, rho_max=float('nan'))", "ValueError"),
     ("agrl.make(TASK1, rho_max=-1)", "ValueError"),
     ("agrl.make(TASK1, rho_max=float('inf'))", "ValueError"),
@@ -96,6 +99,9 @@ class Hostile(unittest.TestCase):
                 self.assertTrue(any(x in raised for x in expected.split()),
                                 f"{call}: raised {raised}, expected one of {expected}\n{r.stdout}")
                 self.assertNotIn("internal check failed", r.stdout + r.stderr)
+                # agrl's own words, not pybind11's signatures or internal names.
+                self.assertNotIn("incompatible function arguments", r.stdout)
+                self.assertNotIn("agrl._agrl", r.stdout)
 
 
 if __name__ == "__main__":
