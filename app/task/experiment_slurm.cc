@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdlib>
+#include <cstring>
 #include <iostream>
 #include <limits>
 #include <map>
@@ -17,6 +19,7 @@
 #include "app/task/task.h"
 #include "app/task/training.h"
 #include "app/task/yaml_file.h"
+#include "base/printable.h"
 #include "fsa/automaton.h"
 
 namespace agrl::app::experiment {
@@ -65,12 +68,20 @@ void WriteSubmissions(const Plan& plan, const std::vector<Submission>& subs) {
 std::string FailureOf(const RunSpec& r) {
   try {
     YAML::Node f = ReadYaml((r.dir / "failed").string());
-    return "exit " + f["exit_code"].as<std::string>("?") + " in Slurm job " +
-           f["job"].as<std::string>("?");
+    const std::string code = f["exit_code"].as<std::string>("?");
+    // bash's status of a process a signal ended is 128 + the signal.
+    std::string how = "exit " + code;
+    char* end = nullptr;
+    const long status = std::strtol(code.c_str(), &end, 10);
+    if (end != code.c_str() && *end == '\0' && status > 128 && status < 128 + 65) {
+      const char* name = sigabbrev_np(static_cast<int>(status - 128));
+      if (name != nullptr) how = "killed by SIG" + std::string(name) + " (exit " + code + ")";
+    }
+    return how + " in Slurm job " + base::Printable(f["job"].as<std::string>("?"));
   } catch (const YAML::Exception&) {
-    return "an unreadable " + (r.dir / "failed").string();
+    return "an unreadable " + base::Printable((r.dir / "failed").string());
   } catch (const InputError&) {
-    return "an unreadable " + (r.dir / "failed").string();
+    return "an unreadable " + base::Printable((r.dir / "failed").string());
   }
 }
 

@@ -27,21 +27,13 @@ using testing::Agrl;
 using testing::RunResult;
 using testing::Src;
 
-void Write(const fs::path& p, const std::string& text) {
-  std::ofstream(p, std::ios::binary | std::ios::trunc) << text;
-}
+void Write(const fs::path& p, const std::string& text) { testing::WriteText(p.string(), text); }
 std::string Slurp(const fs::path& p) { return testing::Slurp(p.string()); }
 
-bool Pwned(const fs::path& dir) {
-  std::error_code ec;
-  for (fs::recursive_directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec))
-    if (it->path().filename() == "PWNED") return true;
-  return false;
-}
+bool Pwned(const fs::path& dir) { return testing::Pwned(dir.string()); }
 
 RunResult AgrlIn(const fs::path& dir, std::vector<std::string> args) {
-  args.insert(args.begin(), {"env", "-C", dir.string(), testing::AgrlBinary()});
-  return testing::Run(args);
+  return testing::AgrlIn(dir.string(), std::move(args));
 }
 
 // A short point-world run: 600 env steps, no videos during training.

@@ -45,9 +45,7 @@ using testing::Agrl;
 using testing::RunResult;
 using testing::Src;
 
-void Write(const fs::path& p, const std::string& text) {
-  std::ofstream(p, std::ios::binary | std::ios::trunc) << text;
-}
+void Write(const fs::path& p, const std::string& text) { testing::WriteText(p.string(), text); }
 std::string Slurp(const fs::path& p) { return testing::Slurp(p.string()); }
 
 // A file outside every output, and its bytes: Untouched() checks them.
@@ -67,19 +65,10 @@ class Canary {
   fs::path path_;
 };
 
-// Any file named PWNED under `dir`: what a name that ran as code would make.
-bool Pwned(const fs::path& dir) {
-  std::error_code ec;
-  for (fs::recursive_directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec))
-    if (it->path().filename() == "PWNED") return true;
-  return false;
-}
+bool Pwned(const fs::path& dir) { return testing::Pwned(dir.string()); }
 
-// agrl run with `dir` as its working directory (a shell there would make
-// PWNED in it).
 RunResult AgrlIn(const fs::path& dir, std::vector<std::string> args) {
-  args.insert(args.begin(), {"env", "-C", dir.string(), testing::AgrlBinary()});
-  return testing::Run(args);
+  return testing::AgrlIn(dir.string(), std::move(args));
 }
 
 // Names with every character that means something to a shell, gnuplot,
@@ -266,7 +255,8 @@ TEST(Inputs, OnlyARegularFileIsReadAndTheReasonIsTheRealOne) {
             std::string::npos);
   fs::create_symlink(dir / "loop_b", dir / "loop_a");
   fs::create_symlink(dir / "loop_a", dir / "loop_b");
-  EXPECT_NE(base::ReadRegularFile((dir / "loop_a").string(), &text).find("Too many levels of symbolic links"),
+  EXPECT_NE(base::ReadRegularFile((dir / "loop_a").string(), &text)
+                .find("Too many levels of symbolic links"),
             std::string::npos);
   Write(dir / "big", std::string(5000, 'x'));
   const std::string why = base::ReadRegularFile((dir / "big").string(), &text, 4096);

@@ -141,12 +141,29 @@ RunResult Agrl(std::vector<std::string> args) {
 
 std::string Src(const std::string& relative) { return SourceDir() + "/" + relative; }
 
+void WriteText(const std::string& path, const std::string& text) {
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << text;
+}
+
+bool Pwned(const std::string& dir) {
+  std::error_code ec;
+  for (std::filesystem::recursive_directory_iterator it(dir, ec), end; !ec && it != end;
+       it.increment(ec))
+    if (it->path().filename() == "PWNED") return true;
+  return false;
+}
+
+RunResult AgrlIn(const std::string& dir, std::vector<std::string> args) {
+  args.insert(args.begin(), {"env", "-C", dir, AgrlBinary()});
+  return Run(args);
+}
+
 void CopyTask1(const std::string& dest) {
   std::string text = Slurp(Src("assets/tasks/task1.yaml"));
   const std::string rel = "../scenes/";
   if (size_t at = text.find(rel); at != std::string::npos)
     text.replace(at, rel.size(), std::filesystem::absolute(Src("assets/scenes")).string() + "/");
-  std::ofstream(dest, std::ios::binary | std::ios::trunc) << text;
+  WriteText(dest, text);
 }
 
 }  // namespace agrl::testing

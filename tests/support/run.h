@@ -52,6 +52,14 @@ std::string TempDir();
 RunResult Agrl(std::vector<std::string> args);
 /// A path in the source tree.
 std::string Src(const std::string& relative);
+/// Writes `text` to `path` (created or truncated).
+void WriteText(const std::string& path, const std::string& text);
+/// Whether a file named PWNED is anywhere under `dir`: what a hostile name
+/// that ran as a command (touch PWNED) would have made.
+bool Pwned(const std::string& dir);
+/// The agrl binary run with `args` in the working directory `dir` (a shell
+/// there would make PWNED in it).
+RunResult AgrlIn(const std::string& dir, std::vector<std::string> args);
 /// The paper's task 1 (assets/tasks/task1.yaml) copied to `dest`, its scene
 /// named by an absolute path so that the copy works from anywhere.
 void CopyTask1(const std::string& dest);
