@@ -4,6 +4,7 @@
 #include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <cerrno>
@@ -178,22 +179,50 @@ void RefuseDuplicateKeys(const std::string& path, const YAML::Node& n, int depth
 
 }  // namespace
 
+namespace {
+
+// Where each document of a YAML stream begins, without building it: the
+// first two at most. (yaml-cpp 0.7's LoadAll loops for ever on some
+// malformed streams, reporting document after document without moving on:
+// a fuzzed task file took 23 GB before it was killed. Two calls of the
+// parser are bounded.)
+struct DocumentStarts : YAML::EventHandler {
+  std::vector<YAML::Mark> starts;
+  void OnDocumentStart(const YAML::Mark& m) override { starts.push_back(m); }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
+
+}  // namespace
+
 YAML::Node ReadYaml(const std::string& path) {
   std::string text = ReadFile(path);  // a missing file or a directory, named as such
-  std::vector<YAML::Node> docs;
+  YAML::Node doc;
+  DocumentStarts starts;
   try {
-    docs = YAML::LoadAll(text);
+    doc = YAML::Load(text);
+    std::istringstream in(text);
+    YAML::Parser parser(in);
+    if (parser.HandleNextDocument(starts)) parser.HandleNextDocument(starts);
   } catch (const YAML::ParserException& e) {
     throw InputError(Where(path, e.mark) + ": error: " + e.msg);
   }
-  if (docs.empty()) return YAML::Node();
-  if (docs.size() > 1)
-    throw InputError(Where(path, docs[1].Mark()) +
+  if (starts.starts.size() > 1)
+    throw InputError(Where(path, starts.starts[1]) +
                      ": error: a second YAML document; an agrl file holds one (the first begins "
                      "at line " +
-                     std::to_string(docs[0].Mark().line + 1) + ")");
-  RefuseDuplicateKeys(path, docs[0]);
-  return docs[0];
+                     std::to_string(starts.starts[0].line + 1) + ")");
+  RefuseDuplicateKeys(path, doc);
+  return doc;
 }
 
 void LoadPredicates(const std::string& path, fsa::PredicateTable* table) {

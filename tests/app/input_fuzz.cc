@@ -60,8 +60,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   const std::string task = Dir() + "/task.yaml", csv = Dir() + "/trace.csv";
   const std::string scene = Dir() + "/scene.yaml", keys = Dir() + "/log.keys";
-  for (const std::string* f : {&task, &csv, &scene, &keys})
-    std::ofstream(*f, std::ios::binary | std::ios::trunc) << text;
+  // Each file made anew (not truncated: ext4 flushes a truncated-and-
+  // rewritten file on close, which made every input wait for the disk).
+  for (const std::string* f : {&task, &csv, &scene, &keys}) {
+    std::remove(f->c_str());
+    std::ofstream(*f, std::ios::binary) << text;
+  }
   Refused(task, [&] { agrl::app::LoadTask(task); });
   Refused(csv, [&] { agrl::app::LoadTraceCsv(csv); });
   Refused(scene, [&] { agrl::app::LoadSceneFile(scene); });
