@@ -123,12 +123,15 @@ grep -q "Built for the instruction set" <<< "$desc" || fail "the Description doe
 dev_files=$(dpkg-deb -c "$dev")
 grep -q "cmake/agrl/agrlConfig.cmake" <<< "$dev_files" || fail "agrl-dev lacks the CMake package"
 # The license, where Debian keeps it, in each package.
+# (The listing is read whole first: grep -q closing the pipe early would
+# kill dpkg-deb, and pipefail would call that a failure.)
 for pkg in "$deb" "$dev"; do
   name=$(dpkg-deb -f "$pkg" Package)
-  dpkg-deb -c "$pkg" | grep -q "/usr/share/doc/$name/copyright\$" ||
+  listing=$(dpkg-deb -c "$pkg")
+  grep -q "/usr/share/doc/$name/copyright\$" <<< "$listing" ||
     fail "$pkg has no /usr/share/doc/$name/copyright"
 done
-dpkg-deb -c "$deb" | grep -q "/usr/share/doc/agrl/LICENSE\$" || fail "$deb has no LICENSE"
+grep -q "/usr/share/doc/agrl/LICENSE\$" <<< "$(dpkg-deb -c "$deb")" || fail "$deb has no LICENSE"
 py=$(ls "$work"/deb/python3-agrl_*.deb)
 pydeps=$(dpkg-deb -f "$py" Depends)
 for p in "agrl (= " python3-numpy; do
