@@ -1,11 +1,11 @@
 #include "sim/model.h"
 
-#include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 #include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
 
+#include <assimp/Importer.hpp>
 #include <cctype>
 #include <cerrno>
 #include <cmath>
@@ -136,8 +136,9 @@ TriangleMesh LoadMesh(const std::string& path, const Eigen::Vector3d& scale, Eig
                        " (expected a mesh file: STL, OBJ, DAE, glTF)");
     std::error_code ec;
     if (fs::file_size(path, ec) > (uintmax_t{1} << 28))
-      throw ModelError(path + ": error: cannot read the mesh: it is larger than agrl reads "
-                              "(256 MiB)");
+      throw ModelError(path +
+                       ": error: cannot read the mesh: it is larger than agrl reads "
+                       "(256 MiB)");
   }
   Assimp::Importer importer;
   const aiScene* scene =
@@ -240,8 +241,7 @@ std::string ResolveMesh(const std::string& urdf_path, const std::string& filenam
     // package://NAME/PATH names a file inside a package directory: a path
     // that climbs out of it (.. past its top) or is absolute is refused.
     const fs::path lexical = fs::path(rest).lexically_normal();
-    if (rest.empty() || fs::path(rest).is_absolute() || lexical.empty() ||
-        *lexical.begin() == "..")
+    if (rest.empty() || fs::path(rest).is_absolute() || lexical.empty() || *lexical.begin() == "..")
       throw ModelError(urdf_path + ": error: link '" + base::Printable(link) + "': mesh '" +
                        base::Printable(filename) +
                        "' climbs out of its package directory (package://PACKAGE/PATH names a "
@@ -310,9 +310,9 @@ Shape MakeShape(const urdf::GeometrySharedPtr& g, const urdf::Pose& origin, cons
 
 RobotModel LoadUrdf(const std::string& path, const LoadOptions& options) {
   std::string text;
-  if (int err = 0; !base::RegularFileProblem(path, &err).empty())
+  if (int err = 0; const std::string why = base::RegularFileProblem(path, &err); !why.empty())
     throw ModelError(path + ": error: cannot read the URDF file" +
-                     (err == ENOENT ? std::string() : ": " + base::RegularFileProblem(path)));
+                     (err == ENOENT ? std::string() : ": " + why));
   if (std::string why = base::ReadRegularFile(path, &text); !why.empty())
     throw ModelError(path + ": error: " + why);
   urdf::ModelInterfaceSharedPtr urdf;

@@ -240,9 +240,9 @@ TEST(CliMessages, RefusalsNameTheValueAndWhatWasExpected) {
     std::ofstream(dir + "/c.yaml") << "total_steps: -5\n";
     testing::RunResult r =
         agrl({"train", "--task", task, "--config", dir + "/c.yaml", "--out", dir + "/r"});
-    EXPECT_EQ(
-        r.err,
-        dir + "/c.yaml:1:14: error: total_steps: expected an integer from 1 to 10000000000, got '-5'\n");
+    EXPECT_EQ(r.err, dir +
+                         "/c.yaml:1:14: error: total_steps: expected an integer from 1 to "
+                         "10000000000, got '-5'\n");
     std::ofstream(dir + "/g.yaml") << "gamma: 2\n";
     r = agrl({"train", "--task", task, "--config", dir + "/g.yaml", "--out", dir + "/r"});
     EXPECT_EQ(r.err, dir + "/g.yaml:1:8: error: gamma: expected a number in (0, 1], got '2'\n");
@@ -252,9 +252,9 @@ TEST(CliMessages, RefusalsNameTheValueAndWhatWasExpected) {
               dir + "/s.yaml:1:1: error: 'seed' cannot be set by --config: the seed is --seed\n");
     std::ofstream(dir + "/f.yaml") << "total_steps: 1.5e3x\n";
     r = agrl({"train", "--task", task, "--config", dir + "/f.yaml", "--out", dir + "/r"});
-    EXPECT_EQ(
-        r.err,
-        dir + "/f.yaml:1:14: error: total_steps: expected an integer from 1 to 10000000000, got '1.5e3x'\n");
+    EXPECT_EQ(r.err, dir +
+                         "/f.yaml:1:14: error: total_steps: expected an integer from 1 to "
+                         "10000000000, got '1.5e3x'\n");
   }
   // A UTF-8 byte order mark is not part of a trace's first feature name.
   {

@@ -411,8 +411,7 @@ TEST(Inputs, AYamlStreamOfEndlessDocumentsIsRefused) {
     app::ReadYaml(file);
     ADD_FAILURE() << "accepted";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("a second YAML document"), std::string::npos)
-        << e.what();
+    EXPECT_NE(std::string(e.what()).find("a second YAML document"), std::string::npos) << e.what();
   }
 }
 
