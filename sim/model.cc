@@ -310,9 +310,10 @@ Shape MakeShape(const urdf::GeometrySharedPtr& g, const urdf::Pose& origin, cons
 
 RobotModel LoadUrdf(const std::string& path, const LoadOptions& options) {
   std::string text;
-  if (int err = 0; const std::string why = base::RegularFileProblem(path, &err); !why.empty())
+  int err = 0;
+  if (const std::string problem = base::RegularFileProblem(path, &err); !problem.empty())
     throw ModelError(path + ": error: cannot read the URDF file" +
-                     (err == ENOENT ? std::string() : ": " + why));
+                     (err == ENOENT ? std::string() : ": " + problem));
   if (std::string why = base::ReadRegularFile(path, &text); !why.empty())
     throw ModelError(path + ": error: " + why);
   urdf::ModelInterfaceSharedPtr urdf;
