@@ -46,33 +46,44 @@ inline std::string RegularFileProblem(const std::string& path, int* err = nullpt
     if (err) *err = errno;
     return OpenReason(errno);
   }
-  if (S_ISDIR(st.st_mode)) return "it is a directory, expected a file";
+  if (S_ISDIR(st.st_mode)) {
+    if (err) *err = EISDIR;
+    return "it is a directory, expected a file";
+  }
   if (!S_ISREG(st.st_mode)) return "it is not a regular file (a FIFO, a device or a socket)";
   return "";
 }
 
 /// Reads the regular file at `path` into `*out`. "" on success, else the
 /// reason, a sentence that begins with the printable path ("cannot read
-/// P: it is a directory, expected a file").
+/// P: it is a directory, expected a file"). `*err` (if given) receives the
+/// errno when the file could not be opened (EISDIR for a directory), else 0.
 inline std::string ReadRegularFile(const std::string& path, std::string* out,
-                                   size_t max_bytes = kMaxInputBytes) {
+                                   size_t max_bytes = kMaxInputBytes, int* err = nullptr) {
   const std::string name = "cannot read " + Printable(path) + ": ";
   out->clear();
+  if (err) *err = 0;
   if (path.empty()) return "cannot read a file with an empty name";
   if (path.find('\0') != std::string::npos) return name + "the name holds a NUL byte";
   // O_NONBLOCK: opening a FIFO with no writer returns at once (it is then
   // refused as a FIFO) instead of waiting for one.
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK | O_NOCTTY);
-  if (fd < 0) return name + OpenReason(errno);
+  if (fd < 0) {
+    if (err) *err = errno;
+    return name + OpenReason(errno);
+  }
   struct stat st;
   if (::fstat(fd, &st) != 0) {
-    const int err = errno;
+    const int e = errno;
     ::close(fd);
-    return name + std::strerror(err);
+    return name + std::strerror(e);
   }
   if (!S_ISREG(st.st_mode)) {
     ::close(fd);
-    if (S_ISDIR(st.st_mode)) return name + "it is a directory, expected a file";
+    if (S_ISDIR(st.st_mode)) {
+      if (err) *err = EISDIR;
+      return name + "it is a directory, expected a file";
+    }
     const char* kind = S_ISDIR(st.st_mode)    ? "a directory"
                        : S_ISFIFO(st.st_mode) ? "a FIFO (named pipe)"
                        : S_ISCHR(st.st_mode)  ? "a character device"
@@ -98,10 +109,10 @@ inline std::string ReadRegularFile(const std::string& path, std::string* out,
     const ssize_t n = ::read(fd, buf, sizeof buf);
     if (n < 0 && errno == EINTR) continue;
     if (n < 0) {
-      const int err = errno;
+      const int e = errno;
       ::close(fd);
       out->clear();
-      return name + std::strerror(err);
+      return name + std::strerror(e);
     }
     if (n == 0) break;
     if (out->size() + static_cast<size_t>(n) > max_bytes) {

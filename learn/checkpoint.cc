@@ -14,6 +14,7 @@
 #include "base/atomic_file.h"
 #include "base/hdf5_image.h"
 #include "base/read_file.h"
+#include "base/printable.h"
 
 namespace agrl::learn {
 namespace {
@@ -134,8 +135,8 @@ bool ParseRng(const std::string& s, T* rng) {
   return !i.fail();
 }
 
-[[noreturn]] void Fail(const std::string& path, const std::string& what) {
-  throw CheckpointError(path + ": error: " + what);
+[[noreturn]] void Fail(const std::string& path, const std::string& what, int os_error = 0) {
+  throw CheckpointError(path + ": error: " + what, os_error);
 }
 
 std::string ReadStr(const std::string& path, hid_t obj, const char* name) {
@@ -237,7 +238,7 @@ hid_t Open(const std::string& path) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   int err = 0;
   if (const std::string why = base::RegularFileProblem(path, &err); !why.empty())
-    Fail(path, err == ENOENT ? std::string("no such checkpoint") : "cannot read it: " + why);
+    Fail(path, err == ENOENT ? std::string("no such checkpoint") : "cannot read it: " + why, err);
   if (H5Fis_hdf5(path.c_str()) <= 0) Fail(path, "not an HDF5 file");
   hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (f < 0) Fail(path, "cannot open");
@@ -366,7 +367,7 @@ void SaveCheckpoint(const std::string& path, const Agent& a, const CheckpointMet
     Must(H5Fclose(closing), "the file (closing)");
   } catch (const WriteFailed& e) {
     if (fid >= 0) H5Fclose(fid);
-    throw CheckpointError("cannot write " + path + ": HDF5 could not build " + e.what +
+    throw CheckpointError("cannot write " + base::Printable(path) + ": HDF5 could not build " + e.what +
                           "; the previous checkpoint, if any, is unchanged");
   }
   try {

@@ -4,6 +4,7 @@
 // temporary file and renamed. A corrupted or mismatched file is a
 // CheckpointError naming the file and what is wrong.
 
+#include "base/error.h"
 #include <stdexcept>
 #include <string>
 
@@ -11,9 +12,9 @@
 
 namespace agrl::learn {
 
-class CheckpointError : public std::runtime_error {
+class CheckpointError : public base::Error {
  public:
-  using std::runtime_error::runtime_error;
+  using base::Error::Error;
 };
 
 struct CheckpointMeta {

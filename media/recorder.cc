@@ -12,6 +12,7 @@
 #include "base/atomic_file.h"
 #include "media/internal/parts.h"
 #include "media/media.h"
+#include "base/printable.h"
 
 namespace agrl::media {
 
@@ -217,7 +218,7 @@ void Recorder::Begin(const std::string& path) {
   if (dir.empty()) dir = ".";
   std::error_code ec;
   if (!fs::is_directory(dir, ec) || access(dir.c_str(), W_OK) != 0)
-    throw MediaError("cannot write " + path + ": directory " + dir.string() +
+    throw MediaError("cannot write " + base::Printable(path) + ": directory " + base::Printable(dir.string()) +
                      " does not exist or is not writable");
   m.path = path;
   base::RemoveStaleTemporaries(path);
@@ -240,8 +241,8 @@ void Recorder::Begin(const std::string& path) {
     const int err = errno;  // a failed write of the header, or no encoder
     std::remove(m.tmp.c_str());
     if (err == ENOSPC || err == EIO || err == EDQUOT || err == EROFS || err == EACCES)
-      throw MediaError("cannot write " + path + ": " + std::strerror(err));
-    throw MediaError("cannot write " + path +
+      throw MediaError("cannot write " + base::Printable(path) + ": " + std::strerror(err));
+    throw MediaError("cannot write " + base::Printable(path) +
                      ": OpenCV has no H.264 (avc1) encoder through FFmpeg");
   }
   m.frames = 0;

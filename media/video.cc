@@ -14,6 +14,7 @@
 
 #include "base/atomic_file.h"
 #include "media/media.h"
+#include "base/printable.h"
 
 namespace agrl::media {
 namespace {
@@ -160,7 +161,7 @@ void WritePng(const std::string& path, const render::Image& image) {
   } catch (const cv::Exception&) {
     ok = false;
   }
-  if (!ok) throw MediaError("cannot write " + path + ": the PNG encoder failed");
+  if (!ok) throw MediaError("cannot write " + base::Printable(path) + ": the PNG encoder failed");
   try {
     base::WriteFileBytes(path, png.data(), png.size());
   } catch (const base::WriteError& e) {

@@ -48,6 +48,7 @@ struct FormulaParseError : std::runtime_error {
 };
 PyObject* g_formula_error = nullptr;
 PyObject* g_error = nullptr;
+PyObject* g_file_error = nullptr;
 
 // A formula with the predicate table its feature uses point into.
 struct PyFormula {
@@ -363,7 +364,15 @@ PYBIND11_MODULE(_agrl, m) {
   m.doc() = "agrl: the task language, worlds and trained policies (C++ core)";
   g_error = PyErr_NewException("agrl.Error", PyExc_RuntimeError, nullptr);
   g_formula_error = PyErr_NewException("agrl.FormulaError", PyExc_ValueError, nullptr);
+  // A file that could not be opened: an OSError (errno, agrl's message) that
+  // is also an agrl.Error.
+  {
+    PyObject* bases = PyTuple_Pack(2, PyExc_OSError, g_error);
+    g_file_error = PyErr_NewException("agrl.FileError", bases, nullptr);
+    Py_DECREF(bases);
+  }
   m.attr("Error") = py::handle(g_error);
+  m.attr("FileError") = py::handle(g_file_error);
   m.attr("FormulaError") = py::handle(g_formula_error);
   py::register_exception<agrl::app::EnvUsageError>(m, "UsageError", PyExc_RuntimeError);
   py::register_exception_translator([](std::exception_ptr p) {
@@ -374,8 +383,14 @@ PYBIND11_MODULE(_agrl, m) {
       inst.attr("line") = e.line;
       inst.attr("column") = e.column;
       PyErr_SetObject(g_formula_error, inst.ptr());
-    } catch (const InputError& e) {
-      PyErr_SetString(g_error, e.what());
+    } catch (const agrl::base::Error& e) {
+      if (e.os_error() != 0) {
+        PyObject* args = Py_BuildValue("(is)", e.os_error(), e.what());
+        PyErr_SetObject(g_file_error, args);
+        Py_XDECREF(args);
+      } else {
+        PyErr_SetString(g_error, e.what());
+      }
     } catch (const agrl::fsa::AutomatonError& e) {
       PyErr_SetString(g_error, e.what());
     }
@@ -790,7 +805,7 @@ PYBIND11_MODULE(_agrl, m) {
         try {
           f = agrl::sim::ReadDemoFile(path);
         } catch (const agrl::sim::DemoFileError& e) {
-          throw InputError(e.what());
+          throw InputError(e);
         }
         py::dict out;
         out["env"] = f.env;

@@ -14,6 +14,7 @@
 //     features                    (num_samples + 1) x features, attr names (agrl)
 //     q                           num_samples + 1   (agrl) automaton state of each visited state
 
+#include "base/error.h"
 #include <Eigen/Core>
 #include <stdexcept>
 #include <string>
@@ -24,9 +25,9 @@
 namespace agrl::sim {
 
 /// A demonstration file that cannot be used; the message names the file and place.
-class DemoFileError : public std::runtime_error {
+class DemoFileError : public base::Error {
  public:
-  using std::runtime_error::runtime_error;
+  using base::Error::Error;
 };
 
 struct DemoRecord {

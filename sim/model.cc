@@ -313,7 +313,8 @@ RobotModel LoadUrdf(const std::string& path, const LoadOptions& options) {
   int err = 0;
   if (const std::string problem = base::RegularFileProblem(path, &err); !problem.empty())
     throw ModelError(path + ": error: cannot read the URDF file" +
-                     (err == ENOENT ? std::string() : ": " + problem));
+                         (err == ENOENT ? std::string() : ": " + problem),
+                     err);
   if (std::string why = base::ReadRegularFile(path, &text); !why.empty())
     throw ModelError(path + ": error: " + why);
   urdf::ModelInterfaceSharedPtr urdf;

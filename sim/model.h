@@ -4,6 +4,7 @@
 // (metres, kilograms, radians). Frames: each link's frame as in the URDF;
 // poses are link -> parent (joint origins) or link -> world.
 
+#include "base/error.h"
 #include <Eigen/Geometry>
 #include <stdexcept>
 #include <string>
@@ -12,9 +13,9 @@
 namespace agrl::sim {
 
 /// A model file that cannot be used: the message names the file and what is wrong.
-class ModelError : public std::runtime_error {
+class ModelError : public base::Error {
  public:
-  using std::runtime_error::runtime_error;
+  using base::Error::Error;
 };
 
 /// Triangles in some frame: positions, per-vertex normals, 3 indices per triangle.

@@ -22,6 +22,7 @@
 #include "media/media.h"
 #include "sim/demo_file.h"
 #include "sim/demonstrator.h"
+#include "base/printable.h"
 
 namespace agrl::app {
 
@@ -52,17 +53,18 @@ void RunGenerate(const GenerateArgs& args) {
   int dropped = 0;
   media::InstallInterruptHandler();  // SIGINT, SIGTERM, SIGHUP: stop cleanly, write nothing
   g.stop = [] { return media::Interrupted(); };
+  g.out = args.out;
   sim::DemoFile file = GenerateDemos(task, *world, a, g, &dropped);
   try {
     sim::WriteDemoFile(args.out, file);
   } catch (const sim::DemoFileError& e) {
-    throw InputError(e.what());
+    throw InputError(e);
   }
   double mean = 0;
   for (const auto& d : file.demos) mean += d.length();
   mean /= static_cast<double>(file.demos.size());
   std::cout << "wrote " << file.demos.size() << " demonstrations of " << file.formula << " (" << env
-            << ", mean " << mean * world->control_period() << " s) to " << args.out << "\n";
+            << ", mean " << mean * world->control_period() << " s) to " << base::Printable(args.out) << "\n";
   if (!args.preset.empty())
     std::cout << "state feedback, as agrl train --preset " << args.preset << " --seed " << args.seed
               << (args.config.empty() ? "" : " --config " + args.config)
@@ -78,7 +80,7 @@ sim::DemoFile ReadDemos(const std::string& path) {
   try {
     return sim::ReadDemoFile(path);
   } catch (const sim::DemoFileError& e) {
-    throw InputError(e.what());
+    throw InputError(e);
   }
 }
 
@@ -102,7 +104,7 @@ void RunInfo(const std::string& path, bool json) {
   }
   int total = 0, lo = lengths[0], hi = lengths[0];
   for (int l : lengths) total += l, lo = std::min(lo, l), hi = std::max(hi, l);
-  std::cout << "file        " << path << "\nenv         " << f.env << "\nformula     " << f.formula
+  std::cout << "file        " << base::Printable(path) << "\nenv         " << f.env << "\nformula     " << f.formula
             << "\ndemos       " << f.demos.size() << " (" << total << " steps; lengths " << lo
             << ".." << hi << ", mean "
             << static_cast<double>(total) / static_cast<double>(lengths.size()) << ")\nsatisfied   "
@@ -142,7 +144,7 @@ void RunImport(const std::string& csv, const std::string& task_path, const std::
     for (const auto& e : rows.names()) got += (got.empty() ? "" : ",") + e;
     throw InputError(csv + ":1: error: header is '" + got + "', expected '" + want + "'");
   }
-  sim::DemoFile file = NewDemoFile(task, *world);
+  sim::DemoFile file = NewDemoFile(task, *world, out);
   const int no = world->observation_size(), nf = static_cast<int>(world->feature_names().size());
   std::vector<double> obs(no), feat(nf);
   for (int start = 0; start < rows.num_steps();) {
@@ -182,13 +184,13 @@ void RunImport(const std::string& csv, const std::string& task_path, const std::
   try {
     sim::WriteDemoFile(out, file);
   } catch (const sim::DemoFileError& e) {
-    throw InputError(e.what());
+    throw InputError(e);
   }
   int satisfied = 0;
   for (const auto& d : file.demos)
     satisfied += Satisfies(task.formula(), file.feature_names, d.features);
   std::cout << "imported " << file.demos.size() << " demonstrations (" << satisfied << " satisfy "
-            << file.formula << ") to " << out << "\n";
+            << file.formula << ") to " << base::Printable(out) << "\n";
 }
 
 void RunRollout(const RolloutArgs& args) {

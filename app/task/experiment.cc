@@ -544,7 +544,9 @@ void RunAll(const std::vector<RunSpec>& runs, const Preset& p, const ExperimentA
     running.erase(it);
     ++ended;
     if (WIFEXITED(status) && WEXITSTATUS(status) == 0) {
-      WriteFileAtomic((r->dir / "done").string(), "wall_seconds: " + std::to_string(secs) + "\n");
+      YAML::Emitter done;
+      done << YAML::BeginMap << YAML::Key << "wall_seconds" << YAML::Value << secs << YAML::EndMap;
+      WriteFileAtomic((r->dir / "done").string(), std::string(done.c_str()) + "\n");
       std::cout << "  " << r->name << ": done in " << static_cast<int>(secs) << " s" << so_far()
                 << "\n";
     } else if (media::Interrupted() ||
@@ -650,13 +652,17 @@ RunResult EvaluateRun(const RunSpec& r, int episodes) {
     }
   }
   out.eval = EvaluateRunDir(r.dir.string(), episodes, 0);
-  std::ostringstream y;
-  y << "episodes: " << episodes << "\nsuccess_rate: " << out.eval.success_rate
-    << "\nsteps_to_finish_mean: " << out.eval.steps_to_finish_mean
-    << "\nsteps_all_mean: " << out.eval.steps_all_mean
-    << "\nrobustness_mean: " << out.eval.robustness_mean
-    << "\nrobustness_std: " << out.eval.robustness_std << "\n";
-  WriteFileAtomic(cache.string(), y.str());
+  YAML::Emitter y;  // numbers that read back bit for bit: a resumed report is the same
+  y.SetDoublePrecision(17);
+  y << YAML::BeginMap << YAML::Key << "episodes" << YAML::Value << episodes;
+  for (const auto& [key, value] : {std::pair{"success_rate", out.eval.success_rate},
+                                   {"steps_to_finish_mean", out.eval.steps_to_finish_mean},
+                                   {"steps_all_mean", out.eval.steps_all_mean},
+                                   {"robustness_mean", out.eval.robustness_mean},
+                                   {"robustness_std", out.eval.robustness_std}})
+    y << YAML::Key << key << YAML::Value << value;
+  y << YAML::EndMap;
+  WriteFileAtomic(cache.string(), std::string(y.c_str()) + "\n");
   return out;
 }
 
@@ -776,19 +782,25 @@ void PrepareOut(const Plan& plan, const ExperimentArgs& a) {
                      "has no experiment.yaml); choose a new or empty directory");
   for (const char* d : {"runs", "figures", "videos", "slurm"}) RefuseLink((out / d).string());
   if (!a.resume && fs::exists(out / "runs") && !fs::is_empty(out / "runs"))
-    throw InputError("error: " + a.out +
+    throw InputError("error: " + base::Printable(a.out) +
                      " already holds runs: pass --resume to continue it, or choose a new --out");
   std::error_code ec;
   for (const char* d : {"runs", "figures", "videos"}) fs::create_directories(out / d, ec);
   if (ec || access(out.c_str(), W_OK) != 0)
-    throw InputError("error: cannot create " + a.out + ": " +
+    throw InputError("error: cannot create " + base::Printable(a.out) + ": " +
                      (ec ? ec.message() : std::string("not writable")));
-  std::ostringstream y;
-  y << "# agrl experiment's options: --resume reads those it is not given\npreset: " << a.preset
-    << "\ntasks: " << YamlScalar(TasksOption(plan)) << "\nmethods: " << YamlScalar(plan.p.methods)
-    << "\nenv: " << plan.p.env << "\nseeds: " << plan.p.seeds << "\nsteps: " << a.steps
-    << "\nepisodes: " << a.episodes << "\n";
-  WriteFileAtomic((out / "experiment.yaml").string(), y.str());
+  YAML::Emitter y;
+  y << YAML::Comment("agrl experiment's options: --resume reads those it is not given");
+  y << YAML::BeginMap;
+  for (const auto& [key, value] : {std::pair<const char*, std::string>{"preset", a.preset},
+                                   {"tasks", TasksOption(plan)},
+                                   {"methods", plan.p.methods},
+                                   {"env", plan.p.env}})
+    y << YAML::Key << key << YAML::Value << value;
+  y << YAML::Key << "seeds" << YAML::Value << plan.p.seeds;
+  y << YAML::Key << "steps" << YAML::Value << a.steps;
+  y << YAML::Key << "episodes" << YAML::Value << a.episodes << YAML::EndMap;
+  WriteFileAtomic((out / "experiment.yaml").string(), std::string(y.c_str()) + "\n");
 }
 
 void Aggregate(const Plan& plan, const ExperimentArgs& a, std::chrono::steady_clock::time_point t0);
@@ -890,7 +902,7 @@ void Aggregate(const Plan& plan, const ExperimentArgs& a,
     seeds_of[{r.task, r.method}].push_back(r.seed);
   }
   if (runs.size() == unfinished.size())
-    throw InputError("error: no run of " + out.string() + " has finished:\n  " + unfinished[0] +
+    throw InputError("error: no run of " + base::Printable(out.string()) + " has finished:\n  " + unfinished[0] +
                      (unfinished.size() > 1
                           ? "\n  (and " + std::to_string(unfinished.size() - 1) + " more)"
                           : ""));
@@ -1170,7 +1182,7 @@ void RunPlot(const std::vector<std::string>& run_dirs, const std::string& out) {
   RequireGnuplot();
   fs::path o(out);
   if (o.extension() != ".png" && o.extension() != ".svg")
-    throw InputError("error: --out " + out + ": expected a .png or .svg file");
+    throw InputError("error: --out " + base::Printable(out) + ": expected a .png or .svg file");
   RefuseControlCharacters(out, "--out");
   CheckWritable(out);
   std::map<std::pair<std::string, std::string>, std::vector<Curve>> groups;
@@ -1181,7 +1193,8 @@ void RunPlot(const std::vector<std::string>& run_dirs, const std::string& out) {
       cfg = ReadYaml((fs::path(d) / "config.yaml").string());
     } catch (const InputError& e) {
       throw InputError("error: " + base::Printable(d) +
-                       " is not a run directory (no readable config.yaml: " + e.what() + ")");
+                       " is not a run directory (no readable config.yaml: " + e.what() + ")",
+                       e.os_error());
     }
     std::string task = fs::path(cfg["task"].as<std::string>()).stem().string();
     bool demos = cfg["demo_transitions"] && cfg["demo_transitions"].as<long long>() > 0;

@@ -52,14 +52,19 @@ std::vector<Submission> ReadSubmissions(const Plan& plan) {
 namespace {
 
 void WriteSubmissions(const Plan& plan, const std::vector<Submission>& subs) {
-  std::ostringstream y;
-  y << "# the Slurm jobs of this experiment, oldest first\nsubmissions:\n";
+  // Job ids come from sbatch's output: the emitter quotes whatever it said.
+  YAML::Emitter e;
+  e << YAML::Comment("the Slurm jobs of this experiment, oldest first");
+  e << YAML::BeginMap << YAML::Key << "submissions" << YAML::Value << YAML::BeginSeq;
   for (const Submission& s : subs) {
-    y << "  - runs: \"" << s.runs << "\"\n    aggregate: \"" << s.aggregate << "\"\n    indices: [";
-    for (size_t i = 0; i < s.indices.size(); ++i) y << (i ? ", " : "") << s.indices[i];
-    y << "]\n";
+    e << YAML::BeginMap;
+    e << YAML::Key << "runs" << YAML::Value << YAML::DoubleQuoted << s.runs;
+    e << YAML::Key << "aggregate" << YAML::Value << YAML::DoubleQuoted << s.aggregate;
+    e << YAML::Key << "indices" << YAML::Value << YAML::Flow << s.indices;
+    e << YAML::EndMap;
   }
-  WriteFileAtomic(SubmissionsFile(plan).string(), y.str());
+  e << YAML::EndSeq << YAML::EndMap;
+  WriteFileAtomic(SubmissionsFile(plan).string(), std::string(e.c_str()) + "\n");
 }
 
 }  // namespace

@@ -25,8 +25,9 @@ namespace agrl::app {
 
 std::string ReadFile(const std::string& path, size_t max_bytes) {
   std::string text;
-  const std::string why = base::ReadRegularFile(path, &text, max_bytes);
-  if (!why.empty()) throw InputError(why);
+  int err = 0;
+  const std::string why = base::ReadRegularFile(path, &text, max_bytes, &err);
+  if (!why.empty()) throw InputError(why, err);
   return text;
 }
 
@@ -78,29 +79,6 @@ void RefuseControlCharacters(const std::string& path, const std::string& what) {
                      "\": the name holds a control character (shown escaped); agrl writes "
                      "names into scripts, logs and YAML, so give one without newlines, tabs or "
                      "escapes");
-}
-
-std::string YamlScalar(const std::string& s) {
-  YAML::Emitter plain;
-  plain << s;
-  const std::string text = plain.c_str();
-  // Plain (or the emitter's own quoting) when it is one line that reads back
-  // as `s`; otherwise double-quoted, where yaml-cpp escapes what is not
-  // printable.
-  bool same = false;
-  if (text.find('\n') == std::string::npos && !base::HasControl(s)) {
-    try {
-      const YAML::Node back = YAML::Load(text);
-      same = back.IsScalar() && back.Scalar() == s;
-    } catch (const YAML::Exception&) {
-      same = false;
-    }
-  }
-  if (same) return text;
-  YAML::Emitter quoted;
-  quoted.SetOutputCharset(YAML::EscapeNonAscii);
-  quoted << YAML::DoubleQuoted << s;
-  return quoted.c_str();
 }
 
 void CheckWritable(const std::string& path) {

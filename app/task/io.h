@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "base/error.h"
 #include "fsa/parse.h"
 #include "fsa/trace.h"
 
@@ -12,12 +13,16 @@ namespace agrl::app {
 
 /// Bad user input: the message is complete (file, place, what was expected);
 /// the command prints it and exits with status 2.
-class InputError : public std::runtime_error {
+class InputError : public base::Error {
  public:
   /// A NUL byte in the message (from a file's text) is shown as \0: the
-  /// message is printed through what(), which a NUL would cut.
-  explicit InputError(const std::string& message) : std::runtime_error(WithoutNul(message)) {}
-  explicit InputError(const char* message) : std::runtime_error(message) {}
+  /// message is printed through what(), which a NUL would cut. `os_error`:
+  /// the errno of a file that could not be opened (base::Error).
+  explicit InputError(const std::string& message, int os_error = 0)
+      : base::Error(WithoutNul(message), os_error) {}
+  explicit InputError(const char* message) : base::Error(message) {}
+  /// The same error, its message and errno, from a module's own type.
+  explicit InputError(const base::Error& e) : base::Error(WithoutNul(e.what()), e.os_error()) {}
 
  private:
   static std::string WithoutNul(const std::string& m) {
@@ -56,12 +61,6 @@ void RefuseControlCharacters(const std::string& path, const std::string& what);
 /// `path`, so `path` is never half-written. InputError when the directory
 /// cannot be written.
 void WriteFileAtomic(const std::string& path, const std::string& content);
-
-/// `s` as one YAML scalar on one line, made by yaml-cpp's emitter: plain
-/// when that reads back as the same string, else double-quoted with every
-/// control character escaped. Every string agrl writes into a YAML file
-/// passes through it (a path such as "my task #1.yaml" stays a path).
-std::string YamlScalar(const std::string& s);
 
 /// Fails early (before any work) when `path` could not be created.
 void CheckWritable(const std::string& path);

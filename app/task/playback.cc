@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <filesystem>
 #include <iostream>
 
 #include "app/task/io.h"
@@ -17,6 +18,7 @@
 #include "media/media.h"
 #include "media/terminal.h"
 #include "sim/demo_file.h"
+#include "base/printable.h"
 
 namespace agrl::app {
 
@@ -48,7 +50,7 @@ std::unique_ptr<DemoSource> OpenDemos(const std::string& path) {
   try {
     d->file = sim::ReadDemoFile(path);
   } catch (const sim::DemoFileError& e) {
-    throw InputError(e.what());
+    throw InputError(e);
   }
   d->task = TaskOfDemoFile(d->file, path);
   d->phi = d->task->formula;
@@ -63,7 +65,10 @@ std::unique_ptr<DemoSource> OpenDemos(const std::string& path) {
       throw InputError(
           path + ": error: the recorded scene (/data attribute agrl_scene) is not YAML: " + e.msg);
     }
-    sim::SceneSpec scene = ParseScene(node, path + " (recorded scene)", "/");
+        // Its paths are relative to the file's directory (absolute in files
+    // recorded before 2026-12).
+    std::string dir = std::filesystem::path(path).parent_path().string();
+    sim::SceneSpec scene = ParseScene(node, path + " (recorded scene)", dir.empty() ? "." : dir);
     scene.horizon = 100000;
     d->world = WorldOf(scene);
   }
@@ -76,7 +81,7 @@ std::unique_ptr<DemoSource> OpenDemos(const std::string& path) {
 int CheckDemoIndex(const DemoSource& d, int n, const std::string& path) {
   int count = static_cast<int>(d.file.demos.size());
   if (n < 0 || n >= count)
-    throw InputError("error: --demo " + std::to_string(n) + " is out of range: " + path + " has " +
+    throw InputError("error: --demo " + std::to_string(n) + " is out of range: " + base::Printable(path) + " has " +
                      std::to_string(count) + " demonstrations (0.." + std::to_string(count - 1) +
                      ")");
   return n;
@@ -105,12 +110,12 @@ void RunReplay(const std::string& path, int demo, bool all, const std::string& o
     sim::ReplayStates(*d->world, r.states, [&](int t, const sim::World& w) {
       if (media::Interrupted()) return;
       info[t].caption = "demo " + std::to_string(k) + " of " +
-                        std::to_string(d->file.demos.size()) + "   (" + path + ")";
+                        std::to_string(d->file.demos.size()) + "   (" + base::Printable(path) + ")";
       rec.Frame(w, info[t]);
     });
   }
   int frames = rec.Finish();
-  std::cout << "wrote " << out << " (" << frames << " frames, " << opts.width << "x" << opts.height
+  std::cout << "wrote " << base::Printable(out) << " (" << frames << " frames, " << opts.width << "x" << opts.height
             << ", " << opts.fps << " fps" << (media::Interrupted() ? ", interrupted" : "") << ")\n";
   if (media::Interrupted())
     throw InputError("interrupted: the video holds the frames written so far");
@@ -150,7 +155,7 @@ void RunReplayTerminal(const std::string& path, int demo, const std::string& vie
     for (int c = 0; c < r.states.cols(); ++c) s[static_cast<size_t>(c)] = r.states(t, c);
     d->world->RestoreState(s);
     media::StepInfo si = info[static_cast<size_t>(t)];
-    si.caption = "demo " + std::to_string(k) + " of " + std::to_string(count) + "   (" + path + ")";
+    si.caption = "demo " + std::to_string(k) + " of " + std::to_string(count) + "   (" + base::Printable(path) + ")";
     const auto& st = d->automaton->states()[static_cast<size_t>(si.q)];
     char clock[64];
     std::snprintf(clock, sizeof clock, "%.2f / %.2f s", t * period, (n - 1) * period);
@@ -222,7 +227,7 @@ void RunFilmstrip(const std::string& path, int demo, const std::string& out,
     if (change) rec.AddFilmstripFrame(w, info[t]);
   });
   rec.WriteFilmstrip(out);
-  std::cout << "wrote " << out << "\n";
+  std::cout << "wrote " << base::Printable(out) << "\n";
 }
 
 void RunRenderFrame(const std::string& task_path, const std::string& env_flag, uint64_t seed,
@@ -241,7 +246,7 @@ void RunRenderFrame(const std::string& task_path, const std::string& env_flag, u
   info.caption = task_path + "   seed " + std::to_string(seed);
   media::Recorder rec(*world, a, opts);
   media::WritePng(out, rec.Compose(*world, info));
-  std::cout << "wrote " << out << "\n";
+  std::cout << "wrote " << base::Printable(out) << "\n";
 }
 
 }  // namespace agrl::app

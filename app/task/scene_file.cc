@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -342,7 +343,7 @@ sim::SceneSpec ParseScene(const YAML::Node& node, const std::string& file,
     } else if (type == "urdf") {
       for (const auto& k : point_keys)
         if (r[k]) in.Fail(r[k], "robot." + k + ": only the point robot has " + k);
-      if (!r["urdf"]) in.Fail(r, "robot: type urdf needs urdf: FILE (relative to " + file + ")");
+      if (!r["urdf"]) in.Fail(r, "robot: type urdf needs urdf: FILE (relative to " + base::Printable(file) + ")");
       rb = sim::RobotSpec();
       rb.urdf = rel(in.String(r["urdf"], "robot.urdf"));
       std::error_code ec;
@@ -459,7 +460,8 @@ sim::SceneSpec ParseScene(const YAML::Node& node, const std::string& file,
 sim::SceneSpec LoadSceneFile(const std::string& path) {
   std::error_code ec;
   if (fs::is_directory(path, ec))
-    throw InputError(path + ": error: a directory, expected a scene file (YAML)");
+    throw InputError(base::Printable(path) + ": error: a directory, expected a scene file (YAML)",
+                     EISDIR);
   return ParseScene(ReadYaml(path), path, fs::path(path).parent_path().string());
 }
 
@@ -486,102 +488,105 @@ std::string SceneIdentity(const std::string& scene_yaml) {
   return out;
 }
 
-std::string SceneYaml(const sim::SceneSpec& s) {
-  auto num = [](double v) {
-    char b[40];
-    std::snprintf(b, sizeof b, "%.17g", v);
-    return std::string(b);
-  };
+std::string SceneYaml(const sim::SceneSpec& s, const std::string& relative_to) {
+  // Made by yaml-cpp's emitter: every name is a scalar it quotes as it needs,
+  // every number reads back bit for bit (17 significant digits).
+  YAML::Emitter e;
+  e.SetDoublePrecision(17);
   auto list = [&](std::initializer_list<double> v) {
-    std::string o = "[";
-    for (double x : v) o += (o.size() > 1 ? ", " : "") + num(x);
-    return o + "]";
+    e << YAML::Flow << YAML::BeginSeq;
+    for (double x : v) e << x;
+    e << YAML::EndSeq;
   };
-  auto quote = [](const std::string& t) {
-    // YAML double-quoted; a control character as its \xNN escape.
-    std::string o = "\"";
-    for (char c : t) {
-      const unsigned char u = static_cast<unsigned char>(c);
-      if (c == '"' || c == '\\') {
-        o += std::string("\\") + c;
-      } else if (u < 0x20 || u == 0x7f) {
-        char esc[8];
-        std::snprintf(esc, sizeof esc, "\\x%02x", u);
-        o += esc;
-      } else {
-        o += c;
-      }
-    }
-    return o + "\"";
+  auto vec = [&](const auto& v) {
+    list({double(v.x()), double(v.y()), double(v.z())});
+  };
+  auto key = [&](const char* k) -> YAML::Emitter& { return e << YAML::Key << k << YAML::Value; };
+  // Where a file is: relative to the recording's own directory when one is
+  // given (a moved copy of both still reads), else absolute.
+  auto place = [&](const std::string& path) {
+    const fs::path abs = fs::absolute(path).lexically_normal();
+    if (relative_to.empty()) return abs.string();
+    return abs.lexically_relative(fs::absolute(relative_to).lexically_normal()).string();
   };
   const sim::RobotSpec& r = s.robot;
-  std::string o = "# resolved scene of " + base::Printable(s.source) + "\nrobot:\n";
+  e << YAML::BeginMap;
+  key("robot") << YAML::BeginMap;
   if (r.type == sim::RobotSpec::Type::kPoint) {
-    o += "  type: point\n  max_speed: " + num(r.max_speed) +
-         "\n  bounds: {x: " + list({r.lower.x(), r.upper.x()}) +
-         ", y: " + list({r.lower.y(), r.upper.y()}) + ", z: " + list({r.lower.z(), r.upper.z()}) +
-         "}\n  terminate_at_table: " + (r.terminate_at_table ? "true" : "false") +
-         "\n  min_start_height: " + num(r.min_start_height) + "\n";
+    key("type") << "point";
+    key("max_speed") << r.max_speed;
+    key("bounds") << YAML::Flow << YAML::BeginMap;
+    key("x"), list({r.lower.x(), r.upper.x()});
+    key("y"), list({r.lower.y(), r.upper.y()});
+    key("z"), list({r.lower.z(), r.upper.z()});
+    e << YAML::EndMap;
+    key("terminate_at_table") << r.terminate_at_table;
+    key("min_start_height") << r.min_start_height;
   } else {
-    std::string urdf = fs::absolute(r.urdf).lexically_normal().string();
-    o += "  urdf: " + quote(urdf) + "\n  urdf_hash: \"" + FileHash(r.urdf) + "\"\n";
+    key("urdf") << YAML::DoubleQuoted << place(r.urdf);
+    key("urdf_hash") << YAML::DoubleQuoted << FileHash(r.urdf);
     if (!r.package_paths.empty()) {
-      o += "  package_paths: [";
-      for (size_t i = 0; i < r.package_paths.size(); ++i)
-        o += (i ? ", " : "") + quote(fs::absolute(r.package_paths[i]).lexically_normal().string());
-      o += "]\n";
+      key("package_paths") << YAML::Flow << YAML::BeginSeq;
+      for (const std::string& p : r.package_paths) e << YAML::DoubleQuoted << place(p);
+      e << YAML::EndSeq;
     }
-    Eigen::Vector3d rpy = r.base.linear().eulerAngles(2, 1, 0);
-    o += "  tip: " + quote(r.tip) +
-         "\n  tip_offset: " + list({r.tip_offset.x(), r.tip_offset.y(), r.tip_offset.z()}) +
-         "\n  base: {xyz: " +
-         list({r.base.translation().x(), r.base.translation().y(), r.base.translation().z()}) +
-         ", rpy: " + list({rpy[2], rpy[1], rpy[0]}) + "}\n";
+    const Eigen::Vector3d rpy = r.base.linear().eulerAngles(2, 1, 0);
+    key("tip") << YAML::DoubleQuoted << r.tip;
+    key("tip_offset"), vec(r.tip_offset);
+    key("base") << YAML::Flow << YAML::BeginMap;
+    key("xyz"), vec(r.base.translation());
+    key("rpy"), list({rpy[2], rpy[1], rpy[0]});
+    e << YAML::EndMap;
     if (!r.joints.empty()) {
-      o += "  joints: [";
-      for (size_t i = 0; i < r.joints.size(); ++i) o += (i ? ", " : "") + quote(r.joints[i]);
-      o += "]\n";
+      key("joints") << YAML::Flow << YAML::BeginSeq;
+      for (const std::string& j : r.joints) e << YAML::DoubleQuoted << j;
+      e << YAML::EndSeq;
     }
-    if (!r.home.empty()) {
-      o += "  home: [";
-      for (size_t i = 0; i < r.home.size(); ++i) o += (i ? ", " : "") + num(r.home[i]);
-      o += "]\n";
-    }
-    o += "  start_spread: " + num(r.start_spread) +
-         "\n  min_start_height: " + num(r.min_start_height) +
-         "\n  max_joint_velocity: " + num(r.max_joint_velocity) +
-         "\n  physics_hz: " + num(r.physics_hz) +
-         "\n  solver_iterations: " + std::to_string(r.solver_iterations) +
-         "\n  motor_max_impulse: " + num(r.motor_max_impulse) + "\n";
+    if (!r.home.empty()) key("home") << YAML::Flow << r.home;
+    key("start_spread") << r.start_spread;
+    key("min_start_height") << r.min_start_height;
+    key("max_joint_velocity") << r.max_joint_velocity;
+    key("physics_hz") << r.physics_hz;
+    key("solver_iterations") << r.solver_iterations;
+    key("motor_max_impulse") << r.motor_max_impulse;
   }
-  o += "table: {size: " + list({s.table.size.x(), s.table.size.y()}) +
-       ", center: " + list({s.table.center.x(), s.table.center.y()}) + "}\nregions:\n";
+  e << YAML::EndMap;
+  key("table") << YAML::Flow << YAML::BeginMap;
+  key("size"), list({s.table.size.x(), s.table.size.y()});
+  key("center"), list({s.table.center.x(), s.table.center.y()});
+  e << YAML::EndMap;
+  key("regions") << YAML::BeginSeq;
   for (const sim::RegionSpec& g : s.regions) {
-    const char* shape = g.shape == sim::RegionShape::kDisk     ? "disk"
-                        : g.shape == sim::RegionShape::kSphere ? "sphere"
-                                                               : "box";
-    o += "  - {name: " + g.name + ", shape: " + shape;
+    e << YAML::Flow << YAML::BeginMap;
+    key("name") << g.name;
+    key("shape") << (g.shape == sim::RegionShape::kDisk     ? "disk"
+                     : g.shape == sim::RegionShape::kSphere ? "sphere"
+                                                            : "box");
     if (g.shape == sim::RegionShape::kBox) {
-      o += ", size: " + list({g.size.x(), g.size.y(), g.size.z()});
+      key("size"), vec(g.size);
     } else {
-      o += ", radius: " + num(g.radius);
+      key("radius") << g.radius;
     }
-    o += ", color: " + list({g.color.x(), g.color.y(), g.color.z()});
+    key("color"), vec(g.color);
     if (g.sampled) {
-      o += ", sample: {x: " + list({g.sample_lo.x(), g.sample_hi.x()}) +
-           ", y: " + list({g.sample_lo.y(), g.sample_hi.y()});
-      if (g.shape != sim::RegionShape::kDisk)
-        o += ", z: " + list({g.sample_lo.z(), g.sample_hi.z()});
-      o += "}";
+      key("sample") << YAML::Flow << YAML::BeginMap;
+      key("x"), list({g.sample_lo.x(), g.sample_hi.x()});
+      key("y"), list({g.sample_lo.y(), g.sample_hi.y()});
+      if (g.shape != sim::RegionShape::kDisk) key("z"), list({g.sample_lo.z(), g.sample_hi.z()});
+      e << YAML::EndMap;
     } else {
-      o += ", at: " + list({g.at.x(), g.at.y(), g.at.z()});
+      key("at"), vec(g.at);
     }
-    if (g.role == sim::RegionRole::kObstacle) o += ", role: obstacle";
-    o += "}\n";
+    if (g.role == sim::RegionRole::kObstacle) key("role") << "obstacle";
+    e << YAML::EndMap;
   }
-  o += "min_separation: " + num(s.min_separation) + "\ncontrol_hz: " + num(s.control_hz) +
-       "\ntable_margin: " + num(s.table_margin) + "\n";
-  return o;
+  e << YAML::EndSeq;
+  key("min_separation") << s.min_separation;
+  key("control_hz") << s.control_hz;
+  key("table_margin") << s.table_margin;
+  e << YAML::EndMap;
+  // The comment line holds the source escaped (Printable): no newline in it.
+  return "# resolved scene of " + base::Printable(s.source) + "\n" + e.c_str() + "\n";
 }
 
 sim::SceneSpec WithEnv(sim::SceneSpec scene, const std::string& env) {

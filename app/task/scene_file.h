@@ -24,10 +24,13 @@ sim::SceneSpec ParseScene(const YAML::Node& node, const std::string& file,
 /// Reads a scene file.
 sim::SceneSpec LoadSceneFile(const std::string& path);
 
-/// The resolved scene as YAML (absolute paths; numbers that read back bit
-/// for bit; robot.urdf_hash: the URDF's content hash), for demo files and
-/// run directories. ParseScene reads it back and checks the hash.
-std::string SceneYaml(const sim::SceneSpec& scene);
+/// The resolved scene as YAML, made by the emitter (numbers that read back
+/// bit for bit; robot.urdf_hash: the URDF's content hash), for demo files and
+/// run directories. Its paths are relative to `relative_to`, the directory
+/// the recording is written in, when one is given (ParseScene with that
+/// directory as its base reads it back, also after both moved), else
+/// absolute. ParseScene checks the hash.
+std::string SceneYaml(const sim::SceneSpec& scene, const std::string& relative_to = "");
 /// A recorded scene (SceneYaml's text) without the lines that hold where
 /// its files are (its source comment, robot.urdf, robot.package_paths);
 /// their content stays in robot.urdf_hash. Two scenes of byte-identical files in different places

@@ -375,10 +375,10 @@ std::vector<std::string> StatusLines(const TeleopSession& s, const media::StepIn
 
 sim::DemoFile OpenOutput(const TeleopArgs& a, const Task& task, const sim::World& world) {
   namespace fs = std::filesystem;
-  sim::DemoFile fresh = NewDemoFile(task, world);
+  sim::DemoFile fresh = NewDemoFile(task, world, a.out);
   if (!a.append) {
     if (fs::exists(a.out))
-      throw InputError("error: " + a.out +
+      throw InputError("error: " + base::Printable(a.out) +
                        " exists; --append adds to it, or choose another --out (teleop never "
                        "overwrites recorded demonstrations)");
     return fresh;
@@ -391,14 +391,14 @@ sim::DemoFile OpenOutput(const TeleopArgs& a, const Task& task, const sim::World
     throw InputError(std::string(e.what()) + " (--append needs a demo file agrl wrote)");
   }
   if (old.formula != fresh.formula)
-    throw InputError("error: --append: " + a.out + " holds demonstrations of '" + old.formula +
+    throw InputError("error: --append: " + base::Printable(a.out) + " holds demonstrations of '" + old.formula +
                      "', this task is '" + fresh.formula + "'");
   if (old.predicates != fresh.predicates)
     throw InputError("error: --append: " + base::Printable(a.out) +
                      " holds demonstrations of other predicates (" + old.predicates +
                      "); this task's are " + fresh.predicates);
   if (old.env != fresh.env || SceneIdentity(old.scene) != SceneIdentity(fresh.scene))
-    throw InputError("error: --append: " + a.out +
+    throw InputError("error: --append: " + base::Printable(a.out) +
                      " was recorded in another scene or with another robot (its recorded scene, "
                      "robot file hash included, differs from this task's)");
   return old;
@@ -455,7 +455,7 @@ void RunTeleop(const TeleopArgs& a) {
         sim::WriteDemoFile(a.out, session.file());
       }
     } catch (const sim::DemoFileError& e) {
-      throw InputError(e.what());
+      throw InputError(e);
     }
   };
 
@@ -534,9 +534,9 @@ void RunTeleop(const TeleopArgs& a) {
   }
   std::cout << (session.kept_this_session() > 0
                     ? "kept " + std::to_string(session.kept_this_session()) +
-                          " demonstrations in " + a.out + " (" +
+                          " demonstrations in " + base::Printable(a.out) + " (" +
                           std::to_string(session.file().demos.size()) + " in all)"
-                    : "kept no demonstrations; " + a.out + " is unchanged")
+                    : "kept no demonstrations; " + base::Printable(a.out) + " is unchanged")
             << (log_path.empty() ? "" : "\nkey log: " + log_path) << "\n";
   if (media::Interrupted())
     throw InputError("interrupted: the demonstrations kept so far are in " + a.out);

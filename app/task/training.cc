@@ -169,14 +169,14 @@ void RunTrain(const TrainArgs& a) {
   fs::path out(a.out);
   std::error_code fec;
   if (fs::exists(out, fec) && !fs::is_directory(out, fec))
-    throw InputError("error: --out " + a.out + " is a file, expected a run directory");
+    throw InputError("error: --out " + base::Printable(a.out) + " is a file, expected a run directory");
   if (!a.resume) {
     std::string held;
     for (const char* f :
          {"config.yaml", "progress.csv", "demos.h5", "checkpoints/last.h5", "checkpoints/final.h5"})
       if (fs::exists(out / f, fec)) held += (held.empty() ? "" : ", ") + std::string(f);
     if (!held.empty())
-      throw InputError("error: --out " + a.out + " already holds a run (" + held +
+      throw InputError("error: --out " + base::Printable(a.out) + " already holds a run (" + held +
                        "): pass --resume to continue it, or choose a new --out");
   }
   SetupOptions so;
@@ -198,7 +198,7 @@ void RunTrain(const TrainArgs& a) {
     try {
       request.demo_count = static_cast<int>(sim::ReadDemoFile(a.demos).demos.size());
     } catch (const sim::DemoFileError& e) {
-      throw InputError(e.what());
+      throw InputError(e);
     }
   }
   RunConfig rc = ResolveRunConfig(s->task, *s->automaton, request);
@@ -219,7 +219,7 @@ void RunTrain(const TrainArgs& a) {
   fs::create_directories(out / "checkpoints", ec);
   fs::create_directories(out / "videos", ec);
   if (ec || access(out.c_str(), W_OK) != 0)
-    throw InputError("error: cannot create the run directory " + a.out + ": " + ec.message());
+    throw InputError("error: cannot create the run directory " + base::Printable(a.out) + ": " + ec.message());
   // One writer per run directory: an advisory lock held until exit.
   {
     TakeOutputLock((out / ".lock").string(), "the run in " + a.out);
@@ -243,6 +243,7 @@ void RunTrain(const TrainArgs& a) {
         DemoGeneration g = TrainingDemoGeneration(rc.demo, rc.demo_order, n_demos, a.seed);
         media::InstallInterruptHandler();
         g.stop = [] { return media::Interrupted(); };
+        g.out = path;
         sim::DemoFile f = GenerateDemos(s->task, *dw, *s->automaton, g);
         sim::WriteDemoFile(path, f);
       }
@@ -251,7 +252,7 @@ void RunTrain(const TrainArgs& a) {
     try {
       f = sim::ReadDemoFile(path);
     } catch (const sim::DemoFileError& e) {
-      throw InputError(e.what());
+      throw InputError(e);
     }
     if (f.env != s->env_name)
       throw InputError(path + ": error: demonstrations of the " + f.env + " world, training on " +
@@ -272,13 +273,13 @@ void RunTrain(const TrainArgs& a) {
       longest = std::max(longest, d.length());
     }
     if (longer > 0)
-      std::cerr << path << ": " << longer << " of " << f.demos.size()
+      std::cerr << base::Printable(path) << ": " << longer << " of " << f.demos.size()
                 << " demonstrations are longer than the horizon (" << s->world->horizon()
                 << " steps; the longest " << longest
                 << "): all their transitions are used, and the policy learns their pace\n";
   }
   // The resolved configuration and the automaton, beside the results.
-  const std::string scene_yaml = SceneYaml(s->task.scene);
+  const std::string scene_yaml = SceneYaml(s->task.scene, out.string());
   RunIdentity id = Identity(*s, a.task, c.preset, c.seed);
   id.demos = a.no_demos        ? "none"
              : a.demos.empty() ? "generated " + std::to_string(n_demos)
@@ -292,13 +293,13 @@ void RunTrain(const TrainArgs& a) {
     try {
       saved = ReadFile((out / "config.yaml").string());
     } catch (const InputError&) {
-      throw InputError("error: --resume: " + a.out + " has no config.yaml (nothing to resume)");
+      throw InputError("error: --resume: " + base::Printable(a.out) + " has no config.yaml (nothing to resume)");
     }
     std::vector<std::string> diff = ConfigDifferences(saved, cfg);
     if (!diff.empty()) {
       std::string list;
       for (const std::string& d : diff) list += "\n  " + d;
-      throw InputError("error: --resume: the run in " + a.out +
+      throw InputError("error: --resume: the run in " + base::Printable(a.out) +
                        " was made otherwise; pass the options it was " +
                        "made with (or start a new --out):" + list);
     }
@@ -417,7 +418,7 @@ void RunTrain(const TrainArgs& a) {
                 "final policy, " + std::to_string(trainer.env_steps()) + " env steps");
   // Resumed at its end, the run evaluated nothing new: report its last evaluation.
   if (trainer.env_steps() == start_steps && !rows.empty()) last = rows.back().eval;
-  std::cout << "run " << a.out << ": " << trainer.env_steps() << " env steps, success "
+  std::cout << "run " << base::Printable(a.out) << ": " << trainer.env_steps() << " env steps, success "
             << last.success_rate << ", steps to finish " << last.steps_to_finish_mean
             << ", robustness " << last.robustness_mean << " +- " << last.robustness_std << "\n";
 }
@@ -523,7 +524,8 @@ RunFiles ReadRunFiles(const std::string& run_dir) {
     cfg = ReadYaml(cfg_path);
   } catch (const InputError& e) {
     throw InputError("error: " + base::Printable(run_dir) +
-                     " is not a run directory (no readable config.yaml: " + e.what() + ")");
+                     " is not a run directory (no readable config.yaml: " + e.what() + ")",
+                     e.os_error());
   }
   RunFiles out;
   out.config_path = cfg_path;
@@ -549,7 +551,7 @@ RunFiles ReadRunFiles(const std::string& run_dir) {
   if (fs::exists(run / "scene.yaml")) {
     YAML::Node node = ReadYaml((run / "scene.yaml").string());
     out.scene =
-        std::make_shared<sim::SceneSpec>(ParseScene(node, (run / "scene.yaml").string(), "/"));
+        std::make_shared<sim::SceneSpec>(ParseScene(node, (run / "scene.yaml").string(), run.string()));
   }
   return out;
 }
@@ -563,7 +565,7 @@ std::unique_ptr<learn::Agent> LoadRunAgent(const std::string& run_dir, fsa::Form
     learn::LoadCheckpoint((fs::path(run_dir) / "checkpoints" / "final.h5").string(), agent.get(),
                           &meta, true);
   } catch (const learn::CheckpointError& e) {
-    throw InputError(e.what());
+    throw InputError(e);
   }
   if (meta.formula != formula.ToString() || meta.obs_size != obs_size)
     throw InputError("error: the checkpoint was trained on " + meta.formula + ", not this task");

@@ -16,6 +16,7 @@
 #include "app/task/task.h"
 #include "fsa/export.h"
 #include "fsa/robustness.h"
+#include "base/printable.h"
 
 namespace agrl::app {
 
@@ -34,7 +35,7 @@ std::unique_ptr<sim::World> WorldOf(const sim::SceneSpec& scene) {
   try {
     return sim::MakeWorld(scene);
   } catch (const sim::ModelError& e) {
-    throw InputError(e.what());
+    throw InputError(e);
   } catch (const sim::SceneError& e) {
     throw InputError(e.what());
   }
@@ -50,7 +51,7 @@ std::string& DataDirOverride() {
 void SetDataDir(const std::string& dir) {
   std::error_code ec;
   if (!fs::is_regular_file(fs::path(dir) / "presets.yaml", ec))
-    throw InputError("error: " + dir +
+    throw InputError("error: " + base::Printable(dir) +
                      " is not agrl's data directory (expected presets.yaml, robots/, scenes/ and "
                      "tasks/ in it)");
   DataDirOverride() = fs::absolute(dir).lexically_normal().string();
@@ -280,12 +281,14 @@ DemoGeneration TrainingDemoGeneration(const sim::DemonstratorConfig& dc, const s
   return g;
 }
 
-sim::DemoFile NewDemoFile(const Task& task, const sim::World& world) {
+sim::DemoFile NewDemoFile(const Task& task, const sim::World& world, const std::string& out) {
   sim::DemoFile file;
   file.env = world.name();
   file.formula = task.formula().ToString();
   file.predicates = PredicatesJson(*task.predicates);
-  file.scene = SceneYaml(world.scene());
+  std::string dir = out.empty() ? "" : std::filesystem::path(out).parent_path().string();
+  if (!out.empty() && dir.empty()) dir = ".";
+  file.scene = SceneYaml(world.scene(), dir);
   file.env_args = "{\"env_name\": \"agrl-" + file.env +
                   "\", \"type\": 4, \"env_kwargs\": {\"task\": " + fsa::JsonString(task.path) +
                   ", \"control_hz\": " + std::to_string(world.scene().control_hz) +
@@ -299,7 +302,7 @@ sim::DemoFile NewDemoFile(const Task& task, const sim::World& world) {
 sim::DemoFile GenerateDemos(const Task& task, sim::World& world, const fsa::Automaton& a,
                             const DemoGeneration& g, int* dropped) {
   AutomatonChooser chooser(a, world.scene(), world.feature_names(), g.order);
-  sim::DemoFile file = NewDemoFile(task, world);
+  sim::DemoFile file = NewDemoFile(task, world, g.out);
   int failed = 0, attempt = 0;
   for (; static_cast<int>(file.demos.size()) < g.n && attempt < g.max_attempts; ++attempt) {
     if (g.stop && g.stop())

@@ -139,6 +139,9 @@ struct DemoGeneration {
   /// Polled between demonstrations: true stops with an InputError
   /// ("interrupted ..."), nothing returned (e.g. after SIGINT).
   std::function<bool()> stop;
+  /// Where the file will be written: the recorded scene's paths are
+  /// relative to its directory (absolute when empty).
+  std::string out;
 };
 
 /// The demonstrations `agrl train --seed train_seed` generates when it is
@@ -152,8 +155,11 @@ DemoGeneration TrainingDemoGeneration(const sim::DemonstratorConfig& dc, const s
 
 /// A demonstration file of the task in `world` with no demonstrations yet:
 /// env, formula, predicates, the resolved scene (the robot file's hash
-/// included), robomimic's env_args, obs keys and features.
-sim::DemoFile NewDemoFile(const Task& task, const sim::World& world);
+/// included), robomimic's env_args, obs keys and features. The scene's paths
+/// are relative to the directory of `out`, the file it will be written to
+/// (absolute when `out` is empty), so a moved copy of the demonstrations and
+/// the robot they name still reads.
+sim::DemoFile NewDemoFile(const Task& task, const sim::World& world, const std::string& out = "");
 
 /// Scripted demonstrations of the task in `world` (whose horizon does not
 /// stop them), each checked against the formula and annotated with the

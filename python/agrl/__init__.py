@@ -26,8 +26,8 @@ _messages.plain_type_errors(
     _agrl, ["parse", "robustness", "run", "satisfied", "load_demos"],
     [_agrl.Automaton, _agrl._Env, _agrl._Policy, _agrl._Product, _agrl._VectorEnv])
 
-from ._agrl import (Automaton, Error, Formula, FormulaError, UsageError, data_dir, load_demos,  # noqa: E402
-                    parse, robustness, run, satisfied)
+from ._agrl import (Automaton, Error, FileError, Formula, FormulaError, UsageError,  # noqa: E402
+                    data_dir, load_demos, parse, robustness, run, satisfied)
 from .env import Env, Policy, VectorEnv, make, task_path
 from .spaces import Box
 from .wrappers import ProductWrapper, to_gymnasium
@@ -35,7 +35,7 @@ from .wrappers import ProductWrapper, to_gymnasium
 __version__ = _paths.VERSION
 
 __all__ = [
-    "Automaton", "Box", "Env", "Error", "Formula", "FormulaError", "Policy", "ProductWrapper",
+    "Automaton", "Box", "Env", "Error", "FileError", "Formula", "FormulaError", "Policy", "ProductWrapper",
     "UsageError", "VectorEnv", "data_dir", "load_demos", "make", "parse", "robustness", "run",
     "satisfied", "task_path", "to_gymnasium",
 ]

@@ -1,6 +1,7 @@
 """agrl's worlds with Gymnasium's API (reset, step, render, spaces), n of
 them stepped in C++ threads (VectorEnv), and trained policies (Policy)."""
 
+import errno
 import os
 import warnings
 
@@ -17,14 +18,16 @@ def task_path(task):
     """A task file: a path, or the name of one of agrl's own tasks ("task1",
     "task2", ...; `agrl data` lists the data directory)."""
     task = os.fspath(task)
-    if os.path.exists(task):
-        return os.path.abspath(task)
     name = task if task.endswith((".yaml", ".yml")) else task + ".yaml"
     own = os.path.join(_agrl.data_dir(), "tasks", name)
-    if os.sep not in task and os.path.exists(own):
+    if os.sep not in task and not os.path.lexists(task) and os.path.exists(own):
         return own
-    raise _agrl.Error(f"error: task file {task!r} not found (a path, or one of agrl's tasks: "
-                      f"{', '.join(sorted(f[:-5] for f in os.listdir(os.path.join(_agrl.data_dir(), 'tasks')) if f.endswith('.yaml')))})")
+    if os.sep in task or os.path.lexists(task):
+        return os.path.abspath(task)  # the core names why it cannot be read (a loop, a directory)
+    tasks = sorted(f[:-5] for f in os.listdir(os.path.join(_agrl.data_dir(), "tasks"))
+                   if f.endswith(".yaml"))
+    raise _agrl.FileError(errno.ENOENT, f"error: task file {task!r} not found (a path, or one of "
+                          f"agrl's tasks: {', '.join(tasks)})")
 
 
 def _product(options):

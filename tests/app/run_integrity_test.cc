@@ -82,6 +82,9 @@ TEST(HostileNames, TrainEvalAndPlotTakeThemAsNames) {
     EXPECT_EQ(p.exit_code, 0) << name << ": " << p.err;
     EXPECT_TRUE(fs::exists(fig)) << name;
     EXPECT_TRUE(fs::exists(fig.parent_path() / (fig.stem().string() + ".svg"))) << name;
+    // watch shows the run under its name, escaped where it must be.
+    RunResult w = AgrlIn(sub, {"watch", run.string(), "--once", "--view", "none"});
+    EXPECT_EQ(w.exit_code, 0) << name << ": " << w.err;
     EXPECT_FALSE(Pwned(dir)) << name;
   }
   for (const std::string& name :
@@ -93,6 +96,77 @@ TEST(HostileNames, TrainEvalAndPlotTakeThemAsNames) {
     RunResult t = AgrlIn(dir, Train(Src("assets/tasks/task1.yaml"), dir / name));
     EXPECT_EQ(t.exit_code, 2) << t.err;
     EXPECT_FALSE(fs::exists(dir / name));
+  }
+  EXPECT_FALSE(Pwned(dir));
+}
+
+// The commands around demonstrations take hostile names as names: demos
+// generate, info and import, replay, filmstrip, rollout and render, each
+// with its input and its output named so (one name holding every shell and
+// YAML character at once, one that begins with -); control characters in
+// an output are refused before anything is written.
+TEST(HostileNames, DemosReplayFilmstripRolloutAndRenderTakeThemAsNames) {
+  const fs::path dir = testing::TempDir();
+  const std::vector<std::string> names = {
+      "a b 'q' \"d\" $(touch PWNED) `touch PWNED` ;touch PWNED #1 n\xc3\xa9 $x",
+      "-leading"};
+  for (const std::string& name : names) {
+    const fs::path sub = dir / ("demos " + std::to_string(&name - names.data()) + " " + name);
+    fs::create_directories(sub);
+    const fs::path task = sub / (name + ".yaml"), demos = sub / (name + ".h5");
+    testing::CopyTask1(task.string());
+    auto ok = [&](const std::vector<std::string>& args, const fs::path& made) {
+      RunResult r = AgrlIn(sub, args);
+      EXPECT_EQ(r.exit_code, 0) << args[0] << " " << name << ": " << r.err;
+      if (!made.empty()) {
+        EXPECT_TRUE(fs::exists(made)) << args[0] << " " << made;
+      }
+      EXPECT_FALSE(Pwned(dir)) << args[0] << " " << name;
+      return r;
+    };
+    ok({"demos", "generate", "--task", task.string(), "--env", "point", "--n", "2", "--out",
+        demos.string()},
+       demos);
+    RunResult info = ok({"demos", "info", demos.string()}, {});
+    EXPECT_NE(info.out.find(demos.string()), std::string::npos) << info.out;
+    ok({"replay", demos.string(), "--demo", "0", "--size", "160x90", "--out",
+        (sub / (name + ".mp4")).string()},
+       sub / (name + ".mp4"));
+    ok({"filmstrip", demos.string(), "--demo", "0", "--size", "160x90", "--out",
+        (sub / (name + " strip.png")).string()},
+       sub / (name + " strip.png"));
+    ok({"rollout", "--task", task.string(), "--env", "point", "--csv",
+        (sub / (name + ".csv")).string()},
+       sub / (name + ".csv"));
+    ok({"render", "--task", task.string(), "--env", "point", "--size", "160x90", "--out",
+        (sub / (name + ".png")).string()},
+       sub / (name + ".png"));
+    std::string csv = "demo,x,y,z,red_x,red_y,red_z,green_x,green_y,green_z,blue_x,blue_y,blue_z,"
+                      "a0,a1,a2\n";
+    for (int t = 0; t < 3; ++t)
+      csv += "0,0.6," + std::to_string(0.1 * t) +
+             ",0.2,0.6,0,0,0.7,0.2,0,0.6,0.3,0,0,0.1,0\n";
+    Write(sub / (name + " in.csv"), csv);
+    ok({"demos", "import", (sub / (name + " in.csv")).string(), "--task", task.string(), "--env",
+        "point", "--out", (sub / (name + " imported.h5")).string()},
+       sub / (name + " imported.h5"));
+  }
+  const fs::path demos = dir / ("demos 0 " + names[0]) / (names[0] + ".h5");
+  for (const std::string& bad : {std::string("new\nline"), std::string("esc\x1b[2J")}) {
+    const std::string out = (dir / (bad + ".png")).string();
+    for (const std::vector<std::string>& args :
+         {std::vector<std::string>{"filmstrip", demos.string(), "--out", out},
+          {"replay", demos.string(), "--demo", "0", "--out", (dir / (bad + ".mp4")).string()},
+          {"demos", "generate", "--task", Src("assets/tasks/task1.yaml"), "--env", "point", "--n",
+           "2", "--out", (dir / (bad + ".h5")).string()},
+          {"rollout", "--task", Src("assets/tasks/task1.yaml"), "--env", "point", "--csv",
+           (dir / (bad + ".csv")).string()}}) {
+      RunResult r = AgrlIn(dir, args);
+      EXPECT_EQ(r.exit_code, 2) << args[0] << ": " << r.err;
+      EXPECT_NE(r.err.find("control character"), std::string::npos) << args[0] << ": " << r.err;
+    }
+    for (const char* ext : {".png", ".mp4", ".h5", ".csv"})
+      EXPECT_FALSE(fs::exists(dir / (bad + ext))) << bad << ext;
   }
   EXPECT_FALSE(Pwned(dir));
 }

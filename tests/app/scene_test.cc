@@ -251,5 +251,33 @@ TEST(SceneFile, RecordedSceneRoundTripsAndChecksTheRobot) {
   fs::remove_all(dir);
 }
 
+// A recording names its files relative to where it is written: moved with
+// the robot it names, it reads back as the same scene (and the same
+// identity); an absolute path, as older recordings hold, still reads.
+TEST(SceneFile, ARecordedSceneMovesWithItsFiles) {
+  const std::string dir = testing::TempDir() + "scene_move";
+  fs::remove_all(dir);
+  fs::remove_all(dir + "_moved");
+  fs::create_directories(dir + "/run");
+  fs::copy(Src("assets/robots"), dir + "/robots", fs::copy_options::recursive);
+  Write(dir + "/s.yaml",
+        "robot: {urdf: robots/baxter_arm/baxter_arm.urdf}\nregions:\n  - {name: red, at: [0.7, "
+        "0.1]}\n");
+  const sim::SceneSpec s = LoadSceneFile(dir + "/s.yaml");
+  const std::string text = SceneYaml(s, dir + "/run");
+  EXPECT_NE(text.find("urdf: \"../robots/baxter_arm/baxter_arm.urdf\""), std::string::npos) << text;
+  EXPECT_EQ(SceneYaml(s).find("urdf: \"../"), std::string::npos);
+  EXPECT_EQ(SceneIdentity(text), SceneIdentity(SceneYaml(s)));
+  fs::rename(dir, dir + "_moved");
+  const sim::SceneSpec back = ParseScene(YAML::Load(text), "moved", dir + "_moved/run");
+  EXPECT_EQ(back.robot.urdf, dir + "_moved/run/../robots/baxter_arm/baxter_arm.urdf");
+  auto a = WorldOf(back), b = WorldOf(LoadSceneFile(dir + "_moved/s.yaml"));
+  a->Reset(3);
+  b->Reset(3);
+  EXPECT_EQ(a->SaveState(), b->SaveState());
+  EXPECT_THROW(ParseScene(YAML::Load(text), "moved", dir + "_moved"), InputError);
+  fs::remove_all(dir + "_moved");
+}
+
 }  // namespace
 }  // namespace agrl::app

@@ -26,6 +26,7 @@
 #include "app/task/io.h"
 #include "app/task/process.h"
 #include "app/task/recording.h"
+#include "app/task/run_config.h"
 #include "app/task/slurm.h"
 #include "app/task/teleop.h"
 #include "app/task/yaml_file.h"
@@ -630,13 +631,23 @@ TEST(Printable, ControlCharactersAreEscapesAndLongValuesAreCut) {
   EXPECT_FALSE(base::HasControl("a b #'\"$"));
 }
 
-TEST(Printable, YamlScalarsReadBackAsWritten) {
+// What agrl writes as YAML is the emitter's: every hostile name is one line
+// that reads back as itself.
+TEST(Printable, YamlThatAgrlWritesReadsBackAsWritten) {
   for (const std::string& s : HostileNames()) {
-    const std::string y = app::YamlScalar(s);
-    EXPECT_EQ(y.find('\n'), std::string::npos) << y;
-    EXPECT_EQ(YAML::Load("k: " + y)["k"].as<std::string>(), s) << y;
+    app::RunIdentity id;
+    id.task_path = s;
+    id.demos = s;
+    id.formula = "F " + s;
+    const std::string y = app::ConfigYaml(id, app::RunConfig());
+    const YAML::Node back = YAML::Load(y);
+    EXPECT_EQ(back["task"].as<std::string>(), s) << y;
+    EXPECT_EQ(back["demos"].as<std::string>(), s) << y;
+    EXPECT_EQ(back["formula"].as<std::string>(), "F " + s) << y;
+    EXPECT_TRUE(app::ConfigDifferences(y, y).empty());
+    id.task_path += "x";
+    EXPECT_EQ(app::ConfigDifferences(y, app::ConfigYaml(id, app::RunConfig())).size(), 1u) << y;
   }
-  EXPECT_EQ(app::YamlScalar("/tmp/run/task1.yaml"), "/tmp/run/task1.yaml");
 }
 
 }  // namespace

@@ -59,10 +59,10 @@ CASES = [
     ("e = agrl.make(TASK1, env='point'); e.reset(seed=1); e.step([0, 0])", "ValueError"),
     ("e = agrl.make(TASK1, env='point'); e.reset(seed=1); e.step('abc')", "TypeError ValueError"),
     ("agrl.make('/dev/zero')", "Error OSError ValueError"),
-    ("agrl.make('/nonexistent/task.yaml')", "Error OSError ValueError"),
+    ("agrl.make('/nonexistent/task.yaml')", "FileError"),
     ("agrl.load_demos('/dev/zero')", "Error OSError ValueError"),
-    ("agrl.load_demos('/nonexistent.h5')", "Error OSError ValueError"),
-    ("agrl.Policy('/nonexistent')", "Error OSError ValueError"),
+    ("agrl.load_demos('/nonexistent.h5')", "FileError"),
+    ("agrl.Policy('/nonexistent')", "FileError"),
     ("agrl.VectorEnv(TASK1, 0, env='point')", "Error ValueError"),
     ("agrl.VectorEnv(TASK1, 1000000000, env='point')", "Error ValueError"),
     ("v = agrl.VectorEnv(TASK1, 2, env='point'); v.reset(seed=1); v.step(np.full((2, 3), np.nan))",
@@ -102,6 +102,23 @@ class Hostile(unittest.TestCase):
                 # agrl's own words, not pybind11's signatures or internal names.
                 self.assertNotIn("incompatible function arguments", r.stdout)
                 self.assertNotIn("agrl._agrl", r.stdout)
+
+    def test_a_file_that_cannot_be_opened_is_an_os_error_with_its_errno(self):
+        import errno
+        import tempfile
+        import agrl
+        with tempfile.TemporaryDirectory() as d:
+            loop = os.path.join(d, "loop.yaml")
+            os.symlink(loop, loop)
+            for call, code in [(lambda: agrl.make(os.path.join(d, "none.yaml")), errno.ENOENT),
+                               (lambda: agrl.make(loop), errno.ELOOP),
+                               (lambda: agrl.load_demos(d), errno.EISDIR),
+                               (lambda: agrl.Policy(os.path.join(d, "none")), errno.ENOENT)]:
+                with self.assertRaises(OSError) as c:
+                    call()
+                self.assertIsInstance(c.exception, agrl.Error)
+                self.assertEqual(c.exception.errno, code, str(c.exception))
+                self.assertIn(d, str(c.exception))  # agrl's message, naming the file
 
 
 if __name__ == "__main__":
