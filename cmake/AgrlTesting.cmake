@@ -10,6 +10,10 @@ function(agrl_add_test name)
   if(NOT ARG_LABELS)
     set(ARG_LABELS fast)
   endif()
+  # The sanitizer build runs the fast tests only: it does not build the rest.
+  if(AGRL_SANITIZE AND NOT ARG_LABELS MATCHES "fast")
+    return()
+  endif()
   add_executable(${name} ${ARG_SOURCES} ${ARG_UNPARSED_ARGUMENTS}
                  ${PROJECT_SOURCE_DIR}/tests/support/test_env.cc
                  ${PROJECT_SOURCE_DIR}/tests/support/lsan_suppressions.cc)

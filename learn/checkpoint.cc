@@ -13,8 +13,8 @@
 
 #include "base/atomic_file.h"
 #include "base/hdf5_image.h"
-#include "base/read_file.h"
 #include "base/printable.h"
+#include "base/read_file.h"
 
 namespace agrl::learn {
 namespace {
@@ -367,8 +367,8 @@ void SaveCheckpoint(const std::string& path, const Agent& a, const CheckpointMet
     Must(H5Fclose(closing), "the file (closing)");
   } catch (const WriteFailed& e) {
     if (fid >= 0) H5Fclose(fid);
-    throw CheckpointError("cannot write " + base::Printable(path) + ": HDF5 could not build " + e.what +
-                          "; the previous checkpoint, if any, is unchanged");
+    throw CheckpointError("cannot write " + base::Printable(path) + ": HDF5 could not build " +
+                          e.what + "; the previous checkpoint, if any, is unchanged");
   }
   try {
     base::WriteFileBytes(path, image.data(), image.size());

@@ -4,10 +4,10 @@
 // temporary file and renamed. A corrupted or mismatched file is a
 // CheckpointError naming the file and what is wrong.
 
-#include "base/error.h"
 #include <stdexcept>
 #include <string>
 
+#include "base/error.h"
 #include "learn/ddpg.h"
 
 namespace agrl::learn {

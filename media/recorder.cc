@@ -10,9 +10,9 @@
 #include <sstream>
 
 #include "base/atomic_file.h"
+#include "base/printable.h"
 #include "media/internal/parts.h"
 #include "media/media.h"
-#include "base/printable.h"
 
 namespace agrl::media {
 
@@ -218,8 +218,8 @@ void Recorder::Begin(const std::string& path) {
   if (dir.empty()) dir = ".";
   std::error_code ec;
   if (!fs::is_directory(dir, ec) || access(dir.c_str(), W_OK) != 0)
-    throw MediaError("cannot write " + base::Printable(path) + ": directory " + base::Printable(dir.string()) +
-                     " does not exist or is not writable");
+    throw MediaError("cannot write " + base::Printable(path) + ": directory " +
+                     base::Printable(dir.string()) + " does not exist or is not writable");
   m.path = path;
   base::RemoveStaleTemporaries(path);
   m.tmp = path + ".tmp." + std::to_string(getpid()) + ".mp4";

@@ -13,8 +13,8 @@
 #include <vector>
 
 #include "base/atomic_file.h"
-#include "media/media.h"
 #include "base/printable.h"
+#include "media/media.h"
 
 namespace agrl::media {
 namespace {

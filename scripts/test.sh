@@ -8,7 +8,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 if [[ "${1:-}" == "--sanitize" ]]; then
   export BUILD_DIR=${BUILD_DIR:-build-asan}
-  SANITIZE=address,undefined bash scripts/build.sh
+  # The Python module's tests are not among the fast ones: not built here.
+  SANITIZE=address,undefined PYTHON=OFF bash scripts/build.sh
   cd "$BUILD_DIR"
   ctest -j2 -L fast --output-on-failure --timeout 900
   exit

@@ -12,8 +12,8 @@
 
 #include "base/atomic_file.h"
 #include "base/hdf5_image.h"
-#include "base/read_file.h"
 #include "base/printable.h"
+#include "base/read_file.h"
 
 namespace agrl::sim {
 namespace {
@@ -214,7 +214,8 @@ void WriteDemoFile(const std::string& path, const DemoFile& f) {
   fs::path dir = fs::path(path).parent_path();
   std::error_code ec;
   if (!dir.empty() && !fs::is_directory(dir, ec))
-    throw DemoFileError("cannot write " + base::Printable(path) + ": directory " + base::Printable(dir.string()) + " does not exist");
+    throw DemoFileError("cannot write " + base::Printable(path) + ": directory " +
+                        base::Printable(dir.string()) + " does not exist");
   std::string tmp = path + ".tmp." + std::to_string(getpid());  // the in-memory file's name
   hid_t fid = -1;
   std::vector<char> image;
@@ -288,8 +289,8 @@ void WriteDemoFile(const std::string& path, const DemoFile& f) {
     Must(H5Fclose(closing), "closing", "the file");
   } catch (const WriteFailed& e) {
     if (fid >= 0) H5Fclose(fid);
-    throw DemoFileError("cannot write " + base::Printable(path) + ": HDF5 could not build " + e.what +
-                        "; the previous file, if any, is unchanged");
+    throw DemoFileError("cannot write " + base::Printable(path) + ": HDF5 could not build " +
+                        e.what + "; the previous file, if any, is unchanged");
   }
   try {
     base::WriteFileBytes(path, image.data(), image.size());
@@ -336,8 +337,8 @@ DemoFile ReadDemoFile(const std::string& path) {
   int err = 0;
   if (const std::string why = base::RegularFileProblem(path, &err); !why.empty())
     throw DemoFileError(
-        base::Printable(path) + ": error: " +
-            (err == ENOENT ? std::string("no such file") : "cannot read it: " + why),
+        base::Printable(path) +
+            ": error: " + (err == ENOENT ? std::string("no such file") : "cannot read it: " + why),
         err);
   if (H5Fis_hdf5(path.c_str()) <= 0) throw DemoFileError(path + ": error: not an HDF5 file");
   Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);

@@ -14,12 +14,12 @@
 //     features                    (num_samples + 1) x features, attr names (agrl)
 //     q                           num_samples + 1   (agrl) automaton state of each visited state
 
-#include "base/error.h"
 #include <Eigen/Core>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "base/error.h"
 #include "sim/world.h"
 
 namespace agrl::sim {

@@ -4,11 +4,12 @@
 // (metres, kilograms, radians). Frames: each link's frame as in the URDF;
 // poses are link -> parent (joint origins) or link -> world.
 
-#include "base/error.h"
 #include <Eigen/Geometry>
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "base/error.h"
 
 namespace agrl::sim {
 

@@ -68,7 +68,9 @@ agrl_add_test(train_test
   SOURCES app/train_test.cc
   LIBS agrl_test_support agrl_app_lib
   LABELS slow)
-add_dependencies(train_test agrl)
+if(TARGET train_test)
+  add_dependencies(train_test agrl)
+endif()
 
 # The paper's numbers, bit for bit (hashes per instruction set).
 agrl_add_test(golden_test
@@ -106,7 +108,9 @@ agrl_add_test(signal_test
   SOURCES app/signal_test.cc
   LIBS agrl_test_support
   LABELS slow)
-add_dependencies(signal_test agrl)
+if(TARGET signal_test)
+  add_dependencies(signal_test agrl)
+endif()
 
 agrl_add_test(preset_test
   SOURCES app/preset_test.cc
@@ -185,7 +189,9 @@ agrl_add_test(run_integrity_test
   SOURCES app/run_integrity_test.cc
   LIBS agrl_test_support agrl_app_lib yaml-cpp
   LABELS slow)
-add_dependencies(run_integrity_test agrl)
+if(TARGET run_integrity_test)
+  add_dependencies(run_integrity_test agrl)
+endif()
 
 agrl_add_test(watch_test
   SOURCES app/watch_test.cc

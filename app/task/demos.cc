@@ -17,12 +17,12 @@
 #include "app/task/scene_file.h"
 #include "app/task/task.h"
 #include "app/task/worlds.h"
+#include "base/printable.h"
 #include "fsa/export.h"
 #include "fsa/robustness.h"
 #include "media/media.h"
 #include "sim/demo_file.h"
 #include "sim/demonstrator.h"
-#include "base/printable.h"
 
 namespace agrl::app {
 
@@ -64,7 +64,8 @@ void RunGenerate(const GenerateArgs& args) {
   for (const auto& d : file.demos) mean += d.length();
   mean /= static_cast<double>(file.demos.size());
   std::cout << "wrote " << file.demos.size() << " demonstrations of " << file.formula << " (" << env
-            << ", mean " << mean * world->control_period() << " s) to " << base::Printable(args.out) << "\n";
+            << ", mean " << mean * world->control_period() << " s) to " << base::Printable(args.out)
+            << "\n";
   if (!args.preset.empty())
     std::cout << "state feedback, as agrl train --preset " << args.preset << " --seed " << args.seed
               << (args.config.empty() ? "" : " --config " + args.config)
@@ -104,9 +105,9 @@ void RunInfo(const std::string& path, bool json) {
   }
   int total = 0, lo = lengths[0], hi = lengths[0];
   for (int l : lengths) total += l, lo = std::min(lo, l), hi = std::max(hi, l);
-  std::cout << "file        " << base::Printable(path) << "\nenv         " << f.env << "\nformula     " << f.formula
-            << "\ndemos       " << f.demos.size() << " (" << total << " steps; lengths " << lo
-            << ".." << hi << ", mean "
+  std::cout << "file        " << base::Printable(path) << "\nenv         " << f.env
+            << "\nformula     " << f.formula << "\ndemos       " << f.demos.size() << " (" << total
+            << " steps; lengths " << lo << ".." << hi << ", mean "
             << static_cast<double>(total) / static_cast<double>(lengths.size()) << ")\nsatisfied   "
             << satisfied << " of " << f.demos.size() << "\n";
 }

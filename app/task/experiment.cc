@@ -902,10 +902,10 @@ void Aggregate(const Plan& plan, const ExperimentArgs& a,
     seeds_of[{r.task, r.method}].push_back(r.seed);
   }
   if (runs.size() == unfinished.size())
-    throw InputError("error: no run of " + base::Printable(out.string()) + " has finished:\n  " + unfinished[0] +
-                     (unfinished.size() > 1
-                          ? "\n  (and " + std::to_string(unfinished.size() - 1) + " more)"
-                          : ""));
+    throw InputError(
+        "error: no run of " + base::Printable(out.string()) + " has finished:\n  " + unfinished[0] +
+        (unfinished.size() > 1 ? "\n  (and " + std::to_string(unfinished.size() - 1) + " more)"
+                               : ""));
 
   // Figures.
   std::vector<Series> series;
@@ -1193,7 +1193,7 @@ void RunPlot(const std::vector<std::string>& run_dirs, const std::string& out) {
       cfg = ReadYaml((fs::path(d) / "config.yaml").string());
     } catch (const InputError& e) {
       throw InputError("error: " + base::Printable(d) +
-                       " is not a run directory (no readable config.yaml: " + e.what() + ")",
+                           " is not a run directory (no readable config.yaml: " + e.what() + ")",
                        e.os_error());
     }
     std::string task = fs::path(cfg["task"].as<std::string>()).stem().string();

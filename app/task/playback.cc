@@ -14,11 +14,11 @@
 #include "app/task/task.h"
 #include "app/task/terminal_view.h"
 #include "app/task/worlds.h"
+#include "base/printable.h"
 #include "fsa/robustness.h"
 #include "media/media.h"
 #include "media/terminal.h"
 #include "sim/demo_file.h"
-#include "base/printable.h"
 
 namespace agrl::app {
 
@@ -65,7 +65,7 @@ std::unique_ptr<DemoSource> OpenDemos(const std::string& path) {
       throw InputError(
           path + ": error: the recorded scene (/data attribute agrl_scene) is not YAML: " + e.msg);
     }
-        // Its paths are relative to the file's directory (absolute in files
+    // Its paths are relative to the file's directory (absolute in files
     // recorded before 2026-12).
     std::string dir = std::filesystem::path(path).parent_path().string();
     sim::SceneSpec scene = ParseScene(node, path + " (recorded scene)", dir.empty() ? "." : dir);
@@ -81,9 +81,9 @@ std::unique_ptr<DemoSource> OpenDemos(const std::string& path) {
 int CheckDemoIndex(const DemoSource& d, int n, const std::string& path) {
   int count = static_cast<int>(d.file.demos.size());
   if (n < 0 || n >= count)
-    throw InputError("error: --demo " + std::to_string(n) + " is out of range: " + base::Printable(path) + " has " +
-                     std::to_string(count) + " demonstrations (0.." + std::to_string(count - 1) +
-                     ")");
+    throw InputError(
+        "error: --demo " + std::to_string(n) + " is out of range: " + base::Printable(path) +
+        " has " + std::to_string(count) + " demonstrations (0.." + std::to_string(count - 1) + ")");
   return n;
 }
 
@@ -115,8 +115,9 @@ void RunReplay(const std::string& path, int demo, bool all, const std::string& o
     });
   }
   int frames = rec.Finish();
-  std::cout << "wrote " << base::Printable(out) << " (" << frames << " frames, " << opts.width << "x" << opts.height
-            << ", " << opts.fps << " fps" << (media::Interrupted() ? ", interrupted" : "") << ")\n";
+  std::cout << "wrote " << base::Printable(out) << " (" << frames << " frames, " << opts.width
+            << "x" << opts.height << ", " << opts.fps << " fps"
+            << (media::Interrupted() ? ", interrupted" : "") << ")\n";
   if (media::Interrupted())
     throw InputError("interrupted: the video holds the frames written so far");
 }
@@ -155,7 +156,8 @@ void RunReplayTerminal(const std::string& path, int demo, const std::string& vie
     for (int c = 0; c < r.states.cols(); ++c) s[static_cast<size_t>(c)] = r.states(t, c);
     d->world->RestoreState(s);
     media::StepInfo si = info[static_cast<size_t>(t)];
-    si.caption = "demo " + std::to_string(k) + " of " + std::to_string(count) + "   (" + base::Printable(path) + ")";
+    si.caption = "demo " + std::to_string(k) + " of " + std::to_string(count) + "   (" +
+                 base::Printable(path) + ")";
     const auto& st = d->automaton->states()[static_cast<size_t>(si.q)];
     char clock[64];
     std::snprintf(clock, sizeof clock, "%.2f / %.2f s", t * period, (n - 1) * period);

@@ -343,7 +343,8 @@ sim::SceneSpec ParseScene(const YAML::Node& node, const std::string& file,
     } else if (type == "urdf") {
       for (const auto& k : point_keys)
         if (r[k]) in.Fail(r[k], "robot." + k + ": only the point robot has " + k);
-      if (!r["urdf"]) in.Fail(r, "robot: type urdf needs urdf: FILE (relative to " + base::Printable(file) + ")");
+      if (!r["urdf"])
+        in.Fail(r, "robot: type urdf needs urdf: FILE (relative to " + base::Printable(file) + ")");
       rb = sim::RobotSpec();
       rb.urdf = rel(in.String(r["urdf"], "robot.urdf"));
       std::error_code ec;
@@ -498,9 +499,7 @@ std::string SceneYaml(const sim::SceneSpec& s, const std::string& relative_to) {
     for (double x : v) e << x;
     e << YAML::EndSeq;
   };
-  auto vec = [&](const auto& v) {
-    list({double(v.x()), double(v.y()), double(v.z())});
-  };
+  auto vec = [&](const auto& v) { list({double(v.x()), double(v.y()), double(v.z())}); };
   auto key = [&](const char* k) -> YAML::Emitter& { return e << YAML::Key << k << YAML::Value; };
   // Where a file is: relative to the recording's own directory when one is
   // given (a moved copy of both still reads), else absolute.

@@ -68,7 +68,8 @@ Task LoadTask(const std::string& path, const std::string& env_override) {
       if (!std::filesystem::path(file).is_absolute())
         file = (std::filesystem::path(dir) / file).string();
       if (!std::filesystem::exists(file, ec))
-        throw InputError(Where(path, sc.Mark()) + ": error: scene: " + base::Printable(file) + " does not exist");
+        throw InputError(Where(path, sc.Mark()) + ": error: scene: " + base::Printable(file) +
+                         " does not exist");
       t.scene = LoadSceneFile(file);
       t.scene_yaml = ReadFile(file);
     } else if (sc.IsMap()) {

@@ -391,8 +391,8 @@ sim::DemoFile OpenOutput(const TeleopArgs& a, const Task& task, const sim::World
     throw InputError(std::string(e.what()) + " (--append needs a demo file agrl wrote)");
   }
   if (old.formula != fresh.formula)
-    throw InputError("error: --append: " + base::Printable(a.out) + " holds demonstrations of '" + old.formula +
-                     "', this task is '" + fresh.formula + "'");
+    throw InputError("error: --append: " + base::Printable(a.out) + " holds demonstrations of '" +
+                     old.formula + "', this task is '" + fresh.formula + "'");
   if (old.predicates != fresh.predicates)
     throw InputError("error: --append: " + base::Printable(a.out) +
                      " holds demonstrations of other predicates (" + old.predicates +

@@ -169,7 +169,8 @@ void RunTrain(const TrainArgs& a) {
   fs::path out(a.out);
   std::error_code fec;
   if (fs::exists(out, fec) && !fs::is_directory(out, fec))
-    throw InputError("error: --out " + base::Printable(a.out) + " is a file, expected a run directory");
+    throw InputError("error: --out " + base::Printable(a.out) +
+                     " is a file, expected a run directory");
   if (!a.resume) {
     std::string held;
     for (const char* f :
@@ -219,7 +220,8 @@ void RunTrain(const TrainArgs& a) {
   fs::create_directories(out / "checkpoints", ec);
   fs::create_directories(out / "videos", ec);
   if (ec || access(out.c_str(), W_OK) != 0)
-    throw InputError("error: cannot create the run directory " + base::Printable(a.out) + ": " + ec.message());
+    throw InputError("error: cannot create the run directory " + base::Printable(a.out) + ": " +
+                     ec.message());
   // One writer per run directory: an advisory lock held until exit.
   {
     TakeOutputLock((out / ".lock").string(), "the run in " + a.out);
@@ -293,7 +295,8 @@ void RunTrain(const TrainArgs& a) {
     try {
       saved = ReadFile((out / "config.yaml").string());
     } catch (const InputError&) {
-      throw InputError("error: --resume: " + base::Printable(a.out) + " has no config.yaml (nothing to resume)");
+      throw InputError("error: --resume: " + base::Printable(a.out) +
+                       " has no config.yaml (nothing to resume)");
     }
     std::vector<std::string> diff = ConfigDifferences(saved, cfg);
     if (!diff.empty()) {
@@ -418,9 +421,10 @@ void RunTrain(const TrainArgs& a) {
                 "final policy, " + std::to_string(trainer.env_steps()) + " env steps");
   // Resumed at its end, the run evaluated nothing new: report its last evaluation.
   if (trainer.env_steps() == start_steps && !rows.empty()) last = rows.back().eval;
-  std::cout << "run " << base::Printable(a.out) << ": " << trainer.env_steps() << " env steps, success "
-            << last.success_rate << ", steps to finish " << last.steps_to_finish_mean
-            << ", robustness " << last.robustness_mean << " +- " << last.robustness_std << "\n";
+  std::cout << "run " << base::Printable(a.out) << ": " << trainer.env_steps()
+            << " env steps, success " << last.success_rate << ", steps to finish "
+            << last.steps_to_finish_mean << ", robustness " << last.robustness_mean << " +- "
+            << last.robustness_std << "\n";
 }
 
 void RunEval(const EvalArgs& a) {
@@ -524,7 +528,7 @@ RunFiles ReadRunFiles(const std::string& run_dir) {
     cfg = ReadYaml(cfg_path);
   } catch (const InputError& e) {
     throw InputError("error: " + base::Printable(run_dir) +
-                     " is not a run directory (no readable config.yaml: " + e.what() + ")",
+                         " is not a run directory (no readable config.yaml: " + e.what() + ")",
                      e.os_error());
   }
   RunFiles out;
@@ -550,8 +554,8 @@ RunFiles ReadRunFiles(const std::string& run_dir) {
   }
   if (fs::exists(run / "scene.yaml")) {
     YAML::Node node = ReadYaml((run / "scene.yaml").string());
-    out.scene =
-        std::make_shared<sim::SceneSpec>(ParseScene(node, (run / "scene.yaml").string(), run.string()));
+    out.scene = std::make_shared<sim::SceneSpec>(
+        ParseScene(node, (run / "scene.yaml").string(), run.string()));
   }
   return out;
 }

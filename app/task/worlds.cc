@@ -14,9 +14,9 @@
 #include "app/task/io.h"
 #include "app/task/scene_file.h"
 #include "app/task/task.h"
+#include "base/printable.h"
 #include "fsa/export.h"
 #include "fsa/robustness.h"
-#include "base/printable.h"
 
 namespace agrl::app {
 

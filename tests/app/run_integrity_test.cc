@@ -59,11 +59,13 @@ std::vector<std::string> Train(const std::string& task, const fs::path& out, int
 // outputs (they cannot be written into the scripts, logs and YAML).
 TEST(HostileNames, TrainEvalAndPlotTakeThemAsNames) {
   const fs::path dir = testing::TempDir();
+  // One name holds the characters that matter anywhere in it; those that
+  // matter at the start of a name (gnuplot's |, <, a leading -) have their
+  // own, and their figures are also given as names relative to the working
+  // directory, where the first character is the name's own.
   const std::vector<std::string> names = {
-      "a b",           "q'uote",        "$(touch PWNED)",
-      "`touch PWNED`", "x;touch PWNED", "hash #1",
-      "-leading",      "n\xc3\xa9",     "q'.system('touch PWNED').'",
-      "|touch PWNED",  "<touch PWNED",  "$x"};
+      "a b q'uote $(touch PWNED) `touch PWNED` x;touch PWNED hash #1 n\xc3\xa9 $x", "-leading",
+      "q'.system('touch PWNED').'", "|touch PWNED", "<touch PWNED"};
   for (const std::string& name : names) {
     const fs::path sub = dir / ("case" + std::to_string(&name - names.data()));
     fs::create_directories(sub);
@@ -82,6 +84,9 @@ TEST(HostileNames, TrainEvalAndPlotTakeThemAsNames) {
     EXPECT_EQ(p.exit_code, 0) << name << ": " << p.err;
     EXPECT_TRUE(fs::exists(fig)) << name;
     EXPECT_TRUE(fs::exists(fig.parent_path() / (fig.stem().string() + ".svg"))) << name;
+    RunResult rel = AgrlIn(sub, {"plot", run.string(), "--out", name + " rel.png"});
+    EXPECT_EQ(rel.exit_code, 0) << name << ": " << rel.err;
+    EXPECT_TRUE(fs::exists(sub / (name + " rel.png"))) << name;
     // watch shows the run under its name, escaped where it must be.
     RunResult w = AgrlIn(sub, {"watch", run.string(), "--once", "--view", "none"});
     EXPECT_EQ(w.exit_code, 0) << name << ": " << w.err;
@@ -89,7 +94,7 @@ TEST(HostileNames, TrainEvalAndPlotTakeThemAsNames) {
   }
   for (const std::string& name :
        {std::string("new\nline"), std::string("tab\tx"), std::string("esc\x1b[2J")}) {
-    RunResult p = AgrlIn(dir, {"plot", (dir / "case0" / "run a b").string(), "--out",
+    RunResult p = AgrlIn(dir, {"plot", (dir / "case0" / ("run " + names[0])).string(), "--out",
                                (dir / (name + ".png")).string()});
     EXPECT_EQ(p.exit_code, 2) << p.err;
     EXPECT_NE(p.err.find("control character"), std::string::npos) << p.err;
@@ -108,8 +113,7 @@ TEST(HostileNames, TrainEvalAndPlotTakeThemAsNames) {
 TEST(HostileNames, DemosReplayFilmstripRolloutAndRenderTakeThemAsNames) {
   const fs::path dir = testing::TempDir();
   const std::vector<std::string> names = {
-      "a b 'q' \"d\" $(touch PWNED) `touch PWNED` ;touch PWNED #1 n\xc3\xa9 $x",
-      "-leading"};
+      "a b 'q' \"d\" $(touch PWNED) `touch PWNED` ;touch PWNED #1 n\xc3\xa9 $x", "-leading"};
   for (const std::string& name : names) {
     const fs::path sub = dir / ("demos " + std::to_string(&name - names.data()) + " " + name);
     fs::create_directories(sub);
@@ -141,11 +145,11 @@ TEST(HostileNames, DemosReplayFilmstripRolloutAndRenderTakeThemAsNames) {
     ok({"render", "--task", task.string(), "--env", "point", "--size", "160x90", "--out",
         (sub / (name + ".png")).string()},
        sub / (name + ".png"));
-    std::string csv = "demo,x,y,z,red_x,red_y,red_z,green_x,green_y,green_z,blue_x,blue_y,blue_z,"
-                      "a0,a1,a2\n";
+    std::string csv =
+        "demo,x,y,z,red_x,red_y,red_z,green_x,green_y,green_z,blue_x,blue_y,blue_z,"
+        "a0,a1,a2\n";
     for (int t = 0; t < 3; ++t)
-      csv += "0,0.6," + std::to_string(0.1 * t) +
-             ",0.2,0.6,0,0,0.7,0.2,0,0.6,0.3,0,0,0.1,0\n";
+      csv += "0,0.6," + std::to_string(0.1 * t) + ",0.2,0.6,0,0,0.7,0.2,0,0.6,0.3,0,0,0.1,0\n";
     Write(sub / (name + " in.csv"), csv);
     ok({"demos", "import", (sub / (name + " in.csv")).string(), "--task", task.string(), "--env",
         "point", "--out", (sub / (name + " imported.h5")).string()},

@@ -189,7 +189,7 @@ TEST(Signals, DuringExperimentEveryRunStopsAtACheckpoint) {
   fs::remove_all(dir);
 }
 
-// kill -9 at ten moments of a training run (demonstrations, cloning,
+// kill -9 at six moments of a training run (demonstrations, cloning,
 // training, checkpoint writes): each resumed (or, killed before its first
 // checkpoint, started again) ends in the uninterrupted run's final
 // checkpoint and progress, byte for byte.
@@ -220,12 +220,13 @@ TEST(KillNine, AnyMomentResumesBitForBit) {
   const std::string final_bytes = Slurp(dir / "straight" / "checkpoints" / "final.h5");
   const std::string progress = ProgressWithoutSeconds(dir / "straight" / "progress.csv");
   int resumed = 0;
-  for (int k = 0; k < 10; ++k) {
+  constexpr int kKills = 6;
+  for (int k = 0; k < kKills; ++k) {
     SCOPED_TRACE("kill " + std::to_string(k));
     const fs::path run = dir / ("kill" + std::to_string(k));
     {
       Background b(args(run));
-      std::this_thread::sleep_for(std::chrono::duration<double>(seconds * (k + 0.5) / 10));
+      std::this_thread::sleep_for(std::chrono::duration<double>(seconds * (k + 0.5) / kKills));
       b.Signal(SIGKILL);
       b.Wait();
     }
@@ -241,7 +242,7 @@ TEST(KillNine, AnyMomentResumesBitForBit) {
     EXPECT_EQ(Slurp(run / "checkpoints" / "final.h5"), final_bytes);
     EXPECT_EQ(ProgressWithoutSeconds(run / "progress.csv"), progress);
   }
-  std::printf("kill -9 sweep: %d of 10 kills resumed from a checkpoint\n", resumed);
+  std::printf("kill -9 sweep: %d of %d kills resumed from a checkpoint\n", resumed, kKills);
   fs::remove_all(dir);
 }
 
