@@ -40,7 +40,9 @@ void TipJog::Action(const World& world, const Eigen::Vector3d& v, double* act) {
     PointJacobian(*model, poses_, tip_, ptip, Jfull_);
     for (int k = 0; k < na; ++k) J_.col(k) = Jfull_.col(dofs[static_cast<size_t>(k)]);
     Eigen::VectorXd qd;
-    const Eigen::Map<const Eigen::VectorXd> home(world.home().data(), na);
+    const std::vector<double>& target =
+        static_cast<int>(posture_.size()) == na ? posture_ : world.home();
+    const Eigen::Map<const Eigen::VectorXd> home(target.data(), na);
     Eigen::VectorXd q(na);
     for (int k = 0; k < na; ++k) q[k] = config_[static_cast<size_t>(dofs[static_cast<size_t>(k)])];
     if (lever_ > 0) {
@@ -70,6 +72,44 @@ void TipJog::Action(const World& world, const Eigen::Vector3d& v, double* act) {
   }
   double lim = world.action_limit();
   for (int k = 0; k < na; ++k) act[k] = std::clamp(act[k], -lim, lim);
+}
+
+Eigen::Vector3d TipJog::Tip(const World& world) {
+  const RobotModel* model = world.model();
+  if (model == nullptr) {
+    std::vector<double> obs(static_cast<size_t>(world.observation_size()));
+    world.Observe(obs.data());
+    return Eigen::Vector3d(obs[0], obs[1], obs[2]);  // the point robot observes x, y, z first
+  }
+  world.Configuration(&config_);
+  ForwardKinematics(*model, config_.data(), world.base(), &poses_);
+  return world.tip_offset().isZero(0) ? poses_[tip_].translation()
+                                      : Eigen::Vector3d(poses_[tip_] * world.tip_offset());
+}
+
+std::vector<double> TipJog::Joints(const World& world) {
+  const int na = world.action_size();
+  std::vector<double> q(static_cast<size_t>(na), 0.0);
+  if (world.model() == nullptr) return q;
+  world.Configuration(&config_);
+  const std::vector<int>& dofs = world.actuated_dofs();
+  for (int k = 0; k < na; ++k)
+    q[static_cast<size_t>(k)] = config_[static_cast<size_t>(dofs[static_cast<size_t>(k)])];
+  return q;
+}
+
+void TipJog::Hold(const World& world, const std::vector<double>& joints, double* act) {
+  const int na = world.action_size();
+  if (world.model() == nullptr || static_cast<int>(joints.size()) != na) {
+    for (int k = 0; k < na; ++k) act[k] = 0;  // the point robot stands at zero velocity
+    return;
+  }
+  const std::vector<double> q = Joints(world);
+  const double lim = world.action_limit();
+  for (int k = 0; k < na; ++k) {
+    const size_t i = static_cast<size_t>(k);
+    act[k] = std::clamp(gain_ * (joints[i] - q[i]), -lim, lim);
+  }
 }
 
 }  // namespace agrl::sim

@@ -179,6 +179,10 @@ agrl_add_test(teleop_test
   LIBS agrl_test_support agrl::sim)
 add_dependencies(teleop_test agrl)
 
+agrl_add_test(teleop_hold_test
+  SOURCES app/teleop_hold_test.cc
+  LIBS agrl_test_support agrl_app_lib)
+
 # Security and faults: hostile names, planted links, unbounded inputs.
 agrl_add_test(security_test
   SOURCES app/security_test.cc

@@ -17,6 +17,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <sstream>
 #include <thread>
 
@@ -214,7 +215,13 @@ void TeleopSession::NewScene(int index) {
   Record();
   mode_ = Mode::kWaiting;
   ended_ = false;
+  Stop();
+}
+
+void TeleopSession::Stop() {
   direction_.setZero();
+  hold_ = jog_.Joints(world_);
+  jog_.SetPosture(hold_);
 }
 
 void TeleopSession::Record() {
@@ -260,7 +267,11 @@ bool TeleopSession::Key(const std::string& key) {
     return false;
   }
   if (MotionOf(key, &d)) {
-    direction_ = d;
+    if (d.isZero()) {
+      if (!direction_.isZero()) Stop();
+    } else {
+      direction_ = d;
+    }
     if (mode_ == Mode::kWaiting && key != "space") mode_ = Mode::kRecording;
     if (mode_ == Mode::kConfirm && !ended_) mode_ = Mode::kRecording;  // keep going
     return false;
@@ -279,7 +290,7 @@ bool TeleopSession::Key(const std::string& key) {
       return KeepCurrent();
     message_ = Verdict() + ". Enter keeps it anyway, Backspace discards it";
     mode_ = Mode::kConfirm;
-    direction_.setZero();
+    Stop();
     return false;
   }
   if (key == "backspace") {
@@ -311,19 +322,48 @@ bool TeleopSession::Key(const std::string& key) {
 
 void TeleopSession::Tick() {
   if (mode_ != Mode::kRecording) return;
-  jog_.Action(world_, direction_ * jog_speed_, act_.data());
+  if (direction_.isZero())
+    jog_.Hold(world_, hold_, act_.data());
+  else
+    jog_.Action(world_, direction_ * jog_speed_, act_.data());
   actions_.push_back(act_);
   sim::StepResult r = world_.Step(act_.data());
   Record();
   if (r.terminated || recorded_steps() >= header_.max_steps) {
     mode_ = Mode::kStopped;
     ended_ = true;
-    direction_.setZero();
+    Stop();
     message_ = std::string(r.terminated
                                ? "the gripper touched the table"
                                : "max steps (" + std::to_string(header_.max_steps) + ") reached") +
                ": " + Verdict() + ". Enter keeps it, Backspace discards it";
   }
+}
+
+std::string TeleopSession::Needs(int q) const {
+  const fsa::AutomatonState& st = automaton_.states()[static_cast<size_t>(q)];
+  if (st.accepting) return st.name + ": done";
+  if (st.trap) return st.name + ": a trap, the task cannot be done from here";
+  std::string out = st.name + " needs " + automaton_.GuardText(st.reward_guard);
+  // The nearest region that a positive literal of D_q is about.
+  const std::vector<std::string>& names = world_.feature_names();
+  const std::vector<double>& f = features_now();
+  double best = std::numeric_limits<double>::infinity();
+  std::string nearest;
+  for (const fsa::Cube& c : st.reward_guard)
+    for (size_t i = 0; i < automaton_.atoms().size(); ++i) {
+      const uint64_t bit = uint64_t{1} << i;
+      if (!(c.care & bit) || !(c.value & bit)) continue;
+      const int r = RegionOfAtom(automaton_.atoms()[i], world_.scene());
+      if (r < 0) continue;
+      const std::string& region = world_.scene().regions[static_cast<size_t>(r)].name;
+      const auto it = std::find(names.begin(), names.end(), "dist_" + region);
+      if (it == names.end()) continue;
+      const double dist = f[static_cast<size_t>(it - names.begin())];
+      if (dist < best) best = dist, nearest = region;
+    }
+  if (!nearest.empty()) out += "; " + nearest + " " + Fixed(best, 3) + " m away";
+  return out;
 }
 
 media::StepInfo TeleopSession::Info() const {
@@ -366,9 +406,9 @@ std::vector<std::string> StatusLines(const TeleopSession& s, const media::StepIn
   std::string dir = "stop";
   for (int k = 0; k < 3; ++k)
     if (d[k] != 0) dir = std::string(d[k] > 0 ? "+" : "-") + "xyz"[k];
-  std::string l1 = ModeText(s.mode()) + "   step " + std::to_string(s.recorded_steps()) + "   q " +
-                   std::to_string(info.q) + "   robustness " + Fixed(info.robustness, 3) +
-                   "   jog " + dir + " " + Fixed(s.jog_speed(), 2) + " m/s   kept " +
+  std::string l1 = ModeText(s.mode()) + "   step " + std::to_string(s.recorded_steps()) + "   " +
+                   s.Needs(info.q) + "   robustness " + Fixed(info.robustness, 3) + "   jog " +
+                   dir + " " + Fixed(s.jog_speed(), 2) + " m/s   kept " +
                    std::to_string(s.file().demos.size());
   return {l1, s.message(), kHelp};
 }

@@ -84,11 +84,22 @@ class TeleopSession {
   /// needs blue" for the recording so far.
   std::string Verdict() const;
   const sim::World& world() const { return world_; }
+  const fsa::Automaton& automaton() const { return automaton_; }
+  /// The features of the current state (world().feature_names()).
+  const std::vector<double>& features_now() const { return features_.back(); }
+  /// What D_q of the automaton state `q` needs next, for the status line:
+  /// "q1 needs green; green 0.231 m away" (the nearest region its guard's
+  /// positive literals are about, and the tip's distance to it), or
+  /// "qf: done" / "q3: a trap, the task cannot be done from here".
+  std::string Needs(int q) const;
 
  private:
   void NewScene(int index);
   void Record();
   bool KeepCurrent();
+  /// Zero jog from here on: the joints hold the angles they have now, and
+  /// the next motion's null-space term drifts towards them (never home).
+  void Stop();
 
   const Task& task_;
   sim::World& world_;
@@ -101,6 +112,7 @@ class TeleopSession {
   int scene_ = 0, kept_ = 0, initial_demos_ = 0;
   double jog_speed_;
   Eigen::Vector3d direction_ = Eigen::Vector3d::Zero();
+  std::vector<double> hold_;  ///< the actuated joints' angles at the last stop
   std::string message_;
   std::vector<std::vector<double>> obs_, actions_, states_, features_;
   std::vector<double> act_;
