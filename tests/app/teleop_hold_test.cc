@@ -41,9 +41,9 @@ double DriftAfterMove(TeleopSession* s, sim::TipJog* probe, const sim::World& wo
 }
 
 TEST(TeleopHold, TheTipStaysWithinAMillimetreForAMinute) {
-  for (const Robot& r : {Robot{"assets/tasks/task1.yaml", "arm"},
-                         Robot{"assets/tasks/ur5_task1.yaml", "arm"},
-                         Robot{"assets/tasks/task1.yaml", "point"}}) {
+  for (const Robot& r :
+       {Robot{"assets/tasks/task1.yaml", "arm"}, Robot{"assets/tasks/ur5_task1.yaml", "arm"},
+        Robot{"assets/tasks/task1.yaml", "point"}}) {
     SCOPED_TRACE(std::string(r.task) + " " + r.env);
     TaskWorld tw = LoadTaskWorld(testing::Src(r.task), r.env, 100000);
     const fsa::Automaton a = fsa::Automaton::Build(tw.task.formula());
