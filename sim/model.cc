@@ -65,7 +65,8 @@ TriangleMesh MakeCylinder(double radius, double length, int segments) {
   TriangleMesh m;
   float r = static_cast<float>(radius), h = static_cast<float>(length / 2);
   for (int i = 0; i <= segments; ++i) {  // side
-    float a = 2.0f * static_cast<float>(M_PI) * static_cast<float>(i) / static_cast<float>(segments);
+    float a =
+        2.0f * static_cast<float>(M_PI) * static_cast<float>(i) / static_cast<float>(segments);
     Eigen::Vector3f n(std::cos(a), std::sin(a), 0);
     m.positions.push_back(Eigen::Vector3f(r * n.x(), r * n.y(), -h));
     m.positions.push_back(Eigen::Vector3f(r * n.x(), r * n.y(), h));
@@ -82,7 +83,8 @@ TriangleMesh MakeCylinder(double radius, double length, int segments) {
     m.positions.push_back(Eigen::Vector3f(0, 0, cap * h));
     m.normals.push_back(n);
     for (int i = 0; i <= segments; ++i) {
-      float a = 2.0f * static_cast<float>(M_PI) * static_cast<float>(i) / static_cast<float>(segments);
+      float a =
+          2.0f * static_cast<float>(M_PI) * static_cast<float>(i) / static_cast<float>(segments);
       m.positions.push_back(Eigen::Vector3f(r * std::cos(a), r * std::sin(a), cap * h));
       m.normals.push_back(n);
     }
@@ -120,11 +122,13 @@ TriangleMesh MakeSphere(double radius, int rings, int segments) {
 
 double Joint::Position(const std::vector<Joint>& joints, const double* q) const {
   if (dof >= 0) return q[dof];
-  if (mimic >= 0) return mimic_multiplier * joints[static_cast<size_t>(mimic)].Position(joints, q) + mimic_offset;
+  if (mimic >= 0)
+    return mimic_multiplier * joints[static_cast<size_t>(mimic)].Position(joints, q) + mimic_offset;
   return 0.0;
 }
 
-TriangleMesh LoadMesh(const std::string& path, const Eigen::Vector3d& scale, Eigen::Vector4f* color) {
+TriangleMesh LoadMesh(const std::string& path, const Eigen::Vector3d& scale,
+                      Eigen::Vector4f* color) {
   {
     // The real reason a mesh cannot be read: missing, a directory, a loop
     // of links, a FIFO or a device, or larger than a mesh should be.
@@ -152,7 +156,9 @@ TriangleMesh LoadMesh(const std::string& path, const Eigen::Vector3d& scale, Eig
   std::string ext = fs::path(path).extension().string();
   for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   const bool y_up = ext == ".dae";
-  auto up = [&](float x, float y, float z) { return y_up ? Eigen::Vector3f(x, -z, y) : Eigen::Vector3f(x, y, z); };
+  auto up = [&](float x, float y, float z) {
+    return y_up ? Eigen::Vector3f(x, -z, y) : Eigen::Vector3f(x, y, z);
+  };
   TriangleMesh m;
   unsigned largest = 0, largest_faces = 0;
   for (unsigned k = 0; k < scene->mNumMeshes; ++k) {
@@ -263,8 +269,9 @@ std::string ResolveMesh(const std::string& urdf_path, const std::string& filenam
   return p.string();
 }
 
-Shape MakeShape(const urdf::GeometrySharedPtr& g, const urdf::Pose& origin, const std::string& urdf_path,
-                const LoadOptions& options, const std::string& link, Eigen::Vector4f* color = nullptr) {
+Shape MakeShape(const urdf::GeometrySharedPtr& g, const urdf::Pose& origin,
+                const std::string& urdf_path, const LoadOptions& options, const std::string& link,
+                Eigen::Vector4f* color = nullptr) {
   if (!g) throw ModelError(urdf_path + ": error: link '" + link + "' has geometry without a shape");
   Shape s;
   s.origin = ToIso(origin);
@@ -298,7 +305,8 @@ Shape MakeShape(const urdf::GeometrySharedPtr& g, const urdf::Pose& origin, cons
       try {
         s.mesh = LoadMesh(s.mesh_file, s.scale, color);
       } catch (const ModelError& e) {
-        throw ModelError(std::string(e.what()) + " (mesh of link '" + link + "' in " + urdf_path + ")");
+        throw ModelError(std::string(e.what()) + " (mesh of link '" + link + "' in " + urdf_path +
+                         ")");
       }
       break;
     }
@@ -338,91 +346,103 @@ RobotModel LoadUrdf(const std::string& path, const LoadOptions& options) {
   model.source = path;
   // Links in a depth-first order from the root, so joints come out topological.
   std::map<std::string, int> link_index;
-  std::function<void(const urdf::LinkConstSharedPtr&)> add = [&](const urdf::LinkConstSharedPtr& l) {
-    Link link;
-    link.name = l->name;
-    if (l->inertial) {
-      const urdf::Inertial& in = *l->inertial;
-      if (!std::isfinite(in.mass) || in.mass < 0)
-        throw ModelError(path + ": error: link '" + base::Printable(l->name) + "': mass " +
-                         std::to_string(in.mass) + " is not a finite number >= 0 (kg)");
-      for (double v : {in.ixx, in.ixy, in.ixz, in.iyy, in.iyz, in.izz})
-        if (!std::isfinite(v))
-          throw ModelError(path + ": error: link '" + base::Printable(l->name) +
-                           "': its inertia has a value that is not a finite number");
-      if (in.ixx < 0 || in.iyy < 0 || in.izz < 0)
-        throw ModelError(path + ": error: link '" + base::Printable(l->name) +
-                         "': its inertia's diagonal (ixx, iyy, izz) must be >= 0");
-      link.mass = l->inertial->mass;
-      link.com = ToIso(l->inertial->origin).translation();
-      Eigen::Matrix3d I;
-      I << l->inertial->ixx, l->inertial->ixy, l->inertial->ixz, l->inertial->ixy,
-          l->inertial->iyy, l->inertial->iyz, l->inertial->ixz, l->inertial->iyz, l->inertial->izz;
-      Eigen::Matrix3d R = ToIso(l->inertial->origin).linear();
-      link.inertia = R * I * R.transpose();  // to link axes
-    }
-    for (const auto& v : l->visual_array) {
-      Visual vis;
-      vis.shape = MakeShape(v->geometry, v->origin, path, options, l->name, &vis.rgba);
-      urdf::MaterialSharedPtr mat = v->material;
-      if (!mat && !v->material_name.empty()) mat = urdf->getMaterial(v->material_name);
-      if (mat) vis.rgba = Eigen::Vector4f(mat->color.r, mat->color.g, mat->color.b, mat->color.a);
-      link.visuals.push_back(std::move(vis));
-    }
-    for (const auto& c : l->collision_array)
-      link.collisions.push_back(MakeShape(c->geometry, c->origin, path, options, l->name));
-    int index = static_cast<int>(model.links.size());
-    link_index[l->name] = index;
-    model.links.push_back(std::move(link));
-    for (const auto& child : l->child_links) {
-      const urdf::JointConstSharedPtr& uj = child->parent_joint;
-      Joint j;
-      j.name = uj->name;
-      j.parent = index;
-      j.origin = ToIso(uj->parent_to_joint_origin_transform);
-      Eigen::Vector3d axis(uj->axis.x, uj->axis.y, uj->axis.z);
-      switch (uj->type) {
-        case urdf::Joint::REVOLUTE: j.type = JointType::kRevolute; break;
-        case urdf::Joint::CONTINUOUS: j.type = JointType::kContinuous; break;
-        case urdf::Joint::PRISMATIC: j.type = JointType::kPrismatic; break;
-        case urdf::Joint::FIXED: j.type = JointType::kFixed; break;
-        default:
-          throw ModelError(path + ": error: joint '" + uj->name +
-                           "' is floating or planar; expected revolute, continuous, prismatic or "
-                           "fixed");
-      }
-      if (j.type != JointType::kFixed) {
-        if (axis.norm() < 1e-9)
-          throw ModelError(path + ": error: joint '" + uj->name + "' has a zero axis");
-        j.axis = axis.normalized();
-        if (j.type == JointType::kContinuous) {
-          j.lower = -std::numeric_limits<double>::infinity();
-          j.upper = std::numeric_limits<double>::infinity();
-        } else if (uj->limits) {
-          j.lower = uj->limits->lower;
-          j.upper = uj->limits->upper;
-          if (!(j.lower <= j.upper))
-            throw ModelError(path + ": error: joint '" + uj->name + "' has lower limit " +
-                             std::to_string(j.lower) + " above upper limit " +
-                             std::to_string(j.upper));
+  std::function<void(const urdf::LinkConstSharedPtr&)> add =
+      [&](const urdf::LinkConstSharedPtr& l) {
+        Link link;
+        link.name = l->name;
+        if (l->inertial) {
+          const urdf::Inertial& in = *l->inertial;
+          if (!std::isfinite(in.mass) || in.mass < 0)
+            throw ModelError(path + ": error: link '" + base::Printable(l->name) + "': mass " +
+                             std::to_string(in.mass) + " is not a finite number >= 0 (kg)");
+          for (double v : {in.ixx, in.ixy, in.ixz, in.iyy, in.iyz, in.izz})
+            if (!std::isfinite(v))
+              throw ModelError(path + ": error: link '" + base::Printable(l->name) +
+                               "': its inertia has a value that is not a finite number");
+          if (in.ixx < 0 || in.iyy < 0 || in.izz < 0)
+            throw ModelError(path + ": error: link '" + base::Printable(l->name) +
+                             "': its inertia's diagonal (ixx, iyy, izz) must be >= 0");
+          link.mass = l->inertial->mass;
+          link.com = ToIso(l->inertial->origin).translation();
+          Eigen::Matrix3d I;
+          I << l->inertial->ixx, l->inertial->ixy, l->inertial->ixz, l->inertial->ixy,
+              l->inertial->iyy, l->inertial->iyz, l->inertial->ixz, l->inertial->iyz,
+              l->inertial->izz;
+          Eigen::Matrix3d R = ToIso(l->inertial->origin).linear();
+          link.inertia = R * I * R.transpose();  // to link axes
         }
-        if (uj->limits) {
-          j.velocity = uj->limits->velocity;
-          j.effort = uj->limits->effort;
+        for (const auto& v : l->visual_array) {
+          Visual vis;
+          vis.shape = MakeShape(v->geometry, v->origin, path, options, l->name, &vis.rgba);
+          urdf::MaterialSharedPtr mat = v->material;
+          if (!mat && !v->material_name.empty()) mat = urdf->getMaterial(v->material_name);
+          if (mat)
+            vis.rgba = Eigen::Vector4f(mat->color.r, mat->color.g, mat->color.b, mat->color.a);
+          link.visuals.push_back(std::move(vis));
         }
-        if (uj->mimic) {
-          j.mimic = -2;  // resolved below, once every joint is known
-        } else {
-          j.dof = model.num_dofs++;
+        for (const auto& c : l->collision_array)
+          link.collisions.push_back(MakeShape(c->geometry, c->origin, path, options, l->name));
+        int index = static_cast<int>(model.links.size());
+        link_index[l->name] = index;
+        model.links.push_back(std::move(link));
+        for (const auto& child : l->child_links) {
+          const urdf::JointConstSharedPtr& uj = child->parent_joint;
+          Joint j;
+          j.name = uj->name;
+          j.parent = index;
+          j.origin = ToIso(uj->parent_to_joint_origin_transform);
+          Eigen::Vector3d axis(uj->axis.x, uj->axis.y, uj->axis.z);
+          switch (uj->type) {
+            case urdf::Joint::REVOLUTE:
+              j.type = JointType::kRevolute;
+              break;
+            case urdf::Joint::CONTINUOUS:
+              j.type = JointType::kContinuous;
+              break;
+            case urdf::Joint::PRISMATIC:
+              j.type = JointType::kPrismatic;
+              break;
+            case urdf::Joint::FIXED:
+              j.type = JointType::kFixed;
+              break;
+            default:
+              throw ModelError(
+                  path + ": error: joint '" + uj->name +
+                  "' is floating or planar; expected revolute, continuous, prismatic or "
+                  "fixed");
+          }
+          if (j.type != JointType::kFixed) {
+            if (axis.norm() < 1e-9)
+              throw ModelError(path + ": error: joint '" + uj->name + "' has a zero axis");
+            j.axis = axis.normalized();
+            if (j.type == JointType::kContinuous) {
+              j.lower = -std::numeric_limits<double>::infinity();
+              j.upper = std::numeric_limits<double>::infinity();
+            } else if (uj->limits) {
+              j.lower = uj->limits->lower;
+              j.upper = uj->limits->upper;
+              if (!(j.lower <= j.upper))
+                throw ModelError(path + ": error: joint '" + uj->name + "' has lower limit " +
+                                 std::to_string(j.lower) + " above upper limit " +
+                                 std::to_string(j.upper));
+            }
+            if (uj->limits) {
+              j.velocity = uj->limits->velocity;
+              j.effort = uj->limits->effort;
+            }
+            if (uj->mimic) {
+              j.mimic = -2;  // resolved below, once every joint is known
+            } else {
+              j.dof = model.num_dofs++;
+            }
+          }
+          size_t joint_index = model.joints.size();
+          model.joints.push_back(j);
+          add(child);
+          model.joints[joint_index].child = link_index[child->name];
+          model.links[link_index[child->name]].parent_joint = static_cast<int>(joint_index);
         }
-      }
-      size_t joint_index = model.joints.size();
-      model.joints.push_back(j);
-      add(child);
-      model.joints[joint_index].child = link_index[child->name];
-      model.links[link_index[child->name]].parent_joint = static_cast<int>(joint_index);
-    }
-  };
+      };
   add(urdf->getRoot());
   model.root = 0;
   for (Joint& j : model.joints) {
@@ -490,10 +510,13 @@ void PointJacobian(const RobotModel& model, const std::vector<Eigen::Isometry3d>
       // A mimic joint moves the point with its leader's dof, scaled.
       int lead = j.mimic;
       double scale = j.mimic_multiplier;
-      while (model.joints[lead].dof < 0) scale *= model.joints[lead].mimic_multiplier, lead = model.joints[lead].mimic;
+      while (model.joints[lead].dof < 0)
+        scale *= model.joints[lead].mimic_multiplier, lead = model.joints[lead].mimic;
       const Eigen::Isometry3d& child = poses[j.child];
       Eigen::Vector3d axis = child.linear() * j.axis;
-      Eigen::Vector3d d = j.type == JointType::kPrismatic ? axis : Eigen::Vector3d(axis.cross(point - child.translation()));
+      Eigen::Vector3d d = j.type == JointType::kPrismatic
+                              ? axis
+                              : Eigen::Vector3d(axis.cross(point - child.translation()));
       jac.col(model.joints[lead].dof).head<3>() += scale * d;
     }
     l = j.parent;

@@ -41,7 +41,8 @@ TriangleMesh MakeSphere(double radius, int rings = 12, int segments = 24);
 /// given, gets the diffuse colour of the largest part's material (OBJ's
 /// MTL, COLLADA's effects), or stays as it is when the file has none.
 /// ModelError naming the file when it is missing or unreadable.
-TriangleMesh LoadMesh(const std::string& path, const Eigen::Vector3d& scale, Eigen::Vector4f* color = nullptr);
+TriangleMesh LoadMesh(const std::string& path, const Eigen::Vector3d& scale,
+                      Eigen::Vector4f* color = nullptr);
 
 enum class ShapeType { kBox, kCylinder, kSphere, kMesh };
 
@@ -64,9 +65,9 @@ struct Visual {
 
 struct Link {
   std::string name;
-  double mass = 0;                                        ///< kg
-  Eigen::Vector3d com = Eigen::Vector3d::Zero();          ///< centre of mass in the link frame
-  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();      ///< about the COM, link axes (kg m^2)
+  double mass = 0;                                    ///< kg
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();      ///< centre of mass in the link frame
+  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();  ///< about the COM, link axes (kg m^2)
   std::vector<Visual> visuals;
   std::vector<Shape> collisions;
   int parent_joint = -1;  ///< -1 for the root
@@ -77,8 +78,8 @@ enum class JointType { kRevolute, kContinuous, kPrismatic, kFixed };
 struct Joint {
   std::string name;
   JointType type = JointType::kFixed;
-  int parent = -1;  ///< link index
-  int child = -1;   ///< link index
+  int parent = -1;                                           ///< link index
+  int child = -1;                                            ///< link index
   Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  ///< child frame at q = 0 -> parent
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();           ///< unit, in the child frame
   double lower = 0, upper = 0;  ///< position limits (rad or m); +-inf for continuous
