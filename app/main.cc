@@ -7,6 +7,7 @@
 #include "app/commands.h"
 #include "app/task/io.h"
 #include "fsa/automaton.h"
+#include "media/media.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"agrl: automata-guided reinforcement learning from demonstrations"};
@@ -25,6 +26,9 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : 2;  // bad command line is bad input
   } catch (const agrl::app::InputError& e) {
     std::cerr << e.what() << "\n";
+    return 2;
+  } catch (const agrl::media::MediaError& e) {
+    std::cerr << "error: " << e.what() << "\n";  // a camera the scene does not name, a size
     return 2;
   } catch (const agrl::fsa::AutomatonError& e) {
     std::cerr << "error: " << e.what() << "\n";  // the formula is bad input

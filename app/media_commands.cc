@@ -13,7 +13,8 @@ namespace agrl::app {
 
 void AddRecorderFlags(CLI::App* cmd, RecorderFlags* flags) {
   cmd->add_option("--size", flags->size, "frame size WxH (the world view is the left 4:3)");
-  cmd->add_option("--camera", flags->camera, "iso, front, side or top");
+  cmd->add_option("--camera", flags->camera,
+                  "iso, front, side, top (framed for the scene) or a view the scene file names");
   cmd->add_option("--fps", flags->fps, "frames per second")->check(CLI::Range(1, 240));
 }
 

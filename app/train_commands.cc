@@ -68,8 +68,13 @@ void RegisterLearnCommands(CLI::App* app) {
   ev->add_option("--hold-q", e->hold_q, "hold the automaton in this state (e.g. q1)");
   ev->add_option("--video", e->video,
                  "also record an episode (--video-episode, default 0) as a video");
-  ev->add_option("--video-episode", e->video_episode, "the episode --video records")
-      ->check(Count(0, 99999));
+  CLI::Option* which =
+      ev->add_option("--video-episode", e->video_episode, "the episode --video records")
+          ->check(Count(0, 99999));
+  ev->add_option("--episodes-to-record", e->episodes_to_record,
+                 "the episodes --video records, back to back: success (the first that "
+                 "succeeds), failure (the first that fails), all, or N (the first N)")
+      ->excludes(which);
   ev->add_flag("--json", e->json, "print JSON");
   ev->add_option("--view", e->view,
                  "watch the episodes live in the terminal: terminal (detected), kitty, sixel, "

@@ -4,6 +4,7 @@ pkg_check_modules(CHAFA REQUIRED IMPORTED_TARGET chafa)
 
 agrl_library(media
   automaton_panel.cc
+  camera.cc
   recorder.cc
   terminal.cc
   video.cc

@@ -21,9 +21,25 @@ class MediaError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// Camera presets: "iso" (default), "front", "side", "top".
+/// Camera presets: "iso" (default), "front", "side", "top": the paper's
+/// views of its scene.
 render::Camera NamedCamera(const std::string& name);
 const std::vector<std::string>& CameraNames();
+
+/// What a scene's cameras frame: the robot at home (its visual geometry;
+/// the point robot's bounds) and every region, its sample box and extent
+/// included. World frame.
+void FrameBox(const sim::World& world, Eigen::Vector3d* lo, Eigen::Vector3d* hi);
+/// The paper's scene's FrameBox (Baxter at its home, the three disks'
+/// sample box), which the presets frame as they are.
+inline constexpr double kPaperFrameLo[3] = {-0.15000000596046448, -0.2, -0.40000000298023225};
+inline constexpr double kPaperFrameHi[3] = {0.9, 0.45, 0.70015188260320949};
+/// The view `name` of the world's scene: a preset framed for it (the
+/// paper's view moved and scaled from the paper's FrameBox onto this one,
+/// then drawn back until the whole box is in view; the paper's scene keeps
+/// the preset exactly), with what the scene's `camera:` entry of that name
+/// gives; or a view of the scene's own. MediaError listing the views.
+render::Camera SceneCamera(const std::string& name, const sim::World& world);
 
 /// Parses "WxH" (even, positive, at most 4096); MediaError otherwise.
 void ParseSize(const std::string& text, int* width, int* height);
@@ -36,7 +52,7 @@ struct StepInfo {
   double reward = 0;             ///< r = rho(s, D_q_prev): the FSA reward
   double robustness = 0;         ///< rho(phi, 0, t): robustness so far
   std::vector<double> atom_rho;  ///< each atom's robustness at this state
-  std::string caption;           ///< e.g. "demo 3 of 50"
+  std::string caption;           ///< e.g. "demo 3 of 50"; a line each ('\n'), "failed: ..." in red
 };
 
 struct RecorderOptions {

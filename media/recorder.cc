@@ -26,7 +26,7 @@ render::Camera NamedCamera(const std::string& name) {
   if (name == "iso") return c;
   if (name == "front") {
     c.eye = {2.2f, 0.12f, 0.75f};
-    c.target = {0.55f, 0.12f, 0.1f};
+    c.target = {0.55f, 0.12f, 0.12f};  // 0.1 cut the top of Baxter's shoulder by a pixel
     return c;
   }
   if (name == "side") {
@@ -94,7 +94,7 @@ struct Recorder::Impl {
     if (o.width <= 0 || o.height <= 0 || o.width % 2 || o.height % 2)
       throw MediaError("frame size " + std::to_string(o.width) + "x" + std::to_string(o.height) +
                        " is invalid: width and height must be even and positive");
-    camera = NamedCamera(o.camera);
+    camera = SceneCamera(o.camera, world);
     view_w = std::min(o.width, static_cast<int>(std::lround(o.height * 4.0 / 3.0)) / 2 * 2);
     render::RendererOptions ro;
     ro.width = view_w;
@@ -118,9 +118,15 @@ struct Recorder::Impl {
     int x = area.x + 12, y = area.y + 10, w = area.width - 24;
     int h = area.height;
     int small = std::max(11, h / 36), big = std::max(13, h / 28);
-    if (!info.caption.empty()) {
-      text.Put(img, info.caption, cv::Point(x, y), small, soft);
+    // The caption, a line each; a line that says why an episode failed in red.
+    for (size_t from = 0; from < info.caption.size();) {
+      size_t to = info.caption.find('\n', from);
+      if (to == std::string::npos) to = info.caption.size();
+      const std::string part = info.caption.substr(from, to - from);
+      text.Put(img, part, cv::Point(x, y), small,
+               part.rfind("failed:", 0) == 0 ? cv::Scalar(30, 30, 190) : soft);
       y += small + 6;
+      from = to + 1;
     }
     // The formula, wrapped at spaces.
     std::string line, word;

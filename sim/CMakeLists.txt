@@ -6,6 +6,7 @@ agrl_library(sim
   arm_world.cc
   demo_file.cc
   demonstrator.cc
+  ik.cc
   jog.cc
   scene.cc
   model.cc

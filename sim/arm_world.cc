@@ -13,8 +13,11 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <memory>
 #include <random>
 
+#include "sim/ik.h"
 #include "sim/world.h"
 
 namespace agrl::sim {
@@ -45,6 +48,7 @@ class ArmWorld final : public World {
     }
     ResolveJoints();
     ComputeReach();
+    if (config_.start_spread < 0) config_.start_spread = DerivedSpread();
     substeps_ = std::max(1, static_cast<int>(std::lround(config_.physics_hz / scene_.control_hz)));
     dt_ = 1.0 / config_.physics_hz;
     const int n = static_cast<int>(actuated_.size());
@@ -341,10 +345,18 @@ class ArmWorld final : public World {
       throw SceneError(scene_.source + ": error: robot.home has " +
                        std::to_string(config_.home.size()) + " values, the robot has " +
                        std::to_string(actuated_.size()) + " actuated joints");
+    chain_ = std::make_unique<TipChain>(model_, config_.base, actuated_, tip_, config_.tip_offset,
+                                        home_full_, &scene_.table);
+    // The regions are checked first: a home above regions out of reach
+    // cannot be found, and the region is what the message must name.
+    Eigen::VectorXd given = home_full_;
+    for (size_t i = 0; i < config_.home.size(); ++i) given[actuated_[i]] = config_.home[i];
+    CheckReach(config_.home.empty() ? Eigen::VectorXd() : given);
+    if (config_.home.empty()) config_.home = SolveHome();
     home_.resize(actuated_.size());
     for (size_t i = 0; i < actuated_.size(); ++i) {
       const Joint& j = model_.joints[model_.dof_joint[actuated_[i]]];
-      double h = config_.home.empty() ? mid(j) : config_.home[i];
+      double h = config_.home[i];
       if (h < j.lower || h > j.upper)
         throw SceneError(scene_.source + ": error: robot.home: " + std::to_string(h) +
                          " is outside the limits [" + std::to_string(j.lower) + ", " +
@@ -354,9 +366,117 @@ class ArmWorld final : public World {
     }
   }
 
-  // A bound on where the tip can be: within the summed lengths of the links
-  // from the first actuated joint to the tip (and the prismatic joints'
-  // travel) of that joint's pivot. Fixed regions beyond it are refused here.
+  // The regions' area: the box around the fixed regions' centres and the
+  // sample boxes (obstacles left out), and the height of its top.
+  void RegionArea(Eigen::Vector3d* lo, Eigen::Vector3d* hi, double* top) const {
+    *lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+    *hi = -*lo;
+    *top = 0;
+    for (const RegionSpec& g : scene_.regions) {
+      if (g.role == RegionRole::kObstacle) continue;
+      const Eigen::Vector3d a = g.sampled ? g.sample_lo : g.at, b = g.sampled ? g.sample_hi : g.at;
+      *lo = lo->cwiseMin(a);
+      *hi = hi->cwiseMax(b);
+      const double extent = g.shape == RegionShape::kDisk  ? 0.0
+                            : g.shape == RegionShape::kBox ? 0.5 * g.size.z()
+                                                           : g.radius;
+      *top = std::max(*top, b.z() + extent);
+    }
+    if (!std::isfinite(lo->x())) {  // no region to go to: the table's middle
+      *lo = *hi = Eigen::Vector3d(scene_.table.center.x(), scene_.table.center.y(), 0.0);
+    }
+  }
+
+  // A home for a robot whose scene gives none: the tip above the middle of
+  // the regions' area, at the first height that works (15 cm over their
+  // top, then higher, then 12 cm), the gripper pointing down where the tip
+  // hangs from a hand (else the tip alone), from the chain's starts in
+  // order; the first pose that is clear of the table by 3 cm, away from
+  // every joint limit and well conditioned is home.
+  std::vector<double> SolveHome() const {
+    Eigen::Vector3d lo, hi;
+    double top;
+    RegionArea(&lo, &hi, &top);
+    const Eigen::Vector2d middle = 0.5 * (lo + hi).head<2>();
+    const std::vector<Eigen::VectorXd> starts = chain_->Starts(25);
+    double closest = std::numeric_limits<double>::infinity();
+    for (bool down : {true, false}) {
+      if (down && !chain_->has_hand()) continue;
+      TipChain::Options o;
+      o.point_down = down;
+      for (double h : {0.15, 0.2, 0.25, 0.3, 0.12, 0.35, 0.4, 0.5}) {
+        if (top + h < config_.min_start_height) continue;
+        const Eigen::Vector3d target(middle.x(), middle.y(), top + h);
+        for (const Eigen::VectorXd& s : starts) {
+          TipChain::Solution sol = chain_->Solve(target, s, o);
+          closest = std::min(closest, sol.error);
+          if (!sol.converged || chain_->Clearance(sol.q) < 0.03 ||
+              chain_->AtLimit(sol.q, 0.1) >= 0 || chain_->Conditioning(sol.q) < 0.1)
+            continue;
+          std::vector<double> home;
+          for (int d : actuated_) home.push_back(sol.q[d]);
+          return home;
+        }
+      }
+    }
+    char b[320];
+    std::snprintf(b, sizeof b,
+                  "robot.home is not given, and no pose puts the tip %.2f-%.2f m above the "
+                  "regions' middle (%.3g, %.3g) within the joint limits, clear of the table and "
+                  "away from singularities (closest %.3g m)",
+                  0.12, 0.5, middle.x(), middle.y(), closest);
+    throw SceneError(scene_.source + ": error: " + b + ": give robot.home");
+  }
+
+  // The reach check (from `home`, when not empty, then the chain's
+  // starts): each fixed region (a disk's point 2 cm above its centre, a
+  // sphere's or box's centre, well inside) and each corner of each sample
+  // box must be a point the tip reaches by IK within the joint limits, not
+  // through the table. Obstacles are not visited and not checked.
+  // ComputeReach: the sampling bound: the summed lengths of the links from the first actuated
+  // joint to the tip (and the prismatic joints' travel), around that
+  // joint's pivot, which a sample must be within.
+  void CheckReach(const Eigen::VectorXd& home) const {
+    for (const RegionSpec& g : scene_.regions) {
+      if (g.role == RegionRole::kObstacle) continue;
+      const Eigen::Vector3d lift(0, 0, g.shape == RegionShape::kDisk ? 0.02 : 0.0);
+      // Reached when the tip gets within 1 cm of a disk's point, or 2 mm
+      // inside a sphere or box (at least halfway to its centre).
+      const double inside = g.shape == RegionShape::kSphere ? g.radius
+                            : g.shape == RegionShape::kBox  ? 0.5 * g.size.minCoeff()
+                                                            : 0.0;
+      const double within = inside > 0 ? std::max(0.5 * inside, inside - 0.002) : 0.01;
+      std::vector<Eigen::Vector3d> points;
+      if (!g.sampled) {
+        points.push_back(g.at + lift);
+      } else {
+        for (int c = 0; c < 8; ++c) {
+          Eigen::Vector3d p((c & 1 ? g.sample_hi : g.sample_lo).x(),
+                            (c & 2 ? g.sample_hi : g.sample_lo).y(),
+                            (c & 4 ? g.sample_hi : g.sample_lo).z());
+          if (std::find(points.begin(), points.end(), p + lift) == points.end())
+            points.push_back(p + lift);
+        }
+      }
+      for (const Eigen::Vector3d& p : points) {
+        ReachResult r = ReachPoint(*chain_, p, home, -0.02, within);
+        if (r.reached) continue;
+        char b[320], where[96];
+        std::snprintf(where, sizeof where, "(%.3g, %.3g, %.3g)", p.x(), p.y(), p.z());
+        if (std::isfinite(r.closest))
+          std::snprintf(b, sizeof b, "the tip comes no closer than %.3g m to %s", r.closest, where);
+        else
+          std::snprintf(b, sizeof b, "the tip reaches %s only through the table", where);
+        throw SceneError(
+            scene_.source + ": error: region '" + g.name + "'" +
+            (g.sampled ? std::string(": its sample box's corner is out of reach: ")
+                       : std::string(" is out of reach: ")) +
+            b + " (IK within the joint limits, clear of the table): " +
+            (g.sampled ? "shrink its sample box or move it closer" : "move it closer"));
+      }
+    }
+  }
+
   void ComputeReach() {
     std::vector<int> chain;  // joints from the tip up to the first actuated one
     int first = -1;
@@ -383,17 +503,30 @@ class ArmWorld final : public World {
     reach_.centre = poses[static_cast<size_t>(j0.parent)] * j0.origin.translation();
     reach_.radius = r;
     reach_.joint = j0.name;
-    for (const RegionSpec& g : scene_.regions) {
-      if (g.sampled) continue;
-      const double d = (g.at - reach_.centre).norm();
-      if (d <= reach_.radius) continue;
-      char b[160];
-      std::snprintf(b, sizeof b, "is %.3g m from joint %s, beyond the robot's reach of %.3g m", d,
-                    j0.name.c_str(), reach_.radius);
-      throw SceneError(scene_.source + ": error: region '" + g.name + "' " + b +
-                       ": move it closer");
-    }
   }
+
+  // robot.start_spread when the scene gives none: the tip's spread around
+  // home in proportion to the regions' area. Uniform joint offsets in
+  // [-s, s] move the tip by about s |J|_F / sqrt(3) (J the tip's Jacobian
+  // at home); the paper's 0.45 rad gives Baxter kSpreadPerArea of the
+  // area's half diagonal, and every robot gets the same share.
+  double DerivedSpread() const {
+    Eigen::Vector3d lo, hi;
+    double top;
+    RegionArea(&lo, &hi, &top);
+    const double half_diagonal = std::max(0.05, 0.5 * (hi - lo).head<2>().norm());
+    std::vector<Eigen::Isometry3d> poses;
+    ForwardKinematics(model_, home_full_.data(), config_.base, &poses);
+    Eigen::MatrixXd J(3, model_.num_dofs);
+    PointJacobian(model_, poses, tip_, poses[tip_] * config_.tip_offset, J);
+    double frobenius = 0;
+    for (int d : actuated_) frobenius += J.col(d).squaredNorm();
+    frobenius = std::sqrt(frobenius);
+    if (!(frobenius > 0)) return 0.45;
+    return std::clamp(kSpreadPerArea * half_diagonal * std::sqrt(3.0) / frobenius, 0.05, 0.6);
+  }
+  static constexpr double kSpreadPerArea =
+      0.749;  // Baxter's |J|_F 0.940 at home, area 0.35 x 0.55 m
 
   void BuildBullet() {
     collision_config_ = std::make_unique<btDefaultCollisionConfiguration>();
@@ -605,6 +738,7 @@ class ArmWorld final : public World {
   std::vector<Eigen::Vector3d> moments_;    // by link: principal moments of inertia
   std::vector<bool> rotated_;               // by link: principal_ is not the identity
   internal::Reach reach_;
+  std::unique_ptr<TipChain> chain_;  // IK over the actuated joints
   std::vector<std::unique_ptr<btMultiBodyJointMotor>> motors_;
   std::vector<int> link_of_dof_;
   std::vector<int> mimic_links_;  // Bullet links (= joint indices) of mimic joints

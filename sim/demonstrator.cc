@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "sim/jog.h"
 
@@ -39,6 +40,51 @@ double PassHeight(const World& world, const std::vector<int>& avoid, const Eigen
     if ((a + t * ab - x).norm() < reach + clearance) need = std::max(need, top + clearance);
   }
   return need;
+}
+
+// How far p is from region i's surface (0 inside).
+double Gap(const World& world, int i, const Eigen::Vector3d& p) {
+  const RegionSpec& r = world.scene().regions[static_cast<size_t>(i)];
+  const double d = RegionDistance(r, world.region(i) - p);
+  return std::max(0.0, r.shape == RegionShape::kBox ? d : d - r.radius);
+}
+
+// Why a demonstration that ran out of steps did not get there, from its
+// last state: a joint at a limit, the tip at a singularity (sigma_min /
+// sigma_max of its Jacobian below 0.05), held up beside a region it
+// avoids, or simply out of time.
+DemoStop Diagnose(const World& world, const std::vector<int>& avoid, int* limit_joint) {
+  const RobotModel* model = world.model();
+  const Eigen::Vector3d p = world.gripper();
+  for (int i : avoid) {
+    const RegionSpec& r = world.scene().regions[static_cast<size_t>(i)];
+    if ((world.region(i) - p).head<2>().norm() < r.BoundingRadius() + 0.06)
+      return DemoStop::kObstacle;
+  }
+  if (model == nullptr) return DemoStop::kTimeout;
+  std::vector<double> q;
+  world.Configuration(&q);
+  const std::vector<int>& dofs = world.actuated_dofs();
+  for (size_t k = 0; k < dofs.size(); ++k) {
+    const Joint& j =
+        model->joints[static_cast<size_t>(model->dof_joint[static_cast<size_t>(dofs[k])])];
+    const double v = q[static_cast<size_t>(dofs[k])],
+                 m = std::min(0.01, 0.01 * (j.upper - j.lower));
+    if (v - j.lower < m || j.upper - v < m) {
+      *limit_joint = static_cast<int>(k);
+      return DemoStop::kJointLimit;
+    }
+  }
+  std::vector<Eigen::Isometry3d> poses;
+  ForwardKinematics(*model, q.data(), world.base(), &poses);
+  Eigen::MatrixXd full(3, model->num_dofs), J(3, static_cast<int>(dofs.size()));
+  PointJacobian(*model, poses, world.tip_link(), p, full);
+  for (size_t k = 0; k < dofs.size(); ++k) J.col(static_cast<int>(k)) = full.col(dofs[k]);
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(J);
+  const Eigen::VectorXd& sv = svd.singularValues();
+  if (sv.size() < 3 || sv[0] <= 0 || sv[sv.size() - 1] / sv[0] < 0.05)
+    return DemoStop::kSingularity;
+  return DemoStop::kTimeout;
 }
 
 struct Segment {
@@ -78,6 +124,8 @@ Trajectory Demonstrate(World& world, uint64_t seed, RegionChooser& chooser,
   std::normal_distribution<double> gauss(0, 1);
 
   int current = -1;
+  double closest = std::numeric_limits<double>::infinity();
+  bool table = false;
   std::vector<Segment> plan;
   double t_plan = 0, plan_length = 0;
   bool finished = false;
@@ -87,6 +135,7 @@ Trajectory Demonstrate(World& world, uint64_t seed, RegionChooser& chooser,
       finished = true;
       break;
     }
+    if (target != current) closest = std::numeric_limits<double>::infinity();
     if (c.feedback) {
       current = target;
     } else if (target != current) {
@@ -165,11 +214,21 @@ Trajectory Demonstrate(World& world, uint64_t seed, RegionChooser& chooser,
     A.push_back(act);
     StepResult r = world.Step(act.data());
     record_state();
+    closest = std::min(closest, Gap(world, current, world.gripper()));
     chooser.Observe(feat.data());
-    if (r.terminated) break;
+    if (r.terminated) {
+      table = true;
+      break;
+    }
   }
   Trajectory tr;
   tr.finished = finished;
+  if (!finished) {
+    tr.target = current;
+    tr.closest = current >= 0 ? closest : 0.0;
+    chooser.Avoid(&avoid);
+    tr.stop = table ? DemoStop::kTable : Diagnose(world, avoid, &tr.limit_joint);
+  }
   auto to_matrix = [](const std::vector<std::vector<double>>& rows, int cols) {
     Eigen::MatrixXd m(static_cast<int>(rows.size()), cols);
     for (size_t i = 0; i < rows.size(); ++i)
@@ -181,6 +240,24 @@ Trajectory Demonstrate(World& world, uint64_t seed, RegionChooser& chooser,
   tr.states = to_matrix(S, static_cast<int>(S[0].size()));
   tr.features = to_matrix(F, nf);
   return tr;
+}
+
+const char* DemoStopName(DemoStop stop) {
+  switch (stop) {
+    case DemoStop::kNone:
+      return "finished";
+    case DemoStop::kTimeout:
+      return "timeout";
+    case DemoStop::kJointLimit:
+      return "joint limit";
+    case DemoStop::kTable:
+      return "table";
+    case DemoStop::kObstacle:
+      return "obstacle";
+    case DemoStop::kSingularity:
+      return "singularity";
+  }
+  return "?";
 }
 
 void ReplayStates(World& world, const Eigen::MatrixXd& states,

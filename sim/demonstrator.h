@@ -57,6 +57,17 @@ struct DemonstratorConfig {
   double clearance = 0.04;      ///< m: passing over a region to avoid, this far above its top and beside it
 };
 
+/// What stopped a demonstration that did not finish.
+enum class DemoStop {
+  kNone,         ///< it finished (the chooser said done)
+  kTimeout,      ///< max_steps ran out with nothing else in the way
+  kJointLimit,   ///< it ended with a joint at one of its limits
+  kTable,        ///< the tip came down to the table (the episode's end)
+  kObstacle,     ///< it ended held up beside a region it must pass over
+  kSingularity,  ///< it ended where the tip cannot move in some direction
+};
+const char* DemoStopName(DemoStop stop);
+
 /// One recorded demonstration: states s_0..s_N and actions a_0..a_{N-1}.
 struct Trajectory {
   Eigen::MatrixXd observations;  ///< (N + 1) x observation_size
@@ -64,6 +75,10 @@ struct Trajectory {
   Eigen::MatrixXd states;        ///< (N + 1) x state size (World::SaveState)
   Eigen::MatrixXd features;      ///< (N + 1) x features
   bool finished = false;         ///< the chooser said done before max_steps
+  DemoStop stop = DemoStop::kNone;
+  int target = -1;       ///< the region it was heading for at its end (-1: none)
+  double closest = 0;    ///< m: the tip's closest approach to that region's surface
+  int limit_joint = -1;  ///< kJointLimit: the action component (joint) at its limit
   int length() const { return static_cast<int>(actions.rows()); }
 };
 

@@ -26,6 +26,7 @@ SceneSpec PaperScene(RobotSpec::Type robot, const std::string& urdf) {
     s.robot.joints = {"s0", "s1", "e0", "e1", "w0", "w1", "w2"};
     s.robot.home = {0.252, -1.372, -0.055, 1.522,
                     0.011, 1.421,  0.0};  // gripper down over the table
+    s.robot.start_spread = 0.45;
   }
   const char* names[] = {"red", "green", "blue"};
   const Eigen::Vector3f colors[] = {

@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <optional>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -55,9 +56,13 @@ struct RobotSpec {
   /// Actuated joints by name, in action order; empty: the movable joints
   /// from the root to the tip. Other movable joints are held at home.
   std::vector<std::string> joints;
-  /// Home configuration of the actuated joints (rad or m); empty: mid-range.
+  /// Home configuration of the actuated joints (rad or m); empty: solved
+  /// (the tip above the middle of the regions, see sim/ik.h).
   std::vector<double> home;
-  double start_spread = 0.45;       ///< reset: home +- spread (rad), inside the limits
+  /// reset: home +- spread (rad), inside the limits; < 0: derived from the
+  /// robot (the tip's spread around home in proportion to the regions'
+  /// area, as the paper's 0.45 rad gives Baxter).
+  double start_spread = -1;
   double min_start_height = 0.12;   ///< reset: the tip at least this far above the table (m)
   double max_joint_velocity = 1.0;  ///< rad/s: the action clip
   double physics_hz = 240;
@@ -78,6 +83,16 @@ struct TableSpec {
   Eigen::Vector2d center{0.75, 0.1};  ///< m; the top is at z = 0
 };
 
+/// A camera view a scene file sets (`camera: {NAME: {...}}`): a preset's
+/// name (iso, front, side, top) overrides what it gives of that view; a new
+/// name is a view of its own and gives eye and target. Rendering only: not
+/// part of a scene's identity.
+struct CameraSpec {
+  std::string name;
+  std::optional<Eigen::Vector3d> eye, target, up;  ///< world frame (m)
+  std::optional<double> fov;                       ///< vertical field of view, degrees
+};
+
 struct SceneSpec {
   std::string source = "the paper's scene";  ///< the file (or a description) for messages
   RobotSpec robot;
@@ -90,6 +105,7 @@ struct SceneSpec {
   /// disks lie on the table and the predicates ask for 5 cm: 1 cm leaves
   /// them reachable.
   double table_margin = 0.01;
+  std::vector<CameraSpec> cameras;
 
   int FindRegion(const std::string& name) const;  ///< -1 when absent
 };

@@ -38,7 +38,7 @@ if(AGRL_FUZZ)
 endif()
 
 agrl_add_test(sim_test
-  SOURCES sim/model_test.cc sim/world_test.cc sim/demo_file_test.cc sim/loader_test.cc
+  SOURCES sim/model_test.cc sim/world_test.cc sim/demo_file_test.cc sim/loader_test.cc sim/ik_test.cc
   LIBS agrl_test_support agrl::sim PkgConfig::HDF5)
 
 agrl_add_test(demos_test

@@ -12,6 +12,7 @@ add_library(agrl_task
   io.cc
   playback.cc
   process.cc
+  progress.cc
   recording.cc
   training.cc
   run_config.cc

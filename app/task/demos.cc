@@ -54,7 +54,9 @@ void RunGenerate(const GenerateArgs& args) {
   media::InstallInterruptHandler();  // SIGINT, SIGTERM, SIGHUP: stop cleanly, write nothing
   g.stop = [] { return media::Interrupted(); };
   g.out = args.out;
-  sim::DemoFile file = GenerateDemos(task, *world, a, g, &dropped);
+  g.progress = true;
+  DemoFailures failures;
+  sim::DemoFile file = GenerateDemos(task, *world, a, g, &dropped, &failures);
   try {
     sim::WriteDemoFile(args.out, file);
   } catch (const sim::DemoFileError& e) {
@@ -73,6 +75,7 @@ void RunGenerate(const GenerateArgs& args) {
               << " generates them (its demos.h5)\n";
   std::cout << "dropped " << dropped << " of " << file.demos.size() + dropped
             << " that did not satisfy the task\n";
+  if (dropped > 0) std::cout << failures.Describe(*world, g.config.max_steps);
 }
 
 namespace {

@@ -9,6 +9,7 @@
 #include <iostream>
 
 #include "app/task/io.h"
+#include "app/task/progress.h"
 #include "app/task/recording.h"
 #include "app/task/scene_file.h"
 #include "app/task/task.h"
@@ -26,7 +27,15 @@ media::RecorderOptions RecorderFlags::Options() const {
   media::RecorderOptions o;
   try {
     media::ParseSize(size, &o.width, &o.height);
-    media::NamedCamera(camera);
+    // A preset, or a view the scene names (the recorder checks it against
+    // the scene's cameras).
+    const auto& presets = media::CameraNames();
+    if (std::find(presets.begin(), presets.end(), camera) == presets.end() &&
+        (camera.empty() || camera.size() > 40 ||
+         camera.find_first_not_of(
+             "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-") !=
+             std::string::npos))
+      media::NamedCamera(camera);  // the message lists the presets
   } catch (const media::MediaError& e) {
     throw InputError(std::string("error: ") + e.what());
   }
@@ -103,6 +112,9 @@ void RunReplay(const std::string& path, int demo, bool all, const std::string& o
   }
   media::InstallInterruptHandler();
   int first = all ? 0 : demo, last = all ? static_cast<int>(d->file.demos.size()) - 1 : demo;
+  long total = 0, done = 0;
+  for (int k = first; k <= last; ++k) total += d->file.demos[static_cast<size_t>(k)].states.rows();
+  ProgressLine progress("frames", total);
   for (int k = first; k <= last && !media::Interrupted(); ++k) {
     const sim::DemoRecord& r = d->file.demos[k];
     std::vector<media::StepInfo> info =
@@ -112,8 +124,10 @@ void RunReplay(const std::string& path, int demo, bool all, const std::string& o
       info[t].caption = "demo " + std::to_string(k) + " of " +
                         std::to_string(d->file.demos.size()) + "   (" + base::Printable(path) + ")";
       rec.Frame(w, info[t]);
+      progress.Update(++done, "demo " + std::to_string(k + 1) + " of " + std::to_string(last + 1));
     });
   }
+  progress.Done();
   int frames = rec.Finish();
   std::cout << "wrote " << base::Printable(out) << " (" << frames << " frames, " << opts.width
             << "x" << opts.height << ", " << opts.fps << " fps"

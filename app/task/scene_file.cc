@@ -282,7 +282,7 @@ sim::SceneSpec ParseScene(const YAML::Node& node, const std::string& file,
   Reader in(file);
   if (!node.IsMap()) in.Fail(node, "a scene must be a mapping with robot, table and regions");
   in.Keys(node, "the scene",
-          {"robot", "table", "regions", "min_separation", "control_hz", "table_margin"});
+          {"robot", "table", "regions", "min_separation", "control_hz", "table_margin", "camera"});
   sim::SceneSpec s = sim::PaperScene(sim::RobotSpec::Type::kUrdf, PaperArmUrdf());
   s.source = file;
   s.regions.clear();
@@ -410,6 +410,43 @@ sim::SceneSpec ParseScene(const YAML::Node& node, const std::string& file,
       s.table.center = Eigen::Vector2d(v[0], v[1]);
     }
   }
+  if (const YAML::Node& c = node["camera"]) {
+    if (!c.IsMap())
+      in.Fail(c,
+              "camera: expected a mapping of views by name, e.g. {iso: {fov: 30}} or {close: {eye: "
+              "[1.6, -0.8, 0.9], target: [0.6, 0.1, 0.1]}}");
+    static const std::vector<std::string> presets = {"iso", "front", "side", "top"};
+    for (const auto& kv : c) {
+      sim::CameraSpec cs;
+      cs.name = in.String(kv.first, "camera");
+      if (cs.name.size() > 40 ||
+          cs.name.find_first_not_of(
+              "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-") !=
+              std::string::npos)
+        in.Fail(kv.first, "camera: '" + base::Printable(cs.name, 60) +
+                              "' is not a view name (letters, digits, _ and -, at most 40)");
+      for (const sim::CameraSpec& other : s.cameras)
+        if (other.name == cs.name) in.Fail(kv.first, "camera: '" + cs.name + "' is given twice");
+      const std::string key = "camera." + cs.name;
+      const YAML::Node& v = kv.second;
+      in.Keys(v, key, {"eye", "target", "up", "fov"});
+      if (v["eye"]) cs.eye = in.Vec3(v["eye"], key + ".eye");
+      if (v["target"]) cs.target = in.Vec3(v["target"], key + ".target");
+      if (v["up"]) {
+        cs.up = in.Vec3(v["up"], key + ".up");
+        if (!(cs.up->norm() > 1e-9)) in.Fail(v["up"], key + ".up: expected a direction, not zero");
+      }
+      if (v["fov"]) cs.fov = in.Between(v["fov"], key + ".fov", 1, 170, "degrees");
+      const bool preset = std::find(presets.begin(), presets.end(), cs.name) != presets.end();
+      if (!preset && (!cs.eye || !cs.target))
+        in.Fail(v, key +
+                       ": a view of its own needs eye and target (or name one of iso, front, "
+                       "side, top to change that view)");
+      if (cs.eye && cs.target && !((*cs.eye - *cs.target).norm() > 1e-6))
+        in.Fail(v, key + ": eye and target are the same point");
+      s.cameras.push_back(std::move(cs));
+    }
+  }
   if (node["min_separation"])
     s.min_separation = in.NonNegative(node["min_separation"], "min_separation");
   if (node["control_hz"])
@@ -478,7 +515,13 @@ std::string FileHash(const std::string& path) {
 std::string SceneIdentity(const std::string& scene_yaml) {
   std::istringstream in(scene_yaml);
   std::string out;
+  bool camera = false;  // inside the camera: block (rendering only)
   for (std::string line; std::getline(in, line);) {
+    if (line == "camera:")
+      camera = true;
+    else if (!line.empty() && line[0] != ' ')
+      camera = false;
+    if (camera) continue;
     const size_t b = line.find_first_not_of(' ');
     if (b != std::string::npos &&
         (line.compare(b, 6, "urdf: ") == 0 || line.compare(b, 15, "package_paths: ") == 0 ||
@@ -542,7 +585,7 @@ std::string SceneYaml(const sim::SceneSpec& s, const std::string& relative_to) {
       e << YAML::EndSeq;
     }
     if (!r.home.empty()) key("home") << YAML::Flow << r.home;
-    key("start_spread") << r.start_spread;
+    if (r.start_spread >= 0) key("start_spread") << r.start_spread;
     key("min_start_height") << r.min_start_height;
     key("max_joint_velocity") << r.max_joint_velocity;
     key("physics_hz") << r.physics_hz;
@@ -583,6 +626,18 @@ std::string SceneYaml(const sim::SceneSpec& s, const std::string& relative_to) {
   key("min_separation") << s.min_separation;
   key("control_hz") << s.control_hz;
   key("table_margin") << s.table_margin;
+  if (!s.cameras.empty()) {  // last: SceneIdentity leaves it out
+    key("camera") << YAML::BeginMap;
+    for (const sim::CameraSpec& c : s.cameras) {
+      e << YAML::Key << c.name << YAML::Value << YAML::Flow << YAML::BeginMap;
+      if (c.eye) key("eye"), vec(*c.eye);
+      if (c.target) key("target"), vec(*c.target);
+      if (c.up) key("up"), vec(*c.up);
+      if (c.fov) key("fov") << *c.fov;
+      e << YAML::EndMap;
+    }
+    e << YAML::EndMap;
+  }
   e << YAML::EndMap;
   // The comment line holds the source escaped (Printable): no newline in it.
   return "# resolved scene of " + base::Printable(s.source) + "\n" + e.c_str() + "\n";

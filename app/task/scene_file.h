@@ -32,7 +32,8 @@ sim::SceneSpec LoadSceneFile(const std::string& path);
 /// absolute. ParseScene checks the hash.
 std::string SceneYaml(const sim::SceneSpec& scene, const std::string& relative_to = "");
 /// A recorded scene (SceneYaml's text) without the lines that hold where
-/// its files are (its source comment, robot.urdf, robot.package_paths);
+/// its files are (its source comment, robot.urdf, robot.package_paths) and
+/// without its cameras (rendering only);
 /// their content stays in robot.urdf_hash. Two scenes of byte-identical files in different places
 /// have the same identity.
 std::string SceneIdentity(const std::string& scene_yaml);

@@ -24,6 +24,7 @@
 #include <sstream>
 
 #include "app/task/io.h"
+#include "app/task/progress.h"
 #include "app/task/recording.h"
 #include "app/task/run_config.h"
 #include "app/task/scene_file.h"
@@ -110,35 +111,99 @@ std::string Csv(const std::vector<learn::ProgressRow>& rows) {
   return o.str();
 }
 
-// Records one evaluation episode as an annotated video.
-// Records one evaluation episode as an annotated video (when `path` is not
-// empty) and a filmstrip of its automaton changes (when `filmstrip` is not).
-void RecordEpisode(Setup& s, const learn::Agent& agent, uint64_t seed, const std::string& path,
-                   const std::string& caption, int hold_q = -1, const std::string& filmstrip = "") {
+// Why an evaluation episode failed, as its video's last frames say it.
+std::string FailureText(const Setup& s, const learn::EpisodeOutcome& o) {
+  const auto& states = s.automaton->states();
+  const bool known = o.q >= 0 && o.q < static_cast<int>(states.size());
+  const std::string q = known ? states[static_cast<size_t>(o.q)].name : "?";
+  if (o.q == s.automaton->trap_state())
+    return "failed: the automaton's trap (what the task forbids)";
+  if (o.terminated) return "failed: down on the table in " + q;
+  return "failed: timeout after " + std::to_string(o.steps) + " steps in " + q +
+         (known ? " (D_q: " +
+                      s.automaton->GuardText(states[static_cast<size_t>(o.q)].reward_guard) + ")"
+                : "");
+}
+
+// One evaluation episode to record: its seed, what the caption says, and
+// (a failure) why it failed, shown over its last second.
+struct EpisodeToRecord {
+  uint64_t seed = 0;
+  std::string caption, failure;
+};
+
+// Records evaluation episodes back to back as one annotated video (when
+// `path` is not empty) and a filmstrip of the first one's automaton
+// changes (when `filmstrip` is not); a progress line of the frames with
+// `progress` (on a terminal).
+void RecordEpisodes(Setup& s, const learn::Agent& agent, const std::vector<EpisodeToRecord>& eps,
+                    const std::string& path, int hold_q = -1, const std::string& filmstrip = "",
+                    bool progress = false) {
   media::RecorderOptions o;
   media::Recorder rec(*s.world, *s.automaton, o);
   if (!path.empty()) rec.Begin(path);
   std::vector<double> f(s.world->feature_names().size());
-  // Two passes: the features first (for the robustness so far), then frames.
-  std::vector<std::vector<double>> rows, states;
-  learn::Evaluate(*s.mdp, agent, s.task.formula(), 1, seed, hold_q,
-                  [&](int, int, const learn::Mdp&) {
-                    s.world->Features(f.data());
-                    rows.push_back(f);
-                    states.push_back(s.world->SaveState());
-                  });
-  std::vector<media::StepInfo> info =
-      AnnotateEpisode(*s.automaton, s.task.formula(), s.world->feature_names(),
-                      RowsMatrix(rows, static_cast<int>(f.size())));
-  for (size_t t = 0; t < states.size(); ++t) {
-    s.world->RestoreState(states[t]);
-    info[t].caption = caption;
-    if (!path.empty()) rec.Frame(*s.world, info[t]);
-    if (!filmstrip.empty() && (t == 0 || info[t].q != info[t - 1].q || t + 1 == states.size()))
-      rec.AddFilmstripFrame(*s.world, info[t]);
+  ProgressLine line("frames", static_cast<long>(eps.size()) * (s.world->horizon() + 1),
+                    progress && !path.empty() && isatty(2) == 1);
+  long done = 0;
+  for (size_t e = 0; e < eps.size(); ++e) {
+    // Two passes: the features first (for the robustness so far), then frames.
+    std::vector<std::vector<double>> rows, states;
+    learn::Evaluate(*s.mdp, agent, s.task.formula(), 1, eps[e].seed, hold_q,
+                    [&](int, int, const learn::Mdp&) {
+                      s.world->Features(f.data());
+                      rows.push_back(f);
+                      states.push_back(s.world->SaveState());
+                    });
+    std::vector<media::StepInfo> info =
+        AnnotateEpisode(*s.automaton, s.task.formula(), s.world->feature_names(),
+                        RowsMatrix(rows, static_cast<int>(f.size())));
+    const size_t last_second = static_cast<size_t>(std::lround(1.0 / s.world->control_period()));
+    for (size_t t = 0; t < states.size(); ++t) {
+      s.world->RestoreState(states[t]);
+      info[t].caption = eps[e].caption;
+      if (!eps[e].failure.empty() && t + last_second >= states.size())
+        info[t].caption += "\n" + eps[e].failure;
+      if (!path.empty()) rec.Frame(*s.world, info[t]);
+      if (e == 0 && !filmstrip.empty() &&
+          (t == 0 || info[t].q != info[t - 1].q || t + 1 == states.size()))
+        rec.AddFilmstripFrame(*s.world, info[t]);
+      line.Update(++done);
+    }
   }
+  line.Done();
   if (!path.empty()) rec.Finish();
   if (!filmstrip.empty()) rec.WriteFilmstrip(filmstrip);
+}
+
+// What a training video shows of an evaluation (episode k seeded
+// `seed` + k): its first success and its first failure when it has both,
+// else its first episode.
+std::vector<EpisodeToRecord> SuccessAndFailure(const Setup& s, const learn::EvalResult& r,
+                                               uint64_t seed, const std::string& caption) {
+  int success = -1, failure = -1;
+  for (size_t k = 0; k < r.outcomes.size(); ++k) {
+    if (r.outcomes[k].success && success < 0) success = static_cast<int>(k);
+    if (!r.outcomes[k].success && failure < 0) failure = static_cast<int>(k);
+  }
+  std::vector<int> pick;
+  if (success >= 0) pick.push_back(success);
+  if (failure >= 0) pick.push_back(failure);
+  if (pick.empty()) pick.push_back(0);
+  std::vector<EpisodeToRecord> eps;
+  const int n = std::max(1, r.episodes);
+  for (int k : pick) {
+    EpisodeToRecord e;
+    e.seed = seed + static_cast<uint64_t>(k);
+    const bool ok =
+        k < static_cast<int>(r.outcomes.size()) && r.outcomes[static_cast<size_t>(k)].success;
+    e.caption = caption + "\nepisode " + std::to_string(k + 1) + " of " + std::to_string(n) +
+                (k < static_cast<int>(r.outcomes.size()) ? (ok ? ": success" : ": failure") : "");
+    if (k < static_cast<int>(r.outcomes.size()) && !ok)
+      e.failure = FailureText(s, r.outcomes[static_cast<size_t>(k)]);
+    eps.push_back(std::move(e));
+  }
+  return eps;
 }
 
 // config.yaml's lines that say what the run is.
@@ -246,7 +311,15 @@ void RunTrain(const TrainArgs& a) {
         media::InstallInterruptHandler();
         g.stop = [] { return media::Interrupted(); };
         g.out = path;
-        sim::DemoFile f = GenerateDemos(s->task, *dw, *s->automaton, g);
+        g.progress = true;
+        int dropped = 0;
+        DemoFailures failures;
+        sim::DemoFile f = GenerateDemos(s->task, *dw, *s->automaton, g, &dropped, &failures);
+        // More than a tenth dropped: say why (as agrl demos generate does).
+        const size_t tried = f.demos.size() + static_cast<size_t>(dropped);
+        if (10 * static_cast<size_t>(dropped) > tried)
+          std::cerr << "demonstrations: " << f.demos.size() << " of " << tried
+                    << " satisfied the task; " << failures.Describe(*dw, g.config.max_steps);
         sim::WriteDemoFile(path, f);
       }
     }
@@ -402,8 +475,11 @@ void RunTrain(const TrainArgs& a) {
         if (a.video_every > 0 && r.env_steps >= next_video) {
           char name[64];
           std::snprintf(name, sizeof name, "eval_%08lld.mp4", r.env_steps);
-          RecordEpisode(*s, trainer.agent(), 900000, (out / "videos" / name).string(),
-                        "evaluation at " + std::to_string(r.env_steps) + " env steps");
+          RecordEpisodes(
+              *s, trainer.agent(),
+              SuccessAndFailure(*s, r.eval, 900000 + c.seed * 1000,
+                                "evaluation at " + std::to_string(r.env_steps) + " env steps"),
+              (out / "videos" / name).string());
           next_video += a.video_every;
         }
       },
@@ -417,8 +493,18 @@ void RunTrain(const TrainArgs& a) {
                      "with the same command and --resume");
   }
   save("final.h5", false);
-  RecordEpisode(*s, trainer.agent(), 900000, (out / "videos" / "final.mp4").string(),
-                "final policy, " + std::to_string(trainer.env_steps()) + " env steps");
+  {
+    // Episodes of their own (not the last evaluation's, which the last
+    // periodic video shows): a success and a failure when there are both.
+    const uint64_t final_seed = 950000 + c.seed * 1000;
+    learn::EvalResult fr =
+        learn::Evaluate(*s->mdp, trainer.agent(), s->task.formula(), c.eval_episodes, final_seed);
+    RecordEpisodes(
+        *s, trainer.agent(),
+        SuccessAndFailure(*s, fr, final_seed,
+                          "final policy, " + std::to_string(trainer.env_steps()) + " env steps"),
+        (out / "videos" / "final.mp4").string());
+  }
   // Resumed at its end, the run evaluated nothing new: report its last evaluation.
   if (trainer.env_steps() == start_steps && !rows.empty()) last = rows.back().eval;
   std::cout << "run " << base::Printable(a.out) << ": " << trainer.env_steps()
@@ -431,12 +517,25 @@ void RunEval(const EvalArgs& a) {
   if (a.video_episode >= a.episodes)
     throw InputError("error: --video-episode " + std::to_string(a.video_episode) +
                      ": expected less than --episodes (" + std::to_string(a.episodes) + ")");
+  const std::string& rec = a.episodes_to_record;
+  if (!rec.empty() && rec != "success" && rec != "failure" && rec != "all") {
+    char* end = nullptr;
+    const long n = std::strtol(rec.c_str(), &end, 10);
+    if (end == rec.c_str() || *end != '\0' || n < 1 || n > a.episodes)
+      throw InputError("error: --episodes-to-record " + base::Printable(rec) +
+                       ": expected success, failure, all or a number of episodes from 1 to " +
+                       std::to_string(a.episodes) + " (--episodes)");
+  }
+  if (!rec.empty() && a.video.empty())
+    throw InputError(
+        "error: --episodes-to-record says which episodes --video records: give --video");
   std::vector<std::string> names;
   learn::EvalResult r =
       EvaluateRunDir(a.run, a.episodes, a.seed, a.hold_q, a.video, "", a.video_episode, &names,
                      a.view.empty()         ? ""
                      : a.view == "terminal" ? "auto"
-                                            : a.view);
+                                            : a.view,
+                     rec);
   // The failed episodes: where the automaton stopped and why.
   struct Failure {
     int episode, steps;
@@ -579,7 +678,8 @@ std::unique_ptr<learn::Agent> LoadRunAgent(const std::string& run_dir, fsa::Form
 learn::EvalResult EvaluateRunDir(const std::string& run_dir, int episodes, uint64_t seed,
                                  const std::string& hold_q, const std::string& video,
                                  const std::string& filmstrip, int video_episode,
-                                 std::vector<std::string>* state_names, const std::string& view) {
+                                 std::vector<std::string>* state_names, const std::string& view,
+                                 const std::string& record) {
   const RunFiles files = ReadRunFiles(run_dir);
   SetupOptions so;
   so.env = files.env;
@@ -679,9 +779,36 @@ learn::EvalResult EvaluateRunDir(const std::string& run_dir, int episodes, uint6
   if (!video.empty() || !filmstrip.empty()) {
     if (!video.empty()) CheckWritable(video);
     if (!filmstrip.empty()) CheckWritable(filmstrip);
-    // The same seed as Evaluate()'s episode `video_episode`: the same episode.
-    RecordEpisode(*s, agent, 700000 + seed + static_cast<uint64_t>(video_episode), video,
-                  "evaluation of " + fs::path(run_dir).filename().string(), hold, filmstrip);
+    // Episode k has Evaluate()'s seed for it: the same episodes, recorded.
+    std::vector<int> pick;
+    const int n = static_cast<int>(r.outcomes.size());
+    if (record.empty()) {
+      pick = {video_episode};
+    } else if (record == "success" || record == "failure") {
+      for (int k = 0; k < n && pick.empty(); ++k)
+        if (r.outcomes[static_cast<size_t>(k)].success == (record == "success")) pick = {k};
+    } else {
+      const int count = record == "all" ? n : std::min(n, std::atoi(record.c_str()));
+      for (int k = 0; k < count; ++k) pick.push_back(k);
+    }
+    std::vector<EpisodeToRecord> eps;
+    for (int k : pick) {
+      EpisodeToRecord e;
+      e.seed = 700000 + seed + static_cast<uint64_t>(k);
+      e.caption = "evaluation of " + fs::path(run_dir).filename().string() + "\nepisode " +
+                  std::to_string(k + 1) + " of " + std::to_string(episodes);
+      if (k < n) {
+        const learn::EpisodeOutcome& o = r.outcomes[static_cast<size_t>(k)];
+        e.caption += o.success ? ": success" : ": failure";
+        if (!o.success) e.failure = FailureText(*s, o);
+      }
+      eps.push_back(std::move(e));
+    }
+    if (eps.empty())
+      std::cerr << "no episode of the " << episodes << " was a " << record << ": "
+                << base::Printable(video) << " not written\n";
+    else
+      RecordEpisodes(*s, agent, eps, video, hold, filmstrip, true);
   }
   if (state_names != nullptr) {
     state_names->clear();

@@ -34,6 +34,10 @@ struct EvalArgs {
   std::string run, hold_q, video;
   std::string view;  ///< watch the episodes in the terminal (a --view value)
   int episodes = 10, video_episode = 0;
+  /// Which episodes --video holds, back to back: success (the first
+  /// successful one), failure (the first failed one), all, or N (the first
+  /// N); empty: episode video_episode.
+  std::string episodes_to_record;
   uint64_t seed = 0;
   bool json = false;
 };
@@ -73,7 +77,8 @@ std::unique_ptr<learn::Agent> LoadRunAgent(const std::string& run_dir, fsa::Form
 
 /// Evaluates the final policy of a run directory (config.yaml and
 /// checkpoints/final.h5) over `episodes` seeded episodes from q0 (or with the
-/// automaton held in `hold_q`); records episode 0 as a video and/or a
+/// automaton held in `hold_q`); records episode `video_episode` (or the
+/// episodes `episodes_to_record` names, see EvalArgs) as a video and/or a
 /// filmstrip when the paths are not empty; with `view` (a --view value),
 /// shows the episodes live in the terminal at the control rate (the
 /// results are the same). Throws InputError.
@@ -81,6 +86,7 @@ learn::EvalResult EvaluateRunDir(const std::string& run_dir, int episodes, uint6
                                  const std::string& hold_q = "", const std::string& video = "",
                                  const std::string& filmstrip = "", int video_episode = 0,
                                  std::vector<std::string>* state_names = nullptr,
-                                 const std::string& view = "");
+                                 const std::string& view = "",
+                                 const std::string& episodes_to_record = "");
 
 }  // namespace agrl::app

@@ -4,6 +4,8 @@
 
 #include "app/task/worlds.h"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
@@ -12,6 +14,7 @@
 #include <limits>
 
 #include "app/task/io.h"
+#include "app/task/progress.h"
 #include "app/task/scene_file.h"
 #include "app/task/task.h"
 #include "base/printable.h"
@@ -299,12 +302,120 @@ sim::DemoFile NewDemoFile(const Task& task, const sim::World& world, const std::
   return file;
 }
 
+int DemoFailures::total() const {
+  int n = trap + stuck;
+  for (const auto& [i, r] : regions) n += r.count;
+  return n;
+}
+
+void DemoFailures::Add(const sim::Trajectory& t, int chooser_q, const fsa::Automaton& a) {
+  if (t.finished || t.target < 0) {
+    ++(t.finished && chooser_q == a.trap_state() ? trap : stuck);
+    return;
+  }
+  Region& r = regions[t.target];
+  ++r.count;
+  r.closest = std::min(r.closest, t.closest);
+  ++r.stops[t.stop];
+  if (t.stop == sim::DemoStop::kJointLimit) ++r.limit_joints[t.limit_joint];
+}
+
+std::string DemoFailures::Describe(const sim::World& world, int max_steps) const {
+  auto joint = [&](int k) {
+    const sim::RobotModel* m = world.model();
+    if (m == nullptr || k < 0 || k >= static_cast<int>(world.actuated_dofs().size()))
+      return "joint " + std::to_string(k);
+    return m
+        ->joints[static_cast<size_t>(
+            m->dof_joint[static_cast<size_t>(world.actuated_dofs()[static_cast<size_t>(k)])])]
+        .name;
+  };
+  auto metres = [](double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.3g m", v);
+    return std::string(b);
+  };
+  std::string what, change;
+  auto advise = [&](const std::string& line) {
+    if (change.find(line) == std::string::npos) change += "  - " + line + "\n";
+  };
+  for (const auto& [i, r] : regions) {
+    const std::string name = base::Printable(world.scene().regions[static_cast<size_t>(i)].name);
+    what += "  " + name + ": " + std::to_string(r.count) +
+            " stopped on the way to it, closest approach " + metres(r.closest) + ":";
+    bool first = true;
+    for (const auto& [stop, n] : r.stops) {
+      what += std::string(first ? " " : ", ") + std::to_string(n) + " ";
+      first = false;
+      switch (stop) {
+        case sim::DemoStop::kJointLimit: {
+          what += "at a joint limit (";
+          bool f = true;
+          for (const auto& [k, m] : r.limit_joints) {
+            what += (f ? "" : ", ") + joint(k) + " " + std::to_string(m);
+            f = false;
+            advise("robot.home away from the limit of " + joint(k) + ", or a sample box for " +
+                   name + " that does not take " + joint(k) + " to its limit");
+          }
+          what += ")";
+          break;
+        }
+        case sim::DemoStop::kTable:
+          what += "down on the table";
+          advise("robot.home higher, or " + name +
+                 " where the arm reaches it from above (the tip went down to the table)");
+          break;
+        case sim::DemoStop::kObstacle:
+          what += "held up beside a region to pass over";
+          advise("the sample box of " + name +
+                 " or the region in the way moved, so the tip can pass over");
+          break;
+        case sim::DemoStop::kSingularity:
+          what += "at a singularity";
+          advise("robot.home with the elbow bent, or the sample box of " + name +
+                 " nearer the robot (the arm ended stretched out or folded)");
+          break;
+        default:
+          what += "timed out";
+          if (r.closest < 0.02)
+            advise("robot.tip_offset: the tip ends within " + metres(r.closest) + " of " + name +
+                   " without getting in: is the tip point where the gripper touches?");
+          else
+            advise("the sample box of " + name +
+                   " nearer the robot, or robot.home nearer it (a demonstration gives up after " +
+                   std::to_string(max_steps) + " steps)");
+          break;
+      }
+    }
+    what += "\n";
+  }
+  if (trap > 0) {
+    what += "  " + std::to_string(trap) +
+            " finished in the automaton's trap: they touched what the task forbids\n";
+    advise("regions the task forbids kept off the way between the others (or fewer of them)");
+  }
+  if (stuck > 0) {
+    what += "  " + std::to_string(stuck) +
+            " ended where the demonstrator knows no region to visit next (it visits one region at "
+            "a time, and only regions the automaton's next states ask for)\n";
+    advise(
+        "a task whose every step is a visit to one region, or demonstrations of your own "
+        "(agrl teleop, agrl demos import)");
+  }
+  return "what stopped the " + std::to_string(total()) + " that failed:\n" + what +
+         "what to change:\n" + change;
+}
+
 sim::DemoFile GenerateDemos(const Task& task, sim::World& world, const fsa::Automaton& a,
-                            const DemoGeneration& g, int* dropped) {
+                            const DemoGeneration& g, int* dropped, DemoFailures* failures) {
   AutomatonChooser chooser(a, world.scene(), world.feature_names(), g.order);
   sim::DemoFile file = NewDemoFile(task, world, g.out);
+  DemoFailures why;
   int failed = 0, attempt = 0;
+  ProgressLine progress("demonstrations", g.n, g.progress && isatty(2) == 1);
   for (; static_cast<int>(file.demos.size()) < g.n && attempt < g.max_attempts; ++attempt) {
+    progress.Update(static_cast<long>(file.demos.size()),
+                    "tried " + std::to_string(attempt) + ", " + std::to_string(failed) + " failed");
     if (g.stop && g.stop())
       throw InputError("interrupted after " + std::to_string(file.demos.size()) + " of " +
                        std::to_string(g.n) + " demonstrations; nothing written");
@@ -313,17 +424,23 @@ sim::DemoFile GenerateDemos(const Task& task, sim::World& world, const fsa::Auto
     if (!tr.finished || tr.length() == 0 ||
         !Satisfies(task.formula(), world.feature_names(), tr.features)) {
       ++failed;
+      why.Add(tr, chooser.q(), a);
       continue;
     }
     sim::DemoRecord d{tr.observations, tr.actions, tr.states, tr.features, {}, {}};
     AnnotateDemo(a, world.feature_names(), &d);
     file.demos.push_back(std::move(d));
   }
-  if (g.require_all && static_cast<int>(file.demos.size()) < g.n)
+  progress.Update(static_cast<long>(file.demos.size()),
+                  "tried " + std::to_string(attempt) + ", " + std::to_string(failed) + " failed");
+  progress.Done();
+  if ((g.require_all || g.n > 0) && static_cast<int>(file.demos.size()) < (g.require_all ? g.n : 1))
     throw InputError("demos generate: only " + std::to_string(file.demos.size()) + " of " +
                      std::to_string(attempt) + " demonstrations satisfied " +
-                     task.formula().ToString() + "; the demonstrator cannot do this task");
+                     task.formula().ToString() + "; the demonstrator cannot do this task.\n" +
+                     why.Describe(world, g.config.max_steps));
   if (dropped != nullptr) *dropped = failed;
+  if (failures != nullptr) *failures = why;
   return file;
 }
 

@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <functional>
+#include <map>
 #include <memory>
 #include <random>
 #include <string>
@@ -142,6 +143,8 @@ struct DemoGeneration {
   /// Where the file will be written: the recorded scene's paths are
   /// relative to its directory (absolute when empty).
   std::string out;
+  /// A progress line on stderr while they are made (when it is a terminal).
+  bool progress = false;
 };
 
 /// The demonstrations `agrl train --seed train_seed` generates when it is
@@ -161,12 +164,38 @@ DemoGeneration TrainingDemoGeneration(const sim::DemonstratorConfig& dc, const s
 /// the robot they name still reads.
 sim::DemoFile NewDemoFile(const Task& task, const sim::World& world, const std::string& out = "");
 
+/// What stopped the demonstrations that did not satisfy the task: per
+/// region they were heading for, how many, the closest approach and what
+/// stopped them; and those that finished in the automaton's trap.
+struct DemoFailures {
+  struct Region {
+    int count = 0;
+    double closest = 1e300;  ///< m, to the region's surface
+    std::map<sim::DemoStop, int> stops;
+    std::map<int, int> limit_joints;  ///< action component -> demonstrations stopped at its limit
+  };
+  std::map<int, Region> regions;  ///< by region index
+  int trap = 0;                   ///< finished in the automaton's trap
+  int stuck = 0;                  ///< finished where the demonstrator knows no region to visit next
+  int total() const;
+  /// A failed demonstration; `chooser_q`: the automaton state it ended in
+  /// when the chooser said done (-1 when it did not).
+  void Add(const sim::Trajectory& t, int chooser_q, const fsa::Automaton& a);
+  /// Lines for a person: what stopped them, with the counts, then what to
+  /// change (robot.home, a sample box, robot.tip_offset); `max_steps`:
+  /// the demonstrator's (for the advice on timeouts).
+  std::string Describe(const sim::World& world, int max_steps) const;
+};
+
 /// Scripted demonstrations of the task in `world` (whose horizon does not
 /// stop them), each checked against the formula and annotated with the
 /// automaton's run; a file ready to write, with the resolved scene.
-/// `dropped` counts those that did not satisfy the task.
+/// `dropped` counts those that did not satisfy the task, `failures` says
+/// why. None satisfied (or fewer than n when g.require_all): InputError
+/// with the failures described.
 sim::DemoFile GenerateDemos(const Task& task, sim::World& world, const fsa::Automaton& a,
-                            const DemoGeneration& g, int* dropped = nullptr);
+                            const DemoGeneration& g, int* dropped = nullptr,
+                            DemoFailures* failures = nullptr);
 
 /// q (the automaton run) and r_t = rho(s_{t+1}, D_{q_t}) (rho_max 1) of a demo.
 void AnnotateDemo(const fsa::Automaton& a, const std::vector<std::string>& features,

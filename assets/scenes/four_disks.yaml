@@ -5,6 +5,7 @@ robot:
   tip: gripper_tip
   joints: [s0, s1, e0, e1, w0, w1, w2]
   home: [0.252, -1.372, -0.055, 1.522, 0.011, 1.421, 0.0]
+  start_spread: 0.45
 table: {size: [1.2, 1.6], center: [0.75, 0.1]}
 regions:
   - {name: red,    shape: disk, radius: 0.05, color: [0.80, 0.06, 0.05], sample: {x: [0.50, 0.85], y: [-0.15, 0.40]}}

@@ -11,6 +11,7 @@
 #include "app/task/task.h"
 #include "app/task/worlds.h"
 #include "sim/demo_file.h"
+#include "tests/support/pty.h"
 #include "tests/support/run.h"
 
 namespace agrl::app {
@@ -322,6 +323,118 @@ TEST(ProgressSteps, VisitsATaskAsksFor) {
   EXPECT_EQ(steps("F (red & F (green & F (blue & F yellow)))"), 4);
   EXPECT_EQ(steps("!hazard U (red & (!hazard U green))"), 2);
   EXPECT_EQ(steps("F orb & F crate & F (red & F green & F blue)"), 5);
+}
+
+// A scene without `home` gets one solved from the robot, and the
+// demonstrator succeeds from it: Baxter and the UR5 (their shipped scenes
+// with home and start_spread taken out) and a small 5-joint desktop arm on
+// a small table that no scene was ever tuned for.
+TEST(Demonstrator, SolvedHomesGiveSatisfyingDemonstrations) {
+  const std::string dir = testing::TempDir() + "/solved";
+  fs::create_directories(dir);
+  auto strip = [&](const std::string& scene, const std::string& out) {
+    std::ifstream in(Src("assets/scenes/" + scene));
+    std::ofstream o(dir + "/" + out);
+    for (std::string line; std::getline(in, line);) {
+      if (line.find("home:") != std::string::npos ||
+          line.find("start_spread:") != std::string::npos)
+        continue;
+      size_t r = line.find("../robots/");
+      if (r != std::string::npos) line.replace(r, 10, Src("assets/robots/"));
+      o << line << "\n";
+    }
+  };
+  strip("paper.yaml", "baxter.yaml");
+  strip("ur5.yaml", "ur5.yaml");
+  std::ofstream(dir + "/desk.yaml")
+      << "robot: {urdf: " << Src("tests/sim/fixtures/desk5.urdf") << ", tip: tool_tip}\n"
+      << "table: {size: [0.6, 0.6], center: [0.2, 0.0]}\nregions:\n"
+      << "  - {name: red, radius: 0.025, sample: {x: [0.15, 0.3], y: [-0.15, 0.15]}}\n"
+      << "  - {name: green, radius: 0.025, sample: {x: [0.15, 0.3], y: [-0.15, 0.15]}}\n"
+      << "  - {name: blue, radius: 0.025, sample: {x: [0.15, 0.3], y: [-0.15, 0.15]}}\n"
+      << "min_separation: 0.07\n";
+  for (const char* scene : {"baxter", "ur5", "desk"}) {
+    std::ofstream(dir + "/" + scene + "_task.yaml")
+        << "scene: " << scene << ".yaml\nformula: F (red & F (green & F blue))\n";
+    TaskWorld tw = LoadTaskWorld(dir + "/" + scene + "_task.yaml");
+    tw.world->Reset(0);
+    ASSERT_FALSE(tw.world->home().empty()) << scene;
+    // The home is inside the limits and the tip is above the regions' middle.
+    EXPECT_GT(tw.world->gripper().z(), 0.1) << scene;
+    fsa::Automaton a = fsa::Automaton::Build(tw.task.formula());
+    DemoGeneration g;
+    g.n = 20;
+    g.max_attempts = 20;
+    g.config.feedback = true;  // training's style
+    g.config.cruise_speed = 0.3;
+    int dropped = 0;
+    sim::SceneSpec long_scene = tw.task.scene;
+    long_scene.horizon = 100000;
+    std::unique_ptr<sim::World> w = WorldOf(long_scene);
+    sim::DemoFile f = GenerateDemos(tw.task, *w, a, g, &dropped);
+    EXPECT_GE(f.demos.size(), 19u) << scene << ": " << dropped << " dropped";
+  }
+  fs::remove_all(dir);
+}
+
+// When demonstrations fail, the message names the region they were heading
+// for, how close the tip came, what stopped them and what to change: a
+// 1 cm disk that the gripper hovering 2.2 cm over its centre never enters.
+TEST(DemosCommand, TheFailureMessageSaysWhyPerRegion) {
+  const std::string dir = testing::TempDir() + "/why";
+  fs::create_directories(dir);
+  std::ofstream(dir + "/s.yaml")
+      << "robot: {urdf: " << Src("assets/robots/ur5_arm/ur5_arm.urdf")
+      << ", tip: tool_tip, base: {xyz: [0.2, 0.1, 0]}}\nregions:\n"
+      << "  - {name: red, radius: 0.05, sample: {x: [0.5, 0.6], y: [-0.1, 0.1]}}\n"
+      << "  - {name: dot, radius: 0.01, sample: {x: [0.5, 0.6], y: [0.2, 0.3]}}\n";
+  std::ofstream(dir + "/t.yaml") << "scene: s.yaml\nformula: F (red & F dot)\n";
+  RunResult r = testing::Run({testing::AgrlBinary(), "demos", "generate", "--task", dir + "/t.yaml",
+                              "--n", "2", "--out", dir + "/d.h5"});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("only 0 of 14 demonstrations satisfied"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("what stopped the 14 that failed:\n  dot: 14 stopped on the way to it, "
+                       "closest approach 0.0"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("timed out"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("what to change:\n  - robot.tip_offset: the tip ends within"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(dir + "/d.h5"));
+  fs::remove_all(dir);
+}
+
+// Generating demonstrations shows a progress line on a terminal (k of n,
+// what was tried, an ETA), and nothing of it in a pipe.
+TEST(DemosCommand, ProgressOnATerminalNotInAPipe) {
+  const std::string dir = testing::TempDir() + "/progress";
+  fs::create_directories(dir);
+  const std::vector<std::string> args = {testing::AgrlBinary(),
+                                         "demos",
+                                         "generate",
+                                         "--task",
+                                         Src("assets/tasks/task1.yaml"),
+                                         "--env",
+                                         "point",
+                                         "--n",
+                                         "30",
+                                         "--out",
+                                         dir + "/d.h5"};
+  {
+    testing::PtyProcess p(args, 120, 40);
+    ASSERT_TRUE(p.WaitFor("wrote 30 demonstrations", 60)) << p.output();
+    EXPECT_EQ(p.Wait(), 0);
+    EXPECT_NE(p.output().find("] 30/30 demonstrations  tried 30, 0 failed  ETA"), std::string::npos)
+        << p.output();
+    EXPECT_NE(p.output().find("\r\033[K"), std::string::npos);  // cleared before the summary
+  }
+  fs::remove(dir + "/d.h5");
+  RunResult r = testing::Run(args);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err.find("demonstrations  tried"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find('\r'), std::string::npos);
+  fs::remove_all(dir);
 }
 
 }  // namespace

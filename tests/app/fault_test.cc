@@ -179,8 +179,9 @@ TEST(FullDisk, FiguresAreWholeOrNotReplaced) {
     EXPECT_EQ(Fingerprint(Slurp(mnt / "f.svg")), Fingerprint(svg));
     EXPECT_EQ(TempFiles(mnt), 0);
     // Every other output refuses the same way.
-    RunResult render = Agrl({"render", "--task", Src("assets/tasks/task1.yaml"), "--env", "point",
-                             "--size", "640x480", "--out", (mnt / "r.png").string()});
+    RunResult render =
+        Agrl({"render", "--task", Src("assets/tasks/task1.yaml"), "--env", "point", "--size",
+              "960x720", "--out", (mnt / "r.png").string()});  // about 31 KiB
     EXPECT_NE(render.exit_code, 0);
     EXPECT_LT(render.exit_code, 128);
     EXPECT_NE(render.err.find("No space left on device"), std::string::npos) << render.err;

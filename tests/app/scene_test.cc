@@ -35,7 +35,13 @@ struct BadScene {
 const BadScene kBad[] = {
     {"unknown_key", "regions:\n  - {name: red, at: [0.7, 0.1]}\nobstacles: []\n",
      ":3:1: error: unknown key 'obstacles' in the scene (expected one of: robot, table, regions, "
-     "min_separation, control_hz, table_margin)"},
+     "min_separation, control_hz, table_margin, camera)"},
+    {"camera_own_view", "regions:\n  - {name: red, at: [0.7, 0.1]}\ncamera:\n  close: {fov: 20}\n",
+     ":4:10: error: camera.close: a view of its own needs eye and target (or name one of iso, "
+     "front, side, top to change that view)"},
+    {"camera_fov", "regions:\n  - {name: red, at: [0.7, 0.1]}\ncamera: {iso: {fov: 200}}\n",
+     ":3:21: error: camera.iso.fov: 200 is out of range: expected more than 1 and up to 170 "
+     "degrees"},
     {"no_regions", "table: {size: [1.2, 1.6]}\n",
      ":1:1: error: regions: expected a list of regions, e.g. - {name: red, shape: disk, at: [0.7, "
      "0.1]}"},
@@ -103,8 +109,9 @@ TEST(SceneFile, BadScenesHaveExactLocatedMessages) {
   fs::remove_all(dir);
 }
 
-// Regions the arm cannot reach: a fixed one is refused when the world is
-// made; a sample box beyond reach stops the resets with a message naming it.
+// Regions the arm cannot reach (by IK: within the joint limits, not through
+// the table) are refused when the world is made: a fixed one, and a sample
+// box by its corners, with the closest approach.
 TEST(SceneFile, RegionsBeyondTheArmsReach) {
   std::string dir = testing::TempDir();
   const std::string urdf = Src("assets/robots/baxter_arm/baxter_arm.urdf");
@@ -117,13 +124,13 @@ TEST(SceneFile, RegionsBeyondTheArmsReach) {
   Write(dir + "/u.yaml", "scene: box.yaml\nformula: F red\n");
   for (const auto& [task, want] : std::vector<std::pair<std::string, std::string>>{
            {"/t.yaml",
-            "/far.yaml: error: region 'red' is 1.51 m from joint s0, beyond the robot's reach of "
-            "1.39 m: "
-            "move it closer"},
+            "/far.yaml: error: region 'red' is out of reach: the tip comes no closer than 0.361 m "
+            "to (1.3, 0.85, 0.02) (IK within the joint limits, clear of the table): move it "
+            "closer"},
            {"/u.yaml",
-            "/box.yaml: error: region 'red': 100000 of 100000 samples were beyond the robot's "
-            "reach "
-            "(1.39 m from joint s0): move its sample box closer"}}) {
+            "/box.yaml: error: region 'red': its sample box's corner is out of reach: the tip "
+            "comes no closer than 0.293 m to (1.25, 0.8, 0.02) (IK within the joint limits, clear "
+            "of the table): shrink its sample box or move it closer"}}) {
     try {
       LoadTaskWorld(dir + task);
       ADD_FAILURE() << task << " accepted";

@@ -126,6 +126,61 @@ TEST(Train, PointWorldTask1WithDemonstrations) {
 
 // Stopping a run (as SIGINT does) and continuing it with --resume gives the
 // uninterrupted run's final checkpoint, byte for byte.
+// Training's videos show a success and a failure when the evaluation has
+// both (four disks on the point world just after behaviour cloning: 7 of
+// 10), the failure's last second saying why; final.mp4 records episodes of
+// its own. agrl eval --episodes-to-record picks what --video holds.
+TEST(Train, VideosHoldASuccessAndAFailure) {
+  std::string dir = testing::TempDir() + "/videos";
+  fs::remove_all(dir);
+  RunResult r = Agrl({"train", "--task", Src("assets/tasks/four_disks.yaml"), "--env", "point",
+                      "--seed", "0", "--end-after", "500", "--video-every", "500", "--out", dir});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string progress = Slurp((fs::path(dir) / "progress.csv").string());
+  ASSERT_NE(progress.find("\n670,"), std::string::npos) << progress;
+  ASSERT_NE(progress.find(",0.7,"), std::string::npos) << progress;  // both kinds at 670 steps
+  // One episode is at most horizon + 1 = 101 frames: more is two episodes.
+  const int periodic = VideoFrames(fs::path(dir) / "videos/eval_00000670.mp4");
+  EXPECT_GT(periodic, 101);
+  EXPECT_LE(periodic, 202);
+  const int final_frames = VideoFrames(fs::path(dir) / "videos/final.mp4");
+  EXPECT_GT(final_frames, 101);
+  EXPECT_NE(final_frames, periodic);  // other episodes than the last evaluation's
+
+  const std::string v = dir + "/v.mp4";
+  RunResult failure = Agrl({"eval", dir, "--video", v, "--episodes-to-record", "failure"});
+  ASSERT_EQ(failure.exit_code, 0) << failure.err;
+  const int failure_frames = VideoFrames(v);
+  EXPECT_EQ(failure_frames, 101);  // a timeout: the whole horizon
+  RunResult success = Agrl({"eval", dir, "--video", v, "--episodes-to-record", "success"});
+  ASSERT_EQ(success.exit_code, 0) << success.err;
+  const int success_frames = VideoFrames(v);
+  EXPECT_LT(success_frames, 101);  // it ends in qf
+  RunResult all = Agrl({"eval", dir, "--video", v, "--episodes-to-record", "all"});
+  ASSERT_EQ(all.exit_code, 0) << all.err;
+  EXPECT_GT(VideoFrames(v), success_frames + failure_frames);
+  RunResult two = Agrl({"eval", dir, "--video", v, "--episodes-to-record", "2"});
+  ASSERT_EQ(two.exit_code, 0) << two.err;
+  EXPECT_GE(VideoFrames(v), 4);
+  EXPECT_LE(VideoFrames(v), 202);
+  RunResult none = Agrl({"eval", dir, "--hold-q", "q1", "--episodes", "2", "--video",
+                         dir + "/none.mp4", "--episodes-to-record", "success"});
+  ASSERT_EQ(none.exit_code, 0) << none.err;
+  EXPECT_NE(none.err.find("no episode of the 2 was a success"), std::string::npos) << none.err;
+  EXPECT_FALSE(fs::exists(dir + "/none.mp4"));
+  for (const std::vector<std::string>& bad :
+       {std::vector<std::string>{"--video", v, "--episodes-to-record", "11"},
+        {"--video", v, "--episodes-to-record", "some"},
+        {"--episodes-to-record", "all"},
+        {"--video", v, "--episodes-to-record", "all", "--video-episode", "1"}}) {
+    std::vector<std::string> args = {"eval", dir};
+    args.insert(args.end(), bad.begin(), bad.end());
+    RunResult b = Agrl(args);
+    EXPECT_EQ(b.exit_code, 2) << bad.back() << ": " << b.err;
+  }
+  fs::remove_all(dir);
+}
+
 TEST(Train, ResumeContinuesBitForBit) {
   std::string tmp = testing::TempDir();
   std::vector<std::string> common = {"train", "--task",  Src("assets/tasks/task2.yaml"),

@@ -6,11 +6,14 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <csignal>
 #include <filesystem>
+#include <fstream>
 
 #include "app/task/recording.h"
+#include "app/task/scene_file.h"
 #include "app/task/task.h"
 #include "app/task/worlds.h"
 #include "fsa/parse.h"
@@ -88,6 +91,127 @@ TEST(Render, GoldenSceneViews) {
         view, std::string("scene_") + name + "_seed3_320x240.png", 48, 1.0);
     EXPECT_TRUE(msg.empty()) << name << ": " << msg;
   }
+}
+
+// The paper's scene keeps the presets exactly (its golden frames stay):
+// its FrameBox is the one they are drawn for.
+TEST(Camera, ThePaperSceneKeepsThePresets) {
+  Arm arm;
+  Eigen::Vector3d lo, hi;
+  media::FrameBox(*arm.world, &lo, &hi);
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NEAR(lo[k], media::kPaperFrameLo[k], 1e-9);
+    EXPECT_NEAR(hi[k], media::kPaperFrameHi[k], 1e-9);
+  }
+  for (const std::string& name : media::CameraNames()) {
+    render::Camera a = media::NamedCamera(name), b = media::SceneCamera(name, *arm.world);
+    EXPECT_EQ(a.eye, b.eye) << name;
+    EXPECT_EQ(a.target, b.target) << name;
+    EXPECT_EQ(a.fov_y_degrees, b.fov_y_degrees) << name;
+  }
+}
+
+// The projected bounding box of `points` (each point's pixel) lies in the frame.
+void ExpectInFrame(const render::Camera& c, const std::vector<Eigen::Vector3d>& points,
+                   const std::string& what) {
+  Eigen::Vector2f lo(1e9f, 1e9f), hi(-1e9f, -1e9f);
+  for (const auto& p : points) {
+    Eigen::Vector2f px = render::ProjectToPixel(c, 640, 480, p.cast<float>());
+    ASSERT_TRUE(std::isfinite(px.x()) && std::isfinite(px.y())) << what << ": behind the camera";
+    lo = lo.cwiseMin(px), hi = hi.cwiseMax(px);
+  }
+  EXPECT_TRUE(lo.x() >= 0 && lo.y() >= 0 && hi.x() <= 640 && hi.y() <= 480)
+      << what << ": pixels (" << lo.transpose() << ") to (" << hi.transpose() << ")";
+}
+
+// For every shipped scene (and a small desktop arm's, with no home and no
+// camera given) and every named view: the robot's projected bounding box
+// (at home) and every region's (its whole sample box) lie in the frame.
+TEST(Camera, EveryShippedSceneIsInFrame) {
+  std::vector<std::string> tasks;
+  for (const auto& e : fs::directory_iterator(testing::SourceDir() + "/assets/tasks"))
+    tasks.push_back(e.path().string());
+  std::sort(tasks.begin(), tasks.end());
+  const std::string dir = testing::TempDir() + "/desk";
+  fs::create_directories(dir);
+  std::ofstream(dir + "/desk.yaml")
+      << "robot: {urdf: " << testing::SourceDir()
+      << "/tests/sim/fixtures/desk5.urdf, tip: tool_tip}\n"
+      << "table: {size: [0.6, 0.6], center: [0.2, 0.0]}\nregions:\n"
+      << "  - {name: red, radius: 0.025, sample: {x: [0.15, 0.3], y: [-0.15, 0.15]}}\n"
+      << "  - {name: blue, radius: 0.025, sample: {x: [0.15, 0.3], y: [-0.15, 0.15]}}\n"
+      << "min_separation: 0.07\n";
+  std::ofstream(dir + "/t.yaml") << "scene: desk.yaml\nformula: F (red & F blue)\n";
+  tasks.push_back(dir + "/t.yaml");
+  for (const std::string& task : tasks) {
+    app::TaskWorld tw = app::LoadTaskWorld(task);
+    const sim::World& w = *tw.world;
+    std::vector<Eigen::Vector3d> robot;
+    if (const sim::RobotModel* m = w.model()) {
+      std::vector<double> q;
+      w.Configuration(&q);
+      for (size_t k = 0; k < w.actuated_dofs().size(); ++k)
+        q[static_cast<size_t>(w.actuated_dofs()[k])] = w.home()[k];
+      std::vector<Eigen::Isometry3d> poses;
+      sim::ForwardKinematics(*m, q.data(), w.base(), &poses);
+      for (size_t l = 0; l < m->links.size(); ++l)
+        for (const sim::Visual& v : m->links[l].visuals)
+          for (const Eigen::Vector3f& p : v.shape.mesh.positions)
+            robot.push_back(poses[l] * (v.shape.origin * p.cast<double>()));
+    } else {
+      robot.push_back(w.scene().robot.lower);
+      robot.push_back(w.scene().robot.upper);
+    }
+    for (const std::string& name : media::CameraNames()) {
+      render::Camera c = media::SceneCamera(name, w);
+      const std::string what = fs::path(task).filename().string() + " " + name;
+      ExpectInFrame(c, robot, what + ", the robot");
+      for (const sim::RegionSpec& r : w.scene().regions) {
+        const double e = r.BoundingRadius();
+        const Eigen::Vector3d a = r.sampled ? r.sample_lo : r.at,
+                              b = r.sampled ? r.sample_hi : r.at;
+        const Eigen::Vector3d ext(e, e, r.shape == sim::RegionShape::kDisk ? 0.0 : e);
+        const Eigen::Vector3d l = a - ext, h = b + ext;
+        std::vector<Eigen::Vector3d> corners;
+        for (int k = 0; k < 8; ++k)
+          corners.push_back(
+              Eigen::Vector3d((k & 1 ? h : l).x(), (k & 2 ? h : l).y(), (k & 4 ? h : l).z()));
+        ExpectInFrame(c, corners, what + ", region " + r.name);
+      }
+    }
+  }
+  fs::remove_all(dir);
+}
+
+// A scene's camera: entry changes a preset (what it gives) or adds a view.
+TEST(Camera, AScenesCameraEntryOverridesOrAddsAView) {
+  const std::string dir = testing::TempDir() + "/cam";
+  fs::create_directories(dir);
+  std::ofstream(dir + "/s.yaml")
+      << "robot: {urdf: " << testing::SourceDir()
+      << "/assets/robots/ur5_arm/ur5_arm.urdf, tip: tool_tip, "
+      << "base: {xyz: [0.2, 0.1, 0]}}\nregions:\n  - {name: red, at: [0.6, 0.1]}\n"
+      << "camera:\n  iso: {fov: 30}\n  close: {eye: [1.2, -0.6, 0.7], target: [0.6, 0.1, 0.1]}\n";
+  std::ofstream(dir + "/t.yaml") << "scene: s.yaml\nformula: F red\n";
+  app::TaskWorld tw = app::LoadTaskWorld(dir + "/t.yaml");
+  render::Camera iso = media::SceneCamera("iso", *tw.world);
+  EXPECT_EQ(iso.fov_y_degrees, 30.0f);
+  EXPECT_NE(iso.eye, media::NamedCamera("iso").eye);  // framed for this scene
+  render::Camera close = media::SceneCamera("close", *tw.world);
+  EXPECT_EQ(close.eye, Eigen::Vector3f(1.2f, -0.6f, 0.7f));
+  EXPECT_EQ(close.target, Eigen::Vector3f(0.6f, 0.1f, 0.1f));
+  try {
+    media::SceneCamera("far", *tw.world);
+    ADD_FAILURE() << "accepted";
+  } catch (const media::MediaError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "unknown camera 'far' (expected one of: iso, front, side, top, close)");
+  }
+  // Written into a recorded scene and read back; not part of its identity.
+  const std::string yaml = app::SceneYaml(tw.task.scene);
+  EXPECT_NE(yaml.find("camera:\n  iso: {fov: 30}\n  close: {eye: [1.2"), std::string::npos) << yaml;
+  EXPECT_EQ(app::SceneIdentity(yaml).find("camera"), std::string::npos);
+  fs::remove_all(dir);
 }
 
 TEST(Render, DeterministicAndNotBlank) {
