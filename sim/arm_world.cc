@@ -38,6 +38,9 @@ class ArmWorld final : public World {
   explicit ArmWorld(const SceneSpec& scene) : scene_(scene), config_(scene.robot) {
     LoadOptions lo;
     lo.package_paths = config_.package_paths;
+    lo.colors = config_.colors == "urdf"     ? ColorSource::kUrdf
+                : config_.colors == "meshes" ? ColorSource::kMeshes
+                                             : ColorSource::kDefault;
     model_ = LoadUrdf(config_.urdf, lo);
     tip_ = model_.FindLink(config_.tip);
     if (tip_ < 0) {

@@ -127,8 +127,67 @@ double Joint::Position(const std::vector<Joint>& joints, const double* q) const 
   return 0.0;
 }
 
+namespace {
+// The meshes of a file, read and checked (LoadMesh's rules), with the
+// index of the assimp mesh each vertex and triangle came from.
+struct LoadedMesh {
+  TriangleMesh mesh;
+  std::vector<unsigned> triangle_source;  // per triangle
+  std::vector<int> material;              // per assimp mesh: its material, -1 default
+  std::vector<Eigen::Vector4f> colors;    // per material
+  std::vector<char> has_color;            // per material
+  unsigned largest = 0;                   // the assimp mesh with the most faces
+};
+LoadedMesh ReadMesh(const std::string& path, const Eigen::Vector3d& scale);
+}  // namespace
+
 TriangleMesh LoadMesh(const std::string& path, const Eigen::Vector3d& scale,
                       Eigen::Vector4f* color) {
+  LoadedMesh l = ReadMesh(path, scale);
+  if (color != nullptr) {
+    const int m = l.material[l.largest];
+    if (m >= 0 && l.has_color[static_cast<size_t>(m)]) *color = l.colors[static_cast<size_t>(m)];
+  }
+  return std::move(l.mesh);
+}
+
+std::vector<MeshPart> LoadMeshParts(const std::string& path, const Eigen::Vector3d& scale) {
+  LoadedMesh l = ReadMesh(path, scale);
+  // One part per material, in the order the materials first appear.
+  std::vector<int> part_of(l.colors.size() + 1, -1);
+  std::vector<MeshPart> parts;
+  std::vector<std::vector<int>> remap;  // per part: old vertex -> new
+  for (size_t t = 0; t < l.triangle_source.size(); ++t) {
+    const int m = l.material[l.triangle_source[t]];
+    const size_t key = static_cast<size_t>(m + 1);
+    if (part_of[key] < 0) {
+      part_of[key] = static_cast<int>(parts.size());
+      MeshPart p;
+      if (m >= 0 && l.has_color[static_cast<size_t>(m)]) {
+        p.rgba = l.colors[static_cast<size_t>(m)];
+        p.has_color = true;
+      }
+      parts.push_back(std::move(p));
+      remap.emplace_back(l.mesh.positions.size(), -1);
+    }
+    const size_t k = static_cast<size_t>(part_of[key]);
+    MeshPart& p = parts[k];
+    for (int i = 0; i < 3; ++i) {
+      const uint32_t v = l.mesh.indices[3 * t + static_cast<size_t>(i)];
+      int& to = remap[k][v];
+      if (to < 0) {
+        to = static_cast<int>(p.mesh.positions.size());
+        p.mesh.positions.push_back(l.mesh.positions[v]);
+        p.mesh.normals.push_back(l.mesh.normals[v]);
+      }
+      p.mesh.indices.push_back(static_cast<uint32_t>(to));
+    }
+  }
+  return parts;
+}
+
+namespace {
+LoadedMesh ReadMesh(const std::string& path, const Eigen::Vector3d& scale) {
   {
     // The real reason a mesh cannot be read: missing, a directory, a loop
     // of links, a FIFO or a device, or larger than a mesh should be.
@@ -159,11 +218,14 @@ TriangleMesh LoadMesh(const std::string& path, const Eigen::Vector3d& scale,
   auto up = [&](float x, float y, float z) {
     return y_up ? Eigen::Vector3f(x, -z, y) : Eigen::Vector3f(x, y, z);
   };
-  TriangleMesh m;
+  LoadedMesh out;
+  TriangleMesh& m = out.mesh;
   unsigned largest = 0, largest_faces = 0;
   for (unsigned k = 0; k < scene->mNumMeshes; ++k) {
     const aiMesh* mesh = scene->mMeshes[k];
     if (mesh->mNumFaces > largest_faces) largest = k, largest_faces = mesh->mNumFaces;
+    out.material.push_back(
+        mesh->mMaterialIndex < scene->mNumMaterials ? static_cast<int>(mesh->mMaterialIndex) : -1);
     uint32_t base = static_cast<uint32_t>(m.positions.size());
     for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
       const aiVector3D& p = mesh->mVertices[v];
@@ -185,24 +247,26 @@ TriangleMesh LoadMesh(const std::string& path, const Eigen::Vector3d& scale,
       const aiFace& face = mesh->mFaces[f];
       if (face.mNumIndices != 3) continue;  // points and lines
       for (int i = 0; i < 3; ++i) m.indices.push_back(base + face.mIndices[i]);
+      out.triangle_source.push_back(k);
     }
   }
   if (m.indices.empty()) throw ModelError(path + ": error: the mesh has no triangles");
-  if (color != nullptr && scene->mNumMaterials > 0) {
-    const aiMesh* mesh = scene->mMeshes[largest];
-    if (mesh->mMaterialIndex < scene->mNumMaterials) {
-      const aiMaterial* mat = scene->mMaterials[mesh->mMaterialIndex];
-      aiColor4D d;
-      aiString name;
-      mat->Get(AI_MATKEY_NAME, name);
-      // assimp's stand-in for files without materials is "DefaultMaterial".
-      if (std::string(name.C_Str()) != AI_DEFAULT_MATERIAL_NAME &&
-          aiGetMaterialColor(mat, AI_MATKEY_COLOR_DIFFUSE, &d) == AI_SUCCESS)
-        *color = Eigen::Vector4f(d.r, d.g, d.b, d.a);
-    }
+  out.largest = largest;
+  for (unsigned i = 0; i < scene->mNumMaterials; ++i) {
+    const aiMaterial* mat = scene->mMaterials[i];
+    aiColor4D d;
+    aiString name;
+    mat->Get(AI_MATKEY_NAME, name);
+    // assimp's stand-in for files without materials is "DefaultMaterial".
+    const bool has = std::string(name.C_Str()) != AI_DEFAULT_MATERIAL_NAME &&
+                     aiGetMaterialColor(mat, AI_MATKEY_COLOR_DIFFUSE, &d) == AI_SUCCESS;
+    out.colors.push_back(has ? Eigen::Vector4f(d.r, d.g, d.b, d.a)
+                             : Eigen::Vector4f(0.7f, 0.7f, 0.72f, 1.0f));
+    out.has_color.push_back(has);
   }
-  return m;
+  return out;
 }
+}  // namespace
 
 int RobotModel::FindLink(const std::string& n) const {
   for (size_t i = 0; i < links.size(); ++i)
@@ -376,7 +440,32 @@ RobotModel LoadUrdf(const std::string& path, const LoadOptions& options) {
           vis.shape = MakeShape(v->geometry, v->origin, path, options, l->name, &vis.rgba);
           urdf::MaterialSharedPtr mat = v->material;
           if (!mat && !v->material_name.empty()) mat = urdf->getMaterial(v->material_name);
-          if (mat)
+          // A material that only names a texture has urdfdom's colour (0, 0, 0, 1): no colour.
+          const bool urdf_color =
+              mat && (mat->texture_filename.empty() || mat->color.r != 0 || mat->color.g != 0 ||
+                      mat->color.b != 0 || mat->color.a != 1);
+          const bool mesh_colors = vis.shape.type == ShapeType::kMesh &&
+                                   (options.colors == ColorSource::kMeshes ||
+                                    (options.colors == ColorSource::kDefault && !urdf_color));
+          if (mesh_colors) {
+            std::vector<MeshPart> parts = LoadMeshParts(vis.shape.mesh_file, vis.shape.scale);
+            bool any = false;
+            for (const MeshPart& p : parts) any = any || p.has_color;
+            if (any) {  // a visual per material of the file, in its colour
+              for (MeshPart& p : parts) {
+                Visual part;
+                part.shape = vis.shape;
+                part.shape.mesh = std::move(p.mesh);
+                part.rgba =
+                    p.has_color || !urdf_color
+                        ? p.rgba
+                        : Eigen::Vector4f(mat->color.r, mat->color.g, mat->color.b, mat->color.a);
+                link.visuals.push_back(std::move(part));
+              }
+              continue;
+            }
+          }
+          if (urdf_color)
             vis.rgba = Eigen::Vector4f(mat->color.r, mat->color.g, mat->color.b, mat->color.a);
           link.visuals.push_back(std::move(vis));
         }

@@ -108,10 +108,33 @@ struct RobotModel {
   int FindJoint(const std::string& name) const;  ///< -1 when absent
 };
 
+/// Which colour a mesh visual gets.
+enum class ColorSource {
+  /// The URDF material's where the visual names one with a colour, else
+  /// the mesh's own (one visual per material of the mesh file).
+  kDefault,
+  /// The URDF material's; a visual without one: the colour of the mesh's
+  /// largest part.
+  kUrdf,
+  /// The mesh's own, one visual per material of the file (MTL, COLLADA,
+  /// glTF), wherever the file has any; else the URDF material's.
+  kMeshes,
+};
+
 struct LoadOptions {
   /// Directories searched for package://NAME/...: NAME is a subdirectory of one.
   std::vector<std::string> package_paths;
+  ColorSource colors = ColorSource::kDefault;
 };
+
+/// A mesh file's parts by material: each part's triangles and diffuse
+/// colour (has_color false where the file gives none).
+struct MeshPart {
+  TriangleMesh mesh;
+  Eigen::Vector4f rgba{0.7f, 0.7f, 0.72f, 1.0f};
+  bool has_color = false;
+};
+std::vector<MeshPart> LoadMeshParts(const std::string& path, const Eigen::Vector3d& scale);
 
 /// Loads a URDF. Mesh paths are resolved relative to the URDF's directory,
 /// package:// against options.package_paths. ModelError on any problem.

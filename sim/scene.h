@@ -50,6 +50,9 @@ struct RobotSpec {
   // A URDF robot (joint velocities).
   std::string urdf;                                        ///< resolved path
   std::vector<std::string> package_paths;                  ///< for package:// URIs
+  /// Mesh visuals' colours: "urdf", "meshes" or "" (the URDF material's
+  /// where the visual names one with a colour, else the mesh's own).
+  std::string colors;
   std::string tip = "gripper_tip";                         ///< the link whose point is the gripper
   Eigen::Vector3d tip_offset = Eigen::Vector3d::Zero();    ///< in the tip link's frame
   Eigen::Isometry3d base = Eigen::Isometry3d::Identity();  ///< root link -> world

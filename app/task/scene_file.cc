@@ -291,8 +291,8 @@ sim::SceneSpec ParseScene(const YAML::Node& node, const std::string& file,
   };
   if (const YAML::Node& r = node["robot"]) {
     in.Keys(r, "robot",
-            {"type", "urdf", "package_paths", "tip", "tip_offset", "base", "joints", "home",
-             "start_spread", "min_start_height", "max_joint_velocity", "physics_hz",
+            {"type", "urdf", "package_paths", "colors", "tip", "tip_offset", "base", "joints",
+             "home", "start_spread", "min_start_height", "max_joint_velocity", "physics_hz",
              "solver_iterations", "motor_max_impulse", "max_speed", "bounds", "terminate_at_table",
              "urdf_hash"});
     sim::RobotSpec& rb = s.robot;
@@ -301,6 +301,7 @@ sim::SceneSpec ParseScene(const YAML::Node& node, const std::string& file,
     const std::vector<std::string> urdf_keys = {"urdf",
                                                 "urdf_hash",
                                                 "package_paths",
+                                                "colors",
                                                 "tip",
                                                 "tip_offset",
                                                 "base",
@@ -374,6 +375,14 @@ sim::SceneSpec ParseScene(const YAML::Node& node, const std::string& file,
                   Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX());
       }
       if (r["joints"]) rb.joints = in.Strings(r["joints"], "robot.joints");
+      if (r["colors"]) {
+        rb.colors = in.String(r["colors"], "robot.colors");
+        if (rb.colors != "urdf" && rb.colors != "meshes")
+          in.Fail(r["colors"],
+                  "robot.colors: expected urdf (the URDF's materials) or meshes (the "
+                  "mesh files' own), got '" +
+                      base::Printable(rb.colors, 60) + "'");
+      }
       if (r["home"]) rb.home = in.Numbers(r["home"], "robot.home", 1, 64);
       if (!rb.joints.empty() && !rb.home.empty() && rb.joints.size() != rb.home.size())
         in.Fail(r["home"], "robot.home: " + std::to_string(rb.home.size()) + " values for " +
@@ -584,6 +593,7 @@ std::string SceneYaml(const sim::SceneSpec& s, const std::string& relative_to) {
       for (const std::string& j : r.joints) e << YAML::DoubleQuoted << j;
       e << YAML::EndSeq;
     }
+    if (!r.colors.empty()) key("colors") << r.colors;
     if (!r.home.empty()) key("home") << YAML::Flow << r.home;
     if (r.start_spread >= 0) key("start_spread") << r.start_spread;
     key("min_start_height") << r.min_start_height;

@@ -20,6 +20,7 @@
 #include <fstream>
 #include <iostream>
 #include <sstream>
+#include <thread>
 
 #include "app/task/io.h"
 #include "app/task/terminal_view.h"
@@ -211,12 +212,15 @@ std::vector<std::string> RunLines(const RunStatus& r, int cols) {
                 (r.env.empty() ? "" : "   " + r.env) +
                 (r.preset.empty() ? "" : "   preset " + r.preset));
   const long long steps = r.env_steps();
-  const double frac = r.total_steps > 0 ? static_cast<double>(steps) / r.total_steps : 0;
+  // A run ends its last episode past the budget: at most 100 %.
+  const double frac =
+      r.total_steps > 0 ? std::min(1.0, static_cast<double>(steps) / r.total_steps) : 0;
   const double rate = r.rate();
-  std::string eta = r.state == RunState::kDone ? "done"
-                    : rate > 0 && r.total_steps > 0
-                        ? "ETA " + Duration(static_cast<double>(r.total_steps - steps) / rate)
-                        : "ETA ?";
+  std::string eta =
+      r.state == RunState::kDone ? "done"
+      : rate > 0 && r.total_steps > 0
+          ? "ETA " + Duration(static_cast<double>(std::max(0LL, r.total_steps - steps)) / rate)
+          : "ETA ?";
   out.push_back("progress " + Bar(frac, std::max(10, std::min(40, cols - 70))) + " " +
                 Fmt("%3.0f%%", 100 * frac) + "  " + Thousands(steps) + " / " +
                 (r.total_steps > 0 ? Thousands(r.total_steps) : std::string("?")) +
@@ -265,7 +269,7 @@ std::vector<std::string> ExperimentLines(const std::vector<RunStatus>& runs) {
     steps += r.state == RunState::kDone ? std::max(r.env_steps(), r.total_steps) : r.env_steps();
     if (r.state == RunState::kRunning) rate += r.rate();
   }
-  const double frac = total > 0 ? static_cast<double>(steps) / total : 0;
+  const double frac = total > 0 ? std::min(1.0, static_cast<double>(steps) / total) : 0;
   out.push_back("experiment: " + std::to_string(runs.size()) + " runs   " +
                 std::to_string(counts[4]) + " done, " + std::to_string(counts[1]) + " running, " +
                 std::to_string(counts[0]) + " queued, " + std::to_string(counts[2]) + " stopped, " +
@@ -303,11 +307,37 @@ void RunWatch(const WatchArgs& a) {
     throw InputError("error: " + base::Printable(a.dir) +
                      " is not a directory (expected a run or an experiment)");
   const bool experiment = !ReadExperimentStatus(a.dir).empty();
-  if (!experiment && !fs::exists(fs::path(a.dir) / "config.yaml") &&
-      !fs::exists(fs::path(a.dir) / "progress.csv"))
-    throw InputError("error: " + a.dir +
-                     " is neither a run directory (config.yaml, progress.csv) nor an experiment "
-                     "(runs/)");
+  auto is_run = [&] {
+    return fs::exists(fs::path(a.dir) / "config.yaml") ||
+           fs::exists(fs::path(a.dir) / "progress.csv");
+  };
+  if (!experiment && !is_run()) {
+    // A run being set up (its trainer holds the lock while it makes its
+    // demonstrations, before config.yaml): wait for it.
+    const std::string lock = (fs::path(a.dir) / ".lock").string();
+    std::string holder = LockHolder(lock);
+    if (holder.empty())
+      throw InputError("error: " + base::Printable(a.dir) +
+                       " is neither a run directory (config.yaml, progress.csv) nor an experiment "
+                       "(runs/)");
+    const std::string waiting = base::Printable(a.dir) + " is being set up by " +
+                                (holder == "?" ? std::string("another process") : "pid " + holder) +
+                                " (making its demonstrations)";
+    if (a.once) {
+      std::cout << waiting << "\n";
+      return;
+    }
+    std::cerr << waiting << ": waiting for it to start training (q or Ctrl-C stops)\n";
+    media::InstallInterruptHandler();
+    while (!is_run()) {
+      if (media::Interrupted()) return;
+      if (LockHolder(lock).empty() && !is_run())
+        throw InputError("error: the run in " + base::Printable(a.dir) +
+                         " stopped before it started training (its lock is free and it has no "
+                         "config.yaml)");
+      std::this_thread::sleep_for(std::chrono::milliseconds(static_cast<int>(a.interval * 1000)));
+    }
+  }
   media::TermView view;
   try {
     view = media::ParseView(a.view, media::ProcessEnvironment());

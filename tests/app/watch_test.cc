@@ -3,8 +3,11 @@
 // evaluation and its sparklines; in a pseudo-terminal it refreshes and
 // quits on q with the terminal restored. An experiment: one line per run.
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/file.h>
 #include <termios.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <filesystem>
@@ -123,6 +126,35 @@ TEST(Watch, BadDirectoriesAreNamed) {
   EXPECT_NE(r.err.find("is neither a run directory"), std::string::npos) << r.err;
   r = Agrl({"watch", dir});  // no terminal
   EXPECT_EQ(r.exit_code, 2);
+}
+
+// A run being set up (its trainer holds the lock while it makes its
+// demonstrations, before config.yaml): --once says so, the live view waits
+// for it, and says when it stopped before training.
+TEST(Watch, WaitsForARunBeingSetUp) {
+  const std::string dir = testing::TempDir() + "/setting_up";
+  fs::create_directories(dir);
+  // As the trainer holds it: its pid inside, not inherited by children.
+  int fd = open((dir + "/.lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(flock(fd, LOCK_EX | LOCK_NB), 0);
+  const std::string pid = std::to_string(getpid());
+  ASSERT_EQ(write(fd, pid.data(), pid.size()), static_cast<ssize_t>(pid.size()));
+  RunResult once = Agrl({"watch", dir, "--once"});
+  EXPECT_EQ(once.exit_code, 0) << once.err;
+  EXPECT_NE(once.out.find("is being set up by pid " + std::to_string(getpid()) +
+                          " (making its demonstrations)"),
+            std::string::npos)
+      << once.out;
+  {
+    testing::PtyProcess p({testing::AgrlBinary(), "watch", dir, "--interval", "0.1"}, 100, 30);
+    ASSERT_TRUE(p.WaitFor("waiting for it to start training", 20)) << p.output();
+    close(fd);  // the trainer went away without writing config.yaml
+    EXPECT_EQ(p.Wait(20), 2);
+    EXPECT_NE(p.output().find("stopped before it started training"), std::string::npos)
+        << p.output();
+  }
+  fs::remove_all(dir);
 }
 
 // Interactive: it redraws as progress.csv grows, q quits, the terminal is restored.

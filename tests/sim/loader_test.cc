@@ -90,6 +90,40 @@ TEST(Loader, ColladaUpAxisAndMtlColours) {
   EXPECT_NEAR(c.z(), 0.1f, 1e-6);
 }
 
+// Colours of mesh visuals: by default the URDF material's where it gives
+// one, else the mesh's own per material (MTL); colors: meshes takes the
+// mesh's own everywhere; colors: urdf the URDF's (the largest part's colour
+// where the URDF gives none).
+TEST(Loader, MeshColoursFromTheUrdfOrTheMeshes) {
+  const Eigen::Vector4f white(1, 1, 1, 1), red(0.8f, 0.1f, 0.1f, 1), blue(0.1f, 0.2f, 0.9f, 1);
+  auto colours = [](const RobotModel& m, const std::string& link) {
+    std::vector<Eigen::Vector4f> c;
+    for (const Visual& v : m.links[m.FindLink(link)].visuals) c.push_back(v.rgba);
+    return c;
+  };
+  auto near = [](const std::vector<Eigen::Vector4f>& a, const std::vector<Eigen::Vector4f>& b) {
+    if (a.size() != b.size()) return false;
+    for (size_t i = 0; i < a.size(); ++i)
+      if ((a[i] - b[i]).cwiseAbs().maxCoeff() > 1e-6f) return false;
+    return true;
+  };
+  LoadOptions o;
+  RobotModel d = LoadUrdf(Data("pkg/gizmo/colors.urdf"), o);
+  EXPECT_TRUE(near(colours(d, "base"), {white}));
+  EXPECT_TRUE(near(colours(d, "arm"), {red, blue}));
+  // The parts together are the whole mesh.
+  const auto& arm = d.links[d.FindLink("arm")].visuals;
+  EXPECT_EQ(arm[0].shape.mesh.num_triangles() + arm[1].shape.mesh.num_triangles(), 5u);
+  o.colors = ColorSource::kMeshes;
+  RobotModel m = LoadUrdf(Data("pkg/gizmo/colors.urdf"), o);
+  EXPECT_TRUE(near(colours(m, "base"), {red, blue}));
+  EXPECT_TRUE(near(colours(m, "arm"), {red, blue}));
+  o.colors = ColorSource::kUrdf;
+  RobotModel u = LoadUrdf(Data("pkg/gizmo/colors.urdf"), o);
+  EXPECT_TRUE(near(colours(u, "base"), {white}));
+  EXPECT_TRUE(near(colours(u, "arm"), {blue}));  // the largest part: 3 triangles of 5
+}
+
 // A root link whose inertial origin is off its frame: Bullet's link poses
 // agree with the model's forward kinematics (the base is placed at the
 // centre of mass), and so does the mimic finger.
