@@ -2,7 +2,7 @@ cmake_minimum_required(VERSION 3.22)
 project(agrl VERSION 0.1.0 LANGUAGES CXX)
 
 # agrl: automata-guided reinforcement learning from demonstrations.
-# One library per top-level folder (ARCHITECTURE.md); `agrl` is the CLI.
+# One library per top-level folder (docs/architecture.md); `agrl` is the CLI.
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

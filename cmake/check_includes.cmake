@@ -1,4 +1,4 @@
-# The include rule of ARCHITECTURE.md, checked by reading every source file:
+# The include rule of docs/architecture.md, checked by reading every source file:
 #   cmake -DROOT=<source dir> -P cmake/check_includes.cmake
 # A module may include only the modules it links (the table below), and no
 # module includes another module's internal/ headers. Fails listing every
@@ -44,6 +44,6 @@ if(violations)
     message(STATUS "include rule: ${v}")
   endforeach()
   list(LENGTH violations n)
-  message(FATAL_ERROR "include rule (ARCHITECTURE.md) broken ${n} times")
+  message(FATAL_ERROR "include rule (docs/architecture.md) broken ${n} times")
 endif()
-message(STATUS "include rule: every include follows ARCHITECTURE.md")
+message(STATUS "include rule: every include follows docs/architecture.md")

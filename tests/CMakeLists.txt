@@ -125,7 +125,7 @@ agrl_add_test(scene_test
   SOURCES app/scene_test.cc
   LIBS agrl_test_support agrl_app_lib yaml-cpp)
 
-# The include rule of ARCHITECTURE.md over the source tree, and proof that
+# The include rule of docs/architecture.md over the source tree, and proof that
 # it fails on a tree that breaks it.
 add_test(NAME architecture.include_rule
          COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${PROJECT_SOURCE_DIR}/cmake/check_includes.cmake)
