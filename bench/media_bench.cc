@@ -127,4 +127,51 @@ BENCHMARK(BM_TerminalView)
 
 }  // namespace
 
+// A frame's cost by region shape: the point world (no robot meshes to
+// hide the difference) with five regions of one shape, 640x480, shadows
+// (1024), 4x MSAA. Arg: 0 disks, 1 target spheres, 2 target boxes,
+// 3 obstacle boxes.
+void BM_RegionShapes(benchmark::State& state) {
+  sim::SceneSpec scene = sim::PaperScene(sim::RobotSpec::Type::kPoint);
+  scene.regions.clear();
+  const char* names[] = {"a", "b", "c", "d", "e"};
+  for (int i = 0; i < 5; ++i) {
+    sim::RegionSpec r;
+    r.name = names[i];
+    r.color = Eigen::Vector3f(0.2f * static_cast<float>(i), 0.5f, 0.8f);
+    r.at = Eigen::Vector3d(0.5 + 0.1 * i, -0.1 + 0.1 * i, state.range(0) == 0 ? 0.0 : 0.15);
+    r.radius = 0.05;
+    if (state.range(0) == 1) r.shape = sim::RegionShape::kSphere;
+    if (state.range(0) >= 2) r.shape = sim::RegionShape::kBox, r.size = {0.08, 0.08, 0.08};
+    if (state.range(0) == 3) r.role = sim::RegionRole::kObstacle;
+    scene.regions.push_back(r);
+  }
+  scene.min_separation = 0.05;
+  std::unique_ptr<sim::World> world = app::WorldOf(scene);
+  fsa::PredicateTable predicates;  // the view alone: the formula does not matter
+  fsa::Automaton automaton =
+      fsa::Automaton::Build(app::ParseWithPredicates("true", predicates, "bench").formula);
+  media::RecorderOptions o;
+  o.width = 640;
+  o.height = 480;
+  o.shadow_map = 1024;
+  media::Recorder rec(*world, automaton, o);
+  std::vector<double> a = {0.1, 0.05, 0.0};
+  world->Reset(1);
+  int t = 0;
+  for (auto _ : state) {
+    if (world->Step(a.data()).done()) world->Reset(++t);
+    benchmark::DoNotOptimize(rec.View(*world));
+  }
+  state.counters["fps"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_RegionShapes)
+    ->Arg(0)
+    ->Arg(1)
+    ->Arg(2)
+    ->Arg(3)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
 BENCHMARK_MAIN();

@@ -82,8 +82,12 @@ WorldScene::WorldScene(render::Renderer* renderer, const sim::World& world) {
     const render::Material m = Mat(r.color.x(), r.color.y(), r.color.z(), 0.1f, 16);
     const render::Material frame =
         Mat(r.color.x() * 0.25f, r.color.y() * 0.25f, r.color.z() * 0.25f, 0.1f, 16);
-    const float bar = 0.006f;
+    const double bar = 0.006;
+    // An outline is one mesh (its bars or beads merged) drawn once: a
+    // target sphere or box costs about what a disk costs (media_bench's
+    // BM_RegionShapes), not a draw of a full mesh per bead.
     auto box_edges = [&](const Eigen::Vector3d& size, const render::Material& mat) {
+      sim::TriangleMesh edges;
       for (int axis = 0; axis < 3; ++axis)
         for (int a = -1; a <= 1; a += 2)
           for (int b = -1; b <= 1; b += 2) {
@@ -91,11 +95,13 @@ WorldScene::WorldScene(render::Renderer* renderer, const sim::World& world) {
             int u = (axis + 1) % 3, v = (axis + 2) % 3;
             at[u] = a * size[u] / 2;
             at[v] = b * size[v] / 2;
-            Eigen::Vector3f sc = Eigen::Vector3f::Constant(bar);
-            sc[axis] = static_cast<float>(size[axis]) + bar;
-            regions_.push_back(RegionPart{cube(), ri, Eigen::Isometry3d(Eigen::Translation3d(at)),
-                                          sc, mat, false});
+            Eigen::Vector3d sc = Eigen::Vector3d::Constant(bar);
+            sc[axis] = size[axis] + bar;
+            edges.Append(sim::MakeBox(sc), Eigen::Isometry3d(Eigen::Translation3d(at)));
           }
+      regions_.push_back(RegionPart{renderer->AddMesh(ToRender(edges)), ri,
+                                    Eigen::Isometry3d::Identity(), Eigen::Vector3f::Ones(), mat,
+                                    false});
     };
     switch (r.shape) {
       case sim::RegionShape::kDisk:
@@ -117,20 +123,20 @@ WorldScene::WorldScene(render::Renderer* renderer, const sim::World& world) {
                                         Eigen::Vector3f::Constant(static_cast<float>(r.radius)), m,
                                         true});
         } else {
-          // Three great circles of small beads, and a small core.
+          // Three great circles of small beads, and a small core: one mesh.
+          const sim::TriangleMesh bead = sim::MakeSphere(bar, 4, 8);
+          sim::TriangleMesh outline = sim::MakeSphere(0.15 * r.radius, 12, 24);
           for (int axis = 0; axis < 3; ++axis)
             for (int k = 0; k < 48; ++k) {
               double a = 2 * M_PI * k / 48;
               Eigen::Vector3d at = Eigen::Vector3d::Zero();
               at[(axis + 1) % 3] = r.radius * std::cos(a);
               at[(axis + 2) % 3] = r.radius * std::sin(a);
-              regions_.push_back(RegionPart{sphere(), ri,
-                                            Eigen::Isometry3d(Eigen::Translation3d(at)),
-                                            Eigen::Vector3f::Constant(bar), m, false});
+              outline.Append(bead, Eigen::Isometry3d(Eigen::Translation3d(at)));
             }
-          regions_.push_back(
-              RegionPart{sphere(), ri, Eigen::Isometry3d::Identity(),
-                         Eigen::Vector3f::Constant(static_cast<float>(0.15 * r.radius)), m, false});
+          regions_.push_back(RegionPart{renderer->AddMesh(ToRender(outline)), ri,
+                                        Eigen::Isometry3d::Identity(), Eigen::Vector3f::Ones(), m,
+                                        false});
         }
         break;
       case sim::RegionShape::kBox:
