@@ -33,15 +33,15 @@ class RegionChooser {
 };
 
 struct DemonstratorConfig {
-  double mean_duration = 12.0;  ///< s: the paper's demonstrations are about 12 s long
+  double mean_duration = 12.0;    ///< s: the paper's demonstrations are about 12 s long
   double speed_variation = 0.25;  ///< durations scaled by U[1 - v, 1 + v]
-  double hover = 0.022;         ///< m above a disk's centre when visiting it
-  double travel_height = 0.12;  ///< m: lift between disks
-  double dwell = 0.5;           ///< s at each disk
-  double gain = 4.0;            ///< 1/s: position feedback
-  double noise = 0.01;          ///< m/s: smooth velocity noise (OU process)
-  double damping = 0.05;        ///< DLS lambda
-  int max_steps = 600;          ///< give up after this many control steps
+  double hover = 0.022;           ///< m above a disk's centre when visiting it
+  double travel_height = 0.12;    ///< m: lift between disks
+  double dwell = 0.5;             ///< s at each disk
+  double gain = 4.0;              ///< 1/s: position feedback
+  double noise = 0.01;            ///< m/s: smooth velocity noise (OU process)
+  double damping = 0.05;          ///< DLS lambda
+  int max_steps = 600;            ///< give up after this many control steps
   /// Time-free state feedback instead of timed minimum-jerk plans: the
   /// Cartesian velocity is a function of the current state and target only
   /// (head for the disk at `cruise_speed` times the demo's speed factor,
@@ -51,10 +51,11 @@ struct DemonstratorConfig {
   /// point for behaviour cloning). The paper's human demonstrations were
   /// timed; training uses this style and says so.
   bool feedback = false;
-  double cruise_speed = 0.5;    ///< m/s (feedback)
-  double feedback_gain = 8.0;   ///< 1/s (feedback)
-  double min_speed = 0.0;       ///< m/s (feedback): the slowest approach, times the speed factor
-  double clearance = 0.04;      ///< m: passing over a region to avoid, this far above its top and beside it
+  double cruise_speed = 0.5;   ///< m/s (feedback)
+  double feedback_gain = 8.0;  ///< 1/s (feedback)
+  double min_speed = 0.0;      ///< m/s (feedback): the slowest approach, times the speed factor
+  double clearance =
+      0.04;  ///< m: passing over a region to avoid, this far above its top and beside it
 };
 
 /// What stopped a demonstration that did not finish.

@@ -48,8 +48,8 @@ struct RobotSpec {
   enum class Type { kUrdf, kPoint };
   Type type = Type::kUrdf;
   // A URDF robot (joint velocities).
-  std::string urdf;                                        ///< resolved path
-  std::vector<std::string> package_paths;                  ///< for package:// URIs
+  std::string urdf;                        ///< resolved path
+  std::vector<std::string> package_paths;  ///< for package:// URIs
   /// Mesh visuals' colours: "urdf", "meshes" or "" (the URDF material's
   /// where the visual names one with a colour, else the mesh's own).
   std::string colors;
