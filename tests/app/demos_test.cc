@@ -347,7 +347,7 @@ TEST(Demonstrator, SolvedHomesGiveSatisfyingDemonstrations) {
   strip("paper.yaml", "baxter.yaml");
   strip("ur5.yaml", "ur5.yaml");
   std::ofstream(dir + "/desk.yaml")
-      << "robot: {urdf: " << Src("tests/sim/fixtures/desk5.urdf") << ", tip: tool_tip}\n"
+      << "robot: {urdf: " << Src("assets/robots/desk5_arm/desk5_arm.urdf") << ", tip: tool_tip}\n"
       << "table: {size: [0.6, 0.6], center: [0.2, 0.0]}\nregions:\n"
       << "  - {name: red, radius: 0.025, sample: {x: [0.15, 0.3], y: [-0.15, 0.15]}}\n"
       << "  - {name: green, radius: 0.025, sample: {x: [0.15, 0.3], y: [-0.15, 0.15]}}\n"

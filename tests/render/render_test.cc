@@ -136,7 +136,7 @@ TEST(Camera, EveryShippedSceneIsInFrame) {
   fs::create_directories(dir);
   std::ofstream(dir + "/desk.yaml")
       << "robot: {urdf: " << testing::SourceDir()
-      << "/tests/sim/fixtures/desk5.urdf, tip: tool_tip}\n"
+      << "/assets/robots/desk5_arm/desk5_arm.urdf, tip: tool_tip}\n"
       << "table: {size: [0.6, 0.6], center: [0.2, 0.0]}\nregions:\n"
       << "  - {name: red, radius: 0.025, sample: {x: [0.15, 0.3], y: [-0.15, 0.15]}}\n"
       << "  - {name: blue, radius: 0.025, sample: {x: [0.15, 0.3], y: [-0.15, 0.15]}}\n"
