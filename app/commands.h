@@ -2,14 +2,17 @@
 // The agrl subcommands. Each Register* adds its subcommands to the app; a
 // subcommand's callback throws InputError for bad input.
 
+#include "app/task/formulas.h"
+
 namespace CLI {
 class App;
 }
 
 namespace agrl::app {
 
-/// `agrl fsa` and `agrl robustness`.
-void RegisterFsaCommands(CLI::App* app);
+/// `agrl fsa` and `agrl robustness`; `paint` draws `fsa --png` (nullptr in
+/// the front binary, which hands `--png` to agrl-full before parsing).
+void RegisterFsaCommands(CLI::App* app, AutomatonPainter paint);
 
 /// `agrl demos generate|info|import` and `agrl rollout`.
 void RegisterSimCommands(CLI::App* app);

@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "app/cli_checks.h"
+#include "app/command_table.h"
 #include "app/commands.h"
 #include "app/task/experiment.h"
 
@@ -12,8 +13,7 @@ namespace agrl::app {
 
 void RegisterExperimentCommands(CLI::App* app) {
   auto a = std::make_shared<ExperimentArgs>();
-  CLI::App* e = app->add_subcommand("experiment",
-                                    "The paper's comparison: runs, figures, table, videos, report");
+  CLI::App* e = app->add_subcommand("experiment", Describe("experiment"));
   e->add_option(
        "--preset", a->preset,
        "quick (the default: the fast preset, 4 methods, 2 seeds, runs without demonstrations "
@@ -56,8 +56,7 @@ void RegisterExperimentCommands(CLI::App* app) {
 
   auto runs = std::make_shared<std::vector<std::string>>();
   auto out = std::make_shared<std::string>();
-  CLI::App* p =
-      app->add_subcommand("plot", "Learning curves (robustness mean +- std) of any set of runs");
+  CLI::App* p = app->add_subcommand("plot", Describe("plot"));
   p->add_option("runs", *runs, "run directories")->required();
   p->add_option("--out", *out, "figure (.png or .svg; the .csv and .gp are written beside it)")
       ->required();

@@ -5,17 +5,17 @@
 #include <memory>
 
 #include "app/cli_checks.h"
+#include "app/command_table.h"
 #include "app/commands.h"
 #include "app/task/formulas.h"
 
 namespace agrl::app {
 
-void RegisterFsaCommands(CLI::App* app) {
+void RegisterFsaCommands(CLI::App* app, AutomatonPainter paint) {
   auto in = std::make_shared<FormulaInput>();
   auto json = std::make_shared<bool>(false);
   auto dot = std::make_shared<std::string>();
-  CLI::App* fsa_cmd = app->add_subcommand(
-      "fsa", "Build the minimal automaton of a task formula; print its states, guards and D_q");
+  CLI::App* fsa_cmd = app->add_subcommand("fsa", Describe("fsa"));
   fsa_cmd->add_option("formula", in->formula, "scTLTL formula, e.g. 'F (red & F (green & F blue))'")
       ->required();
   fsa_cmd->add_option("--predicates", in->predicates_path,
@@ -28,14 +28,13 @@ void RegisterFsaCommands(CLI::App* app) {
   fsa_cmd->add_option("--dot", *dot, "also write the automaton as Graphviz DOT to this file");
   auto png = std::make_shared<std::string>();
   fsa_cmd->add_option("--png", *png, "also draw the automaton into this PNG");
-  fsa_cmd->callback([in, json, dot, png] { RunFsa(*in, *json, *dot, *png); });
+  fsa_cmd->callback([in, json, dot, png, paint] { RunFsa(*in, *json, *dot, *png, paint); });
 
   auto rin = std::make_shared<FormulaInput>();
   auto trace = std::make_shared<std::string>();
   auto rjson = std::make_shared<bool>(false);
   auto rho_max = std::make_shared<double>(std::numeric_limits<double>::infinity());
-  CLI::App* rob = app->add_subcommand(
-      "robustness", "Robustness, Boolean verdict and automaton run of a formula on a CSV trace");
+  CLI::App* rob = app->add_subcommand("robustness", Describe("robustness"));
   rob->add_option("formula", rin->formula, "scTLTL formula")->required();
   rob->add_option("--trace", *trace, "CSV: a header of feature names, one row per step")
       ->required();

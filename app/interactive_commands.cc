@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "app/cli_checks.h"
+#include "app/command_table.h"
 #include "app/commands.h"
 #include "app/task/teleop.h"
 #include "app/task/watch.h"
@@ -13,9 +14,7 @@ namespace agrl::app {
 
 void RegisterInteractiveCommands(CLI::App* app) {
   auto t = std::make_shared<TeleopArgs>();
-  CLI::App* cmd = app->add_subcommand(
-      "teleop",
-      "Record demonstrations by driving the gripper from the keyboard, live in the terminal");
+  CLI::App* cmd = app->add_subcommand("teleop", Describe("teleop"));
   cmd->add_option("--task", t->task, "task file")->required();
   cmd->add_option("--env", t->env, "arm or point (default: the task's)")
       ->check(CLI::IsMember({"arm", "point"}));
@@ -40,8 +39,7 @@ void RegisterInteractiveCommands(CLI::App* app) {
   });
 
   auto w = std::make_shared<WatchArgs>();
-  CLI::App* watch = app->add_subcommand(
-      "watch", "A live dashboard of a training run or an experiment in the terminal (read-only)");
+  CLI::App* watch = app->add_subcommand("watch", Describe("watch"));
   watch->add_option("dir", w->dir, "run directory or experiment directory")->required();
   watch->add_option("--view", w->view,
                     "how the latest evaluation frame is drawn: auto, kitty, sixel, iterm, "

@@ -1,19 +1,21 @@
-// agrl: automata-guided reinforcement learning from demonstrations.
-// The command line; see README.md.
+// agrl-full: every agrl command. Users type `agrl` (app/front.cc), which
+// runs the light commands itself and hands the others here; see README.md.
 
 #include <CLI/CLI.hpp>
 #include <iostream>
 
+#include "app/command_table.h"
 #include "app/commands.h"
 #include "app/task/io.h"
+#include "app/task/recording.h"
 #include "fsa/automaton.h"
 #include "media/media.h"
 
 int main(int argc, char** argv) {
-  CLI::App app{"agrl: automata-guided reinforcement learning from demonstrations"};
+  CLI::App app{agrl::app::kDescription};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "agrl 0.1.0");
-  agrl::app::RegisterFsaCommands(&app);
+  app.set_version_flag("--version", agrl::app::kVersion);
+  agrl::app::RegisterFsaCommands(&app, &agrl::app::WriteAutomatonPng);
   agrl::app::RegisterSimCommands(&app);
   agrl::app::RegisterMediaCommands(&app);
   agrl::app::RegisterLearnCommands(&app);

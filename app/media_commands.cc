@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "app/cli_checks.h"
+#include "app/command_table.h"
 #include "app/commands.h"
 #include "app/media_support.h"
 #include "app/task/io.h"
@@ -26,7 +27,7 @@ void RegisterMediaCommands(CLI::App* app) {
     RecorderFlags flags;
   };
   auto r = std::make_shared<ReplayArgs>();
-  CLI::App* replay = app->add_subcommand("replay", "Annotated video of recorded demonstrations");
+  CLI::App* replay = app->add_subcommand("replay", Describe("replay"));
   replay->add_option("demos", r->file, "demo file (.h5)")->required();
   auto* demo_opt = replay->add_option("--demo", r->demo, "which demonstration (0-based)");
   replay->add_flag("--all", r->all, "every demonstration, one after another")->excludes(demo_opt);
@@ -46,8 +47,7 @@ void RegisterMediaCommands(CLI::App* app) {
   });
 
   auto f = std::make_shared<ReplayArgs>();
-  CLI::App* strip = app->add_subcommand(
-      "filmstrip", "The frames where the automaton changes state, with it (PNG)");
+  CLI::App* strip = app->add_subcommand("filmstrip", Describe("filmstrip"));
   strip->add_option("demos", f->file, "demo file (.h5)")->required();
   strip->add_option("--demo", f->demo, "which demonstration (0-based)");
   strip->add_option("--out", f->out, "output .png")->required();
@@ -60,7 +60,7 @@ void RegisterMediaCommands(CLI::App* app) {
     RecorderFlags flags;
   };
   auto g = std::make_shared<RenderArgs>();
-  CLI::App* render = app->add_subcommand("render", "One annotated frame of a reset scene (PNG)");
+  CLI::App* render = app->add_subcommand("render", Describe("render"));
   render->add_option("--task", g->task, "task file")->required();
   render->add_option("--env", g->env, "arm or point")->check(CLI::IsMember({"arm", "point"}));
   render->add_option("--seed", g->seed, "reset seed")->check(Seed());

@@ -5,13 +5,14 @@
 #include <memory>
 
 #include "app/cli_checks.h"
+#include "app/command_table.h"
 #include "app/commands.h"
 #include "app/task/demos.h"
 
 namespace agrl::app {
 
 void RegisterSimCommands(CLI::App* app) {
-  CLI::App* demos = app->add_subcommand("demos", "Generate, inspect and import demonstrations");
+  CLI::App* demos = app->add_subcommand("demos", Describe("demos"));
   demos->require_subcommand(1);
   auto g = std::make_shared<GenerateArgs>();
   CLI::App* gen = demos->add_subcommand("generate", "Scripted demonstrations of a task (HDF5)");
@@ -52,7 +53,7 @@ void RegisterSimCommands(CLI::App* app) {
   im->callback([imp] { RunImport((*imp)[0], (*imp)[1], (*imp)[2], (*imp)[3]); });
 
   auto r = std::make_shared<RolloutArgs>();
-  CLI::App* ro = app->add_subcommand("rollout", "One episode's features per step, as CSV");
+  CLI::App* ro = app->add_subcommand("rollout", Describe("rollout"));
   ro->add_option("--task", r->task, "task file")->required();
   ro->add_option("--env", r->env, "arm or point")->check(CLI::IsMember({"arm", "point"}));
   ro->add_option("--policy", r->policy, "random or zero")->check(CLI::IsMember({"random", "zero"}));

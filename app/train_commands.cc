@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "app/cli_checks.h"
+#include "app/command_table.h"
 #include "app/commands.h"
 #include "app/task/training.h"
 
@@ -12,9 +13,7 @@ namespace agrl::app {
 
 void RegisterLearnCommands(CLI::App* app) {
   auto t = std::make_shared<TrainArgs>();
-  CLI::App* train = app->add_subcommand("train",
-                                        "Train a policy: behaviour cloning, then DDPG (paper) or "
-                                        "TD3 (fast) with a demonstration buffer");
+  CLI::App* train = app->add_subcommand("train", Describe("train"));
   train->add_option("--task", t->task, "task file (required)");
   train->add_option("--env", t->env, "arm or point (default: the task's)")
       ->check(CLI::IsMember({"arm", "point"}));
@@ -61,7 +60,7 @@ void RegisterLearnCommands(CLI::App* app) {
   train->callback([t] { RunTrain(*t); });
 
   auto e = std::make_shared<EvalArgs>();
-  CLI::App* ev = app->add_subcommand("eval", "Evaluate a trained policy from q0 (or with q held)");
+  CLI::App* ev = app->add_subcommand("eval", Describe("eval"));
   ev->add_option("run", e->run, "run directory")->required();
   ev->add_option("--episodes", e->episodes, "episodes")->check(Count(1, 100000));
   ev->add_option("--seed", e->seed, "seed")->check(Seed());

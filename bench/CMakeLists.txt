@@ -41,3 +41,10 @@ target_compile_definitions(teleop_latency PRIVATE AGRL_SOURCE_DIR="${PROJECT_SOU
 target_link_libraries(teleop_latency PRIVATE agrl_test_support)
 add_dependencies(teleop_latency agrl)
 agrl_target_warnings(teleop_latency)
+
+# A command's start: the front (agrl) beside agrl-full, process by process.
+add_executable(startup_bench startup_bench.cc)
+target_compile_definitions(startup_bench PRIVATE AGRL_BINARY_DIR="$<TARGET_FILE_DIR:agrl>")
+target_link_libraries(startup_bench PRIVATE benchmark::benchmark)
+add_dependencies(startup_bench agrl)
+agrl_target_warnings(startup_bench)

@@ -1,15 +1,17 @@
-# cmake --install: bin/agrl, share/agrl (presets, robots, scenes, tasks),
-# the libraries with their public headers under include/agrl, and a CMake
-# package (find_package(agrl): agrl::fsa, agrl::sim, agrl::render,
-# agrl::media, agrl::learn, agrl::task, agrl::base). CPack makes .deb
+# cmake --install: bin/agrl (the front) and libexec/agrl/agrl-full (every
+# command), share/agrl (presets, robots, scenes, tasks), the libraries
+# with their public headers under include/agrl, and a CMake package
+# (find_package(agrl): agrl::fsa, agrl::sim, agrl::render, agrl::media,
+# agrl::learn, agrl::formulas, agrl::task, agrl::base). CPack makes .deb
 # packages of it: agrl (the program and its data) and agrl-dev (libraries,
 # headers, the CMake package).
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
-set(AGRL_LIBRARIES agrl_base agrl_fsa agrl_sim agrl_render agrl_media agrl_learn agrl_task)
+set(AGRL_LIBRARIES agrl_base agrl_fsa agrl_sim agrl_render agrl_media agrl_learn agrl_formulas agrl_task)
 
 install(TARGETS agrl RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT agrl)
+install(TARGETS agrl-full RUNTIME DESTINATION ${CMAKE_INSTALL_LIBEXECDIR}/agrl COMPONENT agrl)
 install(FILES ${PROJECT_SOURCE_DIR}/assets/presets.yaml DESTINATION ${CMAKE_INSTALL_DATADIR}/agrl
         COMPONENT agrl)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/assets/robots ${PROJECT_SOURCE_DIR}/assets/scenes

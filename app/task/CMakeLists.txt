@@ -4,12 +4,25 @@
 # the option table and presets, training runs and their directories,
 # experiments and figures. The agrl commands (app/) declare options and
 # call it.
+# agrl::formulas, its light part: formulas (agrl fsa, agrl robustness),
+# predicate, trace and YAML files, files written atomically. It links fsa
+# and yaml-cpp alone, and so does the front binary that runs those commands
+# (app/front.cc).
+add_library(agrl_formulas
+  formulas.cc
+  io.cc
+)
+add_library(agrl::formulas ALIAS agrl_formulas)
+set_target_properties(agrl_formulas PROPERTIES EXPORT_NAME formulas)
+target_include_directories(agrl_formulas PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                                                $<INSTALL_INTERFACE:include/agrl>)
+target_link_libraries(agrl_formulas PUBLIC agrl::fsa yaml-cpp)
+agrl_target_warnings(agrl_formulas)
+
 add_library(agrl_task
   demos.cc
   experiment.cc
   experiment_slurm.cc
-  formulas.cc
-  io.cc
   playback.cc
   process.cc
   progress.cc
@@ -30,5 +43,5 @@ add_library(agrl::task ALIAS agrl_task)
 set_target_properties(agrl_task PROPERTIES EXPORT_NAME task)
 target_include_directories(agrl_task PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
                                             $<INSTALL_INTERFACE:include/agrl>)
-target_link_libraries(agrl_task PUBLIC agrl::fsa agrl::sim agrl::learn agrl::media yaml-cpp)
+target_link_libraries(agrl_task PUBLIC agrl::formulas agrl::fsa agrl::sim agrl::learn agrl::media yaml-cpp)
 agrl_target_warnings(agrl_task)

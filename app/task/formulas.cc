@@ -3,9 +3,9 @@
 #include <cstdio>
 #include <iostream>
 #include <limits>
+#include <stdexcept>
 
 #include "app/task/io.h"
-#include "app/task/recording.h"
 #include "fsa/automaton.h"
 #include "fsa/export.h"
 #include "fsa/parse.h"
@@ -64,13 +64,16 @@ std::string Table(const fsa::Automaton& a) {
 
 }  // namespace
 
-void RunFsa(FormulaInput& in, bool json, const std::string& dot_path, const std::string& png_path) {
+void RunFsa(FormulaInput& in, bool json, const std::string& dot_path, const std::string& png_path,
+            AutomatonPainter paint) {
+  if (!png_path.empty() && paint == nullptr)
+    throw std::logic_error("RunFsa: a PNG was asked for without a painter");
   if (!dot_path.empty()) CheckWritable(dot_path);
   if (!png_path.empty()) CheckWritable(png_path);
   ParseFormula(&in, /*free_atoms=*/true);
   fsa::Automaton a = fsa::Automaton::Build(in.parsed.formula, in.max_states);
   if (!dot_path.empty()) WriteFileAtomic(dot_path, fsa::ToDot(a));
-  if (!png_path.empty()) WriteAutomatonPng(a, png_path);
+  if (!png_path.empty()) paint(a, png_path);
   std::cout << (json ? fsa::ToJson(a) : Table(a));
 }
 

@@ -18,8 +18,14 @@ struct FormulaInput {
   int max_states = fsa::Automaton::kDefaultMaxStates;
 };
 
-/// `agrl fsa`: the automaton as a table or JSON; DOT and PNG files on request.
-void RunFsa(FormulaInput& in, bool json, const std::string& dot_path, const std::string& png_path);
+/// Draws an automaton into a PNG file. The renderer is media's: the front
+/// binary, which links fsa alone, has none and hands `--png` to agrl-full.
+using AutomatonPainter = void (*)(const fsa::Automaton& a, const std::string& png_path);
+
+/// `agrl fsa`: the automaton as a table or JSON; DOT and PNG files on request
+/// (a PNG needs `paint`).
+void RunFsa(FormulaInput& in, bool json, const std::string& dot_path, const std::string& png_path,
+            AutomatonPainter paint);
 
 /// `agrl robustness`: the robustness of a CSV trace and the automaton's run.
 void RunRobustness(FormulaInput& in, const std::string& trace_path, bool json, double rho_max);

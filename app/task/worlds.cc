@@ -62,14 +62,19 @@ void SetDataDir(const std::string& dir) {
 
 std::string DataDir() {
   if (!DataDirOverride().empty()) return DataDirOverride();
-  // Installed: <prefix>/bin/agrl and <prefix>/share/agrl. In the build tree
-  // build/share/agrl links to the source's assets/, and every executable
-  // there (agrl, the tests, the benchmarks) is one level below build/.
+  // Installed: <prefix>/share/agrl, and the executable is
+  // <prefix>/libexec/agrl/agrl-full (or a program in <prefix>/bin). In the
+  // build tree build/share/agrl links to the source's assets/, and every
+  // executable there (agrl-full, the tests, the benchmarks) is one level
+  // below build/.
   std::error_code ec;
   const fs::path exe = fs::canonical("/proc/self/exe", ec);
   if (!ec) {
-    const fs::path beside = (exe.parent_path().parent_path() / "share" / "agrl").lexically_normal();
-    if (fs::is_regular_file(beside / "presets.yaml", ec)) return beside.string();
+    for (const fs::path& prefix :
+         {exe.parent_path().parent_path(), exe.parent_path().parent_path().parent_path()}) {
+      const fs::path beside = (prefix / "share" / "agrl").lexically_normal();
+      if (fs::is_regular_file(beside / "presets.yaml", ec)) return beside.string();
+    }
   }
   const char* env = std::getenv("AGRL_DATA_DIR");
   if (env != nullptr && *env != '\0') {

@@ -1,10 +1,15 @@
 // End-to-end tests of `agrl fsa` and `agrl robustness`: outputs, exit codes,
-// and the located messages for bad input.
+// and the located messages for bad input; the front binary, which runs them
+// without loading physics, rendering, video or HDF5, and hands every other
+// command to agrl-full.
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include "tests/support/run.h"
 
@@ -149,6 +154,117 @@ TEST_F(Cli, RobustnessInputErrors) {
   r = Agrl({"robustness", "F red", "--trace", Write("e.csv", ""), "--predicates", preds});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("the file is empty"), std::string::npos);
+}
+
+// The shared libraries a run of `args` loads, as ld.so reports them
+// (LD_DEBUG=libs: "calling init: PATH" once per library).
+std::vector<std::string> LoadedLibraries(const std::vector<std::string>& args, RunResult* r) {
+  std::vector<std::string> cmd = {"env", "LD_DEBUG=libs"};
+  cmd.insert(cmd.end(), args.begin(), args.end());
+  *r = Run(cmd);
+  std::vector<std::string> libs;
+  std::istringstream in(r->err);
+  for (std::string line; std::getline(in, line);) {
+    size_t at = line.find("calling init: ");
+    if (at != std::string::npos) libs.push_back(line.substr(at + 14));
+  }
+  return libs;
+}
+
+std::string FullBinary() { return fs::path(AgrlBinary()).parent_path() / "agrl-full"; }
+
+// `agrl fsa`, `agrl robustness` and `agrl --help` load a handful of
+// libraries, none of the heavy ones; agrl-full, today's monolith, loads them
+// all (so the check can fail: it sees them there).
+TEST_F(Cli, TheFrontLoadsNoPhysicsRenderingVideoOrHdf5) {
+  const std::string trace = Write("t.csv", "dist_red\n0.2\n0.01\n");
+  const std::vector<std::vector<std::string>> light = {
+      {AgrlBinary(), "fsa", "F (red & F (green & F blue))"},
+      {AgrlBinary(), "robustness", "F red", "--trace", trace, "--predicates",
+       Write("p.yaml", kPredicates)},
+      {AgrlBinary(), "--help"},
+  };
+  const char* heavy[] = {"libBullet", "libopencv", "libOSMesa", "libhdf5",
+                         "libassimp", "libgvc",    "libchafa"};
+  for (const auto& args : light) {
+    RunResult r;
+    std::vector<std::string> libs = LoadedLibraries(args, &r);
+    EXPECT_EQ(r.exit_code, 0) << args[1] << ": " << r.err.substr(r.err.size() - 300);
+    EXPECT_FALSE(libs.empty()) << "LD_DEBUG said nothing";
+    EXPECT_LE(libs.size(), 12u) << args[1];
+    for (const std::string& lib : libs)
+      for (const char* h : heavy)
+        EXPECT_EQ(lib.find(h), std::string::npos) << args[1] << ": " << lib;
+  }
+  RunResult r;
+  std::vector<std::string> full = LoadedLibraries({FullBinary(), "fsa", "F red"}, &r);
+  EXPECT_EQ(r.exit_code, 0);
+  bool bullet = false;
+  for (const std::string& lib : full) bullet = bullet || lib.find("libBullet") != std::string::npos;
+  EXPECT_TRUE(bullet) << "agrl-full loads Bullet";
+  EXPECT_GT(full.size(), 50u);
+}
+
+// The front's --help lists every command of agrl-full, with the same words;
+// the commands it hands over behave as agrl-full's own (their help, their
+// errors, their exit codes); --png is drawn by agrl-full.
+TEST_F(Cli, TheFrontHandsTheOtherCommandsToAgrlFull) {
+  auto both = [&](std::vector<std::string> args) {
+    args.insert(args.begin(), AgrlBinary());
+    RunResult front = agrl::testing::Run(args);
+    args[0] = FullBinary();
+    RunResult full = agrl::testing::Run(args);
+    // The usage line names argv[0]: the same program name in both.
+    auto same = [&](std::string s) {
+      for (size_t at; (at = s.find(FullBinary())) != std::string::npos;)
+        s.replace(at, FullBinary().size(), AgrlBinary());
+      return s;
+    };
+    EXPECT_EQ(front.exit_code, full.exit_code) << args[1];
+    EXPECT_EQ(front.out, same(full.out)) << args[1];
+    EXPECT_EQ(front.err, same(full.err)) << args[1];
+    return front;
+  };
+  RunResult help = both({"--help"});
+  for (const char* c : {"fsa", "robustness", "demos", "rollout", "replay", "filmstrip", "render",
+                        "train", "eval", "teleop", "watch", "experiment", "plot"})
+    EXPECT_NE(help.out.find(std::string("\n  ") + c + " "), std::string::npos) << c;
+  both({"--version"});
+  EXPECT_NE(both({"train", "--help"}).out.find("--preset"), std::string::npos);
+  EXPECT_EQ(both({"demos", "info", dir_ + "/none.h5"}).exit_code, 2);
+  EXPECT_EQ(both({"tarin"}).exit_code, 2);
+  EXPECT_EQ(both({}).exit_code, 2);
+  EXPECT_EQ(both({"fsa", "F (red &"}).exit_code, 2);
+  for (const char* png : {"--png", "--png="}) {
+    std::vector<std::string> args = {AgrlBinary(), "fsa", "F red"};
+    const std::string out = dir_ + "/a.png";
+    if (std::string(png) == "--png") {
+      args.insert(args.end(), {png, out});
+    } else {
+      args.push_back(png + out);
+    }
+    RunResult r = agrl::testing::Run(args);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(Slurp(out).substr(1, 3), "PNG") << png;
+    fs::remove(out);
+  }
+}
+
+// A front without agrl-full beside it (or in ../libexec/agrl) still runs
+// the formula commands, and says what it looked for when asked for more.
+TEST_F(Cli, AFrontWithoutAgrlFullSaysWhereItLooked) {
+  const std::string alone = dir_ + "/bin/agrl";
+  fs::create_directories(dir_ + "/bin");
+  fs::copy_file(AgrlBinary(), alone);
+  RunResult r = agrl::testing::Run({alone, "fsa", "F red"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  r = agrl::testing::Run({alone, "train", "--help"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err,
+            "agrl: error: cannot start agrl-full, which runs 'train' (No such file or "
+            "directory); looked for " +
+                dir_ + "/bin/agrl-full and " + dir_ +
+                "/bin/../libexec/agrl/agrl-full: reinstall agrl\n");
 }
 
 }  // namespace

@@ -42,7 +42,7 @@ small=(experiment --env point --tasks 1 --methods ours --seeds 1 --steps 3000 --
 
 # --- 1. Install, check, move.
 cmake --install "$build" --prefix "$work/prefix" > "$work/install.log"
-for f in bin/agrl share/agrl/presets.yaml share/agrl/tasks/task1.yaml \
+for f in bin/agrl libexec/agrl/agrl-full share/agrl/presets.yaml share/agrl/tasks/task1.yaml \
          share/agrl/robots/baxter_arm/baxter_arm.urdf include/agrl/fsa/automaton.h \
          include/agrl/sim/world.h lib/cmake/agrl/agrlConfig.cmake lib/libagrl_fsa.a; do
   [ -e "$work/prefix/$f" ] || fail "not installed: $f"
@@ -84,8 +84,16 @@ grep -q "module ok $work/moved/share/agrl 2" "$work/module.log" ||
   { cat "$work/module.log"; fail "the module did not use the installed data directory"; }
 
 # --- 3. AGRL_DATA_DIR, for a binary without ../share/agrl beside it.
-mkdir -p "$work/lonely/bin"
+mkdir -p "$work/lonely/bin" "$work/lonely/libexec/agrl"
 cp "$work/moved/bin/agrl" "$work/lonely/bin/agrl"
+# The front alone hands train to an agrl-full it cannot find, and says so.
+if hidden "$work/lonely/bin/agrl" train --show-preset fast > "$work/lonely.log" 2>&1; then
+  fail "a front without agrl-full ran train"
+fi
+grep -q "cannot start agrl-full" "$work/lonely.log" || { cat "$work/lonely.log"; fail "no word of agrl-full"; }
+hidden "$work/lonely/bin/agrl" fsa 'F red' > "$work/lonely.log" 2>&1 ||
+  { cat "$work/lonely.log"; fail "the front alone did not run agrl fsa"; }
+cp "$work/moved/libexec/agrl/agrl-full" "$work/lonely/libexec/agrl/agrl-full"
 if hidden "$work/lonely/bin/agrl" train --show-preset fast > "$work/lonely.log" 2>&1; then
   fail "a binary without its data directory ran"
 fi

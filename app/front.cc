@@ -1,0 +1,102 @@
+// agrl, the front: the command a user types. It runs `agrl fsa` (without
+// --png), `agrl robustness`, `--help` and `--version` itself, linked
+// against fsa and yaml-cpp alone, so that they start in milliseconds; every
+// other command needs physics, rendering, video or HDF5 and is handed,
+// arguments unchanged, to agrl-full (app/main.cc) by exec. agrl-full lies
+// beside the front in the build tree and in AGRL_FULL_FROM_BINDIR (the
+// libexec directory, relative to the front's) when installed.
+
+#include <limits.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <cerrno>
+#include <cstring>
+#include <iostream>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "app/command_table.h"
+#include "app/commands.h"
+#include "app/task/io.h"
+#include "fsa/automaton.h"
+
+#ifndef AGRL_FULL_FROM_BINDIR
+#define AGRL_FULL_FROM_BINDIR "../libexec/agrl/agrl-full"
+#endif
+
+namespace {
+
+// The directory of this executable (not of argv[0], which a shell or a
+// symlink may have given as anything).
+std::string SelfDir() {
+  char buf[PATH_MAX];
+  ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
+  if (n <= 0) return ".";
+  std::string path(buf, static_cast<size_t>(n));
+  size_t slash = path.rfind('/');
+  return slash == std::string::npos ? "." : path.substr(0, slash);
+}
+
+// Replaces this process with agrl-full, the same arguments; returns only
+// when neither place holds it, saying where it looked.
+[[noreturn]] void HandToFull(char** argv) {
+  const std::string dir = SelfDir();
+  const std::string candidates[] = {dir + "/agrl-full", dir + "/" AGRL_FULL_FROM_BINDIR};
+  int err = ENOENT;
+  for (const std::string& full : candidates) {
+    execv(full.c_str(), argv);
+    if (errno != ENOENT) err = errno;
+  }
+  std::cerr << "agrl: error: cannot start agrl-full, which runs '" << argv[1] << "' ("
+            << std::strerror(err) << "); looked for " << candidates[0] << " and " << candidates[1]
+            << ": reinstall agrl\n";
+  _exit(1);
+}
+
+// `agrl fsa ... --png FILE` draws with media's renderer, which only
+// agrl-full has.
+bool AsksForPng(int argc, char** argv) {
+  for (int i = 2; i < argc; ++i) {
+    std::string_view a = argv[i];
+    if (a == "--") return false;
+    if (a == "--png" || a.rfind("--png=", 0) == 0) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc >= 2) {
+    const agrl::app::CommandInfo* c = agrl::app::FindCommand(argv[1]);
+    if (c != nullptr &&
+        (!c->light || (std::string_view(c->name) == "fsa" && AsksForPng(argc, argv))))
+      HandToFull(argv);
+  }
+  CLI::App app{agrl::app::kDescription};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", agrl::app::kVersion);
+  agrl::app::RegisterFsaCommands(&app, /*paint=*/nullptr);
+  // The other commands, for `agrl --help` (and the suggestions of a
+  // misspelt one) only: a command line that names one never gets here.
+  for (const agrl::app::CommandInfo& c : agrl::app::kCommands)
+    if (!c.light) app.add_subcommand(c.name, c.description);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    int code = app.exit(e);
+    return code == 0 ? 0 : 2;  // bad command line is bad input
+  } catch (const agrl::app::InputError& e) {
+    std::cerr << e.what() << "\n";
+    return 2;
+  } catch (const agrl::fsa::AutomatonError& e) {
+    std::cerr << "error: " << e.what() << "\n";  // the formula is bad input
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "agrl: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
