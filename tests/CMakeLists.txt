@@ -17,6 +17,10 @@ agrl_add_test(app_test
   LIBS agrl_test_support)
 add_dependencies(app_test agrl)
 
+agrl_add_test(docs_test
+  SOURCES docs_test.cc
+  LIBS agrl_test_support)
+
 # The parser fuzz target: with AGRL_FUZZ (clang) a real libFuzzer binary; in
 # every build a deterministic driver that feeds it a bounded number of
 # mutated inputs, run by ctest.
