@@ -352,6 +352,10 @@ void RunTrain(const TrainArgs& a) {
                 << " demonstrations are longer than the horizon (" << s->world->horizon()
                 << " steps; the longest " << longest
                 << "): all their transitions are used, and the policy learns their pace\n";
+    if (2 * longer > static_cast<int>(f.demos.size()))
+      std::cerr << "  a policy at their pace may not finish within the horizon: `agrl demos "
+                   "generate --preset "
+                << c.preset << "` makes the state-feedback demonstrations training uses\n";
   }
   // The resolved configuration and the automaton, beside the results.
   const std::string scene_yaml = SceneYaml(s->task.scene, out.string());
@@ -809,6 +813,16 @@ learn::EvalResult EvaluateRunDir(const std::string& run_dir, int episodes, uint6
                 << base::Printable(video) << " not written\n";
     else
       RecordEpisodes(*s, agent, eps, video, hold, filmstrip, true);
+    if (!eps.empty() && !video.empty()) {
+      // Numbered as the "failed: episode K" lines and --video-episode are.
+      std::string which;
+      for (int k : pick) {
+        which += (which.empty() ? "" : ", ") + std::to_string(k);
+        if (k < n) which += r.outcomes[static_cast<size_t>(k)].success ? " (success)" : " (failure)";
+      }
+      std::cerr << "wrote " << base::Printable(video) << ": episode" << (pick.size() > 1 ? "s " : " ")
+                << which << "\n";
+    }
   }
   if (state_names != nullptr) {
     state_names->clear();

@@ -43,9 +43,10 @@ class SlurmLauncher : public ::testing::Test {
 };
 
 // The scripts with this machine's paths replaced by @OUT@, @AGRL@, @DATA@.
+// The jobs run agrl-full, beside the front binary under test, directly.
 std::string Portable(const std::string& script, const std::string& out) {
   std::string s = ReplaceAll(script, out, "@OUT@");
-  s = ReplaceAll(s, fs::canonical(AgrlBinary()).string(), "@AGRL@");
+  s = ReplaceAll(s, (fs::canonical(AgrlBinary()).parent_path() / "agrl-full").string(), "@AGRL@");
   const std::string task = "/tasks/task1.yaml";
   size_t at = s.find(task);
   if (at != std::string::npos) {
