@@ -12,6 +12,9 @@ set(AGRL_LIBRARIES agrl_base agrl_fsa agrl_sim agrl_render agrl_media agrl_learn
 
 install(TARGETS agrl RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT agrl)
 install(TARGETS agrl-full RUNTIME DESTINATION ${CMAKE_INSTALL_LIBEXECDIR}/agrl COMPONENT agrl)
+# The codec plugin, where media looks for it: lib/agrl under the prefix
+# (not the multiarch libdir: it is agrl's own, loaded by path).
+install(TARGETS agrl_codecs LIBRARY DESTINATION lib/agrl COMPONENT agrl)
 install(FILES ${PROJECT_SOURCE_DIR}/assets/presets.yaml DESTINATION ${CMAKE_INSTALL_DATADIR}/agrl
         COMPONENT agrl)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/assets/robots ${PROJECT_SOURCE_DIR}/assets/scenes

@@ -6,11 +6,11 @@
 #include <cstring>
 #include <filesystem>
 #include <opencv2/imgproc.hpp>
-#include <opencv2/videoio.hpp>
 #include <sstream>
 
 #include "base/atomic_file.h"
 #include "base/printable.h"
+#include "media/internal/codecs.h"
 #include "media/internal/parts.h"
 #include "media/media.h"
 
@@ -82,7 +82,8 @@ struct Recorder::Impl {
   render::Camera camera;
   render::Scene scene;
   render::Image view;
-  cv::VideoWriter writer;
+  const internal::Codecs* codecs = nullptr;
+  void* writer = nullptr;  // the codecs' H.264 writer, while a video is open
   std::string path, tmp;
   int frames = 0;
   std::vector<double> rewards;
@@ -226,6 +227,7 @@ void Recorder::Begin(const std::string& path) {
   if (!fs::is_directory(dir, ec) || access(dir.c_str(), W_OK) != 0)
     throw MediaError("cannot write " + base::Printable(path) + ": directory " +
                      base::Printable(dir.string()) + " does not exist or is not writable");
+  m.codecs = &internal::LoadCodecs();  // before anything is written
   m.path = path;
   base::RemoveStaleTemporaries(path);
   m.tmp = path + ".tmp." + std::to_string(getpid()) + ".mp4";
@@ -241,9 +243,8 @@ void Recorder::Begin(const std::string& path) {
     ::close(fd);
   }
   errno = 0;
-  m.writer.open(m.tmp, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('a', 'v', 'c', '1'), m.o.fps,
-                cv::Size(m.o.width, m.o.height), true);
-  if (!m.writer.isOpened()) {
+  m.writer = m.codecs->open_video(m.tmp, m.o.fps, m.o.width, m.o.height);
+  if (m.writer == nullptr) {
     const int err = errno;  // a failed write of the header, or no encoder
     std::remove(m.tmp.c_str());
     if (err == ENOSPC || err == EIO || err == EDQUOT || err == EROFS || err == EACCES)
@@ -262,15 +263,15 @@ void Recorder::Frame(const sim::World& world, const StepInfo& info) {
   m.Compose(world, info, &frame);
   cv::Mat rgb = AsMat(frame), bgr;
   cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
-  m.writer.write(bgr);
+  m.codecs->write_video(m.writer, bgr.data, bgr.cols, bgr.rows);
   ++m.frames;
 }
 
 int Recorder::Finish() {
   Impl& m = *impl_;
-  if (!m.writer.isOpened()) return 0;
-  errno = 0;
-  m.writer.release();
+  if (m.writer == nullptr) return 0;
+  m.codecs->close_video(m.writer);
+  m.writer = nullptr;
   const int err = errno;  // the encoder's last write error, if any (OpenCV does not report it)
   try {
     FastStart(m.tmp);
@@ -292,7 +293,8 @@ int Recorder::Finish() {
 
 void Recorder::Abort() {
   Impl& m = *impl_;
-  if (m.writer.isOpened()) m.writer.release();
+  if (m.writer != nullptr) m.codecs->close_video(m.writer);
+  m.writer = nullptr;
   if (!m.tmp.empty()) std::remove(m.tmp.c_str());
   m.tmp.clear();
 }

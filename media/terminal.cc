@@ -14,9 +14,9 @@
 #include <cmath>
 #include <cstring>
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "media/internal/codecs.h"
 #include "media/media.h"
 
 extern char** environ;
@@ -131,10 +131,8 @@ std::vector<uchar> Compressed(const render::Image& image, bool png) {
   cv::Mat bgr;
   cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
   std::vector<uchar> out;
-  if (png)
-    cv::imencode(".png", bgr, out, {cv::IMWRITE_PNG_COMPRESSION, 1});
-  else
-    cv::imencode(".jpg", bgr, out, {cv::IMWRITE_JPEG_QUALITY, 85});
+  internal::LoadCodecs().encode(png ? ".png" : ".jpg", bgr.data, bgr.cols, bgr.rows, png ? 1 : 85,
+                                &out);
   return out;
 }
 

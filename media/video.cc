@@ -6,14 +6,13 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-#include <opencv2/videoio.hpp>
 #include <sstream>
 #include <vector>
 
 #include "base/atomic_file.h"
 #include "base/printable.h"
+#include "media/internal/codecs.h"
 #include "media/media.h"
 
 namespace agrl::media {
@@ -99,21 +98,26 @@ void InstallInterruptHandler() {
 
 bool Interrupted() { return g_interrupted.load(); }
 
-render::Image LastVideoFrame(const std::string& path) {
+namespace {
+
+// BGR pixels as an RGB image.
+render::Image FromBgr(std::vector<uint8_t>& bgr, int width, int height) {
   render::Image out;
-  cv::VideoCapture cap(path, cv::CAP_FFMPEG);
-  if (!cap.isOpened()) return out;
-  const double n = cap.get(cv::CAP_PROP_FRAME_COUNT);
-  if (n > 1) cap.set(cv::CAP_PROP_POS_FRAMES, n - 1);
-  cv::Mat frame, last;
-  while (cap.read(frame)) last = frame.clone();  // from the seek point to the end
-  if (last.empty() || last.type() != CV_8UC3) return out;
-  out.width = last.cols;
-  out.height = last.rows;
-  out.rgb.resize(static_cast<size_t>(out.width) * out.height * 3);
-  cv::Mat rgb(out.height, out.width, CV_8UC3, out.rgb.data());
-  cv::cvtColor(last, rgb, cv::COLOR_BGR2RGB);
+  out.width = width;
+  out.height = height;
+  out.rgb.resize(static_cast<size_t>(width) * height * 3);
+  cv::Mat rgb(height, width, CV_8UC3, out.rgb.data());
+  cv::cvtColor(cv::Mat(height, width, CV_8UC3, bgr.data()), rgb, cv::COLOR_BGR2RGB);
   return out;
+}
+
+}  // namespace
+
+render::Image LastVideoFrame(const std::string& path) {
+  std::vector<uint8_t> bgr;
+  int width = 0, height = 0;
+  if (!internal::LoadCodecs().last_frame(path, &bgr, &width, &height)) return {};
+  return FromBgr(bgr, width, height);
 }
 
 void FastStart(const std::string& path) {
@@ -155,12 +159,7 @@ void WritePng(const std::string& path, const render::Image& image) {
   // Encoded in memory, then written by WriteFileBytes (OpenCV's imwrite
   // does not report a failed write).
   std::vector<uint8_t> png;
-  bool ok = false;
-  try {
-    ok = cv::imencode(".png", bgr, png);
-  } catch (const cv::Exception&) {
-    ok = false;
-  }
+  const bool ok = internal::LoadCodecs().encode(".png", bgr.data, bgr.cols, bgr.rows, -1, &png);
   if (!ok) throw MediaError("cannot write " + base::Printable(path) + ": the PNG encoder failed");
   try {
     base::WriteFileBytes(path, png.data(), png.size());
@@ -170,15 +169,10 @@ void WritePng(const std::string& path, const render::Image& image) {
 }
 
 render::Image ReadPng(const std::string& path) {
-  render::Image img;
-  cv::Mat bgr = cv::imread(path, cv::IMREAD_COLOR);
-  if (bgr.empty()) return img;
-  cv::Mat rgb;
-  cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
-  img.width = rgb.cols;
-  img.height = rgb.rows;
-  img.rgb.assign(rgb.data, rgb.data + rgb.total() * 3);
-  return img;
+  std::vector<uint8_t> bgr;
+  int width = 0, height = 0;
+  if (!internal::LoadCodecs().read_image(path, &bgr, &width, &height)) return {};
+  return FromBgr(bgr, width, height);
 }
 
 }  // namespace agrl::media

@@ -205,6 +205,36 @@ TEST_F(Cli, TheFrontLoadsNoPhysicsRenderingVideoOrHdf5) {
   EXPECT_GT(full.size(), 50u);
 }
 
+// agrl-full loads the video and image codecs (a plugin: OpenCV's videoio
+// and imgcodecs, FFmpeg, GStreamer) only when a command writes or reads a
+// video or an image; a plugin that cannot be loaded is an error that says
+// which file and why.
+TEST_F(Cli, TheCodecsLoadOnlyForVideosAndImages) {
+  const char* codecs[] = {"libagrl_codecs", "libopencv_videoio", "libopencv_imgcodecs",
+                          "libavcodec"};
+  auto loads = [&](const std::vector<std::string>& args, const char* lib) {
+    RunResult r;
+    std::vector<std::string> libs = LoadedLibraries(args, &r);
+    EXPECT_EQ(r.exit_code, 0) << args[1] << ": " << r.err.substr(r.err.size() - 300);
+    for (const std::string& l : libs)
+      if (l.find(lib) != std::string::npos) return true;
+    return false;
+  };
+  const std::string task = Src("assets/tasks/task1.yaml");
+  for (const char* lib : codecs)
+    EXPECT_FALSE(loads({FullBinary(), "train", "--show-preset", "fast"}, lib)) << lib;
+  for (const char* lib : codecs)
+    EXPECT_TRUE(loads({AgrlBinary(), "render", "--task", task, "--out", dir_ + "/f.png"}, lib))
+        << lib;
+  RunResult r = agrl::testing::Run({"env", "AGRL_CODECS=" + dir_ + "/none.so", AgrlBinary(),
+                                    "render", "--task", task, "--out", dir_ + "/g.png"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err.rfind("error: cannot load the video and image codecs " + dir_ + "/none.so: ", 0),
+            0u)
+      << r.err;
+  EXPECT_FALSE(fs::exists(dir_ + "/g.png"));
+}
+
 // The front's --help lists every command of agrl-full, with the same words;
 // the commands it hands over behave as agrl-full's own (their help, their
 // errors, their exit codes); --png is drawn by agrl-full.

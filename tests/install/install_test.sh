@@ -42,8 +42,8 @@ small=(experiment --env point --tasks 1 --methods ours --seeds 1 --steps 3000 --
 
 # --- 1. Install, check, move.
 cmake --install "$build" --prefix "$work/prefix" > "$work/install.log"
-for f in bin/agrl libexec/agrl/agrl-full share/agrl/presets.yaml share/agrl/tasks/task1.yaml \
-         share/agrl/robots/baxter_arm/baxter_arm.urdf include/agrl/fsa/automaton.h \
+for f in bin/agrl libexec/agrl/agrl-full lib/agrl/libagrl_codecs.so share/agrl/presets.yaml \
+         share/agrl/tasks/task1.yaml share/agrl/robots/baxter_arm/baxter_arm.urdf include/agrl/fsa/automaton.h \
          include/agrl/sim/world.h lib/cmake/agrl/agrlConfig.cmake lib/libagrl_fsa.a; do
   [ -e "$work/prefix/$f" ] || fail "not installed: $f"
 done
