@@ -6,11 +6,11 @@
 #include <cstdio>
 #include <cstdlib>
 
-#define AGRL_CHECK(cond, msg)                                                              \
-  do {                                                                                     \
-    if (!(cond)) [[unlikely]] {                                                            \
-      std::fprintf(stderr, "%s:%d: internal check failed: %s (%s)\n", __FILE__, __LINE__, \
-                   #cond, msg);                                                            \
-      std::abort();                                                                        \
-    }                                                                                      \
+#define AGRL_CHECK(cond, msg)                                                                    \
+  do {                                                                                           \
+    if (!(cond)) [[unlikely]] {                                                                  \
+      std::fprintf(stderr, "%s:%d: internal check failed: %s (%s)\n", __FILE__, __LINE__, #cond, \
+                   msg);                                                                         \
+      std::abort();                                                                              \
+    }                                                                                            \
   } while (0)

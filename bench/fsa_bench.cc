@@ -63,9 +63,13 @@ void BM_Robustness(benchmark::State& state, const char* formula) {
   for (auto _ : state) benchmark::DoNotOptimize(e.Robustness(tr));
   state.SetItemsProcessed(state.iterations() * state.range(0));
 }
-BENCHMARK_CAPTURE(BM_Robustness, task1, kTask1)->RangeMultiplier(10)->Range(1000, 1000000)
+BENCHMARK_CAPTURE(BM_Robustness, task1, kTask1)
+    ->RangeMultiplier(10)
+    ->Range(1000, 1000000)
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_Robustness, task2, kTask2)->RangeMultiplier(10)->Range(1000, 1000000)
+BENCHMARK_CAPTURE(BM_Robustness, task2, kTask2)
+    ->RangeMultiplier(10)
+    ->Range(1000, 1000000)
     ->Unit(benchmark::kMicrosecond);
 
 void BM_RobustnessBrute(benchmark::State& state, const char* formula) {
@@ -74,9 +78,13 @@ void BM_RobustnessBrute(benchmark::State& state, const char* formula) {
   for (auto _ : state) benchmark::DoNotOptimize(testing::BruteRobustness(task->phi, tr, 1e300));
   state.SetItemsProcessed(state.iterations() * state.range(0));
 }
-BENCHMARK_CAPTURE(BM_RobustnessBrute, task1, kTask1)->Arg(1000)->Unit(benchmark::kMillisecond)
+BENCHMARK_CAPTURE(BM_RobustnessBrute, task1, kTask1)
+    ->Arg(1000)
+    ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
-BENCHMARK_CAPTURE(BM_RobustnessBrute, task2, kTask2)->Arg(1000)->Unit(benchmark::kMillisecond)
+BENCHMARK_CAPTURE(BM_RobustnessBrute, task2, kTask2)
+    ->Arg(1000)
+    ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 
 // F(p1 & F(p2 & ... F pn)) and F p1 & ... & F pn over free atoms.
@@ -101,7 +109,8 @@ std::string Conj(int n, bool mona) {
     if (i > 1) s += " & ";
     if (mona) {
       std::string v = "v" + std::to_string(i);
-      s += "(ex1 " + v + ": 0<=" + v + " & " + v + "<=max($) & " + v + " in P" + std::to_string(i) + ")";
+      s += "(ex1 " + v + ": 0<=" + v + " & " + v + "<=max($) & " + v + " in P" + std::to_string(i) +
+           ")";
     } else {
       s += "F p" + std::to_string(i);
     }
@@ -185,10 +194,17 @@ class Collector : public benchmark::ConsoleReporter {
       if (r.error_occurred) continue;
       double seconds = r.GetAdjustedRealTime();
       switch (r.time_unit) {
-        case benchmark::kNanosecond: seconds *= 1e-9; break;
-        case benchmark::kMicrosecond: seconds *= 1e-6; break;
-        case benchmark::kMillisecond: seconds *= 1e-3; break;
-        default: break;
+        case benchmark::kNanosecond:
+          seconds *= 1e-9;
+          break;
+        case benchmark::kMicrosecond:
+          seconds *= 1e-6;
+          break;
+        case benchmark::kMillisecond:
+          seconds *= 1e-3;
+          break;
+        default:
+          break;
       }
       times[r.benchmark_name()] = seconds;
     }
@@ -203,15 +219,24 @@ int main(int argc, char** argv) {
   int chain_max = EnvInt("AGRL_BENCH_MONA_CHAIN_MAX", 16);
   int conj_max = EnvInt("AGRL_BENCH_MONA_CONJ_MAX", 14);
   benchmark::RegisterBenchmark("BM_Mona/chain", BM_Mona, true)
-      ->DenseRange(2, chain_max, 1)->UseManualTime()->Iterations(1)->Unit(benchmark::kMillisecond);
+      ->DenseRange(2, chain_max, 1)
+      ->UseManualTime()
+      ->Iterations(1)
+      ->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("BM_Mona/conj", BM_Mona, false)
-      ->DenseRange(2, conj_max, 1)->UseManualTime()->Iterations(1)->Unit(benchmark::kMillisecond);
+      ->DenseRange(2, conj_max, 1)
+      ->UseManualTime()
+      ->Iterations(1)
+      ->Unit(benchmark::kMillisecond);
   benchmark::Initialize(&argc, argv);
   Collector rep;
   benchmark::RunSpecifiedBenchmarks(&rep);
 
   auto& t = rep.times;
-  auto get = [&](const std::string& k) { auto it = t.find(k); return it == t.end() ? -1.0 : it->second; };
+  auto get = [&](const std::string& k) {
+    auto it = t.find(k);
+    return it == t.end() ? -1.0 : it->second;
+  };
   std::printf("\n== summary ==\n");
   for (const char* task : {"task1", "task2"}) {
     std::printf("robustness %s:", task);
@@ -224,7 +249,8 @@ int main(int argc, char** argv) {
     double s3 = get("BM_Robustness/" + std::string(task) + "/1000");
     double b3 = get("BM_RobustnessBrute/" + std::string(task) + "/1000/iterations:1");
     if (s5 > 0 && s6 > 0) std::printf("\n  growth 1e5 -> 1e6: %.1fx (linear: 10x)", s6 / s5);
-    if (s3 > 0 && b3 > 0) std::printf("\n  brute force at 1e3: %.1f ms, ratio %.0fx", b3 * 1e3, b3 / s3);
+    if (s3 > 0 && b3 > 0)
+      std::printf("\n  brute force at 1e3: %.1f ms, ratio %.0fx", b3 * 1e3, b3 / s3);
     std::printf("\n");
   }
   for (const char* family : {"chain", "conj"}) {

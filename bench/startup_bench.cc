@@ -94,10 +94,9 @@ int main(int argc, char** argv) {
   const std::vector<Command> commands = Commands(dir);
   for (const Command& c : commands)
     for (const auto& [label, binary] : {std::pair{"agrl", front}, std::pair{"agrl-full", full}})
-      benchmark::RegisterBenchmark((std::string("BM_Start/") + label + "/" + c.name).c_str(),
-                                   [binary = binary, &c](benchmark::State& s) {
-                                     BM_Start(s, binary, c);
-                                   })
+      benchmark::RegisterBenchmark(
+          (std::string("BM_Start/") + label + "/" + c.name).c_str(),
+          [binary = binary, &c](benchmark::State& s) { BM_Start(s, binary, c); })
           ->Unit(benchmark::kMillisecond)
           ->UseRealTime()
           ->MinTime(1.0);

@@ -223,7 +223,8 @@ class Residuals {
 class Progression {
  public:
   Progression(const std::vector<Formula>& atoms) {
-    for (size_t i = 0; i < atoms.size(); ++i) atom_index_.emplace(atoms[i].id(), static_cast<int>(i));
+    for (size_t i = 0; i < atoms.size(); ++i)
+      atom_index_.emplace(atoms[i].id(), static_cast<int>(i));
   }
 
   Residuals& residuals() { return R_; }
@@ -286,15 +287,21 @@ class Progression {
     int out = 0;
     if (ob.kind == Residuals::kN) {
       switch (f.kind()) {
-        case Kind::kTrue: out = Term(R_.top()); break;
-        case Kind::kFalse: out = Term(R_.bot()); break;
+        case Kind::kTrue:
+          out = Term(R_.top());
+          break;
+        case Kind::kFalse:
+          out = Term(R_.bot());
+          break;
         case Kind::kPredicate:
         case Kind::kCompare: {
           int var = atom_index_.at(f.id());
           out = Make(var, Term(R_.bot()), Term(R_.top()));
           break;
         }
-        case Kind::kNot: out = Map(kNot, f, ProgN(f.child(0))); break;
+        case Kind::kNot:
+          out = Map(kNot, f, ProgN(f.child(0)));
+          break;
         case Kind::kAnd:
         case Kind::kOr: {
           bool is_and = f.kind() == Kind::kAnd;
@@ -305,7 +312,9 @@ class Progression {
         case Kind::kImplies:
           out = Apply(false, Map(kNot, f, ProgN(f.child(0))), ProgN(f.child(1)));
           break;
-        case Kind::kNext: out = Term(MakeN(f.child(0))); break;
+        case Kind::kNext:
+          out = Term(MakeN(f.child(0)));
+          break;
         case Kind::kEventually:
           out = Apply(false, ProgN(f.child(0)), Term(R_.Single(o)));
           break;
@@ -463,7 +472,8 @@ class Rbdd {
 
 Automaton Automaton::Build(Formula phi, int max_states) {
   std::string problem = CoSafeProblem(phi);
-  if (!problem.empty()) throw AutomatonError("cannot build the automaton of " + phi.ToString() + ": " + problem);
+  if (!problem.empty())
+    throw AutomatonError("cannot build the automaton of " + phi.ToString() + ": " + problem);
   Automaton a;
   a.formula_ = phi;
   a.atoms_ = phi.Atoms();
@@ -487,9 +497,10 @@ Automaton Automaton::Build(Formula phi, int max_states) {
   std::vector<uint32_t> seen_stamp;
   for (size_t s = 0; s < res_of_state.size(); ++s) {
     if (static_cast<int>(res_of_state.size()) > max_states)
-      throw AutomatonError("the automaton of " + phi.ToString() + " has more than " + std::to_string(max_states) +
-                           " states (" + std::to_string(res_of_state.size()) + " found after exploring " +
-                           std::to_string(s) + "): simplify the formula or raise the limit (--max-states)");
+      throw AutomatonError(
+          "the automaton of " + phi.ToString() + " has more than " + std::to_string(max_states) +
+          " states (" + std::to_string(res_of_state.size()) + " found after exploring " +
+          std::to_string(s) + "): simplify the formula or raise the limit (--max-states)");
     int t = prog.ProgRes(res_of_state[s]);
     trans.push_back(t);
     // Visit the terminals of t.
@@ -543,8 +554,8 @@ Automaton Automaton::Build(Formula phi, int max_states) {
     std::vector<int> next(n);
     for (int s = 0; s < n; ++s) {
       root[s] = relabel(trans[s]);
-      auto [it, fresh] = sig_block.emplace(std::make_pair(block[s], root[s]),
-                                           static_cast<int>(sig_block.size()));
+      auto [it, fresh] =
+          sig_block.emplace(std::make_pair(block[s], root[s]), static_cast<int>(sig_block.size()));
       next[s] = it->second;
     }
     int count = static_cast<int>(sig_block.size());
@@ -600,8 +611,7 @@ Automaton Automaton::Build(Formula phi, int max_states) {
     auto& ps = paths[b];
     // By letter value: a target's first path carries its smallest letter.
     std::sort(ps.begin(), ps.end(), [](const auto& x, const auto& y) {
-      return x.first.value != y.first.value ? x.first.value < y.first.value
-                                            : x.second < y.second;
+      return x.first.value != y.first.value ? x.first.value < y.first.value : x.second < y.second;
     });
     std::vector<Group>& gs = groups[b];
     std::vector<size_t> count;
@@ -650,7 +660,10 @@ Automaton Automaton::Build(Formula phi, int max_states) {
     st.initial = b == init_block;
     st.accepting = b == acc_block;
     st.trap = b == trap_block;
-    st.name = st.accepting ? "qf" : st.initial ? "q0" : st.trap ? "trap" : std::string(1, 'q').append(std::to_string(q));
+    st.name = st.accepting ? "qf"
+              : st.initial ? "q0"
+              : st.trap    ? "trap"
+                           : std::string(1, 'q').append(std::to_string(q));
   }
 
   // 4. Guards and reward guards.

@@ -10,11 +10,21 @@ std::string JsonString(std::string_view s) {
   for (char ch : s) {
     auto c = static_cast<unsigned char>(ch);
     switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
-      case '\r': out += "\\r"; break;
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
       default:
         if (c < 0x20) {
           char buf[8];
@@ -67,7 +77,8 @@ std::string ToDot(const Automaton& a, const DotOptions& o) {
   }
   out += "  __start -> " + a.states()[a.initial()].name + ";\n";
   for (const AutomatonEdge& e : a.edges()) {
-    std::string attrs = o.edge_labels ? "label=" + DotQuote(a.GuardText(e.guard)) : "tooltip=" + DotQuote(a.GuardText(e.guard));
+    std::string attrs = o.edge_labels ? "label=" + DotQuote(a.GuardText(e.guard))
+                                      : "tooltip=" + DotQuote(a.GuardText(e.guard));
     if (e.from == o.highlight_from && e.to == o.highlight_to)
       attrs += ", color=\"#d62728\", fontcolor=\"#d62728\", penwidth=2.5";
     out += "  " + a.states()[e.from].name + " -> " + a.states()[e.to].name + " [" + attrs + "];\n";

@@ -54,10 +54,10 @@ class Expr {
 
   bool is_null() const { return node_ == nullptr; }
   ExprKind kind() const;
-  double number() const;                    ///< kNumber only
-  const std::string& name() const;          ///< kFeature only
-  std::span<const Expr> args() const;       ///< operands, left to right
-  uint32_t id() const;                      ///< unique per distinct expression
+  double number() const;               ///< kNumber only
+  const std::string& name() const;     ///< kFeature only
+  std::span<const Expr> args() const;  ///< operands, left to right
+  uint32_t id() const;                 ///< unique per distinct expression
 
   /// Text that re-parses to this expression (shortest round-trip numbers).
   std::string ToString() const;
@@ -77,16 +77,16 @@ class Expr {
 enum class Kind : uint8_t {
   kTrue,
   kFalse,
-  kPredicate,  ///< a named predicate; definition() is its state formula, or null for a free atom
-  kCompare,    ///< lhs op rhs over features (an inline predicate)
-  kNot,        ///< !p
-  kAnd,        ///< p1 & ... & pk (k >= 2, no nested kAnd)
-  kOr,         ///< p1 | ... | pk (k >= 2, no nested kOr)
-  kImplies,    ///< p -> q
-  kNext,       ///< X p (strong)
-  kEventually, ///< F p
-  kUntil,      ///< p U q
-  kThen,       ///< p T q
+  kPredicate,   ///< a named predicate; definition() is its state formula, or null for a free atom
+  kCompare,     ///< lhs op rhs over features (an inline predicate)
+  kNot,         ///< !p
+  kAnd,         ///< p1 & ... & pk (k >= 2, no nested kAnd)
+  kOr,          ///< p1 | ... | pk (k >= 2, no nested kOr)
+  kImplies,     ///< p -> q
+  kNext,        ///< X p (strong)
+  kEventually,  ///< F p
+  kUntil,       ///< p U q
+  kThen,        ///< p T q
 };
 
 /// Comparison operators of kCompare.

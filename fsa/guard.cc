@@ -115,9 +115,9 @@ bool Covers(const std::vector<Cube>& cubes, Cube c) {
 
 // Exact minimum cover over <= kExactSupport variables, by truth table.
 struct Exact {
-  int v;                       // variables
-  std::vector<int> vars;       // local -> atom index
-  std::vector<uint64_t> on;    // on-set bitset over 2^v minterms
+  int v;                     // variables
+  std::vector<int> vars;     // local -> atom index
+  std::vector<uint64_t> on;  // on-set bitset over 2^v minterms
 
   bool At(uint32_t m) const { return on[m >> 6] >> (m & 63) & 1; }
 };

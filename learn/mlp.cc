@@ -93,13 +93,19 @@ void Mlp::Predict(const float* x, float* y) const {
 }
 
 Adam::Adam(int n, float lr_, float b1, float b2, float eps)
-    : lr(lr_), m(Eigen::VectorXf::Zero(n)), v(Eigen::VectorXf::Zero(n)), beta1_(b1), beta2_(b2), eps_(eps) {}
+    : lr(lr_),
+      m(Eigen::VectorXf::Zero(n)),
+      v(Eigen::VectorXf::Zero(n)),
+      beta1_(b1),
+      beta2_(b2),
+      eps_(eps) {}
 
 void Adam::Step(Eigen::VectorXf* p, const Eigen::VectorXf& g) {
   ++t;
   m = beta1_ * m + (1 - beta1_) * g;
   v = beta2_ * v + (1 - beta2_) * g.cwiseProduct(g);
-  float c1 = 1 - std::pow(beta1_, static_cast<float>(t)), c2 = 1 - std::pow(beta2_, static_cast<float>(t));
+  float c1 = 1 - std::pow(beta1_, static_cast<float>(t)),
+        c2 = 1 - std::pow(beta2_, static_cast<float>(t));
   float step = lr * std::sqrt(c2) / c1;
   p->array() -= step * m.array() / (v.array().sqrt() + eps_ * std::sqrt(c2));
 }

@@ -47,7 +47,8 @@ class Mlp {
 /// Adam (Kingma and Ba) on a flat parameter vector.
 class Adam {
  public:
-  explicit Adam(int n, float lr = 3e-4f, float beta1 = 0.9f, float beta2 = 0.999f, float eps = 1e-8f);
+  explicit Adam(int n, float lr = 3e-4f, float beta1 = 0.9f, float beta2 = 0.999f,
+                float eps = 1e-8f);
   void Step(Eigen::VectorXf* params, const Eigen::VectorXf& grad);
   float lr = 3e-4f;
   Eigen::VectorXf m, v;

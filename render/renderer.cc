@@ -1,9 +1,9 @@
 #include "render/renderer.h"
 
 #define GL_GLEXT_PROTOTYPES 1
-#include <GL/osmesa.h>
 #include <GL/gl.h>
 #include <GL/glext.h>
+#include <GL/osmesa.h>
 
 #include <algorithm>
 #include <cmath>
@@ -103,7 +103,8 @@ void main() {
 }
 )";
 
-Eigen::Matrix4f LookAt(const Eigen::Vector3f& eye, const Eigen::Vector3f& target, const Eigen::Vector3f& up) {
+Eigen::Matrix4f LookAt(const Eigen::Vector3f& eye, const Eigen::Vector3f& target,
+                       const Eigen::Vector3f& up) {
   Eigen::Vector3f f = (target - eye).normalized();
   Eigen::Vector3f s = f.cross(up).normalized();
   Eigen::Vector3f u = s.cross(f);
@@ -187,7 +188,8 @@ GLuint MakeShadowTexture(int size) {
 }
 
 // A framebuffer with multisampled RGBA8 colour and 24-bit depth.
-void MakeMsaaTarget(const RendererOptions& o, GLuint* fbo, GLuint* color, GLuint* depth, const char* what) {
+void MakeMsaaTarget(const RendererOptions& o, GLuint* fbo, GLuint* color, GLuint* depth,
+                    const char* what) {
   glGenFramebuffers(1, fbo);
   glBindFramebuffer(GL_FRAMEBUFFER, *fbo);
   glGenRenderbuffers(1, color);
@@ -196,7 +198,8 @@ void MakeMsaaTarget(const RendererOptions& o, GLuint* fbo, GLuint* color, GLuint
   glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, *color);
   glGenRenderbuffers(1, depth);
   glBindRenderbuffer(GL_RENDERBUFFER, *depth);
-  glRenderbufferStorageMultisample(GL_RENDERBUFFER, o.samples, GL_DEPTH_COMPONENT24, o.width, o.height);
+  glRenderbufferStorageMultisample(GL_RENDERBUFFER, o.samples, GL_DEPTH_COMPONENT24, o.width,
+                                   o.height);
   glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, *depth);
   if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
     throw RenderError(std::string("render: the ") + what + " framebuffer is incomplete");
@@ -210,14 +213,17 @@ struct Hasher {
     for (size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 1099511628211ULL;
   }
   template <class T>
-  void Add(const T& v) { Add(&v, sizeof v); }
+  void Add(const T& v) {
+    Add(&v, sizeof v);
+  }
 };
 
 }  // namespace
 
 Eigen::Vector2f ProjectToPixel(const Camera& c, int w, int h, const Eigen::Vector3f& p) {
-  Eigen::Matrix4f vp = Perspective(c.fov_y_degrees, static_cast<float>(w) / h, c.near_plane, c.far_plane) *
-                       LookAt(c.eye, c.target, c.up);
+  Eigen::Matrix4f vp =
+      Perspective(c.fov_y_degrees, static_cast<float>(w) / h, c.near_plane, c.far_plane) *
+      LookAt(c.eye, c.target, c.up);
   Eigen::Vector4f clip = vp * Eigen::Vector4f(p.x(), p.y(), p.z(), 1);
   if (clip.w() <= 0) return Eigen::Vector2f::Constant(std::nanf(""));
   Eigen::Vector2f ndc(clip.x() / clip.w(), clip.y() / clip.w());
@@ -230,8 +236,8 @@ struct Renderer::Impl {
   std::vector<uint8_t> osmesa_buffer;
   GLuint msaa_fbo = 0, msaa_color = 0, msaa_depth = 0;
   GLuint resolve_fbo = 0, resolve_color = 0;
-  GLuint shadow_fbo = 0, shadow_tex = 0;  // shadow_tex: the moving casters
-  GLuint static_shadow_tex = 0;           // the static casters
+  GLuint shadow_fbo = 0, shadow_tex = 0;                      // shadow_tex: the moving casters
+  GLuint static_shadow_tex = 0;                               // the static casters
   GLuint static_fbo = 0, static_color = 0, static_depth = 0;  // the cached static layer
   uint64_t static_key = 0;
   bool static_valid = false;
@@ -254,14 +260,26 @@ Renderer::Renderer(const RendererOptions& o) : impl_(std::make_unique<Impl>()) {
   if (o.width <= 0 || o.height <= 0 || o.width > 8192 || o.height > 8192)
     throw RenderError("render: frame size " + std::to_string(o.width) + "x" +
                       std::to_string(o.height) + " is invalid; expected 1..8192 on each side");
-  const int attribs[] = {OSMESA_FORMAT,        OSMESA_RGBA,         OSMESA_DEPTH_BITS, 24,
-                         OSMESA_STENCIL_BITS,  0,                   OSMESA_ACCUM_BITS, 0,
-                         OSMESA_PROFILE,       OSMESA_CORE_PROFILE, OSMESA_CONTEXT_MAJOR_VERSION, 3,
-                         OSMESA_CONTEXT_MINOR_VERSION, 3,            0};
+  const int attribs[] = {OSMESA_FORMAT,
+                         OSMESA_RGBA,
+                         OSMESA_DEPTH_BITS,
+                         24,
+                         OSMESA_STENCIL_BITS,
+                         0,
+                         OSMESA_ACCUM_BITS,
+                         0,
+                         OSMESA_PROFILE,
+                         OSMESA_CORE_PROFILE,
+                         OSMESA_CONTEXT_MAJOR_VERSION,
+                         3,
+                         OSMESA_CONTEXT_MINOR_VERSION,
+                         3,
+                         0};
   m.ctx = OSMesaCreateContextAttribs(attribs, nullptr);
   if (m.ctx == nullptr)
-    throw RenderError("render: cannot create an OSMesa OpenGL 3.3 core context (is Mesa's "
-                      "libosmesa6 installed, and GALLIUM_DRIVER unset or llvmpipe?)");
+    throw RenderError(
+        "render: cannot create an OSMesa OpenGL 3.3 core context (is Mesa's "
+        "libosmesa6 installed, and GALLIUM_DRIVER unset or llvmpipe?)");
   m.osmesa_buffer.assign(4, 0);
   m.MakeCurrent();
   m.description = std::string("OpenGL ") + reinterpret_cast<const char*>(glGetString(GL_VERSION)) +
@@ -350,8 +368,9 @@ int Renderer::AddMesh(const Mesh& mesh) {
                         reinterpret_cast<const void*>(3 * sizeof(float)));
   glGenBuffers(1, &g.ibo);
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.ibo);
-  glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(mesh.indices.size() * sizeof(uint32_t)),
-               mesh.indices.data(), GL_STATIC_DRAW);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER,
+               static_cast<GLsizeiptr>(mesh.indices.size() * sizeof(uint32_t)), mesh.indices.data(),
+               GL_STATIC_DRAW);
   g.count = static_cast<GLsizei>(mesh.indices.size());
   if (!mesh.positions.empty()) {
     g.lo = g.hi = mesh.positions[0];
@@ -391,12 +410,13 @@ void Renderer::Render(const Scene& scene, const Camera& camera, Image* out) {
   // Light: orthographic from far along -direction, covering the shadow box.
   const Light& L = scene.light;
   Eigen::Vector3f dir = L.direction.normalized();
-  Eigen::Vector3f up = std::fabs(dir.z()) > 0.9f ? Eigen::Vector3f::UnitY() : Eigen::Vector3f::UnitZ();
-  Eigen::Matrix4f light_vp =
-      Ortho(L.shadow_radius, 0.1f, 8.0f) * LookAt(L.shadow_center - dir * 4.0f, L.shadow_center, up);
+  Eigen::Vector3f up =
+      std::fabs(dir.z()) > 0.9f ? Eigen::Vector3f::UnitY() : Eigen::Vector3f::UnitZ();
+  Eigen::Matrix4f light_vp = Ortho(L.shadow_radius, 0.1f, 8.0f) *
+                             LookAt(L.shadow_center - dir * 4.0f, L.shadow_center, up);
   Eigen::Matrix4f view = LookAt(camera.eye, camera.target, camera.up);
-  Eigen::Matrix4f proj = Perspective(camera.fov_y_degrees, static_cast<float>(w) / h, camera.near_plane,
-                                     camera.far_plane);
+  Eigen::Matrix4f proj = Perspective(camera.fov_y_degrees, static_cast<float>(w) / h,
+                                     camera.near_plane, camera.far_plane);
   Eigen::Matrix4f vp = proj * view;
 
   auto shadow_pass = [&](GLuint tex, bool static_casters) {
@@ -482,7 +502,8 @@ void Renderer::Render(const Scene& scene, const Camera& camera, Image* out) {
     glBindFramebuffer(GL_FRAMEBUFFER, m.static_fbo);
     glViewport(0, 0, w, h);
     glDisable(GL_SCISSOR_TEST);
-    glClearColor(srgb(scene.background.x()), srgb(scene.background.y()), srgb(scene.background.z()), 1);
+    glClearColor(srgb(scene.background.x()), srgb(scene.background.y()), srgb(scene.background.z()),
+                 1);
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     draw(true, true, false, false);
     m.static_key = key.h;
@@ -527,14 +548,16 @@ void Renderer::Render(const Scene& scene, const Camera& camera, Image* out) {
       float x0 = 1e9f, y0 = 1e9f, x1 = -1e9f, y1 = -1e9f;
       bool behind = false;
       for (int c = 0; c < 16; ++c) {
-        Eigen::Vector3f p((c & 1) ? hi.x() : lo.x(), (c & 2) ? hi.y() : lo.y(), (c & 4) ? hi.z() : lo.z());
+        Eigen::Vector3f p((c & 1) ? hi.x() : lo.x(), (c & 2) ? hi.y() : lo.y(),
+                          (c & 4) ? hi.z() : lo.z());
         if (c & 8) p += dir * ((floor_z - p.z()) / dir.z());  // swept to the lowest surface
         Eigen::Vector4f clip = vp * p.homogeneous();
         if (clip.w() <= 1e-4f) {
           behind = true;
           break;
         }
-        float sx = (clip.x() / clip.w() * 0.5f + 0.5f) * w, sy = (clip.y() / clip.w() * 0.5f + 0.5f) * h;
+        float sx = (clip.x() / clip.w() * 0.5f + 0.5f) * w,
+              sy = (clip.y() / clip.w() * 0.5f + 0.5f) * h;
         x0 = std::min(x0, sx), y0 = std::min(y0, sy), x1 = std::max(x1, sx), y1 = std::max(y1, sy);
       }
       int ix0 = 0, iy0 = 0, ix1 = w, iy1 = h;

@@ -41,7 +41,7 @@ struct Material {
 
 /// One mesh placed in the world.
 struct Instance {
-  int mesh = -1;  ///< from Renderer::AddMesh
+  int mesh = -1;                                           ///< from Renderer::AddMesh
   Eigen::Isometry3f pose = Eigen::Isometry3f::Identity();  ///< mesh -> world
   Eigen::Vector3f scale = Eigen::Vector3f::Ones();
   Material material;
@@ -79,13 +79,14 @@ struct Scene {
 
 struct RendererOptions {
   int width = 640, height = 480;
-  int samples = 4;          ///< MSAA
-  int shadow_map = 2048;    ///< texels per side; 0 disables shadows
+  int samples = 4;        ///< MSAA
+  int shadow_map = 2048;  ///< texels per side; 0 disables shadows
 };
 
 /// Where a world point lands in an image of the given size (pixels, x right,
 /// y down), for a camera; behind the camera gives NaN.
-Eigen::Vector2f ProjectToPixel(const Camera& camera, int width, int height, const Eigen::Vector3f& p);
+Eigen::Vector2f ProjectToPixel(const Camera& camera, int width, int height,
+                               const Eigen::Vector3f& p);
 
 class Renderer {
  public:

@@ -50,9 +50,9 @@ TEST(Docs, EveryLinkLeadsToAFileOfTheRepository) {
 TEST(Docs, TheReadmeIsAFrontDoor) {
   const std::string readme = Slurp(Src("README.md"));
   EXPECT_LE(std::count(readme.begin(), readme.end(), '\n'), 200);
-  for (const char* part : {"## The two commands", "## Your first task in five steps",
-                           "## The commands", "## Documentation", "bash scripts/main.sh",
-                           "bash scripts/test.sh"})
+  for (const char* part :
+       {"## The two commands", "## Your first task in five steps", "## The commands",
+        "## Documentation", "bash scripts/main.sh", "bash scripts/test.sh"})
     EXPECT_NE(readme.find(part), std::string::npos) << part;
 }
 

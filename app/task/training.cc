@@ -818,10 +818,11 @@ learn::EvalResult EvaluateRunDir(const std::string& run_dir, int episodes, uint6
       std::string which;
       for (int k : pick) {
         which += (which.empty() ? "" : ", ") + std::to_string(k);
-        if (k < n) which += r.outcomes[static_cast<size_t>(k)].success ? " (success)" : " (failure)";
+        if (k < n)
+          which += r.outcomes[static_cast<size_t>(k)].success ? " (success)" : " (failure)";
       }
-      std::cerr << "wrote " << base::Printable(video) << ": episode" << (pick.size() > 1 ? "s " : " ")
-                << which << "\n";
+      std::cerr << "wrote " << base::Printable(video) << ": episode"
+                << (pick.size() > 1 ? "s " : " ") << which << "\n";
     }
   }
   if (state_names != nullptr) {

@@ -123,9 +123,9 @@ TEST(Automaton, RunStepsAndFirstAccept) {
 TEST(Automaton, RewardIsRobustnessOfDq) {
   Automaton a = Build("F a & F b");
   double rho[2] = {-0.3, 0.2};
-  EXPECT_DOUBLE_EQ(a.Reward(0, rho), 0.2);   // a | b
-  EXPECT_DOUBLE_EQ(a.Reward(1, rho), 0.2);   // b
-  EXPECT_DOUBLE_EQ(a.Reward(2, rho), -0.3);  // a
+  EXPECT_DOUBLE_EQ(a.Reward(0, rho), 0.2);                 // a | b
+  EXPECT_DOUBLE_EQ(a.Reward(1, rho), 0.2);                 // b
+  EXPECT_DOUBLE_EQ(a.Reward(2, rho), -0.3);                // a
   EXPECT_DOUBLE_EQ(a.Reward(a.final_state(), rho), -1.0);  // false: -rho_max
   Automaton t = Build("true");
   EXPECT_DOUBLE_EQ(t.Reward(0, rho, 1.0), 1.0);  // a guard of true: finite reward
@@ -137,7 +137,7 @@ TEST(Automaton, ManyAtomsStillWork) {
   Automaton a = Build("F (" + chain + ")");
   EXPECT_EQ(a.num_states(), 21);
   EXPECT_TRUE(a.guards_minimal());  // all guards are single products
-  std::string wide = "a0 & b0";  // 14 atoms in D_q0's support: not checked exactly
+  std::string wide = "a0 & b0";     // 14 atoms in D_q0's support: not checked exactly
   for (int i = 1; i < 7; ++i) wide += " | a" + std::to_string(i) + " & b" + std::to_string(i);
   Automaton w = Build("F (" + wide + ")");
   EXPECT_EQ(w.num_states(), 2);
@@ -189,8 +189,8 @@ TEST(Automaton, RandomFormulasAreCompleteMinimalAndPartitioned) {
     }
     for (int p = 0; p < n; ++p)
       for (int q = p + 1; q < n; ++q)
-        ASSERT_TRUE(distinct[p][q]) << phi.ToString() << ": " << a.states()[p].name << " ~ "
-                                    << a.states()[q].name;
+        ASSERT_TRUE(distinct[p][q])
+            << phi.ToString() << ": " << a.states()[p].name << " ~ " << a.states()[q].name;
     // Names: q0, q1.. in id order, then qf, then trap.
     for (const auto& s : a.states()) {
       if (s.accepting) {

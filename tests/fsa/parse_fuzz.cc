@@ -6,8 +6,8 @@
 #include <cstdint>
 #include <string>
 
-#include "fsa/automaton.h"
 #include "base/check.h"
+#include "fsa/automaton.h"
 #include "fsa/parse.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

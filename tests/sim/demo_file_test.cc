@@ -24,7 +24,8 @@ DemoFile Sample() {
     int n = 4 + k;
     d.observations = Eigen::MatrixXd::Random(n + 1, 6);
     d.actions = Eigen::MatrixXd::Random(n, 3);
-    d.states = Eigen::MatrixXd::Random(n + 1, 7);  // a point world with one region: the point, red, the step
+    d.states = Eigen::MatrixXd::Random(
+        n + 1, 7);  // a point world with one region: the point, red, the step
     d.features = Eigen::MatrixXd::Random(n + 1, 2);
     d.rewards = Eigen::VectorXd::Random(n);
     d.q = Eigen::VectorXi::LinSpaced(n + 1, 0, 1);
@@ -99,10 +100,12 @@ TEST_F(DemoFiles, BadFilesNameThePlace) {
   }
   WriteDemoFile(path, Sample());
   Replace(path, "actions", Eigen::MatrixXd::Zero(5, 2));
-  EXPECT_EQ(Error(path), path + ": error: /data/demo_1/actions: expected shape (5, 3), found (5, 2)");
+  EXPECT_EQ(Error(path),
+            path + ": error: /data/demo_1/actions: expected shape (5, 3), found (5, 2)");
   WriteDemoFile(path, Sample());
   Replace(path, "rewards", Eigen::MatrixXd::Zero(4, 1));
-  EXPECT_EQ(Error(path), path + ": error: /data/demo_1/rewards: expected shape (5, 1), found (4, 1)");
+  EXPECT_EQ(Error(path),
+            path + ": error: /data/demo_1/rewards: expected shape (5, 1), found (4, 1)");
   WriteDemoFile(path, Sample());
   Eigen::MatrixXd nan = Eigen::MatrixXd::Zero(5, 3);
   nan(2, 1) = std::numeric_limits<double>::quiet_NaN();

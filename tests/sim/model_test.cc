@@ -20,7 +20,8 @@ TEST(Model, BaxterArmHasBaxtersJoints) {
   ASSERT_EQ(m.num_dofs, 7);
   const char* names[] = {"s0", "s1", "e0", "e1", "w0", "w1", "w2"};
   // Published limits of Baxter's arm joints (rad).
-  const double lower[] = {-1.70167993878, -2.147, -3.05417993878, -0.05, -3.059, -1.57079632679, -3.059};
+  const double lower[] = {-1.70167993878, -2.147,         -3.05417993878, -0.05,
+                          -3.059,         -1.57079632679, -3.059};
   const double upper[] = {1.70167993878, 1.047, 3.05417993878, 2.618, 3.059, 2.094, 3.059};
   for (int d = 0; d < 7; ++d) {
     const Joint& j = m.joints[m.dof_joint[d]];
@@ -70,7 +71,8 @@ TEST(Model, OtherArmWithPrismaticFixedAndPackageMesh) {
 TEST(Model, JacobianMatchesFiniteDifferences) {
   LoadOptions o;
   o.package_paths = {Src("tests/sim/fixtures")};
-  for (const std::string& urdf : {Src("assets/robots/baxter_arm/baxter_arm.urdf"), Src("tests/sim/fixtures/arm4.urdf")}) {
+  for (const std::string& urdf :
+       {Src("assets/robots/baxter_arm/baxter_arm.urdf"), Src("tests/sim/fixtures/arm4.urdf")}) {
     RobotModel m = LoadUrdf(urdf, o);
     int tip = static_cast<int>(m.links.size()) - 1;
     Eigen::VectorXd q = Eigen::VectorXd::LinSpaced(m.num_dofs, 0.1, 0.7);
@@ -119,50 +121,60 @@ TEST_F(ModelErrors, ExactMessages) {
   std::string mesh = Write("mesh.urdf",
                            "<robot name='x'><link name='a'><visual><geometry><mesh "
                            "filename='meshes/missing.stl'/></geometry></visual></link></robot>");
-  EXPECT_EQ(Error(mesh), dir_ + "/meshes/missing.stl: error: mesh file not found (mesh of link 'a' in " +
-                             mesh + ")");
+  EXPECT_EQ(
+      Error(mesh),
+      dir_ + "/meshes/missing.stl: error: mesh file not found (mesh of link 'a' in " + mesh + ")");
   std::string pkg = Write("pkg.urdf",
                           "<robot name='x'><link name='a'><visual><geometry><mesh "
                           "filename='package://nope/m.stl'/></geometry></visual></link></robot>");
-  EXPECT_EQ(Error(pkg), pkg + ": error: link 'a': mesh 'package://nope/m.stl' not found in the "
-                              "package path ( none given )");
+  EXPECT_EQ(Error(pkg), pkg +
+                            ": error: link 'a': mesh 'package://nope/m.stl' not found in the "
+                            "package path ( none given )");
   std::string junk = Write("junk.obj", "this is not a mesh\n");
   std::string bad_mesh = Write("badmesh.urdf",
                                "<robot name='x'><link name='a'><visual><geometry><mesh "
                                "filename='junk.obj'/></geometry></visual></link></robot>");
   EXPECT_EQ(Error(bad_mesh).rfind(junk + ": error: ", 0), 0u) << Error(bad_mesh);
-  std::string floating = Write("float.urdf",
-                               "<robot name='x'><link name='a'/><link name='b'/><joint name='j' "
-                               "type='floating'><parent link='a'/><child link='b'/></joint></robot>");
-  EXPECT_EQ(Error(floating), floating + ": error: joint 'j' is floating or planar; expected "
-                                        "revolute, continuous, prismatic or fixed");
+  std::string floating =
+      Write("float.urdf",
+            "<robot name='x'><link name='a'/><link name='b'/><joint name='j' "
+            "type='floating'><parent link='a'/><child link='b'/></joint></robot>");
+  EXPECT_EQ(Error(floating), floating +
+                                 ": error: joint 'j' is floating or planar; expected "
+                                 "revolute, continuous, prismatic or fixed");
 }
 
 TEST_F(ModelErrors, MeshFormats) {
   // A triangle in four formats assimp reads.
   Write("t.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
-  Write("t.stl", "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\n"
-                 "endloop\nendfacet\nendsolid t\n");
-  Write("t.dae",
-        "<?xml version=\"1.0\"?><COLLADA xmlns=\"http://www.collada.org/2005/11/COLLADASchema\" "
-        "version=\"1.4.1\"><asset><unit meter=\"1\"/><up_axis>Z_UP</up_axis></asset>"
-        "<library_geometries><geometry id=\"g\"><mesh><source id=\"p\"><float_array id=\"pa\" "
-        "count=\"9\">0 0 0 1 0 0 0 1 0</float_array><technique_common><accessor source=\"#pa\" "
-        "count=\"3\" stride=\"3\"><param name=\"X\" type=\"float\"/><param name=\"Y\" "
-        "type=\"float\"/><param name=\"Z\" type=\"float\"/></accessor></technique_common></source>"
-        "<vertices id=\"v\"><input semantic=\"POSITION\" source=\"#p\"/></vertices><triangles "
-        "count=\"1\"><input semantic=\"VERTEX\" source=\"#v\" offset=\"0\"/><p>0 1 2</p></triangles>"
-        "</mesh></geometry></library_geometries><library_visual_scenes><visual_scene id=\"s\"><node "
-        "id=\"n\"><instance_geometry url=\"#g\"/></node></visual_scene></library_visual_scenes><scene>"
-        "<instance_visual_scene url=\"#s\"/></scene></COLLADA>\n");
+  Write("t.stl",
+        "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\n"
+        "endloop\nendfacet\nendsolid t\n");
+  Write(
+      "t.dae",
+      "<?xml version=\"1.0\"?><COLLADA xmlns=\"http://www.collada.org/2005/11/COLLADASchema\" "
+      "version=\"1.4.1\"><asset><unit meter=\"1\"/><up_axis>Z_UP</up_axis></asset>"
+      "<library_geometries><geometry id=\"g\"><mesh><source id=\"p\"><float_array id=\"pa\" "
+      "count=\"9\">0 0 0 1 0 0 0 1 0</float_array><technique_common><accessor source=\"#pa\" "
+      "count=\"3\" stride=\"3\"><param name=\"X\" type=\"float\"/><param name=\"Y\" "
+      "type=\"float\"/><param name=\"Z\" type=\"float\"/></accessor></technique_common></source>"
+      "<vertices id=\"v\"><input semantic=\"POSITION\" source=\"#p\"/></vertices><triangles "
+      "count=\"1\"><input semantic=\"VERTEX\" source=\"#v\" offset=\"0\"/><p>0 1 2</p></triangles>"
+      "</mesh></geometry></library_geometries><library_visual_scenes><visual_scene id=\"s\"><node "
+      "id=\"n\"><instance_geometry "
+      "url=\"#g\"/></node></visual_scene></library_visual_scenes><scene>"
+      "<instance_visual_scene url=\"#s\"/></scene></COLLADA>\n");
   // glTF 2.0 with the three positions in a base64 data URI.
-  Write("t.gltf",
-        "{\"asset\":{\"version\":\"2.0\"},\"scene\":0,\"scenes\":[{\"nodes\":[0]}],\"nodes\":[{\"mesh\":0}],"
-        "\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":0}}]}],"
-        "\"buffers\":[{\"uri\":\"data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAA\",\"byteLength\":36}],"
-        "\"bufferViews\":[{\"buffer\":0,\"byteOffset\":0,\"byteLength\":36}],"
-        "\"accessors\":[{\"bufferView\":0,\"componentType\":5126,\"count\":3,\"type\":\"VEC3\","
-        "\"max\":[1,1,0],\"min\":[0,0,0]}]}\n");
+  Write(
+      "t.gltf",
+      "{\"asset\":{\"version\":\"2.0\"},\"scene\":0,\"scenes\":[{\"nodes\":[0]}],\"nodes\":[{"
+      "\"mesh\":0}],"
+      "\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":0}}]}],"
+      "\"buffers\":[{\"uri\":\"data:application/"
+      "octet-stream;base64,AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAA\",\"byteLength\":36}],"
+      "\"bufferViews\":[{\"buffer\":0,\"byteOffset\":0,\"byteLength\":36}],"
+      "\"accessors\":[{\"bufferView\":0,\"componentType\":5126,\"count\":3,\"type\":\"VEC3\","
+      "\"max\":[1,1,0],\"min\":[0,0,0]}]}\n");
   for (const char* f : {"t.obj", "t.stl", "t.dae", "t.gltf"}) {
     TriangleMesh m = LoadMesh(dir_ + "/" + f, Eigen::Vector3d::Ones());
     EXPECT_EQ(m.num_triangles(), 1u) << f;
@@ -173,7 +185,8 @@ TEST_F(ModelErrors, MeshFormats) {
 }
 
 TEST(Model, PrimitivesAreClosedAndOutward) {
-  for (const TriangleMesh& m : {MakeBox({0.2, 0.4, 0.6}), MakeCylinder(0.1, 0.3), MakeSphere(0.2)}) {
+  for (const TriangleMesh& m :
+       {MakeBox({0.2, 0.4, 0.6}), MakeCylinder(0.1, 0.3), MakeSphere(0.2)}) {
     // Divergence theorem: the signed volume of a closed outward mesh is positive.
     double vol = 0;
     for (size_t t = 0; t < m.indices.size(); t += 3) {
@@ -184,14 +197,18 @@ TEST(Model, PrimitivesAreClosedAndOutward) {
     }
     EXPECT_GT(vol, 0);
   }
-  EXPECT_NEAR([] {
-    TriangleMesh b = MakeBox({0.2, 0.4, 0.6});
-    double v = 0;
-    for (size_t t = 0; t < b.indices.size(); t += 3)
-      v += b.positions[b.indices[t]].cast<double>().dot(
-               b.positions[b.indices[t + 1]].cast<double>().cross(b.positions[b.indices[t + 2]].cast<double>())) / 6;
-    return v;
-  }(), 0.048, 1e-6);
+  EXPECT_NEAR(
+      [] {
+        TriangleMesh b = MakeBox({0.2, 0.4, 0.6});
+        double v = 0;
+        for (size_t t = 0; t < b.indices.size(); t += 3)
+          v += b.positions[b.indices[t]].cast<double>().dot(
+                   b.positions[b.indices[t + 1]].cast<double>().cross(
+                       b.positions[b.indices[t + 2]].cast<double>())) /
+               6;
+        return v;
+      }(),
+      0.048, 1e-6);
 }
 
 }  // namespace

@@ -19,20 +19,32 @@ using fsa::Kind;
 double EvalExpr(Expr e, const fsa::Trace& tr, int t) {
   auto arg = [&](int k) { return EvalExpr(e.args()[k], tr, t); };
   switch (e.kind()) {
-    case ExprKind::kNumber: return e.number();
-    case ExprKind::kFeature: return tr.at(t, tr.FeatureIndex(e.name()));
-    case ExprKind::kNeg: return -arg(0);
-    case ExprKind::kAdd: return arg(0) + arg(1);
-    case ExprKind::kSub: return arg(0) - arg(1);
-    case ExprKind::kMul: return arg(0) * arg(1);
-    case ExprKind::kDiv: return arg(0) / arg(1);
-    case ExprKind::kAbs: return std::fabs(arg(0));
-    case ExprKind::kSqrt: return std::sqrt(arg(0));
-    case ExprKind::kMin: return std::fmin(arg(0), arg(1));
-    case ExprKind::kMax: return std::fmax(arg(0), arg(1));
+    case ExprKind::kNumber:
+      return e.number();
+    case ExprKind::kFeature:
+      return tr.at(t, tr.FeatureIndex(e.name()));
+    case ExprKind::kNeg:
+      return -arg(0);
+    case ExprKind::kAdd:
+      return arg(0) + arg(1);
+    case ExprKind::kSub:
+      return arg(0) - arg(1);
+    case ExprKind::kMul:
+      return arg(0) * arg(1);
+    case ExprKind::kDiv:
+      return arg(0) / arg(1);
+    case ExprKind::kAbs:
+      return std::fabs(arg(0));
+    case ExprKind::kSqrt:
+      return std::sqrt(arg(0));
+    case ExprKind::kMin:
+      return std::fmin(arg(0), arg(1));
+    case ExprKind::kMax:
+      return std::fmax(arg(0), arg(1));
     case ExprKind::kNorm: {
       double s = 0;
-      for (size_t k = 0; k < e.args().size(); ++k) s += arg(static_cast<int>(k)) * arg(static_cast<int>(k));
+      for (size_t k = 0; k < e.args().size(); ++k)
+        s += arg(static_cast<int>(k)) * arg(static_cast<int>(k));
       return std::sqrt(s);
     }
   }
@@ -50,15 +62,23 @@ struct Brute {
     if (auto it = memo.find(key); it != memo.end()) return it->second;
     double v = 0;
     switch (f.kind()) {
-      case Kind::kTrue: v = R; break;
-      case Kind::kFalse: v = -R; break;
-      case Kind::kPredicate: v = Rho(f.definition(), i, j); break;
+      case Kind::kTrue:
+        v = R;
+        break;
+      case Kind::kFalse:
+        v = -R;
+        break;
+      case Kind::kPredicate:
+        v = Rho(f.definition(), i, j);
+        break;
       case Kind::kCompare: {
         double l = EvalExpr(f.lhs(), tr, i), r = EvalExpr(f.rhs(), tr, i);
         v = (f.op() == CompareOp::kLt || f.op() == CompareOp::kLe) ? r - l : l - r;
         break;
       }
-      case Kind::kNot: v = -Rho(f.child(0), i, j); break;
+      case Kind::kNot:
+        v = -Rho(f.child(0), i, j);
+        break;
       case Kind::kAnd:
         v = R;  // (never empty)
         v = Rho(f.child(0), i, j);
@@ -68,8 +88,12 @@ struct Brute {
         v = Rho(f.child(0), i, j);
         for (Formula c : f.children()) v = std::max(v, Rho(c, i, j));
         break;
-      case Kind::kImplies: v = std::max(-Rho(f.child(0), i, j), Rho(f.child(1), i, j)); break;
-      case Kind::kNext: v = i < j ? Rho(f.child(0), i + 1, j) : -R; break;
+      case Kind::kImplies:
+        v = std::max(-Rho(f.child(0), i, j), Rho(f.child(1), i, j));
+        break;
+      case Kind::kNext:
+        v = i < j ? Rho(f.child(0), i + 1, j) : -R;
+        break;
       case Kind::kEventually:
         v = -R;
         v = Rho(f.child(0), i, j);
@@ -100,20 +124,36 @@ struct Brute {
     if (auto it = bmemo.find(key); it != bmemo.end()) return it->second;
     bool v = false;
     switch (f.kind()) {
-      case Kind::kTrue: v = true; break;
-      case Kind::kFalse: v = false; break;
-      case Kind::kPredicate: v = Sat(f.definition(), i, j); break;
+      case Kind::kTrue:
+        v = true;
+        break;
+      case Kind::kFalse:
+        v = false;
+        break;
+      case Kind::kPredicate:
+        v = Sat(f.definition(), i, j);
+        break;
       case Kind::kCompare: {
         double l = EvalExpr(f.lhs(), tr, i), r = EvalExpr(f.rhs(), tr, i);
         switch (f.op()) {
-          case CompareOp::kLt: v = l < r; break;
-          case CompareOp::kLe: v = l <= r; break;
-          case CompareOp::kGt: v = l > r; break;
-          case CompareOp::kGe: v = l >= r; break;
+          case CompareOp::kLt:
+            v = l < r;
+            break;
+          case CompareOp::kLe:
+            v = l <= r;
+            break;
+          case CompareOp::kGt:
+            v = l > r;
+            break;
+          case CompareOp::kGe:
+            v = l >= r;
+            break;
         }
         break;
       }
-      case Kind::kNot: v = !Sat(f.child(0), i, j); break;
+      case Kind::kNot:
+        v = !Sat(f.child(0), i, j);
+        break;
       case Kind::kAnd:
         v = true;
         for (Formula c : f.children()) v = v && Sat(c, i, j);
@@ -122,8 +162,12 @@ struct Brute {
         v = false;
         for (Formula c : f.children()) v = v || Sat(c, i, j);
         break;
-      case Kind::kImplies: v = !Sat(f.child(0), i, j) || Sat(f.child(1), i, j); break;
-      case Kind::kNext: v = i < j && Sat(f.child(0), i + 1, j); break;
+      case Kind::kImplies:
+        v = !Sat(f.child(0), i, j) || Sat(f.child(1), i, j);
+        break;
+      case Kind::kNext:
+        v = i < j && Sat(f.child(0), i + 1, j);
+        break;
       case Kind::kEventually:
         for (int k = i; k <= j && !v; ++k) v = Sat(f.child(0), k, j);
         break;
@@ -185,10 +229,14 @@ Formula RandomFormula(std::mt19937_64& rng, const RandomWorld& world, int depth,
       return world.atoms[pick(num_atoms)];
     }
     switch (pick(4)) {
-      case 0: return Formula::Not(state(d - 1, true));
-      case 1: return Formula::And({state(d - 1, true), state(d - 1, false)});
-      case 2: return Formula::Or({state(d - 1, true), state(d - 1, false)});
-      default: return Formula::Implies(state(d - 1, true), state(d - 1, false));
+      case 0:
+        return Formula::Not(state(d - 1, true));
+      case 1:
+        return Formula::And({state(d - 1, true), state(d - 1, false)});
+      case 2:
+        return Formula::Or({state(d - 1, true), state(d - 1, false)});
+      default:
+        return Formula::Implies(state(d - 1, true), state(d - 1, false));
     }
   };
   // full: this operand must reach depth d.
@@ -198,14 +246,22 @@ Formula RandomFormula(std::mt19937_64& rng, const RandomWorld& world, int depth,
     int op = pick(9);
     bool left_full = pick(2) == 0;
     switch (op) {
-      case 0: return Formula::Not(state(d - 1, full));
-      case 1: return Formula::And({gen(d - 1, full && left_full), gen(d - 1, full && !left_full)});
-      case 2: return Formula::Or({gen(d - 1, full && left_full), gen(d - 1, full && !left_full)});
-      case 3: return Formula::Implies(state(std::min(d - 1, 2), false), gen(d - 1, full));
-      case 4: return Formula::Next(gen(d - 1, full));
-      case 5: return Formula::Eventually(gen(d - 1, full));
-      case 6: return Formula::Until(gen(d - 1, full && left_full), gen(d - 1, full && !left_full));
-      default: return Formula::Then(gen(d - 1, full && left_full), gen(d - 1, full && !left_full));
+      case 0:
+        return Formula::Not(state(d - 1, full));
+      case 1:
+        return Formula::And({gen(d - 1, full && left_full), gen(d - 1, full && !left_full)});
+      case 2:
+        return Formula::Or({gen(d - 1, full && left_full), gen(d - 1, full && !left_full)});
+      case 3:
+        return Formula::Implies(state(std::min(d - 1, 2), false), gen(d - 1, full));
+      case 4:
+        return Formula::Next(gen(d - 1, full));
+      case 5:
+        return Formula::Eventually(gen(d - 1, full));
+      case 6:
+        return Formula::Until(gen(d - 1, full && left_full), gen(d - 1, full && !left_full));
+      default:
+        return Formula::Then(gen(d - 1, full && left_full), gen(d - 1, full && !left_full));
     }
   };
   return gen(depth, true);

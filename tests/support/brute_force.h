@@ -25,8 +25,8 @@ bool BruteSatisfied(fsa::Formula phi, const fsa::Trace& trace);
 /// Four predicates a..d defined as "xa > 0" .. "xd > 0" over features xa..xd.
 struct RandomWorld {
   fsa::PredicateTable predicates;
-  std::vector<fsa::Formula> atoms;     // a, b, c, d (with definitions)
-  std::vector<std::string> features;   // xa, xb, xc, xd
+  std::vector<fsa::Formula> atoms;    // a, b, c, d (with definitions)
+  std::vector<std::string> features;  // xa, xb, xc, xd
   RandomWorld();
 };
 

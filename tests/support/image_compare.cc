@@ -45,7 +45,8 @@ std::string CompareWithGolden(const render::Image& actual, const std::string& na
   if (actual.width == expected.width && actual.height == expected.height) {
     render::Image diff = actual;
     for (size_t i = 0; i < diff.rgb.size(); ++i)
-      diff.rgb[i] = static_cast<uint8_t>(std::min(255, 4 * std::abs(static_cast<int>(actual.rgb[i]) - static_cast<int>(expected.rgb[i]))));
+      diff.rgb[i] = static_cast<uint8_t>(std::min(
+          255, 4 * std::abs(static_cast<int>(actual.rgb[i]) - static_cast<int>(expected.rgb[i]))));
     media::WritePng(stem + ".diff.png", diff);
   }
   return name + ": max delta " + std::to_string(d.max) + " (allowed " + std::to_string(max_delta) +

@@ -11,8 +11,8 @@
 namespace agrl::testing {
 
 struct ImageDelta {
-  int max = 0;       ///< largest per-channel difference (0..255)
-  double mean = 0;   ///< mean per-channel difference
+  int max = 0;      ///< largest per-channel difference (0..255)
+  double mean = 0;  ///< mean per-channel difference
   int worst_x = -1, worst_y = -1;
 };
 

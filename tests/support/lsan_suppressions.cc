@@ -14,4 +14,3 @@ extern "C" const char* __lsan_default_suppressions() {
          "leak:libcairo\n"
          "leak:libglib-2.0.so\n";
 }
-
