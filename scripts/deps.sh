@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages agrl needs, only those that are missing.
-# Usage: scripts/deps.sh [bench] [fuzz]
+# Usage: scripts/deps.sh [bench] [fuzz] [format]
 #   (no argument)  build + test dependencies
 #   bench          also MONA and PyTorch (with OpenBLAS), the references the benchmarks run beside us
 #   fuzz           also clang and its libFuzzer runtime
+#   format         also clang-format (scripts/format.sh)
 # Idempotent; prints nothing and takes well under a second when all is there.
 set -euo pipefail
 
@@ -33,7 +34,8 @@ for extra in "$@"; do
   case "$extra" in
     bench) packages+=(mona python3-torch libopenblas0-pthread libmujoco-dev) ;;  # MONA, PyTorch and MuJoCo beside us
     fuzz) packages+=(clang libclang-rt-14-dev) ;;
-    *) echo "deps.sh: unknown group '$extra' (expected: bench, fuzz)" >&2; exit 2 ;;
+    format) packages+=(clang-format) ;;
+    *) echo "deps.sh: unknown group '$extra' (expected: bench, fuzz, format)" >&2; exit 2 ;;
   esac
 done
 

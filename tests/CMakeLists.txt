@@ -227,3 +227,10 @@ if(AGRL_PYTHON_BUILT)
   set_tests_properties(python.example_random_rollout python.example_cem_point PROPERTIES
                        LABELS python ENVIRONMENT "${_py_env}" TIMEOUT 300)
 endif()
+
+# The format check (scripts/format.sh --check, CI's first step) fails on a
+# file that differs from .clang-format and passes the same file formatted.
+add_test(NAME format.check_catches_a_misformatted_file
+         COMMAND bash -c "d=$(mktemp -d) && trap 'rm -rf $d' EXIT && printf 'int  main( ){return 0;}\\n' > $d/bad.cc && printf 'int main() { return 0; }\\n' > $d/good.cc && ! bash scripts/format.sh --check $d/bad.cc 2> $d/err && grep -q \"differs from .clang-format: $d/bad.cc\" $d/err && bash scripts/format.sh --check $d/good.cc"
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(format.check_catches_a_misformatted_file PROPERTIES LABELS fast)
