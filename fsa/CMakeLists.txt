@@ -5,5 +5,6 @@ agrl_library(fsa
   guard.cc
   parse.cc
   robustness.cc
+  run.cc
 )
 target_link_libraries(agrl_fsa PUBLIC agrl::base Eigen3::Eigen)

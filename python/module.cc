@@ -29,6 +29,7 @@
 #include "fsa/export.h"
 #include "fsa/parse.h"
 #include "fsa/robustness.h"
+#include "fsa/run.h"
 #include "learn/ddpg.h"
 #include "learn/env.h"
 #include "sim/demo_file.h"
@@ -537,22 +538,15 @@ PYBIND11_MODULE(_agrl, m) {
         CheckEvaluable(*a.formula, feature_names);
         py::array hold;
         agrl::fsa::Trace t = TraceOf(trace, feature_names, &hold);
-        agrl::fsa::AtomEvaluator atoms(a.automaton.atoms(), feature_names);
-        const int n = t.num_steps(), nf = t.num_features();
-        std::vector<uint64_t> letters(static_cast<size_t>(n));
-        std::vector<double> row(static_cast<size_t>(nf)), rho(a.automaton.atoms().size() + 1);
-        for (int s = 0; s < n; ++s) {
-          for (int k = 0; k < nf; ++k) row[static_cast<size_t>(k)] = t.at(s, k);
-          atoms.Evaluate(row.data(), rho.data(), &letters[static_cast<size_t>(s)]);
-        }
-        std::vector<int> run = a.automaton.Run(letters);
+        const agrl::fsa::RunResult run = agrl::fsa::Run(a.automaton, t);
+        const int n = t.num_steps();
         py::array_t<int32_t> q(n);
-        for (int s = 0; s < n; ++s) q.mutable_at(s) = run[static_cast<size_t>(s)];
-        const int first = a.automaton.FirstAccept(letters);
+        for (int s = 0; s < n; ++s) q.mutable_at(s) = run.q[static_cast<size_t>(s)];
+        const int first = run.steps_to_accept;
         py::dict out;
         out["q"] = q;
         out["steps_to_accept"] = first < 0 ? py::object(py::none()) : py::object(py::int_(first));
-        out["accepted"] = !run.empty() && run.back() == a.automaton.final_state();
+        out["accepted"] = run.accepted;
         return out;
       },
       py::arg("automaton"), py::arg("trace"), py::arg("feature_names"),

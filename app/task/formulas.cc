@@ -10,6 +10,7 @@
 #include "fsa/export.h"
 #include "fsa/parse.h"
 #include "fsa/robustness.h"
+#include "fsa/run.h"
 
 namespace agrl::app {
 namespace {
@@ -96,16 +97,10 @@ void RunRobustness(FormulaInput& in, const std::string& trace_path, bool json, d
   bool satisfied = eval.Satisfied(trace);
 
   fsa::Automaton a = fsa::Automaton::Build(phi);
-  fsa::AtomEvaluator atoms(a.atoms(), trace.names());
-  std::vector<uint64_t> letters(trace.num_steps());
-  std::vector<double> row(trace.num_features()), atom_rho(a.atoms().size() + 1);
-  for (int t = 0; t < trace.num_steps(); ++t) {
-    for (int f = 0; f < trace.num_features(); ++f) row[f] = trace.at(t, f);
-    atoms.Evaluate(row.data(), atom_rho.data(), &letters[t]);
-  }
-  std::vector<int> run = a.Run(letters);
-  bool accepted = !run.empty() && run.back() == a.final_state();
-  int first = a.FirstAccept(letters);
+  const fsa::RunResult r = fsa::Run(a, trace);
+  const std::vector<int>& run = r.q;
+  const bool accepted = r.accepted;
+  const int first = r.steps_to_accept;
 
   if (json) {
     std::cout << "{\"robustness\": " << fsa::JsonNumber(rho)

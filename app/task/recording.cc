@@ -2,6 +2,7 @@
 
 #include "app/task/io.h"
 #include "fsa/robustness.h"
+#include "fsa/run.h"
 
 namespace agrl::app {
 
@@ -13,23 +14,17 @@ template <class Each>
 void RunEpisode(const fsa::Automaton& a, const std::vector<std::string>& names,
                 const Eigen::MatrixXd& features, Each each) {
   fsa::AtomEvaluator atoms(a.atoms(), names);
-  std::vector<double> row(static_cast<size_t>(features.cols())), rho(a.atoms().size() + 1);
-  int q = a.initial();
-  for (int t = 0; t < features.rows(); ++t) {
-    for (int k = 0; k < features.cols(); ++k) row[k] = features(t, k);
-    uint64_t letter = 0;
-    atoms.Evaluate(row.data(), rho.data(), &letter);
+  fsa::RunOver(a, atoms, fsa::TraceOf(features, names), [&](const fsa::RunStep& r) {
     media::StepInfo s;
-    s.step = t;
-    s.reward = t > 0 ? a.Reward(q, rho.data(), 1.0) : 0.0;  // r_{t-1} = rho(s_t, D_{q_{t-1}})
-    int next = a.Step(q, letter);
-    s.from = t > 0 ? q : -1;
-    s.to = t > 0 ? next : -1;
-    q = next;
-    s.q = q;
-    s.atom_rho.assign(rho.begin(), rho.begin() + static_cast<long>(a.atoms().size()));
-    each(t, std::move(s));
-  }
+    s.step = r.t;
+    // r_{t-1} = rho(s_t, D_{q_{t-1}})
+    s.reward = r.t > 0 ? a.Reward(r.from, r.atom_rho.data(), 1.0) : 0.0;
+    s.from = r.t > 0 ? r.from : -1;
+    s.to = r.t > 0 ? r.to : -1;
+    s.q = r.to;
+    s.atom_rho.assign(r.atom_rho.begin(), r.atom_rho.end());
+    each(r.t, std::move(s));
+  });
 }
 
 }  // namespace

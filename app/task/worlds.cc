@@ -20,6 +20,7 @@
 #include "base/printable.h"
 #include "fsa/export.h"
 #include "fsa/robustness.h"
+#include "fsa/run.h"
 
 namespace agrl::app {
 
@@ -454,18 +455,15 @@ void AnnotateDemo(const fsa::Automaton& a, const std::vector<std::string>& featu
                   sim::DemoRecord* d) {
   fsa::AtomEvaluator atoms(a.atoms(), features);
   const int n = d->length();
-  std::vector<double> rho(a.atoms().size() + 1), row(static_cast<size_t>(d->features.cols()));
   d->q.resize(n + 1);
   d->rewards.resize(n);
-  int q = a.initial();
-  for (int t = 0; t <= n; ++t) {
-    for (int k = 0; k < d->features.cols(); ++k) row[k] = d->features(t, k);
-    uint64_t letter = 0;
-    atoms.Evaluate(row.data(), rho.data(), &letter);
-    if (t > 0) d->rewards[t - 1] = a.Reward(d->q[t - 1], rho.data(), 1.0);
-    q = a.Step(q, letter);
-    d->q[t] = q;
-  }
+  // States s_0..s_n: the first n + 1 rows of the features.
+  const fsa::Trace states =
+      fsa::Trace::View(features, d->features.data(), n + 1, 1, d->features.rows());
+  fsa::RunOver(a, atoms, states, [&](const fsa::RunStep& s) {
+    if (s.t > 0) d->rewards[s.t - 1] = a.Reward(s.from, s.atom_rho.data(), 1.0);
+    d->q[s.t] = s.to;
+  });
 }
 
 std::unique_ptr<FileTask> TaskOfDemoFile(const sim::DemoFile& f, const std::string& path) {

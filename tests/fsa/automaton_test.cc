@@ -7,6 +7,7 @@
 
 #include "fsa/export.h"
 #include "fsa/parse.h"
+#include "fsa/run.h"
 #include "tests/support/brute_force.h"
 
 namespace agrl::fsa {
@@ -118,6 +119,49 @@ TEST(Automaton, RunStepsAndFirstAccept) {
   EXPECT_EQ(a.FirstAccept(letters), 5);
   EXPECT_EQ(a.FirstAccept(std::vector<uint64_t>{1, 2}), -1);
   EXPECT_EQ(a.FirstAccept(std::vector<uint64_t>{7}), 0);  // all three at once
+}
+
+// fsa::Run and RunOver over a trace of features: the letters the atoms
+// give, the states Automaton::Run gives for them, the first acceptance, and
+// per step the state before and after, the atoms' robustness and the
+// reward of the step into it.
+TEST(Automaton, RunOverATraceOfFeatures) {
+  ParseOptions o;
+  PredicateTable preds;
+  for (const char* c : {"red", "green"})
+    preds.Define(c, Source{"test", std::string("dist_") + c + " < 0.1"});
+  o.predicates = &preds;
+  ParseResult p = Parse("F (red & F green)", o);
+  ASSERT_TRUE(p.ok());
+  Automaton a = Automaton::Build(p.formula);
+  // dist_red, dist_green: far, at red, between, at green, far.
+  Eigen::MatrixXd f(5, 2);
+  f << 0.5, 0.5, 0.05, 0.4, 0.3, 0.3, 0.4, 0.02, 0.6, 0.6;
+  const Trace trace = TraceOf(f, {"dist_red", "dist_green"});
+  RunResult r = fsa::Run(a, trace);
+  EXPECT_EQ(r.q, a.Run(r.letters));
+  EXPECT_EQ(r.steps_to_accept, 3);
+  EXPECT_EQ(r.steps_to_accept, a.FirstAccept(r.letters));
+  EXPECT_TRUE(r.accepted);
+  EXPECT_EQ(r.letters[1], 1u);  // red alone
+  EXPECT_EQ(r.letters[3], 2u);  // green alone
+  AtomEvaluator atoms(a.atoms(), trace.names());
+  int steps = 0;
+  RunOver(a, atoms, trace, [&](const RunStep& s) {
+    EXPECT_EQ(s.t, steps);
+    EXPECT_EQ(s.from, steps == 0 ? a.initial() : r.q[static_cast<size_t>(steps - 1)]);
+    EXPECT_EQ(s.to, r.q[static_cast<size_t>(steps)]);
+    ASSERT_EQ(s.atom_rho.size(), a.atoms().size());
+    double rho[2];
+    uint64_t letter = 0;
+    atoms.Evaluate(f.row(s.t).eval().data(), rho, &letter);
+    EXPECT_EQ(s.letter, letter);
+    EXPECT_EQ(s.atom_rho[0], rho[0]);
+    EXPECT_EQ(a.Reward(s.from, s.atom_rho.data()), a.Reward(s.from, rho));
+    ++steps;
+  });
+  EXPECT_EQ(steps, 5);
+  EXPECT_FALSE(fsa::Run(a, TraceOf(f.topRows(2).eval(), {"dist_red", "dist_green"})).accepted);
 }
 
 TEST(Automaton, RewardIsRobustnessOfDq) {
