@@ -17,10 +17,9 @@
 #include <string_view>
 #include <vector>
 
+#include "app/cli_main.h"
 #include "app/command_table.h"
 #include "app/commands.h"
-#include "app/task/io.h"
-#include "fsa/automaton.h"
 
 #ifndef AGRL_FULL_FROM_BINDIR
 #define AGRL_FULL_FROM_BINDIR "../libexec/agrl/agrl-full"
@@ -83,20 +82,5 @@ int main(int argc, char** argv) {
   // misspelt one) only: a command line that names one never gets here.
   for (const agrl::app::CommandInfo& c : agrl::app::kCommands)
     if (!c.light) app.add_subcommand(c.name, c.description);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    int code = app.exit(e);
-    return code == 0 ? 0 : 2;  // bad command line is bad input
-  } catch (const agrl::app::InputError& e) {
-    std::cerr << e.what() << "\n";
-    return 2;
-  } catch (const agrl::fsa::AutomatonError& e) {
-    std::cerr << "error: " << e.what() << "\n";  // the formula is bad input
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "agrl: error: " << e.what() << "\n";
-    return 1;
-  }
-  return 0;
+  return agrl::app::ParseAndRun(app, argc, argv);
 }

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "base/error.h"
 #include "fsa/formula.h"
 #include "fsa/guard.h"
 
@@ -41,9 +42,9 @@ struct AutomatonEdge {
 
 /// A formula whose automaton cannot be built: outside the co-safe fragment,
 /// too many atoms, or more states than the limit.
-class AutomatonError : public std::runtime_error {
+class AutomatonError : public base::Error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit AutomatonError(const std::string& message) : base::Error(message, 0, 2, "error: ") {}
 };
 
 class Automaton {

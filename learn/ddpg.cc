@@ -6,6 +6,8 @@
 #include <xmmintrin.h>
 #endif
 
+#include "base/seeds.h"
+
 namespace agrl::learn {
 namespace {
 std::vector<int> Sizes(int in, const std::vector<int>& hidden, int out) {
@@ -19,11 +21,11 @@ std::mt19937_64& Seeded(std::mt19937_64& rng) { return rng; }
 
 Agent::Agent(int o, int a, const AgentConfig& c, uint64_t seed)
     : actor([&] {
-        std::mt19937_64 rng(seed * 2 + 1);
+        std::mt19937_64 rng(base::SeedFor(base::Stream::kActorInit, seed));
         return Mlp(Sizes(o, c.hidden, a), Output::kTanh, Seeded(rng), 0.1f);
       }()),
       critic([&] {
-        std::mt19937_64 rng(seed * 2 + 2);
+        std::mt19937_64 rng(base::SeedFor(base::Stream::kCriticInit, seed));
         return Mlp(Sizes(o + a, c.hidden, 1), Output::kLinear, Seeded(rng), 0.1f);
       }()),
       actor_target(actor),
@@ -31,13 +33,13 @@ Agent::Agent(int o, int a, const AgentConfig& c, uint64_t seed)
       actor_opt(actor.num_params(), c.actor_lr),
       critic_opt(critic.num_params(), c.critic_lr),
       critic2([&] {
-        std::mt19937_64 rng(seed * 2 + 3);
+        std::mt19937_64 rng(base::SeedFor(base::Stream::kCritic2Init, seed));
         return c.twin_critics ? Mlp(Sizes(o + a, c.hidden, 1), Output::kLinear, rng, 0.1f)
                               : Mlp({1, 1}, Output::kLinear, rng, 0.1f);
       }()),
       critic2_target(critic2),
       critic2_opt(critic2.num_params(), c.critic_lr),
-      noise_rng(seed * 2 + 4),
+      noise_rng(base::SeedFor(base::Stream::kExplorationNoise, seed)),
       config(c),
       norm(std::min(c.normalize_obs, o)),
       obs_size_(o),

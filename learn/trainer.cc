@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "base/check.h"
+#include "base/seeds.h"
 #include "fsa/robustness.h"
 
 namespace agrl::learn {
@@ -121,7 +122,7 @@ Trainer::Trainer(Mdp& mdp, fsa::Formula phi, const TrainConfig& c,
               c.prioritized, c.per_alpha),
       demos_(crm_model_ ? 1 : std::max<int>(1, static_cast<int>(demos.size())),
              mdp.observation_size(), mdp.action_size(), false),
-      rng_(c.seed * 7919 + 17) {
+      rng_(base::SeedFor(base::Stream::kTrainer, c.seed)) {
   // The observation normaliser starts from the demonstrations' states, so
   // that behaviour cloning and RL see the same inputs.
   if (agent_.norm.dims() > 0)
@@ -213,7 +214,9 @@ void Trainer::Explore(int episodes) {
   noise_state_.resize(act_.size());
   prev_obs_.resize(obs_.size());
   for (int e = 0; e < episodes; ++e) {
-    mdp_.Reset(c_.seed * 1000003 + static_cast<uint64_t>(episodes_++), c_.curriculum);
+    mdp_.Reset(
+        base::SeedFor(base::Stream::kTrainEpisode, c_.seed, static_cast<uint64_t>(episodes_++)),
+        c_.curriculum);
     mdp_.Observe(o.data());
     for (size_t k = 0; k < obs_.size(); ++k) obs_[k] = static_cast<float>(o[k]);
     if (agent_.norm.dims() > 0) agent_.norm.Update(obs_.data());
@@ -462,7 +465,8 @@ EvalResult Trainer::Run(const std::function<void(const ProgressRow&)>& on_eval,
     row.env_steps = env_steps_;
     row.updates = agent_.updates();
     row.episodes = episodes_;
-    row.eval = Evaluate(mdp_, agent_, phi_, c_.eval_episodes, 900000 + c_.seed * 1000);
+    row.eval = Evaluate(mdp_, agent_, phi_, c_.eval_episodes,
+                        base::SeedFor(base::Stream::kEvaluation, c_.seed));
     row.seconds = seconds();
     row.losses = last_;
     last_eval_ = env_steps_;

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "base/error.h"
 #include "fsa/automaton.h"
 #include "render/renderer.h"
 #include "sim/world.h"
@@ -16,9 +17,9 @@
 namespace agrl::media {
 
 /// Bad user input for media (a camera name, a size, an output path).
-class MediaError : public std::runtime_error {
+class MediaError : public base::Error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit MediaError(const std::string& message) : base::Error(message, 0, 2, "error: ") {}
 };
 
 /// Camera presets: "iso" (default), "front", "side", "top": the paper's

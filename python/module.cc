@@ -25,6 +25,7 @@
 #include "app/task/task_env.h"
 #include "app/task/training.h"
 #include "app/task/worlds.h"
+#include "base/seeds.h"
 #include "fsa/automaton.h"
 #include "fsa/export.h"
 #include "fsa/parse.h"
@@ -390,15 +391,20 @@ PYBIND11_MODULE(_agrl, m) {
         PyErr_SetObject(g_file_error, args);
         Py_XDECREF(args);
       } else {
-        PyErr_SetString(g_error, e.what());
+        PyErr_SetString(g_error, e.what());  // every agrl error, a bad formula's too
       }
-    } catch (const agrl::fsa::AutomatonError& e) {
-      PyErr_SetString(g_error, e.what());
     }
   });
 
   m.def("_set_data_dir", &agrl::app::SetDataDir);
   m.def("data_dir", &agrl::app::DataDir, "agrl's data directory (robots, scenes, tasks, presets)");
+  m.def(
+      "_eval_seed",
+      [](uint64_t seed, uint64_t episode) {
+        return agrl::base::SeedFor(agrl::base::Stream::kEvalCommand, seed, episode);
+      },
+      py::arg("seed"), py::arg("episode"),
+      "The world seed of `agrl eval --seed S`'s episode K (base/seeds.h)");
 
   // The task language.
   py::class_<PyFormula, std::shared_ptr<PyFormula>>(m, "Formula", "A parsed task formula")

@@ -8,16 +8,11 @@
 # predicate, trace and YAML files, files written atomically. It links fsa
 # and yaml-cpp alone, and so does the front binary that runs those commands
 # (app/front.cc).
-add_library(agrl_formulas
+agrl_library(formulas
   formulas.cc
   io.cc
 )
-add_library(agrl::formulas ALIAS agrl_formulas)
-set_target_properties(agrl_formulas PROPERTIES EXPORT_NAME formulas)
-target_include_directories(agrl_formulas PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
-                                                $<INSTALL_INTERFACE:include/agrl>)
 target_link_libraries(agrl_formulas PUBLIC agrl::fsa yaml-cpp)
-agrl_target_warnings(agrl_formulas)
 
 add_library(agrl_task
   demos.cc

@@ -18,6 +18,7 @@
 #include "app/task/task.h"
 #include "app/task/worlds.h"
 #include "base/printable.h"
+#include "base/seeds.h"
 #include "fsa/export.h"
 #include "fsa/robustness.h"
 #include "media/media.h"
@@ -206,7 +207,7 @@ void RunRollout(const RolloutArgs& args) {
   fsa::Automaton a = fsa::Automaton::Build(task.formula());
   fsa::AtomEvaluator atoms(a.atoms(), world->feature_names());
   world->Reset(args.seed);
-  std::mt19937_64 rng(args.seed * 7919 + 13);
+  std::mt19937_64 rng(base::SeedFor(base::Stream::kRollout, args.seed));
   std::uniform_real_distribution<double> u(-world->action_limit(), world->action_limit());
   const int nf = static_cast<int>(world->feature_names().size());
   std::vector<double> f(nf), act(world->action_size(), 0.0), rho(a.atoms().size() + 1);

@@ -19,10 +19,11 @@ class InputError : public base::Error {
   /// message is printed through what(), which a NUL would cut. `os_error`:
   /// the errno of a file that could not be opened (base::Error).
   explicit InputError(const std::string& message, int os_error = 0)
-      : base::Error(WithoutNul(message), os_error) {}
-  explicit InputError(const char* message) : base::Error(message) {}
+      : base::Error(WithoutNul(message), os_error, 2, "") {}
+  explicit InputError(const char* message) : base::Error(message, 0, 2, "") {}
   /// The same error, its message and errno, from a module's own type.
-  explicit InputError(const base::Error& e) : base::Error(WithoutNul(e.what()), e.os_error()) {}
+  explicit InputError(const base::Error& e)
+      : base::Error(WithoutNul(e.what()), e.os_error(), 2, "") {}
 
  private:
   static std::string WithoutNul(const std::string& m) {

@@ -34,6 +34,7 @@
 #include "app/task/worlds.h"
 #include "app/task/yaml_file.h"
 #include "base/printable.h"
+#include "base/seeds.h"
 #include "fsa/export.h"
 #include "learn/checkpoint.h"
 #include "learn/trainer.h"
@@ -481,7 +482,7 @@ void RunTrain(const TrainArgs& a) {
           std::snprintf(name, sizeof name, "eval_%08lld.mp4", r.env_steps);
           RecordEpisodes(
               *s, trainer.agent(),
-              SuccessAndFailure(*s, r.eval, 900000 + c.seed * 1000,
+              SuccessAndFailure(*s, r.eval, base::SeedFor(base::Stream::kEvaluation, c.seed),
                                 "evaluation at " + std::to_string(r.env_steps) + " env steps"),
               (out / "videos" / name).string());
           next_video += a.video_every;
@@ -500,7 +501,7 @@ void RunTrain(const TrainArgs& a) {
   {
     // Episodes of their own (not the last evaluation's, which the last
     // periodic video shows): a success and a failure when there are both.
-    const uint64_t final_seed = 950000 + c.seed * 1000;
+    const uint64_t final_seed = base::SeedFor(base::Stream::kFinalVideo, c.seed);
     learn::EvalResult fr =
         learn::Evaluate(*s->mdp, trainer.agent(), s->task.formula(), c.eval_episodes, final_seed);
     RecordEpisodes(
@@ -704,7 +705,8 @@ learn::EvalResult EvaluateRunDir(const std::string& run_dir, int episodes, uint6
   }
   learn::EvalResult r;
   if (view.empty()) {
-    r = learn::Evaluate(*s->mdp, agent, s->task.formula(), episodes, 700000 + seed, hold);
+    r = learn::Evaluate(*s->mdp, agent, s->task.formula(), episodes,
+                        base::SeedFor(base::Stream::kEvalCommand, seed), hold);
   } else {
     media::TermView mode;
     try {
@@ -724,7 +726,8 @@ learn::EvalResult EvaluateRunDir(const std::string& run_dir, int episodes, uint6
     bool paused = false, skip = false;
     const std::string name = fs::path(run_dir).filename().string();
     r = learn::Evaluate(
-        *s->mdp, agent, s->task.formula(), episodes, 700000 + seed, hold,
+        *s->mdp, agent, s->task.formula(), episodes,
+        base::SeedFor(base::Stream::kEvalCommand, seed), hold,
         [&](int episode, int step, const learn::Mdp&) {
           if (!terminal) return;  // q: the rest without the view
           if (episode != shown_episode) {
@@ -798,7 +801,7 @@ learn::EvalResult EvaluateRunDir(const std::string& run_dir, int episodes, uint6
     std::vector<EpisodeToRecord> eps;
     for (int k : pick) {
       EpisodeToRecord e;
-      e.seed = 700000 + seed + static_cast<uint64_t>(k);
+      e.seed = base::SeedFor(base::Stream::kEvalCommand, seed, static_cast<uint64_t>(k));
       e.caption = "evaluation of " + fs::path(run_dir).filename().string() + "\nepisode " +
                   std::to_string(k + 1) + " of " + std::to_string(episodes);
       if (k < n) {

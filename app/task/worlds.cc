@@ -18,6 +18,7 @@
 #include "app/task/scene_file.h"
 #include "app/task/task.h"
 #include "base/printable.h"
+#include "base/seeds.h"
 #include "fsa/export.h"
 #include "fsa/robustness.h"
 #include "fsa/run.h"
@@ -280,7 +281,7 @@ DemoGeneration TrainingDemoGeneration(const sim::DemonstratorConfig& dc, const s
                                       int n, uint64_t train_seed) {
   DemoGeneration g;
   g.n = n;
-  g.seed_base = 500000 + train_seed * 1000;
+  g.seed_base = base::SeedFor(base::Stream::kDemo, train_seed);
   g.max_attempts = 3 * n;
   g.require_all = false;
   g.config = dc;

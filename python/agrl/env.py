@@ -271,7 +271,7 @@ class Policy:
         env = self.make_env()
         successes, steps_sum, rhos = 0, 0, []
         for e in range(episodes):
-            obs, info = env.reset(seed=700000 + seed + e)
+            obs, info = env.reset(seed=_agrl._eval_seed(seed, e))
             while True:
                 obs, _, terminated, truncated, info = env.step(self.act(obs))
                 if terminated or truncated:
