@@ -42,7 +42,10 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR
 install(TARGETS ${AGRL_LIBRARIES} EXPORT agrlTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT dev
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT dev)
-foreach(dir base fsa sim render media learn app/task)
+# The folders whose headers are installed (tests/CMakeLists.txt compiles
+# each of them alone).
+set(AGRL_INSTALLED_HEADER_DIRS base fsa sim render media learn app/task)
+foreach(dir ${AGRL_INSTALLED_HEADER_DIRS})
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${dir}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/agrl/${dir}
           COMPONENT dev FILES_MATCHING PATTERN "*.h" PATTERN "internal" EXCLUDE)
 endforeach()

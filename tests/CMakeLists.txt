@@ -234,3 +234,25 @@ add_test(NAME format.check_catches_a_misformatted_file
          COMMAND bash -c "d=$(mktemp -d) && trap 'rm -rf $d' EXIT && printf 'int  main( ){return 0;}\\n' > $d/bad.cc && printf 'int main() { return 0; }\\n' > $d/good.cc && ! bash scripts/format.sh --check $d/bad.cc 2> $d/err && grep -q \"differs from .clang-format: $d/bad.cc\" $d/err && bash scripts/format.sh --check $d/good.cc"
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(format.check_catches_a_misformatted_file PROPERTIES LABELS fast)
+
+# Each installed header compiles alone, twice over (its own includes
+# suffice; its include guard holds): one translation unit per header, at
+# -O0, built with the Release build (the sanitizer build leaves it out).
+if(NOT AGRL_SANITIZE)
+  set(_alone_sources)
+  foreach(dir ${AGRL_INSTALLED_HEADER_DIRS})
+    file(GLOB _headers RELATIVE ${PROJECT_SOURCE_DIR} CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/${dir}/*.h)
+    foreach(h ${_headers})
+      string(MAKE_C_IDENTIFIER ${h} _id)
+      set(_tu ${CMAKE_CURRENT_BINARY_DIR}/header_alone/${_id}.cc)
+      file(CONFIGURE OUTPUT ${_tu} CONTENT "#include \"${h}\"\n#include \"${h}\"\n")
+      list(APPEND _alone_sources ${_tu})
+    endforeach()
+  endforeach()
+  add_library(header_alone OBJECT ${_alone_sources})
+  # The libraries' include directories and their public dependencies' (Eigen,
+  # yaml-cpp), nothing more: a header that needs another must include it.
+  target_link_libraries(header_alone PRIVATE agrl_task agrl::formulas)
+  target_compile_options(header_alone PRIVATE -O0)
+  agrl_target_warnings(header_alone)
+endif()
