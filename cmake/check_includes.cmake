@@ -1,8 +1,10 @@
 # The include rule of docs/architecture.md, checked by reading every source file:
 #   cmake -DROOT=<source dir> -P cmake/check_includes.cmake
-# A module may include only the modules it links (the table below), and no
-# module includes another module's internal/ headers. Fails listing every
-# arrow that the table does not allow.
+# A module may include only the modules it links (the table below), no
+# module includes another module's internal/ headers, and no installed
+# header names a third-party type. Fails listing every arrow that the
+# table does not allow and every such header line.
+cmake_policy(SET CMP0007 NEW)  # lists keep empty elements (and do not warn)
 set(allowed_base "base")
 set(allowed_fsa "base;fsa")
 set(allowed_sim "base;sim")
@@ -39,6 +41,31 @@ foreach(module ${modules})
     endforeach()
   endforeach()
 endforeach()
+# No third-party type in an installed header (the folders of
+# AGRL_INSTALLED_HEADER_DIRS, internal/ left out): Eigen and the standard
+# library are the public interface; every other library stays behind a
+# pimpl or in internal/.
+set(third_party_in_headers
+    "#[ \t]*include[ \t]*<(yaml-cpp|opencv2|bullet|btBullet|GL/|H5|hdf5|graphviz|chafa|assimp|urdf|CLI/|pybind11)"
+    "(YAML|cv|H5)::" "namespace[ \t]+(YAML|cv|H5)[ \t]*{")
+foreach(dir base fsa sim render media learn app/task)
+  file(GLOB headers "${ROOT}/${dir}/*.h")
+  foreach(h ${headers})
+    file(RELATIVE_PATH rel "${ROOT}" "${h}")
+    foreach(pattern ${third_party_in_headers})
+      file(STRINGS "${h}" hits REGEX "${pattern}")
+      foreach(hit ${hits})  # (a ';' in the line splits it: the pieces after it are skipped)
+        string(STRIP "${hit}" hit)
+        if(hit STREQUAL "" OR NOT hit MATCHES "${pattern}")
+          continue()
+        endif()
+        list(APPEND violations "${rel}: an installed header names a third-party type: ${hit}")
+      endforeach()
+    endforeach()
+  endforeach()
+endforeach()
+
+list(REMOVE_ITEM violations "")
 if(violations)
   foreach(v ${violations})
     message(STATUS "include rule: ${v}")

@@ -23,8 +23,12 @@ if [[ $check == 1 ]]; then
   log=$(mktemp)
   trap 'rm -f "$log"' EXIT
   if ! clang-format --dry-run -Werror --style=file:.clang-format "${files[@]}" 2> "$log"; then
-    grep -o '^[^:]*:[0-9]*:[0-9]*: error' "$log" | cut -d: -f1 | sort -u |
-      sed 's/^/format.sh: differs from .clang-format: /' >&2
+    if grep -q '^[^:]*:[0-9]*:[0-9]*: error' "$log"; then
+      grep -o '^[^:]*:[0-9]*:[0-9]*: error' "$log" | cut -d: -f1 | sort -u |
+        sed 's/^/format.sh: differs from .clang-format: /' >&2
+    else
+      cat "$log" >&2  # clang-format itself failed (a file it cannot read)
+    fi
     echo "format.sh: run scripts/format.sh (or git clang-format) and commit the result" >&2
     exit 1
   fi

@@ -137,7 +137,7 @@ add_test(NAME architecture.include_rule_catches_violations
          COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/data/include_rule_bad
                  -P ${PROJECT_SOURCE_DIR}/cmake/check_includes.cmake)
 set_tests_properties(architecture.include_rule_catches_violations PROPERTIES
-                     PASS_REGULAR_EXPRESSION "sim includes learn/env.h, but sim does not link learn.*media includes sim/internal/detail.h, another module's internal header")
+                     PASS_REGULAR_EXPRESSION "sim includes learn/env.h, but sim does not link learn.*media includes sim/internal/detail.h, another module's internal header.*fsa/bad.h: an installed header names a third-party type: #include <yaml-cpp/yaml.h>.*fsa/bad.h: an installed header names a third-party type: YAML::Node")
 
 # Fault injection: a shim that fails writes (ENOSPC, EIO) to chosen files,
 # preloaded into agrl by the test (not under the sanitizers, whose runtime

@@ -28,6 +28,7 @@
 #include <sstream>
 
 #include "app/task/internal/experiment.h"
+#include "app/task/internal/yaml.h"
 #include "app/task/io.h"
 #include "app/task/process.h"
 #include "app/task/run_config.h"
@@ -36,7 +37,6 @@
 #include "app/task/task.h"
 #include "app/task/training.h"
 #include "app/task/worlds.h"
-#include "app/task/yaml_file.h"
 #include "base/atomic_file.h"
 #include "base/printable.h"
 #include "fsa/export.h"

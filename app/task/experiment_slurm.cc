@@ -13,12 +13,12 @@
 #include <sstream>
 
 #include "app/task/internal/experiment.h"
+#include "app/task/internal/yaml.h"
 #include "app/task/io.h"
 #include "app/task/run_config.h"
 #include "app/task/slurm.h"
 #include "app/task/task.h"
 #include "app/task/training.h"
-#include "app/task/yaml_file.h"
 #include "base/printable.h"
 #include "fsa/automaton.h"
 

@@ -16,7 +16,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "app/task/yaml_file.h"
+#include "app/task/internal/yaml.h"
 #include "base/atomic_file.h"
 #include "base/printable.h"
 #include "base/read_file.h"

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "app/task/internal/yaml.h"
 #include "app/task/io.h"
 #include "app/task/progress.h"
 #include "app/task/recording.h"

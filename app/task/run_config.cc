@@ -12,10 +12,10 @@
 #include <sstream>
 #include <variant>
 
+#include "app/task/internal/yaml.h"
 #include "app/task/io.h"
 #include "app/task/scene_file.h"
 #include "app/task/worlds.h"
-#include "app/task/yaml_file.h"
 #include "fsa/parse.h"
 
 namespace agrl::app {

@@ -4,8 +4,6 @@
 // (assets/presets.yaml), prints config.yaml and `agrl train --show-preset`,
 // and checks every value where it is read.
 
-#include <yaml-cpp/yaml.h>
-
 #include <set>
 #include <string>
 #include <vector>
@@ -47,12 +45,8 @@ struct ConfigKey {
 /// Every option in config.yaml's order.
 const std::vector<ConfigKey>& ConfigKeys();
 
-/// Applies a YAML map of option: value to `c`; each refusal (unknown key,
-/// wrong type, out of range) is an InputError at "FILE:LINE:COL". Keys in
-/// `refused` (key -> why) are refused by name. The keys set go into `set`.
-void ApplyConfig(const YAML::Node& map, const std::string& file, RunConfig* c,
-                 std::set<std::string>* set = nullptr,
-                 const std::vector<std::pair<std::string, std::string>>& refused = {});
+/// ApplyConfig, which applies a YAML map of options, is in
+/// app/task/internal/yaml.h.
 
 /// "key: value" for one option.
 std::string ConfigValue(const RunConfig& c, const std::string& key);

@@ -10,9 +10,9 @@
 #include <set>
 #include <sstream>
 
+#include "app/task/internal/yaml.h"
 #include "app/task/io.h"
 #include "app/task/worlds.h"
-#include "app/task/yaml_file.h"
 #include "base/printable.h"
 
 namespace agrl::app {

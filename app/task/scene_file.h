@@ -7,19 +7,13 @@
 
 #include "sim/scene.h"
 
-namespace YAML {
-class Node;
-}
-
 namespace agrl::app {
 
 /// The paper's arm (Baxter's left arm) as shipped in assets/.
 std::string PaperArmUrdf();
 
-/// Parses a scene from `node`, a mapping read from `file` (relative paths
-/// in it are relative to `base_dir`). InputError on any problem.
-sim::SceneSpec ParseScene(const YAML::Node& node, const std::string& file,
-                          const std::string& base_dir);
+/// ParseScene, which parses a scene from a YAML node, is in
+/// app/task/internal/yaml.h.
 
 /// Reads a scene file.
 sim::SceneSpec LoadSceneFile(const std::string& path);

@@ -5,10 +5,10 @@
 #include <cmath>
 #include <filesystem>
 
+#include "app/task/internal/yaml.h"
 #include "app/task/io.h"
 #include "app/task/scene_file.h"
 #include "app/task/worlds.h"
-#include "app/task/yaml_file.h"
 #include "base/printable.h"
 #include "fsa/export.h"
 #include "fsa/robustness.h"

@@ -23,6 +23,7 @@
 #include <set>
 #include <sstream>
 
+#include "app/task/internal/yaml.h"
 #include "app/task/io.h"
 #include "app/task/progress.h"
 #include "app/task/recording.h"
@@ -32,7 +33,6 @@
 #include "app/task/task.h"
 #include "app/task/terminal_view.h"
 #include "app/task/worlds.h"
-#include "app/task/yaml_file.h"
 #include "base/printable.h"
 #include "base/seeds.h"
 #include "fsa/export.h"

@@ -22,10 +22,10 @@
 #include <sstream>
 #include <thread>
 
+#include "app/task/internal/yaml.h"
 #include "app/task/io.h"
 #include "app/task/terminal_view.h"
 #include "app/task/training.h"
-#include "app/task/yaml_file.h"
 #include "base/printable.h"
 #include "media/media.h"
 #include "media/terminal.h"

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "app/task/internal/yaml.h"
 #include "app/task/io.h"
 #include "app/task/run_config.h"
 #include "tests/support/run.h"

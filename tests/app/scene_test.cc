@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "app/task/internal/yaml.h"
 #include "app/task/io.h"
 #include "app/task/scene_file.h"
 #include "app/task/task.h"

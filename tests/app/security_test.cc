@@ -23,13 +23,13 @@
 #include <vector>
 
 #include "app/task/internal/experiment.h"
+#include "app/task/internal/yaml.h"
 #include "app/task/io.h"
 #include "app/task/process.h"
 #include "app/task/recording.h"
 #include "app/task/run_config.h"
 #include "app/task/slurm.h"
 #include "app/task/teleop.h"
-#include "app/task/yaml_file.h"
 #include "base/atomic_file.h"
 #include "base/printable.h"
 #include "base/read_file.h"
