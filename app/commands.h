@@ -10,8 +10,8 @@ class App;
 
 namespace agrl::app {
 
-/// `agrl fsa` and `agrl robustness`; `paint` draws `fsa --png` (nullptr in
-/// the front binary, which hands `--png` to agrl-full before parsing).
+/// `agrl fsa` and `agrl robustness`; `paint` draws `fsa --png` (in the front
+/// binary, which has no renderer, it hands the command to agrl-full).
 void RegisterFsaCommands(CLI::App* app, AutomatonPainter paint);
 
 /// `agrl demos generate|info|import` and `agrl rollout`.

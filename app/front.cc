@@ -14,8 +14,6 @@
 #include <cstring>
 #include <iostream>
 #include <string>
-#include <string_view>
-#include <vector>
 
 #include "app/cli_main.h"
 #include "app/command_table.h"
@@ -54,30 +52,27 @@ std::string SelfDir() {
   _exit(1);
 }
 
-// `agrl fsa ... --png FILE` draws with media's renderer, which only
-// agrl-full has.
-bool AsksForPng(int argc, char** argv) {
-  for (int i = 2; i < argc; ++i) {
-    std::string_view a = argv[i];
-    if (a == "--") return false;
-    if (a == "--png" || a.rfind("--png=", 0) == 0) return true;
-  }
-  return false;
-}
+// The command line, for agrl-full when a command needs it.
+char** g_argv = nullptr;
+
+// `agrl fsa ... --png FILE`: the formula is parsed and its automaton built
+// here, but drawing needs media's renderer, which only agrl-full has; it
+// runs the whole command again (the DOT file, if any, is rewritten with the
+// same bytes; nothing has been printed yet).
+void PaintInFull(const agrl::fsa::Automaton&, const std::string&) { HandToFull(g_argv); }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  g_argv = argv;
   if (argc >= 2) {
     const agrl::app::CommandInfo* c = agrl::app::FindCommand(argv[1]);
-    if (c != nullptr &&
-        (!c->light || (std::string_view(c->name) == "fsa" && AsksForPng(argc, argv))))
-      HandToFull(argv);
+    if (c != nullptr && !c->light) HandToFull(argv);
   }
   CLI::App app{agrl::app::kDescription};
   app.require_subcommand(1);
   app.set_version_flag("--version", agrl::app::kVersion);
-  agrl::app::RegisterFsaCommands(&app, /*paint=*/nullptr);
+  agrl::app::RegisterFsaCommands(&app, &PaintInFull);
   // The other commands, for `agrl --help` (and the suggestions of a
   // misspelt one) only: a command line that names one never gets here.
   for (const agrl::app::CommandInfo& c : agrl::app::kCommands)
