@@ -25,6 +25,7 @@
 #include "app/task/task_env.h"
 #include "app/task/training.h"
 #include "app/task/worlds.h"
+#include "base/report.h"
 #include "base/seeds.h"
 #include "fsa/automaton.h"
 #include "fsa/export.h"
@@ -41,6 +42,22 @@ using agrl::app::InputError;
 namespace {
 
 using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+// What the task library says (a note that a run's task file has changed,
+// say) goes to Python's own sys.stdout and sys.stderr, wherever they are.
+class PythonReporter final : public agrl::base::Reporter {
+ public:
+  void Result(std::string_view text) override { Write("stdout", text); }
+  void Note(std::string_view text) override { Write("stderr", text); }
+  void Status(std::string_view) override {}
+  bool interactive() const override { return false; }
+
+ private:
+  static void Write(const char* stream, std::string_view text) {
+    py::gil_scoped_acquire gil;
+    py::module_::import("sys").attr(stream).attr("write")(py::str(text.data(), text.size()));
+  }
+};
 
 // A parse error, raised in Python as agrl.FormulaError with line and column.
 struct FormulaParseError : std::runtime_error {
@@ -396,6 +413,8 @@ PYBIND11_MODULE(_agrl, m) {
     }
   });
 
+  static PythonReporter reporter;
+  static agrl::base::ScopedReporter installed(&reporter);
   m.def("_set_data_dir", &agrl::app::SetDataDir);
   m.def("data_dir", &agrl::app::DataDir, "agrl's data directory (robots, scenes, tasks, presets)");
   m.def(

@@ -17,6 +17,11 @@ agrl_add_test(app_test
   LIBS agrl_test_support)
 add_dependencies(app_test agrl)
 
+# The command line's own pieces (app/): the reporter it installs.
+agrl_add_test(cli_test
+  SOURCES cli/reporter_test.cc
+  LIBS agrl_test_support agrl_app_fsa)
+
 agrl_add_test(docs_test
   SOURCES docs_test.cc
   LIBS agrl_test_support)

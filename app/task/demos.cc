@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
-#include <iostream>
 #include <limits>
 #include <map>
 #include <random>
@@ -18,6 +17,7 @@
 #include "app/task/task.h"
 #include "app/task/worlds.h"
 #include "base/printable.h"
+#include "base/report.h"
 #include "base/seeds.h"
 #include "fsa/export.h"
 #include "fsa/robustness.h"
@@ -66,17 +66,17 @@ void RunGenerate(const GenerateArgs& args) {
   double mean = 0;
   for (const auto& d : file.demos) mean += d.length();
   mean /= static_cast<double>(file.demos.size());
-  std::cout << "wrote " << file.demos.size() << " demonstrations of " << file.formula << " (" << env
-            << ", mean " << mean * world->control_period() << " s) to " << base::Printable(args.out)
-            << "\n";
+  base::Out() << "wrote " << file.demos.size() << " demonstrations of " << file.formula << " ("
+              << env << ", mean " << mean * world->control_period() << " s) to "
+              << base::Printable(args.out) << "\n";
   if (!args.preset.empty())
-    std::cout << "state feedback, as agrl train --preset " << args.preset << " --seed " << args.seed
-              << (args.config.empty() ? "" : " --config " + args.config)
-              << (args.n > 0 ? " --num-demos " + std::to_string(args.n) : "")
-              << " generates them (its demos.h5)\n";
-  std::cout << "dropped " << dropped << " of " << file.demos.size() + dropped
-            << " that did not satisfy the task\n";
-  if (dropped > 0) std::cout << failures.Describe(*world, g.config.max_steps);
+    base::Out() << "state feedback, as agrl train --preset " << args.preset << " --seed "
+                << args.seed << (args.config.empty() ? "" : " --config " + args.config)
+                << (args.n > 0 ? " --num-demos " + std::to_string(args.n) : "")
+                << " generates them (its demos.h5)\n";
+  base::Out() << "dropped " << dropped << " of " << file.demos.size() + dropped
+              << " that did not satisfy the task\n";
+  if (dropped > 0) base::Out() << failures.Describe(*world, g.config.max_steps);
 }
 
 namespace {
@@ -101,19 +101,19 @@ void RunInfo(const std::string& path, bool json) {
     satisfied += Satisfies(task->formula, f.feature_names, d.features);
   }
   if (json) {
-    std::cout << "{\"demos\": " << f.demos.size() << ", \"satisfied\": " << satisfied
-              << ", \"lengths\": [";
-    for (size_t i = 0; i < lengths.size(); ++i) std::cout << (i ? ", " : "") << lengths[i];
-    std::cout << "], \"formula\": " << fsa::JsonString(f.formula) << "}\n";
+    base::Out() << "{\"demos\": " << f.demos.size() << ", \"satisfied\": " << satisfied
+                << ", \"lengths\": [";
+    for (size_t i = 0; i < lengths.size(); ++i) base::Out() << (i ? ", " : "") << lengths[i];
+    base::Out() << "], \"formula\": " << fsa::JsonString(f.formula) << "}\n";
     return;
   }
   int total = 0, lo = lengths[0], hi = lengths[0];
   for (int l : lengths) total += l, lo = std::min(lo, l), hi = std::max(hi, l);
-  std::cout << "file        " << base::Printable(path) << "\nenv         " << f.env
-            << "\nformula     " << f.formula << "\ndemos       " << f.demos.size() << " (" << total
-            << " steps; lengths " << lo << ".." << hi << ", mean "
-            << static_cast<double>(total) / static_cast<double>(lengths.size()) << ")\nsatisfied   "
-            << satisfied << " of " << f.demos.size() << "\n";
+  base::Out() << "file        " << base::Printable(path) << "\nenv         " << f.env
+              << "\nformula     " << f.formula << "\ndemos       " << f.demos.size() << " ("
+              << total << " steps; lengths " << lo << ".." << hi << ", mean "
+              << static_cast<double>(total) / static_cast<double>(lengths.size())
+              << ")\nsatisfied   " << satisfied << " of " << f.demos.size() << "\n";
 }
 
 namespace {
@@ -194,8 +194,8 @@ void RunImport(const std::string& csv, const std::string& task_path, const std::
   int satisfied = 0;
   for (const auto& d : file.demos)
     satisfied += Satisfies(task.formula(), file.feature_names, d.features);
-  std::cout << "imported " << file.demos.size() << " demonstrations (" << satisfied << " satisfy "
-            << file.formula << ") to " << base::Printable(out) << "\n";
+  base::Out() << "imported " << file.demos.size() << " demonstrations (" << satisfied << " satisfy "
+              << file.formula << ") to " << base::Printable(out) << "\n";
 }
 
 void RunRollout(const RolloutArgs& args) {
@@ -239,8 +239,8 @@ void RunRollout(const RolloutArgs& args) {
     }
   }
   WriteFileAtomic(args.csv, out.str());
-  std::cout << "wrote " << world->step_count() + 1 << " states of one " << env << " episode to "
-            << args.csv << "\n";
+  base::Out() << "wrote " << world->step_count() + 1 << " states of one " << env << " episode to "
+              << args.csv << "\n";
 }
 
 }  // namespace agrl::app

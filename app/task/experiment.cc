@@ -21,7 +21,6 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <iostream>
 #include <limits>
 #include <map>
 #include <set>
@@ -39,6 +38,7 @@
 #include "app/task/worlds.h"
 #include "base/atomic_file.h"
 #include "base/printable.h"
+#include "base/report.h"
 #include "fsa/export.h"
 #include "media/media.h"
 
@@ -467,7 +467,6 @@ pid_t StartRun(const RunSpec& r, const Preset& p) {
   argv.push_back(nullptr);
   const int log_flags = O_WRONLY | O_CREAT | O_NOFOLLOW | O_CLOEXEC | (resume ? O_APPEND : O_TRUNC);
   const pid_t parent = getpid();
-  std::cout.flush();
   pid_t pid = fork();
   if (pid < 0) throw std::runtime_error("fork failed");
   if (pid == 0) {
@@ -487,7 +486,7 @@ void RunAll(const std::vector<RunSpec>& runs, const Preset& p, const ExperimentA
   std::vector<const RunSpec*> todo;
   for (const RunSpec& r : runs) {
     if (Finished(r)) {
-      std::cout << "  " << r.name << ": finished earlier, skipped\n";
+      base::Out() << "  " << r.name << ": finished earlier, skipped\n";
       continue;
     }
     todo.push_back(&r);
@@ -517,8 +516,8 @@ void RunAll(const std::vector<RunSpec>& runs, const Preset& p, const ExperimentA
     while (next < todo.size() && static_cast<int>(running.size()) < a.jobs &&
            !media::Interrupted()) {
       const RunSpec* r = todo[next++];
-      std::cout << "  " << r->name << (Resumable(*r) ? ": resuming" : ": training")
-                << " (log: " << (r->dir / "train.log").string() << ")\n";
+      base::Out() << "  " << r->name << (Resumable(*r) ? ": resuming" : ": training")
+                  << " (log: " << (r->dir / "train.log").string() << ")\n";
       pid_t pid = StartRun(*r, p);
       running[pid] = r;
       started[pid] = std::chrono::steady_clock::now();
@@ -547,19 +546,19 @@ void RunAll(const std::vector<RunSpec>& runs, const Preset& p, const ExperimentA
       YAML::Emitter done;
       done << YAML::BeginMap << YAML::Key << "wall_seconds" << YAML::Value << secs << YAML::EndMap;
       WriteFileAtomic((r->dir / "done").string(), std::string(done.c_str()) + "\n");
-      std::cout << "  " << r->name << ": done in " << static_cast<int>(secs) << " s" << so_far()
-                << "\n";
+      base::Out() << "  " << r->name << ": done in " << static_cast<int>(secs) << " s" << so_far()
+                  << "\n";
     } else if (media::Interrupted() ||
                (WIFSIGNALED(status) && (WTERMSIG(status) == SIGINT || WTERMSIG(status) == SIGTERM ||
                                         WTERMSIG(status) == SIGHUP))) {
       // Stopped by a signal (the run checkpointed): not a failure.
-      std::cout << "  " << r->name << ": interrupted after " << static_cast<int>(secs)
-                << " s (its checkpoint continues it with --resume)\n";
+      base::Out() << "  " << r->name << ": interrupted after " << static_cast<int>(secs)
+                  << " s (its checkpoint continues it with --resume)\n";
     } else {
       failed.push_back(r->name);
-      std::cout << "  " << base::Printable(r->name) << ": FAILED, " << DescribeWaitStatus(status)
-                << " (see " << base::Printable((r->dir / "train.log").string()) << ")" << so_far()
-                << "\n";
+      base::Out() << "  " << base::Printable(r->name) << ": FAILED, " << DescribeWaitStatus(status)
+                  << " (see " << base::Printable((r->dir / "train.log").string()) << ")" << so_far()
+                  << "\n";
     }
   }
   if (media::Interrupted()) throw InputError("interrupted: rerun with --resume to continue");
@@ -845,15 +844,15 @@ void RunExperiment(const ExperimentArgs& args) {
   auto t0 = std::chrono::steady_clock::now();
   if (!a.aggregate) {
     media::InstallInterruptHandler();
-    std::cout << "agrl experiment --preset " << a.preset << ": " << plan.runs.size()
-              << " runs on the " << plan.p.env << " world (" << plan.tasks.size() << " tasks x "
-              << plan.methods.size() << " methods x " << plan.p.seeds << " seeds, "
-              << (plan.p.steps > 0 ? std::to_string(plan.p.steps) : std::string("the default"))
-              << " env steps each"
-              << (plan.p.steps == 0 && plan.p.no_demo_steps > 0
-                      ? ", " + std::to_string(plan.p.no_demo_steps) + " without demonstrations"
-                      : std::string())
-              << ", " << a.jobs << " at a time)\n";
+    base::Out() << "agrl experiment --preset " << a.preset << ": " << plan.runs.size()
+                << " runs on the " << plan.p.env << " world (" << plan.tasks.size() << " tasks x "
+                << plan.methods.size() << " methods x " << plan.p.seeds << " seeds, "
+                << (plan.p.steps > 0 ? std::to_string(plan.p.steps) : std::string("the default"))
+                << " env steps each"
+                << (plan.p.steps == 0 && plan.p.no_demo_steps > 0
+                        ? ", " + std::to_string(plan.p.no_demo_steps) + " without demonstrations"
+                        : std::string())
+                << ", " << a.jobs << " at a time)\n";
     RunAll(plan.runs, plan.p, a);
   }
   Aggregate(plan, a, t0);
@@ -872,7 +871,7 @@ void Aggregate(const Plan& plan, const ExperimentArgs& a,
   // Final policies: `episodes` seeded trials each from random configurations.
   // Runs that did not finish (failed, stopped, never started) are left out
   // and listed.
-  std::cout << "evaluating the final policies (" << a.episodes << " trials each)\n";
+  base::Out() << "evaluating the final policies (" << a.episodes << " trials each)\n";
   std::map<std::pair<int, std::string>, std::vector<RunResult>> results;
   std::map<std::pair<int, std::string>, std::vector<Curve>> curves;
   std::map<std::pair<int, std::string>, std::vector<int>> seeds_of;
@@ -1060,7 +1059,7 @@ void Aggregate(const Plan& plan, const ExperimentArgs& a,
 
   // Videos: seed 0 (or the lowest that finished) of each (task, method); a
   // filmstrip per task of its first method.
-  std::cout << "recording the evaluation videos\n";
+  base::Out() << "recording the evaluation videos\n";
   std::vector<std::string> videos;
   for (int t : tasks)
     for (size_t k = 0; k < methods.size(); ++k) {
@@ -1157,13 +1156,13 @@ void Aggregate(const Plan& plan, const ExperimentArgs& a,
       << first->name << "'s:\n\n```yaml\n"
       << ReadFile((first->dir / "config.yaml").string()) << "```\n";
   WriteFileAtomic((out / "report.md").string(), rep.str());
-  std::cout << "\nwrote " << (out / "report.md").string() << "\n      "
-            << (out / "figures").string()
-            << "/{learning_curves,success_rate}.{png,svg,csv,gp}\n      "
-            << (out / "table_steps.md").string() << ", table_steps.csv\n      "
-            << (out / "videos").string() << "/ (" << videos.size()
-            << " evaluation videos, filmstrips)\n\n"
-            << md.str();
+  base::Out() << "\nwrote " << (out / "report.md").string() << "\n      "
+              << (out / "figures").string()
+              << "/{learning_curves,success_rate}.{png,svg,csv,gp}\n      "
+              << (out / "table_steps.md").string() << ", table_steps.csv\n      "
+              << (out / "videos").string() << "/ (" << videos.size()
+              << " evaluation videos, filmstrips)\n\n"
+              << md.str();
   if (!unfinished.empty()) {
     std::string list;
     for (const std::string& u : unfinished) list += "\n  " + u;
@@ -1211,7 +1210,7 @@ void RunPlot(const std::vector<std::string>& run_dirs, const std::string& out) {
   fs::path stem = o.parent_path() / o.stem();
   if (stem.parent_path().empty()) stem = fs::path(".") / stem;
   PlotLearningCurves(stem, series);
-  std::cout << "wrote " << stem.string() << ".{png,svg,csv,gp}\n";
+  base::Out() << "wrote " << stem.string() << ".{png,svg,csv,gp}\n";
 }
 
 }  // namespace agrl::app

@@ -7,7 +7,6 @@
 #include <cctype>
 #include <cstdlib>
 #include <cstring>
-#include <iostream>
 #include <limits>
 #include <map>
 #include <sstream>
@@ -20,6 +19,7 @@
 #include "app/task/task.h"
 #include "app/task/training.h"
 #include "base/printable.h"
+#include "base/report.h"
 #include "fsa/automaton.h"
 
 namespace agrl::app::experiment {
@@ -147,12 +147,12 @@ void PrintStatus(const Plan& plan, const std::vector<Submission>& subs) {
   auto line = [&](const std::string& name, const std::string& state, const std::string& detail) {
     std::string l = "  " + name + std::string(width + 2 - name.size(), ' ') + state;
     if (!detail.empty()) l += std::string(state.size() < 13 ? 14 - state.size() : 1, ' ') + detail;
-    std::cout << l << "\n";
+    base::Out() << l << "\n";
   };
-  std::cout << plan.out.string() << ": " << plan.runs.size() << " runs, submitted to Slurm ("
-            << subs.size() << (subs.size() == 1 ? " submission" : " submissions") << "; array "
-            << (subs.back().runs.empty() ? std::string("none") : subs.back().runs) << ", aggregate "
-            << subs.back().aggregate << ")\n";
+  base::Out() << plan.out.string() << ": " << plan.runs.size() << " runs, submitted to Slurm ("
+              << subs.size() << (subs.size() == 1 ? " submission" : " submissions") << "; array "
+              << (subs.back().runs.empty() ? std::string("none") : subs.back().runs)
+              << ", aggregate " << subs.back().aggregate << ")\n";
   std::map<std::string, int> count;
   for (size_t i = 0; i < plan.runs.size(); ++i) {
     ++count[states[i].state];
@@ -167,11 +167,12 @@ void PrintStatus(const Plan& plan, const std::vector<Submission>& subs) {
   std::string summary;
   for (const auto& [state, n] : count)
     summary += (summary.empty() ? "" : ", ") + std::to_string(n) + " " + state;
-  std::cout << summary << "\n";
-  if (!queue_error.empty()) std::cout << "(the queue could not be asked: " << queue_error << ")\n";
+  base::Out() << summary << "\n";
+  if (!queue_error.empty())
+    base::Out() << "(the queue could not be asked: " << queue_error << ")\n";
   if (count["failed"] + count["stopped"] + count["not started"] > 0)
-    std::cout << "resubmit the runs that are neither done nor queued: agrl experiment --out "
-              << plan.out.string() << " --resume --launcher slurm\n";
+    base::Out() << "resubmit the runs that are neither done nor queued: agrl experiment --out "
+                << plan.out.string() << " --resume --launcher slurm\n";
 }
 
 namespace {
@@ -219,10 +220,11 @@ void SubmitToSlurm(const Plan& plan, const ExperimentArgs& a) {
   for (const char* local : {"/tmp/", "/var/tmp/", "/dev/shm/", "/run/"})
     for (const std::string& path : {job.out + "/", job.agrl})
       if (path.rfind(local, 0) == 0)
-        std::cerr << "warning: " << path.substr(0, path.size() - (path == job.agrl ? 0 : 1))
-                  << " is under " << local
-                  << ", which on most clusters is each machine's own: the compute nodes must see "
-                     "the same path\n";
+        base::Note()
+            << "warning: " << path.substr(0, path.size() - (path == job.agrl ? 0 : 1))
+            << " is under " << local
+            << ", which on most clusters is each machine's own: the compute nodes must see "
+               "the same path\n";
   std::map<std::pair<int, std::string>, long long> budgets;
   for (const RunSpec& r : plan.runs) {
     SlurmRun s;
@@ -280,15 +282,15 @@ void SubmitToSlurm(const Plan& plan, const ExperimentArgs& a) {
   for (const RunState& st : states)
     if (st.active) waits += ":" + st.job;
   if (a.dry_run) {
-    std::cout << "# --dry-run: nothing submitted. " << runs_script.string() << ":\n\n"
-              << (indices.empty() ? std::string("(no runs to submit)\n")
-                                  : ReadFile(runs_script.string()))
-              << "\n# " << agg_script.string() << ":\n\n"
-              << ReadFile(agg_script.string()) << "\n# would be submitted as:\n";
-    if (!indices.empty()) std::cout << "sbatch --parsable " << runs_script.string() << "\n";
-    std::cout << "sbatch --parsable"
-              << (indices.empty() ? "" : " --dependency=afterok:<the runs' job id>") << " "
-              << agg_script.string() << "\n";
+    base::Out() << "# --dry-run: nothing submitted. " << runs_script.string() << ":\n\n"
+                << (indices.empty() ? std::string("(no runs to submit)\n")
+                                    : ReadFile(runs_script.string()))
+                << "\n# " << agg_script.string() << ":\n\n"
+                << ReadFile(agg_script.string()) << "\n# would be submitted as:\n";
+    if (!indices.empty()) base::Out() << "sbatch --parsable " << runs_script.string() << "\n";
+    base::Out() << "sbatch --parsable"
+                << (indices.empty() ? "" : " --dependency=afterok:<the runs' job id>") << " "
+                << agg_script.string() << "\n";
     return;
   }
   Submission s;
@@ -307,17 +309,17 @@ void SubmitToSlurm(const Plan& plan, const ExperimentArgs& a) {
   }
   subs.push_back(s);
   WriteSubmissions(plan, subs);
-  std::cout << "agrl experiment --launcher slurm: " << plan.runs.size() << " runs in "
-            << plan.out.string() << "\n";
+  base::Out() << "agrl experiment --launcher slurm: " << plan.runs.size() << " runs in "
+              << plan.out.string() << "\n";
   if (!s.runs.empty())
-    std::cout << "  submitted job array " << s.runs << " (" << indices.size()
-              << " runs: " << (dir / "runs.sbatch").string() << ")\n";
+    base::Out() << "  submitted job array " << s.runs << " (" << indices.size()
+                << " runs: " << (dir / "runs.sbatch").string() << ")\n";
   else
-    std::cout << "  every run is done or in the queue: no runs submitted\n";
-  std::cout << "  submitted job " << s.aggregate << " (the aggregate"
-            << (after.empty() ? "" : ", after " + after) << ": " << agg_script.string() << ")\n"
-            << "  logs: " << (dir / "logs").string() << "/\n"
-            << "  progress: agrl experiment --out " << plan.out.string() << " --resume\n";
+    base::Out() << "  every run is done or in the queue: no runs submitted\n";
+  base::Out() << "  submitted job " << s.aggregate << " (the aggregate"
+              << (after.empty() ? "" : ", after " + after) << ": " << agg_script.string() << ")\n"
+              << "  logs: " << (dir / "logs").string() << "/\n"
+              << "  progress: agrl experiment --out " << plan.out.string() << " --resume\n";
 }
 
 }  // namespace agrl::app::experiment

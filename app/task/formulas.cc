@@ -1,11 +1,11 @@
 #include "app/task/formulas.h"
 
 #include <cstdio>
-#include <iostream>
 #include <limits>
 #include <stdexcept>
 
 #include "app/task/io.h"
+#include "base/report.h"
 #include "fsa/automaton.h"
 #include "fsa/export.h"
 #include "fsa/parse.h"
@@ -75,7 +75,7 @@ void RunFsa(FormulaInput& in, bool json, const std::string& dot_path, const std:
   fsa::Automaton a = fsa::Automaton::Build(in.parsed.formula, in.max_states);
   if (!dot_path.empty()) WriteFileAtomic(dot_path, fsa::ToDot(a));
   if (!png_path.empty()) paint(a, png_path);
-  std::cout << (json ? fsa::ToJson(a) : Table(a));
+  base::Out() << (json ? fsa::ToJson(a) : Table(a));
 }
 
 void RunRobustness(FormulaInput& in, const std::string& trace_path, bool json, double rho_max) {
@@ -103,23 +103,23 @@ void RunRobustness(FormulaInput& in, const std::string& trace_path, bool json, d
   const int first = r.steps_to_accept;
 
   if (json) {
-    std::cout << "{\"robustness\": " << fsa::JsonNumber(rho)
-              << ", \"satisfied\": " << (satisfied ? "true" : "false")
-              << ", \"accepted\": " << (accepted ? "true" : "false") << ", \"steps_to_accept\": "
-              << (first < 0 ? std::string("null") : std::to_string(first)) << "}\n";
+    base::Out() << "{\"robustness\": " << fsa::JsonNumber(rho)
+                << ", \"satisfied\": " << (satisfied ? "true" : "false")
+                << ", \"accepted\": " << (accepted ? "true" : "false") << ", \"steps_to_accept\": "
+                << (first < 0 ? std::string("null") : std::to_string(first)) << "}\n";
     return;
   }
-  std::cout << "formula          " << phi.ToString() << "\n"
-            << "trace            " << trace_path << " (" << trace.num_steps() << " states)\n"
-            << "robustness       " << fsa::JsonNumber(rho) << "\n"
-            << "satisfied        " << (satisfied ? "yes" : "no") << "\n"
-            << "automaton run    ";
+  base::Out() << "formula          " << phi.ToString() << "\n"
+              << "trace            " << trace_path << " (" << trace.num_steps() << " states)\n"
+              << "robustness       " << fsa::JsonNumber(rho) << "\n"
+              << "satisfied        " << (satisfied ? "yes" : "no") << "\n"
+              << "automaton run    ";
   for (size_t t = 0; t < run.size() && t < 40; ++t)
-    std::cout << (t ? " " : "") << a.states()[run[t]].name;
-  if (run.size() > 40) std::cout << " ...";
-  std::cout << "\naccepted         " << (accepted ? "yes" : "no") << "\n"
-            << "steps to accept  " << (first < 0 ? std::string("never") : std::to_string(first))
-            << "\n";
+    base::Out() << (t ? " " : "") << a.states()[run[t]].name;
+  if (run.size() > 40) base::Out() << " ...";
+  base::Out() << "\naccepted         " << (accepted ? "yes" : "no") << "\n"
+              << "steps to accept  " << (first < 0 ? std::string("never") : std::to_string(first))
+              << "\n";
 }
 
 }  // namespace agrl::app

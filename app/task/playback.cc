@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
-#include <iostream>
 
 #include "app/task/internal/yaml.h"
 #include "app/task/io.h"
@@ -17,6 +16,7 @@
 #include "app/task/terminal_view.h"
 #include "app/task/worlds.h"
 #include "base/printable.h"
+#include "base/report.h"
 #include "fsa/robustness.h"
 #include "media/media.h"
 #include "media/terminal.h"
@@ -130,9 +130,9 @@ void RunReplay(const std::string& path, int demo, bool all, const std::string& o
   }
   progress.Done();
   int frames = rec.Finish();
-  std::cout << "wrote " << base::Printable(out) << " (" << frames << " frames, " << opts.width
-            << "x" << opts.height << ", " << opts.fps << " fps"
-            << (media::Interrupted() ? ", interrupted" : "") << ")\n";
+  base::Out() << "wrote " << base::Printable(out) << " (" << frames << " frames, " << opts.width
+              << "x" << opts.height << ", " << opts.fps << " fps"
+              << (media::Interrupted() ? ", interrupted" : "") << ")\n";
   if (media::Interrupted())
     throw InputError("interrupted: the video holds the frames written so far");
 }
@@ -244,7 +244,7 @@ void RunFilmstrip(const std::string& path, int demo, const std::string& out,
     if (change) rec.AddFilmstripFrame(w, info[t]);
   });
   rec.WriteFilmstrip(out);
-  std::cout << "wrote " << base::Printable(out) << "\n";
+  base::Out() << "wrote " << base::Printable(out) << "\n";
 }
 
 void RunRenderFrame(const std::string& task_path, const std::string& env_flag, uint64_t seed,
@@ -263,7 +263,7 @@ void RunRenderFrame(const std::string& task_path, const std::string& env_flag, u
   info.caption = task_path + "   seed " + std::to_string(seed);
   media::Recorder rec(*world, a, opts);
   media::WritePng(out, rec.Compose(*world, info));
-  std::cout << "wrote " << base::Printable(out) << "\n";
+  base::Out() << "wrote " << base::Printable(out) << "\n";
 }
 
 }  // namespace agrl::app

@@ -1,14 +1,14 @@
 #include "app/task/progress.h"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <cstdio>
+
+#include "base/report.h"
 
 namespace agrl::app {
 
 ProgressLine::ProgressLine(std::string what, long total)
-    : ProgressLine(std::move(what), total, isatty(2) == 1) {}
+    : ProgressLine(std::move(what), total, base::Report().interactive()) {}
 
 ProgressLine::ProgressLine(std::string what, long total, bool enabled)
     : what_(std::move(what)),
@@ -43,16 +43,13 @@ void ProgressLine::Update(long done, const std::string& extra) {
   if (done < total_ && now - last_ < std::chrono::milliseconds(100)) return;
   last_ = now;
   const double s = std::chrono::duration<double>(now - start_).count();
-  // \r and clear to the end of the line: a shorter line leaves nothing behind.
-  std::fprintf(stderr, "\r%s\033[K", Format(what_, done, total_, s, extra).c_str());
-  std::fflush(stderr);
+  base::Report().Status(Format(what_, done, total_, s, extra));
   drawn_ = true;
 }
 
 void ProgressLine::Done() {
   if (!drawn_) return;
-  std::fprintf(stderr, "\r\033[K");
-  std::fflush(stderr);
+  base::Report().Status("");
   drawn_ = false;
 }
 

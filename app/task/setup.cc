@@ -2,11 +2,10 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include <iostream>
-
 #include "app/task/io.h"
 #include "app/task/task.h"
 #include "base/printable.h"
+#include "base/report.h"
 
 namespace agrl::app {
 
@@ -41,10 +40,10 @@ void UseRecordedTask(Task* task, const SetupOptions& o) {
     }
   }
   fsa::ParseResult parsed = ParseWithPredicates(o.formula, *table, o.recorded_in + " (formula)");
-  std::cerr << "note: " << base::Printable(task->path) << " has changed since the run was made ("
-            << (now_formula != o.formula ? "its formula" : "its predicates")
-            << " now differ); using the run's own, recorded in " << base::Printable(o.recorded_in)
-            << "\n";
+  base::Note() << "note: " << base::Printable(task->path) << " has changed since the run was made ("
+               << (now_formula != o.formula ? "its formula" : "its predicates")
+               << " now differ); using the run's own, recorded in "
+               << base::Printable(o.recorded_in) << "\n";
   task->predicates = std::move(table);
   task->parsed = std::move(parsed);
   task->formula_text = o.formula;

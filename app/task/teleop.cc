@@ -16,7 +16,6 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <iostream>
 #include <limits>
 #include <sstream>
 #include <thread>
@@ -27,6 +26,7 @@
 #include "app/task/terminal_view.h"
 #include "app/task/worlds.h"
 #include "base/printable.h"
+#include "base/report.h"
 #include "fsa/robustness.h"
 #include "media/terminal.h"
 
@@ -572,12 +572,12 @@ void RunTeleop(const TeleopArgs& a) {
     terminal.Restore();
     if (!log_path.empty()) log << "# end\n";
   }
-  std::cout << (session.kept_this_session() > 0
-                    ? "kept " + std::to_string(session.kept_this_session()) +
-                          " demonstrations in " + base::Printable(a.out) + " (" +
-                          std::to_string(session.file().demos.size()) + " in all)"
-                    : "kept no demonstrations; " + base::Printable(a.out) + " is unchanged")
-            << (log_path.empty() ? "" : "\nkey log: " + log_path) << "\n";
+  base::Out() << (session.kept_this_session() > 0
+                      ? "kept " + std::to_string(session.kept_this_session()) +
+                            " demonstrations in " + base::Printable(a.out) + " (" +
+                            std::to_string(session.file().demos.size()) + " in all)"
+                      : "kept no demonstrations; " + base::Printable(a.out) + " is unchanged")
+              << (log_path.empty() ? "" : "\nkey log: " + log_path) << "\n";
   if (media::Interrupted())
     throw InputError("interrupted: the demonstrations kept so far are in " + a.out);
 }

@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <cstdlib>
-#include <iostream>
 
 #include "app/task/io.h"
+#include "base/report.h"
 
 namespace agrl::app {
 
@@ -111,7 +111,7 @@ void TerminalView::Draw(const sim::World& world, const media::StepInfo& info,
   if (terminal_ != nullptr) {
     terminal_->Write(out);
   } else {
-    std::cout << out << std::flush;
+    base::Out() << out;
   }
   ++frames_;
   last_ = std::chrono::steady_clock::now();

@@ -18,7 +18,6 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
-#include <iostream>
 #include <map>
 #include <set>
 #include <sstream>
@@ -34,6 +33,7 @@
 #include "app/task/terminal_view.h"
 #include "app/task/worlds.h"
 #include "base/printable.h"
+#include "base/report.h"
 #include "base/seeds.h"
 #include "fsa/export.h"
 #include "learn/checkpoint.h"
@@ -145,7 +145,7 @@ void RecordEpisodes(Setup& s, const learn::Agent& agent, const std::vector<Episo
   if (!path.empty()) rec.Begin(path);
   std::vector<double> f(s.world->feature_names().size());
   ProgressLine line("frames", static_cast<long>(eps.size()) * (s.world->horizon() + 1),
-                    progress && !path.empty() && isatty(2) == 1);
+                    progress && !path.empty() && base::Report().interactive());
   long done = 0;
   for (size_t e = 0; e < eps.size(); ++e) {
     // Two passes: the features first (for the robustness so far), then frames.
@@ -226,7 +226,7 @@ RunIdentity Identity(const Setup& s, const std::string& task_path, const std::st
 
 void RunTrain(const TrainArgs& a) {
   if (!a.show_preset.empty()) {
-    std::cout << ShowPreset(a.show_preset);
+    base::Out() << ShowPreset(a.show_preset);
     return;
   }
   if (a.task.empty()) throw InputError("error: train: --task is required");
@@ -272,9 +272,9 @@ void RunTrain(const TrainArgs& a) {
   if (!a.no_demos) {
     const int count = request.demo_count >= 0 ? request.demo_count : rc.num_demos;
     if (count < rc.few_demos_below)
-      std::cerr << count << " demonstrations, fewer than few_demos_below (" << rc.few_demos_below
-                << "): the preset's settings for few demonstrations (--show-preset " << a.preset
-                << ", column 'few demos')\n";
+      base::Note() << count << " demonstrations, fewer than few_demos_below (" << rc.few_demos_below
+                   << "): the preset's settings for few demonstrations (--show-preset " << a.preset
+                   << ", column 'few demos')\n";
   }
   learn::TrainConfig c = rc.train;
   c.seed = a.seed;
@@ -319,8 +319,8 @@ void RunTrain(const TrainArgs& a) {
         // More than a tenth dropped: say why (as agrl demos generate does).
         const size_t tried = f.demos.size() + static_cast<size_t>(dropped);
         if (10 * static_cast<size_t>(dropped) > tried)
-          std::cerr << "demonstrations: " << f.demos.size() << " of " << tried
-                    << " satisfied the task; " << failures.Describe(*dw, g.config.max_steps);
+          base::Note() << "demonstrations: " << f.demos.size() << " of " << tried
+                       << " satisfied the task; " << failures.Describe(*dw, g.config.max_steps);
         sim::WriteDemoFile(path, f);
       }
     }
@@ -349,14 +349,14 @@ void RunTrain(const TrainArgs& a) {
       longest = std::max(longest, d.length());
     }
     if (longer > 0)
-      std::cerr << base::Printable(path) << ": " << longer << " of " << f.demos.size()
-                << " demonstrations are longer than the horizon (" << s->world->horizon()
-                << " steps; the longest " << longest
-                << "): all their transitions are used, and the policy learns their pace\n";
+      base::Note() << base::Printable(path) << ": " << longer << " of " << f.demos.size()
+                   << " demonstrations are longer than the horizon (" << s->world->horizon()
+                   << " steps; the longest " << longest
+                   << "): all their transitions are used, and the policy learns their pace\n";
     if (2 * longer > static_cast<int>(f.demos.size()))
-      std::cerr << "  a policy at their pace may not finish within the horizon: `agrl demos "
-                   "generate --preset "
-                << c.preset << "` makes the state-feedback demonstrations training uses\n";
+      base::Note() << "  a policy at their pace may not finish within the horizon: `agrl demos "
+                      "generate --preset "
+                   << c.preset << "` makes the state-feedback demonstrations training uses\n";
   }
   // The resolved configuration and the automaton, beside the results.
   const std::string scene_yaml = SceneYaml(s->task.scene, out.string());
@@ -422,9 +422,10 @@ void RunTrain(const TrainArgs& a) {
     }
     trainer.Restore(snap);
     rows = ReadProgressCsv((out / "progress.csv").string(), snap.env_steps);
-    std::fprintf(stderr, "resuming %s at %lld env steps\n", a.out.c_str(), snap.env_steps);
+    base::Note() << "resuming " << a.out << " at " << snap.env_steps << " env steps\n";
   }
-  bool tty = isatty(2);
+  const bool tty = base::Report().interactive();
+  std::string last_line;  // the status line shown last
   auto t0 = std::chrono::steady_clock::now();
   media::InstallInterruptHandler();
   learn::CheckpointMeta meta;
@@ -473,9 +474,10 @@ void RunTrain(const TrainArgs& a) {
                       r.env_steps, c.total_steps, rate, eta, r.eval.success_rate,
                       r.eval.robustness_mean);
         if (tty) {
-          std::fprintf(stderr, "\r%s", line);
+          base::Report().Status(line);
+          last_line = line;
         } else {
-          std::fprintf(stderr, "%s\n", line);
+          base::Note() << line << "\n";
         }
         if (a.video_every > 0 && r.env_steps >= next_video) {
           char name[64];
@@ -489,7 +491,10 @@ void RunTrain(const TrainArgs& a) {
         }
       },
       stop);
-  if (tty) std::fprintf(stderr, "\n");
+  if (tty && !last_line.empty()) {  // the last line stays on the screen
+    base::Report().Status("");
+    base::Note() << last_line << "\n";
+  }
   save("last.h5", true);
   if (trainer.env_steps() < c.total_steps) {
     throw InputError(std::string(media::Interrupted() ? "interrupted" : "stopped") + " at " +
@@ -512,10 +517,10 @@ void RunTrain(const TrainArgs& a) {
   }
   // Resumed at its end, the run evaluated nothing new: report its last evaluation.
   if (trainer.env_steps() == start_steps && !rows.empty()) last = rows.back().eval;
-  std::cout << "run " << base::Printable(a.out) << ": " << trainer.env_steps()
-            << " env steps, success " << last.success_rate << ", steps to finish "
-            << last.steps_to_finish_mean << ", robustness " << last.robustness_mean << " +- "
-            << last.robustness_std << "\n";
+  base::Out() << "run " << base::Printable(a.out) << ": " << trainer.env_steps()
+              << " env steps, success " << last.success_rate << ", steps to finish "
+              << last.steps_to_finish_mean << ", robustness " << last.robustness_mean << " +- "
+              << last.robustness_std << "\n";
 }
 
 void RunEval(const EvalArgs& a) {
@@ -558,24 +563,24 @@ void RunEval(const EvalArgs& a) {
                                        : "timeout"});
   }
   if (a.json) {
-    std::cout << "{\"episodes\": " << r.episodes
-              << ", \"success_rate\": " << fsa::JsonNumber(r.success_rate)
-              << ", \"steps_to_finish_mean\": " << fsa::JsonNumber(r.steps_to_finish_mean)
-              << ", \"robustness_mean\": " << fsa::JsonNumber(r.robustness_mean)
-              << ", \"robustness_std\": " << fsa::JsonNumber(r.robustness_std)
-              << ", \"failures\": [";
+    base::Out() << "{\"episodes\": " << r.episodes
+                << ", \"success_rate\": " << fsa::JsonNumber(r.success_rate)
+                << ", \"steps_to_finish_mean\": " << fsa::JsonNumber(r.steps_to_finish_mean)
+                << ", \"robustness_mean\": " << fsa::JsonNumber(r.robustness_mean)
+                << ", \"robustness_std\": " << fsa::JsonNumber(r.robustness_std)
+                << ", \"failures\": [";
     for (size_t i = 0; i < failures.size(); ++i)
-      std::cout << (i ? ", " : "") << "{\"episode\": " << failures[i].episode
-                << ", \"steps\": " << failures[i].steps << ", \"q\": \"" << failures[i].q
-                << "\", \"reason\": \"" << failures[i].reason << "\"}";
-    std::cout << "]}\n";
+      base::Out() << (i ? ", " : "") << "{\"episode\": " << failures[i].episode
+                  << ", \"steps\": " << failures[i].steps << ", \"q\": \"" << failures[i].q
+                  << "\", \"reason\": \"" << failures[i].reason << "\"}";
+    base::Out() << "]}\n";
   } else {
-    std::cout << "episodes " << r.episodes << "\nsuccess rate " << r.success_rate
-              << "\nsteps to finish " << r.steps_to_finish_mean << "\nrobustness "
-              << r.robustness_mean << " +- " << r.robustness_std << "\n";
+    base::Out() << "episodes " << r.episodes << "\nsuccess rate " << r.success_rate
+                << "\nsteps to finish " << r.steps_to_finish_mean << "\nrobustness "
+                << r.robustness_mean << " +- " << r.robustness_std << "\n";
     for (const Failure& f : failures)
-      std::cout << "failed: episode " << f.episode << ", " << f.reason << " after " << f.steps
-                << " steps in " << f.q << " (--video-episode " << f.episode << " records it)\n";
+      base::Out() << "failed: episode " << f.episode << ", " << f.reason << " after " << f.steps
+                  << " steps in " << f.q << " (--video-episode " << f.episode << " records it)\n";
   }
 }
 
@@ -812,8 +817,8 @@ learn::EvalResult EvaluateRunDir(const std::string& run_dir, int episodes, uint6
       eps.push_back(std::move(e));
     }
     if (eps.empty())
-      std::cerr << "no episode of the " << episodes << " was a " << record << ": "
-                << base::Printable(video) << " not written\n";
+      base::Note() << "no episode of the " << episodes << " was a " << record << ": "
+                   << base::Printable(video) << " not written\n";
     else
       RecordEpisodes(*s, agent, eps, video, hold, filmstrip, true);
     if (!eps.empty() && !video.empty()) {
@@ -824,8 +829,8 @@ learn::EvalResult EvaluateRunDir(const std::string& run_dir, int episodes, uint6
         if (k < n)
           which += r.outcomes[static_cast<size_t>(k)].success ? " (success)" : " (failure)";
       }
-      std::cerr << "wrote " << base::Printable(video) << ": episode"
-                << (pick.size() > 1 ? "s " : " ") << which << "\n";
+      base::Note() << "wrote " << base::Printable(video) << ": episode"
+                   << (pick.size() > 1 ? "s " : " ") << which << "\n";
     }
   }
   if (state_names != nullptr) {

@@ -18,7 +18,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <iostream>
 #include <sstream>
 #include <thread>
 
@@ -27,6 +26,7 @@
 #include "app/task/terminal_view.h"
 #include "app/task/training.h"
 #include "base/printable.h"
+#include "base/report.h"
 #include "media/media.h"
 #include "media/terminal.h"
 
@@ -324,10 +324,10 @@ void RunWatch(const WatchArgs& a) {
                                 (holder == "?" ? std::string("another process") : "pid " + holder) +
                                 " (making its demonstrations)";
     if (a.once) {
-      std::cout << waiting << "\n";
+      base::Out() << waiting << "\n";
       return;
     }
-    std::cerr << waiting << ": waiting for it to start training (q or Ctrl-C stops)\n";
+    base::Note() << waiting << ": waiting for it to start training (q or Ctrl-C stops)\n";
     media::InstallInterruptHandler();
     while (!is_run()) {
       if (media::Interrupted()) return;
@@ -391,7 +391,7 @@ void RunWatch(const WatchArgs& a) {
     return out;
   };
   if (a.once) {
-    std::cout << screen() << std::flush;
+    base::Out() << screen();
     return;
   }
   terminal->Write(media::ClearScreen());

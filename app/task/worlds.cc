@@ -18,6 +18,7 @@
 #include "app/task/scene_file.h"
 #include "app/task/task.h"
 #include "base/printable.h"
+#include "base/report.h"
 #include "base/seeds.h"
 #include "fsa/export.h"
 #include "fsa/robustness.h"
@@ -419,7 +420,7 @@ sim::DemoFile GenerateDemos(const Task& task, sim::World& world, const fsa::Auto
   sim::DemoFile file = NewDemoFile(task, world, g.out);
   DemoFailures why;
   int failed = 0, attempt = 0;
-  ProgressLine progress("demonstrations", g.n, g.progress && isatty(2) == 1);
+  ProgressLine progress("demonstrations", g.n, g.progress && base::Report().interactive());
   for (; static_cast<int>(file.demos.size()) < g.n && attempt < g.max_attempts; ++attempt) {
     progress.Update(static_cast<long>(file.demos.size()),
                     "tried " + std::to_string(attempt) + ", " + std::to_string(failed) + " failed");
