@@ -3,8 +3,10 @@ find_package(yaml-cpp REQUIRED)
 find_package(CLI11 QUIET CONFIG)
 
 add_subdirectory(task)
+add_subdirectory(experiment)
+add_subdirectory(live)
 
-# The commands: options declared, the task library called. The formula
+# The commands: options declared, the wings called. The formula
 # commands are a library of their own, which the front links alone.
 add_library(agrl_app_fsa fsa_commands.cc)
 target_include_directories(agrl_app_fsa PUBLIC ${PROJECT_SOURCE_DIR})
@@ -22,7 +24,7 @@ add_library(agrl_app_lib
   interactive_commands.cc
 )
 target_include_directories(agrl_app_lib PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(agrl_app_lib PUBLIC agrl_app_fsa agrl::task agrl::fsa agrl::sim agrl::media agrl::learn PRIVATE yaml-cpp)
+target_link_libraries(agrl_app_lib PUBLIC agrl_app_fsa agrl::live agrl::experiment agrl::task agrl::fsa agrl::sim agrl::media agrl::learn PRIVATE yaml-cpp)
 if(TARGET CLI11::CLI11)
   target_link_libraries(agrl_app_lib PUBLIC CLI11::CLI11)
 endif()

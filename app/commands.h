@@ -12,7 +12,7 @@ namespace agrl::app {
 
 /// `agrl fsa` and `agrl robustness`; `paint` draws `fsa --png` (in the front
 /// binary, which has no renderer, it hands the command to agrl-full).
-void RegisterFsaCommands(CLI::App* app, AutomatonPainter paint);
+void RegisterFsaCommands(CLI::App* app, task::AutomatonPainter paint);
 
 /// `agrl demos generate|info|import` and `agrl rollout`.
 void RegisterSimCommands(CLI::App* app);

@@ -1,5 +1,5 @@
 // agrl experiment and agrl plot: their options; the work is agrl::task's
-// (app/task/experiment.h).
+// (app/experiment/experiment.h).
 
 #include <CLI/CLI.hpp>
 #include <memory>
@@ -7,9 +7,13 @@
 #include "app/cli_checks.h"
 #include "app/command_table.h"
 #include "app/commands.h"
-#include "app/task/experiment.h"
+#include "app/experiment/experiment.h"
 
 namespace agrl::app {
+
+using experiment::ExperimentArgs;
+using experiment::RunExperiment;
+using experiment::RunPlot;
 
 void RegisterExperimentCommands(CLI::App* app) {
   auto a = std::make_shared<ExperimentArgs>();

@@ -10,6 +10,11 @@
 #include "app/task/formulas.h"
 
 namespace agrl::app {
+using task::AutomatonPainter;
+
+using task::FormulaInput;
+using task::RunFsa;
+using task::RunRobustness;
 
 void RegisterFsaCommands(CLI::App* app, AutomatonPainter paint) {
   auto in = std::make_shared<FormulaInput>();

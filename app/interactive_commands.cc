@@ -1,5 +1,5 @@
 // agrl teleop and agrl watch: their options; the work is agrl::task's
-// (app/task/teleop.h, app/task/watch.h).
+// (app/live/teleop.h, app/live/watch.h).
 
 #include <CLI/CLI.hpp>
 #include <memory>
@@ -7,10 +7,15 @@
 #include "app/cli_checks.h"
 #include "app/command_table.h"
 #include "app/commands.h"
-#include "app/task/teleop.h"
-#include "app/task/watch.h"
+#include "app/live/teleop.h"
+#include "app/live/watch.h"
 
 namespace agrl::app {
+
+using live::RunTeleop;
+using live::RunWatch;
+using live::TeleopArgs;
+using live::WatchArgs;
 
 void RegisterInteractiveCommands(CLI::App* app) {
   auto t = std::make_shared<TeleopArgs>();

@@ -12,7 +12,7 @@ int main(int argc, char** argv) {
   CLI::App app{agrl::app::kDescription};
   app.require_subcommand(1);
   app.set_version_flag("--version", agrl::app::kVersion);
-  agrl::app::RegisterFsaCommands(&app, &agrl::app::WriteAutomatonPng);
+  agrl::app::RegisterFsaCommands(&app, &agrl::task::WriteAutomatonPng);
   agrl::app::RegisterSimCommands(&app);
   agrl::app::RegisterMediaCommands(&app);
   agrl::app::RegisterLearnCommands(&app);

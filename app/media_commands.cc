@@ -1,5 +1,5 @@
 // agrl render | replay | filmstrip: their options; the work is
-// agrl::task's (app/task/recording.h).
+// agrl::task's (app/task/recording.h), the terminal view agrl::live's.
 
 #include <CLI/CLI.hpp>
 #include <memory>
@@ -7,10 +7,17 @@
 #include "app/cli_checks.h"
 #include "app/command_table.h"
 #include "app/commands.h"
+#include "app/live/replay_view.h"
 #include "app/media_support.h"
 #include "app/task/io.h"
 
 namespace agrl::app {
+
+using task::InputError;
+using task::RecorderFlags;
+using task::RunFilmstrip;
+using task::RunRenderFrame;
+using task::RunReplay;
 
 void AddRecorderFlags(CLI::App* cmd, RecorderFlags* flags) {
   cmd->add_option("--size", flags->size, "frame size WxH (the world view is the left 4:3)");
@@ -40,7 +47,7 @@ void RegisterMediaCommands(CLI::App* app) {
   AddRecorderFlags(replay, &r->flags);
   replay->callback([r] {
     if (!r->view.empty())
-      return RunReplayTerminal(r->file, r->demo, r->view == "terminal" ? "auto" : r->view);
+      return live::RunReplayTerminal(r->file, r->demo, r->view == "terminal" ? "auto" : r->view);
     if (r->out.empty())
       throw InputError("error: replay: --out FILE.mp4 or --view terminal is required");
     RunReplay(r->file, r->demo, r->all, r->out, r->flags);

@@ -10,6 +10,6 @@ class App;
 namespace agrl::app {
 
 /// --size, --camera and --fps into `flags`.
-void AddRecorderFlags(CLI::App* cmd, RecorderFlags* flags);
+void AddRecorderFlags(CLI::App* cmd, task::RecorderFlags* flags);
 
 }  // namespace agrl::app

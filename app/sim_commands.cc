@@ -11,6 +11,13 @@
 
 namespace agrl::app {
 
+using task::GenerateArgs;
+using task::RolloutArgs;
+using task::RunGenerate;
+using task::RunImport;
+using task::RunInfo;
+using task::RunRollout;
+
 void RegisterSimCommands(CLI::App* app) {
   CLI::App* demos = app->add_subcommand("demos", Describe("demos"));
   demos->require_subcommand(1);

@@ -1,5 +1,5 @@
 // agrl train and agrl eval: their options; the work is agrl::task's
-// (app/task/training.h).
+// (app/experiment/training.h).
 
 #include <CLI/CLI.hpp>
 #include <memory>
@@ -7,9 +7,15 @@
 #include "app/cli_checks.h"
 #include "app/command_table.h"
 #include "app/commands.h"
-#include "app/task/training.h"
+#include "app/experiment/training.h"
+#include "app/live/eval_view.h"
 
 namespace agrl::app {
+
+using experiment::EvalArgs;
+using experiment::RunEval;
+using experiment::RunTrain;
+using experiment::TrainArgs;
 
 void RegisterLearnCommands(CLI::App* app) {
   auto t = std::make_shared<TrainArgs>();
@@ -59,7 +65,12 @@ void RegisterLearnCommands(CLI::App* app) {
       ->check(Count(1, 10000000000LL));
   train->callback([t] { RunTrain(*t); });
 
-  auto e = std::make_shared<EvalArgs>();
+  struct EvalCommand {
+    EvalArgs args;
+    std::string view;
+  };
+  auto cmd = std::make_shared<EvalCommand>();
+  EvalArgs* e = &cmd->args;
   CLI::App* ev = app->add_subcommand("eval", Describe("eval"));
   ev->add_option("run", e->run, "run directory")->required();
   ev->add_option("--episodes", e->episodes, "episodes")->check(Count(1, 100000));
@@ -75,10 +86,15 @@ void RegisterLearnCommands(CLI::App* app) {
                  "succeeds), failure (the first that fails), all, or N (the first N)")
       ->excludes(which);
   ev->add_flag("--json", e->json, "print JSON");
-  ev->add_option("--view", e->view,
+  ev->add_option("--view", cmd->view,
                  "watch the episodes live in the terminal: terminal (detected), kitty, sixel, "
                  "iterm, symbols or symbols-256");
-  ev->callback([e] { RunEval(*e); });
+  ev->callback([cmd] {
+    std::unique_ptr<live::EvalView> view;
+    if (!cmd->view.empty()) view = std::make_unique<live::EvalView>(cmd->view);
+    cmd->args.watcher = view.get();
+    RunEval(cmd->args);
+  });
 }
 
 }  // namespace agrl::app

@@ -7,12 +7,12 @@ agrl_target_warnings(fsa_bench)
 
 add_executable(sim_bench sim_bench.cc)
 target_include_directories(sim_bench PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(sim_bench PRIVATE agrl_app_lib benchmark::benchmark)
+target_link_libraries(sim_bench PRIVATE agrl::task benchmark::benchmark)
 agrl_target_warnings(sim_bench)
 
 add_executable(media_bench media_bench.cc)
 target_include_directories(media_bench PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(media_bench PRIVATE agrl_app_lib benchmark::benchmark)
+target_link_libraries(media_bench PRIVATE agrl::task benchmark::benchmark)
 agrl_target_warnings(media_bench)
 
 add_executable(learn_bench learn_bench.cc)

@@ -8,7 +8,7 @@
 #include <benchmark/benchmark.h>
 #include <unistd.h>
 
-#include "app/media_support.h"
+#include "app/task/data_dir.h"
 #include "app/task/task.h"
 #include "app/task/worlds.h"
 #include "media/media.h"
@@ -19,8 +19,8 @@ namespace {
 using namespace agrl;
 
 struct Fixture {
-  std::unique_ptr<sim::World> world = app::MakeWorld("arm", 100);
-  app::Task task = app::LoadTask(app::DataPath("tasks/task1.yaml"), world->feature_names());
+  std::unique_ptr<sim::World> world = task::MakeWorld("arm", 100);
+  task::Task task = task::LoadTask(task::DataPath("tasks/task1.yaml"), world->feature_names());
   fsa::Automaton automaton = fsa::Automaton::Build(task.formula());
 };
 
@@ -147,10 +147,10 @@ void BM_RegionShapes(benchmark::State& state) {
     scene.regions.push_back(r);
   }
   scene.min_separation = 0.05;
-  std::unique_ptr<sim::World> world = app::WorldOf(scene);
+  std::unique_ptr<sim::World> world = task::WorldOf(scene);
   fsa::PredicateTable predicates;  // the view alone: the formula does not matter
   fsa::Automaton automaton =
-      fsa::Automaton::Build(app::ParseWithPredicates("true", predicates, "bench").formula);
+      fsa::Automaton::Build(task::ParseWithPredicates("true", predicates, "bench").formula);
   media::RecorderOptions o;
   o.width = 640;
   o.height = 480;

@@ -6,6 +6,8 @@
 
 #include <random>
 
+#include "app/task/chooser.h"
+#include "app/task/data_dir.h"
 #include "app/task/scene_file.h"
 #include "app/task/task.h"
 #include "app/task/task_env.h"
@@ -19,7 +21,7 @@ using namespace agrl;
 
 std::unique_ptr<sim::World> Arm(int iterations) {
   sim::SceneSpec c = sim::PaperScene(sim::RobotSpec::Type::kUrdf,
-                                     app::DataPath("robots/baxter_arm/baxter_arm.urdf"));
+                                     task::DataPath("robots/baxter_arm/baxter_arm.urdf"));
   c.robot.solver_iterations = iterations;
   return sim::MakeWorld(c);
 }
@@ -45,7 +47,7 @@ BENCHMARK(BM_ArmStep)->ArgName("solver_iterations")->Arg(10)->Arg(4)->Arg(2);
 BENCHMARK(BM_ArmStep)->ArgName("solver_iterations")->Arg(10)->Threads(2)->UseRealTime();
 
 void BM_PointStep(benchmark::State& state) {
-  auto w = app::MakeWorld("point", 100);
+  auto w = task::MakeWorld("point", 100);
   Steps(state, *w);
 }
 BENCHMARK(BM_PointStep);
@@ -54,8 +56,8 @@ BENCHMARK(BM_PointStep)->Threads(2)->UseRealTime();
 // Worlds from scene files: the paper's, the second arm's, ten regions; and
 // the point robot among the ten.
 void BM_SceneStep(benchmark::State& state, const char* scene, bool point) {
-  sim::SceneSpec s = app::LoadSceneFile(app::DataPath(scene));
-  if (point) s = app::WithEnv(s, "point");
+  sim::SceneSpec s = task::LoadSceneFile(task::DataPath(scene));
+  if (point) s = task::WithEnv(s, "point");
   auto w = sim::MakeWorld(s);
   Steps(state, *w);
 }
@@ -65,7 +67,7 @@ BENCHMARK_CAPTURE(BM_SceneStep, ten_disks_arm, "scenes/ten_disks.yaml", false);
 BENCHMARK_CAPTURE(BM_SceneStep, ten_disks_point, "scenes/ten_disks.yaml", true);
 
 void BM_Reset(benchmark::State& state, bool arm) {
-  auto w = arm ? Arm(10) : app::MakeWorld("point", 100);
+  auto w = arm ? Arm(10) : task::MakeWorld("point", 100);
   uint64_t s = 0;
   for (auto _ : state) w->Reset(s++);
 }
@@ -73,10 +75,10 @@ BENCHMARK_CAPTURE(BM_Reset, arm, true)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_Reset, point, false)->Unit(benchmark::kMicrosecond);
 
 void BM_Demonstration(benchmark::State& state, const char* env) {
-  auto w = app::MakeWorld(env, 100000);
-  app::Task task = app::LoadTask(app::DataPath("tasks/task1.yaml"), w->feature_names());
+  auto w = task::MakeWorld(env, 100000);
+  task::Task task = task::LoadTask(task::DataPath("tasks/task1.yaml"), w->feature_names());
   fsa::Automaton a = fsa::Automaton::Build(task.formula());
-  app::AutomatonChooser chooser(a, w->scene(), w->feature_names());
+  task::AutomatonChooser chooser(a, w->scene(), w->feature_names());
   uint64_t s = 0;
   double steps = 0;
   for (auto _ : state) steps += sim::Demonstrate(*w, s++, chooser).length();
@@ -85,14 +87,14 @@ void BM_Demonstration(benchmark::State& state, const char* env) {
 BENCHMARK_CAPTURE(BM_Demonstration, arm, "arm")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Demonstration, point, "point")->Unit(benchmark::kMillisecond);
 
-// A task's env as the Python module steps it (app::TaskEnv): the world, the
+// A task's env as the Python module steps it (task::TaskEnv): the world, the
 // product's reward and observation, and, with `info`, the robustness so far
-// that env.step's info reports. python/bench/python_bench.py sets these
+// that env.step's info reports. bench/python_bench.py sets these
 // beside the same loop through Python.
 void BM_TaskEnvStep(benchmark::State& state, const char* env, bool info) {
-  app::TaskEnvOptions o;
+  task::TaskEnvOptions o;
   o.env = env;
-  app::TaskEnv e(app::DataPath("tasks/task1.yaml"), o);
+  task::TaskEnv e(task::DataPath("tasks/task1.yaml"), o);
   std::mt19937_64 rng(1);
   std::uniform_real_distribution<double> u(-e.action_limit(), e.action_limit());
   std::vector<double> a(static_cast<size_t>(e.action_size())), obs(e.observation_size());
@@ -101,7 +103,7 @@ void BM_TaskEnvStep(benchmark::State& state, const char* env, bool info) {
   double sink = 0;
   for (auto _ : state) {
     for (double& x : a) x = u(rng);
-    app::TaskEnvStep s = e.Step(a.data());
+    task::TaskEnvStep s = e.Step(a.data());
     e.Observe(obs.data());
     if (info) sink += e.robustness_so_far() + e.atom_rho()[0];
     if (s.terminated || s.truncated) e.Reset(++episode);

@@ -2,13 +2,15 @@
 # command), share/agrl (presets, robots, scenes, tasks), the libraries
 # with their public headers under include/agrl, and a CMake package
 # (find_package(agrl): agrl::fsa, agrl::sim, agrl::render, agrl::media,
-# agrl::learn, agrl::formulas, agrl::task, agrl::base). CPack makes .deb
+# agrl::learn, agrl::formulas, agrl::task, agrl::experiment, agrl::live,
+# agrl::base). CPack makes .deb
 # packages of it: agrl (the program and its data) and agrl-dev (libraries,
 # headers, the CMake package).
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
-set(AGRL_LIBRARIES agrl_base agrl_fsa agrl_sim agrl_render agrl_media agrl_learn agrl_formulas agrl_task)
+set(AGRL_LIBRARIES agrl_base agrl_fsa agrl_sim agrl_render agrl_media agrl_learn agrl_formulas agrl_task
+                   agrl_experiment agrl_live)
 
 install(TARGETS agrl RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT agrl)
 install(TARGETS agrl-full RUNTIME DESTINATION ${CMAKE_INSTALL_LIBEXECDIR}/agrl COMPONENT agrl)
@@ -44,7 +46,7 @@ install(TARGETS ${AGRL_LIBRARIES} EXPORT agrlTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT dev)
 # The folders whose headers are installed (tests/CMakeLists.txt compiles
 # each of them alone).
-set(AGRL_INSTALLED_HEADER_DIRS base fsa sim render media learn app/task)
+set(AGRL_INSTALLED_HEADER_DIRS base fsa sim render media learn app/task app/experiment app/live)
 foreach(dir ${AGRL_INSTALLED_HEADER_DIRS})
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${dir}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/agrl/${dir}
           COMPONENT dev FILES_MATCHING PATTERN "*.h" PATTERN "internal" EXCLUDE)
@@ -94,7 +96,8 @@ string(CONCAT CPACK_DEBIAN_AGRL_DESCRIPTION
 string(CONCAT CPACK_DEBIAN_DEV_DESCRIPTION
     "agrl's libraries, headers and CMake package\n"
     "find_package(agrl) gives agrl::fsa, agrl::sim, agrl::render, agrl::media,\n"
-    "agrl::learn and agrl::task: static libraries built for ${AGRL_ISA}, whose\n"
+    "agrl::learn, agrl::task, agrl::experiment and agrl::live: static libraries\n"
+    "built for ${AGRL_ISA}, whose "
     "targets carry the matching -march and -ffp-contract=off to every consumer.")
 set(CPACK_COMPONENT_DEV_DEPENDS agrl)
 # python3-agrl: the module, beside agrl's data directory (package agrl).

@@ -1,5 +1,5 @@
 #pragma once
-// The minimal complete DFA of a co-safe formula (TASK_LANGUAGE.md, "The
+// The minimal complete DFA of a co-safe formula (docs/task_language.md, "The
 // automaton"): it reads a trajectory one state (one letter of 2^AP) at a
 // time; after s_0..s_t it is in q_t, accepting iff s_0..s_t |= phi.
 //
@@ -89,7 +89,7 @@ class Automaton {
   /// Text of a guard over this automaton's atom names.
   std::string GuardText(const Sop& sop) const { return SopToString(sop, atom_names_); }
   /// rho(s, D_q) from the atoms' robustness at s (atom_rho[i] for atom i),
-  /// with finite rho_max (TASK_LANGUAGE.md: the reward).
+  /// with finite rho_max (docs/task_language.md: the reward).
   double Reward(int q, const double* atom_rho, double rho_max = 1.0) const {
     return SopRobustness(states_[q].reward_guard, atom_rho, rho_max);
   }

@@ -95,7 +95,7 @@ enum class CompareOp : uint8_t { kLt, kLe, kGt, kGe };
 /// "<", "<=", ">", ">=".
 std::string_view CompareOpText(CompareOp op);
 
-/// An scTLTL formula (hash-consed). See ../shared/design/TASK_LANGUAGE.md.
+/// An scTLTL formula (hash-consed). See docs/task_language.md.
 class Formula {
  public:
   Formula() = default;  ///< a null handle; only valid to test with is_null()

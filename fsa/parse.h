@@ -1,5 +1,5 @@
 #pragma once
-// The task-formula parser (grammar of TASK_LANGUAGE.md). It never prints: it
+// The task-formula parser (grammar of docs/task_language.md). It never prints: it
 // returns the formula, or located errors that FormatDiagnostics() renders as
 // "source:line:column: error: message", the source line and a caret line.
 

@@ -1,6 +1,6 @@
 #pragma once
 // Quantitative (robustness) and Boolean semantics of scTLTL on a finite
-// trace, as tabulated in TASK_LANGUAGE.md: windows (i, j), closed intervals,
+// trace, as tabulated in docs/task_language.md: windows (i, j), closed intervals,
 // the left operand of U/T judged on the window that ends where the right
 // operand starts, empty min = +rho_max, empty max = -rho_max.
 //

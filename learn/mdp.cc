@@ -1,10 +1,11 @@
+#include "learn/mdp.h"
+
 #include <algorithm>
 #include <cmath>
 #include <functional>
 #include <stdexcept>
 
 #include "base/check.h"
-#include "learn/env.h"
 
 namespace agrl::learn {
 namespace {

@@ -7,7 +7,7 @@
 #include <random>
 #include <vector>
 
-#include "learn/env.h"
+#include "learn/mdp.h"
 
 namespace agrl::learn {
 

@@ -31,8 +31,8 @@ TrainConfig Preset(const std::string& name) {
     // fast: an update per env step collected (the paper: 10 per 5 episodes,
     // i.e. 0.02), after every 5 episodes, with TD3's twin critics, target
     // smoothing and delayed actor updates, Q-normalised actor loss (TD3+BC),
-    // uniform replay, faster targets and critic, more exploration. Each was
-    // measured on the point world, task 1 (see learn/README.md).
+    // uniform replay, faster targets and critic, more exploration
+    // (docs/learning.md, "Choices the code makes").
     c.episodes_per_cycle = 5;
     c.updates_per_cycle = 0;
     c.updates_per_step = 1.0;

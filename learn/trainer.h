@@ -12,7 +12,7 @@
 #include "fsa/automaton.h"
 #include "learn/checkpoint.h"
 #include "learn/ddpg.h"
-#include "learn/env.h"
+#include "learn/mdp.h"
 #include "learn/replay.h"
 
 namespace agrl::learn {
@@ -141,6 +141,8 @@ class Trainer {
                  const std::function<bool()>& stop = {});
   Agent& agent() { return agent_; }
   const Agent& agent() const { return agent_; }
+  /// The configuration it trains with.
+  const TrainConfig& config() const { return c_; }
   long long env_steps() const { return env_steps_; }
   long long episodes() const { return episodes_; }
   /// Everything the run needs to continue (with the replay buffer unless

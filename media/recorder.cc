@@ -108,7 +108,7 @@ struct Recorder::Impl {
   }
 
   void RenderView(const sim::World& world) {
-    world_scene->Fill(world.Scene(), &scene);
+    world_scene->Fill(world.Snapshot(), &scene);
     renderer->Render(scene, camera, &view);
   }
 

@@ -32,7 +32,7 @@ set(AGRL_PYTHON_EXECUTABLE ${Python3_EXECUTABLE} PARENT_SCOPE)
 pybind11_add_module(agrl_python MODULE NO_EXTRAS module.cc)
 set_target_properties(agrl_python PROPERTIES OUTPUT_NAME _agrl
                       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/agrl)
-target_link_libraries(agrl_python PRIVATE agrl::task)
+target_link_libraries(agrl_python PRIVATE agrl::experiment agrl::task)
 agrl_target_warnings(agrl_python)
 
 # The package's Python files, and where each copy finds agrl's data

@@ -20,10 +20,11 @@
 #include <string>
 #include <vector>
 
+#include "app/experiment/training.h"
+#include "app/task/data_dir.h"
 #include "app/task/io.h"
 #include "app/task/task.h"
 #include "app/task/task_env.h"
-#include "app/task/training.h"
 #include "app/task/worlds.h"
 #include "base/report.h"
 #include "base/seeds.h"
@@ -33,11 +34,11 @@
 #include "fsa/robustness.h"
 #include "fsa/run.h"
 #include "learn/ddpg.h"
-#include "learn/env.h"
+#include "learn/mdp.h"
 #include "sim/demo_file.h"
 
 namespace py = pybind11;
-using agrl::app::InputError;
+using agrl::task::InputError;
 
 namespace {
 
@@ -303,7 +304,7 @@ uint64_t LetterOf(const agrl::fsa::Automaton& a, const py::object& atoms) {
 
 // The Gymnasium-shaped core of one environment (python/agrl/env.py wraps it).
 struct PyEnv {
-  std::unique_ptr<agrl::app::TaskEnv> env;
+  std::unique_ptr<agrl::task::TaskEnv> env;
   std::vector<double> obs;
 
   py::array_t<double> Observation() {
@@ -353,9 +354,9 @@ agrl::learn::ProductOptions ProductOptionsOf(const py::dict& product) {
   return o;
 }
 
-agrl::app::TaskEnvOptions EnvOptions(const std::string& reward, const std::string& env, int horizon,
-                                     const py::dict& product) {
-  agrl::app::TaskEnvOptions o;
+agrl::task::TaskEnvOptions EnvOptions(const std::string& reward, const std::string& env,
+                                      int horizon, const py::dict& product) {
+  agrl::task::TaskEnvOptions o;
   o.reward = reward;
   o.env = env;
   o.horizon = horizon;
@@ -365,7 +366,7 @@ agrl::app::TaskEnvOptions EnvOptions(const std::string& reward, const std::strin
 
 // A trained run's policy: agent and the options of the env it was trained in.
 struct PyPolicy {
-  agrl::app::RunFiles files;
+  agrl::experiment::RunFiles files;
   std::unique_ptr<agrl::learn::Agent> agent;
   int obs_size = 0, action_size = 0;
   double limit = 1;
@@ -373,14 +374,12 @@ struct PyPolicy {
 };
 
 struct PyVectorEnv {
-  std::unique_ptr<agrl::app::VectorTaskEnv> vec;
+  std::unique_ptr<agrl::task::VectorTaskEnv> vec;
   std::mutex mu;  // one step at a time, even from several Python threads
 };
 
-}  // namespace
-
-PYBIND11_MODULE(_agrl, m) {
-  m.doc() = "agrl: the task language, worlds and trained policies (C++ core)";
+// agrl.Error, FormulaError, FileError and UsageError, and the translation of C++ errors into them.
+void BindErrors(py::module_& m) {
   g_error = PyErr_NewException("agrl.Error", PyExc_RuntimeError, nullptr);
   g_formula_error = PyErr_NewException("agrl.FormulaError", PyExc_ValueError, nullptr);
   // A file that could not be opened: an OSError (errno, agrl's message) that
@@ -393,7 +392,7 @@ PYBIND11_MODULE(_agrl, m) {
   m.attr("Error") = py::handle(g_error);
   m.attr("FileError") = py::handle(g_file_error);
   m.attr("FormulaError") = py::handle(g_formula_error);
-  py::register_exception<agrl::app::EnvUsageError>(m, "UsageError", PyExc_RuntimeError);
+  py::register_exception<agrl::task::EnvUsageError>(m, "UsageError", PyExc_RuntimeError);
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
@@ -412,11 +411,15 @@ PYBIND11_MODULE(_agrl, m) {
       }
     }
   });
+}
 
+// The data directory, the seed of an evaluation episode, and the reporter that carries the
+// library's notes to sys.stderr.
+void BindHost(py::module_& m) {
   static PythonReporter reporter;
   static agrl::base::ScopedReporter installed(&reporter);
-  m.def("_set_data_dir", &agrl::app::SetDataDir);
-  m.def("data_dir", &agrl::app::DataDir, "agrl's data directory (robots, scenes, tasks, presets)");
+  m.def("_set_data_dir", &agrl::task::SetDataDir);
+  m.def("data_dir", &agrl::task::DataDir, "agrl's data directory (robots, scenes, tasks, presets)");
   m.def(
       "_eval_seed",
       [](uint64_t seed, uint64_t episode) {
@@ -424,8 +427,10 @@ PYBIND11_MODULE(_agrl, m) {
       },
       py::arg("seed"), py::arg("episode"),
       "The world seed of `agrl eval --seed S`'s episode K (base/seeds.h)");
+}
 
-  // The task language.
+// The task language: agrl.Formula and agrl.parse.
+void BindFormula(py::module_& m) {
   py::class_<PyFormula, std::shared_ptr<PyFormula>>(m, "Formula", "A parsed task formula")
       .def("__str__", [](const PyFormula& f) { return f.formula().ToString(); })
       .def("__repr__",
@@ -465,7 +470,10 @@ PYBIND11_MODULE(_agrl, m) {
   m.def("parse", &Parse, py::arg("text"), py::arg("predicates") = py::none(),
         "Parses a task formula. predicates: {name: state formula over features}; without it, "
         "names are free atoms (automata only). FormulaError (line, column) on error.");
+}
 
+// agrl.Automaton: the minimal DFA of a formula.
+void BindAutomaton(py::module_& m) {
   py::class_<PyAutomaton, std::shared_ptr<PyAutomaton>>(m, "Automaton",
                                                         "The minimal DFA of a co-safe formula")
       .def(py::init([](const py::object& formula, int max_states) {
@@ -530,7 +538,10 @@ PYBIND11_MODULE(_agrl, m) {
           "bit mask")
       .def("to_dot", [](const PyAutomaton& a) { return agrl::fsa::ToDot(a.automaton); })
       .def("to_json", [](const PyAutomaton& a) { return agrl::fsa::ToJson(a.automaton); });
+}
 
+// Robustness, satisfaction and the automaton's run over a trace.
+void BindTraces(py::module_& m) {
   m.def(
       "robustness",
       [](const py::object& formula, const py::object& trace,
@@ -577,8 +588,10 @@ PYBIND11_MODULE(_agrl, m) {
       py::arg("automaton"), py::arg("trace"), py::arg("feature_names"),
       "The automaton's run on a trace: {'q': state per step, 'steps_to_accept': first step in qf "
       "or None, 'accepted': bool}");
+}
 
-  // The product over a user's own states (agrl.ProductWrapper).
+// The product over a user's own states (agrl.ProductWrapper).
+void BindProduct(py::module_& m) {
   struct PyProduct {
     std::shared_ptr<PyAutomaton> automaton;
     std::unique_ptr<agrl::learn::ProductRun> run;
@@ -629,27 +642,29 @@ PYBIND11_MODULE(_agrl, m) {
                               reinterpret_cast<uint8_t*>(terminal.mutable_data()));
         return py::make_tuple(from, next, reward, terminal);
       });
+}
 
-  // Environments.
+// Environments: one task env.
+void BindEnv(py::module_& m) {
   py::class_<PyEnv>(m, "_Env")
       .def(py::init([](const std::string& task, const std::string& reward, const std::string& env,
                        int horizon, int width, int height, const std::string& camera,
                        const py::dict& product, const std::string& run_dir) {
              auto e = std::make_unique<PyEnv>();
-             agrl::app::TaskEnvOptions o = EnvOptions(reward, env, horizon, product);
+             agrl::task::TaskEnvOptions o = EnvOptions(reward, env, horizon, product);
              o.render.width = width;
              o.render.height = height;
              o.render.camera = camera;
-             agrl::app::RunFiles files;
+             agrl::experiment::RunFiles files;
              std::string path = task;
              if (!run_dir.empty()) {
-               files = agrl::app::ReadRunFiles(run_dir);
+               files = agrl::experiment::ReadRunFiles(run_dir);
                path = files.task;
                o.env = files.env;
                o.reward = files.reward;
                o.scene = files.scene.get();
              }
-             e->env = std::make_unique<agrl::app::TaskEnv>(path, o);
+             e->env = std::make_unique<agrl::task::TaskEnv>(path, o);
              e->obs.resize(static_cast<size_t>(e->env->observation_size()));
              return e;
            }),
@@ -678,7 +693,7 @@ PYBIND11_MODULE(_agrl, m) {
       .def_property_readonly("predicates",
                              [](const PyEnv& e) {
                                return py::module_::import("json").attr("loads")(
-                                   agrl::app::PredicatesJson(*e.env->task().predicates));
+                                   agrl::task::PredicatesJson(*e.env->task().predicates));
                              })
       .def("reset",
            [](PyEnv& e, uint64_t seed) {
@@ -688,7 +703,7 @@ PYBIND11_MODULE(_agrl, m) {
       .def("step",
            [](PyEnv& e, const py::object& action) {
              Array a = ActionArray(action, e.env->action_size());
-             agrl::app::TaskEnvStep s = e.env->Step(a.data());
+             agrl::task::TaskEnvStep s = e.env->Step(a.data());
              return py::make_tuple(e.Observation(), s.reward, s.terminated, s.truncated, e.Info());
            })
       .def("features",
@@ -702,13 +717,16 @@ PYBIND11_MODULE(_agrl, m) {
         std::memcpy(out.mutable_data(), img.rgb.data(), img.rgb.size());
         return out;
       });
+}
 
+// Environments: n task envs stepped on threads.
+void BindVectorEnv(py::module_& m) {
   py::class_<PyVectorEnv>(m, "_VectorEnv")
       .def(py::init([](const std::string& task, int n, int threads, const std::string& reward,
                        const std::string& env, int horizon, const py::dict& product) {
              auto v = std::make_unique<PyVectorEnv>();
-             agrl::app::TaskEnvOptions o = EnvOptions(reward, env, horizon, product);
-             v->vec = std::make_unique<agrl::app::VectorTaskEnv>(task, n, threads, o);
+             agrl::task::TaskEnvOptions o = EnvOptions(reward, env, horizon, product);
+             v->vec = std::make_unique<agrl::task::VectorTaskEnv>(task, n, threads, o);
              return v;
            }),
            py::arg("task"), py::arg("n"), py::arg("threads"), py::arg("reward"), py::arg("env"),
@@ -747,13 +765,13 @@ PYBIND11_MODULE(_agrl, m) {
         py::array_t<bool> term(n), trunc(n), success(n);
         py::array_t<int32_t> q(n);
         static_assert(sizeof(bool) == sizeof(uint8_t));
-        agrl::app::VectorTaskEnv::Batch b{obs.mutable_data(),
-                                          rew.mutable_data(),
-                                          reinterpret_cast<uint8_t*>(term.mutable_data()),
-                                          reinterpret_cast<uint8_t*>(trunc.mutable_data()),
-                                          reinterpret_cast<uint8_t*>(success.mutable_data()),
-                                          q.mutable_data(),
-                                          final_obs.mutable_data()};
+        agrl::task::VectorTaskEnv::Batch b{obs.mutable_data(),
+                                           rew.mutable_data(),
+                                           reinterpret_cast<uint8_t*>(term.mutable_data()),
+                                           reinterpret_cast<uint8_t*>(trunc.mutable_data()),
+                                           reinterpret_cast<uint8_t*>(success.mutable_data()),
+                                           q.mutable_data(),
+                                           final_obs.mutable_data()};
         std::memset(b.final_observations, 0, sizeof(double) * static_cast<size_t>(n) * no);
         const double* actions_data = a.data();
         {
@@ -767,22 +785,24 @@ PYBIND11_MODULE(_agrl, m) {
         info["final_observation"] = final_obs;
         return py::make_tuple(obs, rew, term, trunc, info);
       });
+}
 
-  // Trained policies.
+// Trained policies.
+void BindPolicy(py::module_& m) {
   py::class_<PyPolicy>(m, "_Policy")
       .def(py::init([](const std::string& run_dir) {
         auto p = std::make_unique<PyPolicy>();
-        p->files = agrl::app::ReadRunFiles(run_dir);
-        agrl::app::TaskEnvOptions o;
+        p->files = agrl::experiment::ReadRunFiles(run_dir);
+        agrl::task::TaskEnvOptions o;
         o.env = p->files.env;
         o.reward = p->files.reward;
         o.scene = p->files.scene.get();
-        agrl::app::TaskEnv env(p->files.task, o);
+        agrl::task::TaskEnv env(p->files.task, o);
         p->obs_size = env.observation_size();
         p->action_size = env.action_size();
         p->limit = env.action_limit();
-        p->agent =
-            agrl::app::LoadRunAgent(run_dir, env.task().formula(), p->obs_size, p->action_size);
+        p->agent = agrl::experiment::LoadRunAgent(run_dir, env.task().formula(), p->obs_size,
+                                                  p->action_size);
         p->in.resize(static_cast<size_t>(p->obs_size));
         p->out.resize(static_cast<size_t>(p->action_size));
         return p;
@@ -815,8 +835,10 @@ PYBIND11_MODULE(_agrl, m) {
         }
         return out;
       });
+}
 
-  // Demonstrations.
+// Demonstration files.
+void BindDemos(py::module_& m) {
   m.def(
       "load_demos",
       [](const std::string& path) {
@@ -856,4 +878,20 @@ PYBIND11_MODULE(_agrl, m) {
       "A demonstration file: {'demos': [{'obs', 'actions', 'states', 'features', 'rewards', "
       "'q'}], 'formula', 'predicates', 'scene', 'env', 'feature_names', 'obs_keys', "
       "'env_args'}");
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_agrl, m) {
+  m.doc() = "agrl: the task language, worlds and trained policies (C++ core)";
+  BindErrors(m);
+  BindHost(m);
+  BindFormula(m);
+  BindAutomaton(m);
+  BindTraces(m);
+  BindProduct(m);
+  BindEnv(m);
+  BindVectorEnv(m);
+  BindPolicy(m);
+  BindDemos(m);
 }

@@ -211,7 +211,7 @@ class ArmWorld final : public World {
     SetBulletState();
   }
 
-  SceneState Scene() const override {
+  SceneState Snapshot() const override {
     SceneState s;
     s.link_poses = poses_;
     s.gripper = gripper();

@@ -96,7 +96,7 @@ class PointWorld final : public World {
     step_ = static_cast<int>(s.back());
   }
 
-  SceneState Scene() const override {
+  SceneState Snapshot() const override {
     SceneState s;
     s.gripper = p_;
     s.regions = centres_;

@@ -79,7 +79,8 @@ class World {
   virtual std::vector<double> SaveState() const = 0;
   virtual void RestoreState(const std::vector<double>& state) = 0;
 
-  virtual SceneState Scene() const = 0;
+  /// This instant as a renderer needs it (scene() is what the world was built from).
+  virtual SceneState Snapshot() const = 0;
   /// The robot model (nullptr for the point world) and its gripper link.
   virtual const RobotModel* model() const { return nullptr; }
   virtual int tip_link() const { return -1; }

@@ -12,15 +12,15 @@ agrl_add_test(fsa_test
     fsa/guard_test.cc
   LIBS agrl_test_support)
 
-agrl_add_test(app_test
-  SOURCES app/cli_test.cc
-  LIBS agrl_test_support)
-add_dependencies(app_test agrl)
+# tests/<module>/ tests that module: it links that module's library (the
+# CLI's own library only for tests/cli/), and includes what the module may
+# (cmake/check_includes.cmake checks both).
 
-# The command line's own pieces (app/): the reporter it installs.
+# The command line end to end, and its own pieces (the reporter it installs).
 agrl_add_test(cli_test
-  SOURCES cli/reporter_test.cc
+  SOURCES cli/cli_test.cc cli/reporter_test.cc
   LIBS agrl_test_support agrl_app_fsa)
+add_dependencies(cli_test agrl)
 
 agrl_add_test(docs_test
   SOURCES docs_test.cc
@@ -51,31 +51,31 @@ agrl_add_test(sim_test
   LIBS agrl_test_support agrl::sim PkgConfig::HDF5)
 
 agrl_add_test(demos_test
-  SOURCES app/demos_test.cc
-  LIBS agrl_test_support agrl_app_lib)
+  SOURCES task/demos_test.cc
+  LIBS agrl_test_support agrl::task)
 add_dependencies(demos_test agrl)
 
 agrl_add_test(render_test
-  SOURCES render/render_test.cc support/image_compare.cc
-  LIBS agrl_test_support agrl_app_lib)
+  SOURCES task/render_test.cc support/image_compare.cc
+  LIBS agrl_test_support agrl::task)
 add_dependencies(render_test agrl)
 
 agrl_add_test(learn_test
-  SOURCES learn_test.cc learn_crm_test.cc support/learn_fixtures.cc
+  SOURCES learn/learn_test.cc learn/crm_test.cc support/learn_fixtures.cc
   LIBS agrl_test_support agrl::learn)
 
 # Its own binary: it replaces malloc to count allocations.
-agrl_add_test(learn_alloc_test
-  SOURCES learn_alloc_test.cc support/learn_fixtures.cc
-  LIBS agrl_test_support agrl_app_lib)
+agrl_add_test(alloc_test
+  SOURCES task/alloc_test.cc support/learn_fixtures.cc
+  LIBS agrl_test_support agrl::task)
 
 agrl_add_test(exploration_test
-  SOURCES app/exploration_test.cc
-  LIBS agrl_test_support agrl_app_lib)
+  SOURCES task/exploration_test.cc
+  LIBS agrl_test_support agrl::task)
 
 agrl_add_test(train_test
-  SOURCES app/train_test.cc
-  LIBS agrl_test_support agrl_app_lib
+  SOURCES experiment/train_test.cc
+  LIBS agrl_test_support agrl::experiment
   LABELS slow)
 if(TARGET train_test)
   add_dependencies(train_test agrl)
@@ -83,8 +83,8 @@ endif()
 
 # The paper's numbers, bit for bit (hashes per instruction set).
 agrl_add_test(golden_test
-  SOURCES app/golden_test.cc
-  LIBS agrl_test_support agrl_app_lib)
+  SOURCES experiment/golden_test.cc
+  LIBS agrl_test_support agrl::experiment)
 # The hashes hold for one instruction set in the Release build; a sanitizer
 # build compiles differently (its floating-point results differ in the last
 # bits) and has no golden values: the test says so and skips.
@@ -95,9 +95,13 @@ else()
 endif()
 add_dependencies(golden_test agrl)
 
+agrl_add_test(experiment_test
+  SOURCES experiment/quoting_test.cc
+  LIBS agrl_test_support agrl::experiment)
+
 agrl_add_test(slurm_launcher_test
-  SOURCES app/slurm_test.cc
-  LIBS agrl_test_support agrl_app_lib)
+  SOURCES experiment/slurm_test.cc
+  LIBS agrl_test_support agrl::experiment)
 add_dependencies(slurm_launcher_test agrl)
 
 # Installed, moved, with the trees hidden; the consumer project; the .deb.
@@ -114,7 +118,7 @@ set_tests_properties(slurm.one_node_cluster PROPERTIES LABELS slurm SKIP_RETURN_
                      TIMEOUT 900)
 
 agrl_add_test(signal_test
-  SOURCES app/signal_test.cc
+  SOURCES cli/signal_test.cc
   LIBS agrl_test_support
   LABELS slow)
 if(TARGET signal_test)
@@ -122,17 +126,17 @@ if(TARGET signal_test)
 endif()
 
 agrl_add_test(preset_test
-  SOURCES app/preset_test.cc
-  LIBS agrl_test_support agrl_app_lib yaml-cpp)
+  SOURCES task/preset_test.cc
+  LIBS agrl_test_support agrl::task yaml-cpp)
 add_dependencies(preset_test agrl)
 
 agrl_add_test(task_env_test
-  SOURCES app/task_env_test.cc
-  LIBS agrl_test_support agrl_app_lib)
+  SOURCES task/task_env_test.cc
+  LIBS agrl_test_support agrl::task)
 
 agrl_add_test(scene_test
-  SOURCES app/scene_test.cc
-  LIBS agrl_test_support agrl_app_lib yaml-cpp)
+  SOURCES task/scene_test.cc
+  LIBS agrl_test_support agrl::task yaml-cpp)
 
 # The include rule of docs/architecture.md over the source tree, and proof that
 # it fails on a tree that breaks it.
@@ -142,7 +146,7 @@ add_test(NAME architecture.include_rule_catches_violations
          COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/data/include_rule_bad
                  -P ${PROJECT_SOURCE_DIR}/cmake/check_includes.cmake)
 set_tests_properties(architecture.include_rule_catches_violations PROPERTIES
-                     PASS_REGULAR_EXPRESSION "sim includes learn/env.h, but sim does not link learn.*media includes sim/internal/detail.h, another module's internal header.*fsa/bad.h: an installed header names a third-party type: #include <yaml-cpp/yaml.h>.*fsa/bad.h: an installed header names a third-party type: YAML::Node")
+                     PASS_REGULAR_EXPRESSION "sim includes learn/env.h, but sim does not link learn.*media includes sim/internal/detail.h, another module's internal header.*app/task includes app/experiment/training.h, but app/task does not link app/experiment.*app/experiment includes app/live/watch.h, but app/experiment does not link app/live.*tests/task/bad_test.cc: app/task includes app/cli_main.h.*bench/bad_bench.cc: bench includes app/commands.h.*bad_test links the command line's library, but task/bad_test.cc is not a CLI test.*a benchmark links the command line's library.*fsa/bad.h: an installed header names a third-party type: #include <yaml-cpp/yaml.h>.*fsa/bad.h: an installed header names a third-party type: YAML::Node.*app/live/bad.cc: a library writes to the process's streams")
 
 # Fault injection: a shim that fails writes (ENOSPC, EIO) to chosen files,
 # preloaded into agrl by the test (not under the sanitizers, whose runtime
@@ -150,7 +154,7 @@ set_tests_properties(architecture.include_rule_catches_violations PROPERTIES
 add_library(agrl_fail_writes MODULE support/fail_writes.cc)
 target_link_libraries(agrl_fail_writes PRIVATE dl)
 agrl_add_test(fault_test
-  SOURCES app/fault_test.cc
+  SOURCES cli/fault_test.cc
   LIBS agrl_test_support)
 if(AGRL_SANITIZE)
   set(_agrl_sanitized 1)
@@ -163,11 +167,11 @@ add_dependencies(fault_test agrl agrl_fail_writes)
 
 # The input fuzz target (task files with inline scenes, trace CSVs), run by
 # the deterministic driver in every build.
-add_executable(input_fuzz_driver app/input_fuzz.cc fsa/fuzz_driver.cc)
-target_link_libraries(input_fuzz_driver PRIVATE agrl::task)
+add_executable(input_fuzz_driver cli/input_fuzz.cc fsa/fuzz_driver.cc)
+target_link_libraries(input_fuzz_driver PRIVATE agrl::live)
 agrl_target_warnings(input_fuzz_driver)
 add_test(NAME app.input_fuzz_driver
-         COMMAND input_fuzz_driver --runs 4000 --seed 1 ${CMAKE_CURRENT_SOURCE_DIR}/app/input_fuzz_corpus)
+         COMMAND input_fuzz_driver --runs 4000 --seed 1 ${CMAKE_CURRENT_SOURCE_DIR}/cli/input_fuzz_corpus)
 
 # The plain ctest entries are fast too (the sanitizer step runs -L fast).
 set_tests_properties(fsa.parse_fuzz_driver architecture.include_rule
@@ -175,8 +179,8 @@ set_tests_properties(fsa.parse_fuzz_driver architecture.include_rule
                      PROPERTIES LABELS fast)
 
 # A stand-in for a person at agrl teleop: writes key logs (examples/teleop/).
-add_executable(teleop_person app/teleop_person.cc)
-target_link_libraries(teleop_person PRIVATE agrl_app_lib)
+add_executable(teleop_person live/teleop_person.cc)
+target_link_libraries(teleop_person PRIVATE agrl::live)
 agrl_target_warnings(teleop_person)
 
 agrl_add_test(terminal_test
@@ -184,30 +188,30 @@ agrl_add_test(terminal_test
   LIBS agrl_test_support agrl::media)
 
 agrl_add_test(teleop_test
-  SOURCES app/teleop_test.cc
+  SOURCES live/teleop_test.cc
   LIBS agrl_test_support agrl::sim)
 add_dependencies(teleop_test agrl)
 
 agrl_add_test(teleop_hold_test
-  SOURCES app/teleop_hold_test.cc
-  LIBS agrl_test_support agrl_app_lib)
+  SOURCES live/teleop_hold_test.cc
+  LIBS agrl_test_support agrl::live)
 
 # Security and faults: hostile names, planted links, unbounded inputs.
 agrl_add_test(security_test
-  SOURCES app/security_test.cc
+  SOURCES cli/security_test.cc
   LIBS agrl_test_support agrl_app_lib yaml-cpp)
 add_dependencies(security_test agrl)
 
 agrl_add_test(run_integrity_test
-  SOURCES app/run_integrity_test.cc
-  LIBS agrl_test_support agrl_app_lib yaml-cpp
+  SOURCES experiment/run_integrity_test.cc
+  LIBS agrl_test_support agrl::experiment yaml-cpp
   LABELS slow)
 if(TARGET run_integrity_test)
   add_dependencies(run_integrity_test agrl)
 endif()
 
 agrl_add_test(watch_test
-  SOURCES app/watch_test.cc
+  SOURCES live/watch_test.cc
   LIBS agrl_test_support)
 add_dependencies(watch_test agrl)
 
@@ -257,7 +261,7 @@ if(NOT AGRL_SANITIZE)
   add_library(header_alone OBJECT ${_alone_sources})
   # The libraries' include directories and their public dependencies' (Eigen,
   # yaml-cpp), nothing more: a header that needs another must include it.
-  target_link_libraries(header_alone PRIVATE agrl_task agrl::formulas)
+  target_link_libraries(header_alone PRIVATE agrl_live agrl_experiment agrl_task agrl::formulas)
   target_compile_options(header_alone PRIVATE -O0)
   agrl_target_warnings(header_alone)
 endif()

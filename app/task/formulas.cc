@@ -12,7 +12,7 @@
 #include "fsa/robustness.h"
 #include "fsa/run.h"
 
-namespace agrl::app {
+namespace agrl::task {
 namespace {
 
 // Parses the formula (and the predicates file, if any); InputError with the
@@ -122,4 +122,4 @@ void RunRobustness(FormulaInput& in, const std::string& trace_path, bool json, d
               << "\n";
 }
 
-}  // namespace agrl::app
+}  // namespace agrl::task

@@ -7,7 +7,7 @@
 #include "fsa/automaton.h"
 #include "fsa/parse.h"
 
-namespace agrl::app {
+namespace agrl::task {
 
 /// A formula as given: its text, an optional predicates file, the state limit.
 struct FormulaInput {
@@ -30,4 +30,4 @@ void RunFsa(FormulaInput& in, bool json, const std::string& dot_path, const std:
 /// `agrl robustness`: the robustness of a CSV trace and the automaton's run.
 void RunRobustness(FormulaInput& in, const std::string& trace_path, bool json, double rho_max);
 
-}  // namespace agrl::app
+}  // namespace agrl::task

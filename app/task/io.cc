@@ -21,7 +21,7 @@
 #include "base/printable.h"
 #include "base/read_file.h"
 
-namespace agrl::app {
+namespace agrl::task {
 
 std::string ReadFile(const std::string& path, size_t max_bytes) {
   std::string text;
@@ -321,4 +321,4 @@ fsa::Trace LoadTraceCsv(const std::string& path) {
   return fsa::Trace(std::move(names), std::move(values));
 }
 
-}  // namespace agrl::app
+}  // namespace agrl::task

@@ -9,7 +9,7 @@
 #include "fsa/parse.h"
 #include "fsa/trace.h"
 
-namespace agrl::app {
+namespace agrl::task {
 
 /// Bad user input: the message is complete (file, place, what was expected);
 /// the command prints it and exits with status 2.
@@ -73,4 +73,4 @@ void LoadPredicates(const std::string& path, fsa::PredicateTable* table);
 /// A CSV trace: a header of feature names, then one row of numbers per step.
 fsa::Trace LoadTraceCsv(const std::string& path);
 
-}  // namespace agrl::app
+}  // namespace agrl::task

@@ -5,7 +5,7 @@
 
 #include "base/report.h"
 
-namespace agrl::app {
+namespace agrl::task {
 
 ProgressLine::ProgressLine(std::string what, long total)
     : ProgressLine(std::move(what), total, base::Report().interactive()) {}
@@ -53,4 +53,4 @@ void ProgressLine::Done() {
   drawn_ = false;
 }
 
-}  // namespace agrl::app
+}  // namespace agrl::task

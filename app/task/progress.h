@@ -7,7 +7,7 @@
 #include <chrono>
 #include <string>
 
-namespace agrl::app {
+namespace agrl::task {
 
 class ProgressLine {
  public:
@@ -37,4 +37,4 @@ class ProgressLine {
   std::chrono::steady_clock::time_point start_, last_;
 };
 
-}  // namespace agrl::app
+}  // namespace agrl::task

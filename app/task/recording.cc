@@ -4,7 +4,7 @@
 #include "fsa/robustness.h"
 #include "fsa/run.h"
 
-namespace agrl::app {
+namespace agrl::task {
 
 namespace {
 
@@ -69,4 +69,4 @@ void WriteAutomatonPng(const fsa::Automaton& a, const std::string& path) {
   }
 }
 
-}  // namespace agrl::app
+}  // namespace agrl::task

@@ -4,13 +4,17 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "app/task/demos.h"
 #include "fsa/automaton.h"
 #include "media/media.h"
+#include "sim/demo_file.h"
+#include "sim/world.h"
 
-namespace agrl::app {
+namespace agrl::task {
 
 /// q, the edge taken, the reward r_{t-1} = rho(s_t, D_{q_{t-1}}), the
 /// robustness so far and each atom's robustness, for every state.
@@ -40,13 +44,25 @@ struct RecorderFlags {
   media::RecorderOptions Options() const;
 };
 
+/// A demonstration file opened for playback: its demonstrations, the world
+/// they were recorded in (the recorded scene, or the paper's for files from
+/// before scenes), their task and automaton.
+struct DemoSource {
+  sim::DemoFile file;
+  std::unique_ptr<sim::World> world;
+  std::unique_ptr<FileTask> task;
+  fsa::Formula phi;
+  std::unique_ptr<fsa::Automaton> automaton;
+};
+/// InputError, naming `path`, for a file that is not a demonstration file
+/// or whose features are not its recorded scene's.
+std::unique_ptr<DemoSource> OpenDemos(const std::string& path);
+/// `n` when d holds demonstration n; else InputError for `--demo n`.
+int CheckDemoIndex(const DemoSource& d, int n, const std::string& path);
+
 /// `agrl replay`: demonstrations (one, or all) as an annotated video.
 void RunReplay(const std::string& path, int demo, bool all, const std::string& out,
                const RecorderFlags& flags);
-
-/// `agrl replay --view`: demonstrations played in the terminal at their
-/// recorded rate, from `demo` on, with pause, step and seek keys.
-void RunReplayTerminal(const std::string& path, int demo, const std::string& view);
 
 /// `agrl filmstrip`: the frames where a demonstration's automaton changes state.
 void RunFilmstrip(const std::string& path, int demo, const std::string& out,
@@ -56,4 +72,4 @@ void RunFilmstrip(const std::string& path, int demo, const std::string& out,
 void RunRenderFrame(const std::string& task_path, const std::string& env_flag, uint64_t seed,
                     const std::string& out, const RecorderFlags& flags);
 
-}  // namespace agrl::app
+}  // namespace agrl::task

@@ -12,13 +12,15 @@
 #include <sstream>
 #include <variant>
 
+#include "app/task/chooser.h"
+#include "app/task/data_dir.h"
 #include "app/task/internal/yaml.h"
 #include "app/task/io.h"
 #include "app/task/scene_file.h"
 #include "app/task/worlds.h"
 #include "fsa/parse.h"
 
-namespace agrl::app {
+namespace agrl::task {
 namespace {
 
 using Ref = std::variant<int*, long long*, float*, double*, bool*, std::string*>;
@@ -433,8 +435,8 @@ namespace {
 RunConfig ResolveCase(const fsa::Automaton& automaton, const RunRequest& r, PresetCase which) {
   RunConfig rc = ResolvePreset(r.preset, which);
   if (rc.scale_steps_with_visits) {
-    // Arm, four disks in order (seed 1, 50 trials): 150k steps 84 %, 200k
-    // 80 %, 300k 94 %: each visit beyond two gets the budget once more.
+    // Each visit beyond two gets the budget once more (docs/learning.md,
+    // "Choices the code makes").
     const int visits = ProgressSteps(automaton);
     if (visits > 3) rc.train.total_steps *= visits - 2;
   }
@@ -563,4 +565,4 @@ std::string SceneHash(const std::string& yaml) {
   return b;
 }
 
-}  // namespace agrl::app
+}  // namespace agrl::task

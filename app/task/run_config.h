@@ -10,11 +10,11 @@
 
 #include "app/task/task.h"
 #include "fsa/automaton.h"
-#include "learn/env.h"
+#include "learn/mdp.h"
 #include "learn/trainer.h"
 #include "sim/demonstrator.h"
 
-namespace agrl::app {
+namespace agrl::task {
 
 /// Everything a run's options choose.
 struct RunConfig {
@@ -115,4 +115,4 @@ std::vector<std::string> ConfigDifferences(const std::string& saved, const std::
 /// the source file, left out).
 std::string SceneHash(const std::string& yaml);
 
-}  // namespace agrl::app
+}  // namespace agrl::task

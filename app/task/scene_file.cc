@@ -10,12 +10,13 @@
 #include <set>
 #include <sstream>
 
+#include "app/task/data_dir.h"
 #include "app/task/internal/yaml.h"
 #include "app/task/io.h"
 #include "app/task/worlds.h"
 #include "base/printable.h"
 
-namespace agrl::app {
+namespace agrl::task {
 namespace {
 
 namespace fs = std::filesystem;
@@ -277,6 +278,217 @@ sim::RegionSpec ParseRegion(const Reader& in, const YAML::Node& n, const sim::Sc
 
 std::string PaperArmUrdf() { return DataPath("robots/baxter_arm/baxter_arm.urdf"); }
 
+namespace {
+
+// robot: for the point robot (`r` of type point).
+sim::RobotSpec ParsePointRobot(const Reader& in, const YAML::Node& r,
+                               const std::vector<std::string>& urdf_keys) {
+  sim::RobotSpec rb;
+  rb.type = sim::RobotSpec::Type::kPoint;
+  for (const auto& k : urdf_keys)
+    if (r[k])
+      in.Fail(r[k], "robot." + k + ": the point robot has no " + k +
+                        " (it takes max_speed, bounds, terminate_at_table)");
+  if (r["max_speed"]) rb.max_speed = in.Positive(r["max_speed"], "robot.max_speed");
+  if (const YAML::Node& b = r["bounds"]) {
+    in.Keys(b, "robot.bounds", {"x", "y", "z"});
+    for (int k = 0; k < 3; ++k) {
+      const char* axis[] = {"x", "y", "z"};
+      if (!b[axis[k]]) continue;
+      Eigen::Vector2d v = in.Range(b[axis[k]], std::string("robot.bounds.") + axis[k]);
+      rb.lower[k] = v[0];
+      rb.upper[k] = v[1];
+    }
+    if (rb.lower.z() < 0) in.Fail(b, "robot.bounds.z: the point stays above the table (z >= 0)");
+    if (rb.upper.z() < rb.min_start_height)
+      in.Fail(b, "robot.bounds.z: the point starts at least " +
+                     std::to_string(rb.min_start_height) + " m above the table");
+  }
+  if (r["terminate_at_table"])
+    rb.terminate_at_table = in.Bool(r["terminate_at_table"], "robot.terminate_at_table");
+  if (r["min_start_height"])
+    rb.min_start_height =
+        in.Between(r["min_start_height"], "robot.min_start_height", 0, 100, "m", false);
+  return rb;
+}
+
+// robot: for a URDF robot; relative paths are relative to `base_dir`.
+sim::RobotSpec ParseUrdfRobot(const Reader& in, const YAML::Node& r, const std::string& file,
+                              const std::string& base_dir,
+                              const std::vector<std::string>& point_keys) {
+  auto rel = [&](const std::string& p) {
+    return fs::path(p).is_absolute() ? p : (fs::path(base_dir) / p).string();
+  };
+  sim::RobotSpec rb;
+  for (const auto& k : point_keys)
+    if (r[k]) in.Fail(r[k], "robot." + k + ": only the point robot has " + k);
+  if (!r["urdf"])
+    in.Fail(r, "robot: type urdf needs urdf: FILE (relative to " + base::Printable(file) + ")");
+  rb.urdf = rel(in.String(r["urdf"], "robot.urdf"));
+  std::error_code ec;
+  if (!fs::is_regular_file(rb.urdf, ec))
+    in.Fail(r["urdf"], "robot.urdf: " + rb.urdf +
+                           (fs::exists(rb.urdf, ec) ? " is not a file" : " does not exist"));
+  if (r["urdf_hash"]) {
+    std::string want = in.String(r["urdf_hash"], "robot.urdf_hash"), got = FileHash(rb.urdf);
+    if (want != got)
+      in.Fail(r["urdf_hash"], "robot.urdf_hash: " + rb.urdf +
+                                  " has changed since it was recorded (recorded hash " + want +
+                                  ", the file's now " + got + ")");
+  }
+  if (r["package_paths"])
+    for (const auto& p : in.Strings(r["package_paths"], "robot.package_paths"))
+      rb.package_paths.push_back(rel(p));
+  if (r["tip"]) rb.tip = in.String(r["tip"], "robot.tip");
+  if (r["tip_offset"]) rb.tip_offset = in.Vec3(r["tip_offset"], "robot.tip_offset");
+  if (const YAML::Node& b = r["base"]) {
+    in.Keys(b, "robot.base", {"xyz", "rpy"});
+    Eigen::Vector3d xyz = b["xyz"] ? in.Vec3(b["xyz"], "robot.base.xyz") : Eigen::Vector3d::Zero();
+    Eigen::Vector3d rpy = b["rpy"] ? in.Vec3(b["rpy"], "robot.base.rpy") : Eigen::Vector3d::Zero();
+    rb.base = Eigen::Translation3d(xyz) * Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
+              Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
+              Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX());
+  }
+  if (r["joints"]) rb.joints = in.Strings(r["joints"], "robot.joints");
+  if (r["colors"]) {
+    rb.colors = in.String(r["colors"], "robot.colors");
+    if (rb.colors != "urdf" && rb.colors != "meshes")
+      in.Fail(r["colors"],
+              "robot.colors: expected urdf (the URDF's materials) or meshes (the "
+              "mesh files' own), got '" +
+                  base::Printable(rb.colors, 60) + "'");
+  }
+  if (r["home"]) rb.home = in.Numbers(r["home"], "robot.home", 1, 64);
+  if (!rb.joints.empty() && !rb.home.empty() && rb.joints.size() != rb.home.size())
+    in.Fail(r["home"], "robot.home: " + std::to_string(rb.home.size()) + " values for " +
+                           std::to_string(rb.joints.size()) + " joints");
+  if (r["start_spread"])
+    rb.start_spread = in.Between(r["start_spread"], "robot.start_spread", 0, 10, "rad", false);
+  if (r["min_start_height"])
+    rb.min_start_height =
+        in.Between(r["min_start_height"], "robot.min_start_height", 0, 100, "m", false);
+  if (r["max_joint_velocity"])
+    rb.max_joint_velocity =
+        in.Between(r["max_joint_velocity"], "robot.max_joint_velocity", 0, 100, "rad/s");
+  if (r["physics_hz"])
+    rb.physics_hz = in.Between(r["physics_hz"], "robot.physics_hz", 1, 10000, "Hz", false);
+  if (r["solver_iterations"])
+    rb.solver_iterations = in.Integer(r["solver_iterations"], "robot.solver_iterations", 1, 1000);
+  if (r["motor_max_impulse"])
+    rb.motor_max_impulse =
+        in.Between(r["motor_max_impulse"], "robot.motor_max_impulse", 0, 1e6, "N s");
+  return rb;
+}
+
+// robot: the point robot or a URDF robot, over the paper's arm.
+void ParseRobot(const Reader& in, const YAML::Node& r, const std::string& file,
+                const std::string& base_dir, sim::RobotSpec* robot) {
+  in.Keys(
+      r, "robot",
+      {"type", "urdf", "package_paths", "colors", "tip", "tip_offset", "base", "joints", "home",
+       "start_spread", "min_start_height", "max_joint_velocity", "physics_hz", "solver_iterations",
+       "motor_max_impulse", "max_speed", "bounds", "terminate_at_table", "urdf_hash"});
+  std::string type = r["type"] ? in.String(r["type"], "robot.type") : (r["urdf"] ? "urdf" : "");
+  if (type.empty()) in.Fail(r, "robot: expected urdf: FILE or type: point");
+  const std::vector<std::string> urdf_keys = {"urdf",
+                                              "urdf_hash",
+                                              "package_paths",
+                                              "colors",
+                                              "tip",
+                                              "tip_offset",
+                                              "base",
+                                              "joints",
+                                              "home",
+                                              "start_spread",
+                                              "max_joint_velocity",
+                                              "physics_hz",
+                                              "solver_iterations",
+                                              "motor_max_impulse"};
+  const std::vector<std::string> point_keys = {"max_speed", "bounds", "terminate_at_table"};
+  if (type == "point")
+    *robot = ParsePointRobot(in, r, urdf_keys);
+  else if (type == "urdf")
+    *robot = ParseUrdfRobot(in, r, file, base_dir, point_keys);
+  else
+    in.Fail(r["type"], "robot.type: expected urdf or point, got '" + type + "'");
+}
+
+// table: its size and centre.
+void ParseTable(const Reader& in, const YAML::Node& t, sim::TableSpec* table) {
+  in.Keys(t, "table", {"size", "center"});
+  if (t["size"]) {
+    std::vector<double> v = in.Numbers(t["size"], "table.size", 2, 2);
+    if (!(v[0] > 0 && v[1] > 0)) in.Fail(t["size"], "table.size: expected positive extents (m)");
+    table->size = Eigen::Vector2d(v[0], v[1]);
+  }
+  if (t["center"]) {
+    std::vector<double> v = in.Numbers(t["center"], "table.center", 2, 2);
+    table->center = Eigen::Vector2d(v[0], v[1]);
+  }
+}
+
+// camera: views by name, presets changed or views of the scene's own.
+std::vector<sim::CameraSpec> ParseCameras(const Reader& in, const YAML::Node& c) {
+  std::vector<sim::CameraSpec> cameras;
+  if (!c.IsMap())
+    in.Fail(c,
+            "camera: expected a mapping of views by name, e.g. {iso: {fov: 30}} or {close: {eye: "
+            "[1.6, -0.8, 0.9], target: [0.6, 0.1, 0.1]}}");
+  static const std::vector<std::string> presets = {"iso", "front", "side", "top"};
+  for (const auto& kv : c) {
+    sim::CameraSpec cs;
+    cs.name = in.String(kv.first, "camera");
+    if (cs.name.size() > 40 ||
+        cs.name.find_first_not_of(
+            "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-") !=
+            std::string::npos)
+      in.Fail(kv.first, "camera: '" + base::Printable(cs.name, 60) +
+                            "' is not a view name (letters, digits, _ and -, at most 40)");
+    for (const sim::CameraSpec& other : cameras)
+      if (other.name == cs.name) in.Fail(kv.first, "camera: '" + cs.name + "' is given twice");
+    const std::string key = "camera." + cs.name;
+    const YAML::Node& v = kv.second;
+    in.Keys(v, key, {"eye", "target", "up", "fov"});
+    if (v["eye"]) cs.eye = in.Vec3(v["eye"], key + ".eye");
+    if (v["target"]) cs.target = in.Vec3(v["target"], key + ".target");
+    if (v["up"]) {
+      cs.up = in.Vec3(v["up"], key + ".up");
+      if (!(cs.up->norm() > 1e-9)) in.Fail(v["up"], key + ".up: expected a direction, not zero");
+    }
+    if (v["fov"]) cs.fov = in.Between(v["fov"], key + ".fov", 1, 170, "degrees");
+    const bool preset = std::find(presets.begin(), presets.end(), cs.name) != presets.end();
+    if (!preset && (!cs.eye || !cs.target))
+      in.Fail(v, key +
+                     ": a view of its own needs eye and target (or name one of iso, front, "
+                     "side, top to change that view)");
+    if (cs.eye && cs.target && !((*cs.eye - *cs.target).norm() > 1e-6))
+      in.Fail(v, key + ": eye and target are the same point");
+    cameras.push_back(std::move(cs));
+  }
+  return cameras;
+}
+
+// Every feature name once: regions "dist_p" and "p_x" would both make
+// dist_p_x, a region "gripper" would make the gripper's own gripper_x.
+void CheckFeatureNames(const Reader& in, const YAML::Node& regions, const sim::SceneSpec& s) {
+  std::map<std::string, std::string> made;  // feature -> what makes it
+  for (const char* n : {"gripper_x", "gripper_y", "gripper_z", "height"}) made[n] = "the world";
+  for (size_t i = 0; i < s.regions.size(); ++i) {
+    const std::string& name = s.regions[i].name;
+    const std::string who = "region '" + base::Printable(name) + "'";
+    for (const std::string& f : {"dist_" + name, name + "_x", name + "_y", name + "_z"}) {
+      auto [it, fresh] = made.emplace(f, who);
+      if (!fresh)
+        in.Fail(regions[i], who + " makes the feature '" + base::Printable(f) + "', which " +
+                                it->second +
+                                " makes too; rename one of them (each region gives dist_NAME "
+                                "and NAME_x, NAME_y, NAME_z)");
+    }
+  }
+}
+
+}  // namespace
+
 sim::SceneSpec ParseScene(const YAML::Node& node, const std::string& file,
                           const std::string& base_dir) {
   Reader in(file);
@@ -286,176 +498,9 @@ sim::SceneSpec ParseScene(const YAML::Node& node, const std::string& file,
   sim::SceneSpec s = sim::PaperScene(sim::RobotSpec::Type::kUrdf, PaperArmUrdf());
   s.source = file;
   s.regions.clear();
-  auto rel = [&](const std::string& p) {
-    return fs::path(p).is_absolute() ? p : (fs::path(base_dir) / p).string();
-  };
-  if (const YAML::Node& r = node["robot"]) {
-    in.Keys(r, "robot",
-            {"type", "urdf", "package_paths", "colors", "tip", "tip_offset", "base", "joints",
-             "home", "start_spread", "min_start_height", "max_joint_velocity", "physics_hz",
-             "solver_iterations", "motor_max_impulse", "max_speed", "bounds", "terminate_at_table",
-             "urdf_hash"});
-    sim::RobotSpec& rb = s.robot;
-    std::string type = r["type"] ? in.String(r["type"], "robot.type") : (r["urdf"] ? "urdf" : "");
-    if (type.empty()) in.Fail(r, "robot: expected urdf: FILE or type: point");
-    const std::vector<std::string> urdf_keys = {"urdf",
-                                                "urdf_hash",
-                                                "package_paths",
-                                                "colors",
-                                                "tip",
-                                                "tip_offset",
-                                                "base",
-                                                "joints",
-                                                "home",
-                                                "start_spread",
-                                                "max_joint_velocity",
-                                                "physics_hz",
-                                                "solver_iterations",
-                                                "motor_max_impulse"};
-    const std::vector<std::string> point_keys = {"max_speed", "bounds", "terminate_at_table"};
-    if (type == "point") {
-      rb = sim::RobotSpec();
-      rb.type = sim::RobotSpec::Type::kPoint;
-      for (const auto& k : urdf_keys)
-        if (r[k])
-          in.Fail(r[k], "robot." + k + ": the point robot has no " + k +
-                            " (it takes max_speed, bounds, terminate_at_table)");
-      if (r["max_speed"]) rb.max_speed = in.Positive(r["max_speed"], "robot.max_speed");
-      if (const YAML::Node& b = r["bounds"]) {
-        in.Keys(b, "robot.bounds", {"x", "y", "z"});
-        for (int k = 0; k < 3; ++k) {
-          const char* axis[] = {"x", "y", "z"};
-          if (!b[axis[k]]) continue;
-          Eigen::Vector2d v = in.Range(b[axis[k]], std::string("robot.bounds.") + axis[k]);
-          rb.lower[k] = v[0];
-          rb.upper[k] = v[1];
-        }
-        if (rb.lower.z() < 0)
-          in.Fail(b, "robot.bounds.z: the point stays above the table (z >= 0)");
-        if (rb.upper.z() < rb.min_start_height)
-          in.Fail(b, "robot.bounds.z: the point starts at least " +
-                         std::to_string(rb.min_start_height) + " m above the table");
-      }
-      if (r["terminate_at_table"])
-        rb.terminate_at_table = in.Bool(r["terminate_at_table"], "robot.terminate_at_table");
-      if (r["min_start_height"])
-        rb.min_start_height =
-            in.Between(r["min_start_height"], "robot.min_start_height", 0, 100, "m", false);
-    } else if (type == "urdf") {
-      for (const auto& k : point_keys)
-        if (r[k]) in.Fail(r[k], "robot." + k + ": only the point robot has " + k);
-      if (!r["urdf"])
-        in.Fail(r, "robot: type urdf needs urdf: FILE (relative to " + base::Printable(file) + ")");
-      rb = sim::RobotSpec();
-      rb.urdf = rel(in.String(r["urdf"], "robot.urdf"));
-      std::error_code ec;
-      if (!fs::is_regular_file(rb.urdf, ec))
-        in.Fail(r["urdf"], "robot.urdf: " + rb.urdf +
-                               (fs::exists(rb.urdf, ec) ? " is not a file" : " does not exist"));
-      if (r["urdf_hash"]) {
-        std::string want = in.String(r["urdf_hash"], "robot.urdf_hash"), got = FileHash(rb.urdf);
-        if (want != got)
-          in.Fail(r["urdf_hash"], "robot.urdf_hash: " + rb.urdf +
-                                      " has changed since it was recorded (recorded hash " + want +
-                                      ", the file's now " + got + ")");
-      }
-      if (r["package_paths"])
-        for (const auto& p : in.Strings(r["package_paths"], "robot.package_paths"))
-          rb.package_paths.push_back(rel(p));
-      if (r["tip"]) rb.tip = in.String(r["tip"], "robot.tip");
-      if (r["tip_offset"]) rb.tip_offset = in.Vec3(r["tip_offset"], "robot.tip_offset");
-      if (const YAML::Node& b = r["base"]) {
-        in.Keys(b, "robot.base", {"xyz", "rpy"});
-        Eigen::Vector3d xyz =
-            b["xyz"] ? in.Vec3(b["xyz"], "robot.base.xyz") : Eigen::Vector3d::Zero();
-        Eigen::Vector3d rpy =
-            b["rpy"] ? in.Vec3(b["rpy"], "robot.base.rpy") : Eigen::Vector3d::Zero();
-        rb.base = Eigen::Translation3d(xyz) * Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
-                  Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
-                  Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX());
-      }
-      if (r["joints"]) rb.joints = in.Strings(r["joints"], "robot.joints");
-      if (r["colors"]) {
-        rb.colors = in.String(r["colors"], "robot.colors");
-        if (rb.colors != "urdf" && rb.colors != "meshes")
-          in.Fail(r["colors"],
-                  "robot.colors: expected urdf (the URDF's materials) or meshes (the "
-                  "mesh files' own), got '" +
-                      base::Printable(rb.colors, 60) + "'");
-      }
-      if (r["home"]) rb.home = in.Numbers(r["home"], "robot.home", 1, 64);
-      if (!rb.joints.empty() && !rb.home.empty() && rb.joints.size() != rb.home.size())
-        in.Fail(r["home"], "robot.home: " + std::to_string(rb.home.size()) + " values for " +
-                               std::to_string(rb.joints.size()) + " joints");
-      if (r["start_spread"])
-        rb.start_spread = in.Between(r["start_spread"], "robot.start_spread", 0, 10, "rad", false);
-      if (r["min_start_height"])
-        rb.min_start_height =
-            in.Between(r["min_start_height"], "robot.min_start_height", 0, 100, "m", false);
-      if (r["max_joint_velocity"])
-        rb.max_joint_velocity =
-            in.Between(r["max_joint_velocity"], "robot.max_joint_velocity", 0, 100, "rad/s");
-      if (r["physics_hz"])
-        rb.physics_hz = in.Between(r["physics_hz"], "robot.physics_hz", 1, 10000, "Hz", false);
-      if (r["solver_iterations"])
-        rb.solver_iterations =
-            in.Integer(r["solver_iterations"], "robot.solver_iterations", 1, 1000);
-      if (r["motor_max_impulse"])
-        rb.motor_max_impulse =
-            in.Between(r["motor_max_impulse"], "robot.motor_max_impulse", 0, 1e6, "N s");
-    } else {
-      in.Fail(r["type"], "robot.type: expected urdf or point, got '" + type + "'");
-    }
-  }
-  if (const YAML::Node& t = node["table"]) {
-    in.Keys(t, "table", {"size", "center"});
-    if (t["size"]) {
-      std::vector<double> v = in.Numbers(t["size"], "table.size", 2, 2);
-      if (!(v[0] > 0 && v[1] > 0)) in.Fail(t["size"], "table.size: expected positive extents (m)");
-      s.table.size = Eigen::Vector2d(v[0], v[1]);
-    }
-    if (t["center"]) {
-      std::vector<double> v = in.Numbers(t["center"], "table.center", 2, 2);
-      s.table.center = Eigen::Vector2d(v[0], v[1]);
-    }
-  }
-  if (const YAML::Node& c = node["camera"]) {
-    if (!c.IsMap())
-      in.Fail(c,
-              "camera: expected a mapping of views by name, e.g. {iso: {fov: 30}} or {close: {eye: "
-              "[1.6, -0.8, 0.9], target: [0.6, 0.1, 0.1]}}");
-    static const std::vector<std::string> presets = {"iso", "front", "side", "top"};
-    for (const auto& kv : c) {
-      sim::CameraSpec cs;
-      cs.name = in.String(kv.first, "camera");
-      if (cs.name.size() > 40 ||
-          cs.name.find_first_not_of(
-              "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-") !=
-              std::string::npos)
-        in.Fail(kv.first, "camera: '" + base::Printable(cs.name, 60) +
-                              "' is not a view name (letters, digits, _ and -, at most 40)");
-      for (const sim::CameraSpec& other : s.cameras)
-        if (other.name == cs.name) in.Fail(kv.first, "camera: '" + cs.name + "' is given twice");
-      const std::string key = "camera." + cs.name;
-      const YAML::Node& v = kv.second;
-      in.Keys(v, key, {"eye", "target", "up", "fov"});
-      if (v["eye"]) cs.eye = in.Vec3(v["eye"], key + ".eye");
-      if (v["target"]) cs.target = in.Vec3(v["target"], key + ".target");
-      if (v["up"]) {
-        cs.up = in.Vec3(v["up"], key + ".up");
-        if (!(cs.up->norm() > 1e-9)) in.Fail(v["up"], key + ".up: expected a direction, not zero");
-      }
-      if (v["fov"]) cs.fov = in.Between(v["fov"], key + ".fov", 1, 170, "degrees");
-      const bool preset = std::find(presets.begin(), presets.end(), cs.name) != presets.end();
-      if (!preset && (!cs.eye || !cs.target))
-        in.Fail(v, key +
-                       ": a view of its own needs eye and target (or name one of iso, front, "
-                       "side, top to change that view)");
-      if (cs.eye && cs.target && !((*cs.eye - *cs.target).norm() > 1e-6))
-        in.Fail(v, key + ": eye and target are the same point");
-      s.cameras.push_back(std::move(cs));
-    }
-  }
+  if (const YAML::Node& r = node["robot"]) ParseRobot(in, r, file, base_dir, &s.robot);
+  if (const YAML::Node& t = node["table"]) ParseTable(in, t, &s.table);
+  if (const YAML::Node& c = node["camera"]) s.cameras = ParseCameras(in, c);
   if (node["min_separation"])
     s.min_separation = in.NonNegative(node["min_separation"], "min_separation");
   if (node["control_hz"])
@@ -473,24 +518,7 @@ sim::SceneSpec ParseScene(const YAML::Node& node, const std::string& file,
   if (regions.size() > 48)
     in.Fail(regions, "regions: at most 48 regions (got " + std::to_string(regions.size()) + ")");
   for (const auto& r : regions) s.regions.push_back(ParseRegion(in, r, s));
-  // Every feature name once: regions "dist_p" and "p_x" would both make
-  // dist_p_x, a region "gripper" would make the gripper's own gripper_x.
-  {
-    std::map<std::string, std::string> made;  // feature -> what makes it
-    for (const char* n : {"gripper_x", "gripper_y", "gripper_z", "height"}) made[n] = "the world";
-    for (size_t i = 0; i < s.regions.size(); ++i) {
-      const std::string& name = s.regions[i].name;
-      const std::string who = "region '" + base::Printable(name) + "'";
-      for (const std::string& f : {"dist_" + name, name + "_x", name + "_y", name + "_z"}) {
-        auto [it, fresh] = made.emplace(f, who);
-        if (!fresh)
-          in.Fail(regions[i], who + " makes the feature '" + base::Printable(f) + "', which " +
-                                  it->second +
-                                  " makes too; rename one of them (each region gives dist_NAME "
-                                  "and NAME_x, NAME_y, NAME_z)");
-      }
-    }
-  }
+  CheckFeatureNames(in, regions, s);
   // The point robot must be able to reach every region.
   if (s.robot.type == sim::RobotSpec::Type::kPoint) {
     for (size_t i = 0; i < s.regions.size(); ++i) {
@@ -663,4 +691,4 @@ sim::SceneSpec WithEnv(sim::SceneSpec scene, const std::string& env) {
   return scene;
 }
 
-}  // namespace agrl::app
+}  // namespace agrl::task

@@ -7,7 +7,7 @@
 
 #include "sim/scene.h"
 
-namespace agrl::app {
+namespace agrl::task {
 
 /// The paper's arm (Baxter's left arm) as shipped in assets/.
 std::string PaperArmUrdf();
@@ -39,4 +39,4 @@ std::string FileHash(const std::string& path);
 /// when the scene has the point robot).
 sim::SceneSpec WithEnv(sim::SceneSpec scene, const std::string& env);
 
-}  // namespace agrl::app
+}  // namespace agrl::task

@@ -7,7 +7,7 @@
 #include "base/printable.h"
 #include "base/report.h"
 
-namespace agrl::app {
+namespace agrl::task {
 
 namespace {
 
@@ -82,4 +82,4 @@ std::unique_ptr<learn::Mdp> MakeMdp(const TaskSetup& s, double shaped_gamma) {
   return learn::MakeProductMdp(*s.env, *s.automaton, s.product);
 }
 
-}  // namespace agrl::app
+}  // namespace agrl::task

@@ -9,11 +9,11 @@
 #include "app/task/task.h"
 #include "app/task/worlds.h"
 #include "fsa/automaton.h"
-#include "learn/env.h"
+#include "learn/mdp.h"
 #include "sim/scene.h"
 #include "sim/world.h"
 
-namespace agrl::app {
+namespace agrl::task {
 
 struct TaskSetup {
   Task task;
@@ -50,4 +50,4 @@ std::unique_ptr<TaskSetup> MakeTaskSetup(const std::string& task_path, const Set
 /// penalty for the world's termination.
 std::unique_ptr<learn::Mdp> MakeMdp(const TaskSetup& s, double shaped_gamma);
 
-}  // namespace agrl::app
+}  // namespace agrl::task

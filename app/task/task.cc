@@ -13,7 +13,7 @@
 #include "fsa/export.h"
 #include "fsa/robustness.h"
 
-namespace agrl::app {
+namespace agrl::task {
 
 namespace {
 std::string Where(const std::string& path, const YAML::Mark& m) { return YamlWhere(path, m); }
@@ -209,4 +209,4 @@ std::string PredicatesJson(const fsa::PredicateTable& table) {
   return s + "}";
 }
 
-}  // namespace agrl::app
+}  // namespace agrl::task

@@ -16,7 +16,7 @@
 #include "sim/scene.h"
 #include "sim/world.h"
 
-namespace agrl::app {
+namespace agrl::task {
 
 struct Task {
   std::string path;
@@ -62,4 +62,4 @@ std::string PredicatesJson(const fsa::PredicateTable& table);
 fsa::ParseResult ParseWithPredicates(const std::string& text, const fsa::PredicateTable& preds,
                                      const std::string& source_name);
 
-}  // namespace agrl::app
+}  // namespace agrl::task

@@ -12,7 +12,7 @@
 #include "app/task/worlds.h"
 #include "fsa/robustness.h"
 
-namespace agrl::app {
+namespace agrl::task {
 
 struct TaskEnv::Impl {
   std::unique_ptr<TaskSetup> s;
@@ -274,4 +274,4 @@ void VectorTaskEnv::Step(const double* actions, const Batch& out) {
     if (e) std::rethrow_exception(e);
 }
 
-}  // namespace agrl::app
+}  // namespace agrl::task

@@ -19,7 +19,7 @@
 #include "sim/scene.h"
 #include "sim/world.h"
 
-namespace agrl::app {
+namespace agrl::task {
 
 /// The task, world, reward and product options (SetupOptions), and the
 /// frame size and camera of Render().
@@ -131,4 +131,4 @@ class VectorTaskEnv {
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace agrl::app
+}  // namespace agrl::task

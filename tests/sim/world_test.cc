@@ -100,7 +100,7 @@ TEST(World, KinematicsMatchBulletsLinkPoses) {
   for (int seed = 0; seed < 5; ++seed) {
     w->Reset(seed);
     for (int t = 0; t < 5; ++t) w->Step(a.data());
-    SceneState s = w->Scene();
+    SceneState s = w->Snapshot();
     std::vector<Eigen::Isometry3d> bullet = w->PhysicsLinkPoses();
     ASSERT_EQ(bullet.size(), s.link_poses.size());
     for (size_t l = 0; l < bullet.size(); ++l) {

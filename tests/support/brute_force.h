@@ -1,5 +1,5 @@
 #pragma once
-// Test oracles: the robustness and Boolean semantics of TASK_LANGUAGE.md
+// Test oracles: the robustness and Boolean semantics of docs/task_language.md
 // written as the definitions read (window recursion with memoisation only),
 // and seeded generators of random formulas and traces.
 

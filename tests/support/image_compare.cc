@@ -29,7 +29,7 @@ ImageDelta Compare(const render::Image& a, const render::Image& b) {
 
 std::string CompareWithGolden(const render::Image& actual, const std::string& name, int max_delta,
                               double mean_delta) {
-  std::string golden = SourceDir() + "/tests/render/golden/" + name;
+  std::string golden = SourceDir() + "/tests/task/golden_frames/" + name;
   const char* update = std::getenv("AGRL_UPDATE_GOLDEN");
   if (update != nullptr && std::string(update) == "1") {
     media::WritePng(golden, actual);

@@ -18,7 +18,7 @@ struct ImageDelta {
 
 ImageDelta Compare(const render::Image& a, const render::Image& b);
 
-/// Compares `actual` with tests/render/golden/NAME; empty string when within
+/// Compares `actual` with tests/task/golden_frames/NAME; empty string when within
 /// both thresholds, else a message (and actual + diff PNGs in /tmp).
 std::string CompareWithGolden(const render::Image& actual, const std::string& name, int max_delta,
                               double mean_delta);

@@ -15,7 +15,7 @@
 #include "app/task/run_config.h"
 #include "sim/scene.h"
 
-namespace agrl::app {
+namespace agrl::task {
 
 /// "FILE:LINE:COL" of a mark (1-based).
 std::string YamlWhere(const std::string& path, const YAML::Mark& mark);
@@ -35,4 +35,4 @@ void ApplyConfig(const YAML::Node& map, const std::string& file, RunConfig* c,
                  std::set<std::string>* set = nullptr,
                  const std::vector<std::pair<std::string, std::string>>& refused = {});
 
-}  // namespace agrl::app
+}  // namespace agrl::task

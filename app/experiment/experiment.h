@@ -1,0 +1,35 @@
+#pragma once
+// Experiments: `agrl experiment` (tasks x methods x seeds as `agrl train`
+// runs in parallel, then evaluations, figures, the table, videos and the
+// report) and `agrl plot`, as functions.
+
+#include <string>
+#include <vector>
+
+namespace agrl::experiment {
+
+/// The options of `agrl experiment`.
+/// Empty and 0: unset (--resume takes them from the experiment's
+/// experiment.yaml, else the defaults: preset quick, tasks 1,2, 50 final
+/// trials per run, whose 10-trial rates are +-15 %).
+struct ExperimentArgs {
+  std::string preset, tasks, methods, env, out;
+  int seeds = 0, jobs = 2, episodes = 0;
+  long long steps = 0;
+  bool resume = false;
+  /// "" (local, or with --resume on a Slurm experiment: its state), local or slurm.
+  std::string launcher;
+  std::string sbatch_args;  ///< slurm: more #SBATCH options
+  bool dry_run = false;     ///< slurm: write and print the scripts, submit nothing
+  bool aggregate = false;   ///< train nothing: evaluate and report what finished
+};
+
+/// Runs (or, resuming, continues) an experiment into `a.out`; with
+/// --launcher slurm submits it; with --aggregate reports it.
+void RunExperiment(const ExperimentArgs& a);
+
+/// The learning-curve figure of any runs, at `out` (.png or .svg) with its
+/// .csv and .gp beside it.
+void RunPlot(const std::vector<std::string>& run_dirs, const std::string& out);
+
+}  // namespace agrl::experiment

@@ -1,0 +1,2 @@
+// Planted: the experiment wing includes the live wing above it.
+#include "app/live/watch.h"

@@ -1,0 +1,2 @@
+// Planted: the task wing includes the experiment wing above it.
+#include "app/experiment/training.h"
