@@ -10,6 +10,7 @@
 #include "app/task/formulas.h"
 
 namespace agrl::app {
+
 using task::AutomatonPainter;
 
 using task::FormulaInput;

@@ -9,9 +9,8 @@
 # rule (seen: "double free or corruption" with AVX2 in learn only).
 # -ffp-contract=off keeps scalar arithmetic as written (no implicit FMA), so
 # robustness and physics are rounded the same at every level; Eigen's
-# kernels still use FMA explicitly. The networks (learn) gain the most:
-# batch-64 updates are 2.7x faster with AVX-512 than with SSE2 on the EPYC
-# this project is built on (bench/learn_bench --summary).
+# kernels still use FMA explicitly. The networks (learn) gain the most
+# (bench/README.md: bench/learn_bench --summary by level).
 set(AGRL_ARCH "auto" CACHE STRING "Target instruction set: auto, none, or a -march value")
 
 set(_agrl_march "")

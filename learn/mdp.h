@@ -64,20 +64,16 @@ struct ProductOptions {
   /// later automaton states are negative (robustness is negative on the way
   /// to each next region, and nothing follows qf), so discounting rewards
   /// putting them off: hovering just outside a region (reward about 0 per
-  /// step) beats entering it. Measured on the point world, task 1 (final
-  /// policies, 50 trials, seeds 1-3, 30k steps): bonus 5: 70-90 %, the
-  /// failures stalled at a region's boundary; 20: 94-100 %; 40: 60 %.
+  /// step) beats entering it (docs/learning.md, "Choices the code makes").
   double success_bonus = 20.0;
   /// Subtracted on reaching the trap or the world's termination (the arm's
-  /// gripper at the table). Measured on the arm, task 1: at 5, ending the
-  /// episode on the table beat the negative rewards of finishing (0 % at
-  /// 40k steps, every failure a table hit).
+  /// gripper at the table): smaller, ending the episode on the table beats
+  /// the negative rewards of finishing.
   double failure_penalty = 20.0;
   /// Credit the terminal step with the discounted tail of an absorbing qf
   /// (D = true: rho_max per step, gamma * rho_max / (1 - gamma) in all) or
-  /// trap (-rho_max per step). Off: measured, the tail (99 at gamma 0.99)
-  /// drowns the per-step rewards in the critic's error, and F red then took
-  /// 25k steps instead of 15k to learn on the point world.
+  /// trap (-rho_max per step). Off: the tail (99 at gamma 0.99) drowns the
+  /// per-step rewards in the critic's error and slows learning.
   bool absorbing = false;
   /// Added when q moves to another non-trap state (0: the paper's reward).
   double progress_bonus = 0.0;

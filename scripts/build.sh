@@ -10,7 +10,7 @@ bash scripts/deps.sh
 build_dir=${BUILD_DIR:-build}
 cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE="${BUILD_TYPE:-Release}" \
   -DAGRL_WERROR="${WERROR:-ON}" -DAGRL_SANITIZE="${SANITIZE:-}" \
-  -DAGRL_PYTHON="${PYTHON:-ON}" >/dev/null
+  -DAGRL_PYTHON="${PYTHON:-ON}" -DAGRL_ARCH="${AGRL_ARCH:-auto}" >/dev/null
 targets=()
 for t in ${TARGETS:-}; do targets+=(--target "$t"); done
 cmake --build "$build_dir" -j2 "${targets[@]}"

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "sim/ik.h"
 #include "sim/jog.h"
 
 namespace agrl::sim {
@@ -80,10 +81,7 @@ DemoStop Diagnose(const World& world, const std::vector<int>& avoid, int* limit_
   Eigen::MatrixXd full(3, model->num_dofs), J(3, static_cast<int>(dofs.size()));
   PointJacobian(*model, poses, world.tip_link(), p, full);
   for (size_t k = 0; k < dofs.size(); ++k) J.col(static_cast<int>(k)) = full.col(dofs[k]);
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(J);
-  const Eigen::VectorXd& sv = svd.singularValues();
-  if (sv.size() < 3 || sv[0] <= 0 || sv[sv.size() - 1] / sv[0] < 0.05)
-    return DemoStop::kSingularity;
+  if (J.cols() < 3 || SingularValueRatio(J) < 0.05) return DemoStop::kSingularity;
   return DemoStop::kTimeout;
 }
 

@@ -90,9 +90,14 @@ double TipChain::Conditioning(const Eigen::VectorXd& q) const {
   PointJacobian(*model_, poses_, tip_, TipAt(), jfull_);
   Eigen::MatrixXd J(3, static_cast<int>(dofs_.size()));
   for (size_t k = 0; k < dofs_.size(); ++k) J.col(static_cast<int>(k)) = jfull_.col(dofs_[k]);
+  return SingularValueRatio(J);
+}
+
+double SingularValueRatio(const Eigen::MatrixXd& J) {
+  if (J.size() == 0) return 0.0;
   Eigen::JacobiSVD<Eigen::MatrixXd> svd(J);
   const Eigen::VectorXd& s = svd.singularValues();
-  return s[0] > 0 ? s[s.size() - 1] / s[0] : 0.0;
+  return s.size() > 0 && s[0] > 0 ? s[s.size() - 1] / s[0] : 0.0;
 }
 
 double TipChain::Clearance(const Eigen::VectorXd& q) const {

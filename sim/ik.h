@@ -17,6 +17,9 @@
 namespace agrl::sim {
 
 /// The kinematic chain IK solves over.
+/// sigma_min / sigma_max of a Jacobian (0 when it is zero).
+double SingularValueRatio(const Eigen::MatrixXd& J);
+
 class TipChain {
  public:
   /// `dofs`: the unknowns (model dofs, in action order); every other dof

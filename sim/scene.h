@@ -96,6 +96,14 @@ struct CameraSpec {
   std::optional<double> fov;                       ///< vertical field of view, degrees
 };
 
+/// Whether `name` can name a view: letters, digits, _ and -, 1 to 40 of them.
+inline bool IsViewName(const std::string& name) {
+  return !name.empty() && name.size() <= 40 &&
+         name.find_first_not_of(
+             "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-") ==
+             std::string::npos;
+}
+
 struct SceneSpec {
   std::string source = "the paper's scene";  ///< the file (or a description) for messages
   RobotSpec robot;

@@ -44,6 +44,7 @@
 #include "media/media.h"
 
 namespace agrl::experiment {
+
 using task::CheckWritable;
 using task::ConfigDifferences;
 using task::ConfigYaml;

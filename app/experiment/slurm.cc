@@ -18,6 +18,7 @@
 #include "base/printable.h"
 
 namespace agrl::experiment {
+
 using task::InputError;
 
 namespace {

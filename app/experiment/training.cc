@@ -40,9 +40,9 @@
 #include "learn/checkpoint.h"
 #include "learn/trainer.h"
 #include "media/media.h"
-#include "media/terminal.h"
 
 namespace agrl::experiment {
+
 using task::AnnotateEpisode;
 using task::CheckWritable;
 using task::ConfigDifferences;

@@ -31,6 +31,7 @@
 #include "media/terminal.h"
 
 namespace agrl::live {
+
 using task::AnnotateDemo;
 using task::AnnotateLastStep;
 using task::CheckWritable;

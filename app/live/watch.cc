@@ -31,6 +31,7 @@
 #include "media/terminal.h"
 
 namespace agrl::live {
+
 using experiment::ParseProgressCsv;
 using task::InputError;
 using task::LockHolder;

@@ -20,6 +20,7 @@
 #include "media/media.h"
 #include "media/terminal.h"
 #include "sim/demo_file.h"
+#include "sim/scene.h"
 
 namespace agrl::task {
 
@@ -31,10 +32,7 @@ media::RecorderOptions RecorderFlags::Options() const {
     // the scene's cameras).
     const auto& presets = media::CameraNames();
     if (std::find(presets.begin(), presets.end(), camera) == presets.end() &&
-        (camera.empty() || camera.size() > 40 ||
-         camera.find_first_not_of(
-             "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-") !=
-             std::string::npos))
+        !sim::IsViewName(camera))
       media::NamedCamera(camera);  // the message lists the presets
   } catch (const media::MediaError& e) {
     throw InputError(std::string("error: ") + e.what());

@@ -438,10 +438,7 @@ std::vector<sim::CameraSpec> ParseCameras(const Reader& in, const YAML::Node& c)
   for (const auto& kv : c) {
     sim::CameraSpec cs;
     cs.name = in.String(kv.first, "camera");
-    if (cs.name.size() > 40 ||
-        cs.name.find_first_not_of(
-            "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-") !=
-            std::string::npos)
+    if (!sim::IsViewName(cs.name))
       in.Fail(kv.first, "camera: '" + base::Printable(cs.name, 60) +
                             "' is not a view name (letters, digits, _ and -, at most 40)");
     for (const sim::CameraSpec& other : cameras)

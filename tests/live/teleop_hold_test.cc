@@ -15,6 +15,7 @@
 #include "tests/support/run.h"
 
 namespace agrl::live {
+
 using task::LoadTaskWorld;
 using task::TaskWorld;
 

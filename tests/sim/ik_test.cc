@@ -60,5 +60,18 @@ TEST(Ik, TheReachCheckRefusesARegionBeyondTheUr5sRealReach) {
   EXPECT_NO_THROW(MakeWorld(Ur5(Eigen::Vector3d(0.7, 0.1, 0.0))));
 }
 
+// The conditioning the solved home and the demonstrator's diagnosis share.
+TEST(Ik, SingularValueRatioIsOneWhenEvenAndZeroAtASingularity) {
+  EXPECT_DOUBLE_EQ(SingularValueRatio(Eigen::MatrixXd::Identity(3, 3)), 1.0);
+  Eigen::MatrixXd J(3, 3);
+  J << 2, 0, 0, 0, 1, 0, 0, 0, 0.5;
+  EXPECT_DOUBLE_EQ(SingularValueRatio(J), 0.25);
+  J.col(2) = J.col(0);  // two joints that move the tip alike
+  J(2, 2) = 0;
+  EXPECT_NEAR(SingularValueRatio(J), 0.0, 1e-12);
+  EXPECT_EQ(SingularValueRatio(Eigen::MatrixXd::Zero(3, 4)), 0.0);
+  EXPECT_EQ(SingularValueRatio(Eigen::MatrixXd(3, 0)), 0.0);
+}
+
 }  // namespace
 }  // namespace agrl::sim

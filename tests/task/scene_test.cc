@@ -40,6 +40,11 @@ const BadScene kBad[] = {
     {"camera_own_view", "regions:\n  - {name: red, at: [0.7, 0.1]}\ncamera:\n  close: {fov: 20}\n",
      ":4:10: error: camera.close: a view of its own needs eye and target (or name one of iso, "
      "front, side, top to change that view)"},
+    {"camera_name",
+     "regions:\n  - {name: red, at: [0.7, 0.1]}\ncamera:\n  \"my view\": {eye: [1, 1, 1], target: "
+     "[0, "
+     "0, 0]}\n",
+     ":4:3: error: camera: 'my view' is not a view name (letters, digits, _ and -, at most 40)"},
     {"camera_fov", "regions:\n  - {name: red, at: [0.7, 0.1]}\ncamera: {iso: {fov: 200}}\n",
      ":3:21: error: camera.iso.fov: 200 is out of range: expected more than 1 and up to 170 "
      "degrees"},

@@ -1,5 +1,5 @@
 #pragma once
-// YAML inside the task library (not installed: no installed header names a
+// YAML inside the wings of app/ (not installed: no installed header names a
 // yaml-cpp type). Files read with located errors ("FILE:LINE:COL: error:
 // ..." for a syntax error, a clear message for a missing file or a
 // directory), and the two parsers that work on a node: a scene's and the
