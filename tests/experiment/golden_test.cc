@@ -1,15 +1,8 @@
 // The paper's results, bit for bit: hashes of generated demonstrations
 // (every number the demonstrator and the worlds produce) and of the networks
-// after a short training run, on the arm and the point world. Recorded
-// before scenes became data (issue 11); a change that alters any of these
-// numbers breaks the paper's table and must say why. The training hashes
-// changed once since (issue 12): the critic's targets are clipped to the
-// product's real value bound (23 on task 1, not 120), and the cloning
-// weight decays over actor updates only (the point world's preset decays it).
-// The arm's training hash changed again when its preset (with
-// demonstrations) turned on counterfactual experience and demo_gain 11;
-// with `crm: false` and `demo_gain: 8` in its config the run still gives
-// the hash before (d8275f8eb544091d).
+// after a short training run, on the arm and the point world. A change that
+// alters any of these numbers breaks the paper's table and must say why in
+// its commit (git log -p on this file tells each change and its reason).
 //
 // Floating-point results depend on the instruction set the build targets
 // (Eigen's kernels differ by SIMD width), so the hashes are per -march.
@@ -87,6 +80,14 @@ std::string Hex(uint64_t v) {
 // name -> hash, for the instruction set of this build.
 const std::map<std::string, std::string>& Golden() {
   static const std::map<std::string, std::map<std::string, std::string>> all = {
+      // Recorded with AGRL_ARCH=x86-64-v3 on an AVX-512 machine: the same
+      // code a v3 machine's build runs (Eigen is compiled in; what chooses at
+      // run time, Bullet's solver rows and libm, picks its FMA paths on both).
+      {"x86-64-v3",
+       {{"demos_arm_task1", "f52bedddd2c35718"},
+        {"demos_point_task2", "ab051032bcbb222f"},
+        {"train_arm_task1", "2fb800a2c6935407"},
+        {"train_point_task2", "c695f59c691e7d2d"}}},
       {"x86-64-v4",
        {{"demos_arm_task1", "0c80c8c0011e81fa"},
         {"demos_point_task2", "ab051032bcbb222f"},
