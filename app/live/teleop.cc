@@ -16,6 +16,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <sstream>
 #include <thread>
@@ -462,6 +463,113 @@ sim::DemoFile OpenOutput(const TeleopArgs& a, const Task& task, const sim::World
 
 }  // namespace
 
+namespace {
+
+// The key log of a live session, beside --out: made by agrl, exclusively
+// and not through a link, then appended to; its header says how to replay
+// it. Returns its path.
+std::string OpenKeyLog(const TeleopArgs& a, const KeyLogHeader& header, std::ofstream* log) {
+  const std::string log_path = KeyLogPathFor(a.out);
+  // Created by agrl, exclusively and not through a link, then appended to.
+  const int fd = open(log_path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+  if (fd < 0)
+    throw InputError("error: cannot write the key log " + base::Printable(log_path) + ": " +
+                     std::strerror(errno));
+  close(fd);
+  log->open(log_path, std::ios::app);
+  if (!*log) throw InputError("error: cannot write the key log " + base::Printable(log_path));
+  *log << "# agrl teleop key log: one line per key press, 'STEP KEY' (the control step it "
+          "came before)\n# task "
+       << base::Printable(a.task) << "\n# out " << base::Printable(a.out) << "\n# seed "
+       << header.seed << "\n# max-steps " << header.max_steps << "\n# jog " << header.jog << "\n";
+  log->flush();
+  return log_path;
+}
+
+// A key log replayed without a terminal: the keys at their steps, as fast
+// as the world steps (drawn to stdout with a --view).
+void ReplayKeys(TeleopSession& session, const std::vector<KeyEvent>& events, media::TermView view,
+                const sim::World& world, const fsa::Automaton& automaton,
+                const std::function<void()>& write_file) {
+  std::unique_ptr<TerminalView> screen;
+  if (view != media::TermView::kNone)
+    screen = std::make_unique<TerminalView>(view, nullptr, world, automaton);
+  size_t next = 0;
+  for (long step = 0; !session.quit() && next < events.size(); ++step) {
+    while (next < events.size() && events[next].step == step && !session.quit())
+      if (session.Key(events[next++].key)) write_file();
+    if (session.quit()) break;
+    session.Tick();
+    if (screen) {
+      const media::StepInfo info = session.Info();
+      screen->Draw(session.world(), info, StatusLines(session, info));
+    }
+  }
+}
+
+// A live session at the terminal: keys until each step's deadline, the
+// step, a frame when there is time; every key goes to the key log.
+void TeleopLive(const TeleopArgs& a, TeleopSession& session, sim::World& world,
+                const fsa::Automaton& automaton, media::TermView view, std::ofstream* log,
+                const std::function<void()>& write_file) {
+  std::unique_ptr<media::Terminal> term =
+      OpenTerminal("teleop", "--keys FILE replays a key log without one");
+  media::Terminal& terminal = *term;
+  TerminalView screen(view, &terminal, world, automaton);
+  const double period = world.control_period() / std::max(a.speed, 1e-3);
+  using Clock = std::chrono::steady_clock;
+  auto deadline = Clock::now();
+  for (long step = 0; !session.quit(); ++step) {
+    // Keys until this step's deadline, then the step, then a frame if
+    // there is time for one before the next deadline.
+    for (;;) {
+      auto now = Clock::now();
+      int wait = static_cast<int>(
+          std::chrono::duration_cast<std::chrono::milliseconds>(deadline - now).count());
+      std::vector<media::Key> keys = terminal.ReadKeys(std::max(0, wait));
+      bool pressed = false;
+      for (const auto& k : keys) {
+        if (k == "ctrl-z") {
+          terminal.Suspend();  // back at the shell until fg; the robot waits
+          deadline = Clock::now();
+          continue;
+        }
+        if (!IsTeleopKey(k)) continue;
+        *log << step << " " << k << "\n";
+        log->flush();
+        pressed = true;
+        if (session.Key(k)) write_file();
+        if (session.quit()) break;
+      }
+      if (session.quit() || media::Interrupted() || Clock::now() >= deadline) break;
+      // Show a key's effect at once when a frame fits before the next
+      // step (the world has not moved: the status and the overlay have).
+      const auto frame_time = std::chrono::duration_cast<Clock::duration>(
+          std::chrono::duration<double, std::milli>(screen.draw_ms()));
+      if (pressed && Clock::now() + frame_time < deadline) {
+        const media::StepInfo info = session.Info();
+        screen.Draw(session.world(), info, StatusLines(session, info));
+      }
+    }
+    if (session.quit() || media::Interrupted()) break;
+    session.Tick();
+    deadline += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period));
+    // Stopped (SIGTSTP) or starved for half a second: go on from now
+    // rather than run the missed steps back to back.
+    if (Clock::now() - deadline > std::chrono::milliseconds(500)) deadline = Clock::now();
+    if (Clock::now() < deadline || screen.frames() == 0 || terminal.TakeResize() ||
+        screen.ShouldCatchUp()) {
+      const media::StepInfo info = session.Info();
+      screen.Draw(session.world(), info, StatusLines(session, info));
+    } else
+      screen.Skip();
+  }
+  terminal.Restore();
+  if (log->is_open()) *log << "# end\n";
+}
+
+}  // namespace
+
 void RunTeleop(const TeleopArgs& a) {
   const bool replay = !a.keys.empty();
   KeyLogHeader header{a.seed, a.max_steps, a.jog};
@@ -486,23 +594,7 @@ void RunTeleop(const TeleopArgs& a) {
 
   std::string log_path;
   std::ofstream log;
-  if (!replay) {
-    log_path = KeyLogPathFor(a.out);
-    // Created by agrl, exclusively and not through a link, then appended to.
-    const int fd =
-        open(log_path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
-    if (fd < 0)
-      throw InputError("error: cannot write the key log " + base::Printable(log_path) + ": " +
-                       std::strerror(errno));
-    close(fd);
-    log.open(log_path, std::ios::app);
-    if (!log) throw InputError("error: cannot write the key log " + base::Printable(log_path));
-    log << "# agrl teleop key log: one line per key press, 'STEP KEY' (the control step it "
-           "came before)\n# task "
-        << base::Printable(a.task) << "\n# out " << base::Printable(a.out) << "\n# seed "
-        << header.seed << "\n# max-steps " << header.max_steps << "\n# jog " << header.jog << "\n";
-    log.flush();
-  }
+  if (!replay) log_path = OpenKeyLog(a, header, &log);
   auto write_file = [&] {
     try {
       if (session.file().demos.empty()) {
@@ -515,79 +607,10 @@ void RunTeleop(const TeleopArgs& a) {
     }
   };
 
-  if (replay) {
-    // Without a terminal: the keys at their steps, as fast as the world steps.
-    std::unique_ptr<TerminalView> screen;
-    if (view != media::TermView::kNone)
-      screen = std::make_unique<TerminalView>(view, nullptr, *tw.world, automaton);
-    size_t next = 0;
-    for (long step = 0; !session.quit() && next < events.size(); ++step) {
-      while (next < events.size() && events[next].step == step && !session.quit())
-        if (session.Key(events[next++].key)) write_file();
-      if (session.quit()) break;
-      session.Tick();
-      if (screen) {
-        const media::StepInfo info = session.Info();
-        screen->Draw(session.world(), info, StatusLines(session, info));
-      }
-    }
-  } else {
-    std::unique_ptr<media::Terminal> term =
-        OpenTerminal("teleop", "--keys FILE replays a key log without one");
-    media::Terminal& terminal = *term;
-    TerminalView screen(view, &terminal, *tw.world, automaton);
-    const double period = tw.world->control_period() / std::max(a.speed, 1e-3);
-    using Clock = std::chrono::steady_clock;
-    auto deadline = Clock::now();
-    for (long step = 0; !session.quit(); ++step) {
-      // Keys until this step's deadline, then the step, then a frame if
-      // there is time for one before the next deadline.
-      for (;;) {
-        auto now = Clock::now();
-        int wait = static_cast<int>(
-            std::chrono::duration_cast<std::chrono::milliseconds>(deadline - now).count());
-        std::vector<media::Key> keys = terminal.ReadKeys(std::max(0, wait));
-        bool pressed = false;
-        for (const auto& k : keys) {
-          if (k == "ctrl-z") {
-            terminal.Suspend();  // back at the shell until fg; the robot waits
-            deadline = Clock::now();
-            continue;
-          }
-          if (!IsTeleopKey(k)) continue;
-          log << step << " " << k << "\n";
-          log.flush();
-          pressed = true;
-          if (session.Key(k)) write_file();
-          if (session.quit()) break;
-        }
-        if (session.quit() || media::Interrupted() || Clock::now() >= deadline) break;
-        // Show a key's effect at once when a frame fits before the next
-        // step (the world has not moved: the status and the overlay have).
-        const auto frame_time = std::chrono::duration_cast<Clock::duration>(
-            std::chrono::duration<double, std::milli>(screen.draw_ms()));
-        if (pressed && Clock::now() + frame_time < deadline) {
-          const media::StepInfo info = session.Info();
-          screen.Draw(session.world(), info, StatusLines(session, info));
-        }
-      }
-      if (session.quit() || media::Interrupted()) break;
-      session.Tick();
-      deadline +=
-          std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period));
-      // Stopped (SIGTSTP) or starved for half a second: go on from now
-      // rather than run the missed steps back to back.
-      if (Clock::now() - deadline > std::chrono::milliseconds(500)) deadline = Clock::now();
-      if (Clock::now() < deadline || screen.frames() == 0 || terminal.TakeResize() ||
-          screen.ShouldCatchUp()) {
-        const media::StepInfo info = session.Info();
-        screen.Draw(session.world(), info, StatusLines(session, info));
-      } else
-        screen.Skip();
-    }
-    terminal.Restore();
-    if (!log_path.empty()) log << "# end\n";
-  }
+  if (replay)
+    ReplayKeys(session, events, view, *tw.world, automaton, write_file);
+  else
+    TeleopLive(a, session, *tw.world, automaton, view, &log, write_file);
   base::Out() << (session.kept_this_session() > 0
                       ? "kept " + std::to_string(session.kept_this_session()) +
                             " demonstrations in " + base::Printable(a.out) + " (" +

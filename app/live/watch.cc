@@ -18,6 +18,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <thread>
 
@@ -308,6 +309,65 @@ std::vector<std::string> ExperimentLines(const std::vector<RunStatus>& runs) {
   return out;
 }
 
+namespace {
+
+// A run being set up (its trainer holds the lock while it makes its
+// demonstrations, before config.yaml): waits for it to start training.
+// False when there is nothing more to show (--once, or interrupted).
+bool WaitForSetup(const WatchArgs& a, const std::function<bool()>& is_run) {
+  const std::string lock = (fs::path(a.dir) / ".lock").string();
+  std::string holder = LockHolder(lock);
+  if (holder.empty())
+    throw InputError("error: " + base::Printable(a.dir) +
+                     " is neither a run directory (config.yaml, progress.csv) nor an experiment "
+                     "(runs/)");
+  const std::string waiting = base::Printable(a.dir) + " is being set up by " +
+                              (holder == "?" ? std::string("another process") : "pid " + holder) +
+                              " (making its demonstrations)";
+  if (a.once) {
+    base::Out() << waiting << "\n";
+    return false;
+  }
+  base::Note() << waiting << ": waiting for it to start training (q or Ctrl-C stops)\n";
+  media::InstallInterruptHandler();
+  while (!is_run()) {
+    if (media::Interrupted()) return false;
+    if (LockHolder(lock).empty() && !is_run())
+      throw InputError("error: the run in " + base::Printable(a.dir) +
+                       " stopped before it started training (its lock is free and it has no "
+                       "config.yaml)");
+    std::this_thread::sleep_for(std::chrono::milliseconds(static_cast<int>(a.interval * 1000)));
+  }
+  return true;
+}
+
+// The dashboard's lines: the experiment's runs and its most advanced run,
+// or the run; `video`: the newest evaluation video of the run shown.
+std::vector<std::string> DashboardLines(const std::string& dir, bool experiment, int cols,
+                                        std::string* video) {
+  std::vector<std::string> lines;
+  if (experiment) {
+    std::vector<RunStatus> runs = ReadExperimentStatus(dir);
+    lines = ExperimentLines(runs);
+    // The most advanced running run (else the last with progress) in detail.
+    const RunStatus* focus = nullptr;
+    for (const auto& r : runs)
+      if (!r.rows.empty() && (focus == nullptr || r.state == RunState::kRunning)) focus = &r;
+    if (focus != nullptr) {
+      lines.push_back("");
+      for (const auto& l : RunLines(*focus, cols)) lines.push_back(l);
+      *video = focus->latest_video;
+    }
+  } else {
+    RunStatus r = ReadRunStatus(dir);
+    lines = RunLines(r, cols);
+    *video = r.latest_video;
+  }
+  return lines;
+}
+
+}  // namespace
+
 void RunWatch(const WatchArgs& a) {
   std::error_code ec;
   if (!fs::is_directory(a.dir, ec))
@@ -318,33 +378,7 @@ void RunWatch(const WatchArgs& a) {
     return fs::exists(fs::path(a.dir) / "config.yaml") ||
            fs::exists(fs::path(a.dir) / "progress.csv");
   };
-  if (!experiment && !is_run()) {
-    // A run being set up (its trainer holds the lock while it makes its
-    // demonstrations, before config.yaml): wait for it.
-    const std::string lock = (fs::path(a.dir) / ".lock").string();
-    std::string holder = LockHolder(lock);
-    if (holder.empty())
-      throw InputError("error: " + base::Printable(a.dir) +
-                       " is neither a run directory (config.yaml, progress.csv) nor an experiment "
-                       "(runs/)");
-    const std::string waiting = base::Printable(a.dir) + " is being set up by " +
-                                (holder == "?" ? std::string("another process") : "pid " + holder) +
-                                " (making its demonstrations)";
-    if (a.once) {
-      base::Out() << waiting << "\n";
-      return;
-    }
-    base::Note() << waiting << ": waiting for it to start training (q or Ctrl-C stops)\n";
-    media::InstallInterruptHandler();
-    while (!is_run()) {
-      if (media::Interrupted()) return;
-      if (LockHolder(lock).empty() && !is_run())
-        throw InputError("error: the run in " + base::Printable(a.dir) +
-                         " stopped before it started training (its lock is free and it has no "
-                         "config.yaml)");
-      std::this_thread::sleep_for(std::chrono::milliseconds(static_cast<int>(a.interval * 1000)));
-    }
-  }
+  if (!experiment && !is_run() && !WaitForSetup(a, is_run)) return;
   media::TermView view;
   try {
     view = media::ParseView(a.view, media::ProcessEnvironment());
@@ -358,25 +392,8 @@ void RunWatch(const WatchArgs& a) {
   render::Image frame;
   auto screen = [&]() {
     media::TermSize size = ScreenSize(terminal.get());
-    std::vector<std::string> lines;
     std::string video;
-    if (experiment) {
-      std::vector<RunStatus> runs = ReadExperimentStatus(a.dir);
-      lines = ExperimentLines(runs);
-      // The most advanced running run (else the last with progress) in detail.
-      const RunStatus* focus = nullptr;
-      for (const auto& r : runs)
-        if (!r.rows.empty() && (focus == nullptr || r.state == RunState::kRunning)) focus = &r;
-      if (focus != nullptr) {
-        lines.push_back("");
-        for (const auto& l : RunLines(*focus, size.cols)) lines.push_back(l);
-        video = focus->latest_video;
-      }
-    } else {
-      RunStatus r = ReadRunStatus(a.dir);
-      lines = RunLines(r, size.cols);
-      video = r.latest_video;
-    }
+    std::vector<std::string> lines = DashboardLines(a.dir, experiment, size.cols, &video);
     if (!video.empty()) lines.push_back("frame       " + video);
     lines.push_back(a.once ? "" : "q quits   (read-only: refreshes when progress.csv grows)");
     std::string out = media::CursorHome();
