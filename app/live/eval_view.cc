@@ -61,12 +61,15 @@ void EvalView::Step(int episode, int step) {
   const std::string of = std::to_string(episode + 1) + " of " + std::to_string(episodes_);
   info.caption = "evaluation of " + run_name_ + "   episode " + of;
   const auto& st = s.automaton->states()[static_cast<size_t>(info.q)];
-  screen_->Draw(*s.world, info,
-                {"episode " + of + "   step " + std::to_string(step) + "   " + st.name +
-                     "   satisfied so far " + std::to_string(successes_) + " of " +
-                     std::to_string(episode) + (paused_ ? "   paused" : ""),
-                 "D_q: " + s.automaton->GuardText(st.reward_guard),
-                 "space pause  n next episode  q stop watching (the evaluation goes on)"});
+  auto draw = [&] {
+    screen_->Draw(*s.world, info,
+                  {"episode " + of + "   step " + std::to_string(step) + "   " + st.name +
+                       "   satisfied so far " + std::to_string(successes_) + " of " +
+                       std::to_string(episode) + (paused_ ? "   paused" : ""),
+                   "D_q: " + s.automaton->GuardText(st.reward_guard),
+                   "space pause  n next episode  q stop watching (the evaluation goes on)"});
+  };
+  draw();
   deadline_ = std::max(deadline_ + period_, Clock::now() - period_);
   for (;;) {
     const int wait = paused_
@@ -76,7 +79,10 @@ void EvalView::Step(int episode, int step) {
                                                 .count());
     for (const auto& k : terminal_->ReadKeys(std::max(0, wait))) {
       if (k == "q" || k == "ctrl-c" || k == "escape") return StopWatching();
-      if (k == "space") paused_ = !paused_;
+      if (k == "space") {
+        paused_ = !paused_;
+        draw();  // says paused (or not) at once
+      }
       if (k == "n") skip_ = true, paused_ = false;
     }
     if (media::Interrupted()) return StopWatching();

@@ -2,6 +2,7 @@
 // as it grows (read-only), says running and then done, shows the last
 // evaluation and its sparklines; in a pseudo-terminal it refreshes and
 // quits on q with the terminal restored. An experiment: one line per run.
+// And agrl eval --view, the other live view of a run.
 
 #include <fcntl.h>
 #include <gtest/gtest.h>
@@ -178,6 +179,33 @@ TEST(WatchPty, RefreshesAndQuits) {
   struct termios t = p.Settings();
   EXPECT_TRUE((t.c_lflag & ICANON) && (t.c_lflag & ECHO));
   EXPECT_NE(p.output().find("\x1b[?1049l"), std::string::npos);
+}
+
+// agrl eval --view: the episodes drawn live with the automaton's state;
+// space pauses (and says so at once), n skips to the next episode, q stops
+// watching while the evaluation goes on to print its results.
+TEST(EvalViewPty, DrawsPausesSkipsAndStopsWatching) {
+  const std::string dir = testing::TempDir(), run = dir + "/run";
+  std::ofstream(dir + "/c.yaml") << "eval_every: 2000\neval_episodes: 2\n";
+  RunResult trained = testing::Run(TrainArgs(run, dir + "/c.yaml"));
+  ASSERT_EQ(trained.exit_code, 0) << trained.err;
+  testing::PtyProcess p(
+      {testing::AgrlBinary(), "eval", run, "--episodes", "6", "--view", "symbols"}, 100, 40,
+      {"TERM=xterm-256color"});
+  ASSERT_TRUE(p.WaitFor("episode 1 of 6   step", 30)) << p.output();
+  EXPECT_TRUE(p.WaitFor("space pause  n next episode  q stop watching", 5));
+  p.Type(" ");
+  EXPECT_TRUE(p.WaitFor("   paused", 5)) << p.output().substr(p.output().size() - 600);
+  p.Type(" ");
+  p.Type("n");
+  EXPECT_TRUE(p.WaitFor("episode 2 of 6   step", 10)) << p.output().substr(p.output().size() - 600);
+  p.Type("q");
+  EXPECT_TRUE(p.WaitFor("success rate", 30)) << p.output().substr(p.output().size() - 600);
+  EXPECT_EQ(p.Wait(), 0);
+  EXPECT_NE(p.output().find("episodes 6"), std::string::npos);
+  struct termios t = p.Settings();
+  EXPECT_TRUE((t.c_lflag & ICANON) && (t.c_lflag & ECHO));
+  fs::remove_all(dir);
 }
 
 }  // namespace
