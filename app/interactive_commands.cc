@@ -9,6 +9,7 @@
 #include "app/commands.h"
 #include "app/live/teleop.h"
 #include "app/live/watch.h"
+#include "app/task_option.h"
 
 namespace agrl::app {
 
@@ -20,7 +21,9 @@ using live::WatchArgs;
 void RegisterInteractiveCommands(CLI::App* app) {
   auto t = std::make_shared<TeleopArgs>();
   CLI::App* cmd = app->add_subcommand("teleop", Describe("teleop"));
-  cmd->add_option("--task", t->task, "task file")->required();
+  cmd->add_option("--task", t->task, "task file, or the name of one of agrl's tasks (task1)")
+      ->required()
+      ->transform(TaskFile());
   cmd->add_option("--env", t->env, "arm or point (default: the task's)")
       ->check(CLI::IsMember({"arm", "point"}));
   cmd->add_option("--out", t->out, "demo file (.h5), written after every kept demonstration")

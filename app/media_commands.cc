@@ -10,6 +10,7 @@
 #include "app/live/replay_view.h"
 #include "app/media_support.h"
 #include "app/task/io.h"
+#include "app/task_option.h"
 
 namespace agrl::app {
 
@@ -68,7 +69,9 @@ void RegisterMediaCommands(CLI::App* app) {
   };
   auto g = std::make_shared<RenderArgs>();
   CLI::App* render = app->add_subcommand("render", Describe("render"));
-  render->add_option("--task", g->task, "task file")->required();
+  render->add_option("--task", g->task, "task file, or the name of one of agrl's tasks (task1)")
+      ->required()
+      ->transform(TaskFile());
   render->add_option("--env", g->env, "arm or point")->check(CLI::IsMember({"arm", "point"}));
   render->add_option("--seed", g->seed, "reset seed")->check(Seed());
   render->add_option("--out", g->out, "output .png")->required();

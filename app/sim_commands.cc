@@ -8,6 +8,7 @@
 #include "app/command_table.h"
 #include "app/commands.h"
 #include "app/task/demos.h"
+#include "app/task_option.h"
 
 namespace agrl::app {
 
@@ -23,7 +24,9 @@ void RegisterSimCommands(CLI::App* app) {
   demos->require_subcommand(1);
   auto g = std::make_shared<GenerateArgs>();
   CLI::App* gen = demos->add_subcommand("generate", "Scripted demonstrations of a task (HDF5)");
-  gen->add_option("--task", g->task, "task file (YAML)")->required();
+  gen->add_option("--task", g->task, "task file, or the name of one of agrl's tasks (task1)")
+      ->required()
+      ->transform(TaskFile());
   gen->add_option("--n", g->n,
                   "number of demonstrations to keep (default 50, with --preset its num_demos)")
       ->check(Count(1, 100000));
@@ -53,7 +56,9 @@ void RegisterSimCommands(CLI::App* app) {
   CLI::App* im = demos->add_subcommand("import", "Hand-made demonstrations from CSV to HDF5");
   im->add_option("csv", (*imp)[0], "CSV: demo, robot state, disks (world frame), action")
       ->required();
-  im->add_option("--task", (*imp)[1], "task file")->required();
+  im->add_option("--task", (*imp)[1], "task file, or the name of one of agrl's tasks (task1)")
+      ->required()
+      ->transform(TaskFile());
   im->add_option("--out", (*imp)[2], "output .h5 file")->required();
   im->add_option("--env", (*imp)[3], "arm or point (default: the task's)")
       ->check(CLI::IsMember({"arm", "point"}));
@@ -61,7 +66,9 @@ void RegisterSimCommands(CLI::App* app) {
 
   auto r = std::make_shared<RolloutArgs>();
   CLI::App* ro = app->add_subcommand("rollout", Describe("rollout"));
-  ro->add_option("--task", r->task, "task file")->required();
+  ro->add_option("--task", r->task, "task file, or the name of one of agrl's tasks (task1)")
+      ->required()
+      ->transform(TaskFile());
   ro->add_option("--env", r->env, "arm or point")->check(CLI::IsMember({"arm", "point"}));
   ro->add_option("--policy", r->policy, "random or zero")->check(CLI::IsMember({"random", "zero"}));
   ro->add_option("--seed", r->seed, "episode seed")->check(Seed());

@@ -9,6 +9,7 @@
 #include "app/commands.h"
 #include "app/experiment/training.h"
 #include "app/live/eval_view.h"
+#include "app/task_option.h"
 
 namespace agrl::app {
 
@@ -20,7 +21,10 @@ using experiment::TrainArgs;
 void RegisterLearnCommands(CLI::App* app) {
   auto t = std::make_shared<TrainArgs>();
   CLI::App* train = app->add_subcommand("train", Describe("train"));
-  train->add_option("--task", t->task, "task file (required)");
+  train
+      ->add_option("--task", t->task,
+                   "task file, or the name of one of agrl's tasks (task1); required")
+      ->transform(TaskFile());
   train->add_option("--env", t->env, "arm or point (default: the task's)")
       ->check(CLI::IsMember({"arm", "point"}));
   train->add_option("--preset", t->preset,

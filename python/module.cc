@@ -420,6 +420,8 @@ void BindHost(py::module_& m) {
   static agrl::base::ScopedReporter installed(&reporter);
   m.def("_set_data_dir", &agrl::task::SetDataDir);
   m.def("data_dir", &agrl::task::DataDir, "agrl's data directory (robots, scenes, tasks, presets)");
+  m.def("_resolve_task", &agrl::task::ResolveTaskFile, py::arg("task"),
+        "A path as given, or the data directory's file of one of agrl's task names (as --task)");
   m.def(
       "_eval_seed",
       [](uint64_t seed, uint64_t episode) {

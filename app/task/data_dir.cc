@@ -1,7 +1,11 @@
 #include "app/task/data_dir.h"
 
+#include <algorithm>
+#include <cerrno>
 #include <cstdlib>
 #include <filesystem>
+#include <string>
+#include <vector>
 
 #include "app/task/io.h"
 #include "base/printable.h"
@@ -58,5 +62,23 @@ std::string DataDir() {
 }
 
 std::string DataPath(const std::string& relative) { return DataDir() + "/" + relative; }
+
+std::string ResolveTaskFile(const std::string& task) {
+  std::error_code ec;
+  const bool here = fs::exists(fs::symlink_status(task, ec));
+  if (task.find('/') != std::string::npos || here || task.empty()) return task;
+  const bool has_ext = task.ends_with(".yaml") || task.ends_with(".yml");
+  const fs::path own = fs::path(DataDir()) / "tasks" / (has_ext ? task : task + ".yaml");
+  if (fs::is_regular_file(own, ec)) return own.string();
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(fs::path(DataDir()) / "tasks", ec))
+    if (e.path().extension() == ".yaml") names.push_back(e.path().stem().string());
+  std::sort(names.begin(), names.end());
+  std::string list;
+  for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+  throw InputError("error: task file '" + base::Printable(task) +
+                       "' not found (a path, or one of agrl's tasks: " + list + ")",
+                   ENOENT);
+}
 
 }  // namespace agrl::task

@@ -1,7 +1,6 @@
 """agrl's worlds with Gymnasium's API (reset, step, render, spaces), n of
 them stepped in C++ threads (VectorEnv), and trained policies (Policy)."""
 
-import errno
 import os
 import warnings
 
@@ -16,18 +15,10 @@ _PRODUCT_OPTIONS = ("rho_max", "success_bonus", "failure_penalty", "progress_bon
 
 def task_path(task):
     """A task file: a path, or the name of one of agrl's own tasks ("task1",
-    "task2", ...; `agrl data` lists the data directory)."""
-    task = os.fspath(task)
-    name = task if task.endswith((".yaml", ".yml")) else task + ".yaml"
-    own = os.path.join(_agrl.data_dir(), "tasks", name)
-    if os.sep not in task and not os.path.lexists(task) and os.path.exists(own):
-        return own
-    if os.sep in task or os.path.lexists(task):
-        return os.path.abspath(task)  # the core names why it cannot be read (a loop, a directory)
-    tasks = sorted(f[:-5] for f in os.listdir(os.path.join(_agrl.data_dir(), "tasks"))
-                   if f.endswith(".yaml"))
-    raise _agrl.FileError(errno.ENOENT, f"error: task file {task!r} not found (a path, or one of "
-                          f"agrl's tasks: {', '.join(tasks)})")
+    "task2", ...: the files in agrl.data_dir()'s tasks/), resolved as the
+    command line resolves --task. agrl.FileError when it is neither."""
+    # A path's reader names why it cannot be read (a loop, a directory).
+    return os.path.abspath(_agrl._resolve_task(os.fspath(task)))
 
 
 def _product(options):

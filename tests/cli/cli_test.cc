@@ -40,6 +40,27 @@ const char* kPredicates =
     "  green: \"dist_green < 0.05\"\n"
     "  blue: dist_blue < 0.05\n";
 
+// --task takes a path or the name of one of agrl's tasks, as the Python
+// module does; a name that is neither lists them. A file of that name in
+// the working directory wins over agrl's own.
+TEST_F(Cli, TaskNamesResolveToAgrlsTasks) {
+  RunResult r = Agrl({"rollout", "--task", "task2", "--env", "point", "--csv", dir_ + "/r.csv"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir_ + "/r.csv"));
+  r = Agrl({"rollout", "--task", "no_such_task", "--csv", dir_ + "/n.csv"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("error: task file 'no_such_task' not found (a path, or one of agrl's "
+                       "tasks: "),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("task1, task2"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ + "/n.csv"));
+  Write("task1", "formula: F nothing_here\nenv: point\n");
+  r = AgrlIn(dir_, {"rollout", "--task", "task1", "--csv", "h.csv"});
+  EXPECT_EQ(r.exit_code, 2);  // the local file, whose formula names no region
+  EXPECT_NE(r.err.find("nothing_here"), std::string::npos) << r.err;
+}
+
 TEST_F(Cli, FsaTableAndJson) {
   RunResult r = Agrl({"fsa", "F (red & F (green & F blue))"});
   ASSERT_EQ(r.exit_code, 0) << r.err;

@@ -1,6 +1,7 @@
 """agrl.make: Gymnasium's API, the CLI's trajectories, rendering, misuse."""
 
 import gc
+import tempfile
 import unittest
 import warnings
 
@@ -11,6 +12,19 @@ from support import TASK1, TASK2, TempDirCase, cli, read_csv
 
 
 class Api(unittest.TestCase):
+    def test_task_names_resolve_as_the_command_line_resolves_them(self):
+        own = agrl.task_path("task1")
+        self.assertTrue(own.endswith("/tasks/task1.yaml"), own)
+        self.assertEqual(agrl.task_path("task1.yaml"), own)
+        self.assertEqual(agrl.task_path(TASK1), TASK1)
+        with self.assertRaises(agrl.FileError) as e:
+            agrl.task_path("no_such_task")
+        self.assertIn("'no_such_task' not found (a path, or one of agrl's tasks: ", str(e.exception))
+        self.assertIn("task1, task2", str(e.exception))
+        with tempfile.TemporaryDirectory() as d:  # the CLI takes the name too
+            cli("rollout", "--task", "task1", "--env", "point", "--csv", d + "/r.csv")
+            self.assertTrue(read_csv(d + "/r.csv"))
+
     def test_spaces_reset_step_info(self):
         env = agrl.make("task1")
         self.assertEqual(env.world, "arm")
@@ -31,7 +45,7 @@ class Api(unittest.TestCase):
         self.assertIsInstance(reward, float)
         self.assertIsInstance(terminated, bool)
         self.assertEqual(info["steps"], 1)
-        # The product's reward in q0 is rho(s', red) = 0.05 - dist_red.
+#The product 's reward in q0 is rho(s', red) = 0.05 - dist_red.
         self.assertAlmostEqual(reward, info["atom_robustness"]["red"], places=12)
         self.assertEqual(str(env.formula), "F (red & F (green & F blue))")
         self.assertEqual(env.automaton.states, ["q0", "q1", "q2", "qf"])
@@ -150,7 +164,7 @@ class Determinism(TempDirCase):
             rb = b.step(act)
             np.testing.assert_array_equal(ra[0], rb[0])
             self.assertEqual(ra[1], rb[1])
-        # reset() without a seed continues the sequence reset(seed=9) started.
+#reset() without a seed continues the sequence reset(seed = 9) started.
         np.testing.assert_array_equal(a.reset()[0], b.reset()[0])
         self.assertFalse(np.array_equal(a.reset()[0], a.reset(seed=9)[0]))
 
