@@ -892,12 +892,13 @@ struct Outcomes {
   std::vector<int> slot;                // each run's place in results (-1: it did not finish)
   std::vector<std::string> unfinished;  // "name: why"
 
-  bool finished(const Plan& plan, const RunSpec& r) const {
-    return slot[static_cast<size_t>(&r - plan.runs.data())] >= 0;
+  // r's place in results (-1: it did not finish); r is one of plan.runs.
+  int Slot(const Plan& plan, const RunSpec& r) const {
+    return slot[static_cast<size_t>(&r - plan.runs.data())];
   }
+  bool finished(const Plan& plan, const RunSpec& r) const { return Slot(plan, r) >= 0; }
   const RunResult& Of(const Plan& plan, const RunSpec& r) const {
-    return Results(r.task,
-                   r.method)[static_cast<size_t>(slot[static_cast<size_t>(&r - plan.runs.data())])];
+    return Results(r.task, r.method)[static_cast<size_t>(Slot(plan, r))];
   }
   template <typename T>
   static const std::vector<T>& Find(const std::map<std::pair<int, std::string>, std::vector<T>>& m,

@@ -60,14 +60,6 @@ std::string ProgressWithoutSeconds(const fs::path& p) {
   return out;
 }
 
-int VideoFrames(const fs::path& p) {
-  RunResult r =
-      testing::Run({"ffprobe", "-v", "error", "-count_frames", "-select_streams", "v:0",
-                    "-show_entries", "stream=nb_read_frames", "-of", "csv=p=0", p.string()});
-  if (r.exit_code != 0) return -1;
-  return std::stoi(r.out);
-}
-
 // SIGUSR1: what a Slurm job asks for before its time limit (--signal).
 const int kSignals[] = {SIGINT, SIGTERM, SIGHUP, SIGUSR1};
 
@@ -134,7 +126,7 @@ TEST(Signals, DuringReplayTheVideoHoldsTheFramesSoFar) {
     EXPECT_NE(r.err.find("interrupted: the video holds the frames written so far"),
               std::string::npos)
         << r.err;
-    EXPECT_GE(VideoFrames(video), 1);
+    EXPECT_GE(testing::VideoFrames(video), 1);
     EXPECT_EQ(TempFiles(dir), 0);
   }
   fs::remove_all(dir);

@@ -45,14 +45,6 @@ std::string FirstLine(const fs::path& p) {
   return line;
 }
 
-int VideoFrames(const fs::path& p) {
-  RunResult r =
-      testing::Run({"ffprobe", "-v", "error", "-count_frames", "-select_streams", "v:0",
-                    "-show_entries", "stream=nb_read_frames", "-of", "csv=p=0", p.string()});
-  if (r.exit_code != 0) return -1;
-  return std::stoi(r.out);
-}
-
 // The claim: on the point world, task 1 with (generated)
 // demonstrations reaches >= 90 % success from q0 with the default budget
 // (30,000 env steps, about half a minute). Seeded: the same every run.
@@ -114,7 +106,7 @@ TEST(Train, PointWorldTask1WithDemonstrations) {
   ASSERT_EQ(text.exit_code, 0) << text.err;
   EXPECT_NE(text.out.find("failed: episode 2, timeout after 100 steps in q1"), std::string::npos)
       << text.out;
-  EXPECT_EQ(VideoFrames(fs::path(dir) / "fail.mp4"), 101);
+  EXPECT_EQ(testing::VideoFrames(fs::path(dir) / "fail.mp4"), 101);
   RunResult past = Agrl({"eval", dir, "--episodes", "3", "--video",
                          (fs::path(dir) / "x.mp4").string(), "--video-episode", "3"});
   EXPECT_EQ(past.exit_code, 2);
@@ -140,29 +132,29 @@ TEST(Train, VideosHoldASuccessAndAFailure) {
   ASSERT_NE(progress.find("\n670,"), std::string::npos) << progress;
   ASSERT_NE(progress.find(",0.7,"), std::string::npos) << progress;  // both kinds at 670 steps
   // One episode is at most horizon + 1 = 101 frames: more is two episodes.
-  const int periodic = VideoFrames(fs::path(dir) / "videos/eval_00000670.mp4");
+  const int periodic = testing::VideoFrames(fs::path(dir) / "videos/eval_00000670.mp4");
   EXPECT_GT(periodic, 101);
   EXPECT_LE(periodic, 202);
-  const int final_frames = VideoFrames(fs::path(dir) / "videos/final.mp4");
+  const int final_frames = testing::VideoFrames(fs::path(dir) / "videos/final.mp4");
   EXPECT_GT(final_frames, 101);
   EXPECT_NE(final_frames, periodic);  // other episodes than the last evaluation's
 
   const std::string v = dir + "/v.mp4";
   RunResult failure = Agrl({"eval", dir, "--video", v, "--episodes-to-record", "failure"});
   ASSERT_EQ(failure.exit_code, 0) << failure.err;
-  const int failure_frames = VideoFrames(v);
+  const int failure_frames = testing::VideoFrames(v);
   EXPECT_EQ(failure_frames, 101);  // a timeout: the whole horizon
   RunResult success = Agrl({"eval", dir, "--video", v, "--episodes-to-record", "success"});
   ASSERT_EQ(success.exit_code, 0) << success.err;
-  const int success_frames = VideoFrames(v);
+  const int success_frames = testing::VideoFrames(v);
   EXPECT_LT(success_frames, 101);  // it ends in qf
   RunResult all = Agrl({"eval", dir, "--video", v, "--episodes-to-record", "all"});
   ASSERT_EQ(all.exit_code, 0) << all.err;
-  EXPECT_GT(VideoFrames(v), success_frames + failure_frames);
+  EXPECT_GT(testing::VideoFrames(v), success_frames + failure_frames);
   RunResult two = Agrl({"eval", dir, "--video", v, "--episodes-to-record", "2"});
   ASSERT_EQ(two.exit_code, 0) << two.err;
-  EXPECT_GE(VideoFrames(v), 4);
-  EXPECT_LE(VideoFrames(v), 202);
+  EXPECT_GE(testing::VideoFrames(v), 4);
+  EXPECT_LE(testing::VideoFrames(v), 202);
   RunResult none = Agrl({"eval", dir, "--hold-q", "q1", "--episodes", "2", "--video",
                          dir + "/none.mp4", "--episodes-to-record", "success"});
   ASSERT_EQ(none.exit_code, 0) << none.err;
@@ -313,7 +305,7 @@ TEST(Experiment, EndToEndOnThePointWorld) {
                         "videos/task1-ours.mp4", "task1_filmstrip.png", "```yaml"})
     EXPECT_NE(report.find(s), std::string::npos) << s;
   for (const char* v : {"task1-ours", "task1-shaped-demo", "task2-ours", "task2-shaped-demo"}) {
-    int frames = VideoFrames(out / "videos" / (std::string(v) + ".mp4"));
+    int frames = testing::VideoFrames(out / "videos" / (std::string(v) + ".mp4"));
     EXPECT_GE(frames, 2) << v;
     EXPECT_LE(frames, 101) << v;  // at most the horizon + 1 states
   }

@@ -158,6 +158,13 @@ RunResult AgrlIn(const std::string& dir, std::vector<std::string> args) {
   return Run(args);
 }
 
+int VideoFrames(const std::string& path) {
+  RunResult r = Run({"ffprobe", "-v", "error", "-count_frames", "-select_streams", "v:0",
+                     "-show_entries", "stream=nb_read_frames", "-of", "csv=p=0", path});
+  if (r.exit_code != 0) return -1;
+  return std::stoi(r.out);
+}
+
 void CopyTask1(const std::string& dest) {
   std::string text = Slurp(Src("assets/tasks/task1.yaml"));
   const std::string rel = "../scenes/";

@@ -60,6 +60,10 @@ bool Pwned(const std::string& dir);
 /// The agrl binary run with `args` in the working directory `dir` (a shell
 /// there would make PWNED in it).
 RunResult AgrlIn(const std::string& dir, std::vector<std::string> args);
+
+/// The frames of a video's first stream, counted by ffprobe (-1 when it
+/// cannot read the file).
+int VideoFrames(const std::string& path);
 /// The paper's task 1 (assets/tasks/task1.yaml) copied to `dest`, its scene
 /// named by an absolute path so that the copy works from anywhere.
 void CopyTask1(const std::string& dest);
