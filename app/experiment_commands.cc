@@ -22,22 +22,32 @@ void RegisterExperimentCommands(CLI::App* app) {
        "--preset", a->preset,
        "quick (the default: the fast preset, 4 methods, 2 seeds, runs without demonstrations "
        "ended after the first 150k steps of their budget), full (the fast preset's whole budgets, "
-       "4 methods and the 2 CRM ablations, 3 seeds) or paper (the paper preset: 1M steps, the "
-       "arm with demonstrations 150k; 1 seed)")
+       "4 methods, the 2 CRM ablations, shaped-plus and ours-no-bonus, 3 seeds) or paper (the "
+       "paper preset: 1M steps, the arm with demonstrations 150k; 1 seed); the seeds from "
+       "--first-seed")
       ->check(CLI::IsMember({"quick", "full", "paper"}));
   e->add_option("--tasks", a->tasks,
                 "comma-separated tasks: 1 (in order), 2 (any order) or task files");
-  e->add_option(
-      "--methods", a->methods,
-      "comma-separated: ours, ours-no-demo, shaped-demo, shaped-no-demo, ours-crm, ours-no-crm, "
-      "ours-no-demo-no-crm");
+  e->add_option("--methods", a->methods,
+                "comma-separated: ours, ours-no-demo, shaped-demo, shaped-no-demo, shaped-plus, "
+                "shaped-plus-no-demo, ours-no-bonus, ours-no-demo-no-bonus, ours-crm, "
+                "ours-no-crm, ours-no-demo-no-crm");
   e->add_option("--seeds", a->seeds, "seeds per (task, method)")->check(Count(1, 1000));
+  e->add_option("--first-seed", a->first_seed,
+                "the first run's training seed (default 3: the presets were chosen on 0-2)")
+      ->check(Count(0, 100000));
+  e->add_option("--eval-seed", a->eval_seed,
+                "the held-out scenes' stream the final policies are evaluated on (default 0; "
+                "no preset was chosen on any of them)")
+      ->check(Count(0, (1 << 20) - 1));
   e->add_option("--jobs", a->jobs, "runs in parallel")->check(Count(1, 256));
   e->add_option("--env", a->env, "arm or point (default: the preset's)")
       ->check(CLI::IsMember({"arm", "point"}));
   e->add_option("--steps", a->steps, "env steps per run (default: the preset's)")
       ->check(Count(1, 10000000000LL));
-  e->add_option("--episodes", a->episodes, "evaluation trials per final policy (default 50)")
+  e->add_option("--episodes", a->episodes,
+                "held-out evaluation trials per final policy (default 100; and 50 on the tuning "
+                "scenes beside them)")
       ->check(Count(1, 100000));
   e->add_option("--out", a->out, "experiment directory")->required();
   e->add_flag("--resume", a->resume,

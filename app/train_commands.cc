@@ -37,8 +37,11 @@ void RegisterLearnCommands(CLI::App* app) {
   auto* demos = train->add_option("--demos", t->demos,
                                   "demonstrations (.h5); default: generate them (see --num-demos)");
   train->add_flag("--no-demos", t->no_demos, "train without demonstrations")->excludes(demos);
-  train->add_option("--reward", t->reward, "fsa (ours) or shaped (the baseline)")
-      ->check(CLI::IsMember({"fsa", "shaped"}));
+  train
+      ->add_option("--reward", t->reward,
+                   "fsa (ours), shaped (the paper's baseline) or shaped-plus (the baseline with "
+                   "ours' success and progress bonuses and the regions it has reached observed)")
+      ->check(CLI::IsMember({"fsa", "shaped", "shaped-plus"}));
   train
       ->add_option(
           "--num-demos", t->n_demos,
@@ -78,7 +81,16 @@ void RegisterLearnCommands(CLI::App* app) {
   CLI::App* ev = app->add_subcommand("eval", Describe("eval"));
   ev->add_option("run", e->run, "run directory")->required();
   ev->add_option("--episodes", e->episodes, "episodes")->check(Count(1, 100000));
-  ev->add_option("--seed", e->seed, "seed")->check(Seed());
+  CLI::Option* tuning =
+      ev->add_option("--seed", e->seed,
+                     "the tuning scenes: episode i from world seed 700000 + S + i (the presets "
+                     "were chosen on S = 0)")
+          ->check(Seed());
+  ev->add_option("--eval-seed", e->eval_seed,
+                 "the held-out scenes of stream S instead (what agrl experiment reports; no "
+                 "preset was chosen on them; S below 2^20)")
+      ->check(Count(0, (1 << 20) - 1))
+      ->excludes(tuning);
   ev->add_option("--hold-q", e->hold_q, "hold the automaton in this state (e.g. q1)");
   ev->add_option("--video", e->video,
                  "also record an episode (--video-episode, default 0) as a video");

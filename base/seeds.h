@@ -4,6 +4,11 @@
 // The mapping is what each stream was before the streams had names, so
 // results are bit-identical to those of earlier versions; a new stream
 // takes a formula whose values no other reaches for seeds below 1000.
+//
+// The presets in assets/presets.yaml were chosen on training seeds 0-2 and
+// on the tuning scenes, kEvalCommand's 700000-700049 (agrl eval --seed 0);
+// the held-out scenes (kHeldOut) and training seeds from 3 on were not
+// looked at while choosing them, so the figures they give are out of sample.
 
 #include <cstdint>
 
@@ -19,7 +24,8 @@ enum class Stream {
   kExplorationNoise,  ///< the agent's exploration noise
   kEvaluation,        ///< training's evaluations: episode i's world reset
   kFinalVideo,        ///< final.mp4's episodes: episode i's world reset
-  kEvalCommand,       ///< agrl eval --seed S: episode i's world reset
+  kEvalCommand,       ///< agrl eval --seed S: episode i's world reset (the tuning scenes)
+  kHeldOut,           ///< agrl eval --eval-seed S, agrl experiment: the held-out scenes
   kRollout,           ///< agrl rollout --policy random: its actions
 };
 
@@ -45,6 +51,10 @@ constexpr uint64_t SeedFor(Stream stream, uint64_t seed, uint64_t i = 0) {
       return 950000 + seed * 1000 + i;
     case Stream::kEvalCommand:
       return 700000 + seed + i;
+    case Stream::kHeldOut:
+      // Above every other stream's values (they stay below 2^40 for seeds
+      // and indices below 2^20): no preset was chosen on these scenes.
+      return (uint64_t{1} << 40) + seed * (uint64_t{1} << 20) + i;
     case Stream::kRollout:
       return seed * 7919 + 13 + i;
   }

@@ -1,6 +1,7 @@
 agrl_library(learn
   checkpoint.cc
   ddpg.cc
+  intervals.cc
   mdp.cc
   mlp.cc
   replay.cc

@@ -18,7 +18,7 @@ class CheckpointError : public base::Error {
 };
 
 struct CheckpointMeta {
-  std::string formula, env, reward;  ///< reward: "fsa" or "shaped"
+  std::string formula, env, reward;  ///< reward: "fsa", "shaped" or "shaped-plus"
   std::string config;                ///< the run's resolved configuration (YAML text)
   std::string scene;  ///< the world's resolved scene (YAML, with the robot file's hash)
   int obs_size = 0, action_size = 0;

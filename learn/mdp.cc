@@ -108,76 +108,65 @@ class ProductMdp final : public Mdp {
 
 class ShapedMdp final : public Mdp {
  public:
-  ShapedMdp(Env& env, const fsa::Automaton& a, const std::vector<std::string>& regions,
-            bool ordered, double epsilon, double gamma, double termination_penalty)
-      : env_(env),
-        a_(a),
-        tracker_(env, a),
-        ordered_(ordered),
-        epsilon_(epsilon),
-        gamma_(gamma),
-        termination_penalty_(termination_penalty) {
-    for (const auto& r : regions) {
+  ShapedMdp(Env& env, const fsa::Automaton& a, const ShapedOptions& o)
+      : env_(env), a_(a), tracker_(env, a), progress_(o), observe_(o.observe_progress) {
+    for (const auto& r : o.regions) {
       int idx = -1;
       for (size_t i = 0; i < env.feature_names().size(); ++i)
         if (env.feature_names()[i] == "dist_" + r) idx = static_cast<int>(i);
       AGRL_CHECK(idx >= 0, "shaped reward: the env has no dist_<region> feature");
       dist_index_.push_back(idx);
     }
-    AGRL_CHECK(regions.size() <= 8, "at most 8 regions");
-    dist_.resize(regions.size());
+    AGRL_CHECK(o.regions.size() <= 8, "at most 8 regions");
+    dist_.resize(o.regions.size());
   }
-  int observation_size() const override { return env_.observation_size(); }
+  int observation_size() const override {
+    return env_.observation_size() + (observe_ ? progress_.regions() : 0);
+  }
   int action_size() const override { return env_.action_size(); }
   double action_limit() const override { return env_.action_limit(); }
   const Env& env() const override { return env_; }
   int q() const override { return q_; }
   void HoldQ(int) override {}
-  // The shaped reward is at most epsilon per step (epsilon - |p| or -2).
-  double value_max() const override { return std::max(epsilon_, 0.0) / (1 - gamma_); }
+  double value_max() const override { return progress_.value_max(); }
 
   void Reset(uint64_t seed, bool) override {
     env_.Reset(seed);
     q_ = a_.Step(a_.initial(), tracker_.Read(env_));
-    b_ = 0;
-    UpdateBits();
+    progress_.Reset(Distances());
   }
 
   Transition Step(const double* action) override {
     EnvStep s = env_.Step(action);
     q_ = a_.Step(q_, tracker_.Read(env_));
-    for (size_t i = 0; i < dist_.size(); ++i) dist_[i] = tracker_.features()[dist_index_[i]];
     Transition t;
-    t.reward = ShapedReward(b_, dist_, ordered_, epsilon_);
-    UpdateBits();
     t.success = q_ == a_.final_state();
-    // Ending the episode by hitting the table must not beat continuing: the
-    // same penalty as the product MDP's failure.
-    if (s.terminated && !t.success) t.reward -= termination_penalty_;
+    t.reward = progress_.Step(Distances(), t.success, s.terminated);
     t.terminal = t.success || s.terminated;
     t.done = t.terminal || s.truncated;
     return t;
   }
 
-  void Observe(double* obs) const override { env_.Observe(obs); }
+  void Observe(double* obs) const override {
+    env_.Observe(obs);
+    if (!observe_) return;
+    const int n = env_.observation_size();
+    for (int i = 0; i < progress_.regions(); ++i) obs[n + i] = progress_.reached(i) ? 1.0 : 0.0;
+  }
 
  private:
-  void UpdateBits() {
-    for (size_t i = 0; i < dist_index_.size(); ++i)
-      if (tracker_.features()[dist_index_[i]] < epsilon_) {
-        // Ordered: a region counts once the ones before it are done (b = 100, 110, ...).
-        if (!ordered_ || b_ == (1u << i) - 1) b_ |= 1u << i;
-      }
+  const double* Distances() {
+    for (size_t i = 0; i < dist_.size(); ++i) dist_[i] = tracker_.features()[dist_index_[i]];
+    return dist_.data();
   }
 
   Env& env_;
   const fsa::Automaton& a_;
   Tracker tracker_;
-  bool ordered_;
-  double epsilon_, gamma_, termination_penalty_;
+  ShapedProgress progress_;
+  bool observe_;
   std::vector<int> dist_index_;
   std::vector<double> dist_;
-  unsigned b_ = 0;
   int q_ = 0;
 };
 
@@ -238,8 +227,8 @@ double ProductReward(const fsa::Automaton& a, const ProductOptions& o, int q, in
   return r;
 }
 
-double ShapedReward(unsigned b, const std::vector<double>& dist, bool ordered, double eps) {
-  const unsigned n = static_cast<unsigned>(dist.size()), all = (1u << n) - 1;
+double ShapedReward(unsigned b, const double* dist, int regions, bool ordered, double eps) {
+  const unsigned n = static_cast<unsigned>(regions), all = (1u << n) - 1;
   if (b == all) return -2;  // "otherwise": nothing left to reward
   if (ordered) {
     // r_phi1: the next region in order, if b is a prefix (000, 100, 110).
@@ -252,6 +241,40 @@ double ShapedReward(unsigned b, const std::vector<double>& dist, bool ordered, d
   for (unsigned i = 0; i < n; ++i)
     if (!(b >> i & 1)) best = std::max(best, eps - dist[i]);
   return best;
+}
+
+double ShapedReward(unsigned b, const std::vector<double>& dist, bool ordered, double eps) {
+  return ShapedReward(b, dist.data(), static_cast<int>(dist.size()), ordered, eps);
+}
+
+int ShapedProgress::Update(const double* dist) {
+  int added = 0;
+  for (int i = 0; i < regions(); ++i)
+    if (dist[i] < o_.epsilon && !reached(i)) {
+      // Ordered: a region counts once the ones before it are done (b = 100, 110, ...).
+      if (!o_.ordered || b_ == (1u << i) - 1) {
+        b_ |= 1u << i;
+        ++added;
+      }
+    }
+  return added;
+}
+
+double ShapedProgress::Step(const double* dist, bool success, bool terminated) {
+  double r = ShapedReward(b_, dist, regions(), o_.ordered, o_.epsilon);
+  r += o_.progress_bonus * Update(dist);
+  if (success) r += o_.success_bonus;
+  // Ending the episode by hitting the table must not beat continuing: the
+  // same penalty as the product MDP's failure.
+  if (terminated && !success) r -= o_.termination_penalty;
+  return r;
+}
+
+double ShapedProgress::value_max() const {
+  // The shaped reward is at most epsilon per step (epsilon - |p| or -2);
+  // each region's bonus comes once, the success bonus at the end.
+  return std::max(o_.epsilon, 0.0) / (1 - o_.gamma) + std::max(0.0, o_.success_bonus) +
+         std::max(0.0, o_.progress_bonus) * regions();
 }
 
 ProductRun::ProductRun(const fsa::Automaton& a, const std::vector<std::string>& feature_names,
@@ -297,10 +320,8 @@ std::unique_ptr<Mdp> MakeProductMdp(Env& env, const fsa::Automaton& a, const Pro
   return std::make_unique<ProductMdp>(env, a, o);
 }
 
-std::unique_ptr<Mdp> MakeShapedMdp(Env& env, const fsa::Automaton& a,
-                                   const std::vector<std::string>& regions, bool ordered,
-                                   double eps, double gamma, double termination_penalty) {
-  return std::make_unique<ShapedMdp>(env, a, regions, ordered, eps, gamma, termination_penalty);
+std::unique_ptr<Mdp> MakeShapedMdp(Env& env, const fsa::Automaton& a, const ShapedOptions& o) {
+  return std::make_unique<ShapedMdp>(env, a, o);
 }
 
 }  // namespace agrl::learn

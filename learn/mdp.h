@@ -171,18 +171,59 @@ class ProductRun {
 std::unique_ptr<Mdp> MakeProductMdp(Env& env, const fsa::Automaton& automaton,
                                     const ProductOptions& options = {});
 
-/// The paper's shaped reward on the original MDP (the policy sees s only):
-/// progress bits b over the regions, epsilon - |p| of the next region(s),
-/// -2 otherwise. `ordered`: r_phi1 (regions in order), else r_phi2 (any
-/// order). Region i is reached when feature dist_<region i> < epsilon.
-/// The world's termination (the gripper at the table) costs
-/// `termination_penalty`, as a failure does in the product.
+/// The shaped baseline. The paper's (`shaped`): progress bits b over the
+/// regions, epsilon - |p| of the next region(s), -2 otherwise, on the
+/// original MDP (the policy sees s only). `ordered`: r_phi1 (regions in
+/// order), else r_phi2 (any order). Region i is reached when feature
+/// dist_<region i> < epsilon. The world's termination (the gripper at the
+/// table) costs `termination_penalty`, as a failure does in the product.
+/// `shaped-plus` (observe_progress): the same reward plus ours' bonuses
+/// (success_bonus at the task's end, progress_bonus for each region
+/// reached), with b in the observation (one 0/1 per region, after the
+/// world's), so that it knows which sub-goals it has met, as ours knows q.
+struct ShapedOptions {
+  std::vector<std::string> regions;
+  bool ordered = true;
+  double epsilon = 0.02, gamma = 0.99, termination_penalty = 20.0;
+  bool observe_progress = false;
+  double success_bonus = 0, progress_bonus = 0;
+};
+
+/// The shaped reward's bookkeeping, as the MDP and the demonstrations'
+/// transitions both keep it: which regions are reached (b), and one step's
+/// reward from the distances to the regions after it.
+class ShapedProgress {
+ public:
+  explicit ShapedProgress(const ShapedOptions& o) : o_(o) {}
+  /// A new episode: b from the distances at its start.
+  void Reset(const double* dist) {
+    b_ = 0;
+    Update(dist);
+  }
+  /// One step to a state at distances `dist`: its reward (b before the
+  /// step), then b updated. `success`: the task's automaton reached qf;
+  /// `terminated`: the world ended the episode.
+  double Step(const double* dist, bool success, bool terminated);
+  unsigned bits() const { return b_; }
+  int regions() const { return static_cast<int>(o_.regions.size()); }
+  /// Region i reached (the observation's 0/1 with observe_progress).
+  bool reached(int i) const { return (b_ >> i & 1u) != 0; }
+  /// The largest return the reward allows (what the critic's targets are clipped to).
+  double value_max() const;
+
+ private:
+  /// Sets the bits of the regions reached; returns how many were new.
+  int Update(const double* dist);
+  ShapedOptions o_;
+  unsigned b_ = 0;
+};
+
 std::unique_ptr<Mdp> MakeShapedMdp(Env& env, const fsa::Automaton& automaton,
-                                   const std::vector<std::string>& regions, bool ordered,
-                                   double epsilon, double gamma = 0.99,
-                                   double termination_penalty = 20.0);
+                                   const ShapedOptions& options);
 
 /// The shaped reward of one step: b before the step, distances after it.
 double ShapedReward(unsigned b, const std::vector<double>& dist, bool ordered, double epsilon);
+/// The same over `n` distances.
+double ShapedReward(unsigned b, const double* dist, int n, bool ordered, double epsilon);
 
 }  // namespace agrl::learn

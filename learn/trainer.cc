@@ -59,6 +59,7 @@ EvalResult Evaluate(Mdp& mdp, const Agent& agent, fsa::Formula phi, int episodes
   std::vector<double> act(mdp.action_size()), f(nf);
   EvalResult r;
   r.episodes = episodes;
+  r.horizon = env.horizon();
   double sum = 0, sum2 = 0, steps_sum = 0, all_sum = 0;
   int successes = 0;
   std::vector<double> obs_d(mdp.observation_size());

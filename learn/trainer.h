@@ -111,6 +111,7 @@ struct EpisodeOutcome {
 
 struct EvalResult {
   int episodes = 0;
+  int horizon = 0;  ///< the env's: what a failed episode counts as in steps_all_mean
   std::vector<EpisodeOutcome> outcomes;  ///< one per episode
   double success_rate = 0;
   double steps_to_finish_mean = 0;  ///< over successful episodes (horizon when none)

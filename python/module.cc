@@ -424,11 +424,14 @@ void BindHost(py::module_& m) {
         "A path as given, or the data directory's file of one of agrl's task names (as --task)");
   m.def(
       "_eval_seed",
-      [](uint64_t seed, uint64_t episode) {
-        return agrl::base::SeedFor(agrl::base::Stream::kEvalCommand, seed, episode);
+      [](uint64_t seed, uint64_t episode, bool held_out) {
+        return agrl::base::SeedFor(
+            held_out ? agrl::base::Stream::kHeldOut : agrl::base::Stream::kEvalCommand, seed,
+            episode);
       },
-      py::arg("seed"), py::arg("episode"),
-      "The world seed of `agrl eval --seed S`'s episode K (base/seeds.h)");
+      py::arg("seed"), py::arg("episode"), py::arg("held_out") = false,
+      "The world seed of `agrl eval --seed S`'s episode K, or with held_out of `agrl eval "
+      "--eval-seed S`'s (base/seeds.h)");
 }
 
 // The task language: agrl.Formula and agrl.parse.

@@ -61,7 +61,7 @@ agrl_add_test(render_test
 add_dependencies(render_test agrl)
 
 agrl_add_test(learn_test
-  SOURCES learn/learn_test.cc learn/crm_test.cc support/learn_fixtures.cc
+  SOURCES learn/learn_test.cc learn/crm_test.cc learn/intervals_test.cc support/learn_fixtures.cc
   LIBS agrl_test_support agrl::learn)
 
 # Its own binary: it replaces malloc to count allocations.

@@ -35,12 +35,15 @@
 #include "app/task/io.h"
 #include "app/task/run_config.h"
 #include "app/task/scene_file.h"
+#include "app/task/setup.h"
 #include "app/task/task.h"
 #include "app/task/worlds.h"
 #include "base/atomic_file.h"
 #include "base/printable.h"
 #include "base/report.h"
+#include "base/seeds.h"
 #include "fsa/export.h"
+#include "learn/intervals.h"
 #include "media/media.h"
 
 namespace agrl::experiment {
@@ -74,16 +77,27 @@ constexpr PaperRow kMethods[] = {
     {"ours-no-demo", "Ours without demonstration", 35.7, 34.1, "fsa", false},
     {"shaped-demo", "Shaped reward with demonstration", 100, 93.2, "shaped", true},
     {"shaped-no-demo", "Shaped reward without demonstration", 99.6, 95.5, "shaped", false},
-    {"ours-crm", "Ours with CRM", -1, -1, "fsa", true, 1},
-    {"ours-no-crm", "Ours without CRM", -1, -1, "fsa", true, 0},
-    {"ours-no-demo-no-crm", "Ours without demonstration or CRM", -1, -1, "fsa", false, 0},
+    {"ours-crm", "Ours with CRM", -1, -1, "fsa", true, "crm: true\n"},
+    {"ours-no-crm", "Ours without CRM", -1, -1, "fsa", true, "crm: false\n"},
+    {"ours-no-demo-no-crm", "Ours without demonstration or CRM", -1, -1, "fsa", false,
+     "crm: false\n"},
+    // The baseline made fair: ours' bonuses, and the sub-goals it has met observed.
+    {"shaped-plus", "Shaped reward plus with demonstration", -1, -1, "shaped-plus", true},
+    {"shaped-plus-no-demo", "Shaped reward plus without demonstration", -1, -1, "shaped-plus",
+     false},
+    // Ours with the paper's reward: no success or progress bonus.
+    {"ours-no-bonus", "Ours without bonuses", -1, -1, "fsa", true,
+     "success_bonus: 0\nprogress_bonus: 0\n"},
+    {"ours-no-demo-no-bonus", "Ours without demonstration or bonuses", -1, -1, "fsa", false,
+     "success_bonus: 0\nprogress_bonus: 0\n"},
 };
 const PaperRow& Method(const std::string& name) {
   for (const PaperRow& m : kMethods)
     if (name == m.method) return m;
-  throw InputError("error: --methods: unknown method '" + name +
-                   "' (expected ours, ours-no-demo, shaped-demo, shaped-no-demo, ours-crm, "
-                   "ours-no-crm or ours-no-demo-no-crm)");
+  std::string names;
+  for (const PaperRow& m : kMethods) names += std::string(names.empty() ? "" : ", ") + m.method;
+  throw InputError("error: --methods: unknown method '" + name + "' (expected one of " + names +
+                   ")");
 }
 
 std::vector<std::string> SplitList(const std::string& s) {
@@ -386,8 +400,11 @@ Preset ExperimentPreset(const std::string& name, const std::string& env) {
     // for the world (ours-no-crm where it is on, ours-crm where it is off);
     // ours-no-demo-no-crm turns it off without them.
     const bool crm = ResolvePreset("fast", {world == "arm", true}).train.crm;
+    // The fair baseline and the bonus ablation with demonstrations (150k
+    // steps each on the arm): the report's reward table.
     const std::string methods = std::string("ours,ours-no-demo,shaped-demo,shaped-no-demo,") +
-                                (crm ? "ours-no-crm" : "ours-crm") + ",ours-no-demo-no-crm";
+                                (crm ? "ours-no-crm" : "ours-crm") +
+                                ",ours-no-demo-no-crm,shaped-plus,ours-no-bonus";
     return {world, "fast", methods, 3, 0, 0};
   }
   // With demonstrations agrl train's budget (150k steps on the arm); the
@@ -404,11 +421,22 @@ long long RunEndAfter(const Preset& p, const PaperRow& m) {
 
 // The ablations' overrides: the --config file agrl train gets (empty: none).
 fs::path MethodConfig(const fs::path& run_dir, const PaperRow& m) {
-  return m.crm >= 0 ? run_dir / "method.yaml" : fs::path();
+  return m.config != nullptr ? run_dir / "method.yaml" : fs::path();
 }
 void WriteMethodConfig(const fs::path& run_dir, const PaperRow& m) {
   const fs::path path = MethodConfig(run_dir, m);
-  if (!path.empty()) WriteFileAtomic(path.string(), m.crm ? "crm: true\n" : "crm: false\n");
+  if (!path.empty()) WriteFileAtomic(path.string(), m.config);
+}
+
+RunRequest RequestOf(const RunSpec& r, const Preset& p) {
+  const PaperRow& m = Method(r.method);
+  RunRequest q;
+  q.preset = p.train_preset;
+  q.demos = m.demos;
+  q.shaped = task::IsShaped(m.reward);
+  q.steps = RunSteps(p);
+  q.end_after = RunEndAfter(p, m);
+  return q;
 }
 
 TaskEntry TaskOf(const std::string& t) {
@@ -617,12 +645,7 @@ void CheckRecordedRuns(const std::vector<RunSpec>& runs, const std::vector<TaskE
     }
     const Expected& e = it->second;
     const PaperRow& m = Method(r.method);
-    RunRequest q;
-    q.preset = p.train_preset;
-    q.demos = m.demos;
-    q.shaped = std::string(m.reward) == "shaped";
-    q.steps = RunSteps(p);
-    q.end_after = RunEndAfter(p, m);
+    RunRequest q = RequestOf(r, p);
     q.config = MethodConfig(r.dir, m).string();  // written when the run started
     RunConfig rc = ResolveRunConfig(e.task, *e.automaton, q);
     RunIdentity id;
@@ -650,41 +673,87 @@ void CheckRecordedRuns(const std::vector<RunSpec>& runs, const std::vector<TaskE
         problems + (bad > 3 ? "\n  (and " + std::to_string(bad - 3) + " more)" : ""));
 }
 
-struct RunResult {
-  learn::EvalResult eval;
-  double wall_seconds = 0,
-         steps_all = 0;  ///< steps_all: failures count as the horizon (the paper's Table 1)
+// A final evaluation's trials, as the report's intervals need them.
+struct Trials {
+  std::vector<double> success;  ///< 0 or 1 per trial
+  std::vector<double> steps;    ///< per trial, a failure as the horizon (the paper's Table 1)
 };
 
-RunResult EvaluateRun(const RunSpec& r, int episodes) {
-  const fs::path cache = r.dir / "final_eval.yaml";
+Trials TrialsOf(const learn::EvalResult& e) {
+  Trials t;
+  for (const learn::EpisodeOutcome& o : e.outcomes) {
+    t.success.push_back(o.success ? 1.0 : 0.0);
+    t.steps.push_back(o.success ? o.steps : e.horizon);
+  }
+  return t;
+}
+
+struct RunResult {
+  learn::EvalResult eval;    ///< on the held-out scenes (what the report's tables give)
+  learn::EvalResult tuning;  ///< on the tuning scenes the presets were chosen on
+  double wall_seconds = 0;
+};
+
+// The final policy of run r over `episodes` trials from world seed
+// `first_scene` on, cached in r.dir/name (with every trial's outcome, in
+// numbers that read back bit for bit: a resumed report is the same).
+learn::EvalResult CachedEvaluation(const RunSpec& r, const std::string& name, int episodes,
+                                   uint64_t first_scene) {
+  const fs::path cache = r.dir / name;
+  if (fs::exists(cache)) {
+    YAML::Node y = ReadYaml(cache.string());
+    if (y["episodes"] && y["episodes"].as<int>() == episodes && y["first_scene"] &&
+        y["first_scene"].as<uint64_t>() == first_scene && y["success"] && y["steps"] &&
+        y["success"].size() == static_cast<size_t>(episodes) &&
+        y["steps"].size() == static_cast<size_t>(episodes)) {
+      learn::EvalResult e;
+      e.episodes = episodes;
+      e.horizon = y["horizon"].as<int>();
+      e.success_rate = y["success_rate"].as<double>();
+      e.steps_to_finish_mean = y["steps_to_finish_mean"].as<double>();
+      e.robustness_mean = y["robustness_mean"].as<double>();
+      e.robustness_std = y["robustness_std"].as<double>();
+      e.steps_all_mean = y["steps_all_mean"].as<double>();
+      for (size_t k = 0; k < static_cast<size_t>(episodes); ++k) {
+        learn::EpisodeOutcome o;
+        o.success = y["success"][k].as<int>() != 0;
+        o.steps = y["steps"][k].as<int>();
+        e.outcomes.push_back(o);
+      }
+      return e;
+    }
+  }
+  learn::EvalResult e = EvaluateRunDir(r.dir.string(), episodes, first_scene);
+  YAML::Emitter y;
+  y.SetDoublePrecision(17);
+  y << YAML::BeginMap << YAML::Key << "episodes" << YAML::Value << episodes << YAML::Key
+    << "first_scene" << YAML::Value << first_scene << YAML::Key << "horizon" << YAML::Value
+    << e.horizon;
+  for (const auto& [key, value] : {std::pair{"success_rate", e.success_rate},
+                                   {"steps_to_finish_mean", e.steps_to_finish_mean},
+                                   {"steps_all_mean", e.steps_all_mean},
+                                   {"robustness_mean", e.robustness_mean},
+                                   {"robustness_std", e.robustness_std}})
+    y << YAML::Key << key << YAML::Value << value;
+  y << YAML::Key << "success" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+  for (const learn::EpisodeOutcome& o : e.outcomes) y << (o.success ? 1 : 0);
+  y << YAML::EndSeq << YAML::Key << "steps" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+  for (const learn::EpisodeOutcome& o : e.outcomes) y << o.steps;
+  y << YAML::EndSeq << YAML::EndMap;
+  WriteFileAtomic(cache.string(), std::string(y.c_str()) + "\n");
+  return e;
+}
+
+// Run r's final policy on `episodes` held-out scenes of stream eval_seed,
+// and on the tuning scenes (kTuningTrials), each cached in the run.
+RunResult EvaluateRun(const RunSpec& r, int episodes, uint64_t eval_seed) {
   RunResult out;
   YAML::Node done = ReadYaml((r.dir / "done").string());
   out.wall_seconds = done["wall_seconds"] ? done["wall_seconds"].as<double>() : 0;
-  if (fs::exists(cache)) {
-    YAML::Node y = ReadYaml(cache.string());
-    if (y["episodes"] && y["episodes"].as<int>() == episodes) {
-      out.eval.episodes = episodes;
-      out.eval.success_rate = y["success_rate"].as<double>();
-      out.eval.steps_to_finish_mean = y["steps_to_finish_mean"].as<double>();
-      out.eval.robustness_mean = y["robustness_mean"].as<double>();
-      out.eval.robustness_std = y["robustness_std"].as<double>();
-      out.eval.steps_all_mean = y["steps_all_mean"].as<double>();
-      return out;
-    }
-  }
-  out.eval = EvaluateRunDir(r.dir.string(), episodes, 0);
-  YAML::Emitter y;  // numbers that read back bit for bit: a resumed report is the same
-  y.SetDoublePrecision(17);
-  y << YAML::BeginMap << YAML::Key << "episodes" << YAML::Value << episodes;
-  for (const auto& [key, value] : {std::pair{"success_rate", out.eval.success_rate},
-                                   {"steps_to_finish_mean", out.eval.steps_to_finish_mean},
-                                   {"steps_all_mean", out.eval.steps_all_mean},
-                                   {"robustness_mean", out.eval.robustness_mean},
-                                   {"robustness_std", out.eval.robustness_std}})
-    y << YAML::Key << key << YAML::Value << value;
-  y << YAML::EndMap;
-  WriteFileAtomic(cache.string(), std::string(y.c_str()) + "\n");
+  out.eval = CachedEvaluation(r, "final_eval.yaml", episodes,
+                              base::SeedFor(base::Stream::kHeldOut, eval_seed));
+  out.tuning = CachedEvaluation(r, "final_eval_tuning.yaml", kTuningTrials,
+                                base::SeedFor(base::Stream::kEvalCommand, 0));
   return out;
 }
 
@@ -718,6 +787,13 @@ ExperimentArgs WithRecordedOptions(const ExperimentArgs& args) {
       number(&a.seeds, "seeds");
       number(&a.steps, "steps");
       number(&a.episodes, "episodes");
+      // Experiments from before held-out evaluation trained seeds from 0
+      // and were evaluated on the tuning scenes (episodes: 50).
+      auto signed_number = [&](long long* v, const char* key, long long before) {
+        if (*v < 0) *v = y[key] ? y[key].as<long long>() : before;
+      };
+      signed_number(&a.first_seed, "first_seed", 0);
+      signed_number(&a.eval_seed, "eval_seed", 0);
     } catch (const YAML::Exception& e) {
       throw InputError(file.string() + ":" + std::to_string(e.mark.line + 1) + ":" +
                        std::to_string(e.mark.column + 1) + ": error: " + e.msg +
@@ -727,7 +803,9 @@ ExperimentArgs WithRecordedOptions(const ExperimentArgs& args) {
   }
   if (a.preset.empty()) a.preset = "quick";
   if (a.tasks.empty()) a.tasks = "1,2";
-  if (a.episodes == 0) a.episodes = 50;
+  if (a.episodes == 0) a.episodes = kHeldOutTrials;
+  if (a.first_seed < 0) a.first_seed = kFirstReportedSeed;
+  if (a.eval_seed < 0) a.eval_seed = 0;
   return a;
 }
 
@@ -766,9 +844,12 @@ Plan MakePlan(const ExperimentArgs& a) {
         throw InputError("error: --methods: '" + methods[i] + "' is listed twice");
   }
   plan.out = fs::absolute(a.out).lexically_normal();
+  plan.first_seed = static_cast<int>(a.first_seed);
+  plan.eval_seed = static_cast<uint64_t>(a.eval_seed);
+  plan.episodes = a.episodes;
   for (int t : plan.tasks)
     for (const std::string& m : methods)
-      for (int seed = 0; seed < p.seeds; ++seed) {
+      for (int seed = static_cast<int>(a.first_seed); seed < a.first_seed + p.seeds; ++seed) {
         RunSpec r;
         r.task = t;
         r.task_path = entries[static_cast<size_t>(t)].path;
@@ -820,6 +901,8 @@ void PrepareOut(const Plan& plan, const ExperimentArgs& a) {
                                    {"env", plan.p.env}})
     y << YAML::Key << key << YAML::Value << value;
   y << YAML::Key << "seeds" << YAML::Value << plan.p.seeds;
+  y << YAML::Key << "first_seed" << YAML::Value << a.first_seed;
+  y << YAML::Key << "eval_seed" << YAML::Value << a.eval_seed;
   y << YAML::Key << "steps" << YAML::Value << a.steps;
   y << YAML::Key << "episodes" << YAML::Value << a.episodes << YAML::EndMap;
   WriteFileAtomic((out / "experiment.yaml").string(), std::string(y.c_str()) + "\n");
@@ -917,9 +1000,10 @@ struct Outcomes {
 // Final policies: `episodes` seeded trials each from random configurations.
 // Runs that did not finish (failed, stopped, never started) are left out
 // and listed; InputError when none finished.
-Outcomes EvaluateRuns(const Plan& plan, int episodes) {
+Outcomes EvaluateRuns(const Plan& plan) {
   const std::vector<RunSpec>& runs = plan.runs;
-  base::Out() << "evaluating the final policies (" << episodes << " trials each)\n";
+  base::Out() << "evaluating the final policies (" << plan.episodes << " held-out trials each, and "
+              << kTuningTrials << " on the tuning scenes)\n";
   Outcomes o;
   o.slot.assign(runs.size(), -1);
   for (const RunSpec& r : runs) {
@@ -937,7 +1021,7 @@ Outcomes EvaluateRuns(const Plan& plan, int episodes) {
     }
     const auto key = std::make_pair(r.task, r.method);
     o.slot[static_cast<size_t>(&r - runs.data())] = static_cast<int>(o.results[key].size());
-    o.results[key].push_back(EvaluateRun(r, episodes));
+    o.results[key].push_back(EvaluateRun(r, plan.episodes, plan.eval_seed));
     o.curves[key].push_back(ReadProgress((r.dir / "progress.csv").string()));
     o.seeds_of[key].push_back(r.seed);
   }
@@ -1016,7 +1100,57 @@ std::string ConvergenceTable(const Plan& plan, const Outcomes& o) {
   return conv_md.str();
 }
 
-// The success rate of the final policies per method and task (Figure 6).
+// --- held-out figures with their intervals ----------------------------------
+
+// One (task, method)'s final evaluations pooled over its runs: the success
+// rate with its Wilson interval over every trial, the steps to finish (a
+// failure as the horizon) with a bootstrap interval, resampled within each
+// run.
+struct Pooled {
+  int runs = 0;
+  long long successes = 0, trials = 0;
+  double success = 0, steps = 0;
+  learn::Interval success_ci, steps_ci;
+};
+
+Pooled PoolRuns(const std::vector<RunResult>& rs, bool tuning = false) {
+  Pooled p;
+  std::vector<std::vector<double>> steps;
+  for (const RunResult& r : rs) {
+    const Trials t = TrialsOf(tuning ? r.tuning : r.eval);
+    for (double v : t.success) p.successes += v > 0.5 ? 1 : 0;
+    p.trials += static_cast<long long>(t.success.size());
+    steps.push_back(t.steps);
+    ++p.runs;
+  }
+  p.success = p.trials > 0 ? static_cast<double>(p.successes) / static_cast<double>(p.trials) : 0;
+  p.success_ci = learn::WilsonInterval(p.successes, p.trials);
+  p.steps = learn::MeanOfMeans(steps);
+  p.steps_ci = learn::BootstrapMeanInterval(steps);
+  return p;
+}
+
+std::string SuccessCell(const Pooled& p) {
+  return Fixed(100 * p.success, 0) + " % (" + Fixed(100 * p.success_ci.low, 0) + "-" +
+         Fixed(100 * p.success_ci.high, 0) + ")";
+}
+std::string StepsCell(const Pooled& p) {
+  return Fixed(p.steps) + " (" + Fixed(p.steps_ci.low) + "-" + Fixed(p.steps_ci.high) + ")";
+}
+
+// The held-out figures' provenance, for the report and the tables' notes.
+std::string HeldOutText(const Plan& plan) {
+  const int last = plan.first_seed + plan.p.seeds - 1;
+  std::string seeds = plan.p.seeds == 1
+                          ? "seed " + std::to_string(plan.first_seed)
+                          : "seeds " + std::to_string(plan.first_seed) + "-" + std::to_string(last);
+  return std::to_string(plan.episodes) + " held-out scenes per run (stream " +
+         std::to_string(plan.eval_seed) + ", `agrl eval --eval-seed " +
+         std::to_string(plan.eval_seed) + "`), training " + seeds;
+}
+
+// The success rate of the final policies per method and task (Figure 6),
+// with their 95 % Wilson intervals as error bars.
 void PlotSuccessRates(const Plan& plan, const Outcomes& o) {
   const std::vector<int>& tasks = plan.tasks;
   const std::vector<TaskEntry>& entries = plan.entries;
@@ -1024,21 +1158,19 @@ void PlotSuccessRates(const Plan& plan, const Outcomes& o) {
   std::ostringstream csv;
   csv << "method";
   for (int t : tasks)
-    csv << "," << entries[t].key << "_success_rate," << entries[t].key << "_success_std";
+    csv << "," << entries[t].key << "_success_rate," << entries[t].key << "_success_low,"
+        << entries[t].key << "_success_high";
   csv << "\n";
   for (const std::string& m : methods) {
-    csv << Method(m).label;
+    csv << CsvField(Method(m).label);
     for (int t : tasks) {
       const auto& rs = o.Results(t, m);
       if (rs.empty()) {  // no run of it finished
-        csv << ",NaN,NaN";
+        csv << ",NaN,NaN,NaN";
         continue;
       }
-      double mean = 0, sq = 0;
-      for (const auto& r : rs)
-        mean += r.eval.success_rate, sq += r.eval.success_rate * r.eval.success_rate;
-      mean /= rs.size();
-      csv << "," << mean << "," << std::sqrt(std::max(0.0, sq / rs.size() - mean * mean));
+      const Pooled p = PoolRuns(rs);
+      csv << "," << p.success << "," << p.success_ci.low << "," << p.success_ci.high;
     }
     csv << "\n";
   }
@@ -1046,7 +1178,7 @@ void PlotSuccessRates(const Plan& plan, const Outcomes& o) {
   std::ostringstream gp;
   gp << "set style data histogram\nset style histogram errorbars gap 1 lw 1\n"
      << "set style fill solid 0.8 border -1\nset yrange [0:1.05]\nset ylabel 'success rate "
-        "(final policy)'\n"
+        "(held out, 95 % CI)'\n"
      << "set grid ytics\nset key top right\nset xtics rotate by 20 right nomirror\nset bmargin "
         "7\nset rmargin 3\n";
   if (!o.unfinished.empty()) gp << "set datafile missing 'NaN'\n";
@@ -1054,7 +1186,7 @@ void PlotSuccessRates(const Plan& plan, const Outcomes& o) {
   const char* colors[] = {"#d62728", "#1f77b4", "#2ca02c", "#9467bd"};
   for (size_t k = 0; k < tasks.size(); ++k) {
     if (k) gp << ", \\\n     ";
-    gp << "'success_rate.csv' skip 1 using " << 2 + 2 * k << ":" << 3 + 2 * k
+    gp << "'success_rate.csv' skip 1 using " << 2 + 3 * k << ":" << 3 + 3 * k << ":" << 4 + 3 * k
        << (k == 0 ? ":xtic(1)" : "") << " title " << GnuplotString(entries[tasks[k]].label)
        << " lc rgb '" << colors[k % 4] << "'";
   }
@@ -1062,9 +1194,10 @@ void PlotSuccessRates(const Plan& plan, const Outcomes& o) {
   Gnuplot(plan.out / "figures" / "success_rate", gp.str(), "760,420");
 }
 
-// Steps to finish per method and task beside the paper's (Table 1): writes
-// table_steps.{csv,md}; returns the Markdown.
-std::string StepsTable(const Plan& plan, const Outcomes& o, int episodes) {
+// Steps to finish per method and task beside the paper's (Table 1), on the
+// held-out scenes with their intervals: writes table_steps.{csv,md};
+// returns the Markdown.
+std::string StepsTable(const Plan& plan, const Outcomes& o) {
   const std::vector<int>& tasks = plan.tasks;
   const std::vector<TaskEntry>& entries = plan.entries;
   const std::vector<std::string>& methods = plan.methods;
@@ -1080,18 +1213,21 @@ std::string StepsTable(const Plan& plan, const Outcomes& o, int episodes) {
     md << " " << l << ": steps (ours) | " << l << ": steps (paper) | " << l << ": success |";
     rule += "---:|---:|---:|";
   }
+  // The intervals after the columns of earlier versions, in the same order.
+  for (int t : tasks) {
+    const std::string& k = entries[t].key;
+    csv << "," << k << "_steps_low," << k << "_steps_high," << k << "_success_low," << k
+        << "_success_high";
+  }
   csv << "\n";
   md << "\n" << rule << "\n";
   for (const std::string& m : methods) {
     const PaperRow& row = Method(m);
-    csv << row.label;
+    csv << CsvField(row.label);
     md << "| " << row.label << " |";
+    std::string intervals;
     for (int t : tasks) {
       const auto& rs = o.Results(t, m);
-      double steps = 0, succ = 0;
-      for (const auto& r : rs) steps += r.eval.steps_all_mean, succ += r.eval.success_rate;
-      steps /= rs.size();
-      succ /= rs.size();
       // The paper's Table 1 has its two tasks only.
       const int pt = entries[t].paper;
       double paper = pt == 1 ? row.task1 : pt == 2 ? row.task2 : -1;
@@ -1103,23 +1239,155 @@ std::string StepsTable(const Plan& plan, const Outcomes& o, int episodes) {
         csv << ",,";
         if (paper >= 0) csv << paper;
         csv << ",";
+        intervals += ",,,,";
         md << " — | " << (paper >= 0 ? Fixed(paper) : std::string("—")) << " | no run finished |";
         continue;
       }
-      csv << "," << steps << ",";
+      const Pooled pool = PoolRuns(rs);
+      csv << "," << pool.steps << ",";
       if (paper >= 0) csv << paper;
-      csv << "," << succ;
-      md << " " << Fixed(steps) << seeds << " | " << (paper >= 0 ? Fixed(paper) : std::string("—"))
-         << " | " << Fixed(100 * succ, 0) << " % |";
+      csv << "," << pool.success;
+      std::ostringstream iv;
+      iv << "," << pool.steps_ci.low << "," << pool.steps_ci.high << "," << pool.success_ci.low
+         << "," << pool.success_ci.high;
+      intervals += iv.str();
+      md << " " << StepsCell(pool) << seeds << " | "
+         << (paper >= 0 ? Fixed(paper) : std::string("—")) << " | " << SuccessCell(pool) << " |";
     }
-    csv << "\n";
+    csv << intervals << "\n";
     md << "\n";
   }
-  md << "\nSteps to finish: the mean over " << episodes
-     << " trials per run and over seeds, a failed trial counting as the horizon (100), as in the "
-        "paper's Table 1.\n";
+  md << "\nHeld out: " << HeldOutText(plan)
+     << ". Steps to finish: the mean over the trials of each run and over runs, a failed trial "
+        "counting as the horizon (100), as in the paper's Table 1; in brackets its 95 % "
+        "bootstrap interval (10000 resamples, trials resampled within each run). Success: in "
+        "brackets the 95 % Wilson interval over all the trials.\n";
   WriteFileAtomic((plan.out / "table_steps.csv").string(), csv.str());
   WriteFileAtomic((plan.out / "table_steps.md").string(), md.str());
+  return md.str();
+}
+
+// The same final policies on the tuning scenes the presets were chosen on
+// and on the held-out ones, side by side.
+std::string InSampleTable(const Plan& plan, const Outcomes& o) {
+  std::ostringstream md;
+  md << "| Method |";
+  std::string rule = "|---|";
+  for (int t : plan.tasks) {
+    md << " " << plan.entries[t].label << ": tuning scenes | " << plan.entries[t].label
+       << ": held-out scenes |";
+    rule += "---:|---:|";
+  }
+  md << "\n" << rule << "\n";
+  for (const std::string& m : plan.methods) {
+    md << "| " << Method(m).label << " |";
+    for (int t : plan.tasks) {
+      const auto& rs = o.Results(t, m);
+      if (rs.empty()) {
+        md << " — | — |";
+        continue;
+      }
+      const Pooled tuning = PoolRuns(rs, true), held = PoolRuns(rs);
+      md << " " << SuccessCell(tuning) << ", " << StepsCell(tuning) << " steps | "
+         << SuccessCell(held) << ", " << StepsCell(held) << " steps |";
+    }
+    md << "\n";
+  }
+  md << "\nTuning scenes: the " << kTuningTrials
+     << " evaluation scenes the presets' values were chosen on (world seeds 700000-"
+     << 700000 + kTuningTrials - 1 << ", `agrl eval --seed 0`); held-out scenes: " << plan.episodes
+     << " per run from a stream no preset was chosen on. ";
+  if (plan.first_seed < kFirstReportedSeed)
+    md << "These runs' training seeds include some of the seeds 0-2 the presets were chosen on: "
+          "their figures are in-sample in their seeds as well.\n";
+  else
+    md << "The training seeds (from " << plan.first_seed
+       << ") are not the seeds 0-2 the presets were chosen on.\n";
+  return md.str();
+}
+
+// Whether two pooled figures differ: only when their 95 % intervals do not
+// overlap (a conservative test).
+std::string Verdict(const learn::Interval& a, const learn::Interval& b, double va, double vb,
+                    const char* more, const char* less) {
+  if (a.Overlaps(b)) return "within noise";
+  return std::string("differs (") + (va > vb ? more : less) + ")";
+}
+
+// Every method against the first (ours, as a rule), task by task: a
+// difference only when the intervals say so.
+std::string Comparisons(const Plan& plan, const Outcomes& o) {
+  const std::string& base = plan.methods[0];
+  std::ostringstream md;
+  md << "| Task | " << Method(base).label << " against | success | steps |\n|---|---|---|---|\n";
+  int rows = 0;
+  for (int t : plan.tasks) {
+    const auto& rb = o.Results(t, base);
+    if (rb.empty()) continue;
+    const Pooled pb = PoolRuns(rb);
+    for (size_t k = 1; k < plan.methods.size(); ++k) {
+      const auto& rm = o.Results(t, plan.methods[k]);
+      if (rm.empty()) continue;
+      const Pooled pm = PoolRuns(rm);
+      md << "| " << plan.entries[t].label << " | " << Method(plan.methods[k]).label << " | "
+         << SuccessCell(pb) << " vs " << SuccessCell(pm) << ": "
+         << Verdict(pb.success_ci, pm.success_ci, pb.success, pm.success, "higher", "lower")
+         << " | " << StepsCell(pb) << " vs " << StepsCell(pm) << ": "
+         << Verdict(pb.steps_ci, pm.steps_ci, pb.steps, pm.steps, "slower", "faster") << " |\n";
+      ++rows;
+    }
+  }
+  if (rows == 0) return "";
+  md << "\nA difference is claimed only where the two 95 % intervals do not overlap.\n";
+  return md.str();
+}
+
+// What the automaton reward buys and what the bonuses buy: ours, ours
+// without bonuses, the shaped reward and the shaped reward plus (ours'
+// bonuses and its sub-goals observed), with or without demonstrations,
+// where the experiment ran all four.
+std::string RewardAblation(const Plan& plan, const Outcomes& o) {
+  struct Set {
+    const char *name, *ours, *no_bonus, *shaped, *plus;
+  } sets[] = {{"with demonstrations", "ours", "ours-no-bonus", "shaped-demo", "shaped-plus"},
+              {"without demonstrations", "ours-no-demo", "ours-no-demo-no-bonus", "shaped-no-demo",
+               "shaped-plus-no-demo"}};
+  auto has = [&](const char* m) {
+    return std::find(plan.methods.begin(), plan.methods.end(), m) != plan.methods.end();
+  };
+  std::ostringstream md;
+  for (const Set& s : sets) {
+    if (!has(s.ours) || !has(s.no_bonus) || !has(s.shaped) || !has(s.plus)) continue;
+    md << "**" << s.name << "** (held out; success, steps):\n\n"
+       << "| Task | reward | without bonuses | with ours' bonuses | what the bonuses buy |\n"
+       << "|---|---|---:|---:|---|\n";
+    std::string automaton_buys;
+    for (int t : plan.tasks) {
+      const auto &ro = o.Results(t, s.ours), &rn = o.Results(t, s.no_bonus),
+                 &rs = o.Results(t, s.shaped), &rp = o.Results(t, s.plus);
+      if (ro.empty() || rn.empty() || rs.empty() || rp.empty()) continue;
+      const Pooled po = PoolRuns(ro), pn = PoolRuns(rn), ps = PoolRuns(rs), pp = PoolRuns(rp);
+      auto cell = [](const Pooled& p) { return SuccessCell(p) + ", " + StepsCell(p); };
+      auto buys = [](const Pooled& with, const Pooled& without) {
+        return "success " +
+               Verdict(with.success_ci, without.success_ci, with.success, without.success, "higher",
+                       "lower") +
+               ", steps " +
+               Verdict(with.steps_ci, without.steps_ci, with.steps, without.steps, "slower",
+                       "faster");
+      };
+      const std::string& label = plan.entries[t].label;
+      md << "| " << label << " | automaton (q observed) | " << cell(pn) << " | " << cell(po)
+         << " | " << buys(po, pn) << " |\n"
+         << "| " << label << " | shaped (plus: the sub-goals met observed) | " << cell(ps) << " | "
+         << cell(pp) << " | " << buys(pp, ps) << " |\n";
+      automaton_buys += "- " + label + ": ours against the shaped reward plus (the same bonuses " +
+                        "and what is met observed): " + buys(po, pp) + "\n";
+    }
+    md << "\nWhat the automaton reward buys, the bonuses and what the policy observes being "
+          "equal:\n\n"
+       << automaton_buys << "\n";
+  }
   return md.str();
 }
 
@@ -1144,8 +1412,10 @@ std::vector<std::string> RecordVideos(const Plan& plan, const Outcomes& o) {
       fs::path video = out / "videos" / (stem + ".mp4");
       fs::path strip = out / "videos" / (entries[t].key + "_filmstrip.png");
       bool want_strip = k == 0 && !fs::exists(strip);
+      // The first held-out scene, as the report's figures are held out.
       if (!fs::exists(video) || want_strip)
-        EvaluateRunDir(r->dir.string(), 1, 0, "", fs::exists(video) ? "" : video.string(),
+        EvaluateRunDir(r->dir.string(), 1, base::SeedFor(base::Stream::kHeldOut, plan.eval_seed),
+                       "", fs::exists(video) ? "" : video.string(),
                        want_strip ? strip.string() : "");
       videos.push_back(stem);
     }
@@ -1179,15 +1449,23 @@ std::string ReportNotes(const Plan& plan, const Outcomes& o) {
               "experiment --preset full` gives them their whole budget.\n\n";
   }
   {
-    bool shaped = false;
-    for (const std::string& m : methods)
+    bool shaped = false, plus = false;
+    for (const std::string& m : methods) {
       shaped = shaped || std::string(Method(m).reward) == "shaped";
+      plus = plus || std::string(Method(m).reward) == "shaped-plus";
+    }
     if (shaped)
-      text
-          << "The shaped-reward baseline gets everything its run's preset gives ours (exploration, "
-             "warm-up, observation normalisation, n-step returns, the table penalty, the budget) "
-             "except counterfactual experience, which needs an automaton state; each run's "
-             "`config.yaml` lists what it had.\n\n";
+      text << "The shaped-reward baseline, as the paper gives it, gets its run's preset's "
+              "exploration, warm-up, observation normalisation, n-step returns, table penalty "
+              "and budget, but not ours' success and progress bonuses, and it does not observe "
+              "which sub-goals it has met (ours observes its automaton state); it has no "
+              "counterfactual experience, which needs an automaton state."
+           << (plus ? "" : " `--methods shaped-plus` gives it both.") << "\n\n";
+    if (plus)
+      text << "The shaped reward plus (`shaped-plus`) is that baseline with ours' success and "
+              "progress bonuses (a bonus for each region reached) and the regions it has reached "
+              "in its observation (one 0/1 each): all ours has but the automaton's reward and "
+              "counterfactual experience.\n\n";
   }
   return text.str();
 }
@@ -1207,6 +1485,14 @@ void WriteReport(const Plan& plan, const ExperimentArgs& a, const Outcomes& o,
       << (p.steps > 0 ? std::to_string(p.steps) : std::string("agrl train's default number of"))
       << " env steps per run (train preset `" << p.train_preset
       << "`). Wall time of this invocation: " << static_cast<int>(wall) << " s.\n\n";
+  rep << "**Held out.** The final policies' figures (Figure 6, Table 1, the comparisons and the "
+         "runs' table) are on "
+      << HeldOutText(plan)
+      << ". The learning curves and the convergence table come from the 10-trial evaluations "
+         "during training, on the training seeds' own evaluation scenes: those are not held "
+         "out. The presets were chosen on training seeds 0-2 and the tuning scenes (world seeds "
+         "700000-"
+      << 700000 + kTuningTrials - 1 << "); a table below gives both.\n\n";
   rep << ReportNotes(plan, o);
   rep << "## Learning curves (the paper's Figure 5)\n\n![learning "
          "curves](figures/learning_curves.png)\n\n"
@@ -1216,19 +1502,27 @@ void WriteReport(const Plan& plan, const ExperimentArgs& a, const Outcomes& o,
       << "![success during training](figures/success_curves.png)\n\n"
       << convergence << "\n## Success rate of the final policies (Figure 6)\n\n"
       << "![success rate](figures/success_rate.png)\n\n## Steps to finish (Table 1)\n\n"
-      << steps
-      << "\n## Runs\n\n| Run | success | steps (successes) | robustness | wall time "
-         "|\n|---|---:|---:|---:|---:|\n";
+      << steps;
+  const std::string comparisons = Comparisons(plan, o);
+  if (!comparisons.empty()) rep << "\n## Differences: what the intervals say\n\n" << comparisons;
+  const std::string ablation = RewardAblation(plan, o);
+  if (!ablation.empty())
+    rep << "\n## What the automaton reward buys, and what the bonuses buy\n\n" << ablation;
+  rep << "\n## In-sample and held out\n\n" << InSampleTable(plan, o);
+  rep << "\n## Runs\n\nHeld-out scenes, and in the last columns the tuning scenes.\n\n| Run | "
+         "success | steps (successes) | robustness | wall time | tuning: success | tuning: steps "
+         "(successes) |\n|---|---:|---:|---:|---:|---:|---:|\n";
   for (const RunSpec& r : plan.runs) {
     if (!o.finished(plan, r)) {
-      rep << "| " << r.name << " | did not finish | — | — | — |\n";
+      rep << "| " << r.name << " | did not finish | — | — | — | — | — |\n";
       continue;
     }
     const RunResult& res = o.Of(plan, r);
     rep << "| " << r.name << " | " << Fixed(100 * res.eval.success_rate, 0) << " % | "
         << Fixed(res.eval.steps_to_finish_mean) << " | " << Fixed(res.eval.robustness_mean, 3)
         << " ± " << Fixed(res.eval.robustness_std, 3) << " | " << static_cast<int>(res.wall_seconds)
-        << " s |\n";
+        << " s | " << Fixed(100 * res.tuning.success_rate, 0) << " % | "
+        << Fixed(res.tuning.steps_to_finish_mean) << " |\n";
   }
   rep << "\n## Videos\n\n";
   for (const std::string& v : videos) rep << "- [" << v << "](videos/" << v << ".mp4)\n";
@@ -1250,11 +1544,11 @@ void WriteReport(const Plan& plan, const ExperimentArgs& a, const Outcomes& o,
 
 void Aggregate(const Plan& plan, const ExperimentArgs& a,
                std::chrono::steady_clock::time_point t0) {
-  const Outcomes o = EvaluateRuns(plan, a.episodes);
+  const Outcomes o = EvaluateRuns(plan);
   PlotCurves(plan, o);
   const std::string convergence = ConvergenceTable(plan, o);
   PlotSuccessRates(plan, o);
-  const std::string steps = StepsTable(plan, o, a.episodes);
+  const std::string steps = StepsTable(plan, o);
   const std::vector<std::string> videos = RecordVideos(plan, o);
   WriteReport(plan, a, o, convergence, steps, videos,
               std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
@@ -1300,10 +1594,12 @@ void RunPlot(const std::vector<std::string>& run_dirs, const std::string& out) {
     }
     std::string task = fs::path(cfg["task"].as<std::string>()).stem().string();
     bool demos = cfg["demo_transitions"] && cfg["demo_transitions"].as<long long>() > 0;
+    const std::string reward = cfg["reward"].as<std::string>();
     std::string method =
-        cfg["reward"].as<std::string>() == "shaped"
-            ? (demos ? "Shaped reward with demonstration" : "Shaped reward without demonstration")
-            : (demos ? "Ours" : "Ours without demonstration");
+        Method(reward == "shaped"        ? (demos ? "shaped-demo" : "shaped-no-demo")
+               : reward == "shaped-plus" ? (demos ? "shaped-plus" : "shaped-plus-no-demo")
+                                         : (demos ? "ours" : "ours-no-demo"))
+            .label;
     auto key = std::make_pair(task, method);
     if (!groups.count(key)) order.push_back(key);
     groups[key].push_back(ReadProgress((fs::path(d) / "progress.csv").string()));

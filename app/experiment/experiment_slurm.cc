@@ -194,16 +194,12 @@ double EstimatedMinutes(const Plan& plan, const RunSpec& r,
   auto key = std::make_pair(r.task, r.method);
   auto it = budgets.find(key);
   if (it == budgets.end()) {
-    const PaperRow& m = Method(r.method);
     Task task = LoadTask(r.task_path, plan.p.env);
     fsa::Automaton automaton = fsa::Automaton::Build(task.formula());
-    RunRequest q;
-    q.preset = plan.p.train_preset;
-    q.demos = m.demos;
-    q.shaped = std::string(m.reward) == "shaped";
-    q.steps = RunSteps(plan.p);
-    q.end_after = RunEndAfter(plan.p, m);
-    it = budgets.emplace(key, ResolveRunConfig(task, automaton, q).train.total_steps).first;
+    it =
+        budgets
+            .emplace(key, ResolveRunConfig(task, automaton, RequestOf(r, plan.p)).train.total_steps)
+            .first;
   }
   // About 1.5 ms per env step on the arm and 0.3 ms on the point world
   // (updates included, one core of this project's machine), doubled, plus
@@ -254,6 +250,10 @@ void SubmitToSlurm(const Plan& plan, const ExperimentArgs& a) {
                         plan.p.env,
                         "--seeds",
                         std::to_string(plan.p.seeds),
+                        "--first-seed",
+                        std::to_string(a.first_seed),
+                        "--eval-seed",
+                        std::to_string(a.eval_seed),
                         "--episodes",
                         std::to_string(a.episodes)};
   if (a.steps > 0) {

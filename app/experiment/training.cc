@@ -38,6 +38,7 @@
 #include "base/seeds.h"
 #include "fsa/export.h"
 #include "learn/checkpoint.h"
+#include "learn/intervals.h"
 #include "learn/trainer.h"
 #include "media/media.h"
 
@@ -85,11 +86,12 @@ using Setup = TaskSetup;
 
 // Demonstrations as transitions of the MDP. Ours: the Q-appended
 // demonstrations (learn). The baseline: (s, a/limit, r_phi, s') with the
-// progress bits b tracked along the demonstration.
+// progress bits b tracked along the demonstration (shaped-plus: b observed
+// after s, and its bonuses in r).
 std::vector<learn::DemoTransition> DemoTransitions(const Setup& s, const sim::DemoFile& f) {
   std::vector<learn::DemoTransition> out;
   const double limit = s.world->action_limit();
-  if (s.reward != "shaped") {
+  if (!task::IsShaped(s.reward)) {
     for (const sim::DemoRecord& d : f.demos) {
       std::vector<learn::DemoTransition> one = learn::QAppendedDemo(
           *s.automaton, s.product, f.feature_names, d.observations, d.actions, d.features, limit);
@@ -98,37 +100,36 @@ std::vector<learn::DemoTransition> DemoTransitions(const Setup& s, const sim::De
     }
     return out;
   }
+  const learn::ShapedOptions so = task::ShapedOptionsOf(s, s.product.gamma);
   std::vector<int> dist_index;
-  for (const auto& r : s.task.shaped_regions)
+  for (const auto& r : so.regions)
     for (size_t i = 0; i < f.feature_names.size(); ++i)
       if (f.feature_names[i] == "dist_" + r) dist_index.push_back(static_cast<int>(i));
   std::vector<double> dist(dist_index.size());
+  learn::ShapedProgress progress(so);
   for (const sim::DemoRecord& d : f.demos) {
-    unsigned b = 0;
-    auto bits = [&](int t) {
-      for (size_t i = 0; i < dist_index.size(); ++i)
-        if (d.features(t, dist_index[i]) < s.task.epsilon &&
-            (!s.task.shaped_ordered || b == (1u << i) - 1))
-          b |= 1u << i;
+    auto distances = [&](int t) {
+      for (size_t i = 0; i < dist_index.size(); ++i) dist[i] = d.features(t, dist_index[i]);
+      return dist.data();
     };
-    bits(0);
+    // The observation of state k, with b as it stands when observe_progress.
     auto obs = [&](int k) {
       std::vector<float> v(static_cast<size_t>(d.observations.cols()));
       for (size_t j = 0; j < v.size(); ++j)
         v[j] = static_cast<float>(d.observations(k, static_cast<int>(j)));
+      if (so.observe_progress)
+        for (int i = 0; i < progress.regions(); ++i) v.push_back(progress.reached(i) ? 1.0f : 0.0f);
       return v;
     };
+    progress.Reset(distances(0));
     for (int t = 0; t < d.length(); ++t) {
       learn::DemoTransition tr;
       tr.obs = obs(t);
-      tr.next_obs = obs(t + 1);
       for (int j = 0; j < d.actions.cols(); ++j)
         tr.action.push_back(static_cast<float>(std::clamp(d.actions(t, j) / limit, -1.0, 1.0)));
-      for (size_t i = 0; i < dist_index.size(); ++i) dist[i] = d.features(t + 1, dist_index[i]);
-      tr.reward =
-          static_cast<float>(learn::ShapedReward(b, dist, s.task.shaped_ordered, s.task.epsilon));
-      bits(t + 1);
       tr.terminal = d.q[static_cast<size_t>(t + 1)] == s.automaton->final_state();
+      tr.reward = static_cast<float>(progress.Step(distances(t + 1), tr.terminal, false));
+      tr.next_obs = obs(t + 1);
       out.push_back(std::move(tr));
       if (out.back().terminal) break;
     }
@@ -285,7 +286,7 @@ RunConfig ResolveTrainingOptions(const TrainArgs& a, const TaskSetup& s) {
   RunRequest request;
   request.preset = a.preset;
   request.demos = !a.no_demos;
-  request.shaped = a.reward == "shaped";
+  request.shaped = task::IsShaped(a.reward);
   request.steps = a.steps;
   request.end_after = a.end_after;
   request.num_demos = a.n_demos;
@@ -636,7 +637,11 @@ void RunEval(const EvalArgs& a) {
     throw InputError(
         "error: --episodes-to-record says which episodes --video records: give --video");
   std::vector<std::string> names;
-  learn::EvalResult r = EvaluateRunDir(a.run, a.episodes, a.seed, a.hold_q, a.video, "",
+  const bool held_out = a.eval_seed >= 0;
+  const uint64_t first_scene =
+      held_out ? base::SeedFor(base::Stream::kHeldOut, static_cast<uint64_t>(a.eval_seed))
+               : base::SeedFor(base::Stream::kEvalCommand, a.seed);
+  learn::EvalResult r = EvaluateRunDir(a.run, a.episodes, first_scene, a.hold_q, a.video, "",
                                        a.video_episode, &names, a.watcher, rec);
   // The failed episodes: where the automaton stopped and why.
   struct Failure {
@@ -655,7 +660,8 @@ void RunEval(const EvalArgs& a) {
                                        : "timeout"});
   }
   if (a.json) {
-    base::Out() << "{\"episodes\": " << r.episodes
+    base::Out() << "{\"episodes\": " << r.episodes << ", \"scenes\": \""
+                << (held_out ? "held-out" : "tuning") << "\", \"first_scene\": " << first_scene
                 << ", \"success_rate\": " << fsa::JsonNumber(r.success_rate)
                 << ", \"steps_to_finish_mean\": " << fsa::JsonNumber(r.steps_to_finish_mean)
                 << ", \"robustness_mean\": " << fsa::JsonNumber(r.robustness_mean)
@@ -667,7 +673,13 @@ void RunEval(const EvalArgs& a) {
                   << "\", \"reason\": \"" << failures[i].reason << "\"}";
     base::Out() << "]}\n";
   } else {
-    base::Out() << "episodes " << r.episodes << "\nsuccess rate " << r.success_rate
+    const learn::Interval ci = learn::WilsonInterval(std::llround(r.success_rate * r.episodes),
+                                                     static_cast<long long>(r.episodes));
+    base::Out() << "episodes " << r.episodes << " ("
+                << (held_out ? "held-out scenes, --eval-seed " + std::to_string(a.eval_seed)
+                             : "tuning scenes, --seed " + std::to_string(a.seed))
+                << ")\nsuccess rate " << r.success_rate << " (95 % interval "
+                << std::lround(100 * ci.low) << "-" << std::lround(100 * ci.high) << " %)"
                 << "\nsteps to finish " << r.steps_to_finish_mean << "\nrobustness "
                 << r.robustness_mean << " +- " << r.robustness_std << "\n";
     for (const Failure& f : failures)
@@ -777,7 +789,7 @@ std::unique_ptr<learn::Agent> LoadRunAgent(const std::string& run_dir, fsa::Form
   return agent;
 }
 
-learn::EvalResult EvaluateRunDir(const std::string& run_dir, int episodes, uint64_t seed,
+learn::EvalResult EvaluateRunDir(const std::string& run_dir, int episodes, uint64_t first_scene,
                                  const std::string& hold_q, const std::string& video,
                                  const std::string& filmstrip, int video_episode,
                                  std::vector<std::string>* state_names, EvalWatcher* watcher,
@@ -806,8 +818,7 @@ learn::EvalResult EvaluateRunDir(const std::string& run_dir, int episodes, uint6
     watcher->Begin(*s, fs::path(run_dir).filename().string(), episodes);
     on_step = [watcher](int episode, int step, const learn::Mdp&) { watcher->Step(episode, step); };
   }
-  r = learn::Evaluate(*s->mdp, agent, s->task.formula(), episodes,
-                      base::SeedFor(base::Stream::kEvalCommand, seed), hold, on_step);
+  r = learn::Evaluate(*s->mdp, agent, s->task.formula(), episodes, first_scene, hold, on_step);
   if (watcher != nullptr) {
     watcher->End();
     if (media::Interrupted()) throw InputError("interrupted");
@@ -830,7 +841,7 @@ learn::EvalResult EvaluateRunDir(const std::string& run_dir, int episodes, uint6
     std::vector<EpisodeToRecord> eps;
     for (int k : pick) {
       EpisodeToRecord e;
-      e.seed = base::SeedFor(base::Stream::kEvalCommand, seed, static_cast<uint64_t>(k));
+      e.seed = first_scene + static_cast<uint64_t>(k);
       e.caption = "evaluation of " + fs::path(run_dir).filename().string() + "\nepisode " +
                   std::to_string(k + 1) + " of " + std::to_string(episodes);
       if (k < n) {

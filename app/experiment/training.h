@@ -56,7 +56,11 @@ struct EvalArgs {
   /// successful one), failure (the first failed one), all, or N (the first
   /// N); empty: episode video_episode.
   std::string episodes_to_record;
+  /// The tuning scenes' stream (kEvalCommand: 700000 + seed + i), the
+  /// scenes the presets were chosen on at seed 0.
   uint64_t seed = 0;
+  /// >= 0: the held-out scenes of this stream (kHeldOut) instead.
+  long long eval_seed = -1;
   bool json = false;
 };
 
@@ -94,13 +98,14 @@ std::unique_ptr<learn::Agent> LoadRunAgent(const std::string& run_dir, fsa::Form
                                            int obs_size, int action_size);
 
 /// Evaluates the final policy of a run directory (config.yaml and
-/// checkpoints/final.h5) over `episodes` seeded episodes from q0 (or with the
+/// checkpoints/final.h5) over `episodes` seeded episodes, episode k's world
+/// reset from seed first_scene + k (base::SeedFor's streams), from q0 (or with the
 /// automaton held in `hold_q`); records episode `video_episode` (or the
 /// episodes `episodes_to_record` names, see EvalArgs) as a video and/or a
 /// filmstrip when the paths are not empty; `watcher` (when not null)
 /// watches the episodes. InputError for bad input, and when interrupted
 /// while watched.
-learn::EvalResult EvaluateRunDir(const std::string& run_dir, int episodes, uint64_t seed,
+learn::EvalResult EvaluateRunDir(const std::string& run_dir, int episodes, uint64_t first_scene,
                                  const std::string& hold_q = "", const std::string& video = "",
                                  const std::string& filmstrip = "", int video_episode = 0,
                                  std::vector<std::string>* state_names = nullptr,

@@ -52,8 +52,8 @@ void UseRecordedTask(Task* task, const SetupOptions& o) {
 }  // namespace
 
 std::unique_ptr<TaskSetup> MakeTaskSetup(const std::string& task_path, const SetupOptions& o) {
-  if (o.reward != "fsa" && o.reward != "shaped")
-    throw InputError("error: reward '" + o.reward + "': expected fsa or shaped");
+  if (o.reward != "fsa" && !IsShaped(o.reward))
+    throw InputError("error: reward '" + o.reward + "': expected fsa, shaped or shaped-plus");
   auto s = std::make_unique<TaskSetup>();
   TaskWorld tw = LoadTaskWorld(task_path, o.env, o.horizon);
   s->task = std::move(tw.task);
@@ -75,10 +75,26 @@ std::unique_ptr<TaskSetup> MakeTaskSetup(const std::string& task_path, const Set
   return s;
 }
 
+bool IsShaped(const std::string& reward) { return reward == "shaped" || reward == "shaped-plus"; }
+
+learn::ShapedOptions ShapedOptionsOf(const TaskSetup& s, double shaped_gamma) {
+  learn::ShapedOptions o;
+  o.regions = s.task.shaped_regions;
+  o.ordered = s.task.shaped_ordered;
+  o.epsilon = s.task.epsilon;
+  o.gamma = shaped_gamma;
+  o.termination_penalty = s.product.failure_penalty;
+  if (s.reward == "shaped-plus") {
+    o.observe_progress = true;
+    o.success_bonus = s.product.success_bonus;
+    o.progress_bonus = s.product.progress_bonus;
+  }
+  return o;
+}
+
 std::unique_ptr<learn::Mdp> MakeMdp(const TaskSetup& s, double shaped_gamma) {
-  if (s.reward == "shaped")
-    return learn::MakeShapedMdp(*s.env, *s.automaton, s.task.shaped_regions, s.task.shaped_ordered,
-                                s.task.epsilon, shaped_gamma, s.product.failure_penalty);
+  if (IsShaped(s.reward))
+    return learn::MakeShapedMdp(*s.env, *s.automaton, ShapedOptionsOf(s, shaped_gamma));
   return learn::MakeProductMdp(*s.env, *s.automaton, s.product);
 }
 

@@ -255,14 +255,18 @@ class Policy:
         return Env(run_dir=self.run_dir, reward=self._core.reward, render_mode=render_mode,
                    **kwargs)
 
-    def evaluate(self, episodes=10, seed=0):
+    def evaluate(self, episodes=10, seed=0, eval_seed=None):
         """`agrl eval RUN --episodes N --seed S` in Python: the same seeded
-        episodes from q0; returns success_rate, steps_to_finish_mean and the
-        robustness mean and std over episodes."""
+        episodes from q0 (the tuning scenes; with eval_seed, `--eval-seed S`'s
+        held-out scenes, those agrl experiment reports); returns
+        success_rate, steps_to_finish_mean and the robustness mean and std
+        over episodes."""
         env = self.make_env()
         successes, steps_sum, rhos = 0, 0, []
+        held_out = eval_seed is not None
+        stream = eval_seed if held_out else seed
         for e in range(episodes):
-            obs, info = env.reset(seed=_agrl._eval_seed(seed, e))
+            obs, info = env.reset(seed=_agrl._eval_seed(stream, e, held_out))
             while True:
                 obs, _, terminated, truncated, info = env.step(self.act(obs))
                 if terminated or truncated:

@@ -158,8 +158,8 @@ TEST(Signals, DuringExperimentEveryRunStopsAtACheckpoint) {
     Background b({testing::AgrlBinary(), "experiment", "--env", "point", "--steps", "1000000",
                   "--seeds", "1", "--tasks", "1", "--methods", "ours,ours-no-demo", "--jobs", "2",
                   "--out", out.string()});
-    const fs::path runs[] = {out / "runs" / "task1-ours-seed0",
-                             out / "runs" / "task1-ours-no-demo-seed0"};
+    const fs::path runs[] = {out / "runs" / "task1-ours-seed3",
+                             out / "runs" / "task1-ours-no-demo-seed3"};
     for (const fs::path& run : runs)
       ASSERT_TRUE(WaitForFile(run / "checkpoints" / "last.h5", b, 120));
     b.Signal(sig);  // the experiment alone, as `kill PID` or a scheduler does

@@ -239,7 +239,7 @@ TEST(RunIntegrity, TrainersDieWithTheirExperimentAndResumeRespectsALiveWriter) {
                                          "1",
                                          "--out",
                                          exp.string()};
-  const fs::path lock = exp / "runs" / "task1-ours-no-demo-seed0" / ".lock";
+  const fs::path lock = exp / "runs" / "task1-ours-no-demo-seed3" / ".lock";
   {
     testing::Background experiment(args);
     // Until the trainer holds its run's lock (bounded: 600 s).

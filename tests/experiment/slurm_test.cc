@@ -73,7 +73,7 @@ TEST_F(SlurmLauncher, ScriptsAreTheGoldenOnes) {
                                   << " (AGRL_UPDATE_GOLDEN=1 rewrites it)";
   }
   // The ablation's override is in place for its runs; the scripts parse.
-  EXPECT_EQ(Slurp(out + "/runs/task1-ours-no-crm-seed1/method.yaml"), "crm: false\n");
+  EXPECT_EQ(Slurp(out + "/runs/task1-ours-no-crm-seed4/method.yaml"), "crm: false\n");
   for (const char* name : {"runs.sbatch", "aggregate.sbatch"})
     EXPECT_EQ(agrl::testing::Run({"/bin/bash", "-n", out + "/slurm/" + name}).exit_code, 0) << name;
 }
@@ -87,9 +87,9 @@ TEST_F(SlurmLauncher, TheCrmAblationsWriteTheirOverrides) {
                       "--methods", "ours,ours-crm,ours-no-demo-no-crm", "--seeds", "1", "--steps",
                       "3000", "--out", out, "--dry-run"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_EQ(Slurp(out + "/runs/task1-ours-crm-seed0/method.yaml"), "crm: true\n");
-  EXPECT_EQ(Slurp(out + "/runs/task1-ours-no-demo-no-crm-seed0/method.yaml"), "crm: false\n");
-  EXPECT_FALSE(fs::exists(out + "/runs/task1-ours-seed0/method.yaml"));
+  EXPECT_EQ(Slurp(out + "/runs/task1-ours-crm-seed3/method.yaml"), "crm: true\n");
+  EXPECT_EQ(Slurp(out + "/runs/task1-ours-no-demo-no-crm-seed3/method.yaml"), "crm: false\n");
+  EXPECT_FALSE(fs::exists(out + "/runs/task1-ours-seed3/method.yaml"));
 }
 
 // --preset full's ablation with demonstrations flips the fast preset's own
@@ -104,9 +104,9 @@ TEST_F(SlurmLauncher, TheFullPresetFlipsTheWorldsCrmChoice) {
               "--seeds", "1", "--steps", "3000", "--out", out, "--dry-run"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const bool arm = std::string(env) == "arm";
-    EXPECT_EQ(fs::exists(out + "/runs/task1-ours-no-crm-seed0"), arm);
-    EXPECT_EQ(fs::exists(out + "/runs/task1-ours-crm-seed0"), !arm);
-    EXPECT_TRUE(fs::exists(out + "/runs/task1-ours-no-demo-no-crm-seed0"));
+    EXPECT_EQ(fs::exists(out + "/runs/task1-ours-no-crm-seed3"), arm);
+    EXPECT_EQ(fs::exists(out + "/runs/task1-ours-crm-seed3"), !arm);
+    EXPECT_TRUE(fs::exists(out + "/runs/task1-ours-no-demo-no-crm-seed3"));
   }
 }
 

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "base/seeds.h"
 #include "learn/checkpoint.h"
 #include "media/media.h"
 #include "tests/support/run.h"
@@ -29,6 +30,15 @@ double JsonField(const std::string& json, const std::string& key) {
   size_t at = json.find("\"" + key + "\": ");
   if (at == std::string::npos) return -1e9;
   return std::stod(json.substr(at + key.size() + 4));
+}
+
+// A number of a YAML mapping agrl wrote ("key: value" on a line of its own).
+double YamlNumber(const std::string& yaml, const std::string& key) {
+  size_t at = yaml.find("\n" + key + ": ");
+  if (at == std::string::npos && yaml.rfind(key + ": ", 0) == 0)
+    return std::stod(yaml.substr(key.size() + 2));
+  if (at == std::string::npos) return -1e9;
+  return std::stod(yaml.substr(at + key.size() + 3));
 }
 
 std::string Slurp(const fs::path& p) {
@@ -268,14 +278,16 @@ TEST(Experiment, EndToEndOnThePointWorld) {
       "4",          "--out", out.string()};
   RunResult r = Agrl(args);
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
-  const std::vector<std::string> runs = {"task1-ours-seed0", "task1-shaped-demo-seed0",
-                                         "task2-ours-seed0", "task2-shaped-demo-seed0"};
+  // Training seeds from 3: the presets were chosen on 0-2.
+  const std::vector<std::string> runs = {"task1-ours-seed3", "task1-shaped-demo-seed3",
+                                         "task2-ours-seed3", "task2-shaped-demo-seed3"};
   // Each run that ends says how far the experiment is.
   for (int k = 1; k <= 4; ++k)
     EXPECT_NE(r.out.find(" s (" + std::to_string(k) + " of 4, "), std::string::npos) << k << r.out;
   for (const auto& run : runs) {
     EXPECT_TRUE(fs::exists(out / "runs" / run / "checkpoints/final.h5")) << run;
     EXPECT_TRUE(fs::exists(out / "runs" / run / "final_eval.yaml")) << run;
+    EXPECT_TRUE(fs::exists(out / "runs" / run / "final_eval_tuning.yaml")) << run;
   }
   for (const char* f : {"learning_curves", "success_rate"}) {
     for (const char* ext : {".png", ".svg", ".csv", ".gp"})
@@ -293,17 +305,51 @@ TEST(Experiment, EndToEndOnThePointWorld) {
             std::string::npos)
       << gp;
   EXPECT_EQ(FirstLine(out / "figures/success_rate.csv"),
-            "method,task1_success_rate,task1_success_std,task2_success_rate,task2_success_std");
+            "method,task1_success_rate,task1_success_low,task1_success_high,task2_success_rate,"
+            "task2_success_low,task2_success_high");
+  // The columns of earlier versions first, in their order; the intervals after them.
   EXPECT_EQ(FirstLine(out / "table_steps.csv"),
             "method,task1_steps,task1_steps_paper,task1_success_rate,task2_steps,task2_steps_paper,"
-            "task2_success_rate");
+            "task2_success_rate,task1_steps_low,task1_steps_high,task1_success_low,"
+            "task1_success_high,task2_steps_low,task2_steps_high,task2_success_low,"
+            "task2_success_high");
   std::string table = Slurp(out / "table_steps.md");
   EXPECT_NE(table.find("| Ours | "), std::string::npos) << table;
   EXPECT_NE(table.find("36.5"), std::string::npos) << table;  // the paper's column
+  EXPECT_NE(table.find("Held out: 4 held-out scenes per run (stream 0"), std::string::npos)
+      << table;
   std::string report = Slurp(out / "report.md");
-  for (const char* s : {"figures/learning_curves.png", "figures/success_rate.png",
-                        "videos/task1-ours.mp4", "task1_filmstrip.png", "```yaml"})
+  for (const char* s :
+       {"figures/learning_curves.png", "figures/success_rate.png", "videos/task1-ours.mp4",
+        "task1_filmstrip.png", "```yaml", "**Held out.**", "## In-sample and held out",
+        "## Differences: what the intervals say", "training seed 3", "not the seeds 0-2"})
     EXPECT_NE(report.find(s), std::string::npos) << s;
+  // The experiment's held-out evaluation is agrl eval --eval-seed 0's, and
+  // its tuning-scene one agrl eval --seed 0's, trial for trial.
+  {
+    const std::string run = (out / "runs" / runs[0]).string();
+    RunResult held = Agrl({"eval", run, "--eval-seed", "0", "--episodes", "4", "--json"});
+    ASSERT_EQ(held.exit_code, 0) << held.err;
+    EXPECT_NE(held.out.find("\"scenes\": \"held-out\""), std::string::npos) << held.out;
+    const std::string cached = Slurp(out / "runs" / runs[0] / "final_eval.yaml");
+    EXPECT_NE(
+        cached.find("first_scene: " + std::to_string(base::SeedFor(base::Stream::kHeldOut, 0))),
+        std::string::npos)
+        << cached;
+    EXPECT_NEAR(YamlNumber(cached, "success_rate"), JsonField(held.out, "success_rate"), 1e-12)
+        << cached;
+    EXPECT_NEAR(YamlNumber(cached, "robustness_mean"), JsonField(held.out, "robustness_mean"), 1e-9)
+        << cached;
+    RunResult tuning = Agrl({"eval", run, "--seed", "0", "--episodes", "50", "--json"});
+    ASSERT_EQ(tuning.exit_code, 0) << tuning.err;
+    const std::string cached_tuning = Slurp(out / "runs" / runs[0] / "final_eval_tuning.yaml");
+    EXPECT_NE(cached_tuning.find("first_scene: 700000"), std::string::npos) << cached_tuning;
+    EXPECT_NEAR(YamlNumber(cached_tuning, "robustness_mean"),
+                JsonField(tuning.out, "robustness_mean"), 1e-9)
+        << cached_tuning;
+    RunResult both = Agrl({"eval", run, "--seed", "1", "--eval-seed", "0"});
+    EXPECT_EQ(both.exit_code, 2);
+  }
   for (const char* v : {"task1-ours", "task1-shaped-demo", "task2-ours", "task2-shaped-demo"}) {
     int frames = testing::VideoFrames(out / "videos" / (std::string(v) + ".mp4"));
     EXPECT_GE(frames, 2) << v;
@@ -392,8 +438,8 @@ TEST(Experiment, TaskFilesAsTasks) {
                               testing::SourceDir() + "/assets/tasks/avoid_hazard.yaml", "--methods",
                               "ours", "--episodes", "2", "--out", out.string()});
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
-  EXPECT_TRUE(fs::exists(out / "runs" / "avoid_hazard-ours-seed0" / "checkpoints" / "final.h5"));
-  EXPECT_TRUE(fs::exists(out / "runs" / "avoid_hazard-ours-seed0" / "scene.yaml"));
+  EXPECT_TRUE(fs::exists(out / "runs" / "avoid_hazard-ours-seed3" / "checkpoints" / "final.h5"));
+  EXPECT_TRUE(fs::exists(out / "runs" / "avoid_hazard-ours-seed3" / "scene.yaml"));
   std::ifstream in(out / "table_steps.md");
   std::stringstream ss;
   ss << in.rdbuf();
@@ -403,6 +449,39 @@ TEST(Experiment, TaskFilesAsTasks) {
       << ss.str();
   EXPECT_NE(ss.str().find(" | — | "), std::string::npos) << ss.str();
   fs::remove_all(out.parent_path());
+}
+
+// The fair baseline and the clean ablation: shaped-plus observes the
+// regions it has reached and gets ours' bonuses, ours-no-bonus has none;
+// the report says what each buys.
+TEST(Experiment, TheRewardAblation) {
+  fs::path out = testing::TempDir() + "/ablation";
+  RunResult r = testing::Run({testing::AgrlBinary(), "experiment", "--env", "point", "--steps",
+                              "1500", "--seeds", "1", "--first-seed", "5", "--tasks", "1",
+                              "--methods", "ours,ours-no-bonus,shaped-demo,shaped-plus",
+                              "--episodes", "3", "--out", out.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  const fs::path runs = out / "runs";
+  EXPECT_EQ(Slurp(runs / "task1-ours-no-bonus-seed5" / "method.yaml"),
+            "success_bonus: 0\nprogress_bonus: 0\n");
+  const std::string no_bonus = Slurp(runs / "task1-ours-no-bonus-seed5" / "config.yaml");
+  EXPECT_NE(no_bonus.find("\nsuccess_bonus: 0"), std::string::npos) << no_bonus;
+  const std::string plus = Slurp(runs / "task1-shaped-plus-seed5" / "config.yaml");
+  EXPECT_NE(plus.find("reward: shaped-plus"), std::string::npos) << plus;
+  EXPECT_NE(plus.find("\nsuccess_bonus: 20"), std::string::npos) << plus;
+  // Its policy sees the point world's observation and one bit per region.
+  const learn::CheckpointMeta plus_meta = learn::ReadCheckpointMeta(
+      (runs / "task1-shaped-plus-seed5" / "checkpoints/final.h5").string());
+  const learn::CheckpointMeta ours_meta = learn::ReadCheckpointMeta(
+      (runs / "task1-shaped-demo-seed5" / "checkpoints/final.h5").string());
+  EXPECT_EQ(plus_meta.obs_size, ours_meta.obs_size + 3);
+  const std::string report = Slurp(out / "report.md");
+  for (const char* s : {"## What the automaton reward buys, and what the bonuses buy",
+                        "| Task 1 | automaton (q observed) | ",
+                        "| Task 1 | shaped (plus: the sub-goals met observed) | ",
+                        "ours against the shaped reward plus", "`shaped-plus`", "training seed 5"})
+    EXPECT_NE(report.find(s), std::string::npos) << s << "\n" << report;
+  fs::remove_all(out);
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -294,6 +295,56 @@ TEST(ShapedReward, ThePapersCases) {
   EXPECT_DOUBLE_EQ(ShapedReward(0b010, d, false, e), e - 0.2);   // b = 010: red or blue
   EXPECT_DOUBLE_EQ(ShapedReward(0b011, d, false, e), e - 0.5);   // b = 110: blue
   EXPECT_DOUBLE_EQ(ShapedReward(0b101, d, false, e), e - 0.03);  // b = 101: green
+}
+
+// The shaped MDP as the paper gives it, and shaped-plus: the same reward
+// with ours' bonuses and the regions reached observed. Reach1DTwo, red
+// then green, driven to each in turn.
+TEST(ShapedReward, ShapedPlusAddsTheBonusesAndObservesTheSubGoals) {
+  const fsa::Automaton a = fsa::Automaton::Build(Task("F (red & F green)"));
+  for (bool plus : {false, true}) {
+    test::Reach1DTwo env;
+    ShapedOptions o;
+    o.regions = {"red", "green"};
+    o.ordered = true;
+    o.epsilon = 0.1;
+    o.gamma = 0.99;
+    if (plus) {
+      o.observe_progress = true;
+      o.success_bonus = 20;
+      o.progress_bonus = 2;
+    }
+    auto mdp = MakeShapedMdp(env, a, o);
+    ASSERT_EQ(mdp->observation_size(), plus ? 3 : 1);
+    EXPECT_NEAR(mdp->value_max(), 0.1 / (1 - 0.99) + (plus ? 20 + 2 * 2 : 0), 1e-9) << plus;
+    mdp->Reset(3, false);
+    std::vector<double> obs(static_cast<size_t>(mdp->observation_size()));
+    unsigned b = 0;
+    int regions_reached = 0;
+    bool success = false;
+    for (int t = 0; t < env.horizon() && !success; ++t) {
+      mdp->Observe(obs.data());
+      if (plus) {  // the bits as they stand before the step
+        EXPECT_EQ(obs[1], (b & 1u) ? 1.0 : 0.0) << t;
+        EXPECT_EQ(obs[2], (b & 2u) ? 1.0 : 0.0) << t;
+      }
+      const double target = (b & 1u) ? -1.0 : 1.0;
+      const double action = std::clamp(target - env.x_, -0.2, 0.2);
+      Transition tr = mdp->Step(&action);
+      const std::vector<double> dist = {std::fabs(env.x_ - 1), std::fabs(env.x_ + 1)};
+      double expected = ShapedReward(b, dist, true, 0.1);
+      const unsigned before = b;
+      if (dist[0] < 0.1 && b == 0) b |= 1u;
+      if (dist[1] < 0.1 && b == 1) b |= 2u;
+      if (plus && b != before) expected += 2;
+      success = tr.success;
+      if (plus && success) expected += 20;
+      EXPECT_DOUBLE_EQ(tr.reward, expected) << "step " << t << (plus ? " plus" : "");
+      regions_reached += b != before ? 1 : 0;
+    }
+    EXPECT_TRUE(success);
+    EXPECT_EQ(regions_reached, 2);
+  }
 }
 
 // A batch of random observations, actions and rewards (Eigen's setRandom:

@@ -34,6 +34,13 @@ class Trained(unittest.TestCase):
                         "robustness_std"):
                 self.assertEqual(got[key], expected[key], key)
         self.assertGreater(expected["success_rate"], 0)  # the run learnt something to compare
+        # The held-out scenes agrl experiment reports: --eval-seed.
+        expected = cli_json("eval", self.run_dir, "--episodes", 6, "--eval-seed", 2, "--json")
+        self.assertEqual(expected["scenes"], "held-out")
+        got = policy.evaluate(episodes=6, eval_seed=2)
+        for key in ("success_rate", "steps_to_finish_mean", "robustness_mean", "robustness_std"):
+            self.assertEqual(got[key], expected[key], key)
+        self.assertNotEqual(got["robustness_mean"], policy.evaluate(episodes=6, seed=2)["robustness_mean"])
 
     def test_policy_by_hand(self):
         policy = agrl.Policy(self.run_dir)

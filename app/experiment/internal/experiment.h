@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "app/experiment/experiment.h"
+#include "app/task/run_config.h"
 
 namespace agrl::experiment::internal {
 
@@ -19,11 +20,11 @@ struct PaperRow {
   const char* method;
   const char* label;
   double task1, task2;
-  const char* reward;
+  const char* reward;  ///< agrl train --reward: fsa, shaped or shaped-plus
   bool demos;
-  /// Counterfactual experience: -1 the preset's; 0 off, 1 on (the ablations:
-  /// the fast preset has it on without demonstrations and off with them).
-  int crm = -1;
+  /// The method's options over the preset's, as a --config file (null: none):
+  /// the ablations' counterfactual experience (crm) or bonuses.
+  const char* config = nullptr;
 };
 /// `s` as a gnuplot string expression: single-quoted (no backquote or
 /// macro substitution inside), or with quotes a parenthesized concatenation
@@ -66,9 +67,11 @@ struct Preset {
 long long RunSteps(const Preset& p);
 /// Where a run ends short of its budget (--end-after): 0 for at its end.
 long long RunEndAfter(const Preset& p, const PaperRow& m);
+/// agrl train's request for run r of preset p (its --config aside).
+task::RunRequest RequestOf(const RunSpec& r, const Preset& p);
 /// The ablations' --config file (DIR/method.yaml), empty for the others.
 fs::path MethodConfig(const fs::path& run_dir, const PaperRow& m);
-/// Writes it (`crm: true` or `crm: false`) in run_dir; nothing for the methods without one.
+/// Writes it (the method's config) in run_dir; nothing for the methods without one.
 void WriteMethodConfig(const fs::path& run_dir, const PaperRow& m);
 /// DIR/done exists: the run finished.
 bool Finished(const RunSpec& r);
@@ -85,7 +88,10 @@ struct Plan {
   std::vector<int> tasks;
   std::vector<std::string> methods;
   std::vector<RunSpec> runs;
-  fs::path out;  ///< absolute
+  fs::path out;            ///< absolute
+  int first_seed = 0;      ///< the runs' training seeds start here
+  uint64_t eval_seed = 0;  ///< the held-out scenes' stream of the final evaluation
+  int episodes = 0;        ///< held-out trials per final policy
 };
 
 /// --tasks as it would be given from anywhere: 1 and 2, or absolute paths.

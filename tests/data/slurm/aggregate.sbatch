@@ -12,4 +12,4 @@
 #SBATCH --partition=long
 #SBATCH --account proj
 set -u
-exec @AGRL@ experiment --preset quick --tasks 1 --methods ours,ours-no-crm --env point --seeds 2 --episodes 5 --steps 3000 --out @OUT@ --resume --aggregate
+exec @AGRL@ experiment --preset quick --tasks 1 --methods ours,ours-no-crm --env point --seeds 2 --first-seed 3 --eval-seed 0 --episodes 5 --steps 3000 --out @OUT@ --resume --aggregate

@@ -66,13 +66,13 @@ run() {
 }
 
 case "$SLURM_ARRAY_TASK_ID" in
-  0)  # task1-ours-seed0
-    run @OUT@/runs/task1-ours-seed0 --task @DATA@/tasks/task1.yaml --env point --preset fast --reward fsa --seed 0 --steps 3000 ;;
-  1)  # task1-ours-seed1
-    run @OUT@/runs/task1-ours-seed1 --task @DATA@/tasks/task1.yaml --env point --preset fast --reward fsa --seed 1 --steps 3000 ;;
-  2)  # task1-ours-no-crm-seed0
-    run @OUT@/runs/task1-ours-no-crm-seed0 --task @DATA@/tasks/task1.yaml --env point --preset fast --reward fsa --seed 0 --steps 3000 --config @OUT@/runs/task1-ours-no-crm-seed0/method.yaml ;;
-  3)  # task1-ours-no-crm-seed1
-    run @OUT@/runs/task1-ours-no-crm-seed1 --task @DATA@/tasks/task1.yaml --env point --preset fast --reward fsa --seed 1 --steps 3000 --config @OUT@/runs/task1-ours-no-crm-seed1/method.yaml ;;
+  0)  # task1-ours-seed3
+    run @OUT@/runs/task1-ours-seed3 --task @DATA@/tasks/task1.yaml --env point --preset fast --reward fsa --seed 3 --steps 3000 ;;
+  1)  # task1-ours-seed4
+    run @OUT@/runs/task1-ours-seed4 --task @DATA@/tasks/task1.yaml --env point --preset fast --reward fsa --seed 4 --steps 3000 ;;
+  2)  # task1-ours-no-crm-seed3
+    run @OUT@/runs/task1-ours-no-crm-seed3 --task @DATA@/tasks/task1.yaml --env point --preset fast --reward fsa --seed 3 --steps 3000 --config @OUT@/runs/task1-ours-no-crm-seed3/method.yaml ;;
+  3)  # task1-ours-no-crm-seed4
+    run @OUT@/runs/task1-ours-no-crm-seed4 --task @DATA@/tasks/task1.yaml --env point --preset fast --reward fsa --seed 4 --steps 3000 --config @OUT@/runs/task1-ours-no-crm-seed4/method.yaml ;;
   *) echo "agrl-runs: no run for array index $SLURM_ARRAY_TASK_ID" >&2; exit 1 ;;
 esac
