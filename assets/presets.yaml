@@ -33,6 +33,7 @@ fast:
     warmup_noise: 1
     noise_theta: 1
     crm: false
+    relabel: 0
     normalize_obs: false
     actor_lr: 0.0003
     critic_lr: 0.001
@@ -94,13 +95,26 @@ fast:
   # noise, the cloning weight held at 0.8, 5-step returns and 200
   # demonstrations (cloning alone: 20 % with 50, 60 % with 200) reach 100 %
   # from 120k steps on.
+  #
+  # Past the demonstrator (held out: 100 scenes of --eval-seed 0 per run,
+  # training seeds 3 and 4, never tuned on; success, steps over successes):
+  # those values (exploration 0.1, the weight held at 0.8, 5-step returns)
+  # gave task 1 95 / 98 % in 32.6 / 31.7 steps, task 2 97 % in 34.1 (seed
+  # 3), the demonstrator's own pace. A Q-filter (cloning only where the
+  # critic rates the demonstration's action above the policy's): task 1
+  # 96 / 99 % in 29.4 / 29.2, task 2 100 % in 30.6; with it, exploration
+  # 0.2: 94 % in 28.6; the weight at 0.4: 96 % in 29.2; both: 98 / 90 %
+  # in 28.6 / 28.8, task 2 94 % in 29.2; both and 3-step returns: task 1
+  # 99 / 99 % in 27.9 / 28.5, task 2 99 % in 29.0 (these values); 2-step
+  # 93 %, 1-step 99 % in 28.0; the discount 0.98: 99 % in 28.5. Without
+  # the filter, the weight decayed to 0 over 100k updates: 93 % in 31.1
+  # (with the filter 89 %); to 0.2: 88 %; the weight at 0.2: 91 %;
+  # exploration 0.3: 92 %; 2 updates per env step: 97 % in 29.8 (task 1,
+  # seed 3 each).
   arm:
     total_steps: 150000
-    exploration_noise: 0.1
     critic_warmup: 10000
-    bc_lambda_end: 0.8
     bc_updates: 10000
-    n_step: 5
     num_demos: 200
     # Arm, 150k steps, final policies over 50 trials (seed 1): demo_speed
     # 0.5 m/s: task 1 98 % in 39.0 steps, task 2 96 % in 41.6; 0.8: 98 % in
@@ -121,6 +135,13 @@ fast:
     # 99 % (34.0) over the 3 seeds. These values.
     demo_gain: 11
     crm: true
+  # With demonstrations (the values of the comment above the arm's).
+  arm_demos:
+    exploration_noise: 0.2
+    q_filter: true
+    bc_lambda_start: 0.4
+    bc_lambda_end: 0.4
+    n_step: 3
   # The arm without demonstrations, task 1, seed 0 (10-trial evaluations):
   # without the progress bonus the policy hovers a few cm above the first
   # disk (0 % at 300k steps, as with 256-sample batches, or exploration 0.2
@@ -165,6 +186,8 @@ fast:
   arm_few_demos:
     total_steps: 600000
     eval_every: 25000
+    q_filter: false         # as measured, before the arm's Q-filter
+    bc_lambda_start: 0.8
     crm: true
     noise_theta: 0.15
     exploration_noise: 0.3
@@ -203,6 +226,7 @@ paper:
     warmup_noise: 1
     noise_theta: 1
     crm: false
+    relabel: 0
     normalize_obs: false
     actor_lr: 0.0003
     critic_lr: 0.0003

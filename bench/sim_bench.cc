@@ -53,6 +53,44 @@ void BM_PointStep(benchmark::State& state) {
 BENCHMARK(BM_PointStep);
 BENCHMARK(BM_PointStep)->Threads(2)->UseRealTime();
 
+// Hindsight relabelling of one arm episode of 100 steps (the paper's
+// scene): new centres proposed, and every state's observation and features
+// recomputed; what the trainer adds per relabelled episode besides the
+// atoms and the rows it stores (one more row per env step relabelled).
+void BM_RelabelEpisode(benchmark::State& state) {
+  auto w = Arm(10);
+  task::WorldEnv env(w.get());
+  const learn::RegionRelabeller& rl = *env.relabeller();
+  std::mt19937_64 rng(1);
+  std::uniform_real_distribution<double> u(-w->action_limit(), w->action_limit());
+  std::vector<double> a(w->action_size());
+  const int size = rl.state_size();
+  std::vector<double> states(static_cast<size_t>(size) * 101), centres(rl.centres_size()),
+      moved(centres.size()), obs(w->observation_size()), features(w->feature_names().size());
+  env.Reset(3);
+  int count = 0;
+  for (int t = 0; t <= 100; ++t, ++count) {
+    rl.RecordState(states.data() + static_cast<size_t>(t) * size);
+    if (t == 100) break;
+    for (double& x : a) x = u(rng);
+    if (env.Step(a.data()).terminated) {
+      ++count;
+      break;
+    }
+  }
+  rl.Centres(centres.data());
+  for (auto _ : state) {
+    rl.Propose(states.data(), count, centres.data(), rng, moved.data());
+    for (int t = 0; t < count; ++t)
+      rl.Relabel(states.data() + static_cast<size_t>(t) * size, moved.data(), obs.data(),
+                 features.data());
+    benchmark::DoNotOptimize(features.data());
+  }
+  state.counters["states"] = count;
+  state.SetItemsProcessed(state.iterations() * count);
+}
+BENCHMARK(BM_RelabelEpisode)->Unit(benchmark::kMicrosecond);
+
 // Worlds from scene files: the paper's, the second arm's, ten regions; and
 // the point robot among the ten.
 void BM_SceneStep(benchmark::State& state, const char* scene, bool point) {

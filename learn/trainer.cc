@@ -145,6 +145,21 @@ Trainer::Trainer(Mdp& mdp, fsa::Formula phi, const TrainConfig& c,
                       {d.letter, d.atom_rho.data(), false}, d.q, end);
     }
     demos.clear();
+    relabeller_ = c.relabel > 0 ? mdp.env().relabeller() : nullptr;
+  }
+  if (relabeller_ != nullptr) {
+    const int horizon = mdp.env().horizon(), env_obs = crm_model_->env_obs_size;
+    relabel_atoms_ = std::make_unique<fsa::AtomEvaluator>(crm_model_->automaton->atoms(),
+                                                          mdp.env().feature_names());
+    relabel_states_.resize(static_cast<size_t>(relabeller_->state_size()) * (horizon + 1));
+    relabel_centres_.resize(static_cast<size_t>(relabeller_->centres_size()));
+    relabel_moved_.resize(relabel_centres_.size());
+    relabel_obs_.resize(static_cast<size_t>(mdp.env().observation_size()));
+    relabel_features_.resize(mdp.env().feature_names().size());
+    relabel_rho_.resize(relabel_atoms_->num_atoms() + 1);
+    relabel_prev_.resize(static_cast<size_t>(env_obs));
+    relabel_next_.resize(static_cast<size_t>(env_obs));
+    relabel_actions_.resize(mdp.action_size(), horizon);
   }
   // Demonstrations as episodes: one ends at a terminal transition or where
   // the next transition does not start from this one's next state.
@@ -228,6 +243,13 @@ void Trainer::Explore(int episodes) {
     ep.length = 0;
     ep.terminal = false;
     ep.obs.col(0) = Eigen::Map<const Eigen::VectorXf>(obs_.data(), ep.obs.rows());
+    if (relabeller_ != nullptr) {
+      relabel_q0_ = mdp_.q();
+      relabeller_->Centres(relabel_centres_.data());
+      RecordForRelabelling(0);
+    }
+    int length = 0;
+    bool world_terminated = false;
     for (int t = 0; t < mdp_.env().horizon(); ++t) {
       const bool warm = !has_demos_ && env_steps_ < c_.warmup_steps;
       if (white) {
@@ -264,7 +286,14 @@ void Trainer::Explore(int episodes) {
                                  "; the last checkpoint holds the last good state");
       if (crm_replay_) {
         const bool last = tr.done || t + 1 == mdp_.env().horizon();
-        crm_replay_->Add(prev_obs_.data(), act_.data(), obs_.data(), mdp_.label(), q_before, last);
+        const StepLabel label = mdp_.label();
+        crm_replay_->Add(prev_obs_.data(), act_.data(), obs_.data(), label, q_before, last);
+        if (relabeller_ != nullptr) {
+          relabel_actions_.col(t) = Eigen::Map<const Eigen::VectorXf>(act_.data(), act_.size());
+          RecordForRelabelling(t + 1);
+          length = t + 1;
+          world_terminated = label.world_terminated;
+        }
         if (tr.done) break;
         continue;
       }
@@ -276,7 +305,44 @@ void Trainer::Explore(int episodes) {
       if (tr.done) break;
     }
     if (!crm_replay_) AddEpisode(ep, &replay_);
+    if (relabeller_ != nullptr && length > 0 &&
+        std::uniform_real_distribution<double>(0.0, 1.0)(rng_) < c_.relabel)
+      AddRelabelled(length, world_terminated);
   }
+}
+
+void Trainer::RecordForRelabelling(int t) {
+  relabeller_->RecordState(relabel_states_.data() +
+                           static_cast<size_t>(t) * static_cast<size_t>(relabeller_->state_size()));
+}
+
+// The episode's rows again under proposed region centres: every state's
+// observation and features recomputed, the letter and atom robustness
+// from them, the automaton run from the episode's first state.
+void Trainer::AddRelabelled(int length, bool world_terminated) {
+  const int size = relabeller_->state_size();
+  if (relabeller_->Propose(relabel_states_.data(), length + 1, relabel_centres_.data(), rng_,
+                           relabel_moved_.data()) == 0)
+    return;
+  const fsa::Automaton& a = *crm_model_->automaton;
+  auto relabel = [&](int t, std::vector<float>* obs, uint64_t* letter) {
+    relabeller_->Relabel(relabel_states_.data() + static_cast<size_t>(t) * size,
+                         relabel_moved_.data(), relabel_obs_.data(), relabel_features_.data());
+    for (size_t k = 0; k < obs->size(); ++k) (*obs)[k] = static_cast<float>(relabel_obs_[k]);
+    relabel_atoms_->Evaluate(relabel_features_.data(), relabel_rho_.data(), letter);
+  };
+  uint64_t letter = 0;
+  relabel(0, &relabel_prev_, &letter);
+  int q = relabel_q0_;
+  for (int t = 0; t < length; ++t) {
+    relabel(t + 1, &relabel_next_, &letter);
+    const bool last = t + 1 == length;
+    crm_replay_->Add(relabel_prev_.data(), relabel_actions_.col(t).data(), relabel_next_.data(),
+                     {letter, relabel_rho_.data(), last && world_terminated}, q, last);
+    q = a.Step(q, letter);
+    std::swap(relabel_prev_, relabel_next_);
+  }
+  ++relabelled_;
 }
 
 void Trainer::UpdateRound(long long steps_collected) {

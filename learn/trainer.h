@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "fsa/automaton.h"
+#include "fsa/robustness.h"
 #include "learn/checkpoint.h"
 #include "learn/ddpg.h"
 #include "learn/mdp.h"
@@ -46,6 +47,12 @@ struct TrainConfig {
   /// Counterfactual experience: every env step is replayed in every
   /// non-final, non-trap automaton state (product MDPs only).
   bool crm = false;
+  /// Hindsight relabelling of region positions, with counterfactual
+  /// experience and an Env that supports it (Env::relabeller()): the
+  /// fraction of episodes stored a second time with their target regions
+  /// moved to where the gripper went (sim/relabel.h), every state's
+  /// observation, features, letter and atom robustness recomputed. 0: none.
+  double relabel = 0;
   /// Running normalisation of the env's observation (ObsNorm).
   bool normalize_obs = false;
   /// n-step returns (1: the paper's one-step TD): R = sum_{k<n} gamma^k r,
@@ -186,6 +193,24 @@ class Trainer {
   std::vector<float> obs_, act_;
   std::vector<double> act_env_, obs_d_;
   Episode episode_;
+
+  // Hindsight relabelling (TrainConfig::relabel): the episode's recorded
+  // states and actions, and the scratch that turns them into rows under
+  // other region centres (sized once: nothing is allocated per episode).
+  void RecordForRelabelling(int t);
+  void AddRelabelled(int length, bool world_terminated);
+  const RegionRelabeller* relabeller_ = nullptr;
+  std::unique_ptr<fsa::AtomEvaluator> relabel_atoms_;
+  std::vector<double> relabel_states_, relabel_centres_, relabel_moved_, relabel_obs_,
+      relabel_features_, relabel_rho_;
+  std::vector<float> relabel_prev_, relabel_next_;
+  Eigen::MatrixXf relabel_actions_;
+  int relabel_q0_ = 0;
+  long long relabelled_ = 0;
+
+ public:
+  /// Episodes stored a second time, relabelled (TrainConfig::relabel).
+  long long relabelled_episodes() const { return relabelled_; }
 };
 
 }  // namespace agrl::learn

@@ -11,5 +11,6 @@ agrl_library(sim
   scene.cc
   model.cc
   point_world.cc
+  relabel.cc
 )
 target_link_libraries(agrl_sim PUBLIC agrl::base Eigen3::Eigen PRIVATE PkgConfig::BULLET PkgConfig::URDFDOM assimp::assimp PkgConfig::HDF5)

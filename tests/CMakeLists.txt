@@ -73,6 +73,10 @@ agrl_add_test(exploration_test
   SOURCES task/exploration_test.cc
   LIBS agrl_test_support agrl::task)
 
+agrl_add_test(relabel_test
+  SOURCES task/relabel_test.cc support/learn_fixtures.cc
+  LIBS agrl_test_support agrl::task)
+
 agrl_add_test(train_test
   SOURCES experiment/train_test.cc
   LIBS agrl_test_support agrl::experiment

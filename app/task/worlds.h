@@ -17,9 +17,13 @@ std::unique_ptr<sim::World> MakeWorld(const std::string& env, int horizon);
 /// The world of a scene; InputError naming the scene when it cannot be built.
 std::unique_ptr<sim::World> WorldOf(const sim::SceneSpec& scene);
 /// learn::Env over a sim world (which it does not own).
-class WorldEnv final : public learn::Env {
+class WorldEnv final : public learn::Env, public learn::RegionRelabeller {
  public:
-  explicit WorldEnv(sim::World* w) : w_(w) {}
+  explicit WorldEnv(sim::World* w)
+      : w_(w),
+        path_(static_cast<size_t>(w->horizon()) + 1),
+        from_(static_cast<size_t>(w->num_regions())),
+        to_(static_cast<size_t>(w->num_regions())) {}
   int observation_size() const override { return w_->observation_size(); }
   int action_size() const override { return w_->action_size(); }
   double action_limit() const override { return w_->action_limit(); }
@@ -32,9 +36,22 @@ class WorldEnv final : public learn::Env {
   }
   void Observe(double* o) const override { w_->Observe(o); }
   void Features(double* f) const override { w_->Features(f); }
+  const learn::RegionRelabeller* relabeller() const override { return this; }
+
+  // Relabelling (sim/relabel.h): a state is the observation and the gripper.
+  int state_size() const override { return w_->observation_size() + 3; }
+  int centres_size() const override { return 3 * w_->num_regions(); }
+  void RecordState(double* state) const override;
+  void Centres(double* centres) const override;
+  int Propose(const double* states, int count, const double* centres, std::mt19937_64& rng,
+              double* out) const override;
+  void Relabel(const double* state, const double* centres, double* observation,
+               double* features) const override;
 
  private:
   sim::World* w_;
+  // Propose's, sized for an episode at the construction: nothing is allocated in training.
+  mutable std::vector<Eigen::Vector3d> path_, from_, to_;
 };
 
 }  // namespace agrl::task

@@ -91,7 +91,7 @@ const std::map<std::string, std::string>& Golden() {
       {"x86-64-v4",
        {{"demos_arm_task1", "0c80c8c0011e81fa"},
         {"demos_point_task2", "ab051032bcbb222f"},
-        {"train_arm_task1", "0a61e6500fbf3158"},
+        {"train_arm_task1", "90ff0643da87868f"},
         {"train_point_task2", "fa9b35027bb7bca7"}}},
   };
   static const std::map<std::string, std::string> none;

@@ -88,10 +88,10 @@ TEST(Streams, TheHeldOutScenesAreNoOtherStreams) {
   using base::Stream;
   // Every stream is increasing in the seed and the index: its largest value
   // for seeds below 1000 and indices below a million is at (999, 999999).
-  const Stream others[] = {Stream::kDemo,          Stream::kTrainEpisode,      Stream::kTrainer,
-                           Stream::kActorInit,     Stream::kCriticInit,        Stream::kCritic2Init,
-                           Stream::kExplorationNoise, Stream::kEvaluation,     Stream::kFinalVideo,
-                           Stream::kEvalCommand,   Stream::kRollout};
+  const Stream others[] = {
+      Stream::kDemo,       Stream::kTrainEpisode, Stream::kTrainer,          Stream::kActorInit,
+      Stream::kCriticInit, Stream::kCritic2Init,  Stream::kExplorationNoise, Stream::kEvaluation,
+      Stream::kFinalVideo, Stream::kEvalCommand,  Stream::kRollout};
   const uint64_t held_low = SeedFor(Stream::kHeldOut, 0, 0);
   for (Stream s : others) {
     EXPECT_LT(SeedFor(s, 999, 999999), held_low) << static_cast<int>(s);

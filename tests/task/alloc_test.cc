@@ -243,6 +243,7 @@ TEST(Allocations, ArmTrainingCyclesAllocateNothing) {
   c.crm = true;
   c.normalize_obs = true;
   c.noise_theta = 0.15;
+  c.relabel = 0.5;  // hindsight relabelling of half the episodes
   Trainer trainer(
       *mdp, task.formula(), c,
       Demos(40, mdp->observation_size(), mdp->action_size(), static_cast<int>(a.atoms().size())));
@@ -252,6 +253,7 @@ TEST(Allocations, ArmTrainingCyclesAllocateNothing) {
   long long bullet_before = g_bullet_allocations.load();
   int measured = MeasureCycles(trainer, 2, &allocating);
   EXPECT_GE(measured, 5);
+  EXPECT_GT(trainer.relabelled_episodes(), 5);
   EXPECT_TRUE(allocating.empty()) << allocating.size() << " of " << measured
                                   << " cycles allocated, the first at env step "
                                   << allocating.front();

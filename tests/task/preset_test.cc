@@ -60,7 +60,17 @@ TEST(Presets, ValuesOfTheTable) {
   EXPECT_FALSE(paper_arm.train.crm);
   RunConfig arm = ResolvePreset("fast", {true, true}), point = ResolvePreset("fast", {false, true});
   EXPECT_EQ(arm.train.total_steps, 150000);
-  EXPECT_EQ(arm.train.n_step, 5);
+  EXPECT_EQ(arm.train.n_step, 3);
+  // Past the demonstrator: cloning only where the critic prefers the
+  // demonstration's action, at a weight of 0.4, with more exploration.
+  EXPECT_TRUE(arm.train.agent.q_filter);
+  EXPECT_EQ(arm.train.agent.bc_lambda_start, 0.4f);
+  EXPECT_EQ(arm.train.agent.bc_lambda_end, 0.4f);
+  EXPECT_EQ(arm.train.exploration_noise, 0.2);
+  // A person's few demonstrations keep the values measured for them.
+  RunConfig few = ResolvePreset("fast", {true, true, true});
+  EXPECT_FALSE(few.train.agent.q_filter);
+  EXPECT_EQ(few.train.agent.bc_lambda_start, 0.8f);
   EXPECT_EQ(arm.num_demos, 200);
   EXPECT_EQ(arm.demo.cruise_speed, 0.9);
   EXPECT_EQ(arm.demo.feedback_gain, 11);
