@@ -305,9 +305,15 @@ void Trainer::Explore(int episodes) {
       if (tr.done) break;
     }
     if (!crm_replay_) AddEpisode(ep, &replay_);
-    if (relabeller_ != nullptr && length > 0 &&
-        std::uniform_real_distribution<double>(0.0, 1.0)(rng_) < c_.relabel)
-      AddRelabelled(length, world_terminated);
+    if (relabeller_ != nullptr && length > 0) {
+      // floor(relabel) copies, and one more with the fractional part's odds.
+      const double whole = std::floor(c_.relabel);
+      int copies = static_cast<int>(whole);
+      if (c_.relabel > whole &&
+          std::uniform_real_distribution<double>(0.0, 1.0)(rng_) < c_.relabel - whole)
+        ++copies;
+      for (int k = 0; k < copies; ++k) AddRelabelled(length, world_terminated);
+    }
   }
 }
 

@@ -49,9 +49,10 @@ struct TrainConfig {
   bool crm = false;
   /// Hindsight relabelling of region positions, with counterfactual
   /// experience and an Env that supports it (Env::relabeller()): the
-  /// fraction of episodes stored a second time with their target regions
+  /// relabelled copies stored per episode, each with its target regions
   /// moved to where the gripper went (sim/relabel.h), every state's
-  /// observation, features, letter and atom robustness recomputed. 0: none.
+  /// observation, features, letter and atom robustness recomputed; a
+  /// fractional part is the odds of one more copy. 0: none.
   double relabel = 0;
   /// Running normalisation of the env's observation (ObsNorm).
   bool normalize_obs = false;

@@ -9,8 +9,8 @@ namespace {
 
 // PlaceRegions' separation rule for regions i and k.
 bool Apart(const SceneSpec& scene, const Eigen::Vector3d* c, int i, int k) {
-  const double need = std::max(scene.min_separation, scene.regions[i].BoundingRadius() +
-                                                         scene.regions[k].BoundingRadius());
+  const double need = std::max(
+      scene.min_separation, scene.regions[i].BoundingRadius() + scene.regions[k].BoundingRadius());
   return !((c[i] - c[k]).norm() < need);
 }
 

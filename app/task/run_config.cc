@@ -131,9 +131,9 @@ std::vector<Def> MakeDefs() {
   add("crm", "counterfactual experience: every step replayed in every automaton state", Finite(),
       [](C& c) { return &c.train.crm; });
   add("relabel",
-      "with crm: the fraction of episodes stored again with the target regions moved to where "
-      "the gripper went (hindsight relabelling; 0: none)",
-      Unit(), [](C& c) { return &c.train.relabel; });
+      "with crm: copies of each episode stored again with the target regions moved to where "
+      "the gripper went (hindsight relabelling; 0.5: every other episode; 0: none)",
+      Between(0, 8), [](C& c) { return &c.train.relabel; });
   add("normalize_obs", "running mean / std normalisation of the observation", Finite(),
       [](C& c) { return &c.train.normalize_obs; });
   // The agent.

@@ -53,7 +53,9 @@ class Env:
 
     Observations are float64: with reward="fsa" the world's observation
     followed by one-hot(q), the product MDP's; with "shaped", the world's
-    alone. Actions are joint (or point) velocities, clipped to
+    alone; with "shaped-plus", the world's followed by one 0/1 per shaped
+    region reached (its reward adds the product's success and progress
+    bonuses). Actions are joint (or point) velocities, clipped to
     action_space. An episode is terminated at qf, the trap or the world's
     own end (the gripper at the table), truncated at the horizon.
     """
@@ -64,8 +66,8 @@ class Env:
                  width=960, height=480, camera="iso", run_dir=None, **product):
         if render_mode not in (None, "rgb_array"):
             raise ValueError(f"render_mode {render_mode!r}: expected None or 'rgb_array'")
-        if reward not in ("fsa", "shaped"):
-            raise ValueError(f"reward {reward!r}: expected 'fsa' or 'shaped'")
+        if reward not in ("fsa", "shaped", "shaped-plus"):
+            raise ValueError(f"reward {reward!r}: expected 'fsa', 'shaped' or 'shaped-plus'")
         path = "" if run_dir is not None else task_path(task)
         self._core = _agrl._Env(path, reward, env or "", -1 if horizon is None else int(horizon),
                                 int(width), int(height), camera, _product(product),
@@ -165,7 +167,8 @@ def make(task, reward="fsa", render_mode=None, **kwargs):
     """An agrl task as a Gymnasium-style environment.
 
     task: a task file, or the name of one of agrl's ("task1").
-    reward: "fsa" (the automaton's product reward) or "shaped" (the paper's baseline).
+    reward: "fsa" (the automaton's product reward), "shaped" (the paper's baseline) or
+    "shaped-plus" (the baseline with the bonuses and the regions reached observed).
     render_mode: None or "rgb_array".
     Keywords: env ("arm" or "point": the task file's by default), horizon,
     width, height, camera (render), and the product's options rho_max,

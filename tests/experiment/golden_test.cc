@@ -86,7 +86,7 @@ const std::map<std::string, std::string>& Golden() {
       {"x86-64-v3",
        {{"demos_arm_task1", "f52bedddd2c35718"},
         {"demos_point_task2", "ab051032bcbb222f"},
-        {"train_arm_task1", "2fb800a2c6935407"},
+        {"train_arm_task1", "1684e5e10b8d9539"},
         {"train_point_task2", "c695f59c691e7d2d"}}},
       {"x86-64-v4",
        {{"demos_arm_task1", "0c80c8c0011e81fa"},

@@ -85,6 +85,13 @@ class Api(unittest.TestCase):
         self.assertEqual(obs.shape, (12,))  # the world's observation only
         _, reward, _, _, info = env.step(np.zeros(3))
         self.assertIn("q", info)
+        # shaped-plus: one 0/1 per region reached after the world's observation.
+        plus = agrl.make(TASK1, reward="shaped-plus", env="point")
+        obs, _ = plus.reset(seed=0)
+        self.assertEqual(obs.shape, (15,))
+        np.testing.assert_array_equal(obs[12:], np.zeros(3))
+        with self.assertRaises(ValueError):
+            agrl.make(TASK1, reward="shaped-minus", env="point")
 
     def test_misuse(self):
         env = agrl.make(TASK1, env="point")

@@ -42,21 +42,20 @@ std::string RandomFormula(const sim::SceneSpec& scene, std::mt19937_64& rng) {
   const std::string c = targets.size() > 2 ? targets[2] : b;
   const std::string avoid = obstacles.empty() ? c : obstacles[0];
   const std::string forms[] = {"F (" + a + " & F (" + b + " & F " + c + "))",
-                               "F " + a + " & F " + b + " & F " + c,
-                               "!" + b + " U " + a,
+                               "F " + a + " & F " + b + " & F " + c, "!" + b + " U " + a,
                                "!" + avoid + " U (" + a + " & (!" + avoid + " U " + b + "))",
                                "F (" + a + " & X F " + b + ")"};
   return forms[std::uniform_int_distribution<int>(0, 4)(rng)];
 }
 
 TEST(Relabel, MovedRegionsKeepTheScenesRulesAndReadAsTheWorldDoes) {
-  const Case cases[] = {{"task1.yaml", "arm"},          {"task2.yaml", "point"},
-                        {"avoid_hazard.yaml", ""},      {"point_five.yaml", ""},
-                        {"four_disks.yaml", ""},        {"desk5_task1.yaml", ""}};
+  const Case cases[] = {{"task1.yaml", "arm"},   {"task2.yaml", "point"}, {"avoid_hazard.yaml", ""},
+                        {"point_five.yaml", ""}, {"four_disks.yaml", ""}, {"desk5_task1.yaml", ""}};
   int moved_total = 0, checked_states = 0;
   for (const Case& k : cases) {
     SCOPED_TRACE(k.task);
-    TaskWorld tw = LoadTaskWorld(std::string(AGRL_TEST_SOURCE_DIR "/assets/tasks/") + k.task, k.env);
+    TaskWorld tw =
+        LoadTaskWorld(std::string(AGRL_TEST_SOURCE_DIR "/assets/tasks/") + k.task, k.env);
     sim::World& w = *tw.world;
     WorldEnv env(&w);
     const learn::RegionRelabeller& rl = *env.relabeller();
@@ -124,9 +123,9 @@ TEST(Relabel, MovedRegionsKeepTheScenesRulesAndReadAsTheWorldDoes) {
         for (int j = i + 1; j < n; ++j) {
           const Eigen::Vector3d ci(moved[3 * i], moved[3 * i + 1], moved[3 * i + 2]);
           const Eigen::Vector3d cj(moved[3 * j], moved[3 * j + 1], moved[3 * j + 2]);
-          const double need = std::max(
-              scene.min_separation, scene.regions[static_cast<size_t>(i)].BoundingRadius() +
-                                        scene.regions[static_cast<size_t>(j)].BoundingRadius());
+          const double need = std::max(scene.min_separation,
+                                       scene.regions[static_cast<size_t>(i)].BoundingRadius() +
+                                           scene.regions[static_cast<size_t>(j)].BoundingRadius());
           EXPECT_GE((ci - cj).norm(), need) << i << ", " << j;
         }
 
@@ -177,7 +176,8 @@ TEST(Relabel, MovedRegionsKeepTheScenesRulesAndReadAsTheWorldDoes) {
 // An Env that owns its world (the resume fixture builds three).
 class OwnedWorldEnv final : public learn::Env {
  public:
-  explicit OwnedWorldEnv(std::unique_ptr<sim::World> w) : world_(std::move(w)), env_(world_.get()) {}
+  explicit OwnedWorldEnv(std::unique_ptr<sim::World> w)
+      : world_(std::move(w)), env_(world_.get()) {}
   int observation_size() const override { return env_.observation_size(); }
   int action_size() const override { return env_.action_size(); }
   double action_limit() const override { return env_.action_limit(); }
@@ -216,6 +216,17 @@ TEST(Relabel, TrainingStoresRelabelledEpisodesAndResumesBitForBit) {
   const learn::TrainerSnapshot s = trainer.Snapshot();
   EXPECT_TRUE(s.crm);
   EXPECT_GT(s.replay_size, trainer.env_steps());  // the relabelled rows besides the real ones
+
+  // Two copies per episode: more relabelled episodes than episodes.
+  learn::TrainConfig twice = c;
+  twice.relabel = 2;
+  WorldEnv env3(tw.world.get());
+  auto mdp3 = learn::MakeProductMdp(env3, a);
+  learn::Trainer two(*mdp3, tw.task.formula(), twice, {});
+  two.Run({});
+  EXPECT_GT(two.relabelled_episodes(), two.episodes());
+  EXPECT_LE(two.relabelled_episodes(), 2 * two.episodes());
+  EXPECT_LE(trainer.relabelled_episodes(), trainer.episodes());
 
   learn::TrainConfig plain = c;
   plain.crm = false;
