@@ -11,6 +11,8 @@ add_subdirectory(live)
 add_library(agrl_app_fsa fsa_commands.cc)
 target_include_directories(agrl_app_fsa PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(agrl_app_fsa PUBLIC agrl::formulas agrl::fsa)
+# --version: project(agrl VERSION ...)'s, the one the packages carry.
+target_compile_definitions(agrl_app_fsa PUBLIC AGRL_VERSION="${PROJECT_VERSION}")
 if(TARGET CLI11::CLI11)
   target_link_libraries(agrl_app_fsa PUBLIC CLI11::CLI11)
 endif()

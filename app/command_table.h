@@ -40,7 +40,12 @@ inline constexpr CommandInfo kCommands[] = {
 
 inline constexpr const char* kDescription =
     "agrl: automata-guided reinforcement learning from demonstrations";
-inline constexpr const char* kVersion = "agrl 0.1.0";
+// The version CMake's project() declares (the Python package and the .deb
+// carry the same one).
+#ifndef AGRL_VERSION
+#error "AGRL_VERSION is not defined: agrl is built with CMake, which defines it"
+#endif
+inline constexpr const char* kVersion = "agrl " AGRL_VERSION;
 
 /// The command's line of help; the table has every command (a name it does
 /// not hold is a programming error, caught by the tests of `--help`).

@@ -30,6 +30,8 @@ set(AGRL_PYTHON_EXECUTABLE ${Python3_EXECUTABLE} PARENT_SCOPE)
 # NO_EXTRAS: no LTO and no strip, so that the module is built from the same
 # objects and flags as the rest (AGRL_ARCH, -ffp-contract=off).
 pybind11_add_module(agrl_python MODULE NO_EXTRAS module.cc)
+# agrl._agrl.__version__, which the package checks against its own at import.
+target_compile_definitions(agrl_python PRIVATE AGRL_VERSION="${PROJECT_VERSION}")
 set_target_properties(agrl_python PROPERTIES OUTPUT_NAME _agrl
                       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/agrl)
 target_link_libraries(agrl_python PRIVATE agrl::experiment agrl::task)

@@ -418,6 +418,7 @@ void BindErrors(py::module_& m) {
 void BindHost(py::module_& m) {
   static PythonReporter reporter;
   static agrl::base::ScopedReporter installed(&reporter);
+  m.attr("__version__") = AGRL_VERSION;  // the C++ library's (CMake's project version)
   m.def("_set_data_dir", &agrl::task::SetDataDir);
   m.def("data_dir", &agrl::task::DataDir, "agrl's data directory (robots, scenes, tasks, presets)");
   m.def("_resolve_task", &agrl::task::ResolveTaskFile, py::arg("task"),

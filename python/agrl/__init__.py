@@ -10,6 +10,13 @@ import os as _os
 
 from . import _agrl, _paths
 
+# The package and its extension must be the same build: a stale _agrl from
+# another version would misread this package's calls.
+if _agrl.__version__ != _paths.VERSION:
+    raise ImportError(
+        f"agrl {_paths.VERSION}'s Python package found the extension of agrl "
+        f"{_agrl.__version__} ({_agrl.__file__}): rebuild or reinstall agrl so that the two match")
+
 # agrl's data directory (robots, scenes, tasks), beside this package as it
 # was built or installed, unless AGRL_DATA_DIR names another.
 if not _os.environ.get("AGRL_DATA_DIR"):

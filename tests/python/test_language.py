@@ -13,6 +13,14 @@ PREDICATES = {"red": "dist_red < 0.05", "green": "dist_green < 0.05", "blue": "d
 TASK1_FORMULA = "F (red & F (green & F blue))"
 
 
+class Version(unittest.TestCase):
+    def test_one_version_everywhere(self):
+        # The package, its C++ extension and the CLI are the same build.
+        self.assertEqual(agrl.__version__, agrl._agrl.__version__)
+        self.assertEqual(cli("--version").strip(), "agrl " + agrl.__version__)
+        self.assertRegex(agrl.__version__, r"^[0-9]+\.[0-9]+\.[0-9]+$")
+
+
 class Parse(unittest.TestCase):
     def test_formula(self):
         f = agrl.parse(TASK1_FORMULA, PREDICATES)
