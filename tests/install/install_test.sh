@@ -60,7 +60,7 @@ mv "$work/prefix" "$work/moved"
 hidden "$work/moved/bin/agrl" "${small[@]}" --out quick > "$work/run.log" 2>&1 ||
   { cat "$work/run.log"; fail "the installed agrl experiment"; }
 [ -f "$work/elsewhere/quick/report.md" ] || fail "no report.md from the installed agrl"
-grep -q "share/agrl/tasks/task1.yaml" "$work/elsewhere/quick/runs/task1-ours-seed0/config.yaml" ||
+grep -q "share/agrl/tasks/task1.yaml" "$work/elsewhere/quick/runs/task1-ours-seed3/config.yaml" ||
   fail "the run's task is not the installed one"
 
 # The installed Python module, moved, with the trees hidden: it finds the
@@ -78,7 +78,7 @@ policy = agrl.Policy(sys.argv[2])
 print("module ok", agrl.data_dir(), policy.evaluate(episodes=2)["episodes"])
 PY
 hidden env PYTHONPATH="$work/moved/$(dirname "$pydir")" /usr/bin/python3 "$work/use_module.py" \
-  "$work/moved" "$work/elsewhere/quick/runs/task1-ours-seed0" > "$work/module.log" 2>&1 ||
+  "$work/moved" "$work/elsewhere/quick/runs/task1-ours-seed3" > "$work/module.log" 2>&1 ||
   { cat "$work/module.log"; fail "the installed Python module"; }
 grep -q "module ok $work/moved/share/agrl 2" "$work/module.log" ||
   { cat "$work/module.log"; fail "the module did not use the installed data directory"; }

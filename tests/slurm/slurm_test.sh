@@ -53,7 +53,7 @@ export SLURM_CONF
 cd "$work"
 options=(--env point --tasks 1 --methods ours --seeds 2 --steps 30000 --episodes 5)
 
-# --- 1. Submit; stop seed 0 with SIGTERM once it has a checkpoint; requeue.
+# --- 1. Submit; stop seed 3 with SIGTERM once it has a checkpoint; requeue.
 "$agrl" experiment --launcher slurm "${options[@]}" --out exp > submit.txt 2>&1 ||
   { cat submit.txt; fail "agrl experiment --launcher slurm"; }
 cat submit.txt
@@ -61,13 +61,13 @@ array=$(sed -n 's/.*submitted job array \([0-9]*\).*/\1/p' submit.txt)
 aggregate=$(sed -n 's/.*submitted job \([0-9]*\) (the aggregate.*/\1/p' submit.txt)
 [ -n "$array" ] && [ -n "$aggregate" ] || fail "no job ids in the output"
 [ -f exp/slurm/submitted.yaml ] || fail "no slurm/submitted.yaml"
-run0=exp/runs/task1-ours-seed0
-wait_for 120 "the first checkpoint of seed 0" test -f "$run0/checkpoints/last.h5"
+run0=exp/runs/task1-ours-seed3
+wait_for 120 "the first checkpoint of seed 3" test -f "$run0/checkpoints/last.h5"
 scancel --batch --signal=TERM "${array}_0"
-wait_for 60 "seed 0 to stop and requeue itself" \
+wait_for 60 "seed 3 to stop and requeue itself" \
   grep -q "stopped by SIGTERM at a checkpoint; requeueing" "exp/slurm/logs/runs-${array}_0.out"
 grep -q "interrupted at" "$run0/train.log" || fail "agrl train did not report the interruption"
-[ ! -f "$run0/done" ] || fail "seed 0 finished before the signal reached it"
+[ ! -f "$run0/done" ] || fail "seed 3 finished before the signal reached it"
 # Slurm holds a requeued job back for two minutes; the test waits 15 s
 # only. Not less: slurmd refuses a job whose credential is from the same
 # moment as the revocation of its previous attempt's ("Job credential
@@ -77,16 +77,16 @@ wait_for 30 "the requeued task to be pending" \
 scontrol update JobId="${array}_0" StartTime=now+15
 "$agrl" experiment --out exp --resume > status.txt 2>&1 || { cat status.txt; fail "status"; }
 cat status.txt
-grep -q "task1-ours-seed0" status.txt || fail "the status does not list seed 0"
+grep -q "task1-ours-seed3" status.txt || fail "the status does not list seed 3"
 grep -Eq "aggregate +queued" status.txt || fail "the status does not show the aggregate waiting"
 
 # --- 2. The aggregate runs after the array; the report covers both runs.
 wait_for 300 "the runs and the aggregate to leave the queue" queue_empty
 [ -f exp/report.md ] || fail "no report.md"
-for s in 0 1; do
+for s in 3 4; do
   grep -q "^| task1-ours-seed$s | [0-9]* % |" exp/report.md || fail "report.md lacks seed $s"
 done
-grep -q "attempt 2" "exp/slurm/logs/runs-${array}_0.out" || fail "seed 0 ran once only"
+grep -q "attempt 2" "exp/slurm/logs/runs-${array}_0.out" || fail "seed 3 ran once only"
 grep -q "resuming" "$run0/train.log" || fail "the second attempt did not resume"
 "$agrl" experiment --out exp --resume > status.txt 2>&1 || { cat status.txt; fail "status"; }
 cat status.txt
@@ -94,7 +94,7 @@ grep -q "^2 done$" status.txt || fail "the status after the end is not '2 done'"
 
 # --- 3. The local launcher, uninterrupted: the same bytes.
 "$agrl" experiment "${options[@]}" --out local > local.txt 2>&1 || { cat local.txt; fail "local"; }
-for s in 0 1; do
+for s in 3 4; do
   cmp "exp/runs/task1-ours-seed$s/checkpoints/final.h5" \
       "local/runs/task1-ours-seed$s/checkpoints/final.h5" ||
     fail "seed $s: the final checkpoint under Slurm differs from the local run's"
@@ -107,18 +107,18 @@ cmp exp/table_steps.md local/table_steps.md || fail "the tables differ"
   { cat submit2.txt; fail "the second submission"; }
 array2=$(sed -n 's/.*submitted job array \([0-9]*\).*/\1/p' submit2.txt)
 aggregate2=$(sed -n 's/.*submitted job \([0-9]*\) (the aggregate.*/\1/p' submit2.txt)
-echo "reward: {" > bad/runs/task1-ours-no-crm-seed1/method.yaml  # its --config is now bad YAML
+echo "reward: {" > bad/runs/task1-ours-no-crm-seed4/method.yaml  # its --config is now bad YAML
 scontrol release "$array2" "$aggregate2"  # --hold held both
 wait_for 300 "the second experiment to leave the queue" queue_empty
-[ -f bad/runs/task1-ours-no-crm-seed1/failed ] || fail "the failed run left no 'failed' record"
+[ -f bad/runs/task1-ours-no-crm-seed4/failed ] || fail "the failed run left no 'failed' record"
 grep -q "1 of the 2 runs did not finish" bad/report.md || fail "the report does not list the failure"
-grep -q "^| task1-ours-no-crm-seed0 | [0-9]* % |" bad/report.md || fail "the report lacks seed 0"
+grep -q "^| task1-ours-no-crm-seed3 | [0-9]* % |" bad/report.md || fail "the report lacks seed 3"
 "$agrl" experiment --out bad --resume > status2.txt 2>&1 || true
 cat status2.txt
-grep -Eq "task1-ours-no-crm-seed1 +failed" status2.txt || fail "the status does not show the failure"
+grep -Eq "task1-ours-no-crm-seed4 +failed" status2.txt || fail "the status does not show the failure"
 
 # --- 5. Fixed, resubmitted: only the failed run goes to the queue again.
-echo "crm: false" > bad/runs/task1-ours-no-crm-seed1/method.yaml
+echo "crm: false" > bad/runs/task1-ours-no-crm-seed4/method.yaml
 "$agrl" experiment --out bad --resume --launcher slurm > submit3.txt 2>&1 ||
   { cat submit3.txt; fail "the resubmission"; }
 cat submit3.txt
