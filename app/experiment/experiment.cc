@@ -673,21 +673,6 @@ void CheckRecordedRuns(const std::vector<RunSpec>& runs, const std::vector<TaskE
         problems + (bad > 3 ? "\n  (and " + std::to_string(bad - 3) + " more)" : ""));
 }
 
-// A final evaluation's trials, as the report's intervals need them.
-struct Trials {
-  std::vector<double> success;  ///< 0 or 1 per trial
-  std::vector<double> steps;    ///< per trial, a failure as the horizon (the paper's Table 1)
-};
-
-Trials TrialsOf(const learn::EvalResult& e) {
-  Trials t;
-  for (const learn::EpisodeOutcome& o : e.outcomes) {
-    t.success.push_back(o.success ? 1.0 : 0.0);
-    t.steps.push_back(o.success ? o.steps : e.horizon);
-  }
-  return t;
-}
-
 struct RunResult {
   learn::EvalResult eval;    ///< on the held-out scenes (what the report's tables give)
   learn::EvalResult tuning;  ///< on the tuning scenes the presets were chosen on
@@ -966,6 +951,37 @@ void RunExperiment(const ExperimentArgs& args) {
 
 namespace internal {
 
+// One (task, method)'s final evaluations pooled over its runs: the success
+// rate with its Wilson interval over every trial, the steps to finish (a
+// failure as the horizon) with a bootstrap interval, resampled within each
+// run.
+struct Pooled {
+  int runs = 0;
+  long long successes = 0, trials = 0;
+  double success = 0, steps = 0;
+  learn::Interval success_ci, steps_ci;
+};
+
+Pooled PoolRuns(const std::vector<RunResult>& rs, bool tuning = false) {
+  Pooled p;
+  std::vector<std::vector<double>> steps;
+  for (const RunResult& r : rs) {
+    const learn::EvalResult& e = tuning ? r.tuning : r.eval;
+    steps.emplace_back();
+    for (const learn::EpisodeOutcome& o : e.outcomes) {
+      p.successes += o.success ? 1 : 0;
+      steps.back().push_back(o.success ? o.steps : e.horizon);  // a failure as the horizon
+    }
+    p.trials += static_cast<long long>(e.outcomes.size());
+    ++p.runs;
+  }
+  p.success = p.trials > 0 ? static_cast<double>(p.successes) / static_cast<double>(p.trials) : 0;
+  p.success_ci = learn::WilsonInterval(p.successes, p.trials);
+  p.steps = learn::MeanOfMeans(steps);
+  p.steps_ci = learn::BootstrapMeanInterval(steps);
+  return p;
+}
+
 // What the runs of an experiment gave, by (task, method): each finished
 // run's evaluation, learning curve and seed, in the order of the runs.
 struct Outcomes {
@@ -995,6 +1011,12 @@ struct Outcomes {
   }
   const std::vector<Curve>& Curves(int t, const std::string& m) const { return Find(curves, t, m); }
   const std::vector<int>& Seeds(int t, const std::string& m) const { return Find(seeds_of, t, m); }
+  /// Results(t, m) pooled, on the held-out and on the tuning scenes: each
+  /// (task, method) once (its bootstrap is the report's costliest step).
+  /// Only for a (t, m) whose Results are not empty.
+  std::map<std::pair<int, std::string>, Pooled> held_out, tuning;
+  const Pooled& HeldOut(int t, const std::string& m) const { return held_out.at({t, m}); }
+  const Pooled& Tuning(int t, const std::string& m) const { return tuning.at({t, m}); }
 };
 
 // Final policies: `episodes` seeded trials each from random configurations.
@@ -1024,6 +1046,10 @@ Outcomes EvaluateRuns(const Plan& plan) {
     o.results[key].push_back(EvaluateRun(r, plan.episodes, plan.eval_seed));
     o.curves[key].push_back(ReadProgress((r.dir / "progress.csv").string()));
     o.seeds_of[key].push_back(r.seed);
+  }
+  for (const auto& [key, rs] : o.results) {
+    o.held_out[key] = PoolRuns(rs);
+    o.tuning[key] = PoolRuns(rs, true);
   }
   if (runs.size() == o.unfinished.size())
     throw InputError("error: no run of " + base::Printable(plan.out.string()) +
@@ -1102,34 +1128,6 @@ std::string ConvergenceTable(const Plan& plan, const Outcomes& o) {
 
 // --- held-out figures with their intervals ----------------------------------
 
-// One (task, method)'s final evaluations pooled over its runs: the success
-// rate with its Wilson interval over every trial, the steps to finish (a
-// failure as the horizon) with a bootstrap interval, resampled within each
-// run.
-struct Pooled {
-  int runs = 0;
-  long long successes = 0, trials = 0;
-  double success = 0, steps = 0;
-  learn::Interval success_ci, steps_ci;
-};
-
-Pooled PoolRuns(const std::vector<RunResult>& rs, bool tuning = false) {
-  Pooled p;
-  std::vector<std::vector<double>> steps;
-  for (const RunResult& r : rs) {
-    const Trials t = TrialsOf(tuning ? r.tuning : r.eval);
-    for (double v : t.success) p.successes += v > 0.5 ? 1 : 0;
-    p.trials += static_cast<long long>(t.success.size());
-    steps.push_back(t.steps);
-    ++p.runs;
-  }
-  p.success = p.trials > 0 ? static_cast<double>(p.successes) / static_cast<double>(p.trials) : 0;
-  p.success_ci = learn::WilsonInterval(p.successes, p.trials);
-  p.steps = learn::MeanOfMeans(steps);
-  p.steps_ci = learn::BootstrapMeanInterval(steps);
-  return p;
-}
-
 std::string SuccessCell(const Pooled& p) {
   return Fixed(100 * p.success, 0) + " % (" + Fixed(100 * p.success_ci.low, 0) + "-" +
          Fixed(100 * p.success_ci.high, 0) + ")";
@@ -1169,7 +1167,7 @@ void PlotSuccessRates(const Plan& plan, const Outcomes& o) {
         csv << ",NaN,NaN,NaN";
         continue;
       }
-      const Pooled p = PoolRuns(rs);
+      const Pooled& p = o.HeldOut(t, m);
       csv << "," << p.success << "," << p.success_ci.low << "," << p.success_ci.high;
     }
     csv << "\n";
@@ -1243,7 +1241,7 @@ std::string StepsTable(const Plan& plan, const Outcomes& o) {
         md << " — | " << (paper >= 0 ? Fixed(paper) : std::string("—")) << " | no run finished |";
         continue;
       }
-      const Pooled pool = PoolRuns(rs);
+      const Pooled& pool = o.HeldOut(t, m);
       csv << "," << pool.steps << ",";
       if (paper >= 0) csv << paper;
       csv << "," << pool.success;
@@ -1287,7 +1285,7 @@ std::string InSampleTable(const Plan& plan, const Outcomes& o) {
         md << " — | — |";
         continue;
       }
-      const Pooled tuning = PoolRuns(rs, true), held = PoolRuns(rs);
+      const Pooled &tuning = o.Tuning(t, m), &held = o.HeldOut(t, m);
       md << " " << SuccessCell(tuning) << ", " << StepsCell(tuning) << " steps | "
          << SuccessCell(held) << ", " << StepsCell(held) << " steps |";
     }
@@ -1324,11 +1322,11 @@ std::string Comparisons(const Plan& plan, const Outcomes& o) {
   for (int t : plan.tasks) {
     const auto& rb = o.Results(t, base);
     if (rb.empty()) continue;
-    const Pooled pb = PoolRuns(rb);
+    const Pooled& pb = o.HeldOut(t, base);
     for (size_t k = 1; k < plan.methods.size(); ++k) {
       const auto& rm = o.Results(t, plan.methods[k]);
       if (rm.empty()) continue;
-      const Pooled pm = PoolRuns(rm);
+      const Pooled& pm = o.HeldOut(t, plan.methods[k]);
       md << "| " << plan.entries[t].label << " | " << Method(plan.methods[k]).label << " | "
          << SuccessCell(pb) << " vs " << SuccessCell(pm) << ": "
          << Verdict(pb.success_ci, pm.success_ci, pb.success, pm.success, "higher", "lower")
@@ -1366,7 +1364,8 @@ std::string RewardAblation(const Plan& plan, const Outcomes& o) {
       const auto &ro = o.Results(t, s.ours), &rn = o.Results(t, s.no_bonus),
                  &rs = o.Results(t, s.shaped), &rp = o.Results(t, s.plus);
       if (ro.empty() || rn.empty() || rs.empty() || rp.empty()) continue;
-      const Pooled po = PoolRuns(ro), pn = PoolRuns(rn), ps = PoolRuns(rs), pp = PoolRuns(rp);
+      const Pooled &po = o.HeldOut(t, s.ours), &pn = o.HeldOut(t, s.no_bonus),
+                   &ps = o.HeldOut(t, s.shaped), &pp = o.HeldOut(t, s.plus);
       auto cell = [](const Pooled& p) { return SuccessCell(p) + ", " + StepsCell(p); };
       auto buys = [](const Pooled& with, const Pooled& without) {
         return "success " +

@@ -673,8 +673,10 @@ void RunEval(const EvalArgs& a) {
                   << "\", \"reason\": \"" << failures[i].reason << "\"}";
     base::Out() << "]}\n";
   } else {
-    const learn::Interval ci = learn::WilsonInterval(std::llround(r.success_rate * r.episodes),
-                                                     static_cast<long long>(r.episodes));
+    long long successes = 0;
+    for (const learn::EpisodeOutcome& o : r.outcomes) successes += o.success ? 1 : 0;
+    const learn::Interval ci =
+        learn::WilsonInterval(successes, static_cast<long long>(r.outcomes.size()));
     base::Out() << "episodes " << r.episodes << " ("
                 << (held_out ? "held-out scenes, --eval-seed " + std::to_string(a.eval_seed)
                              : "tuning scenes, --seed " + std::to_string(a.seed))
